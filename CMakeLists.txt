@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+# Cyclone's idlc emits C99; the rest of graspd is C++17.
+project(graspd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(GRASPD_WERROR "Treat warnings in graspd's own code as errors" ON)
+option(GRASPD_SANITIZE "Build with AddressSanitizer + LeakSanitizer" OFF)
+option(GRASPD_BUILD_TESTS "Build the test suite" ON)
+
+if(GRASPD_SANITIZE)
+  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
+
+# Warning flags apply to graspd's targets only (never to generated or third-party code).
+add_library(graspd_warnings INTERFACE)
+target_compile_options(graspd_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${GRASPD_WERROR}>>:-Werror>)
+
+find_package(CycloneDDS REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(octomap REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tl-expected REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# octomap ships variables, not targets: wrap them once.
+add_library(graspd_octomap INTERFACE)
+target_include_directories(graspd_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(graspd_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+
+# Where executables land, so that graspd finds its workers beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(GRASPD_SOURCE_DIR ${CMAKE_SOURCE_DIR})
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(perception)
+add_subdirectory(inference)
+add_subdirectory(planner)
+add_subdirectory(service)
+add_subdirectory(client)
+add_subdirectory(bench)
+
+if(GRASPD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

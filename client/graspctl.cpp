@@ -1,0 +1,163 @@
+// graspctl: the command-line client of graspd (request, status, watch).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graspd/client/client.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/common/runtime.hpp"
+
+namespace {
+
+using graspd::client::Client;
+
+int fail(const std::string& message) {
+  std::cerr << "graspctl: " << message << "\n";
+  return 1;
+}
+
+void print_result(const graspd::client::Result& r) {
+  std::cout << fmt::format("request {}: {}{}\n", r.request_id, r.ok ? "ok" : r.status,
+                           r.message.empty() ? "" : " - " + r.message);
+  if (r.ok) {
+    std::cout << fmt::format("{} grasps (base frame; quaternion w x y z)\n", r.grasps.size());
+    std::cout << fmt::format("{:>3} {:>6} {:>7}  {:>26}  {:>33}  {:>9}\n", "#", "conf", "width", "position [m]",
+                             "orientation", "pixel");
+    int i = 1;
+    for (const auto& g : r.grasps) {
+      const auto p = g.T_base_grasp.translation();
+      const Eigen::Quaterniond q(g.T_base_grasp.linear());
+      std::cout << fmt::format("{:>3} {:>6.3f} {:>6.1f}mm  [{:>7.3f} {:>7.3f} {:>7.3f}]  [{:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f}]  ({:>3},{:>3})\n",
+                               i++, g.confidence, g.width * 1000, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), g.u, g.v);
+    }
+  }
+  std::string t;
+  for (const auto& [stage, ms] : r.timings_ms) t += fmt::format(" {} {:.1f} ms,", stage, ms);
+  if (!t.empty()) std::cout << "timing:" << t.substr(0, t.size() - 1) << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspctl: talk to a running graspd over DDS."};
+  app.set_version_flag("--version", std::string("graspd ") + graspd::version());
+  app.require_subcommand(1);
+  uint32_t domain = 0;
+  double timeout = 10.0;
+  bool as_json = false;
+
+  auto* request = app.add_subcommand("request", "send one depth frame, wait for its grasps, print them");
+  std::string depth_file, camera_file, mask_file, overlay_file, box_text, stream_id;
+  request->add_option("--depth", depth_file, "16-bit PNG (mm) or 32-bit float TIFF (m)")->required()->check(CLI::ExistingFile);
+  request->add_option("--camera", camera_file, "camera JSON (width, height, K, D, depth_unit, T_base_camera)")
+      ->required()->check(CLI::ExistingFile);
+  request->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  request->add_option("--timeout", timeout, "seconds to wait for the service and the result");
+  auto* box_opt = request->add_option("--target-box", box_text, "only grasps whose contact lies in x,y,w,h (pixels)");
+  auto* mask_opt = request->add_option("--target-mask", mask_file, "only grasps whose contact lies on non-zero pixels")
+                       ->check(CLI::ExistingFile);
+  box_opt->excludes(mask_opt);
+  request->add_option("--stream-id", stream_id, "frames of one stream may be averaged by the service");
+  request->add_flag("--json", as_json, "print one JSON object");
+  request->add_option("--overlay", overlay_file, "write the grasps drawn on the colourised depth (PNG)");
+
+  auto* status = app.add_subcommand("status", "print the service status; non-zero when no daemon answers");
+  status->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  status->add_option("--timeout", timeout, "seconds to wait for a daemon")->default_val(5.0);
+  status->add_flag("--json", as_json, "print one JSON object");
+
+  auto* watch = app.add_subcommand("watch", "print every result graspd publishes until Ctrl-C");
+  int count = 0;
+  watch->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  watch->add_option("--count", count, "stop after this many results (0 = never)");
+  watch->add_flag("--json", as_json, "one JSON object per line");
+
+  CLI11_PARSE(app, argc, argv);
+  graspd::install_shutdown_handlers();
+
+  try {
+    if (*request) {
+      auto depth = graspd::client::read_depth_image(depth_file);
+      if (!depth) return fail(depth.error());
+      auto camera = graspd::client::read_camera_file(camera_file);
+      if (!camera) return fail(camera.error());
+      graspd::client::DepthRequest req;
+      req.depth = *depth;
+      req.camera = *camera;
+      req.stream_id = stream_id;
+      if (!box_text.empty()) {
+        int x, y, w, h;
+        if (std::sscanf(box_text.c_str(), "%d,%d,%d,%d", &x, &y, &w, &h) != 4 || x < 0 || y < 0 || w <= 0 || h <= 0) {
+          return fail("--target-box must be x,y,w,h with x, y >= 0 and w, h > 0 (got '" + box_text + "')");
+        }
+        req.target_box = cv::Rect(x, y, w, h);
+      }
+      if (!mask_file.empty()) {
+        req.target_mask = cv::imread(mask_file, cv::IMREAD_GRAYSCALE);
+        if (req.target_mask.empty()) return fail("cannot read target mask '" + mask_file + "'");
+      }
+      Client client(domain);
+      auto result = client.request(req, std::chrono::duration<double>(timeout));
+      if (!result) return fail(result.error());
+      if (as_json) {
+        std::cout << graspd::client::result_to_json(*result).dump() << "\n";
+      } else {
+        print_result(*result);
+      }
+      if (!overlay_file.empty()) {
+        const cv::Mat3b overlay = graspd::client::draw_overlay(*depth, *camera, *result);
+        if (!cv::imwrite(overlay_file, overlay)) return fail("cannot write overlay '" + overlay_file + "'");
+        if (!as_json) std::cout << "overlay written to " << overlay_file << "\n";
+      }
+      if (!result->ok) {
+        std::cerr << "graspctl: request " << result->request_id << " failed (" << result->status
+                  << "): " << result->message << "\n";
+        return 1;
+      }
+      return 0;
+    }
+    if (*status) {
+      Client client(domain);
+      auto s = client.status(std::chrono::duration<double>(timeout));
+      if (!s) return fail(s.error());
+      if (as_json) {
+        std::cout << graspd::client::status_to_json(*s).dump() << "\n";
+      } else {
+        std::cout << fmt::format("graspd {} on domain {}: {}, up {:.0f} s, proposer '{}'\n", s->version, domain,
+                                 s->ready ? "ready" : "NOT READY", s->uptime_s, s->proposer);
+        std::cout << fmt::format("requests {} (ok {}, error {}, in flight {}), latency p50 {:.1f} ms p99 {:.1f} ms\n",
+                                 s->requests_received, s->results_ok, s->results_error, s->in_flight,
+                                 s->latency_p50_ms, s->latency_p99_ms);
+        for (const auto& w : s->workers) {
+          std::cout << fmt::format("  {:<11} {:<10} pid {:<7} restarts {:<3} served {:<6} errors {:<4} p50 {:.1f} ms p99 {:.1f} ms\n",
+                                   w.name, w.state, w.pid, w.restarts, w.frames_served, w.errors, w.latency_p50_ms,
+                                   w.latency_p99_ms);
+        }
+      }
+      return 0;
+    }
+    if (*watch) {
+      Client client(domain);
+      int seen = 0;
+      client.watch(
+          [&](const graspd::client::Result& r) {
+            if (as_json) {
+              std::cout << graspd::client::result_to_json(r).dump() << std::endl;
+            } else {
+              print_result(r);
+              std::cout.flush();
+            }
+            return count == 0 || ++seen < count;
+          },
+          [] { return graspd::shutdown_requested(); });
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return 0;
+}

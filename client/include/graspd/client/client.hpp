@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// The graspd client library: connect to a domain, send a depth frame and wait for its result,
+/// watch results, read the service status. It knows the IDL and nothing of the workers.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <tl/expected.hpp>
+
+#include "graspd/common/geometry.hpp"
+#include "graspd/common/grasp.hpp"
+
+namespace graspd::client {
+
+/// The camera of a frame (the camera file of DESIGN.md).
+struct CameraInfo {
+  int width = 0, height = 0;
+  std::array<double, 9> k{};
+  std::vector<double> d;
+  std::string distortion_model = "plumb_bob";
+  double depth_unit = 0.001;  ///< metres per unit of a 16-bit image
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+};
+
+/// One frame to send. depth is CV_16UC1 (millimetres) or CV_32FC1 (metres).
+struct DepthRequest {
+  cv::Mat depth;
+  CameraInfo camera;
+  std::optional<cv::Rect> target_box;
+  cv::Mat1b target_mask;  ///< empty = none; else non-zero = target
+  std::string stream_id;
+  std::string frame_id = "camera_optical_frame";
+};
+
+/// The answer to one request.
+struct Result {
+  uint64_t request_id = 0;
+  bool ok = false;
+  std::string status;   ///< "ok", "invalid_frame", "unavailable", "worker_failed", "timeout", "internal_error"
+  std::string message;  ///< what went wrong (empty when ok)
+  std::vector<GraspProposal> grasps;  ///< best first
+  std::vector<std::pair<std::string, double>> timings_ms;
+};
+
+struct WorkerInfo {
+  std::string name, state;
+  int pid = 0;
+  uint32_t restarts = 0;
+  uint64_t frames_served = 0, errors = 0;
+  double latency_p50_ms = 0, latency_p99_ms = 0;
+};
+
+struct StatusInfo {
+  std::string version;
+  double uptime_s = 0;
+  bool ready = false;
+  std::vector<WorkerInfo> workers;
+  uint64_t requests_received = 0, results_ok = 0, results_error = 0;
+  uint32_t in_flight = 0;
+  double latency_p50_ms = 0, latency_p99_ms = 0;
+  std::string proposer, model;
+};
+
+class Client {
+ public:
+  /// Joins `domain_id` (config_xml: Cyclone XML; empty = graspd's built-in loopback config).
+  explicit Client(uint32_t domain_id, const std::string& config_xml = "");
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  /// Waits until a daemon reports ready and both our endpoints are matched with it.
+  tl::expected<StatusInfo, std::string> wait_ready(std::chrono::duration<double> timeout);
+  /// Sends a frame without waiting; returns its request id.
+  uint64_t send(const DepthRequest& request);
+  /// Waits for the result of a request sent with send().
+  tl::expected<Result, std::string> wait_result(uint64_t request_id, std::chrono::duration<double> timeout);
+  /// wait_ready, send, wait_result, within one timeout. The error string is for the user.
+  tl::expected<Result, std::string> request(const DepthRequest& request, std::chrono::duration<double> timeout);
+  /// The latest service status, waiting up to the timeout for one; with `fresh`, one published
+  /// after this call began (the daemon publishes every service.status_period_s).
+  tl::expected<StatusInfo, std::string> status(std::chrono::duration<double> timeout, bool fresh = false);
+  /// Calls fn for every result published (any client's) until fn returns false or stop() is true.
+  void watch(const std::function<bool(const Result&)>& fn, const std::function<bool()>& stop);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspd::client

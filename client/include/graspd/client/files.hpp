@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The files a user hands graspctl (DESIGN.md): depth images and the camera JSON, and the result
+/// JSON and overlay image it writes back.
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core.hpp>
+#include <tl/expected.hpp>
+
+#include "graspd/client/client.hpp"
+
+namespace graspd::client {
+
+/// Reads a 16-bit PNG (millimetres, CV_16UC1) or a 32-bit float TIFF (metres, CV_32FC1).
+tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path);
+/// Writes depth as a 16-bit PNG in millimetres (0 = no reading).
+bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m);
+
+/// Reads the camera JSON: {"width", "height", "K": [9], "D": [...], "depth_unit", "T_base_camera": 4x4}.
+tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path);
+/// The camera JSON of a camera.
+nlohmann::json camera_to_json(const CameraInfo& camera);
+
+/// The result JSON of DESIGN.md (quaternions [w, x, y, z]).
+nlohmann::json result_to_json(const Result& result);
+/// The status as JSON.
+nlohmann::json status_to_json(const StatusInfo& status);
+
+/// Colourises depth (jet over [min_depth, max_depth], black = no reading) and draws the grasps:
+/// the closing line between the contacts, the fingers, the approach, the rank. Best = green.
+cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
+                       double min_depth = 0.2, double max_depth = 1.5);
+
+/// Depth in metres as CV_32FC1 (NaN = no reading) from a 16UC1 or 32FC1 image.
+cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit);
+
+}  // namespace graspd::client

@@ -1,0 +1,221 @@
+#include "graspd/client/client.hpp"
+
+#include <map>
+#include <random>
+#include <thread>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/dds.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+
+namespace graspd::client {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* status_name(graspd_v1_ResultStatus s) {
+  switch (s) {
+    case graspd_v1_STATUS_OK: return "ok";
+    case graspd_v1_STATUS_INVALID_FRAME: return "invalid_frame";
+    case graspd_v1_STATUS_UNAVAILABLE: return "unavailable";
+    case graspd_v1_STATUS_WORKER_FAILED: return "worker_failed";
+    case graspd_v1_STATUS_TIMEOUT: return "timeout";
+    case graspd_v1_STATUS_INTERNAL_ERROR: return "internal_error";
+  }
+  return "unknown";
+}
+
+const char* worker_state_name(graspd_v1_WorkerState s) {
+  switch (s) {
+    case graspd_v1_WORKER_STARTING: return "starting";
+    case graspd_v1_WORKER_RUNNING: return "running";
+    case graspd_v1_WORKER_RESTARTING: return "restarting";
+    case graspd_v1_WORKER_STOPPED: return "stopped";
+  }
+  return "unknown";
+}
+
+Result to_result(const graspd_v1_GraspResult& r) {
+  Result out;
+  out.request_id = r.request_id;
+  out.ok = r.status == graspd_v1_STATUS_OK;
+  out.status = status_name(r.status);
+  out.message = wire::to_string(r.message);
+  for (uint32_t i = 0; i < r.grasps._length; ++i) out.grasps.push_back(from_wire(r.grasps._buffer[i]));
+  for (uint32_t i = 0; i < r.timings._length; ++i) {
+    out.timings_ms.emplace_back(wire::to_string(r.timings._buffer[i].stage), r.timings._buffer[i].ms);
+  }
+  return out;
+}
+
+StatusInfo to_status(const graspd_v1_ServiceStatus& s) {
+  StatusInfo out;
+  out.version = wire::to_string(s.version);
+  out.uptime_s = s.uptime_s;
+  out.ready = s.ready;
+  for (uint32_t i = 0; i < s.workers._length; ++i) {
+    const auto& w = s.workers._buffer[i];
+    out.workers.push_back({wire::to_string(w.name), worker_state_name(w.state), w.pid, w.restarts, w.frames_served,
+                           w.errors, w.latency_p50_ms, w.latency_p99_ms});
+  }
+  out.requests_received = s.requests_received;
+  out.results_ok = s.results_ok;
+  out.results_error = s.results_error;
+  out.in_flight = s.in_flight;
+  out.latency_p50_ms = s.latency_p50_ms;
+  out.latency_p99_ms = s.latency_p99_ms;
+  out.proposer = wire::to_string(s.proposer);
+  out.model = wire::to_string(s.model);
+  return out;
+}
+
+std::string builtin_xml() { return Config{}.dds_xml(); }
+
+}  // namespace
+
+struct Client::Impl {
+  dds::Participant participant;
+  dds::Topic<graspd_v1_DepthFrame> frame_topic;
+  dds::Topic<graspd_v1_GraspResult> result_topic;
+  dds::Topic<graspd_v1_ServiceStatus> status_topic;
+  dds::Writer<graspd_v1_DepthFrame> frames;
+  dds::Reader<graspd_v1_GraspResult> results;
+  dds::Reader<graspd_v1_ServiceStatus> statuses;
+  dds::WaitSet waitset;
+  std::optional<StatusInfo> last_status;
+  std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
+  uint64_t id_prefix;
+  uint32_t next_id = 1;
+
+  Impl(uint32_t domain, const std::string& xml)
+      : participant(domain, xml.empty() ? builtin_xml() : xml),
+        frame_topic(participant, topics::kDepthFrame),
+        result_topic(participant, topics::kGraspResult),
+        status_topic(participant, topics::kServiceStatus),
+        frames(participant, frame_topic, dds::Qos::Reliable),
+        results(participant, result_topic, dds::Qos::Reliable),
+        statuses(participant, status_topic, dds::Qos::Latest),
+        waitset(participant) {
+    waitset.attach(results);
+    waitset.attach(statuses);
+    std::random_device rd;
+    id_prefix = (static_cast<uint64_t>(rd()) & 0x7fffffffu) << 32;
+  }
+
+  void pump(std::chrono::milliseconds wait) {
+    waitset.wait(wait);
+    statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
+  }
+};
+
+Client::Client(uint32_t domain_id, const std::string& config_xml)
+    : impl_(std::make_unique<Impl>(domain_id, config_xml)) {}
+Client::~Client() = default;
+
+tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<double> timeout, bool fresh) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  if (fresh) {
+    impl_->pump(std::chrono::milliseconds(0));
+    impl_->last_status.reset();
+  }
+  while (!impl_->last_status && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
+  // Take what else is queued so the newest status wins.
+  impl_->pump(std::chrono::milliseconds(0));
+  if (!impl_->last_status) {
+    return tl::unexpected(std::string("no graspd answered on domain ") + std::to_string(impl_->participant.domain_id()) +
+                          " within " + std::to_string(timeout.count()) + " s (is graspd running with --domain " +
+                          std::to_string(impl_->participant.domain_id()) + "?)");
+  }
+  return *impl_->last_status;
+}
+
+tl::expected<StatusInfo, std::string> Client::wait_ready(std::chrono::duration<double> timeout) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  while (Clock::now() < deadline) {
+    impl_->pump(std::chrono::milliseconds(20));
+    if (impl_->last_status && impl_->last_status->ready && impl_->frames.matched() > 0 &&
+        impl_->results.matched() > 0) {
+      return *impl_->last_status;
+    }
+  }
+  if (!impl_->last_status) return status(std::chrono::seconds(0));  // the "no graspd answered" error
+  std::string why = "graspd on domain " + std::to_string(impl_->participant.domain_id()) + " is not ready:";
+  for (const auto& w : impl_->last_status->workers) why += " " + w.name + "=" + w.state;
+  return tl::unexpected(why);
+}
+
+uint64_t Client::send(const DepthRequest& req) {
+  const uint64_t id = impl_->id_prefix | impl_->next_id++;
+  const cv::Mat depth = req.depth.isContinuous() ? req.depth : req.depth.clone();
+  graspd_v1_DepthFrame f{};
+  f.header.stamp = now_stamp();
+  f.header.frame_id = wire::lend(req.frame_id);
+  f.request_id = id;
+  f.stream_id = wire::lend(req.stream_id);
+  f.camera.width = static_cast<uint32_t>(req.camera.width);
+  f.camera.height = static_cast<uint32_t>(req.camera.height);
+  std::copy(req.camera.k.begin(), req.camera.k.end(), f.camera.k);
+  f.camera.distortion_model = wire::lend(req.camera.distortion_model);
+  wire::lend(f.camera.d, req.camera.d);
+  isometry_to_row_major(req.camera.T_base_camera, f.T_base_camera);
+  f.width = static_cast<uint32_t>(depth.cols);
+  f.height = static_cast<uint32_t>(depth.rows);
+  const std::string encoding = depth.type() == CV_32FC1 ? "32FC1" : depth.type() == CV_16UC1 ? "16UC1" : "unsupported";
+  f.encoding = wire::lend(encoding);
+  f.is_bigendian = 0;
+  f.step = static_cast<uint32_t>(depth.cols * depth.elemSize());
+  wire::lend(f.data, depth.data, depth.total() * depth.elemSize());
+  const cv::Mat1b mask = req.target_mask.empty() || req.target_mask.isContinuous() ? req.target_mask
+                                                                                   : cv::Mat1b(req.target_mask.clone());
+  if (req.target_box) {
+    f.target.kind = graspd_v1_TARGET_BOX;
+    f.target.box = {static_cast<uint32_t>(req.target_box->x), static_cast<uint32_t>(req.target_box->y),
+                    static_cast<uint32_t>(req.target_box->width), static_cast<uint32_t>(req.target_box->height)};
+  } else if (!req.target_mask.empty()) {
+    f.target.kind = graspd_v1_TARGET_MASK;
+    wire::lend(f.target.mask, mask.data, mask.total());
+  }
+  impl_->frames.write(f);
+  return id;
+}
+
+tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::chrono::duration<double> timeout) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  while (true) {
+    if (auto it = impl_->unclaimed.find(request_id); it != impl_->unclaimed.end()) {
+      Result r = std::move(it->second);
+      impl_->unclaimed.erase(it);
+      return r;
+    }
+    impl_->results.take_each([&](const graspd_v1_GraspResult& r) {
+      if ((r.request_id & 0xffffffff00000000ull) == impl_->id_prefix) impl_->unclaimed[r.request_id] = to_result(r);
+    });
+    if (impl_->unclaimed.count(request_id)) continue;
+    if (Clock::now() >= deadline) break;
+    impl_->pump(std::chrono::milliseconds(20));
+  }
+  return tl::unexpected("no result for request " + std::to_string(request_id) + " within " +
+                        std::to_string(timeout.count()) + " s");
+}
+
+tl::expected<Result, std::string> Client::request(const DepthRequest& req, std::chrono::duration<double> timeout) {
+  const auto start = Clock::now();
+  auto ready = wait_ready(timeout);
+  if (!ready) return tl::unexpected(ready.error());
+  const uint64_t id = send(req);
+  const auto left = timeout - std::chrono::duration<double>(Clock::now() - start);
+  return wait_result(id, std::max(left, std::chrono::duration<double>(0.1)));
+}
+
+void Client::watch(const std::function<bool(const Result&)>& fn, const std::function<bool()>& stop) {
+  bool go_on = true;
+  while (go_on && !stop()) {
+    impl_->pump(std::chrono::milliseconds(50));
+    impl_->results.take_each([&](const graspd_v1_GraspResult& r) {
+      if (go_on) go_on = fn(to_result(r));
+    });
+  }
+}
+
+}  // namespace graspd::client

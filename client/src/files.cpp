@@ -1,0 +1,177 @@
+#include "graspd/client/files.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace graspd::client {
+
+using nlohmann::json;
+
+tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  if (img.empty()) return tl::unexpected("cannot read depth image '" + path + "'");
+  if (img.channels() != 1) {
+    return tl::unexpected("depth image '" + path + "' has " + std::to_string(img.channels()) +
+                          " channels; expected one (16-bit PNG in mm or float TIFF in m)");
+  }
+  if (img.type() != CV_16UC1 && img.type() != CV_32FC1) {
+    return tl::unexpected("depth image '" + path + "' is neither 16-bit unsigned nor 32-bit float");
+  }
+  return img;
+}
+
+bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
+  cv::Mat1w mm(depth_m.size());
+  for (int r = 0; r < depth_m.rows; ++r)
+    for (int c = 0; c < depth_m.cols; ++c) {
+      const float z = depth_m(r, c);
+      mm(r, c) = std::isfinite(z) && z > 0 ? static_cast<uint16_t>(std::min(65535.0f, std::round(z * 1000.0f))) : 0;
+    }
+  return cv::imwrite(path, mm);
+}
+
+tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return tl::unexpected("cannot read camera file '" + path + "'");
+  json j;
+  try {
+    in >> j;
+    CameraInfo c;
+    c.width = j.at("width").get<int>();
+    c.height = j.at("height").get<int>();
+    const auto k = j.at("K").get<std::vector<double>>();
+    if (k.size() != 9) return tl::unexpected("camera file '" + path + "': K must have 9 values (row-major 3x3)");
+    std::copy(k.begin(), k.end(), c.k.begin());
+    if (j.contains("D")) c.d = j.at("D").get<std::vector<double>>();
+    if (j.contains("distortion_model")) c.distortion_model = j.at("distortion_model").get<std::string>();
+    if (j.contains("depth_unit")) c.depth_unit = j.at("depth_unit").get<double>();
+    if (j.contains("T_base_camera")) {
+      const auto T = j.at("T_base_camera").get<std::vector<std::vector<double>>>();
+      if (T.size() != 4) return tl::unexpected("camera file '" + path + "': T_base_camera must be 4x4");
+      Eigen::Matrix4d m;
+      for (int r = 0; r < 4; ++r) {
+        if (T[r].size() != 4) return tl::unexpected("camera file '" + path + "': T_base_camera must be 4x4");
+        for (int col = 0; col < 4; ++col) m(r, col) = T[r][col];
+      }
+      c.T_base_camera.matrix() = m;  // validated by the service, which names the problem
+    }
+    return c;
+  } catch (const json::exception& e) {
+    return tl::unexpected("camera file '" + path + "': " + e.what());
+  }
+}
+
+json camera_to_json(const CameraInfo& c) {
+  json T = json::array();
+  for (int r = 0; r < 4; ++r) T.push_back({c.T_base_camera(r, 0), c.T_base_camera(r, 1), c.T_base_camera(r, 2), c.T_base_camera(r, 3)});
+  return {{"width", c.width}, {"height", c.height}, {"K", c.k}, {"D", c.d}, {"distortion_model", c.distortion_model},
+          {"depth_unit", c.depth_unit}, {"T_base_camera", T}};
+}
+
+namespace {
+json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+json quat_wxyz(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+}  // namespace
+
+json result_to_json(const Result& r) {
+  json grasps = json::array();
+  for (const auto& g : r.grasps) {
+    grasps.push_back({{"position", vec3(g.T_base_grasp.translation())},
+                      {"orientation", quat_wxyz(g.T_base_grasp.linear())},
+                      {"width", g.width},
+                      {"confidence", g.confidence},
+                      {"contact", vec3(g.contact_base)},
+                      {"pixel", {g.u, g.v}},
+                      {"position_camera", vec3(g.T_camera_grasp.translation())},
+                      {"orientation_camera", quat_wxyz(g.T_camera_grasp.linear())},
+                      {"contact_camera", vec3(g.contact_camera)},
+                      {"collision_free", g.collision_free}});
+  }
+  json timing = json::object();
+  for (const auto& [stage, ms] : r.timings_ms) timing[stage] = ms;
+  return {{"status", r.ok ? "ok" : "error"}, {"error", r.message}, {"error_code", r.status},
+          {"request_id", r.request_id}, {"grasps", grasps}, {"timing_ms", timing}};
+}
+
+json status_to_json(const StatusInfo& s) {
+  json workers = json::array();
+  for (const auto& w : s.workers) {
+    workers.push_back({{"name", w.name}, {"state", w.state}, {"pid", w.pid}, {"restarts", w.restarts},
+                       {"frames_served", w.frames_served}, {"errors", w.errors},
+                       {"latency_p50_ms", w.latency_p50_ms}, {"latency_p99_ms", w.latency_p99_ms}});
+  }
+  return {{"version", s.version}, {"uptime_s", s.uptime_s}, {"ready", s.ready}, {"workers", workers},
+          {"requests_received", s.requests_received}, {"results_ok", s.results_ok},
+          {"results_error", s.results_error}, {"in_flight", s.in_flight},
+          {"latency_p50_ms", s.latency_p50_ms}, {"latency_p99_ms", s.latency_p99_ms},
+          {"proposer", s.proposer}, {"model", s.model}};
+}
+
+cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit) {
+  cv::Mat1f m;
+  if (depth.type() == CV_16UC1) {
+    depth.convertTo(m, CV_32F, depth_unit);
+    m.setTo(std::numeric_limits<float>::quiet_NaN(), depth == 0);
+  } else {
+    m = depth.clone();
+  }
+  return m;
+}
+
+cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result, double min_depth,
+                       double max_depth) {
+  const cv::Mat1f z = depth_in_metres(depth, camera.depth_unit);
+  cv::Mat1b scaled(z.size());
+  cv::Mat1b missing(z.size());
+  for (int r = 0; r < z.rows; ++r)
+    for (int c = 0; c < z.cols; ++c) {
+      const float d = z(r, c);
+      missing(r, c) = !(d >= min_depth && d <= max_depth) ? 255 : 0;
+      scaled(r, c) = static_cast<uint8_t>(std::clamp((d - min_depth) / (max_depth - min_depth), 0.0, 1.0) * 255.0);
+    }
+  cv::Mat3b out;
+  cv::applyColorMap(scaled, out, cv::COLORMAP_JET);
+  out.setTo(cv::Vec3b(0, 0, 0), missing);
+  // Dim the background so the grasps stand out.
+  out = out * 0.6;
+
+  const PinholeCamera cam = PinholeCamera::from_k(camera.width, camera.height, camera.k.data());
+  const auto px = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d uv = cam.project(p);
+    return cv::Point(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  };
+  const int n = static_cast<int>(result.grasps.size());
+  for (int i = n - 1; i >= 0; --i) {  // best drawn last, on top
+    const auto& g = result.grasps[i];
+    const Eigen::Isometry3d& T = g.T_camera_grasp;
+    const Eigen::Vector3d x = T.linear().col(0), y = T.linear().col(1), zax = T.linear().col(2);
+    const Eigen::Vector3d tcp = T.translation();
+    const double half = 0.5 * g.width;
+    const double finger = 0.02;
+    const cv::Scalar colour = i == 0 ? cv::Scalar(60, 255, 60) : cv::Scalar(255, 255, 255);
+    const int thick = i == 0 ? 2 : 1;
+    const Eigen::Vector3d a = tcp - half * x, b = tcp + half * x;
+    cv::line(out, px(a), px(b), colour, thick, cv::LINE_AA);  // closing line
+    for (const auto& f : {a, b}) {
+      cv::line(out, px(f - finger * zax), px(f), colour, thick, cv::LINE_AA);  // fingers
+      cv::line(out, px(f - 0.005 * y), px(f + 0.005 * y), colour, thick, cv::LINE_AA);
+    }
+    cv::line(out, px(a - finger * zax), px(b - finger * zax), colour, thick, cv::LINE_AA);  // palm
+    cv::line(out, px(tcp - finger * zax), px(tcp - 2.5 * finger * zax), colour, thick, cv::LINE_AA);  // approach
+    cv::circle(out, cv::Point(g.u, g.v), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // visible contact
+    cv::putText(out, std::to_string(i + 1), px(tcp - 2.5 * finger * zax) + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, colour, 1, cv::LINE_AA);
+  }
+  const std::string caption = result.ok ? std::to_string(n) + " grasps (best: green)" : "error: " + result.message;
+  cv::putText(out, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace graspd::client

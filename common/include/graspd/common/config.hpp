@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// graspd's configuration: one YAML file, one section per component, every value defaulted to
+/// the thesis value (Konrad 2023) or a measured one, and validated before anything starts.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace graspd {
+
+/// A configuration file could not be read or holds invalid values (start-up error).
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parallel-jaw gripper geometry (PAL-like default; DESIGN.md). Grasp frame: x closing,
+/// z approach, origin at the TCP between the finger pads.
+struct GripperConfig {
+  double max_opening = 0.08;       ///< m, PAL gripper stroke (DESIGN.md)
+  double finger_length = 0.05;     ///< m along z
+  double finger_thickness = 0.01;  ///< m along x
+  double finger_width = 0.02;      ///< m along y
+  double fingertip_offset = 0.01;  ///< m the fingertips reach past the TCP along +z
+  double palm_depth = 0.03;        ///< m along z, behind the finger roots
+  double palm_width = 0.05;        ///< m along y
+  double pregrasp_offset = 0.10;   ///< m back along -z (thesis simulations)
+  double lift_height = 0.07;       ///< m, vertical lift after closing (thesis §5.4)
+  double close_force = 5.0;        ///< N, force limit while closing
+  double min_closed_width = 0.004; ///< m, fingers closer than this = nothing grasped
+
+  std::vector<std::string> validate() const;
+};
+
+struct DdsConfig {
+  std::string config_file;  ///< Cyclone XML; empty = deploy/cyclonedds.xml built in
+};
+
+struct PerceptionConfig {
+  double min_depth = 0.2;             ///< m, readings nearer are dropped (thesis §4.2)
+  double max_depth = 1.5;             ///< m, readings farther are dropped
+  int average_frames = 1;             ///< nan-mean over the last N frames of a stream (10 on the real robot, §5.4)
+  double average_max_age_s = 2.0;     ///< frames older than this are not averaged in
+  double octomap_resolution = 0.02;   ///< m
+  int octomap_pixel_stride = 2;       ///< every n-th pixel in u and v goes into the map
+  int max_image_dimension = 8192;     ///< px, larger frames are rejected as absurd
+  int min_image_dimension = 8;        ///< px
+
+  std::vector<std::string> validate() const;
+};
+
+struct NmsConfig {
+  double min_distance_px = 4;  ///< thesis §5.3
+  double threshold = 0.29;     ///< acceptance threshold on the confidence (thesis §5.3)
+  int max_proposals = 10;
+};
+
+/// The analytic antipodal proposer (inference/analytic_proposer.hpp).
+struct AnalyticConfig {
+  int sample_stride_px = 6;            ///< contact candidates on this pixel grid
+  int normal_radius_px = 3;            ///< central differences over +-r px
+  double max_depth_jump = 0.01;        ///< m, a larger jump inside the normal stencil = an edge
+  double concavity_tolerance = 0.1;    ///< convex segments split where (n_q - n_p).(q - p) < -tol |q - p|
+  double friction_coefficient = 0.5;   ///< antipodal test (friction cone half-angle atan(mu))
+  int hinge_rotations = 12;            ///< approach directions about the closing axis (thesis §4.3)
+  double max_approach_angle_deg = 80;  ///< approach vs. the camera ray to the contact
+  double min_width = 0.01;             ///< m, thinner = noise on a surface, not an object
+  double width_margin = 0.005;         ///< m, free space wanted beyond each contact
+  double width_band = 0.015;           ///< m beside the fingers where the far side's extent is read
+  double contact_tolerance = 0.003;    ///< m, points this close to the finger pad count as contact
+  int min_support_points = 6;          ///< observed points between the fingers
+  int neighbourhood_stride_px = 3;     ///< pixel stride when gathering points near a contact
+};
+
+struct InferenceConfig {
+  std::string proposer = "analytic";  ///< "analytic" (GP-net+ arrives with a later issue)
+  NmsConfig nms;
+  AnalyticConfig analytic;
+  int threads = 2;
+
+  std::vector<std::string> validate() const;
+};
+
+struct PlannerConfig {
+  double collision_margin = 0.005;      ///< m, added around the gripper model
+  double sweep_step = 0.01;             ///< m between poses checked along approach and lift
+  double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
+  bool publish_colliding = false;       ///< also return grasps that collide (flagged)
+
+  std::vector<std::string> validate() const;
+};
+
+struct ServiceConfig {
+  double request_timeout_s = 10.0;       ///< a request unanswered this long gets a timeout error
+  double heartbeat_period_s = 0.25;      ///< workers publish a heartbeat this often
+  double heartbeat_timeout_s = 3.0;      ///< silent this long = hung, killed and restarted
+  double restart_backoff_initial_s = 0.2;
+  double restart_backoff_max_s = 5.0;
+  double stable_after_s = 10.0;          ///< running this long resets the back-off
+  double status_period_s = 1.0;
+  int max_in_flight = 64;                ///< more concurrent requests are answered "unavailable"
+
+  std::vector<std::string> validate() const;
+};
+
+/// The whole configuration.
+struct Config {
+  DdsConfig dds;
+  GripperConfig gripper;
+  PerceptionConfig perception;
+  InferenceConfig inference;
+  PlannerConfig planner;
+  ServiceConfig service;
+
+  /// Every problem found, one message each; empty when valid.
+  std::vector<std::string> validate() const;
+  /// The effective configuration as one-line YAML (flow style) for the start-up log.
+  std::string summary() const;
+  /// The Cyclone XML text this configuration selects (dds.config_file or the built-in one).
+  std::string dds_xml() const;
+};
+
+/// Loads a YAML file over the defaults (empty path = defaults) and validates it.
+/// @throws ConfigError naming the file, the key and the problem
+Config load_config(const std::string& path);
+
+}  // namespace graspd

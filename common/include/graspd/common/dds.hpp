@@ -1,0 +1,197 @@
+#pragma once
+/// @file
+/// A small RAII layer over the Cyclone DDS C API: every entity is deleted with its owner, samples
+/// are taken on loan and returned before the call ends, and QoS comes from named profiles.
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <dds/dds.h>
+
+#include "graspd/common/wire.hpp"
+
+namespace graspd::dds {
+
+/// A DDS call failed; the message names the call and Cyclone's return code.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws Error when rc is a negative Cyclone return code.
+dds_return_t check(dds_return_t rc, const char* what);
+
+/// Owns one DDS entity handle; deleting it deletes its children (Cyclone semantics).
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  /// The raw handle, for calls this layer does not wrap.
+  dds_entity_t handle() const { return handle_; }
+
+ private:
+  void reset();
+  dds_entity_t handle_ = 0;
+};
+
+/// Named QoS profiles; every topic of graspd uses one of these (see idl/graspd.idl).
+enum class Qos {
+  Reliable,    ///< RELIABLE, KEEP_ALL, VOLATILE: requests and results, never overwritten
+  Latest,      ///< RELIABLE, KEEP_LAST 1, TRANSIENT_LOCAL: state a late joiner needs (status)
+  Heartbeat,   ///< BEST_EFFORT, KEEP_LAST 1, VOLATILE: liveness
+  SensorData,  ///< BEST_EFFORT, KEEP_LAST 5, VOLATILE: matches ROS 2 sensor-data writers
+};
+
+/// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI
+/// when that is set) the first time a participant of the process joins it.
+class Participant {
+ public:
+  /// @param domain_id DDS domain id
+  /// @param config_xml Cyclone XML configuration text; empty = Cyclone's defaults / CYCLONEDDS_URI
+  explicit Participant(uint32_t domain_id, const std::string& config_xml = "");
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  dds_entity_t handle() const { return participant_.handle(); }
+  uint32_t domain_id() const { return domain_id_; }
+
+ private:
+  uint32_t domain_id_;
+  Entity participant_;
+};
+
+/// Creates a QoS object for a profile; the caller owns it (dds_delete_qos).
+dds_qos_t* make_qos(Qos profile);
+
+/// A topic of generated type T.
+template <class T>
+class Topic {
+ public:
+  Topic(const Participant& participant, const std::string& name)
+      : entity_(check(dds_create_topic(participant.handle(), wire::TopicTraits<T>::descriptor(),
+                                       name.c_str(), nullptr, nullptr),
+                      "dds_create_topic")),
+        name_(name) {}
+  dds_entity_t handle() const { return entity_.handle(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  Entity entity_;
+  std::string name_;
+};
+
+/// Number of readers (for a writer) or writers (for a reader) currently matched.
+uint32_t matched_count(dds_entity_t endpoint, bool is_writer);
+
+/// A typed data writer.
+template <class T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic, Qos profile) {
+    dds_qos_t* qos = make_qos(profile);
+    dds_entity_t w = dds_create_writer(participant.handle(), topic.handle(), qos, nullptr);
+    dds_delete_qos(qos);
+    entity_ = Entity(check(w, "dds_create_writer"));
+  }
+  /// Publishes one sample (Cyclone serialises it; the sample's memory stays the caller's).
+  void write(const T& sample) const { check(dds_write(entity_.handle(), &sample), "dds_write"); }
+  /// Readers matched right now.
+  uint32_t matched() const { return matched_count(entity_.handle(), true); }
+  dds_entity_t handle() const { return entity_.handle(); }
+
+ private:
+  Entity entity_;
+};
+
+/// A typed data reader with a read condition that a WaitSet can wait on.
+template <class T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic, Qos profile) {
+    dds_qos_t* qos = make_qos(profile);
+    dds_entity_t r = dds_create_reader(participant.handle(), topic.handle(), qos, nullptr);
+    dds_delete_qos(qos);
+    entity_ = Entity(check(r, "dds_create_reader"));
+    condition_ = Entity(check(dds_create_readcondition(entity_.handle(), DDS_ANY_STATE),
+                              "dds_create_readcondition"));
+  }
+
+  /// Takes every available sample on loan, calls fn(const T&) for each valid one, returns the
+  /// loan. fn must not keep references into the sample. Returns the number of valid samples.
+  template <class Fn>
+  size_t take_each(Fn&& fn) {
+    constexpr size_t kBatch = 16;
+    size_t total = 0;
+    while (true) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      dds_return_t n = dds_take(entity_.handle(), samples, infos, kBatch, kBatch);
+      if (n <= 0) break;
+      LoanGuard guard{entity_.handle(), samples, n};
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          fn(*static_cast<const T*>(samples[i]));
+          ++total;
+        }
+      }
+      if (static_cast<size_t>(n) < kBatch) break;
+    }
+    return total;
+  }
+
+  /// Writers matched right now.
+  uint32_t matched() const { return matched_count(entity_.handle(), false); }
+  dds_entity_t handle() const { return entity_.handle(); }
+  /// The read condition (triggered while samples are available).
+  dds_entity_t condition() const { return condition_.handle(); }
+
+ private:
+  struct LoanGuard {
+    dds_entity_t reader;
+    void** samples;
+    dds_return_t n;
+    ~LoanGuard() { dds_return_loan(reader, samples, n); }
+  };
+  Entity entity_;
+  Entity condition_;
+};
+
+/// Waits on read conditions and a guard condition that another thread (or a signal handler via
+/// a self-pipe-free trigger) can raise to wake the waiter.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  /// Attaches a reader's read condition.
+  template <class T>
+  void attach(const Reader<T>& reader) {
+    attach_condition(reader.condition());
+  }
+  /// Blocks until a condition triggers or the timeout passes; false on timeout.
+  bool wait(std::chrono::milliseconds timeout);
+  /// Wakes a blocked wait() (safe from any thread).
+  void wake();
+
+ private:
+  void attach_condition(dds_entity_t condition);
+  Entity waitset_;
+  Entity guard_;
+};
+
+}  // namespace graspd::dds

@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// The one place that names graspd's DDS topics (QoS per topic: idl/graspd.idl).
+
+namespace graspd::topics {
+
+// Public, owned by the daemon.
+inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
+inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
+inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
+
+// Internal, between the daemon and its workers.
+inline constexpr const char* kWorkerFrame = "graspd/v1/internal/frame";
+inline constexpr const char* kPreparedFrame = "graspd/v1/internal/prepared_frame";
+inline constexpr const char* kCollisionMap = "graspd/v1/internal/collision_map";
+inline constexpr const char* kCandidates = "graspd/v1/internal/candidates";
+inline constexpr const char* kWorkerResult = "graspd/v1/internal/worker_result";
+inline constexpr const char* kStageEvent = "graspd/v1/internal/stage_event";
+inline constexpr const char* kHeartbeat = "graspd/v1/internal/heartbeat";
+
+}  // namespace graspd::topics

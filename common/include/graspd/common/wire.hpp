@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The generated IDL types (C99, from idl/graspd.idl) and the glue that lets the C++ DDS layer
+/// use them: a descriptor per type, and helpers that lend C++ memory to a sample for writing.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "graspd.h"
+
+namespace graspd::wire {
+
+/// Maps a generated type to its topic descriptor.
+template <class T>
+struct TopicTraits;
+
+#define GRASPD_WIRE_TYPE(T)                                                   \
+  template <>                                                                 \
+  struct TopicTraits<T> {                                                     \
+    static const dds_topic_descriptor_t* descriptor() { return &T##_desc; }   \
+  };
+
+GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
+GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
+GRASPD_WIRE_TYPE(graspd_v1_ServiceStatus)
+GRASPD_WIRE_TYPE(graspd_v1_PreparedFrame)
+GRASPD_WIRE_TYPE(graspd_v1_CollisionMap)
+GRASPD_WIRE_TYPE(graspd_v1_GraspCandidates)
+GRASPD_WIRE_TYPE(graspd_v1_StageEvent)
+GRASPD_WIRE_TYPE(graspd_v1_Heartbeat)
+#undef GRASPD_WIRE_TYPE
+
+/// Lends a std::string to a sample field; the string must outlive the write (write copies).
+inline char* lend(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+/// Lends a vector's memory to a sequence field; the vector must outlive the write.
+template <class Seq, class V>
+void lend(Seq& seq, const std::vector<V>& v) {
+  seq._buffer = const_cast<V*>(v.data());
+  seq._length = static_cast<uint32_t>(v.size());
+  seq._maximum = static_cast<uint32_t>(v.size());
+  seq._release = false;
+}
+
+/// Lends n elements at ptr to a sequence field; the memory must outlive the write.
+template <class Seq, class V>
+void lend(Seq& seq, const V* ptr, size_t n) {
+  seq._buffer = const_cast<V*>(ptr);
+  seq._length = static_cast<uint32_t>(n);
+  seq._maximum = static_cast<uint32_t>(n);
+  seq._release = false;
+}
+
+/// Copies a sequence's elements into a vector.
+template <class V, class Seq>
+std::vector<V> to_vector(const Seq& seq) {
+  return std::vector<V>(seq._buffer, seq._buffer + seq._length);
+}
+
+/// A null-safe view of a generated string field.
+inline std::string to_string(const char* s) { return s ? std::string(s) : std::string(); }
+
+}  // namespace graspd::wire

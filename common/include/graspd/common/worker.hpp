@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// What the three workers share on the wire: heartbeats to the daemon, "I hold this request"
+/// events, and error results for requests they cannot finish.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/dds.hpp"
+#include "graspd/common/latency.hpp"
+
+namespace graspd {
+
+/// A worker's link to the daemon. Not thread-safe: use it from the worker's loop.
+class WorkerLink {
+ public:
+  WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config);
+
+  /// Tells the daemon this worker now holds `request_id`.
+  void accepted(uint64_t request_id);
+  /// Answers a request with an error (the daemon forwards it as the request's one result).
+  void fail(uint64_t request_id, const graspd_v1_Header& header, graspd_v1_ResultStatus status,
+            const std::string& message);
+  /// Publishes a final result (the planner's ok answer).
+  void finish(const graspd_v1_GraspResult& result);
+  /// Counts one request this worker finished (ok or not) and its time in this worker.
+  void record(double ms, bool ok);
+  /// Publishes a heartbeat when one is due; `connected` = its downstream readers are matched.
+  void heartbeat_if_due(bool connected, const std::string& detail = "");
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  std::chrono::duration<double> period_;
+  std::chrono::steady_clock::time_point last_heartbeat_{};
+  uint64_t served_ = 0, errors_ = 0;
+  LatencyWindow latency_;
+  dds::Topic<graspd_v1_StageEvent> event_topic_;
+  dds::Topic<graspd_v1_GraspResult> result_topic_;
+  dds::Topic<graspd_v1_Heartbeat> heartbeat_topic_;
+  dds::Writer<graspd_v1_StageEvent> events_;
+  dds::Writer<graspd_v1_GraspResult> results_;
+  dds::Writer<graspd_v1_Heartbeat> heartbeats_;
+};
+
+/// Milliseconds since `start`.
+inline double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Wall-clock now as a wire time stamp.
+graspd_v1_Time now_stamp();
+
+/// Owns the copies of strings a wire header points into.
+struct HeaderCopy {
+  graspd_v1_Time stamp{};
+  std::string frame_id;
+  explicit HeaderCopy(const graspd_v1_Header& h) : stamp(h.stamp), frame_id(wire::to_string(h.frame_id)) {}
+  graspd_v1_Header lend() const { return {stamp, wire::lend(frame_id)}; }
+};
+
+}  // namespace graspd

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// The body of every worker executable: options, logging, signals, config, participant, run.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/dds.hpp"
+#include "graspd/common/runtime.hpp"
+
+namespace graspd {
+
+/// Parses the common options, then builds Node(participant, config) and runs it until SIGINT or
+/// SIGTERM. Returns the process exit code (2 on a configuration or start-up error).
+template <class Node>
+int run_worker_main(int argc, char** argv, const std::string& name, const std::string& description) {
+  CLI::App app{description};
+  CommonOptions options;
+  add_common_options(app, options);
+  CLI11_PARSE(app, argc, argv);
+  setup_logging(name, options.log_level);
+  install_shutdown_handlers();
+  try {
+    const Config config = load_config(options.config_file);
+    spdlog::info("graspd-{} {} on domain {}, pid {}: {}", name, version(), options.domain_id, getpid(),
+                 config.summary());
+    dds::Participant participant(options.domain_id, config.dds_xml());
+    Node node(participant, config);
+    node.run();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace graspd

@@ -1,0 +1,278 @@
+#include "graspd/common/config.hpp"
+
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cyclonedds_xml.hpp"  // generated: kBuiltinCycloneXml
+
+namespace graspd {
+namespace {
+
+void require(std::vector<std::string>& errors, bool ok, const std::string& message) {
+  if (!ok) errors.push_back(message);
+}
+
+/// Reads a section's keys over the defaults, rejecting keys it does not know (typos).
+class SectionReader {
+ public:
+  SectionReader(const YAML::Node& root, const std::string& section) : section_(section) {
+    if (root && root[section]) {
+      node_ = root[section];
+      if (!node_.IsMap()) throw ConfigError("section '" + section + "' must be a map");
+    }
+  }
+  template <class T>
+  SectionReader& get(const std::string& key, T& value) {
+    known_.insert(key);
+    if (node_ && node_[key]) {
+      try {
+        value = node_[key].as<T>();
+      } catch (const YAML::Exception& e) {
+        throw ConfigError(section_ + "." + key + ": " + e.msg);
+      }
+    }
+    return *this;
+  }
+  SectionReader& sub(const std::string& key, const std::function<void(SectionReader&)>& fn) {
+    known_.insert(key);
+    SectionReader inner(node_, key);
+    inner.section_ = section_ + "." + key;
+    fn(inner);
+    inner.finish();
+    return *this;
+  }
+  void finish() const {
+    if (!node_) return;
+    for (const auto& kv : node_) {
+      const auto key = kv.first.as<std::string>();
+      if (!known_.count(key)) throw ConfigError("unknown key '" + section_ + "." + key + "'");
+    }
+  }
+
+ private:
+  std::string section_;
+  YAML::Node node_;
+  std::set<std::string> known_;
+};
+
+template <class T>
+void emit(std::ostringstream& s, const char* key, const T& value, bool& first) {
+  s << (first ? "" : ", ") << key << ": " << value;
+  first = false;
+}
+
+}  // namespace
+
+std::vector<std::string> GripperConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, max_opening > 0, "gripper.max_opening must be > 0");
+  require(e, finger_length > 0 && finger_thickness > 0 && finger_width > 0,
+          "gripper finger dimensions must be > 0");
+  require(e, fingertip_offset >= 0 && fingertip_offset < finger_length,
+          "gripper.fingertip_offset must be in [0, finger_length)");
+  require(e, palm_depth > 0 && palm_width > 0, "gripper palm dimensions must be > 0");
+  require(e, pregrasp_offset >= 0, "gripper.pregrasp_offset must be >= 0");
+  require(e, lift_height >= 0, "gripper.lift_height must be >= 0");
+  require(e, close_force > 0, "gripper.close_force must be > 0");
+  require(e, min_closed_width >= 0 && min_closed_width < max_opening,
+          "gripper.min_closed_width must be in [0, max_opening)");
+  return e;
+}
+
+std::vector<std::string> PerceptionConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, min_depth > 0 && max_depth > min_depth, "perception: need 0 < min_depth < max_depth");
+  require(e, average_frames >= 1 && average_frames <= 100, "perception.average_frames must be in [1, 100]");
+  require(e, average_max_age_s > 0, "perception.average_max_age_s must be > 0");
+  require(e, octomap_resolution >= 0.002 && octomap_resolution <= 0.5,
+          "perception.octomap_resolution must be in [0.002, 0.5] m");
+  require(e, octomap_pixel_stride >= 1 && octomap_pixel_stride <= 32,
+          "perception.octomap_pixel_stride must be in [1, 32]");
+  require(e, min_image_dimension >= 1 && max_image_dimension >= min_image_dimension,
+          "perception: need 1 <= min_image_dimension <= max_image_dimension");
+  return e;
+}
+
+std::vector<std::string> InferenceConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, proposer == "analytic", "inference.proposer must be 'analytic' (got '" + proposer + "')");
+  require(e, nms.min_distance_px >= 0, "inference.nms.min_distance_px must be >= 0");
+  require(e, nms.threshold >= 0 && nms.threshold <= 1, "inference.nms.threshold must be in [0, 1]");
+  require(e, nms.max_proposals >= 1, "inference.nms.max_proposals must be >= 1");
+  const auto& a = analytic;
+  require(e, a.sample_stride_px >= 1, "inference.analytic.sample_stride_px must be >= 1");
+  require(e, a.normal_radius_px >= 1, "inference.analytic.normal_radius_px must be >= 1");
+  require(e, a.max_depth_jump > 0, "inference.analytic.max_depth_jump must be > 0");
+  require(e, a.concavity_tolerance >= 0, "inference.analytic.concavity_tolerance must be >= 0");
+  require(e, a.friction_coefficient > 0, "inference.analytic.friction_coefficient must be > 0");
+  require(e, a.hinge_rotations >= 1, "inference.analytic.hinge_rotations must be >= 1");
+  require(e, a.max_approach_angle_deg > 0 && a.max_approach_angle_deg <= 180,
+          "inference.analytic.max_approach_angle_deg must be in (0, 180]");
+  require(e, a.min_width >= 0 && a.width_margin >= 0 && a.contact_tolerance >= 0 && a.width_band >= 0,
+          "inference.analytic widths and tolerances must be >= 0");
+  require(e, a.min_support_points >= 1, "inference.analytic.min_support_points must be >= 1");
+  require(e, a.neighbourhood_stride_px >= 1, "inference.analytic.neighbourhood_stride_px must be >= 1");
+  require(e, threads >= 1 && threads <= 64, "inference.threads must be in [1, 64]");
+  return e;
+}
+
+std::vector<std::string> PlannerConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, collision_margin >= 0, "planner.collision_margin must be >= 0");
+  require(e, sweep_step > 0, "planner.sweep_step must be > 0");
+  require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
+          "planner.max_upward_approach_deg must be in [-90, 90]");
+  return e;
+}
+
+std::vector<std::string> ServiceConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, request_timeout_s > 0, "service.request_timeout_s must be > 0");
+  require(e, heartbeat_period_s > 0 && heartbeat_timeout_s > 2 * heartbeat_period_s,
+          "service: need heartbeat_timeout_s > 2 * heartbeat_period_s > 0");
+  require(e, restart_backoff_initial_s > 0 && restart_backoff_max_s >= restart_backoff_initial_s,
+          "service: need 0 < restart_backoff_initial_s <= restart_backoff_max_s");
+  require(e, stable_after_s > 0, "service.stable_after_s must be > 0");
+  require(e, status_period_s > 0, "service.status_period_s must be > 0");
+  require(e, max_in_flight >= 1, "service.max_in_flight must be >= 1");
+  return e;
+}
+
+std::vector<std::string> Config::validate() const {
+  std::vector<std::string> all;
+  for (auto part : {gripper.validate(), perception.validate(), inference.validate(),
+                    planner.validate(), service.validate()}) {
+    all.insert(all.end(), part.begin(), part.end());
+  }
+  return all;
+}
+
+std::string Config::dds_xml() const {
+  if (dds.config_file.empty()) return kBuiltinCycloneXml;
+  std::ifstream in(dds.config_file);
+  if (!in) throw ConfigError("dds.config_file: cannot read '" + dds.config_file + "'");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Config::summary() const {
+  std::ostringstream s;
+  bool f = true;
+  s << "{dds: {config_file: '" << dds.config_file << "'}, gripper: {";
+  emit(s, "max_opening", gripper.max_opening, f);
+  emit(s, "finger_length", gripper.finger_length, f);
+  emit(s, "pregrasp_offset", gripper.pregrasp_offset, f);
+  emit(s, "close_force", gripper.close_force, f);
+  s << "}, perception: {";
+  f = true;
+  emit(s, "depth_range", "[" + std::to_string(perception.min_depth) + ", " +
+                             std::to_string(perception.max_depth) + "]", f);
+  emit(s, "average_frames", perception.average_frames, f);
+  emit(s, "octomap_resolution", perception.octomap_resolution, f);
+  s << "}, inference: {";
+  f = true;
+  emit(s, "proposer", inference.proposer, f);
+  emit(s, "nms_min_distance_px", inference.nms.min_distance_px, f);
+  emit(s, "nms_threshold", inference.nms.threshold, f);
+  emit(s, "max_proposals", inference.nms.max_proposals, f);
+  emit(s, "threads", inference.threads, f);
+  s << "}, planner: {";
+  f = true;
+  emit(s, "collision_margin", planner.collision_margin, f);
+  emit(s, "max_upward_approach_deg", planner.max_upward_approach_deg, f);
+  s << "}, service: {";
+  f = true;
+  emit(s, "request_timeout_s", service.request_timeout_s, f);
+  emit(s, "heartbeat_timeout_s", service.heartbeat_timeout_s, f);
+  emit(s, "max_in_flight", service.max_in_flight, f);
+  s << "}}";
+  return s.str();
+}
+
+Config load_config(const std::string& path) {
+  Config c;
+  if (!path.empty()) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("cannot read config '" + path + "': " + e.msg);
+    }
+    if (root && !root.IsNull() && !root.IsMap()) throw ConfigError("config '" + path + "' must be a YAML map");
+    const std::set<std::string> sections{"dds", "gripper", "perception", "inference", "planner", "service"};
+    for (const auto& kv : root) {
+      if (!sections.count(kv.first.as<std::string>())) {
+        throw ConfigError("config '" + path + "': unknown section '" + kv.first.as<std::string>() + "'");
+      }
+    }
+    try {
+      SectionReader(root, "dds").get("config_file", c.dds.config_file).finish();
+      auto& g = c.gripper;
+      SectionReader(root, "gripper")
+          .get("max_opening", g.max_opening).get("finger_length", g.finger_length)
+          .get("finger_thickness", g.finger_thickness).get("finger_width", g.finger_width)
+          .get("fingertip_offset", g.fingertip_offset).get("palm_depth", g.palm_depth)
+          .get("palm_width", g.palm_width).get("pregrasp_offset", g.pregrasp_offset)
+          .get("lift_height", g.lift_height).get("close_force", g.close_force)
+          .get("min_closed_width", g.min_closed_width).finish();
+      auto& p = c.perception;
+      SectionReader(root, "perception")
+          .get("min_depth", p.min_depth).get("max_depth", p.max_depth)
+          .get("average_frames", p.average_frames).get("average_max_age_s", p.average_max_age_s)
+          .get("octomap_resolution", p.octomap_resolution)
+          .get("octomap_pixel_stride", p.octomap_pixel_stride)
+          .get("max_image_dimension", p.max_image_dimension)
+          .get("min_image_dimension", p.min_image_dimension).finish();
+      auto& i = c.inference;
+      SectionReader(root, "inference")
+          .get("proposer", i.proposer).get("threads", i.threads)
+          .sub("nms", [&](SectionReader& r) {
+            r.get("min_distance_px", i.nms.min_distance_px).get("threshold", i.nms.threshold)
+                .get("max_proposals", i.nms.max_proposals);
+          })
+          .sub("analytic", [&](SectionReader& r) {
+            auto& a = i.analytic;
+            r.get("sample_stride_px", a.sample_stride_px).get("normal_radius_px", a.normal_radius_px)
+                .get("max_depth_jump", a.max_depth_jump)
+                .get("concavity_tolerance", a.concavity_tolerance)
+                .get("friction_coefficient", a.friction_coefficient)
+                .get("hinge_rotations", a.hinge_rotations)
+                .get("max_approach_angle_deg", a.max_approach_angle_deg)
+                .get("min_width", a.min_width).get("width_margin", a.width_margin).get("width_band", a.width_band)
+                .get("contact_tolerance", a.contact_tolerance)
+                .get("min_support_points", a.min_support_points)
+                .get("neighbourhood_stride_px", a.neighbourhood_stride_px);
+          })
+          .finish();
+      auto& pl = c.planner;
+      SectionReader(root, "planner")
+          .get("collision_margin", pl.collision_margin).get("sweep_step", pl.sweep_step)
+          .get("max_upward_approach_deg", pl.max_upward_approach_deg)
+          .get("publish_colliding", pl.publish_colliding).finish();
+      auto& s = c.service;
+      SectionReader(root, "service")
+          .get("request_timeout_s", s.request_timeout_s).get("heartbeat_period_s", s.heartbeat_period_s)
+          .get("heartbeat_timeout_s", s.heartbeat_timeout_s)
+          .get("restart_backoff_initial_s", s.restart_backoff_initial_s)
+          .get("restart_backoff_max_s", s.restart_backoff_max_s)
+          .get("stable_after_s", s.stable_after_s).get("status_period_s", s.status_period_s)
+          .get("max_in_flight", s.max_in_flight).finish();
+    } catch (const ConfigError& e) {
+      throw ConfigError("config '" + path + "': " + e.what());
+    }
+  }
+  const auto errors = c.validate();
+  if (!errors.empty()) {
+    std::string msg = "invalid configuration" + (path.empty() ? std::string() : " '" + path + "'") + ":";
+    for (const auto& e : errors) msg += "\n  - " + e;
+    throw ConfigError(msg);
+  }
+  return c;
+}
+
+}  // namespace graspd

@@ -1,0 +1,127 @@
+#include "graspd/common/dds.hpp"
+
+#include <map>
+#include <mutex>
+
+namespace graspd::dds {
+
+dds_return_t check(dds_return_t rc, const char* what) {
+  if (rc < 0) {
+    throw Error(std::string(what) + " failed: " + dds_strretcode(rc));
+  }
+  return rc;
+}
+
+void Entity::reset() {
+  if (handle_ > 0) dds_delete(handle_);
+  handle_ = 0;
+}
+
+namespace {
+// Explicit domains are per process; participants of one process on one domain share it.
+struct DomainRegistry {
+  std::mutex mutex;
+  std::map<uint32_t, std::pair<dds_entity_t, int>> domains;  // id -> (domain entity, users)
+};
+DomainRegistry& registry() {
+  static DomainRegistry r;
+  return r;
+}
+}  // namespace
+
+Participant::Participant(uint32_t domain_id, const std::string& config_xml) : domain_id_(domain_id) {
+  {
+    std::lock_guard<std::mutex> lock(registry().mutex);
+    auto& entry = registry().domains[domain_id];
+    if (entry.second == 0 && !config_xml.empty()) {
+      dds_entity_t d = dds_create_domain(domain_id, config_xml.c_str());
+      // A domain someone else created in this process (e.g. by a raw participant) is reused.
+      entry.first = (d == DDS_RETCODE_PRECONDITION_NOT_MET) ? 0 : check(d, "dds_create_domain");
+    }
+    ++entry.second;
+  }
+  try {
+    participant_ = Entity(check(dds_create_participant(domain_id, nullptr, nullptr),
+                                "dds_create_participant"));
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(registry().mutex);
+    auto& entry = registry().domains[domain_id];
+    if (--entry.second == 0 && entry.first > 0) dds_delete(entry.first);
+    if (entry.second == 0) registry().domains.erase(domain_id);
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  participant_ = Entity();
+  std::lock_guard<std::mutex> lock(registry().mutex);
+  auto& entry = registry().domains[domain_id_];
+  if (--entry.second == 0) {
+    if (entry.first > 0) dds_delete(entry.first);
+    registry().domains.erase(domain_id_);
+  }
+}
+
+dds_qos_t* make_qos(Qos profile) {
+  dds_qos_t* qos = dds_create_qos();
+  switch (profile) {
+    case Qos::Reliable:
+      // A write blocks at most this long on a full history (a reader that stopped acknowledging),
+      // then fails: callers answer the request with an error instead of stalling.
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      break;
+    case Qos::Latest:
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+      break;
+    case Qos::Heartbeat:
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      break;
+    case Qos::SensorData:
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 5);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      break;
+  }
+  return qos;
+}
+
+uint32_t matched_count(dds_entity_t endpoint, bool is_writer) {
+  if (is_writer) {
+    dds_publication_matched_status_t s;
+    check(dds_get_publication_matched_status(endpoint, &s), "dds_get_publication_matched_status");
+    return s.current_count;
+  }
+  dds_subscription_matched_status_t s;
+  check(dds_get_subscription_matched_status(endpoint, &s), "dds_get_subscription_matched_status");
+  return s.current_count;
+}
+
+WaitSet::WaitSet(const Participant& participant)
+    : waitset_(check(dds_create_waitset(participant.handle()), "dds_create_waitset")),
+      guard_(check(dds_create_guardcondition(participant.handle()), "dds_create_guardcondition")) {
+  attach_condition(guard_.handle());
+}
+
+void WaitSet::attach_condition(dds_entity_t condition) {
+  check(dds_waitset_attach(waitset_.handle(), condition, condition), "dds_waitset_attach");
+}
+
+bool WaitSet::wait(std::chrono::milliseconds timeout) {
+  dds_attach_t triggered[8];
+  dds_return_t n = dds_waitset_wait(waitset_.handle(), triggered, 8, DDS_MSECS(timeout.count()));
+  check(n, "dds_waitset_wait");
+  for (dds_return_t i = 0; i < n && i < 8; ++i) {
+    if (triggered[i] == guard_.handle()) dds_set_guardcondition(guard_.handle(), false);
+  }
+  return n > 0;
+}
+
+void WaitSet::wake() { dds_set_guardcondition(guard_.handle(), true); }
+
+}  // namespace graspd::dds

@@ -1,0 +1,48 @@
+#include "graspd/common/runtime.hpp"
+
+#include <csignal>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "graspd_version.hpp"  // generated
+
+namespace graspd {
+namespace {
+std::atomic<int> g_signal{0};
+void on_signal(int sig) { g_signal.store(sig); }
+}  // namespace
+
+const char* version() { return kGraspdVersion; }
+
+void add_common_options(CLI::App& app, CommonOptions& options) {
+  app.add_option("--config", options.config_file, "YAML configuration file (default: built-in defaults)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.set_version_flag("--version", std::string("graspd ") + kGraspdVersion);
+}
+
+void setup_logging(const std::string& process_name, const std::string& level) {
+  auto logger = spdlog::stderr_color_mt(process_name);
+  logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%n] [%^%l%$] %v");
+  logger->set_level(spdlog::level::from_str(level));
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+}
+
+void install_shutdown_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+bool shutdown_requested() { return g_signal.load() != 0; }
+int shutdown_signal() { return g_signal.load(); }
+
+}  // namespace graspd

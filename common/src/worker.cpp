@@ -1,0 +1,68 @@
+#include "graspd/common/worker.hpp"
+
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/topics.hpp"
+
+namespace graspd {
+
+graspd_v1_Time now_stamp() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return {static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)};
+}
+
+WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config)
+    : name_(std::move(worker_name)),
+      period_(config.heartbeat_period_s),
+      event_topic_(participant, topics::kStageEvent),
+      result_topic_(participant, topics::kWorkerResult),
+      heartbeat_topic_(participant, topics::kHeartbeat),
+      events_(participant, event_topic_, dds::Qos::Reliable),
+      results_(participant, result_topic_, dds::Qos::Reliable),
+      heartbeats_(participant, heartbeat_topic_, dds::Qos::Heartbeat) {}
+
+void WorkerLink::accepted(uint64_t request_id) {
+  graspd_v1_StageEvent e{request_id, wire::lend(name_)};
+  events_.write(e);
+}
+
+void WorkerLink::fail(uint64_t request_id, const graspd_v1_Header& header, graspd_v1_ResultStatus status,
+                      const std::string& message) {
+  spdlog::warn("request {}: {}", request_id, message);
+  graspd_v1_GraspResult r{};
+  r.header = header;
+  r.request_id = request_id;
+  r.status = status;
+  r.message = wire::lend(message);
+  results_.write(r);
+}
+
+void WorkerLink::finish(const graspd_v1_GraspResult& result) { results_.write(result); }
+
+void WorkerLink::record(double ms, bool ok) {
+  ++served_;
+  if (!ok) ++errors_;
+  latency_.add(ms);
+}
+
+void WorkerLink::heartbeat_if_due(bool connected, const std::string& detail) {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_heartbeat_ < period_) return;
+  last_heartbeat_ = now;
+  graspd_v1_Heartbeat h{};
+  h.worker = wire::lend(name_);
+  h.pid = static_cast<int32_t>(getpid());
+  h.connected = connected;
+  h.frames_served = served_;
+  h.errors = errors_;
+  h.latency_p50_ms = latency_.percentile(0.5);
+  h.latency_p99_ms = latency_.percentile(0.99);
+  h.detail = wire::lend(detail);
+  heartbeats_.write(h);
+}
+
+}  // namespace graspd

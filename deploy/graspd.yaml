@@ -1,0 +1,60 @@
+# graspd configuration: every key with its default. Pass with --config deploy/graspd.yaml.
+# Units are SI (metres, radians unless a key says _deg, seconds, newtons).
+dds:
+  config_file: ""              # Cyclone XML; empty = deploy/cyclonedds.xml (built in)
+gripper:                       # PAL-like parallel jaw (DESIGN.md)
+  max_opening: 0.08
+  finger_length: 0.05
+  finger_thickness: 0.01
+  finger_width: 0.02
+  fingertip_offset: 0.01       # fingertips reach this far past the TCP along the approach
+  palm_depth: 0.03
+  palm_width: 0.05
+  pregrasp_offset: 0.10        # thesis simulations
+  lift_height: 0.07
+  close_force: 5.0
+  min_closed_width: 0.004
+perception:
+  min_depth: 0.2               # thesis §4.2
+  max_depth: 1.5
+  average_frames: 1            # 10 on the thesis's real robot (§5.4)
+  average_max_age_s: 2.0
+  octomap_resolution: 0.02
+  octomap_pixel_stride: 2
+  max_image_dimension: 8192
+  min_image_dimension: 8
+inference:
+  proposer: analytic
+  threads: 2
+  nms:                         # thesis §5.3
+    min_distance_px: 4
+    threshold: 0.29
+    max_proposals: 10
+  analytic:
+    sample_stride_px: 6
+    normal_radius_px: 3
+    max_depth_jump: 0.01
+    concavity_tolerance: 0.1
+    friction_coefficient: 0.5
+    hinge_rotations: 12        # thesis §4.3
+    max_approach_angle_deg: 80
+    min_width: 0.01
+    width_margin: 0.005
+    width_band: 0.015
+    contact_tolerance: 0.003
+    min_support_points: 6
+    neighbourhood_stride_px: 3
+planner:
+  collision_margin: 0.005
+  sweep_step: 0.01
+  max_upward_approach_deg: 10
+  publish_colliding: false
+service:
+  request_timeout_s: 10.0
+  heartbeat_period_s: 0.25
+  heartbeat_timeout_s: 3.0
+  restart_backoff_initial_s: 0.2
+  restart_backoff_max_s: 5.0
+  stable_after_s: 10.0
+  status_period_s: 1.0
+  max_in_flight: 64

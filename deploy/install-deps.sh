@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package graspd needs to build, test and run.
+# Idempotent: apt-get skips what is already installed. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  # build tools
+  build-essential cmake ninja-build pkg-config
+  # middleware: Eclipse Cyclone DDS (C API + idlc)
+  cyclonedds-dev cyclonedds-tools
+  # numerics, images, 3-D maps, planning, collision
+  libeigen3-dev libopencv-dev liboctomap-dev libompl-dev libfcl-dev
+  libboost-filesystem-dev libboost-system-dev
+  # plumbing: logging, CLI, config, JSON, expected<T,E>
+  libspdlog-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libexpected-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,16 @@
+#pragma once
+/// @file
+/// Non-maximum suppression of grasp proposals in pixel space (thesis §5.3).
+
+#include <vector>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/grasp.hpp"
+
+namespace graspd::inference {
+
+/// Keeps proposals with confidence >= threshold, best first, none closer than min_distance_px to a
+/// better kept one, at most max_proposals.
+std::vector<GraspProposal> suppress_non_maxima(std::vector<GraspProposal> proposals, const NmsConfig& config);
+
+}  // namespace graspd::inference

@@ -1,0 +1,11 @@
+// graspd-inference: proposes grasps on prepared depth frames.
+#include "graspd/common/worker_main.hpp"
+#include "graspd/inference/inference_node.hpp"
+
+int main(int argc, char** argv) {
+  return graspd::run_worker_main<graspd::inference::InferenceNode>(
+      argc, argv, "inference",
+      "graspd-inference: the inference worker of graspd (started by graspd).\n"
+      "Runs the configured proposer (analytic antipodal sampler) on every prepared frame\n"
+      "and publishes its grasp candidates in the camera and base frames.");
+}

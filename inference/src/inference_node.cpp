@@ -1,0 +1,94 @@
+#include "graspd/inference/inference_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/inference/proposer.hpp"
+
+namespace graspd::inference {
+
+struct InferenceNode::Impl {
+  const Config& config;
+  std::unique_ptr<Proposer> proposer;
+  WorkerLink link;
+  dds::Topic<graspd_v1_PreparedFrame> prepared_topic;
+  dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
+  dds::Reader<graspd_v1_PreparedFrame> frames;
+  dds::Writer<graspd_v1_GraspCandidates> candidates;
+  dds::WaitSet waitset;
+
+  Impl(dds::Participant& p, const Config& c)
+      : config(c),
+        proposer(make_proposer(c.inference, c.gripper)),
+        link(p, "inference", c.service),
+        prepared_topic(p, topics::kPreparedFrame),
+        candidates_topic(p, topics::kCandidates),
+        frames(p, prepared_topic, dds::Qos::Reliable),
+        candidates(p, candidates_topic, dds::Qos::Reliable),
+        waitset(p) {
+    waitset.attach(frames);
+  }
+
+  void serve(const graspd_v1_PreparedFrame& f) {
+    const auto start = std::chrono::steady_clock::now();
+    link.accepted(f.request_id);
+    const int w = static_cast<int>(f.camera.width), h = static_cast<int>(f.camera.height);
+    DepthInput input;
+    // Borrowed for the duration of this call: the sample stays on loan until serve() returns.
+    input.depth = cv::Mat1f(h, w, const_cast<float*>(f.depth._buffer));
+    input.camera = PinholeCamera::from_k(w, h, f.camera.k);
+    if (f.target.kind == graspd_v1_TARGET_MASK) input.target = cv::Mat1b(h, w, f.target.mask._buffer);
+
+    std::vector<GraspProposal> grasps = proposer->propose(input);
+    const Eigen::Isometry3d T_base_camera = isometry_from_row_major(f.T_base_camera);
+    std::vector<graspd_v1_Grasp> wire_grasps;
+    wire_grasps.reserve(grasps.size());
+    for (auto& g : grasps) {
+      // Target-driven grasping (thesis §5.6): whatever the proposer, the contact must be on target.
+      if (!input.target.empty() && input.target(g.v, g.u) == 0) continue;
+      g.set_base_from_camera(T_base_camera);
+      wire_grasps.push_back(to_wire(g));
+    }
+
+    graspd_v1_GraspCandidates out{};
+    out.header = f.header;
+    out.request_id = f.request_id;
+    std::copy(std::begin(f.T_base_camera), std::end(f.T_base_camera), out.T_base_camera);
+    const std::string name = proposer->name(), stage = "inference";
+    out.proposer = wire::lend(name);
+    wire::lend(out.grasps, wire_grasps);
+    std::vector<graspd_v1_StageTiming> timings(f.timings._buffer, f.timings._buffer + f.timings._length);
+    const double ms = ms_since(start);
+    timings.push_back({wire::lend(stage), ms});
+    wire::lend(out.timings, timings);
+    candidates.write(out);
+    link.record(ms, true);
+    spdlog::debug("request {}: {} proposals in {:.1f} ms", f.request_id, wire_grasps.size(), ms);
+  }
+
+  void run() {
+    spdlog::info("inference ready: proposer '{}', {} threads", proposer->name(), config.inference.threads);
+    while (!shutdown_requested()) {
+      link.heartbeat_if_due(candidates.matched() > 0, proposer->name());
+      waitset.wait(std::chrono::milliseconds(50));
+      frames.take_each([&](const graspd_v1_PreparedFrame& f) {
+        try {
+          serve(f);
+        } catch (const std::exception& e) {
+          link.fail(f.request_id, f.header, graspd_v1_STATUS_INTERNAL_ERROR, std::string("inference failed: ") + e.what());
+          link.record(0, false);
+        }
+      });
+    }
+    spdlog::info("inference stopping (signal {})", shutdown_signal());
+  }
+};
+
+InferenceNode::InferenceNode(dds::Participant& participant, const Config& config)
+    : impl_(std::make_unique<Impl>(participant, config)) {}
+InferenceNode::~InferenceNode() = default;
+void InferenceNode::run() { impl_->run(); }
+
+}  // namespace graspd::inference

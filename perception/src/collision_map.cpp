@@ -1,0 +1,41 @@
+#include "graspd/perception/collision_map.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <octomap/OcTree.h>
+
+namespace graspd::perception {
+
+std::unique_ptr<octomap::OcTree> build_collision_map(const cv::Mat1f& depth, const PinholeCamera& camera,
+                                                     const Eigen::Isometry3d& T_base_camera,
+                                                     double resolution, int stride) {
+  auto tree = std::make_unique<octomap::OcTree>(resolution);
+  octomap::KeySet occupied;
+  const Eigen::Matrix3f R = T_base_camera.linear().cast<float>();
+  const Eigen::Vector3f t = T_base_camera.translation().cast<float>();
+  for (int v = 0; v < depth.rows; v += stride) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = 0; u < depth.cols; u += stride) {
+      const float z = row[u];
+      if (std::isnan(z)) continue;
+      const Eigen::Vector3f p_camera(static_cast<float>((u - camera.cx) / camera.fx) * z,
+                                     static_cast<float>((v - camera.cy) / camera.fy) * z, z);
+      const Eigen::Vector3f p = R * p_camera + t;
+      octomap::OcTreeKey key;
+      if (tree->coordToKeyChecked(p.x(), p.y(), p.z(), key)) occupied.insert(key);
+    }
+  }
+  for (const auto& key : occupied) tree->updateNode(key, true, true);
+  tree->updateInnerOccupancy();
+  return tree;
+}
+
+std::vector<uint8_t> serialize_octree(const octomap::OcTree& tree) {
+  std::ostringstream s(std::ios::binary);
+  tree.writeBinaryData(s);  // data only: the resolution travels in CollisionMap.resolution
+  const std::string bytes = s.str();
+  return std::vector<uint8_t>(bytes.begin(), bytes.end());
+}
+
+}  // namespace graspd::perception

@@ -1,0 +1,156 @@
+#include "graspd/perception/perception_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/perception/collision_map.hpp"
+#include "graspd/perception/depth_frame.hpp"
+#include "graspd/perception/frame_averager.hpp"
+
+#include <octomap/OcTree.h>
+
+namespace graspd::perception {
+namespace {
+
+DepthFrameView view_of(const graspd_v1_DepthFrame& f) {
+  DepthFrameView v;
+  v.camera_width = f.camera.width;
+  v.camera_height = f.camera.height;
+  v.width = f.width;
+  v.height = f.height;
+  std::copy(std::begin(f.camera.k), std::end(f.camera.k), v.k.begin());
+  v.d = wire::to_vector<double>(f.camera.d);
+  v.distortion_model = wire::to_string(f.camera.distortion_model);
+  std::copy(std::begin(f.T_base_camera), std::end(f.T_base_camera), v.T_base_camera.begin());
+  v.encoding = wire::to_string(f.encoding);
+  v.is_bigendian = f.is_bigendian != 0;
+  v.step = f.step;
+  v.data = f.data._buffer;
+  v.data_size = f.data._length;
+  v.target_kind = static_cast<int>(f.target.kind);
+  v.target_box = {f.target.box.x, f.target.box.y, f.target.box.width, f.target.box.height};
+  v.target_mask = f.target.mask._buffer;
+  v.target_mask_size = f.target.mask._length;
+  return v;
+}
+
+}  // namespace
+
+struct PerceptionNode::Impl {
+  const Config& config;
+  WorkerLink link;
+  dds::Topic<graspd_v1_DepthFrame> frame_topic;
+  dds::Topic<graspd_v1_PreparedFrame> prepared_topic;
+  dds::Topic<graspd_v1_CollisionMap> map_topic;
+  dds::Reader<graspd_v1_DepthFrame> frames;
+  dds::Writer<graspd_v1_PreparedFrame> prepared;
+  dds::Writer<graspd_v1_CollisionMap> maps;
+  dds::WaitSet waitset;
+  FrameAverager averager;
+
+  Impl(dds::Participant& p, const Config& c)
+      : config(c),
+        link(p, "perception", c.service),
+        frame_topic(p, topics::kWorkerFrame),
+        prepared_topic(p, topics::kPreparedFrame),
+        map_topic(p, topics::kCollisionMap),
+        frames(p, frame_topic, dds::Qos::Reliable),
+        prepared(p, prepared_topic, dds::Qos::Reliable),
+        maps(p, map_topic, dds::Qos::Reliable),
+        waitset(p),
+        averager(c.perception.average_frames, std::chrono::duration<double>(c.perception.average_max_age_s)) {
+    waitset.attach(frames);
+  }
+
+  void serve(const graspd_v1_DepthFrame& f) {
+    const auto start = std::chrono::steady_clock::now();
+    const uint64_t id = f.request_id;
+    link.accepted(id);
+    const HeaderCopy header(f.header);
+
+    auto valid = validate_frame(view_of(f), config.perception);
+    if (!valid) {
+      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME, "invalid frame: " + valid.error());
+      link.record(ms_since(start), false);
+      return;
+    }
+    // The averager keeps its own copies, so clipping below never changes its history.
+    cv::Mat1f depth = averager.add(wire::to_string(f.stream_id), valid->depth);
+    const size_t in_range = clip_depth_range(depth, config.perception.min_depth, config.perception.max_depth);
+    if (in_range == 0) {
+      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME,
+                fmt::format("invalid frame: no depth reading within [{}, {}] m", config.perception.min_depth,
+                            config.perception.max_depth));
+      link.record(ms_since(start), false);
+      return;
+    }
+
+    // The map goes first: once the prepared frame is out, downstream never waits on this worker.
+    const auto map_start = std::chrono::steady_clock::now();
+    auto tree = build_collision_map(depth, valid->camera, valid->T_base_camera,
+                                    config.perception.octomap_resolution, config.perception.octomap_pixel_stride);
+    const std::vector<uint8_t> bytes = serialize_octree(*tree);
+    graspd_v1_CollisionMap map{};
+    map.request_id = id;
+    map.resolution = config.perception.octomap_resolution;
+    wire::lend(map.octree, bytes);
+    maps.write(map);
+    const double map_ms = ms_since(map_start);
+
+    graspd_v1_PreparedFrame out{};
+    out.header = header.lend();
+    out.request_id = id;
+    out.camera.width = static_cast<uint32_t>(valid->camera.width);
+    out.camera.height = static_cast<uint32_t>(valid->camera.height);
+    const auto k = valid->camera.k();
+    std::copy(k.begin(), k.end(), out.camera.k);
+    const std::string no_distortion;  // perception removed it
+    out.camera.distortion_model = wire::lend(no_distortion);
+    isometry_to_row_major(valid->T_base_camera, out.T_base_camera);
+    wire::lend(out.depth, depth.ptr<float>(0), depth.total());
+    if (!valid->target.empty()) {
+      out.target.kind = graspd_v1_TARGET_MASK;
+      wire::lend(out.target.mask, valid->target.data, valid->target.total());
+    } else {
+      out.target.kind = graspd_v1_TARGET_NONE;
+    }
+    const std::string perception_stage = "perception", map_stage = "collision_map";
+    const double total_ms = ms_since(start);
+    std::vector<graspd_v1_StageTiming> timings{{wire::lend(perception_stage), total_ms - map_ms},
+                                               {wire::lend(map_stage), map_ms}};
+    wire::lend(out.timings, timings);
+    prepared.write(out);
+    link.record(ms_since(start), true);
+    spdlog::debug("request {}: prepared {} valid pixels, map {} leaves ({} bytes) in {:.1f} ms", id, in_range,
+                  tree->getNumLeafNodes(), bytes.size(), total_ms);
+  }
+
+  void run() {
+    spdlog::info("perception ready: frames on '{}'", topics::kWorkerFrame);
+    while (!shutdown_requested()) {
+      link.heartbeat_if_due(prepared.matched() > 0 && maps.matched() > 0);
+      waitset.wait(std::chrono::milliseconds(50));
+      frames.take_each([&](const graspd_v1_DepthFrame& f) {
+        try {
+          serve(f);
+        } catch (const std::exception& e) {
+          // Never across a DDS callback, never silently: the request gets an error result.
+          const HeaderCopy header(f.header);
+          link.fail(f.request_id, header.lend(), graspd_v1_STATUS_INTERNAL_ERROR,
+                    std::string("perception failed: ") + e.what());
+          link.record(0, false);
+        }
+      });
+    }
+    spdlog::info("perception stopping (signal {})", shutdown_signal());
+  }
+};
+
+PerceptionNode::PerceptionNode(dds::Participant& participant, const Config& config)
+    : impl_(std::make_unique<Impl>(participant, config)) {}
+PerceptionNode::~PerceptionNode() = default;
+void PerceptionNode::run() { impl_->run(); }
+
+}  // namespace graspd::perception

@@ -1,0 +1,189 @@
+#include "graspd/planner/planner_node.hpp"
+
+#include <map>
+
+#include <octomap/OcTree.h>
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/grasp.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/planner/grasp_checker.hpp"
+
+namespace graspd::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Candidates copied off the wire, waiting for (or joined with) their map.
+struct PendingCandidates {
+  Clock::time_point arrived;
+  graspd_v1_Time stamp{};
+  std::string proposer;
+  std::vector<GraspProposal> grasps;
+  std::vector<std::pair<std::string, double>> timings;
+};
+
+struct PendingMap {
+  Clock::time_point arrived;
+  std::unique_ptr<octomap::OcTree> tree;
+  std::string error;  // set when the bytes were not a map
+};
+
+}  // namespace
+
+struct PlannerNode::Impl {
+  const Config& config;
+  GraspChecker checker;
+  WorkerLink link;
+  dds::Topic<graspd_v1_CollisionMap> map_topic;
+  dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
+  dds::Reader<graspd_v1_CollisionMap> maps;
+  dds::Reader<graspd_v1_GraspCandidates> candidates;
+  dds::WaitSet waitset;
+  std::map<uint64_t, PendingMap> pending_maps;
+  std::map<uint64_t, PendingCandidates> pending_candidates;
+  const std::string base_frame = "base";
+
+  Impl(dds::Participant& p, const Config& c)
+      : config(c),
+        checker(c.gripper, c.planner),
+        link(p, "planner", c.service),
+        map_topic(p, topics::kCollisionMap),
+        candidates_topic(p, topics::kCandidates),
+        maps(p, map_topic, dds::Qos::Reliable),
+        candidates(p, candidates_topic, dds::Qos::Reliable),
+        waitset(p) {
+    waitset.attach(maps);
+    waitset.attach(candidates);
+  }
+
+  void plan(uint64_t id, PendingCandidates& c, PendingMap& m) {
+    const auto start = Clock::now();
+    const graspd_v1_Header header{c.stamp, wire::lend(base_frame)};
+    if (!m.tree) {
+      link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: " + m.error);
+      link.record(ms_since(start), false);
+      return;
+    }
+    std::vector<graspd_v1_Grasp> ranked;
+    std::map<GraspCheck, int> rejected;
+    std::vector<graspd_v1_Grasp> colliding;
+    for (auto& g : c.grasps) {
+      const GraspCheck outcome = checker.check(*m.tree, g);
+      g.collision_free = outcome == GraspCheck::Clear;
+      if (g.collision_free) {
+        ranked.push_back(to_wire(g));
+      } else {
+        ++rejected[outcome];
+        if (config.planner.publish_colliding) colliding.push_back(to_wire(g));
+      }
+    }
+    // Collision-free first, each group in the proposer's order (best confidence first).
+    ranked.insert(ranked.end(), colliding.begin(), colliding.end());
+
+    graspd_v1_GraspResult r{};
+    r.header = header;
+    r.request_id = id;
+    r.status = graspd_v1_STATUS_OK;
+    const std::string no_message;
+    r.message = wire::lend(no_message);
+    wire::lend(r.grasps, ranked);
+    std::vector<std::string> names;
+    names.reserve(c.timings.size() + 1);
+    std::vector<graspd_v1_StageTiming> timings;
+    for (const auto& [name, ms] : c.timings) {
+      names.push_back(name);
+      timings.push_back({nullptr, ms});
+    }
+    const double ms = ms_since(start);
+    names.push_back("planner");
+    timings.push_back({nullptr, ms});
+    for (size_t i = 0; i < timings.size(); ++i) timings[i].stage = wire::lend(names[i]);
+    wire::lend(r.timings, timings);
+    link.finish(r);
+    link.record(ms, true);
+    std::string why;
+    for (const auto& [check, n] : rejected) why += fmt::format(", {} {}", n, to_string(check));
+    spdlog::debug("request {}: {} of {} grasps clear{} ({:.1f} ms)", id, ranked.size() - colliding.size(),
+                  c.grasps.size(), why, ms);
+  }
+
+  void join(uint64_t id) {
+    auto c = pending_candidates.find(id);
+    auto m = pending_maps.find(id);
+    if (c == pending_candidates.end() || m == pending_maps.end()) return;
+    plan(id, c->second, m->second);
+    pending_candidates.erase(c);
+    pending_maps.erase(m);
+  }
+
+  void expire() {
+    const auto deadline = Clock::now() - std::chrono::duration<double>(config.service.request_timeout_s);
+    for (auto it = pending_maps.begin(); it != pending_maps.end();) {
+      it = it->second.arrived < deadline ? pending_maps.erase(it) : std::next(it);
+    }
+    for (auto it = pending_candidates.begin(); it != pending_candidates.end();) {
+      if (it->second.arrived < deadline) {
+        const graspd_v1_Header header{it->second.stamp, wire::lend(base_frame)};
+        link.fail(it->first, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: no collision map arrived for the request");
+        link.record(0, false);
+        it = pending_candidates.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void run() {
+    spdlog::info("planner ready: gripper opening {} m, collision margin {} m", config.gripper.max_opening,
+                 config.planner.collision_margin);
+    while (!shutdown_requested()) {
+      link.heartbeat_if_due(true);
+      waitset.wait(std::chrono::milliseconds(50));
+      std::vector<uint64_t> ready;
+      maps.take_each([&](const graspd_v1_CollisionMap& m) {
+        PendingMap& entry = pending_maps[m.request_id];
+        entry.arrived = Clock::now();
+        entry.tree = read_collision_map(m.octree._buffer, m.octree._length, m.resolution);
+        if (!entry.tree) entry.error = "the collision map could not be read";
+        ready.push_back(m.request_id);
+      });
+      candidates.take_each([&](const graspd_v1_GraspCandidates& c) {
+        link.accepted(c.request_id);
+        PendingCandidates& entry = pending_candidates[c.request_id];
+        entry.arrived = Clock::now();
+        entry.stamp = c.header.stamp;
+        entry.proposer = wire::to_string(c.proposer);
+        for (uint32_t i = 0; i < c.grasps._length; ++i) entry.grasps.push_back(from_wire(c.grasps._buffer[i]));
+        for (uint32_t i = 0; i < c.timings._length; ++i) {
+          entry.timings.emplace_back(wire::to_string(c.timings._buffer[i].stage), c.timings._buffer[i].ms);
+        }
+        ready.push_back(c.request_id);
+      });
+      for (uint64_t id : ready) {
+        try {
+          join(id);
+        } catch (const std::exception& e) {
+          auto c = pending_candidates.find(id);
+          const graspd_v1_Header header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
+                                        wire::lend(base_frame)};
+          link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, std::string("planner failed: ") + e.what());
+          link.record(0, false);
+          pending_candidates.erase(id);
+          pending_maps.erase(id);
+        }
+      }
+      expire();
+    }
+    spdlog::info("planner stopping (signal {})", shutdown_signal());
+  }
+};
+
+PlannerNode::PlannerNode(dds::Participant& participant, const Config& config)
+    : impl_(std::make_unique<Impl>(participant, config)) {}
+PlannerNode::~PlannerNode() = default;
+void PlannerNode::run() { impl_->run(); }
+
+}  // namespace graspd::planner

@@ -1,0 +1,336 @@
+#include "graspd/service/daemon.hpp"
+
+#include <array>
+#include <csignal>
+
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/latency.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/service/child_process.hpp"
+#include "graspd/service/request_tracker.hpp"
+
+namespace graspd::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Seconds = std::chrono::duration<double>;
+
+const char* state_name(graspd_v1_WorkerState s) {
+  switch (s) {
+    case graspd_v1_WORKER_STARTING: return "starting";
+    case graspd_v1_WORKER_RUNNING: return "running";
+    case graspd_v1_WORKER_RESTARTING: return "restarting";
+    case graspd_v1_WORKER_STOPPED: return "stopped";
+  }
+  return "?";
+}
+
+/// One supervised worker process.
+struct WorkerSlot {
+  std::string name;
+  Stage stage;
+  std::unique_ptr<ChildProcess> process;
+  graspd_v1_WorkerState state = graspd_v1_WORKER_STOPPED;
+  uint32_t restarts = 0;
+  double backoff_s = 0;
+  Clock::time_point started{}, last_heartbeat{}, restart_at{};
+  bool connected = false;
+  uint64_t served = 0, errors = 0;
+  double p50 = 0, p99 = 0;
+};
+
+}  // namespace
+
+struct Daemon::Impl {
+  const Config& config;
+  WorkerLaunch launch;
+  const Clock::time_point start_time = Clock::now();
+
+  dds::Topic<graspd_v1_DepthFrame> public_frame_topic;
+  dds::Topic<graspd_v1_GraspResult> public_result_topic;
+  dds::Topic<graspd_v1_ServiceStatus> status_topic;
+  dds::Topic<graspd_v1_DepthFrame> worker_frame_topic;
+  dds::Topic<graspd_v1_GraspResult> worker_result_topic;
+  dds::Topic<graspd_v1_StageEvent> event_topic;
+  dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
+  dds::Reader<graspd_v1_DepthFrame> requests;
+  dds::Writer<graspd_v1_GraspResult> results;
+  dds::Writer<graspd_v1_ServiceStatus> status;
+  dds::Writer<graspd_v1_DepthFrame> to_perception;
+  dds::Reader<graspd_v1_GraspResult> worker_results;
+  dds::Reader<graspd_v1_StageEvent> events;
+  dds::Reader<graspd_v1_Heartbeat> heartbeats;
+  dds::WaitSet waitset;
+
+  std::array<WorkerSlot, 3> workers;
+  RequestTracker tracker;
+  LatencyWindow latency;
+  uint64_t received = 0, answered_ok = 0, answered_error = 0;
+  Clock::time_point last_status{};
+  std::string proposer;
+
+  Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
+      : config(c),
+        launch(std::move(l)),
+        public_frame_topic(p, topics::kDepthFrame),
+        public_result_topic(p, topics::kGraspResult),
+        status_topic(p, topics::kServiceStatus),
+        worker_frame_topic(p, topics::kWorkerFrame),
+        worker_result_topic(p, topics::kWorkerResult),
+        event_topic(p, topics::kStageEvent),
+        heartbeat_topic(p, topics::kHeartbeat),
+        requests(p, public_frame_topic, dds::Qos::Reliable),
+        results(p, public_result_topic, dds::Qos::Reliable),
+        status(p, status_topic, dds::Qos::Latest),
+        to_perception(p, worker_frame_topic, dds::Qos::Reliable),
+        worker_results(p, worker_result_topic, dds::Qos::Reliable),
+        events(p, event_topic, dds::Qos::Reliable),
+        heartbeats(p, heartbeat_topic, dds::Qos::Heartbeat),
+        waitset(p) {
+    waitset.attach(requests);
+    waitset.attach(worker_results);
+    waitset.attach(events);
+    workers[0].name = "perception";
+    workers[1].name = "inference";
+    workers[2].name = "planner";
+    for (auto& w : workers) {
+      w.stage = stage_of(w.name);
+      w.backoff_s = config.service.restart_backoff_initial_s;
+    }
+  }
+
+  // ---- results ----
+
+  void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v1_ResultStatus code, const std::string& message) {
+    graspd_v1_GraspResult r{};
+    const std::string frame = "base";
+    r.header = {{sec, nanosec}, wire::lend(frame)};
+    r.request_id = id;
+    r.status = code;
+    r.message = wire::lend(message);
+    results.write(r);
+    ++answered_error;
+    spdlog::warn("request {}: {}", id, message);
+  }
+
+  void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
+    latency.add(std::chrono::duration<double, std::milli>(Clock::now() - req.received).count());
+    publish_error(req.id, req.stamp_sec, req.stamp_nanosec, code, message);
+  }
+
+  void on_worker_result(const graspd_v1_GraspResult& r) {
+    auto req = tracker.complete(r.request_id);
+    if (!req) {
+      spdlog::debug("request {}: late answer from a worker dropped (already answered)", r.request_id);
+      return;
+    }
+    const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - req->received).count();
+    latency.add(total_ms);
+    // Republish with the daemon's total appended to the stage timings.
+    graspd_v1_GraspResult out = r;
+    std::vector<graspd_v1_StageTiming> timings(r.timings._buffer, r.timings._buffer + r.timings._length);
+    const std::string total = "service_total";
+    timings.push_back({wire::lend(total), total_ms});
+    wire::lend(out.timings, timings);
+    results.write(out);
+    if (r.status == graspd_v1_STATUS_OK) {
+      ++answered_ok;
+      spdlog::info("request {}: {} grasps in {:.1f} ms", r.request_id, r.grasps._length, total_ms);
+    } else {
+      ++answered_error;
+      spdlog::info("request {}: error answered in {:.1f} ms: {}", r.request_id, total_ms, wire::to_string(r.message));
+    }
+  }
+
+  // ---- requests ----
+
+  std::string not_ready_reason() const {
+    for (const auto& w : workers) {
+      if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + state_name(w.state);
+      if (!w.connected) return "worker " + w.name + " is not connected yet";
+    }
+    if (to_perception.matched() == 0) return "perception has not subscribed yet";
+    return "";
+  }
+
+  void on_request(const graspd_v1_DepthFrame& f) {
+    ++received;
+    const uint64_t id = f.request_id;
+    const std::string why = not_ready_reason();
+    if (!why.empty()) {
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
+                    "graspd is not ready: " + why);
+      return;
+    }
+    if (tracker.in_flight() >= static_cast<size_t>(config.service.max_in_flight)) {
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
+                    "graspd is overloaded: " + std::to_string(tracker.in_flight()) + " requests in flight");
+      return;
+    }
+    if (!tracker.add(id, Clock::now(), Seconds(config.service.request_timeout_s), f.header.stamp.sec,
+                     f.header.stamp.nanosec)) {
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_INVALID_FRAME,
+                    "request id " + std::to_string(id) + " is already in flight");
+      return;
+    }
+    try {
+      to_perception.write(f);
+    } catch (const dds::Error& e) {
+      if (auto req = tracker.complete(id)) {
+        answer(*req, graspd_v1_STATUS_UNAVAILABLE, std::string("could not hand the frame to perception: ") + e.what());
+      }
+      return;
+    }
+    spdlog::debug("request {}: {}x{} {} frame forwarded", id, f.width, f.height, wire::to_string(f.encoding));
+  }
+
+  // ---- supervision ----
+
+  void spawn(WorkerSlot& w) {
+    std::vector<std::string> args{"--domain", std::to_string(launch.domain_id), "--log-level", launch.log_level};
+    if (!launch.config_file.empty()) {
+      args.push_back("--config");
+      args.push_back(launch.config_file);
+    }
+    const std::string path = launch.directory + "/graspd-" + w.name;
+    w.process = std::make_unique<ChildProcess>(path, args);
+    w.state = graspd_v1_WORKER_STARTING;
+    w.started = Clock::now();
+    w.last_heartbeat = w.started;
+    w.connected = false;
+    spdlog::info("started {} (pid {})", path, w.process->pid());
+  }
+
+  void on_death(WorkerSlot& w, const std::string& how) {
+    spdlog::error("worker {} (pid {}) {}; restarting in {:.1f} s", w.name, w.process->pid(), how, w.backoff_s);
+    for (const auto& req : tracker.fail_up_to(w.stage)) {
+      answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
+    }
+    w.process.reset();
+    w.state = graspd_v1_WORKER_RESTARTING;
+    w.connected = false;
+    w.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(w.backoff_s));
+    w.backoff_s = std::min(2 * w.backoff_s, config.service.restart_backoff_max_s);
+  }
+
+  void supervise() {
+    const auto now = Clock::now();
+    for (auto& w : workers) {
+      if (w.process) {
+        if (auto how = w.process->poll()) {
+          on_death(w, *how);
+          continue;
+        }
+        if (now - w.last_heartbeat > Seconds(config.service.heartbeat_timeout_s)) {
+          spdlog::error("worker {} sent no heartbeat for {:.1f} s: killing it", w.name, config.service.heartbeat_timeout_s);
+          w.process->signal(SIGKILL);
+          continue;  // reaped and restarted on the next pass
+        }
+        if (w.state == graspd_v1_WORKER_RUNNING && now - w.started > Seconds(config.service.stable_after_s)) {
+          w.backoff_s = config.service.restart_backoff_initial_s;
+        }
+      } else if (w.state == graspd_v1_WORKER_RESTARTING && now >= w.restart_at) {
+        ++w.restarts;
+        spawn(w);
+      }
+    }
+  }
+
+  void on_heartbeat(const graspd_v1_Heartbeat& h) {
+    const std::string name = wire::to_string(h.worker);
+    for (auto& w : workers) {
+      if (w.name != name || !w.process || w.process->pid() != h.pid) continue;
+      w.last_heartbeat = Clock::now();
+      w.connected = h.connected;
+      w.served = h.frames_served;
+      w.errors = h.errors;
+      w.p50 = h.latency_p50_ms;
+      w.p99 = h.latency_p99_ms;
+      if (w.name == "inference") proposer = wire::to_string(h.detail);
+      if (w.state == graspd_v1_WORKER_STARTING && h.connected) {
+        w.state = graspd_v1_WORKER_RUNNING;
+        spdlog::info("worker {} (pid {}) is running", w.name, h.pid);
+      }
+    }
+  }
+
+  void publish_status() {
+    std::vector<graspd_v1_WorkerStatus> ws;
+    for (const auto& w : workers) {
+      graspd_v1_WorkerStatus s{};
+      s.name = wire::lend(w.name);
+      s.state = w.state;
+      s.pid = w.process ? w.process->pid() : 0;
+      s.restarts = w.restarts;
+      s.frames_served = w.served;
+      s.errors = w.errors;
+      s.latency_p50_ms = w.p50;
+      s.latency_p99_ms = w.p99;
+      ws.push_back(s);
+    }
+    graspd_v1_ServiceStatus s{};
+    const std::string frame = "base", ver = version(), model;
+    s.header = {now_stamp(), wire::lend(frame)};
+    s.version = wire::lend(ver);
+    s.uptime_s = Seconds(Clock::now() - start_time).count();
+    s.ready = not_ready_reason().empty();
+    wire::lend(s.workers, ws);
+    s.requests_received = received;
+    s.results_ok = answered_ok;
+    s.results_error = answered_error;
+    s.in_flight = static_cast<uint32_t>(tracker.in_flight());
+    s.latency_p50_ms = latency.percentile(0.5);
+    s.latency_p99_ms = latency.percentile(0.99);
+    s.proposer = wire::lend(proposer);
+    s.model = wire::lend(model);
+    status.write(s);
+  }
+
+  void run() {
+    for (auto& w : workers) spawn(w);
+    bool was_ready = false;
+    while (!shutdown_requested()) {
+      waitset.wait(std::chrono::milliseconds(20));
+      heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
+      events.take_each([&](const graspd_v1_StageEvent& e) { tracker.advance(e.request_id, stage_of(wire::to_string(e.worker))); });
+      worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
+      requests.take_each([&](const graspd_v1_DepthFrame& f) { on_request(f); });
+      supervise();
+      for (const auto& req : tracker.expire(Clock::now())) {
+        answer(req, graspd_v1_STATUS_TIMEOUT,
+               fmt::format("no result within {} s (service.request_timeout_s)", config.service.request_timeout_s));
+      }
+      const bool ready = not_ready_reason().empty();
+      if (ready != was_ready) {
+        spdlog::info(ready ? "graspd is ready on domain {}" : "graspd is not ready on domain {}: {}", launch.domain_id,
+                     not_ready_reason());
+        was_ready = ready;
+        last_status = {};
+      }
+      if (Clock::now() - last_status > Seconds(config.service.status_period_s)) {
+        publish_status();
+        last_status = Clock::now();
+      }
+    }
+    spdlog::info("graspd stopping (signal {}): stopping workers", shutdown_signal());
+    for (auto& w : workers) {
+      if (w.process) {
+        spdlog::info("worker {} (pid {}) {}", w.name, w.process->pid(), w.process->stop(std::chrono::milliseconds(3000)));
+        w.process.reset();
+      }
+      w.state = graspd_v1_WORKER_STOPPED;
+    }
+    for (const auto& req : tracker.drain()) answer(req, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
+    publish_status();
+  }
+};
+
+Daemon::Daemon(dds::Participant& participant, const Config& config, WorkerLaunch launch)
+    : impl_(std::make_unique<Impl>(participant, config, std::move(launch))) {}
+Daemon::~Daemon() = default;
+void Daemon::run() { impl_->run(); }
+
+}  // namespace graspd::service

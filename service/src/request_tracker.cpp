@@ -1,0 +1,64 @@
+#include "graspd/service/request_tracker.hpp"
+
+namespace graspd::service {
+
+Stage stage_of(const std::string& worker) {
+  if (worker == "perception") return Stage::Perception;
+  if (worker == "inference") return Stage::Inference;
+  if (worker == "planner") return Stage::Planner;
+  return Stage::Daemon;
+}
+
+bool RequestTracker::add(uint64_t id, Clock::time_point now, std::chrono::duration<double> timeout,
+                         int32_t stamp_sec, uint32_t stamp_nanosec) {
+  if (requests_.count(id)) return false;
+  Request r;
+  r.id = id;
+  r.received = now;
+  r.deadline = now + std::chrono::duration_cast<Clock::duration>(timeout);
+  r.stamp_sec = stamp_sec;
+  r.stamp_nanosec = stamp_nanosec;
+  requests_.emplace(id, r);
+  return true;
+}
+
+void RequestTracker::advance(uint64_t id, Stage stage) {
+  auto it = requests_.find(id);
+  if (it != requests_.end() && stage > it->second.stage) it->second.stage = stage;
+}
+
+std::optional<RequestTracker::Request> RequestTracker::complete(uint64_t id) {
+  auto it = requests_.find(id);
+  if (it == requests_.end()) return std::nullopt;
+  Request r = it->second;
+  requests_.erase(it);
+  return r;
+}
+
+template <class Pred>
+static std::vector<RequestTracker::Request> take_if(std::map<uint64_t, RequestTracker::Request>& m, Pred pred) {
+  std::vector<RequestTracker::Request> out;
+  for (auto it = m.begin(); it != m.end();) {
+    if (pred(it->second)) {
+      out.push_back(it->second);
+      it = m.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return out;
+}
+
+std::vector<RequestTracker::Request> RequestTracker::fail_up_to(Stage stage) {
+  return take_if(requests_, [stage](const Request& r) { return r.stage <= stage; });
+}
+
+std::vector<RequestTracker::Request> RequestTracker::expire(Clock::time_point now) {
+  return take_if(requests_, [now](const Request& r) { return r.deadline <= now; });
+}
+
+std::vector<RequestTracker::Request> RequestTracker::drain() {
+  return take_if(requests_, [](const Request&) { return true; });
+}
+
+}  // namespace graspd::service

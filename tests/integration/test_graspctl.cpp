@@ -1,0 +1,79 @@
+// graspctl as a user runs it: files in, JSON out, exit codes.
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "daemon_fixture.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/testing/scenes.hpp"
+
+namespace graspd::integration {
+namespace {
+
+struct CommandRun {
+  int exit_code;
+  std::string out;
+};
+
+CommandRun run(const std::string& command) {
+  CommandRun r{-1, ""};
+  FILE* p = popen((command + " 2>/dev/null").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Graspctl : public DaemonTest {};
+
+TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
+  start(109);
+  const std::string dir = ::testing::TempDir();
+  const auto req = testing::make_request(testing::named_scene("box"), {});
+  ASSERT_TRUE(cv::imwrite(dir + "/depth.png", req.depth));
+  std::ofstream(dir + "/camera.json") << client::camera_to_json(req.camera).dump();
+  const std::string overlay = dir + "/overlay.png";
+  std::remove(overlay.c_str());
+  const CommandRun r = run(bin_dir() + "/graspctl request --domain 109 --depth " + dir + "/depth.png --camera " + dir +
+                    "/camera.json --json --overlay " + overlay);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "ok");
+  ASSERT_FALSE(j.at("grasps").empty());
+  const auto& g = j.at("grasps")[0];
+  EXPECT_EQ(g.at("position").size(), 3u);
+  EXPECT_EQ(g.at("orientation").size(), 4u);
+  EXPECT_EQ(g.at("pixel").size(), 2u);
+  EXPECT_GT(g.at("width").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("timing_ms").contains("service_total"));
+  const cv::Mat img = cv::imread(overlay);
+  EXPECT_EQ(img.cols, 640);
+  EXPECT_EQ(img.rows, 480);
+
+  // A frame the service rejects: non-zero exit.
+  auto bad = req.camera;
+  bad.k[0] = -1;
+  std::ofstream(dir + "/bad_camera.json") << client::camera_to_json(bad).dump();
+  const CommandRun e = run(bin_dir() + "/graspctl request --domain 109 --depth " + dir + "/depth.png --camera " + dir +
+                    "/bad_camera.json --json");
+  EXPECT_NE(e.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(e.out).at("status"), "error");
+
+  const CommandRun s = run(bin_dir() + "/graspctl status --domain 109 --json");
+  ASSERT_EQ(s.exit_code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(s.out).at("ready").get<bool>());
+}
+
+TEST(GraspctlAlone, StatusFailsWhenNoDaemonAnswers) {
+  const CommandRun r = run(bin_dir() + "/graspctl status --domain 110 --timeout 1");
+  EXPECT_NE(r.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace graspd::integration

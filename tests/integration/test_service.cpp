@@ -1,0 +1,236 @@
+// graspd end to end over DDS: real daemon, real workers, real client, exact test frames.
+#include <cmath>
+#include <csignal>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "daemon_fixture.hpp"
+#include "graspd/common/dds.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/testing/scenes.hpp"
+
+namespace graspd::integration {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::make_request;
+using testing::named_scene;
+
+class Service : public DaemonTest {};
+
+TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
+  start(101);
+  const double yaw = 0.35;
+  auto result = client().request(make_request(named_scene("box", yaw), {}), 20s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  ASSERT_FALSE(result->grasps.empty());
+  const auto& best = result->grasps.front();
+  EXPECT_TRUE(best.collision_free);
+  const Eigen::Matrix3d axes = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d tcp = axes.transpose() * (best.T_base_grasp.translation() - Eigen::Vector3d(0, 0, 0.05));
+  EXPECT_TRUE((tcp.cwiseAbs().array() <= Eigen::Array3d(0.026, 0.036, 0.051)).all()) << tcp.transpose();
+  const Eigen::Vector3d x_local = axes.transpose() * best.T_base_grasp.linear().col(0);
+  int axis;
+  x_local.cwiseAbs().maxCoeff(&axis);
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(x_local[axis]))), 25 * M_PI / 180);
+  const double face_distance = axis == 0 ? 0.05 : axis == 1 ? 0.07 : 0.10;
+  EXPECT_NEAR(best.width, face_distance, 0.004);
+  EXPECT_LE(best.T_base_grasp.linear().col(2).z(), 0.1) << "approach from below the table";
+  // Both frames describe the same grasp.
+  const Eigen::Isometry3d T_base_camera = make_request(named_scene("box", yaw), {}).camera.T_base_camera;
+  EXPECT_LT(((T_base_camera * best.T_camera_grasp).matrix() - best.T_base_grasp.matrix()).norm(), 1e-6);
+  // Stage timings of every worker and the daemon come back.
+  std::set<std::string> stages;
+  for (const auto& [stage, ms] : result->timings_ms) stages.insert(stage);
+  for (const char* s : {"perception", "inference", "planner", "service_total"}) EXPECT_TRUE(stages.count(s)) << s;
+}
+
+TEST_F(Service, StandingCylinderClosesThroughItsAxis) {
+  start(102);
+  auto result = client().request(make_request(named_scene("cylinder"), {}), 20s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  ASSERT_FALSE(result->grasps.empty());
+  const auto& best = result->grasps.front();
+  const Eigen::Vector3d c = best.contact_base, n = best.T_base_grasp.linear().col(0).cross(Eigen::Vector3d::UnitZ());
+  EXPECT_LT(std::abs(c.dot(n.normalized())), 0.015);
+}
+
+TEST_F(Service, BoxWiderThanTheGripperGetsNoGraspAndNorDoesTheTable) {
+  start(103);
+  auto result = client().request(make_request(named_scene("wide-box"), {}), 20s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  EXPECT_TRUE(result->grasps.empty());
+}
+
+/// Publishes a hand-made wire frame, to send what the client library would never build.
+class RawSender {
+ public:
+  explicit RawSender(uint32_t domain)
+      : participant_(domain, Config{}.dds_xml()), topic_(participant_, topics::kDepthFrame),
+        writer_(participant_, topic_, dds::Qos::Reliable) {
+    for (int i = 0; i < 200 && writer_.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
+  }
+  void send(graspd_v1_DepthFrame& f) { writer_.write(f); }
+
+ private:
+  dds::Participant participant_;
+  dds::Topic<graspd_v1_DepthFrame> topic_;
+  dds::Writer<graspd_v1_DepthFrame> writer_;
+};
+
+TEST_F(Service, EveryMalformedFrameGetsAnErrorAndTheNextGoodFrameIsServed) {
+  start(104);
+  const client::DepthRequest good = make_request(named_scene("box"), {});
+  struct Case {
+    std::string name, expected;
+    std::function<void(client::DepthRequest&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"camera size mismatch", "camera model is", [](auto& r) { r.camera.width = 320; }},
+      {"zero focal length", "focal lengths", [](auto& r) { r.camera.k[0] = 0; }},
+      {"negative focal length", "focal lengths", [](auto& r) { r.camera.k[4] = -500; }},
+      {"NaN in K", "NaN", [](auto& r) { r.camera.k[2] = NAN; }},
+      {"pose not rigid", "not a rigid transform", [](auto& r) { r.camera.T_base_camera.linear() *= 1.5; }},
+      {"NaN in pose", "not a rigid transform", [](auto& r) { r.camera.T_base_camera.translation().x() = NAN; }},
+      {"no valid depth", "no valid reading", [](auto& r) { r.depth.setTo(0); }},
+      {"depth out of range", "no depth reading within", [](auto& r) { r.depth.setTo(5000); }},
+      {"unknown encoding", "unknown encoding", [](auto& r) { r.depth = cv::Mat1b(r.depth.rows, r.depth.cols, uchar(7)); }},
+      {"zero size", "zero size", [](auto& r) { r.depth = cv::Mat1w(); r.camera.width = r.camera.height = 0; }},
+      {"absurd dimensions", "outside the accepted range", [](auto& r) {
+         r.depth = cv::Mat1w(2, 20000, uint16_t(600)); r.camera.width = 20000; r.camera.height = 2; }},
+      {"target box outside", "target box", [](auto& r) { r.target_box = cv::Rect(600, 400, 100, 100); }},
+  };
+  for (const auto& c : cases) {
+    client::DepthRequest bad = good;
+    bad.depth = good.depth.clone();
+    c.spoil(bad);
+    auto result = client().request(bad, 20s);
+    ASSERT_TRUE(result) << c.name << ": " << result.error();
+    EXPECT_FALSE(result->ok) << c.name;
+    EXPECT_EQ(result->status, "invalid_frame") << c.name;
+    EXPECT_NE(result->message.find(c.expected), std::string::npos) << c.name << ": " << result->message;
+  }
+
+  // What the client library never sends: wrong data length, wrong step, big-endian data.
+  RawSender raw(domain());
+  std::vector<uint8_t> data(640 * 480 * 2, 0x58);
+  const std::string encoding = "16UC1", empty;
+  const auto raw_frame = [&](uint64_t id) {
+    graspd_v1_DepthFrame f{};
+    f.request_id = id;
+    f.header.frame_id = wire::lend(empty);
+    f.stream_id = wire::lend(empty);
+    f.camera.width = 640;
+    f.camera.height = 480;
+    const double k[9] = {620, 0, 320, 0, 620, 240, 0, 0, 1};
+    std::copy(k, k + 9, f.camera.k);
+    f.camera.distortion_model = wire::lend(empty);
+    const double T[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    std::copy(T, T + 16, f.T_base_camera);
+    f.width = 640;
+    f.height = 480;
+    f.encoding = wire::lend(encoding);
+    f.step = 1280;
+    wire::lend(f.data, data);
+    return f;
+  };
+  struct RawCase {
+    uint64_t id;
+    std::string expected;
+    std::function<void(graspd_v1_DepthFrame&)> spoil;
+  };
+  std::vector<uint8_t> short_data(1000, 1);
+  const std::vector<RawCase> raw_cases = {
+      {0xfeed0001, "data has", [&](auto& f) { wire::lend(f.data, short_data); }},
+      {0xfeed0002, "step", [](auto& f) { f.step = 640; }},
+      {0xfeed0003, "big-endian", [](auto& f) { f.is_bigendian = 1; }},
+  };
+  for (const auto& c : raw_cases) {
+    graspd_v1_DepthFrame f = raw_frame(c.id);
+    c.spoil(f);
+    raw.send(f);
+  }
+  // The client only claims results of its own ids; watch for these instead.
+  std::map<uint64_t, client::Result> seen;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  client().watch(
+      [&](const client::Result& r) {
+        if ((r.request_id >> 16) == 0xfeed) seen[r.request_id] = r;
+        return seen.size() < raw_cases.size();
+      },
+      [&] { return std::chrono::steady_clock::now() > deadline; });
+  for (const auto& c : raw_cases) {
+    ASSERT_TRUE(seen.count(c.id)) << c.expected;
+    EXPECT_EQ(seen[c.id].status, "invalid_frame");
+    EXPECT_NE(seen[c.id].message.find(c.expected), std::string::npos) << seen[c.id].message;
+  }
+
+  auto result = client().request(good, 20s);
+  ASSERT_TRUE(result) << result.error();
+  EXPECT_TRUE(result->ok) << result->message;
+  EXPECT_FALSE(result->grasps.empty());
+  auto status = client().status(5s, true);
+  ASSERT_TRUE(status) << status.error();
+  EXPECT_GE(status->results_error, cases.size() + raw_cases.size());
+}
+
+class WorkerDeath : public DaemonTest, public ::testing::WithParamInterface<std::pair<std::string, uint32_t>> {};
+
+TEST_P(WorkerDeath, KilledWorkerIsRestartedItsRequestAnsweredAndTheNextServed) {
+  const auto& [worker, domain_id] = GetParam();
+  start(domain_id);
+  const int pid = worker_pid(worker);
+  ASSERT_GT(pid, 0);
+  const client::DepthRequest req = make_request(named_scene("box"), {});
+  const uint64_t id = client().send(req);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  auto lost = client().wait_result(id, 20s);
+  ASSERT_TRUE(lost) << lost.error();
+  EXPECT_FALSE(lost->ok);
+  EXPECT_TRUE(lost->status == "worker_failed" || lost->status == "unavailable") << lost->status;
+  EXPECT_NE(lost->message.find(worker), std::string::npos) << lost->message;
+
+  auto ready = client().wait_ready(30s);
+  ASSERT_TRUE(ready) << ready.error();
+  bool restarted = false;
+  for (const auto& w : ready->workers) {
+    if (w.name != worker) continue;
+    EXPECT_NE(w.pid, pid);
+    EXPECT_EQ(w.restarts, 1u);
+    restarted = true;
+  }
+  EXPECT_TRUE(restarted);
+  auto next = client().request(req, 20s);
+  ASSERT_TRUE(next) << next.error();
+  EXPECT_TRUE(next->ok) << next->message;
+}
+
+INSTANTIATE_TEST_SUITE_P(EachWorker, WorkerDeath,
+                         ::testing::Values(std::pair<std::string, uint32_t>{"perception", 105},
+                                           std::pair<std::string, uint32_t>{"inference", 106},
+                                           std::pair<std::string, uint32_t>{"planner", 107}),
+                         [](const auto& param_info) { return param_info.param.first; });
+
+TEST_F(Service, SigtermStopsGraspdAndLeavesNoWorkerRunning) {
+  start(108);
+  std::vector<int> pids;
+  for (const char* w : {"perception", "inference", "planner"}) pids.push_back(worker_pid(w));
+  for (int pid : pids) ASSERT_GT(pid, 0);
+  daemon().signal(SIGTERM);
+  std::optional<std::string> exit;
+  for (int i = 0; i < 1000 && !exit; ++i) {
+    exit = daemon().poll();
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(exit) << "graspd did not exit within 10 s of SIGTERM";
+  EXPECT_EQ(*exit, "exited with 0");
+  for (int pid : pids) EXPECT_TRUE(kill(pid, 0) == -1 && errno == ESRCH) << "worker " << pid << " still running";
+}
+
+}  // namespace
+}  // namespace graspd::integration
