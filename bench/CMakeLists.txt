@@ -4,3 +4,6 @@ if(GRASPD_BUILD_TESTS)
   target_link_libraries(bench_proposer PRIVATE graspd_inference graspd_perception graspd_planner graspd_testing
                         benchmark::benchmark graspd_octomap graspd_warnings)
 endif()
+
+add_executable(graspd-bench graspd_bench.cpp)
+target_link_libraries(graspd-bench PRIVATE graspd_client graspd_warnings)

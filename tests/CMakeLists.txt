@@ -1,11 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(support)
+
+# One executable per component keeps link times low; ctest sees every TEST separately.
 function(graspd_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE graspd_testing GTest::gtest_main graspd_warnings ${GRASPD_TEST_LIBS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
+
+set(GRASPD_TEST_LIBS graspd_common)
+graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_latency.cpp)
+set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
+graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp
+                 unit/perception/test_collision_map.cpp)
 set(GRASPD_TEST_LIBS graspd_inference)
-graspd_unit_test(test_inference unit/inference/test_analytic_proposer.cpp)
+graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_analytic_proposer.cpp)
+set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
+graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp)
+set(GRASPD_TEST_LIBS graspd_service)
+graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service/test_child_process.cpp)
+set(GRASPD_TEST_LIBS graspd_client)
+graspd_unit_test(test_client unit/client/test_files.cpp)
+
 add_subdirectory(integration)

@@ -133,8 +133,9 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
   for (int r = 0; r < z.rows; ++r)
     for (int c = 0; c < z.cols; ++c) {
       const float d = z(r, c);
-      missing(r, c) = !(d >= min_depth && d <= max_depth) ? 255 : 0;
-      scaled(r, c) = static_cast<uint8_t>(std::clamp((d - min_depth) / (max_depth - min_depth), 0.0, 1.0) * 255.0);
+      const bool reading = d >= min_depth && d <= max_depth;  // false for NaN too
+      missing(r, c) = reading ? 0 : 255;
+      scaled(r, c) = reading ? static_cast<uint8_t>((d - min_depth) / (max_depth - min_depth) * 255.0) : 0;
     }
   cv::Mat3b out;
   cv::applyColorMap(scaled, out, cv::COLORMAP_JET);

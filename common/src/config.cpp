@@ -19,10 +19,12 @@ void require(std::vector<std::string>& errors, bool ok, const std::string& messa
 /// Reads a section's keys over the defaults, rejecting keys it does not know (typos).
 class SectionReader {
  public:
-  SectionReader(const YAML::Node& root, const std::string& section) : section_(section) {
-    if (root && root[section]) {
-      node_ = root[section];
-      if (!node_.IsMap()) throw ConfigError("section '" + section + "' must be a map");
+  /// `key` names the section inside `root`; `full_name` is how errors name it ("inference.nms").
+  SectionReader(const YAML::Node& root, const std::string& key, const std::string& full_name = "")
+      : section_(full_name.empty() ? key : full_name) {
+    if (root && root[key] && !root[key].IsNull()) {  // a section with every key commented out is empty
+      node_ = root[key];
+      if (!node_.IsMap()) throw ConfigError("section '" + section_ + "' must be a map");
     }
   }
   template <class T>
@@ -39,8 +41,7 @@ class SectionReader {
   }
   SectionReader& sub(const std::string& key, const std::function<void(SectionReader&)>& fn) {
     known_.insert(key);
-    SectionReader inner(node_, key);
-    inner.section_ = section_ + "." + key;
+    SectionReader inner(node_, key, section_ + "." + key);
     fn(inner);
     inner.finish();
     return *this;

@@ -43,24 +43,50 @@ void WorkerLink::fail(uint64_t request_id, const graspd_v1_Header& header, grasp
 
 void WorkerLink::finish(const graspd_v1_GraspResult& result) { results_.write(result); }
 
+WorkerLink::~WorkerLink() { stop_heartbeats(); }
+
+void WorkerLink::stop_heartbeats() {
+  stop_ = true;
+  if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
+}
+
 void WorkerLink::record(double ms, bool ok) {
+  std::lock_guard<std::mutex> lock(mutex_);
   ++served_;
   if (!ok) ++errors_;
   latency_.add(ms);
 }
 
-void WorkerLink::heartbeat_if_due(bool connected, const std::string& detail) {
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_heartbeat_ < period_) return;
-  last_heartbeat_ = now;
+void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string detail) {
+  heartbeat_thread_ = std::thread([this, connected = std::move(connected), detail = std::move(detail)] {
+    const auto tick = std::chrono::milliseconds(10);
+    auto next = std::chrono::steady_clock::now();
+    while (!stop_) {
+      if (std::chrono::steady_clock::now() >= next) {
+        try {
+          publish_heartbeat(connected(), detail);
+        } catch (const std::exception& e) {
+          spdlog::warn("heartbeat not sent: {}", e.what());
+        }
+        next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period_);
+      }
+      std::this_thread::sleep_for(tick);
+    }
+  });
+}
+
+void WorkerLink::publish_heartbeat(bool connected, const std::string& detail) {
   graspd_v1_Heartbeat h{};
   h.worker = wire::lend(name_);
   h.pid = static_cast<int32_t>(getpid());
   h.connected = connected;
-  h.frames_served = served_;
-  h.errors = errors_;
-  h.latency_p50_ms = latency_.percentile(0.5);
-  h.latency_p99_ms = latency_.percentile(0.99);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    h.frames_served = served_;
+    h.errors = errors_;
+    h.latency_p50_ms = latency_.percentile(0.5);
+    h.latency_p99_ms = latency_.percentile(0.99);
+  }
   h.detail = wire::lend(detail);
   heartbeats_.write(h);
 }

@@ -122,26 +122,34 @@ void label_convex_segments(SurfaceMaps& maps, double max_jump, double concavity_
         if (label < 0) label = labels++;
         maps.segments(v, u) = label;
       }
-  // Pixels without a normal (silhouettes, creases) join a depth-continuous labelled neighbour.
-  for (int pass = 0; pass < 4; ++pass) {
-    cv::Mat1i next = maps.segments.clone();
-    for (int v = 1; v < rows - 1; ++v) {
-      for (int u = 1; u < cols - 1; ++u) {
-        if (maps.segments(v, u) >= 0 || !valid(maps.points(v, u))) continue;
-        const float z = maps.points(v, u)[2];
-        float best = jump;
-        for (const auto& [dv, du] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
-          const int label = maps.segments(v + dv, u + du);
-          if (label < 0) continue;
-          const float dz = std::abs(maps.points(v + dv, u + du)[2] - z);
-          if (dz < best) {
-            best = dz;
-            next(v, u) = label;
-          }
+  // Pixels without a normal (silhouettes, creases) join a depth-continuous labelled neighbour,
+  // growing up to as many pixels as the normal stencil left out.
+  std::vector<cv::Point> unlabelled;
+  for (int v = 1; v < rows - 1; ++v)
+    for (int u = 1; u < cols - 1; ++u)
+      if (maps.segments(v, u) < 0 && valid(maps.points(v, u))) unlabelled.emplace_back(u, v);
+  std::vector<std::pair<cv::Point, int>> grown;
+  for (int pass = 0; pass < 4 && !unlabelled.empty(); ++pass) {
+    grown.clear();
+    size_t kept = 0;
+    for (const cv::Point& p : unlabelled) {
+      const float z = maps.points(p.y, p.x)[2];
+      float best = jump;
+      int best_label = -1;
+      for (const auto& [dv, du] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
+        const int label = maps.segments(p.y + dv, p.x + du);
+        if (label < 0) continue;
+        const float dz = std::abs(maps.points(p.y + dv, p.x + du)[2] - z);
+        if (dz < best) {
+          best = dz;
+          best_label = label;
         }
       }
+      if (best_label >= 0) grown.emplace_back(p, best_label);
+      else unlabelled[kept++] = p;
     }
-    maps.segments = next;
+    unlabelled.resize(kept);
+    for (const auto& [p, label] : grown) maps.segments(p.y, p.x) = label;
   }
   // Planes carry nothing to close on: smallest principal deviation per segment.
   struct Moments {
@@ -150,8 +158,8 @@ void label_convex_segments(SurfaceMaps& maps, double max_jump, double concavity_
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   };
   std::vector<Moments> moments(static_cast<size_t>(labels));
-  for (int v = 0; v < rows; ++v)
-    for (int u = 0; u < cols; ++u) {
+  for (int v = 0; v < rows; v += 2)  // every other pixel each way: plenty for a deviation
+    for (int u = 0; u < cols; u += 2) {
       const int label = maps.segments(v, u);
       if (label < 0) continue;
       const Eigen::Vector3d p = vec(maps.points(v, u)).cast<double>();

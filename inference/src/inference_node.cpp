@@ -70,8 +70,8 @@ struct InferenceNode::Impl {
 
   void run() {
     spdlog::info("inference ready: proposer '{}', {} threads", proposer->name(), config.inference.threads);
+    link.start_heartbeats([this] { return candidates.matched() > 0; }, proposer->name());
     while (!shutdown_requested()) {
-      link.heartbeat_if_due(candidates.matched() > 0, proposer->name());
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each([&](const graspd_v1_PreparedFrame& f) {
         try {
@@ -82,6 +82,7 @@ struct InferenceNode::Impl {
         }
       });
     }
+    link.stop_heartbeats();
     spdlog::info("inference stopping (signal {})", shutdown_signal());
   }
 };

@@ -129,8 +129,8 @@ struct PerceptionNode::Impl {
 
   void run() {
     spdlog::info("perception ready: frames on '{}'", topics::kWorkerFrame);
+    link.start_heartbeats([this] { return prepared.matched() > 0 && maps.matched() > 0; });
     while (!shutdown_requested()) {
-      link.heartbeat_if_due(prepared.matched() > 0 && maps.matched() > 0);
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each([&](const graspd_v1_DepthFrame& f) {
         try {
@@ -144,6 +144,7 @@ struct PerceptionNode::Impl {
         }
       });
     }
+    link.stop_heartbeats();
     spdlog::info("perception stopping (signal {})", shutdown_signal());
   }
 };

@@ -139,8 +139,8 @@ struct PlannerNode::Impl {
   void run() {
     spdlog::info("planner ready: gripper opening {} m, collision margin {} m", config.gripper.max_opening,
                  config.planner.collision_margin);
+    link.start_heartbeats([] { return true; });
     while (!shutdown_requested()) {
-      link.heartbeat_if_due(true);
       waitset.wait(std::chrono::milliseconds(50));
       std::vector<uint64_t> ready;
       maps.take_each([&](const graspd_v1_CollisionMap& m) {
@@ -177,6 +177,7 @@ struct PlannerNode::Impl {
       }
       expire();
     }
+    link.stop_heartbeats();
     spdlog::info("planner stopping (signal {})", shutdown_signal());
   }
 };

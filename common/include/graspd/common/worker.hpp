@@ -3,9 +3,13 @@
 /// What the three workers share on the wire: heartbeats to the daemon, "I hold this request"
 /// events, and error results for requests they cannot finish.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
@@ -13,10 +17,13 @@
 
 namespace graspd {
 
-/// A worker's link to the daemon. Not thread-safe: use it from the worker's loop.
+/// A worker's link to the daemon. accepted(), fail(), finish() and record() belong to the
+/// worker's loop; heartbeats go out from a thread of their own, so a long frame never looks like
+/// a dead process (a stuck frame is caught by the daemon's request timeout instead).
 class WorkerLink {
  public:
   WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config);
+  ~WorkerLink();
 
   /// Tells the daemon this worker now holds `request_id`.
   void accepted(uint64_t request_id);
@@ -27,17 +34,24 @@ class WorkerLink {
   void finish(const graspd_v1_GraspResult& result);
   /// Counts one request this worker finished (ok or not) and its time in this worker.
   void record(double ms, bool ok);
-  /// Publishes a heartbeat when one is due; `connected` = its downstream readers are matched.
-  void heartbeat_if_due(bool connected, const std::string& detail = "");
+  /// Starts publishing heartbeats every service.heartbeat_period_s until destruction;
+  /// `connected` says whether the worker's downstream readers are matched.
+  void start_heartbeats(std::function<bool()> connected, std::string detail = "");
+  /// Stops the heartbeat thread (call before the endpoints `connected` looks at go away).
+  void stop_heartbeats();
 
   const std::string& name() const { return name_; }
 
  private:
+  void publish_heartbeat(bool connected, const std::string& detail);
+
   std::string name_;
   std::chrono::duration<double> period_;
-  std::chrono::steady_clock::time_point last_heartbeat_{};
+  std::mutex mutex_;  // guards the counters below
   uint64_t served_ = 0, errors_ = 0;
   LatencyWindow latency_;
+  std::atomic<bool> stop_{false};
+  std::thread heartbeat_thread_;
   dds::Topic<graspd_v1_StageEvent> event_topic_;
   dds::Topic<graspd_v1_GraspResult> result_topic_;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic_;

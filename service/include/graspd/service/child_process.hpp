@@ -13,8 +13,9 @@ namespace graspd::service {
 
 class ChildProcess {
  public:
-  /// Starts `path` with `args` (argv[0] is set to path).
-  /// @throws std::runtime_error when fork/exec fails
+  /// Starts `path` with `args` (argv[0] is set to path). A path that cannot be executed shows as
+  /// a child that "exited with 127" (like a shell).
+  /// @throws std::runtime_error when fork fails
   ChildProcess(const std::string& path, const std::vector<std::string>& args);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;

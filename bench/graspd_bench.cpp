@@ -1,0 +1,117 @@
+// graspd-bench: benchmarks against a live graspd over DDS.
+//   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "graspd/client/client.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/common/latency.hpp"
+#include "graspd/common/runtime.hpp"
+
+namespace {
+
+std::string machine_description() {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(cpu, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  return fmt::format("{}, {} cores", model, std::thread::hardware_concurrency());
+}
+
+int latency(uint32_t domain, const std::string& depth_file, const std::string& camera_file, int frames, int warmup,
+            bool as_json) {
+  auto depth = graspd::client::read_depth_image(depth_file);
+  if (!depth) throw std::runtime_error(depth.error());
+  auto camera = graspd::client::read_camera_file(camera_file);
+  if (!camera) throw std::runtime_error(camera.error());
+  graspd::client::DepthRequest req;
+  req.depth = *depth;
+  req.camera = *camera;
+
+  graspd::client::Client client(domain);
+  auto ready = client.wait_ready(std::chrono::seconds(30));
+  if (!ready) throw std::runtime_error(ready.error());
+
+  std::vector<double> end_to_end;
+  std::map<std::string, std::vector<double>> stages;
+  size_t grasps = 0;
+  int errors = 0;
+  for (int i = 0; i < warmup + frames && !graspd::shutdown_requested(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const uint64_t id = client.send(req);
+    auto result = client.wait_result(id, std::chrono::seconds(30));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (!result) throw std::runtime_error(result.error());
+    if (i < warmup) continue;
+    if (!result->ok) {
+      ++errors;
+      continue;
+    }
+    end_to_end.push_back(ms);
+    grasps += result->grasps.size();
+    for (const auto& [stage, stage_ms] : result->timings_ms) stages[stage].push_back(stage_ms);
+  }
+  const auto stats = [](const std::vector<double>& v) {
+    return nlohmann::json{{"p50_ms", graspd::quantile(v, 0.5)}, {"p99_ms", graspd::quantile(v, 0.99)},
+                          {"n", v.size()}};
+  };
+  nlohmann::json report{{"frames", frames},
+                        {"errors", errors},
+                        {"image", fmt::format("{}x{}", depth->cols, depth->rows)},
+                        {"grasps_per_frame", end_to_end.empty() ? 0.0 : double(grasps) / end_to_end.size()},
+                        {"end_to_end", stats(end_to_end)},
+                        {"machine", machine_description()}};
+  for (const auto& [stage, v] : stages) report["stages"][stage] = stats(v);
+  if (as_json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("graspd latency, {} frames of {} ({} errors), {}\n", frames, report["image"].get<std::string>(),
+                             errors, report["machine"].get<std::string>());
+    std::cout << fmt::format("  {:<16} {:>9} {:>9}\n", "stage", "p50 [ms]", "p99 [ms]");
+    std::cout << fmt::format("  {:<16} {:>9.2f} {:>9.2f}\n", "end_to_end", report["end_to_end"]["p50_ms"].get<double>(),
+                             report["end_to_end"]["p99_ms"].get<double>());
+    for (const auto& [stage, v] : stages) {
+      std::cout << fmt::format("  {:<16} {:>9.2f} {:>9.2f}\n", stage, graspd::quantile(v, 0.5), graspd::quantile(v, 0.99));
+    }
+  }
+  return errors == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspd-bench: benchmarks graspd through a live daemon over DDS."};
+  app.set_version_flag("--version", std::string("graspd ") + graspd::version());
+  app.require_subcommand(1);
+  auto* lat = app.add_subcommand("latency", "send frames one at a time; report end-to-end and per-stage p50/p99");
+  uint32_t domain = 0;
+  std::string depth, camera;
+  int frames = 100, warmup = 5;
+  bool as_json = false;
+  lat->add_option("--domain", domain, "DDS domain id of the running graspd")->check(CLI::Range(0, 232));
+  lat->add_option("--depth", depth, "16-bit PNG (mm) or float TIFF (m)")->required()->check(CLI::ExistingFile);
+  lat->add_option("--camera", camera, "camera JSON")->required()->check(CLI::ExistingFile);
+  lat->add_option("--frames", frames, "frames to time")->check(CLI::PositiveNumber);
+  lat->add_option("--warmup", warmup, "frames sent first and not timed")->check(CLI::NonNegativeNumber);
+  lat->add_flag("--json", as_json, "print the report as JSON (keys p50_ms, p99_ms)");
+  CLI11_PARSE(app, argc, argv);
+  graspd::install_shutdown_handlers();
+  try {
+    if (*lat) return latency(domain, depth, camera, frames, warmup, as_json);
+  } catch (const std::exception& e) {
+    std::cerr << "graspd-bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

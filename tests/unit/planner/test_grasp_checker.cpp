@@ -1,0 +1,249 @@
+// Collision checks of the gripper model against hand-made OctoMaps (planner/grasp_checker.hpp),
+// with the default gripper and planner configuration.
+//
+// Geometry used throughout (defaults, width 0.04, margin 0.005; grasp frame, metres):
+//   near finger x [-0.040, -0.025], far finger x [0.025, 0.040], both y +-0.015, z [-0.045, 0.015]
+//   palm x +-0.055, y +-0.03, z [-0.075, -0.04]; between x +-0.025, y +-0.015, z [-0.04, 0.01]
+// A voxel (resolution 0.02, half size 0.01) collides when its centre is in a box grown by 0.01 and
+// is ignored when its centre is in `between` grown by 0.01 * sqrt(3) = 0.0173. Grasps are placed so
+// that the voxel centres used sit at known grasp-frame offsets (checked by expect_voxel_at()).
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/geometry.hpp"
+#include "graspd/common/grasp.hpp"
+#include "graspd/planner/grasp_checker.hpp"
+
+namespace graspd::planner {
+namespace {
+
+constexpr double kResolution = 0.02;
+constexpr double kWidth = 0.04;
+
+/// A grasp at `tcp` with closing axis x and approach z (y = z x x).
+GraspProposal grasp_at(const Eigen::Vector3d& tcp, const Eigen::Vector3d& x, const Eigen::Vector3d& z,
+                       double width = kWidth) {
+  GraspProposal g;
+  g.T_base_grasp.linear() = rotation_from_xz(x.normalized(), z.normalized());
+  g.T_base_grasp.translation() = tcp;
+  g.width = width;
+  return g;
+}
+
+/// Top-down: close along base x, approach straight down (grasp y = base -y, z = base -z). The TCP
+/// is 5 mm off a voxel centre in x so that voxel centres sit at x = -0.045, -0.025, ..., 0.035.
+GraspProposal top_down() { return grasp_at({0.315, 0.01, 0.21}, {1, 0, 0}, {0, 0, -1}); }
+/// Top-down mirrored in x offset: voxel centres at x = -0.035, ..., 0.025, 0.045.
+GraspProposal top_down_shifted() { return grasp_at({0.305, 0.01, 0.21}, {1, 0, 0}, {0, 0, -1}); }
+/// From the side: close along base y, approach along base +x (grasp y = base +z, up), TCP on a
+/// voxel centre.
+GraspProposal from_side() { return grasp_at({0.31, 0.01, 0.21}, {0, 1, 0}, {1, 0, 0}); }
+
+/// Marks the voxel holding the grasp-frame point q occupied. Lazy evaluation (no pruning of eight
+/// occupied siblings into one bigger leaf), as perception builds its maps: every voxel stays 2 cm.
+void occupy(octomap::OcTree& map, const GraspProposal& g, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d p = g.T_base_grasp * q;
+  map.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())),
+                 true, true);
+  map.updateInnerOccupancy();
+}
+
+/// The test's geometry holds: the voxel holding q has its centre at q (in the grasp frame).
+void expect_voxel_at(const octomap::OcTree& map, const GraspProposal& g, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d p = g.T_base_grasp * q;
+  const octomap::point3d c = map.keyToCoord(map.coordToKey(p.x(), p.y(), p.z()));
+  const Eigen::Vector3d centre = g.T_base_grasp.inverse() * Eigen::Vector3d(c.x(), c.y(), c.z());
+  EXPECT_LT((centre - q).norm(), 1e-6)
+      << "voxel centre " << centre.transpose() << " != " << q.transpose();
+}
+
+class GraspCheckerTest : public ::testing::Test {
+ protected:
+  GraspCheck check(const octomap::OcTree& map, const GraspProposal& g) const {
+    return GraspChecker(gripper_, planner_).check(map, g);
+  }
+  GripperConfig gripper_;
+  PlannerConfig planner_;
+  octomap::OcTree map_{kResolution};
+};
+
+// The box layout of the model: fingers either side of the TCP along x, palm behind them.
+TEST(GripperModel, AtWidthLayout) {
+  const GripperConfig g;
+  const GripperModel m = GripperModel::at_width(g, kWidth, 0.005);
+  EXPECT_TRUE(m.near_finger.min.isApprox(Eigen::Vector3d(-0.04, -0.015, -0.045)));
+  EXPECT_TRUE(m.near_finger.max.isApprox(Eigen::Vector3d(-0.025, 0.015, 0.015)));
+  EXPECT_TRUE(m.far_finger.min.isApprox(Eigen::Vector3d(0.025, -0.015, -0.045)));
+  EXPECT_TRUE(m.far_finger.max.isApprox(Eigen::Vector3d(0.04, 0.015, 0.015)));
+  EXPECT_TRUE(m.palm.min.isApprox(Eigen::Vector3d(-0.055, -0.03, -0.075)));
+  EXPECT_TRUE(m.palm.max.isApprox(Eigen::Vector3d(0.055, 0.03, -0.04)));
+  EXPECT_TRUE(m.between.min.isApprox(Eigen::Vector3d(-0.025, -0.015, -0.04)));
+  EXPECT_TRUE(m.between.max.isApprox(Eigen::Vector3d(0.025, 0.015, 0.01)));
+
+  // Opening wider moves the fingers out; the palm (sized for max_opening) stays.
+  const GripperModel wide = GripperModel::at_width(g, 0.08, 0.0);
+  EXPECT_NEAR(wide.near_finger.max.x(), -0.04, 1e-12);
+  EXPECT_NEAR(wide.far_finger.max.x(), 0.05, 1e-12);
+  EXPECT_NEAR(wide.palm.max.x(), 0.05, 1e-12);
+}
+
+TEST(GripperModel, BoxContainsWithDilation) {
+  const Box b{{0, 0, 0}, {1, 1, 1}};
+  EXPECT_TRUE(b.contains({0.5, 0.5, 0.5}, 0));
+  EXPECT_FALSE(b.contains({1.05, 0.5, 0.5}, 0));
+  EXPECT_TRUE(b.contains({1.05, 0.5, 0.5}, 0.1));
+  EXPECT_FALSE(b.contains({0.5, -0.2, 0.5}, 0.1));
+}
+
+TEST(GraspCheck, Names) {
+  EXPECT_STREQ(to_string(GraspCheck::Clear), "clear");
+  EXPECT_STREQ(to_string(GraspCheck::ApproachCollides), "approach collides");
+  EXPECT_STREQ(to_string(GraspCheck::LiftCollides), "lift collides");
+}
+
+TEST_F(GraspCheckerTest, EmptyMapIsClear) {
+  EXPECT_EQ(check(map_, top_down()), GraspCheck::Clear);
+  EXPECT_EQ(check(map_, from_side()), GraspCheck::Clear);
+}
+
+// An object filling the space between the fingers is what is grasped, not an obstacle, even where
+// its surface voxels reach into the near finger's box.
+TEST_F(GraspCheckerTest, ObjectBetweenFingersIsClear) {
+  const GraspProposal g = top_down();
+  for (double x : {-0.025, -0.005, 0.015})
+    for (double y : {-0.02, 0.0, 0.02})
+      for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {x, y, z});
+  expect_voxel_at(map_, g, {-0.025, 0.0, 0.0});
+  ASSERT_EQ(map_.getNumLeafNodes(), 27u);
+
+  // Without the 'between' rule the contact-side voxels would hit the near finger.
+  const GripperModel m = GripperModel::at_width(gripper_, kWidth, planner_.collision_margin);
+  const Eigen::Vector3d contact_voxel(-0.025, 0.0, 0.0);
+  ASSERT_TRUE(m.near_finger.contains(contact_voxel, 0.5 * kResolution));
+  ASSERT_TRUE(m.between.contains(contact_voxel, 0.5 * kResolution * std::sqrt(3.0)));
+
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+// Occupied space in the near finger's margin at the grasp pose.
+TEST_F(GraspCheckerTest, WallAtNearFingerCollides) {
+  const GraspProposal g = top_down();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.045, y, z});
+  expect_voxel_at(map_, g, {-0.045, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
+}
+
+// The same wall 2 cm further out (1.5 cm clear of finger + margin) is clear: the finger test is tight.
+TEST_F(GraspCheckerTest, WallBesideNearFingerIsClear) {
+  const GraspProposal g = top_down();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.065, y, z});
+  expect_voxel_at(map_, g, {-0.065, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+TEST_F(GraspCheckerTest, WallAtFarFingerCollides) {
+  const GraspProposal g = top_down_shifted();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {0.045, y, z});
+  expect_voxel_at(map_, g, {0.045, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
+}
+
+// Something right behind the fingers is in the palm.
+TEST_F(GraspCheckerTest, ObstacleAtPalmCollides) {
+  const GraspProposal g = from_side();
+  occupy(map_, g, {0.0, 0.0, -0.06});
+  expect_voxel_at(map_, g, {0.0, 0.0, -0.06});
+  EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
+}
+
+// 12 cm back along -z: behind the whole gripper at the grasp (the palm ends 8.5 cm back, voxel
+// included), but in the corridor the gripper sweeps from the pre-grasp pose 10 cm back. The lift
+// (base +z) moves sideways to it and never reaches it.
+TEST_F(GraspCheckerTest, ObstacleInPregraspCorridorMakesApproachCollide) {
+  const GraspProposal g = from_side();
+  occupy(map_, g, {0.0, 0.0, -0.12});
+  expect_voxel_at(map_, g, {0.0, 0.0, -0.12});
+  EXPECT_EQ(check(map_, g), GraspCheck::ApproachCollides);
+
+  // Control: with no approach sweep the same map is clear.
+  gripper_.pregrasp_offset = 0.0;
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+// 6 cm above the TCP (base z) and 6 cm back (over the palm): clear of the open gripper at the grasp
+// and along the approach (palm top + margin + half voxel = 4.5 cm), hit once the closed gripper has
+// been lifted 3 cm.
+TEST_F(GraspCheckerTest, ObstacleAbovePalmMakesLiftCollide) {
+  const GraspProposal g = from_side();
+  const Eigen::Vector3d above(0.0, 0.06, -0.06);  // grasp y = base up
+  occupy(map_, g, above);
+  expect_voxel_at(map_, g, above);
+  EXPECT_TRUE((g.T_base_grasp * above - g.T_base_grasp.translation()).isApprox(Eigen::Vector3d(-0.06, 0, 0.06)));
+  EXPECT_EQ(check(map_, g), GraspCheck::LiftCollides);
+
+  // Control: a 2 cm lift stops short of it.
+  gripper_.lift_height = 0.02;
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+// Approaching upward (grasp z = base +z) is rejected before any collision check.
+TEST_F(GraspCheckerTest, UpwardApproachIsFromBelow) {
+  EXPECT_EQ(check(map_, grasp_at({0.31, 0.01, 0.21}, {1, 0, 0}, {0, 0, 1})), GraspCheck::FromBelow);
+}
+
+// The limit is planner.max_upward_approach_deg (10 deg) above horizontal.
+TEST_F(GraspCheckerTest, UpwardApproachLimitIsConfigured) {
+  const auto tilted = [](double deg) {
+    const double a = deg * M_PI / 180.0;
+    return grasp_at({0.31, 0.01, 0.21}, {0, 1, 0}, {std::cos(a), 0, std::sin(a)});
+  };
+  EXPECT_EQ(check(map_, tilted(5)), GraspCheck::Clear);
+  EXPECT_EQ(check(map_, tilted(15)), GraspCheck::FromBelow);
+  EXPECT_EQ(check(map_, tilted(-60)), GraspCheck::Clear);  // downward is fine
+  planner_.max_upward_approach_deg = 20;
+  EXPECT_EQ(check(map_, tilted(15)), GraspCheck::Clear);
+}
+
+// read_collision_map: writeBinaryData bytes come back as the same map; bad input gives null.
+TEST(ReadCollisionMap, RoundTrip) {
+  octomap::OcTree tree(kResolution);
+  tree.updateNode(octomap::point3d(0.11f, 0.21f, 0.31f), true);
+  tree.updateNode(octomap::point3d(-0.5f, 0.3f, 0.05f), true);
+  std::ostringstream out(std::ios::binary);
+  tree.writeBinaryData(out);
+  const std::string bytes = out.str();
+
+  const auto back = read_collision_map(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), kResolution);
+  ASSERT_NE(back, nullptr);
+  EXPECT_DOUBLE_EQ(back->getResolution(), kResolution);
+  EXPECT_EQ(back->getNumLeafNodes(), tree.getNumLeafNodes());
+  const octomap::OcTreeNode* node = back->search(0.11, 0.21, 0.31);
+  ASSERT_NE(node, nullptr);
+  EXPECT_TRUE(back->isNodeOccupied(node));
+}
+
+TEST(ReadCollisionMap, EmptyBytesGiveEmptyMap) {
+  const uint8_t none = 0;
+  const auto empty = read_collision_map(&none, 0, kResolution);
+  ASSERT_NE(empty, nullptr);
+  EXPECT_EQ(empty->getNumLeafNodes(), 0u);
+}
+
+TEST(ReadCollisionMap, BadResolutionOrTruncatedBytesGiveNull) {
+  const uint8_t byte = 0xff;
+  EXPECT_EQ(read_collision_map(&byte, 1, 0.0), nullptr);
+  EXPECT_EQ(read_collision_map(&byte, 1, -0.02), nullptr);
+  EXPECT_EQ(read_collision_map(&byte, 1, kResolution), nullptr);  // half a node header
+}
+
+}  // namespace
+}  // namespace graspd::planner

@@ -1,0 +1,128 @@
+// The RAII child process the daemon runs its workers in (service/child_process.hpp): exit status
+// reporting, stopping, and no process left behind.
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include "graspd/service/child_process.hpp"
+
+namespace graspd::service {
+namespace {
+
+using std::chrono::milliseconds;
+using SteadyClock = std::chrono::steady_clock;
+
+/// Polls until the child reports its end or `timeout` passes.
+std::optional<std::string> wait_for_exit(ChildProcess& child, milliseconds timeout = milliseconds(5000)) {
+  const auto deadline = SteadyClock::now() + timeout;
+  while (SteadyClock::now() < deadline) {
+    if (auto status = child.poll()) return status;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  return std::nullopt;
+}
+
+bool process_exists(pid_t pid) { return kill(pid, 0) == 0 || errno != ESRCH; }
+
+// The exit code comes back as "exited with N", and stays available after reaping.
+TEST(ChildProcess, ReportsExitCode) {
+  ChildProcess child("/bin/sh", {"-c", "exit 3"});
+  EXPECT_GT(child.pid(), 0);
+  const auto status = wait_for_exit(child);
+  ASSERT_TRUE(status.has_value()) << "child did not exit";
+  EXPECT_EQ(*status, "exited with 3");
+  EXPECT_EQ(child.poll(), std::optional<std::string>("exited with 3"));
+  EXPECT_EQ(child.stop(milliseconds(100)), "exited with 3");  // already reaped: no-op
+}
+
+// A running child is not reported as ended.
+TEST(ChildProcess, RunningChildPollsEmpty) {
+  ChildProcess child("/bin/sleep", {"30"});
+  std::this_thread::sleep_for(milliseconds(50));
+  EXPECT_FALSE(child.poll().has_value());
+  EXPECT_TRUE(process_exists(child.pid()));
+}
+
+// stop() sends SIGTERM, which ends sleep at once: well within a second, and reaped.
+TEST(ChildProcess, StopTerminatesQuickly) {
+  ChildProcess child("/bin/sleep", {"30"});
+  const pid_t pid = child.pid();
+  const auto start = SteadyClock::now();
+  const std::string status = child.stop(milliseconds(2000));
+  const auto took = SteadyClock::now() - start;
+  EXPECT_EQ(status, "killed by signal " + std::to_string(SIGTERM));
+  EXPECT_LT(took, std::chrono::seconds(1));
+  EXPECT_FALSE(process_exists(pid));
+}
+
+// A child that ignores SIGTERM is killed once the grace period is over.
+TEST(ChildProcess, StopEscalatesToSigkill) {
+  ChildProcess child("/bin/sh", {"-c", "trap '' TERM; exec /bin/sleep 30"});
+  std::this_thread::sleep_for(milliseconds(100));  // let the trap be installed before exec
+  const pid_t pid = child.pid();
+  const auto start = SteadyClock::now();
+  const std::string status = child.stop(milliseconds(200));
+  const auto took = SteadyClock::now() - start;
+  EXPECT_EQ(status, "killed by signal " + std::to_string(SIGKILL) + " (after SIGKILL)");
+  EXPECT_GE(took, milliseconds(200));
+  EXPECT_LT(took, std::chrono::seconds(2));
+  EXPECT_FALSE(process_exists(pid));
+}
+
+TEST(ChildProcess, SignalIsDelivered) {
+  ChildProcess child("/bin/sleep", {"30"});
+  child.signal(SIGKILL);
+  const auto status = wait_for_exit(child);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, "killed by signal " + std::to_string(SIGKILL));
+}
+
+// Destroying a ChildProcess whose child still runs stops and reaps it: no process, no zombie.
+TEST(ChildProcess, DestructorLeavesNoProcess) {
+  pid_t pid = -1;
+  {
+    auto child = std::make_unique<ChildProcess>("/bin/sleep", std::vector<std::string>{"30"});
+    pid = child->pid();
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(milliseconds(20));
+    ASSERT_TRUE(process_exists(pid));
+  }
+  errno = 0;
+  EXPECT_EQ(kill(pid, 0), -1);
+  EXPECT_EQ(errno, ESRCH);
+}
+
+// A path that cannot be executed must not look like a running worker.
+TEST(ChildProcess, MissingExecutableFails) {
+  try {
+    ChildProcess child("/nonexistent/graspd-worker", {});
+    const auto status = wait_for_exit(child);
+    ASSERT_TRUE(status.has_value()) << "a child that could not exec kept running";
+    EXPECT_NE(*status, "exited with 0");
+  } catch (const std::runtime_error&) {
+    SUCCEED();  // reporting the failure at construction is fine too
+  }
+}
+
+// Workers are found beside the running binary: an existing, absolute directory.
+TEST(ExecutableDir, IsAnExistingAbsoluteDirectory) {
+  const std::string dir = executable_dir();
+  ASSERT_FALSE(dir.empty());
+  EXPECT_EQ(dir.front(), '/');
+  EXPECT_NE(dir.back(), '/');
+  struct stat st {};
+  ASSERT_EQ(stat(dir.c_str(), &st), 0) << dir;
+  EXPECT_TRUE(S_ISDIR(st.st_mode)) << dir;
+}
+
+}  // namespace
+}  // namespace graspd::service
