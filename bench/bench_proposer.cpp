@@ -47,6 +47,20 @@ void BM_AnalyticProposer(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyticProposer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The same frame as a camera driver sends it: 16UC1, quantised to millimetres.
+void BM_AnalyticProposerMillimetres(benchmark::State& state) {
+  const auto& f = frame();
+  graspd::inference::AnalyticProposer proposer(f.config.inference, f.config.gripper);
+  cv::Mat1f depth;
+  f.request.depth.convertTo(depth, CV_32F, 0.001);
+  depth.setTo(std::numeric_limits<float>::quiet_NaN(), f.request.depth == 0);
+  graspd::inference::DepthInput in{depth, graspd::testing::thesis_camera(), {}};
+  size_t n = 0;
+  for (auto _ : state) n = proposer.propose(in).size();
+  state.counters["proposals"] = static_cast<double>(n);
+}
+BENCHMARK(BM_AnalyticProposerMillimetres)->Unit(benchmark::kMillisecond);
+
 void BM_CollisionMap(benchmark::State& state) {
   const auto& f = frame();
   for (auto _ : state) {

@@ -105,10 +105,22 @@ void label_convex_segments(SurfaceMaps& maps, double max_jump, double concavity_
     if (std::abs(d.z()) > jump) return false;
     return (vec(n1) - vec(n0)).dot(d) >= -tol * d.norm();
   };
+  // The geometric tests run in parallel; the unions, cheap, run in order.
+  std::vector<uint8_t> joins(static_cast<size_t>(rows * cols), 0);  // bit 0: right, bit 1: down
+#pragma omp parallel for schedule(static)
   for (int v = 0; v < rows; ++v) {
     for (int u = 0; u < cols; ++u) {
-      if (u + 1 < cols && joinable(v, u, v, u + 1)) sets.join(v * cols + u, v * cols + u + 1);
-      if (v + 1 < rows && joinable(v, u, v + 1, u)) sets.join(v * cols + u, (v + 1) * cols + u);
+      uint8_t j = 0;
+      if (u + 1 < cols && joinable(v, u, v, u + 1)) j |= 1;
+      if (v + 1 < rows && joinable(v, u, v + 1, u)) j |= 2;
+      joins[static_cast<size_t>(v * cols + u)] = j;
+    }
+  }
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      const uint8_t j = joins[static_cast<size_t>(v * cols + u)];
+      if (j & 1) sets.join(v * cols + u, v * cols + u + 1);
+      if (j & 2) sets.join(v * cols + u, (v + 1) * cols + u);
     }
   }
   maps.segments.create(rows, cols);

@@ -70,6 +70,7 @@ struct Daemon::Impl {
   LatencyWindow latency;
   uint64_t received = 0, answered_ok = 0, answered_error = 0;
   Clock::time_point last_status{};
+  uint64_t status_counted = 0;  // received + answered at the last status
   std::string proposer;
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
@@ -310,7 +311,11 @@ struct Daemon::Impl {
         was_ready = ready;
         last_status = {};
       }
-      if (Clock::now() - last_status > Seconds(config.service.status_period_s)) {
+      // Periodically, and soon after the counters change (at most every 100 ms).
+      const auto since = Clock::now() - last_status;
+      const bool changed = received + answered_ok + answered_error != status_counted;
+      if (since > Seconds(config.service.status_period_s) || (changed && since > std::chrono::milliseconds(100))) {
+        status_counted = received + answered_ok + answered_error;
         publish_status();
         last_status = Clock::now();
       }
