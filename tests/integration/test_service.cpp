@@ -11,6 +11,8 @@
 #include "graspd/common/worker.hpp"
 #include "graspd/testing/scenes.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace graspd::integration {
 namespace {
 
@@ -65,6 +67,24 @@ TEST_F(Service, BoxWiderThanTheGripperGetsNoGraspAndNorDoesTheTable) {
   ASSERT_TRUE(result) << result.error();
   ASSERT_TRUE(result->ok) << result->message;
   EXPECT_TRUE(result->grasps.empty());
+}
+
+TEST_F(Service, TargetBoxKeepsOnlyGraspsWhoseContactIsInside) {
+  start(111);
+  testing::Rendering r;
+  client::DepthRequest req = make_request(named_scene("box"), {}, &r);
+  const cv::Rect box = cv::boundingRect(r.mask == 2);
+  req.target_box = box;
+  auto on_target = client().request(req, 20s);
+  ASSERT_TRUE(on_target) << on_target.error();
+  ASSERT_TRUE(on_target->ok) << on_target->message;
+  ASSERT_FALSE(on_target->grasps.empty());
+  for (const auto& g : on_target->grasps) EXPECT_TRUE(box.contains(cv::Point(g.u, g.v)));
+  req.target_box = cv::Rect(0, 400, 100, 80);  // table only
+  auto off_target = client().request(req, 20s);
+  ASSERT_TRUE(off_target) << off_target.error();
+  ASSERT_TRUE(off_target->ok) << off_target->message;
+  EXPECT_TRUE(off_target->grasps.empty());
 }
 
 /// Publishes a hand-made wire frame, to send what the client library would never build.
