@@ -53,6 +53,7 @@ add_subdirectory(inference)
 add_subdirectory(planner)
 add_subdirectory(service)
 add_subdirectory(client)
+add_subdirectory(sim)
 add_subdirectory(bench)
 
 if(GRASPD_BUILD_TESTS)

@@ -5,7 +5,7 @@ add_library(graspd_inference STATIC
 target_include_directories(graspd_inference PUBLIC include)
 target_link_libraries(graspd_inference
   PUBLIC graspd_common opencv_core
-  PRIVATE OpenMP::OpenMP_CXX graspd_warnings)
+  PRIVATE opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings)
 
 add_executable(graspd-inference main.cpp)
 target_link_libraries(graspd-inference PRIVATE graspd_inference graspd_warnings)

@@ -23,4 +23,7 @@ graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service
 set(GRASPD_TEST_LIBS graspd_client)
 graspd_unit_test(test_client unit/client/test_files.cpp)
 
+set(GRASPD_TEST_LIBS graspd_sim)
+graspd_unit_test(test_sim unit/sim/test_sim.cpp)
+
 add_subdirectory(integration)

@@ -107,6 +107,8 @@ std::vector<std::string> InferenceConfig::validate() const {
   const auto& a = analytic;
   require(e, a.sample_stride_px >= 1, "inference.analytic.sample_stride_px must be >= 1");
   require(e, a.normal_radius_px >= 1, "inference.analytic.normal_radius_px must be >= 1");
+  require(e, a.smoothing_px >= 0 && a.smoothing_px <= 31, "inference.analytic.smoothing_px must be in [0, 31]");
+  require(e, a.smoothing_depth_sigma > 0, "inference.analytic.smoothing_depth_sigma must be > 0");
   require(e, a.max_depth_jump > 0, "inference.analytic.max_depth_jump must be > 0");
   require(e, a.concavity_tolerance >= 0, "inference.analytic.concavity_tolerance must be >= 0");
   require(e, a.friction_coefficient > 0, "inference.analytic.friction_coefficient must be > 0");
@@ -239,6 +241,7 @@ Config load_config(const std::string& path) {
           .sub("analytic", [&](SectionReader& r) {
             auto& a = i.analytic;
             r.get("sample_stride_px", a.sample_stride_px).get("normal_radius_px", a.normal_radius_px)
+                .get("smoothing_px", a.smoothing_px).get("smoothing_depth_sigma", a.smoothing_depth_sigma)
                 .get("max_depth_jump", a.max_depth_jump)
                 .get("concavity_tolerance", a.concavity_tolerance)
                 .get("friction_coefficient", a.friction_coefficient)

@@ -8,6 +8,8 @@
 
 #include "graspd/inference/nms.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace graspd::inference {
 namespace {
 
@@ -191,6 +193,18 @@ void label_convex_segments(SurfaceMaps& maps, double max_jump, double concavity_
   }
 }
 
+cv::Mat1f smooth_depth(const cv::Mat1f& depth, int diameter_px, double depth_sigma) {
+  if (diameter_px <= 0) return depth;
+  // Missing readings become 0, which the range kernel keeps apart from any real surface.
+  cv::Mat1f filled = depth.clone();
+  cv::Mat1b missing = depth != depth;
+  filled.setTo(0, missing);
+  cv::Mat1f smoothed;
+  cv::bilateralFilter(filled, smoothed, diameter_px, depth_sigma, 0.5 * diameter_px);
+  smoothed.setTo(kNaN, missing);
+  return smoothed;
+}
+
 AnalyticProposer::AnalyticProposer(const InferenceConfig& inference, const GripperConfig& gripper)
     : config_(inference), gripper_(gripper) {}
 
@@ -367,7 +381,8 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
 
 std::vector<GraspProposal> AnalyticProposer::propose(const DepthInput& input) {
   const AnalyticConfig& cfg = config_.analytic;
-  SurfaceMaps maps = compute_surface_maps(input.depth, input.camera, cfg.normal_radius_px, cfg.max_depth_jump);
+  SurfaceMaps maps = compute_surface_maps(smooth_depth(input.depth, cfg.smoothing_px, cfg.smoothing_depth_sigma),
+                                          input.camera, cfg.normal_radius_px, cfg.max_depth_jump);
   label_convex_segments(maps, cfg.max_depth_jump, cfg.concavity_tolerance, cfg.min_width);
 
   std::vector<cv::Point> candidates;

@@ -1,5 +1,7 @@
 #include "graspd/testing/raycast.hpp"
 
+#include "graspd/sim/tabletop.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -80,31 +82,10 @@ Scene Scene::table_with(const std::vector<Shape>& objects) {
   return s;
 }
 
-PinholeCamera thesis_camera() {
-  PinholeCamera c;
-  c.width = 640;
-  c.height = 480;
-  c.fx = 620.3;
-  c.fy = 620.7;
-  c.cx = 331.3;
-  c.cy = 235.2;
-  return c;
-}
+PinholeCamera thesis_camera() { return sim::thesis_camera(); }
 
 Eigen::Isometry3d look_at_sphere(const Eigen::Vector3d& target, double d, double phi, double theta) {
-  const Eigen::Vector3d position =
-      target + d * Eigen::Vector3d(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta), std::cos(phi));
-  const Eigen::Vector3d z = (target - position).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();  // looking straight down
-  x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = position;
-  return T;
+  return sim::camera_on_sphere(target, d, phi, theta);
 }
 
 Rendering render(const Scene& scene, const PinholeCamera& camera, const Eigen::Isometry3d& T_world_camera,

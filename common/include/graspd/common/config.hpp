@@ -59,6 +59,8 @@ struct NmsConfig {
 /// The analytic antipodal proposer (inference/analytic_proposer.hpp).
 struct AnalyticConfig {
   int sample_stride_px = 6;            ///< contact candidates on this pixel grid
+  int smoothing_px = 0;                ///< bilateral filter diameter before normals (0 = off)
+  double smoothing_depth_sigma = 0.01; ///< m, the filter's range sigma
   int normal_radius_px = 3;            ///< central differences over +-r px
   double max_depth_jump = 0.01;        ///< m, a larger jump inside the normal stencil = an edge
   double concavity_tolerance = 0.1;    ///< convex segments split where (n_q - n_p).(q - p) < -tol |q - p|

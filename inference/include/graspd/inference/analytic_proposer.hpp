@@ -37,6 +37,9 @@ SurfaceMaps compute_surface_maps(const cv::Mat1f& depth, const PinholeCamera& ca
 /// points' smallest principal deviation is below min_thickness).
 void label_convex_segments(SurfaceMaps& maps, double max_jump, double concavity_tolerance, double min_thickness);
 
+/// Edge-preserving smoothing of depth (bilateral; diameter 0 = none), missing readings kept missing.
+cv::Mat1f smooth_depth(const cv::Mat1f& depth, int diameter_px, double depth_sigma);
+
 class AnalyticProposer final : public Proposer {
  public:
   AnalyticProposer(const InferenceConfig& inference, const GripperConfig& gripper);

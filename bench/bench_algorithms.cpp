@@ -7,6 +7,8 @@
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/planner/grasp_checker.hpp"
+#include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/tabletop.hpp"
 #include "graspd/testing/scenes.hpp"
 
 namespace {
@@ -72,6 +74,24 @@ void BM_CollisionMap(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
+
+// The simulated depth camera (issue target: <= 20 ms per 640x480 frame without noise).
+void BM_RenderTabletop(benchmark::State& state) {
+  const auto scene = graspd::sim::make_tabletop_scene(static_cast<int>(state.range(0)), 1);
+  const auto rc = scene.ray_cast_scene();
+  const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
+  for (auto _ : state) benchmark::DoNotOptimize(rc.render(graspd::sim::thesis_camera(), T).depth.data);
+}
+BENCHMARK(BM_RenderTabletop)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
+
+void BM_DepthNoise(benchmark::State& state) {
+  const auto scene = graspd::sim::make_tabletop_scene(5, 1);
+  const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
+  const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
+  uint64_t seed = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(graspd::sim::add_depth_noise(image.depth, 620.3, {}, ++seed).data);
+}
+BENCHMARK(BM_DepthNoise)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

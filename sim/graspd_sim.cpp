@@ -1,0 +1,64 @@
+// graspd-sim: simulation tools. `render` writes a generated frame any client can send to graspd.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graspd/client/files.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/tabletop.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspd-sim: graspd's simulation tools."};
+  app.set_version_flag("--version", std::string("graspd ") + graspd::version());
+  app.require_subcommand(1);
+  auto* render = app.add_subcommand(
+      "render", "render a generated scene: depth.png (16-bit mm), camera.json, mask.png (instance ids)");
+  std::string scene = "tabletop", out_dir;
+  int objects = 5;
+  uint64_t seed = 1;
+  bool no_noise = false;
+  double distance = 0.6, phi_deg = 60;
+  render->add_option("--scene", scene, "tabletop (domestic arrives with the furniture generator)")
+      ->check(CLI::IsMember({"tabletop"}));
+  render->add_option("--objects", objects, "objects in the 30 x 30 cm workspace")->check(CLI::Range(1, 20));
+  render->add_option("--seed", seed, "scene, camera and noise are deterministic per seed");
+  render->add_option("--out", out_dir, "output folder (created)")->required();
+  render->add_option("--distance", distance, "camera distance to the workspace centre [m] (thesis: 0.6)");
+  render->add_option("--phi", phi_deg, "camera polar angle from the vertical [deg] (thesis: 60)");
+  render->add_flag("--no-noise", no_noise, "exact depth, without the structured-light noise model");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const auto s = graspd::sim::make_tabletop_scene(objects, seed);
+    const auto rc = s.ray_cast_scene();
+    std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
+    const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);  // thesis: uniform
+    const auto camera = graspd::sim::thesis_camera();
+    const Eigen::Isometry3d T = graspd::sim::camera_on_sphere(s.workspace_centre, distance, phi_deg * M_PI / 180, theta);
+    auto image = rc.render(camera, T);
+    if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, seed);
+    std::filesystem::create_directories(out_dir);
+    graspd::client::CameraInfo info;
+    info.width = camera.width;
+    info.height = camera.height;
+    info.k = camera.k();
+    info.T_base_camera = T;
+    if (!graspd::client::write_depth_png(out_dir + "/depth.png", image.depth) ||
+        !cv::imwrite(out_dir + "/mask.png", image.mask)) {
+      throw std::runtime_error("cannot write into " + out_dir);
+    }
+    std::ofstream(out_dir + "/camera.json") << graspd::client::camera_to_json(info).dump(2) << "\n";
+    std::cout << "scene tabletop, " << s.objects.size() << " objects, seed " << seed << ":";
+    for (const auto& o : s.objects) std::cout << " " << o.id << "=" << o.shape;
+    std::cout << "\nwrote " << out_dir << "/depth.png, camera.json, mask.png\n";
+  } catch (const std::exception& e) {
+    std::cerr << "graspd-sim: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

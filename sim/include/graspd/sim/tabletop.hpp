@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// Tabletop scenes (thesis §4.4.1): a table, n procedural objects standing in a 30 x 30 cm
+/// workspace, and cameras on a sphere around the workspace centre. Deterministic per seed.
+/// Objects are placed upright on the table without overlap (settling in physics arrives with the
+/// Simbody mock robot).
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "graspd/common/geometry.hpp"
+#include "graspd/sim/depth_camera.hpp"
+#include "graspd/sim/mesh.hpp"
+
+namespace graspd::sim {
+
+struct SceneObject {
+  std::string shape;  ///< "box", "cylinder", "ellipsoid", "capsule", "superquadric"
+  TriangleMesh mesh;  ///< in the object frame (bounding-box centre)
+  Eigen::Isometry3f T_world_object = Eigen::Isometry3f::Identity();
+  uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table)
+};
+
+struct TabletopScene {
+  TriangleMesh table;
+  Eigen::Isometry3f T_world_table = Eigen::Isometry3f::Identity();
+  double table_height = 0.72;                  ///< m, top surface
+  Eigen::Vector3d workspace_centre{0.6, 0, 0.72};
+  double workspace_size = 0.30;                ///< m, square
+  std::vector<SceneObject> objects;
+
+  /// A ray-cast scene of the table and every object.
+  RayCastScene ray_cast_scene() const;
+};
+
+/// A random procedural object that fits the 8 cm gripper in at least one direction.
+SceneObject random_object(std::mt19937_64& rng);
+
+/// A table with n objects standing in the workspace without overlap.
+TabletopScene make_tabletop_scene(int objects, uint64_t seed);
+
+/// A camera pose on a sphere around `target`: distance d, polar angle phi from the vertical,
+/// azimuth theta; optical frame (x right, y down, z towards the target).
+Eigen::Isometry3d camera_on_sphere(const Eigen::Vector3d& target, double d, double phi, double theta);
+
+/// The thesis's simulated camera (640x480, fx 620.3, fy 620.7, cx 331.3, cy 235.2).
+PinholeCamera thesis_camera();
+
+}  // namespace graspd::sim
