@@ -24,7 +24,8 @@ perception:
   max_image_dimension: 8192
   min_image_dimension: 8
 inference:
-  proposer: analytic
+  proposer: analytic           # analytic | random (the benchmark floor)
+  random_seed: 1
   threads: 2
   nms:                         # thesis §5.3
     min_distance_px: 4

@@ -100,7 +100,8 @@ std::vector<std::string> PerceptionConfig::validate() const {
 
 std::vector<std::string> InferenceConfig::validate() const {
   std::vector<std::string> e;
-  require(e, proposer == "analytic", "inference.proposer must be 'analytic' (got '" + proposer + "')");
+  require(e, proposer == "analytic" || proposer == "random",
+          "inference.proposer must be 'analytic' or 'random' (got '" + proposer + "')");
   require(e, nms.min_distance_px >= 0, "inference.nms.min_distance_px must be >= 0");
   require(e, nms.threshold >= 0 && nms.threshold <= 1, "inference.nms.threshold must be in [0, 1]");
   require(e, nms.max_proposals >= 1, "inference.nms.max_proposals must be >= 1");
@@ -233,7 +234,7 @@ Config load_config(const std::string& path) {
           .get("min_image_dimension", p.min_image_dimension).finish();
       auto& i = c.inference;
       SectionReader(root, "inference")
-          .get("proposer", i.proposer).get("threads", i.threads)
+          .get("proposer", i.proposer).get("threads", i.threads).get("random_seed", i.random_seed)
           .sub("nms", [&](SectionReader& r) {
             r.get("min_distance_px", i.nms.min_distance_px).get("threshold", i.nms.threshold)
                 .get("max_proposals", i.nms.max_proposals);

@@ -423,9 +423,4 @@ std::vector<GraspProposal> AnalyticProposer::propose(const DepthInput& input) {
   return suppress_non_maxima(std::move(final_set), config_.nms);
 }
 
-std::unique_ptr<Proposer> make_proposer(const InferenceConfig& inference, const GripperConfig& gripper) {
-  if (inference.proposer == "analytic") return std::make_unique<AnalyticProposer>(inference, gripper);
-  throw ConfigError("unknown proposer '" + inference.proposer + "'");
-}
-
 }  // namespace graspd::inference

@@ -3,6 +3,7 @@
 /// graspd's configuration: one YAML file, one section per component, every value defaulted to
 /// the thesis value (Konrad 2023) or a measured one, and validated before anything starts.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,7 +77,8 @@ struct AnalyticConfig {
 };
 
 struct InferenceConfig {
-  std::string proposer = "analytic";  ///< "analytic" (GP-net+ arrives with a later issue)
+  std::string proposer = "analytic";  ///< "analytic" or "random" (GP-net+ arrives with a later issue)
+  uint64_t random_seed = 1;           ///< seed of the "random" proposer
   NmsConfig nms;
   AnalyticConfig analytic;
   int threads = 2;
