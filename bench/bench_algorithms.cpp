@@ -8,6 +8,7 @@
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
 #include "graspd/testing/scenes.hpp"
 
@@ -92,6 +93,34 @@ void BM_DepthNoise(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(graspd::sim::add_depth_noise(image.depth, 620.3, {}, ++seed).data);
 }
 BENCHMARK(BM_DepthNoise)->Unit(benchmark::kMillisecond);
+
+// One physics grasp trial (issue target: <= 0.5 s per trial): the centred top-down grasp across
+// a 5 x 5 x 10 cm box standing on the table, pre-checks and Simbody simulation included.
+void BM_GraspTrial(benchmark::State& state) {
+  auto scene = graspd::sim::make_tabletop_scene(0, 1);
+  graspd::sim::SceneObject box;
+  box.shape = "box";
+  box.mesh = graspd::sim::make_box({0.05f, 0.05f, 0.10f});
+  box.T_world_object.translation() = Eigen::Vector3f(static_cast<float>(scene.workspace_centre.x()),
+                                                     static_cast<float>(scene.workspace_centre.y()),
+                                                     static_cast<float>(scene.table_height) + 0.05f);
+  box.id = 2;
+  scene.objects.push_back(box);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d::UnitX();   // closing across the 5 cm faces
+  T.linear().col(1) = -Eigen::Vector3d::UnitY();  // y = z x x
+  T.linear().col(2) = -Eigen::Vector3d::UnitZ();  // top-down approach
+  T.translation() = box.T_world_object.translation().cast<double>() + Eigen::Vector3d(0, 0, 0.025);
+  const graspd::GripperConfig gripper;
+  const graspd::sim::TrialConfig config;
+  int successes = 0;
+  for (auto _ : state) {
+    const auto r = graspd::sim::run_grasp_trial(scene, T, 0.05, gripper, config);
+    successes += r.outcome == graspd::sim::TrialOutcome::Success;
+  }
+  state.counters["success_rate"] = benchmark::Counter(successes, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_GraspTrial)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
 #include "graspd/common/latency.hpp"
@@ -88,6 +89,31 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
   return errors == 0 ? 0 : 1;
 }
 
+int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const std::string& config_file,
+                 const std::string& json_out) {
+  if (!in_process) {
+    throw std::runtime_error(
+        "the run through the live service needs graspd-mockrobot, which is not built yet: use --in-process");
+  }
+  const graspd::Config config = graspd::load_config(config_file);
+  const auto start = std::chrono::steady_clock::now();
+  const auto report = graspd::bench::run_in_process(
+      p, config, [&](int done, int total, const graspd::bench::ProtocolReport& r) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << fmt::format("\rscene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", done, total,
+                                 r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
+                  << std::flush;
+      });
+  std::cerr << "\n";
+  const auto j = report.to_json();
+  if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+  std::cout << fmt::format("{} n={} {} scenes, proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
+                           p.protocol, p.objects, p.scenes, p.proposer, 100 * report.gsr(), report.successes,
+                           report.attempts, 100 * report.cr(), 100 * report.vcr(), report.fitness());
+  for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,10 +131,27 @@ int main(int argc, char** argv) {
   lat->add_option("--frames", frames, "frames to time")->check(CLI::PositiveNumber);
   lat->add_option("--warmup", warmup, "frames sent first and not timed")->check(CLI::NonNegativeNumber);
   lat->add_flag("--json", as_json, "print the report as JSON (keys p50_ms, p99_ms)");
+  auto* run = app.add_subcommand("run", "run a benchmark protocol (thesis §4.4.1) and report GSR, CR, VCR, fitness");
+  graspd::bench::ProtocolConfig protocol;
+  bool in_process = false, no_noise = false;
+  std::string json_out, config_file;
+  run->add_option("--protocol", protocol.protocol, "tabletop (domestic needs furniture physics: not yet)")
+      ->check(CLI::IsMember({"tabletop", "domestic"}));
+  run->add_option("--objects", protocol.objects, "objects per scene (thesis: 1 and 5)")->check(CLI::Range(1, 20));
+  run->add_option("--scenes", protocol.scenes, "scenes")->check(CLI::PositiveNumber);
+  run->add_option("--seed", protocol.seed, "scenes, cameras and noise are deterministic per seed");
+  run->add_option("--proposer", protocol.proposer, "analytic or random")->check(CLI::IsMember({"analytic", "random"}));
+  run->add_option("--config", config_file, "graspd YAML configuration for perception, inference, planner")
+      ->check(CLI::ExistingFile);
+  run->add_flag("--in-process", in_process, "call the libraries directly instead of the live service");
+  run->add_flag("--no-noise", no_noise, "exact depth images");
+  run->add_option("--json", json_out, "write the report as JSON (keys gsr, cr, vcr, fitness, attempts)");
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
+  protocol.noise = !no_noise;
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json);
+    if (*run) return run_protocol(protocol, in_process, config_file, json_out);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

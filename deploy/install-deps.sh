@@ -15,8 +15,8 @@ packages=(
   libspdlog-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libexpected-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # simulation: ray casting for the depth camera
-  libembree-dev
+  # simulation: ray casting for the depth camera, physics grasp trials (FCL is listed above)
+  libembree-dev libsimbody-dev
 )
 
 missing=()

@@ -1,15 +1,22 @@
-# sim: procedural objects and scenes, the Embree depth camera and its noise model.
+# sim: procedural objects and scenes, the Embree depth camera and its noise model, physics grasp
+# trials (Simbody, FCL pre-checks; both private to graspd_sim).
 find_package(embree 3 REQUIRED)
+find_package(Simbody REQUIRED)
+find_package(fcl REQUIRED)
 
 add_library(graspd_sim STATIC
   src/depth_camera.cpp
   src/depth_noise.cpp
+  src/furniture.cpp
+  src/grasp_trial.cpp
   src/mesh.cpp
   src/tabletop.cpp)
 target_include_directories(graspd_sim PUBLIC include)
 target_link_libraries(graspd_sim
   PUBLIC graspd_common opencv_core
-  PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings)
+  PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings ${Simbody_LIBRARIES} fcl)
+# Simbody's headers warn under -Wall -Wextra -Wpedantic -Wshadow: include them as system headers.
+target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 
 add_executable(graspd-sim graspd_sim.cpp)
 target_link_libraries(graspd-sim PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)

@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   bool no_noise = false;
   double distance = 0.6, phi_deg = 60;
-  render->add_option("--scene", scene, "tabletop (domestic arrives with the furniture generator)")
-      ->check(CLI::IsMember({"tabletop"}));
-  render->add_option("--objects", objects, "objects in the 30 x 30 cm workspace")->check(CLI::Range(1, 20));
+  render->add_option("--scene", scene, "tabletop (thesis §4.4.1) or domestic (furniture, robot-held camera, §5.2)")
+      ->check(CLI::IsMember({"tabletop", "domestic"}));
+  render->add_option("--objects", objects, "tabletop: objects in the 30 x 30 cm workspace")->check(CLI::Range(1, 20));
   render->add_option("--seed", seed, "scene, camera and noise are deterministic per seed");
   render->add_option("--out", out_dir, "output folder (created)")->required();
   render->add_option("--distance", distance, "camera distance to the workspace centre [m] (thesis: 0.6)");
@@ -34,12 +34,26 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const auto s = graspd::sim::make_tabletop_scene(objects, seed);
-    const auto rc = s.ray_cast_scene();
     std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
-    const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);  // thesis: uniform
     const auto camera = graspd::sim::thesis_camera();
-    const Eigen::Isometry3d T = graspd::sim::camera_on_sphere(s.workspace_centre, distance, phi_deg * M_PI / 180, theta);
+    Eigen::Isometry3d T;
+    graspd::sim::RayCastScene rc;
+    std::string summary;
+    if (scene == "tabletop") {
+      const auto s = graspd::sim::make_tabletop_scene(objects, seed);
+      rc = s.ray_cast_scene();
+      const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);  // thesis: uniform
+      T = graspd::sim::camera_on_sphere(s.workspace_centre, distance, phi_deg * M_PI / 180, theta);
+      summary = "tabletop, " + std::to_string(s.objects.size()) + " objects:";
+      for (const auto& o : s.objects) summary += " " + std::to_string(o.id) + "=" + o.shape;
+    } else {
+      const auto s = graspd::sim::make_domestic_scene(seed);
+      rc = s.ray_cast_scene();
+      const size_t k = std::uniform_int_distribution<size_t>(0, s.furniture.supports.size() - 1)(rng);
+      T = graspd::sim::robot_camera_pose(s.furniture, s.furniture.supports[k], rng);
+      summary = "domestic " + s.furniture.kind + " with " + std::to_string(s.furniture.supports.size()) +
+                " support surfaces, " + std::to_string(s.objects.size()) + " objects, camera on support " + std::to_string(k);
+    }
     auto image = rc.render(camera, T);
     if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, seed);
     std::filesystem::create_directories(out_dir);
@@ -53,9 +67,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot write into " + out_dir);
     }
     std::ofstream(out_dir + "/camera.json") << graspd::client::camera_to_json(info).dump(2) << "\n";
-    std::cout << "scene tabletop, " << s.objects.size() << " objects, seed " << seed << ":";
-    for (const auto& o : s.objects) std::cout << " " << o.id << "=" << o.shape;
-    std::cout << "\nwrote " << out_dir << "/depth.png, camera.json, mask.png\n";
+    std::cout << "seed " << seed << ": " << summary << "\nwrote " << out_dir << "/depth.png, camera.json, mask.png\n";
   } catch (const std::exception& e) {
     std::cerr << "graspd-sim: " << e.what() << "\n";
     return 1;

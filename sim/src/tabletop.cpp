@@ -1,5 +1,6 @@
 #include "graspd/sim/tabletop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace graspd::sim {
@@ -13,6 +14,9 @@ RayCastScene TabletopScene::ray_cast_scene() const {
 }
 
 SceneObject random_object(std::mt19937_64& rng) {
+  // Coarse tessellation: the elastic-foundation contact of the grasp trials costs per triangle
+  // (a 1,472-triangle ellipsoid took up to 65 s per trial, 288 triangles stay well under 1 s).
+  constexpr int kRings = 10, kSegments = 16;
   std::uniform_real_distribution<float> u01(0.0f, 1.0f);
   const auto range = [&](float lo, float hi) { return lo + (hi - lo) * u01(rng); };
   SceneObject o;
@@ -23,23 +27,54 @@ SceneObject random_object(std::mt19937_64& rng) {
       break;
     case 1:
       o.shape = "cylinder";
-      o.mesh = make_cylinder(range(0.02f, 0.035f), range(0.05f, 0.14f));
+      o.mesh = make_cylinder(range(0.02f, 0.035f), range(0.05f, 0.14f), kSegments);
       break;
     case 2:
       o.shape = "ellipsoid";
-      o.mesh = make_ellipsoid({range(0.02f, 0.035f), range(0.02f, 0.035f), range(0.02f, 0.05f)});
+      o.mesh = make_ellipsoid({range(0.02f, 0.035f), range(0.02f, 0.035f), range(0.02f, 0.05f)}, kRings, kSegments);
       break;
     case 3:
       o.shape = "capsule";
-      o.mesh = make_capsule(range(0.015f, 0.03f), range(0.02f, 0.08f));
+      o.mesh = make_capsule(range(0.015f, 0.03f), range(0.02f, 0.08f), kRings / 2, kSegments);
       break;
     default:
       o.shape = "superquadric";
       o.mesh = make_superquadric({range(0.02f, 0.035f), range(0.02f, 0.035f), range(0.025f, 0.06f)}, range(0.3f, 1.2f),
-                                 range(0.3f, 1.2f));
+                                 range(0.3f, 1.2f), kRings, kSegments);
       break;
   }
   return o;
+}
+
+std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
+                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied) {
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const Eigen::Rotation2Df yaw_surface(static_cast<float>(surface.yaw));
+  std::vector<SceneObject> placed;
+  for (int i = 0; i < n; ++i) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      SceneObject o = random_object(rng);
+      const Eigen::AlignedBox3f b = o.mesh.bounds();
+      if (b.sizes().z() > surface.clearance - 0.02) continue;
+      const float radius = 0.5f * b.sizes().head<2>().norm();
+      const Eigen::Vector2f local((u01(rng) - 0.5f) * static_cast<float>(surface.size.x()),
+                                  (u01(rng) - 0.5f) * static_cast<float>(surface.size.y()));
+      const Eigen::Vector2f centre = surface.centre.head<2>().cast<float>() + yaw_surface * local;
+      bool overlaps = false;
+      for (const auto& [c, r] : occupied) overlaps |= (c - centre).norm() < r + radius + 0.01f;
+      if (overlaps) continue;
+      o.T_world_object = Eigen::Isometry3f::Identity();
+      o.T_world_object.linear() =
+          Eigen::AngleAxisf(2 * static_cast<float>(M_PI) * u01(rng), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+      o.T_world_object.translation() =
+          Eigen::Vector3f(centre.x(), centre.y(), static_cast<float>(surface.centre.z()) - b.min().z());
+      o.id = static_cast<uint16_t>(first_id + placed.size());
+      occupied.emplace_back(centre, radius);
+      placed.push_back(std::move(o));
+      break;
+    }
+  }
+  return placed;
 }
 
 TabletopScene make_tabletop_scene(int n, uint64_t seed) {
@@ -49,28 +84,41 @@ TabletopScene make_tabletop_scene(int n, uint64_t seed) {
   scene.table = make_box(table_size);
   scene.T_world_table.translation() = Eigen::Vector3f(static_cast<float>(scene.workspace_centre.x()), 0.0f,
                                                       static_cast<float>(scene.table_height) - 0.5f * table_size.z());
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  const float half_ws = static_cast<float>(scene.workspace_size / 2);
-  std::vector<std::pair<Eigen::Vector2f, float>> footprints;  // centre, radius
-  for (int i = 0; i < n; ++i) {
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      SceneObject o = random_object(rng);
-      const Eigen::AlignedBox3f b = o.mesh.bounds();
-      const float radius = 0.5f * b.sizes().head<2>().norm();
-      const Eigen::Vector2f centre(static_cast<float>(scene.workspace_centre.x()) + (2 * u01(rng) - 1) * half_ws,
-                                   static_cast<float>(scene.workspace_centre.y()) + (2 * u01(rng) - 1) * half_ws);
-      bool overlaps = false;
-      for (const auto& [c, r] : footprints) overlaps |= (c - centre).norm() < r + radius + 0.01f;
-      if (overlaps) continue;
-      const float yaw = 2 * static_cast<float>(M_PI) * u01(rng);
-      o.T_world_object = Eigen::Isometry3f::Identity();
-      o.T_world_object.linear() = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()).toRotationMatrix();
-      o.T_world_object.translation() =
-          Eigen::Vector3f(centre.x(), centre.y(), static_cast<float>(scene.table_height) - b.min().z());
-      o.id = static_cast<uint16_t>(2 + scene.objects.size());
-      footprints.emplace_back(centre, radius);
+  const SupportSurface workspace{scene.workspace_centre, {scene.workspace_size, scene.workspace_size}, 0.0};
+  std::vector<std::pair<Eigen::Vector2f, float>> occupied;
+  scene.objects = place_objects(workspace, n, 2, rng, occupied);
+  return scene;
+}
+
+RayCastScene DomesticScene::ray_cast_scene() const {
+  RayCastScene scene;
+  for (const auto& part : furniture.parts) scene.add(part, Eigen::Isometry3f::Identity(), 1);
+  for (const auto& o : objects) scene.add(o.mesh, o.T_world_object, o.id);
+  scene.commit();
+  return scene;
+}
+
+DomesticScene make_domestic_scene(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  DomesticScene scene;
+  scene.furniture = make_random_furniture(rng);
+  double area = 0;
+  for (const auto& s : scene.furniture.supports) area += s.area();
+  const int n = std::clamp(std::poisson_distribution<int>(area / 0.16)(rng), 1, 100);
+  // Objects go to support surfaces in proportion to their area.
+  std::vector<double> weights;
+  for (const auto& s : scene.furniture.supports) weights.push_back(s.area());
+  std::discrete_distribution<size_t> which(weights.begin(), weights.end());
+  std::vector<int> per_surface(scene.furniture.supports.size(), 0);
+  for (int i = 0; i < n; ++i) ++per_surface[which(rng)];
+  std::vector<std::pair<Eigen::Vector2f, float>> occupied_on_surface;
+  for (size_t k = 0; k < per_surface.size(); ++k) {
+    occupied_on_surface.clear();  // shelves' boards are apart in height: overlap only per surface
+    auto placed = place_objects(scene.furniture.supports[k], per_surface[k],
+                                static_cast<uint16_t>(2 + scene.objects.size()), rng, occupied_on_surface);
+    for (auto& o : placed) {
+      scene.support_of.push_back(k);
       scene.objects.push_back(std::move(o));
-      break;
     }
   }
   return scene;

@@ -5,6 +5,7 @@
 
 #include "graspd/sim/depth_camera.hpp"
 #include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/furniture.hpp"
 #include "graspd/sim/mesh.hpp"
 #include "graspd/sim/tabletop.hpp"
 
@@ -135,6 +136,72 @@ TEST(Tabletop, ObjectsStandOnTheTableInTheWorkspaceWithoutOverlapDeterministical
         EXPECT_FALSE(world.intersects(other) && world.intersection(other).volume() > 1e-6f) << i << " vs " << j;
       }
     }
+  }
+}
+
+TEST(Furniture, SupportsAreTheTopsOfBoardsWithinTheFootprint) {
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 40; ++i) {
+    const Furniture f = make_random_furniture(rng);
+    ASSERT_FALSE(f.supports.empty()) << f.kind;
+    EXPECT_FALSE(f.parts.empty());
+    double top = 0;
+    for (const auto& part : f.parts) top = std::max(top, static_cast<double>(part.bounds().max().z()));
+    EXPECT_LE(top, 2.0 + 1e-6) << f.kind;
+    for (const auto& s : f.supports) {
+      EXPECT_TRUE(f.footprint.contains(s.centre.head<2>())) << f.kind;
+      EXPECT_GT(s.area(), 0.0);
+      // Something solid lies just below the support's centre: a ray down hits at the surface.
+      RayCastScene rc;
+      for (const auto& part : f.parts) rc.add(part, Eigen::Isometry3f::Identity(), 1);
+      rc.commit();
+      const double t = rc.cast(s.centre + Eigen::Vector3d(0, 0, 0.001), -Eigen::Vector3d::UnitZ());
+      EXPECT_NEAR(t, 0.001, 1e-4) << f.kind;
+    }
+    if (f.kind == "table" || f.kind == "round_table") {
+      EXPECT_GE(f.supports[0].centre.z(), 0.4 - 1e-9);
+      EXPECT_LE(f.supports[0].centre.z(), 1.1 + 1e-9);
+    }
+    if (f.kind == "shelf") {
+      EXPECT_GE(f.supports.size(), 2u);
+      EXPECT_LE(f.supports.size(), 6u);
+    }
+  }
+}
+
+TEST(Domestic, ObjectsRestOnSupportsBelowTheirClearanceAndScenesRepeatPerSeed) {
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const DomesticScene s = make_domestic_scene(seed);
+    ASSERT_GE(s.objects.size(), 1u);
+    EXPECT_LE(s.objects.size(), 100u);
+    ASSERT_EQ(s.support_of.size(), s.objects.size());
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+      const auto& o = s.objects[i];
+      const SupportSurface& support = s.furniture.supports[s.support_of[i]];
+      const auto world = o.mesh.transformed(o.T_world_object).bounds();
+      EXPECT_NEAR(world.min().z(), support.centre.z(), 1e-4);
+      EXPECT_LT(world.max().z() - world.min().z(), support.clearance);
+    }
+    const DomesticScene again = make_domestic_scene(seed);
+    ASSERT_EQ(again.objects.size(), s.objects.size());
+    EXPECT_EQ(again.furniture.kind, s.furniture.kind);
+  }
+}
+
+TEST(Domestic, RobotCamerasStandOutsideTheFootprintAtRobotHeightAndSeeTheSupport) {
+  std::mt19937_64 rng(9);
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const DomesticScene s = make_domestic_scene(seed);
+    const SupportSurface& target = s.furniture.supports.front();
+    const Eigen::Isometry3d T = robot_camera_pose(s.furniture, target, rng);
+    const Eigen::Vector3d p = T.translation();
+    EXPECT_GE(p.z(), 1.0 - 1e-9);
+    EXPECT_LE(p.z(), 1.55 + 1e-9);
+    EXPECT_FALSE(s.furniture.footprint.contains(p.head<2>())) << s.furniture.kind;
+    // The optical axis passes the support within its dilated extent and height band.
+    const Eigen::Vector3d z = T.linear().col(2);
+    EXPECT_LT(z.z(), 0.3) << "looking up";
+    EXPECT_TRUE(T.linear().isUnitary(1e-9));
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "graspd/common/geometry.hpp"
 #include "graspd/sim/depth_camera.hpp"
+#include "graspd/sim/furniture.hpp"
 #include "graspd/sim/mesh.hpp"
 
 namespace graspd::sim {
@@ -38,8 +39,24 @@ struct TabletopScene {
 /// A random procedural object that fits the 8 cm gripper in at least one direction.
 SceneObject random_object(std::mt19937_64& rng);
 
+/// Up to n random objects standing upright on a support surface with random yaw, not
+/// overlapping each other or `occupied` footprints (centre, radius; extended with the new ones),
+/// lower than the surface's clearance; ids from first_id on.
+std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
+                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied);
+
 /// A table with n objects standing in the workspace without overlap.
 TabletopScene make_tabletop_scene(int objects, uint64_t seed);
+
+/// A domestic scene (thesis algorithm 5.1, objects upright): one random piece of furniture and
+/// Poisson(area / 0.16 m^2) objects (clipped to [1, 100]) over its support surfaces.
+struct DomesticScene {
+  Furniture furniture;
+  std::vector<SceneObject> objects;
+  std::vector<size_t> support_of;  ///< per object, the index of its support surface
+  RayCastScene ray_cast_scene() const;
+};
+DomesticScene make_domestic_scene(uint64_t seed);
 
 /// A camera pose on a sphere around `target`: distance d, polar angle phi from the vertical,
 /// azimuth theta; optical frame (x right, y down, z towards the target).

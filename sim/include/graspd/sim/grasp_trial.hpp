@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// One physics grasp trial (DESIGN.md "Execution", thesis §5.4): geometric pre-checks of the
+/// pre-grasp and retreat poses with FCL, then a Simbody simulation of the parallel-jaw gripper
+/// approaching, closing with a force limit and lifting. Simbody and FCL stay inside
+/// grasp_trial.cpp; this header only needs Eigen and the scene types.
+
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "graspd/common/config.hpp"
+#include "graspd/sim/tabletop.hpp"
+
+namespace graspd::sim {
+
+/// The outcome of one trial: the thesis's execution failure causes (fig. 5.15) that a simulated
+/// trial can produce ("no plan" and "no proposal" happen before a trial is run).
+enum class TrialOutcome {
+  Success,           ///< an object was lifted, touches only the gripper, fingers not fully closed
+  ApproachCollides,  ///< the pre-grasp pose hits something, the approach sweep hits the table, or
+                     ///< the simulated approach jams on an object (TrialConfig::approach_force_limit)
+  FailedToGrasp,     ///< nothing was lifted, or the fingers closed fully (width <= min_closed_width)
+  GraspedFurniture,  ///< the fingers closed on furniture (reserved for furniture scenes; unused
+                     ///< with tabletop scenes, whose table is a fixed half-space)
+  RetreatCollides,   ///< the lifted, open gripper hits the table or an object it did not grasp
+};
+
+/// "success", "approach collides", "failed to grasp", "grasped furniture", "retreat collides".
+const char* to_string(TrialOutcome outcome);
+
+/// Simulation parameters of a grasp trial. The gripper geometry and the execution distances
+/// (pre-grasp offset, lift height, close force) come from GripperConfig.
+struct TrialConfig {
+  double approach_speed = 0.2;   ///< m/s, mean speed of the linear approach pre-grasp -> grasp
+  double close_time = 0.5;       ///< s, the gripper stands still this long while it closes
+  double lift_speed = 0.14;      ///< m/s, mean speed of the vertical (world +z) lift
+  double hold_time = 0.3;        ///< s, held at the lift height before the outcome is judged
+  double object_mass = 0.2;      ///< kg, used for every object that has no mass of its own
+  double static_friction = 0.8;  ///< contact material, static friction coefficient
+  double dynamic_friction = 0.7; ///< contact material, dynamic friction coefficient (<= static)
+  double contact_stiffness = 1e6;     ///< Pa (force/area per unit strain), elastic foundation
+  double contact_dissipation = 0.9;   ///< s/m, Hunt-Crossley dissipation
+  double contact_thickness = 0.01;    ///< m, elastic layer thickness on every contact mesh (> 0)
+  double integrator_accuracy = 1e-2;  ///< CPodes (BDF, Newton) relative accuracy
+  double max_step = 0.005;            ///< s, largest integrator step
+  double transition_velocity = 3e-3;  ///< m/s, stick-slip transition velocity of the friction model
+  /// N, the arm gives up (approach collides) when the prescribed approach needs more force than
+  /// this: the gripper has jammed on an object (fingertips or palm landing on it) instead of
+  /// pushing it aside. The gripper's own weight and inertia take ~7 N; jams measure 200-900 N.
+  double approach_force_limit = 30;
+
+  /// True when every value is usable (positive, finite, dynamic <= static friction, ...).
+  bool validate() const;
+};
+
+struct TrialResult {
+  TrialOutcome outcome = TrialOutcome::FailedToGrasp;
+  int object_id = -1;        ///< the grasped object's id, -1 for none
+  double final_width = 0;    ///< m, finger opening at the end of the simulation (0 when not simulated)
+  double wall_time_s = 0;    ///< s, wall-clock time of the whole trial, pre-checks included
+  std::string detail;        ///< human-readable explanation of the outcome
+};
+
+/// Runs one grasp trial on `scene` with the grasp frame `T_world_grasp` (origin at the TCP,
+/// x = closing axis, z = approach direction). `width` is the proposed opening; as in the thesis
+/// the gripper approaches fully open (gripper.max_opening), so `width` is only reported.
+/// Sequence: pre-grasp gripper.pregrasp_offset back along -z, linear approach, close with
+/// gripper.close_force, lift gripper.lift_height along world +z, hold.
+/// Throws std::invalid_argument for an invalid TrialConfig or GripperConfig and
+/// std::runtime_error when the simulation itself fails (integrator error).
+TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                            const GripperConfig& gripper, const TrialConfig& config);
+
+}  // namespace graspd::sim

@@ -1,0 +1,545 @@
+#include "graspd/sim/grasp_trial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <Simbody.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+
+namespace graspd::sim {
+
+const char* to_string(TrialOutcome outcome) {
+  switch (outcome) {
+    case TrialOutcome::Success: return "success";
+    case TrialOutcome::ApproachCollides: return "approach collides";
+    case TrialOutcome::FailedToGrasp: return "failed to grasp";
+    case TrialOutcome::GraspedFurniture: return "grasped furniture";
+    case TrialOutcome::RetreatCollides: return "retreat collides";
+  }
+  return "unknown";
+}
+
+bool TrialConfig::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  return positive(approach_speed) && positive(close_time) && positive(lift_speed) && std::isfinite(hold_time) &&
+         hold_time >= 0 && positive(object_mass) && std::isfinite(static_friction) && std::isfinite(dynamic_friction) &&
+         dynamic_friction >= 0 && static_friction >= dynamic_friction && positive(contact_stiffness) &&
+         std::isfinite(contact_dissipation) && contact_dissipation >= 0 && positive(contact_thickness) &&
+         positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
+         positive(transition_velocity) && positive(approach_force_limit);
+}
+
+namespace {
+
+// Physical constants of the simulated gripper that are not geometry (GripperConfig holds that).
+constexpr double kFingerMass = 0.05;  // kg per finger
+constexpr double kPalmMass = 0.5;     // kg (its motion is prescribed; the mass only loads the fingers' sliders)
+// Finger controller. Before closing: PD on the open position. While closing: a speed controller
+// whose demand (gain x closing speed) is far above the force cap, so a blocked finger presses with
+// exactly the cap.
+constexpr double kOpenStiffness = 2000;  // N/m
+constexpr double kOpenDamping = 20;      // N s/m (about critical for kFingerMass)
+constexpr double kCloseFraction = 0.75;  // unobstructed fingers close fully after this share of close_time
+constexpr double kSpeedGainTimesCap = 4; // speed-controller gain = 4 x cap / closing speed
+// End stops of the finger sliders (fully open, fully closed).
+constexpr double kStopStiffness = 1e5;  // N/m
+constexpr double kStopDissipation = 1;  // s/m
+// Outcome thresholds.
+constexpr double kTableClearance = 1e-3;  // m, a lifted object's lowest vertex must be this far above the table
+constexpr double kSweepStep = 0.005;      // m, sampling of the approach sweep against the table
+constexpr double kApproachReport = 0.01;  // s, interval at which the approach force is sampled
+// Integrator steps allowed per stepTo() call; CPodes' default (500) prints "mxstep" errors on hard
+// contact transients and then continues anyway.
+constexpr int kInternalStepLimit = 100000;
+
+// ---------------------------------------------------------------------------------------------
+// Gripper geometry in the grasp frame (origin at the TCP, x closing, z approach).
+
+struct GripperBox {
+  Eigen::Vector3d size;
+  Eigen::Vector3d centre;  ///< in the grasp frame (boxes are axis-aligned with it)
+};
+
+struct GripperBoxes {
+  GripperBox palm, near_finger, far_finger;
+  GripperBox between;  ///< the space swept by the finger pads between the open fingers
+};
+
+GripperBoxes gripper_boxes(const GripperConfig& g, double opening) {
+  const double back = g.finger_length - g.fingertip_offset;  // finger roots at z = -back
+  const double finger_z = g.fingertip_offset - 0.5 * g.finger_length;
+  GripperBoxes b;
+  b.near_finger = {{g.finger_thickness, g.finger_width, g.finger_length},
+                   {-0.5 * opening - 0.5 * g.finger_thickness, 0, finger_z}};
+  b.far_finger = {{g.finger_thickness, g.finger_width, g.finger_length},
+                  {0.5 * opening + 0.5 * g.finger_thickness, 0, finger_z}};
+  b.palm = {{g.max_opening + 2 * g.finger_thickness, g.palm_width, g.palm_depth}, {0, 0, -back - 0.5 * g.palm_depth}};
+  b.between = {{opening, g.finger_width, g.finger_length}, {0, 0, finger_z}};
+  return b;
+}
+
+Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const GripperBox& b) {
+  Eigen::Isometry3d T = T_world_grasp;
+  T.translation() += T_world_grasp.linear() * b.centre;
+  return T;
+}
+
+// ---------------------------------------------------------------------------------------------
+// FCL pre-checks.
+
+struct CollisionScene {
+  std::shared_ptr<fcl::Boxd> table;
+  Eigen::Isometry3d T_world_table_box = Eigen::Isometry3d::Identity();
+  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> objects;
+  std::vector<Eigen::Isometry3d> T_world_objects;
+};
+
+CollisionScene make_collision_scene(const TabletopScene& scene) {
+  CollisionScene c;
+  const Eigen::AlignedBox3f tb = scene.table.bounds();
+  c.table = std::make_shared<fcl::Boxd>(tb.sizes().cast<double>());
+  c.T_world_table_box = scene.T_world_table.cast<double>();
+  c.T_world_table_box.translation() += c.T_world_table_box.linear() * tb.center().cast<double>();
+  for (const auto& o : scene.objects) {
+    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Vector3d> vertices;
+    vertices.reserve(o.mesh.vertices.size());
+    for (const auto& v : o.mesh.vertices) vertices.push_back(v.cast<double>());
+    std::vector<fcl::Triangle> triangles;
+    triangles.reserve(o.mesh.triangles.size());
+    for (const auto& t : o.mesh.triangles) {
+      triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
+                             static_cast<std::size_t>(t[2]));
+    }
+    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+    model->addSubModel(vertices, triangles);
+    model->endModel();
+    c.objects.push_back(std::move(model));
+    c.T_world_objects.push_back(o.T_world_object.cast<double>());
+  }
+  return c;
+}
+
+bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& Ta, const fcl::CollisionGeometryd& b,
+             const Eigen::Isometry3d& Tb) {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::collide(&a, Ta, &b, Tb, request, result);
+  return result.isCollision();
+}
+
+/// The open gripper (palm and both fingers) at T_world_grasp.
+struct GripperShapes {
+  explicit GripperShapes(const GripperBoxes& b)
+      : boxes{b.palm, b.near_finger, b.far_finger},
+        shapes{fcl::Boxd(b.palm.size), fcl::Boxd(b.near_finger.size), fcl::Boxd(b.far_finger.size)},
+        between_box(b.between), between(b.between.size) {}
+  GripperBox boxes[3];
+  fcl::Boxd shapes[3];
+  GripperBox between_box;
+  fcl::Boxd between;
+};
+
+bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
+                  const Eigen::Isometry3d& T_world_other) {
+  for (int i = 0; i < 3; ++i) {
+    if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
+  }
+  return false;
+}
+
+std::string object_name(const TabletopScene& scene, std::size_t i) {
+  return scene.objects[i].shape + " " + std::to_string(scene.objects[i].id);
+}
+
+std::string mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f mm", metres * 1000);
+  return buf;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simbody: the prescribed palm path and the finger controller.
+
+/// A straight segment from a to b over [t0, t0 + duration], timed with the minimum-jerk profile
+/// s = 10u^3 - 15u^4 + 6u^5 so that velocity and acceleration are continuous at the phase changes
+/// (the mean speed is the configured speed).
+struct Segment {
+  SimTK::Vec3 a, b;
+  double t0 = 0, duration = 1;
+};
+
+struct PalmPath {
+  std::vector<Segment> segments;  ///< in time order; the palm rests at the ends between them
+
+  void eval(double t, SimTK::Vec3& p, SimTK::Vec3& v, SimTK::Vec3& acc) const {
+    p = segments.front().a;
+    v = acc = SimTK::Vec3(0);
+    for (const auto& s : segments) {
+      if (t <= s.t0) break;
+      const SimTK::Vec3 d = s.b - s.a;
+      if (t >= s.t0 + s.duration) {
+        p = s.b;
+        continue;
+      }
+      const double u = (t - s.t0) / s.duration;
+      const double u2 = u * u, u3 = u2 * u;
+      const double pos = u3 * (10 - 15 * u + 6 * u2);
+      const double vel = 30 * u2 * (1 - 2 * u + u2) / s.duration;
+      const double accel = 60 * u * (1 - 3 * u + 2 * u2) / (s.duration * s.duration);
+      p = s.a + pos * d;
+      v = vel * d;
+      acc = accel * d;
+      return;
+    }
+  }
+};
+
+/// Prescribes the palm's Translation mobilizer (q = p_F, the TCP in the grasp-rotated F frame).
+class PalmMotion : public SimTK::Motion::Custom::Implementation {
+ public:
+  PalmMotion(PalmPath path, const SimTK::Rotation& R_GF) : path_(std::move(path)), R_FG_(~R_GF) {}
+  Implementation* clone() const override { return new PalmMotion(*this); }
+  SimTK::Motion::Level getLevel(const SimTK::State&) const override { return SimTK::Motion::Position; }
+  void calcPrescribedPosition(const SimTK::State& s, int nq, SimTK::Real* q) const override {
+    write(s, 0, nq, q);
+  }
+  void calcPrescribedPositionDot(const SimTK::State& s, int nq, SimTK::Real* qdot) const override {
+    write(s, 1, nq, qdot);
+  }
+  void calcPrescribedPositionDotDot(const SimTK::State& s, int nq, SimTK::Real* qdotdot) const override {
+    write(s, 2, nq, qdotdot);
+  }
+
+ private:
+  void write(const SimTK::State& s, int derivative, int nq, SimTK::Real* out) const {
+    SimTK::Vec3 p, v, a;
+    path_.eval(s.getTime(), p, v, a);
+    const SimTK::Vec3 w = R_FG_ * (derivative == 0 ? p : derivative == 1 ? v : a);
+    for (int i = 0; i < nq && i < 3; ++i) out[i] = w[i];
+  }
+  PalmPath path_;
+  SimTK::Rotation R_FG_;
+};
+
+/// Drives the two finger sliders: open PD before t_close, force-capped closing afterwards.
+class FingerController : public SimTK::Force::Custom::Implementation {
+ public:
+  struct Params {
+    double open_q = 0.04;       ///< m, |q| of each finger when open (max_opening / 2)
+    double t_close = 0;         ///< s, closing starts here
+    double cap = 5;             ///< N, force limit
+    double close_speed = 0.1;   ///< m/s per finger
+  };
+  FingerController(const SimTK::MobilizedBody::Slider& near, const SimTK::MobilizedBody::Slider& far, Params p)
+      : near_(near), far_(far), p_(p) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobility_forces) const override {
+    apply(s, near_, -1, mobility_forces);
+    apply(s, far_, +1, mobility_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  /// side: -1 for the near finger (q <= 0), +1 for the far one (q >= 0).
+  void apply(const SimTK::State& s, const SimTK::MobilizedBody::Slider& finger, double side,
+             SimTK::Vector& mobility_forces) const {
+    const double q = finger.getOneQ(s, 0), u = finger.getOneU(s, 0);
+    double f;
+    if (s.getTime() < p_.t_close) {
+      f = kOpenStiffness * (side * p_.open_q - q) - kOpenDamping * u;
+    } else {
+      const double gain = kSpeedGainTimesCap * p_.cap / p_.close_speed;
+      f = gain * (-side * p_.close_speed - u);
+    }
+    f = std::clamp(f, -p_.cap, p_.cap);
+    finger.applyOneMobilityForce(s, 0, f, mobility_forces);
+  }
+  SimTK::MobilizedBody::Slider near_, far_;
+  Params p_;
+};
+
+SimTK::Vec3 to_simtk(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+SimTK::Rotation to_simtk_rotation(const Eigen::Matrix3d& R) {
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
+  return SimTK::Rotation(m);  // re-orthonormalised
+}
+
+SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
+  SimTK::PolygonalMesh pm;
+  for (const auto& v : mesh.vertices) pm.addVertex(SimTK::Vec3(v.x(), v.y(), v.z()));
+  SimTK::Array_<int> face(3);
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) face[k] = t[k];
+    pm.addFace(face);
+  }
+  return SimTK::ContactGeometry::TriangleMesh(pm);
+}
+
+struct SimOutcome {
+  double final_width = 0;
+  bool closed_fully = false;     ///< the fingers closed fully at the end of the close phase
+  int lifted = -1;               ///< index into scene.objects of the lifted object, -1 none
+  int lifted_count = 0;
+  double best_rise = -std::numeric_limits<double>::infinity();
+  double best_clearance = 0;     ///< lowest vertex above the table of the best-rising object
+  double sim_time = 0;
+  double max_approach_force = 0; ///< N, largest force the prescribed palm motion needed while approaching
+  bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
+};
+
+SimOutcome simulate(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
+                    const TrialConfig& cfg) {
+  using namespace SimTK;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  ContactTrackerSubsystem tracker(system);
+  CompliantContactSubsystem contact(system, tracker);
+  contact.setTransitionVelocity(cfg.transition_velocity);
+  Force::Gravity(forces, matter, -ZAxis, 9.81);
+  const ContactMaterial material(cfg.contact_stiffness, cfg.contact_dissipation, cfg.static_friction,
+                                 cfg.dynamic_friction, 0);
+
+  // Table top: HalfSpace occupies x > 0 with outward normal -x in its own frame; a rotation of
+  // +90 deg about y maps -x to +z, so the solid is z < table_height.
+  matter.Ground().updBody().addContactSurface(Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, scene.table_height)),
+                                              ContactSurface(ContactGeometry::HalfSpace(), material));
+
+  // Objects: free bodies with mesh contact surfaces.
+  std::vector<MobilizedBody::Free> objects;
+  for (const auto& o : scene.objects) {
+    const Eigen::AlignedBox3f b = o.mesh.bounds();
+    const Vec3 com = to_simtk(b.center().cast<double>());
+    const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
+    Body::Rigid body(MassProperties(cfg.object_mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
+    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material, cfg.contact_thickness));
+    objects.emplace_back(matter.Ground(), Transform(), body, Transform());
+  }
+
+  // Gripper: palm on a prescribed Translation whose F frame carries the grasp rotation.
+  const Rotation R_GF = to_simtk_rotation(T_world_grasp.linear());
+  const Eigen::Vector3d p_grasp = T_world_grasp.translation();
+  const Eigen::Vector3d p_pre = p_grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
+  const Eigen::Vector3d p_lift = p_grasp + g.lift_height * Eigen::Vector3d::UnitZ();
+  const double t_approach = g.pregrasp_offset / cfg.approach_speed;
+  const double t_close = t_approach;
+  const double t_lift = t_close + cfg.close_time;
+  const double lift_duration = g.lift_height / cfg.lift_speed;
+  const double t_end = t_lift + lift_duration + cfg.hold_time;
+  PalmPath path;
+  path.segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
+  path.segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
+
+  const GripperBoxes boxes = gripper_boxes(g, g.max_opening);
+  const ContactCliqueId gripper_clique = ContactSurface::createNewContactClique();
+  const auto box_surface = [&](const GripperBox& gb) {
+    return ContactSurface(contact_mesh(make_box(gb.size.cast<float>())), material, cfg.contact_thickness)
+        .joinClique(gripper_clique);
+  };
+  Body::Rigid palm_body(MassProperties(kPalmMass, to_simtk(boxes.palm.centre),
+                                       UnitInertia::brick(to_simtk(0.5 * boxes.palm.size))
+                                           .shiftFromCentroid(-to_simtk(boxes.palm.centre))));
+  palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre)), box_surface(boxes.palm));
+  MobilizedBody::Translation palm(matter.Ground(), Transform(R_GF), palm_body, Transform());
+  Motion::Custom(palm, new PalmMotion(path, R_GF));
+
+  // Fingers: sliders along the palm's x axis, q = x of the finger's inner (pad) face.
+  const auto finger = [&](double side) {
+    const Vec3 c(side * 0.5 * g.finger_thickness, 0, boxes.far_finger.centre.z());
+    Body::Rigid body(MassProperties(kFingerMass, c,
+                                    UnitInertia::brick(to_simtk(0.5 * boxes.far_finger.size)).shiftFromCentroid(-c)));
+    body.addContactSurface(Transform(c), box_surface(boxes.far_finger));
+    return MobilizedBody::Slider(palm, Transform(), body, Transform());
+  };
+  MobilizedBody::Slider near_finger = finger(-1), far_finger = finger(+1);
+  const double open_q = 0.5 * g.max_opening;
+  Force::MobilityLinearStop(forces, near_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, -open_q, 0);
+  Force::MobilityLinearStop(forces, far_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, 0, open_q);
+  FingerController::Params params;
+  params.open_q = open_q;
+  params.t_close = t_close;
+  params.cap = g.close_force;
+  params.close_speed = open_q / (kCloseFraction * cfg.close_time);
+  Force::Custom(forces, new FingerController(near_finger, far_finger, params));
+
+  // Initial state.
+  State state = system.realizeTopology();
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const Eigen::Isometry3d T = scene.objects[i].T_world_object.cast<double>();
+    objects[i].setQToFitTransform(state, Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())));
+  }
+  near_finger.setOneQ(state, 0, -open_q);
+  far_finger.setOneQ(state, 0, open_q);
+  system.realize(state, Stage::Position);
+  std::vector<double> z0(objects.size());
+  for (std::size_t i = 0; i < objects.size(); ++i) z0[i] = objects[i].getBodyOriginLocation(state)[2];
+
+  CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
+  integrator.setAccuracy(cfg.integrator_accuracy);
+  integrator.setMaximumStepSize(cfg.max_step);
+  integrator.setInternalStepLimit(kInternalStepLimit);
+  TimeStepper stepper(system, integrator);
+  stepper.initialize(state);
+
+  SimOutcome out;
+  const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
+  // Approach, watching how hard the prescribed motion has to push (the arm's force).
+  const auto motion_force = [&](const State& s) {
+    State a = s;
+    system.realize(a, Stage::Acceleration);
+    Vector mobility;
+    matter.findMotionForces(a, mobility);
+    return palm.getMyPartU(a, mobility).norm();
+  };
+  const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
+  for (int k = 1; k <= approach_reports; ++k) {
+    stepper.stepTo(t_approach * k / approach_reports);
+    out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
+    if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
+      out.jammed = true;
+      out.final_width = width(integrator.getState());
+      out.sim_time = integrator.getTime();
+      return out;
+    }
+  }
+  // Fingers that closed fully on nothing cannot grasp: stop before the lift.
+  stepper.stepTo(t_lift);
+  if (width(integrator.getState()) <= g.min_closed_width) {
+    out.closed_fully = true;
+    out.final_width = width(integrator.getState());
+    out.sim_time = integrator.getTime();
+    return out;
+  }
+  stepper.stepTo(t_end);
+  State final_state = integrator.getState();
+  system.realize(final_state, Stage::Position);
+  out.final_width = width(final_state);
+  out.sim_time = integrator.getTime();
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const Transform X = objects[i].getBodyTransform(final_state);
+    const double rise = X.p()[2] - z0[i];
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const auto& v : scene.objects[i].mesh.vertices) lowest = std::min(lowest, (X * Vec3(v.x(), v.y(), v.z()))[2]);
+    const double clearance = lowest - scene.table_height;
+    const bool lifted = rise > 0.5 * g.lift_height && clearance > kTableClearance;
+    // Report the highest-rising lifted object; without one, the highest-rising object at all.
+    const bool better = lifted ? (out.lifted < 0 || rise > out.best_rise) : (out.lifted < 0 && rise > out.best_rise);
+    if (lifted) ++out.lifted_count;
+    if (better) {
+      out.best_rise = rise;
+      out.best_clearance = clearance;
+      if (lifted) out.lifted = static_cast<int>(i);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                            const GripperConfig& gripper, const TrialConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!config.validate()) throw std::invalid_argument("run_grasp_trial: invalid TrialConfig");
+  if (const auto errors = gripper.validate(); !errors.empty()) {
+    throw std::invalid_argument("run_grasp_trial: invalid GripperConfig: " + errors.front());
+  }
+  TrialResult result;
+  const auto finish = [&](TrialOutcome outcome, std::string detail) {
+    result.outcome = outcome;
+    result.detail = std::move(detail);
+    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  };
+
+  // (a) Geometric pre-checks with the open gripper.
+  const CollisionScene cs = make_collision_scene(scene);
+  const GripperBoxes boxes = gripper_boxes(gripper, gripper.max_opening);
+  const GripperShapes shapes(boxes);
+  const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
+  Eigen::Isometry3d T_pre = T_world_grasp;
+  T_pre.translation() -= gripper.pregrasp_offset * approach;
+  if (gripper_hits(shapes, T_pre, *cs.table, cs.T_world_table_box)) {
+    return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with the table");
+  }
+  for (std::size_t i = 0; i < cs.objects.size(); ++i) {
+    if (gripper_hits(shapes, T_pre, *cs.objects[i], cs.T_world_objects[i])) {
+      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + object_name(scene, i));
+    }
+  }
+  const int steps = std::max(1, static_cast<int>(std::ceil(gripper.pregrasp_offset / kSweepStep)));
+  for (int k = 1; k <= steps; ++k) {
+    Eigen::Isometry3d T = T_pre;
+    T.translation() += (gripper.pregrasp_offset * k / steps) * approach;
+    if (gripper_hits(shapes, T, *cs.table, cs.T_world_table_box)) {
+      return finish(TrialOutcome::ApproachCollides,
+                    "approach hits the table " + mm(gripper.pregrasp_offset * (steps - k) / steps) + " before the grasp");
+    }
+  }
+  Eigen::Isometry3d T_retreat = T_world_grasp;
+  T_retreat.translation().z() += gripper.lift_height;
+  if (gripper_hits(shapes, T_retreat, *cs.table, cs.T_world_table_box)) {
+    return finish(TrialOutcome::RetreatCollides, "retreat pose collides with the table");
+  }
+  const Eigen::Isometry3d T_between = box_pose(T_world_grasp, shapes.between_box);
+  for (std::size_t i = 0; i < cs.objects.size(); ++i) {
+    if (collide(shapes.between, T_between, *cs.objects[i], cs.T_world_objects[i])) continue;  // being grasped
+    if (gripper_hits(shapes, T_retreat, *cs.objects[i], cs.T_world_objects[i])) {
+      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + object_name(scene, i));
+    }
+  }
+
+  // (b) Physics.
+  SimOutcome sim;
+  try {
+    sim = simulate(scene, T_world_grasp, gripper, config);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
+  }
+  result.final_width = sim.final_width;
+
+  // (c) Outcome.
+  char text[160];
+  std::snprintf(text, sizeof text, " (proposed width %.1f mm, peak approach force %.1f N)", width * 1000,
+                sim.max_approach_force);
+  const std::string proposed = text;
+  if (sim.jammed) {
+    std::snprintf(text, sizeof text, "approach jammed at t = %.2f s: the arm had to push with %.1f N (limit %.1f N)",
+                  sim.sim_time, sim.max_approach_force, config.approach_force_limit);
+    return finish(TrialOutcome::ApproachCollides, text);
+  }
+  if (sim.closed_fully) {
+    return finish(TrialOutcome::FailedToGrasp, "fingers closed fully, width " + mm(sim.final_width) + proposed);
+  }
+  if (sim.final_width <= gripper.min_closed_width) {
+    return finish(TrialOutcome::FailedToGrasp,
+                  "fingers closed fully during the lift, width " + mm(sim.final_width) + proposed);
+  }
+  if (sim.lifted < 0) {
+    return finish(TrialOutcome::FailedToGrasp,
+                  sim.best_rise == -std::numeric_limits<double>::infinity()
+                      ? "no object in the scene" + proposed
+                      : "nothing lifted: best rise " + mm(sim.best_rise) + ", lowest point " + mm(sim.best_clearance) +
+                            " above the table, width " + mm(sim.final_width) + proposed);
+  }
+  result.object_id = scene.objects[static_cast<std::size_t>(sim.lifted)].id;
+  std::string detail = "lifted " + object_name(scene, static_cast<std::size_t>(sim.lifted)) + " by " +
+                       mm(sim.best_rise) + ", width " + mm(sim.final_width) + proposed;
+  if (sim.lifted_count > 1) detail += "; " + std::to_string(sim.lifted_count) + " objects lifted";
+  return finish(TrialOutcome::Success, detail);
+}
+
+}  // namespace graspd::sim

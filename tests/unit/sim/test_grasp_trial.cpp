@@ -1,0 +1,146 @@
+// Physics grasp trials (Simbody + FCL pre-checks) on a hand-made scene: one 5 x 5 x 10 cm box.
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "graspd/sim/grasp_trial.hpp"
+
+namespace graspd::sim {
+namespace {
+
+constexpr float kBoxSide = 0.05f, kBoxHeight = 0.10f;
+
+/// The table of make_tabletop_scene with one box standing upright at the workspace centre.
+TabletopScene one_box_scene() {
+  TabletopScene scene = make_tabletop_scene(0, 1);
+  SceneObject box;
+  box.shape = "box";
+  box.mesh = make_box({kBoxSide, kBoxSide, kBoxHeight});
+  box.T_world_object.translation() = Eigen::Vector3f(static_cast<float>(scene.workspace_centre.x()),
+                                                     static_cast<float>(scene.workspace_centre.y()),
+                                                     static_cast<float>(scene.table_height) + 0.5f * kBoxHeight);
+  box.id = 2;
+  scene.objects.push_back(box);
+  return scene;
+}
+
+Eigen::Vector3d box_centre(const TabletopScene& scene) {
+  return scene.objects.front().T_world_object.translation().cast<double>();
+}
+
+/// A grasp frame from its closing axis x and approach axis z (y = z x x) and the TCP.
+Eigen::Isometry3d grasp(const Eigen::Vector3d& x, const Eigen::Vector3d& z, const Eigen::Vector3d& tcp) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x.normalized();
+  T.linear().col(2) = z.normalized();
+  T.linear().col(1) = T.linear().col(2).cross(T.linear().col(0));
+  T.translation() = tcp;
+  return T;
+}
+
+/// Top-down, closing across the 5 cm faces, TCP 2.5 cm below the box top.
+Eigen::Isometry3d top_down_grasp(const TabletopScene& scene, const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+  const Eigen::Vector3d tcp = box_centre(scene) + Eigen::Vector3d(0, 0, 0.5 * kBoxHeight - 0.025) + offset;
+  return grasp(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(), tcp);
+}
+
+TEST(GraspTrial, OutcomeNamesMatchTheThesis) {
+  EXPECT_STREQ(to_string(TrialOutcome::Success), "success");
+  EXPECT_STREQ(to_string(TrialOutcome::ApproachCollides), "approach collides");
+  EXPECT_STREQ(to_string(TrialOutcome::FailedToGrasp), "failed to grasp");
+  EXPECT_STREQ(to_string(TrialOutcome::GraspedFurniture), "grasped furniture");
+  EXPECT_STREQ(to_string(TrialOutcome::RetreatCollides), "retreat collides");
+}
+
+TEST(GraspTrial, ConfigValidation) {
+  EXPECT_TRUE(TrialConfig{}.validate());
+  TrialConfig c;
+  c.max_step = 0;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
+  c.dynamic_friction = c.static_friction + 0.1;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
+  c.contact_thickness = 0;
+  EXPECT_FALSE(c.validate());
+  c.contact_thickness = 0.01;
+  EXPECT_THROW(run_grasp_trial(one_box_scene(), top_down_grasp(one_box_scene()), 0.05, GripperConfig{},
+                               [] { TrialConfig bad; bad.approach_speed = -1; return bad; }()),
+               std::invalid_argument);
+}
+
+TEST(GraspTrial, CentredTopDownGraspLiftsTheBox) {
+  const TabletopScene scene = one_box_scene();
+  const GripperConfig gripper;
+  const TrialResult r = run_grasp_trial(scene, top_down_grasp(scene), 0.05, gripper, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
+  EXPECT_EQ(r.object_id, 2) << r.detail;
+  EXPECT_NEAR(r.final_width, kBoxSide, 0.003) << r.detail;
+  EXPECT_GT(r.final_width, gripper.min_closed_width);
+  EXPECT_GT(r.wall_time_s, 0);
+  RecordProperty("wall_time_s", std::to_string(r.wall_time_s));
+  std::printf("centred grasp: %s, %s, %.3f s\n", to_string(r.outcome), r.detail.c_str(), r.wall_time_s);
+}
+
+TEST(GraspTrial, GraspBesideTheBoxClosesOnNothing) {
+  const TabletopScene scene = one_box_scene();
+  const GripperConfig gripper;
+  const TrialResult r =
+      run_grasp_trial(scene, top_down_grasp(scene, Eigen::Vector3d(0, 0.10, 0)), 0.05, gripper, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::FailedToGrasp) << r.detail;
+  EXPECT_EQ(r.object_id, -1);
+  EXPECT_LE(r.final_width, gripper.min_closed_width) << r.detail;
+}
+
+TEST(GraspTrial, ApproachFromBelowThroughTheTableCollides) {
+  const TabletopScene scene = one_box_scene();
+  const Eigen::Vector3d tcp = box_centre(scene) + Eigen::Vector3d(0.15, 0, 0);
+  const Eigen::Isometry3d T = grasp(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(),
+                                    Eigen::Vector3d(tcp.x(), tcp.y(), scene.table_height + 0.01));
+  const TrialResult r = run_grasp_trial(scene, T, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::ApproachCollides) << r.detail;
+  EXPECT_EQ(r.object_id, -1);
+}
+
+TEST(GraspTrial, ApproachSweepThroughTheTableCollides) {
+  // A top-down grasp away from the box with the TCP 5 mm above the table: the pre-grasp pose is
+  // clear, but the fingertips reach 1 cm past the TCP, into the table, at the end of the sweep.
+  const TabletopScene scene = one_box_scene();
+  const Eigen::Vector3d tcp(box_centre(scene).x() + 0.2, 0, scene.table_height + 0.005);
+  const Eigen::Isometry3d T = grasp(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 0, -1), tcp);
+  const TrialResult r = run_grasp_trial(scene, T, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::ApproachCollides) << r.detail;
+  EXPECT_NE(r.detail.find("approach hits the table"), std::string::npos) << r.detail;
+}
+
+TEST(GraspTrial, PalmLandingOnTheBoxJamsTheApproach) {
+  // TCP 5 cm below the top: the palm (behind the 4 cm of finger behind the TCP) would have to go
+  // 1 cm into the box; the pre-checks pass (they only sweep against the table), the physics jams.
+  const TabletopScene scene = one_box_scene();
+  const TrialResult r =
+      run_grasp_trial(scene, top_down_grasp(scene, Eigen::Vector3d(0, 0, -0.025)), 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::ApproachCollides) << r.detail;
+  EXPECT_NE(r.detail.find("jammed"), std::string::npos) << r.detail;
+}
+
+TEST(GraspTrial, BlockedRetreatCollides) {
+  // A side grasp (approach along world +x, closing along world y) so that the pre-grasp pose is
+  // beside the box, and a slab 3 cm above the box top, right where the lifted gripper would be.
+  TabletopScene scene = one_box_scene();
+  const Eigen::Vector3d c = box_centre(scene);
+  const Eigen::Isometry3d T = grasp(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(), c + Eigen::Vector3d(0, 0, 0.01));
+  SceneObject slab;
+  slab.shape = "box";
+  slab.mesh = make_box({0.15f, 0.15f, 0.02f});
+  slab.T_world_object.translation() = (c + Eigen::Vector3d(0, 0, 0.5 * kBoxHeight + 0.03)).cast<float>();
+  slab.id = 3;
+  scene.objects.push_back(slab);
+  const TrialResult r = run_grasp_trial(scene, T, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::RetreatCollides) << r.detail;
+  EXPECT_NE(r.detail.find("box 3"), std::string::npos) << r.detail;
+}
+
+}  // namespace
+}  // namespace graspd::sim
