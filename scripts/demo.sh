@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Sets up everything and runs graspd's main job on this machine: installs the Debian packages,
-# builds, starts the daemon (which starts its perception, inference and planner workers), renders
-# test scenes (a box, a cylinder, a box too wide to grasp) and sends each to the service with
-# graspctl, printing the grasps and writing overlay images, then stops the daemon.
+# Sets up everything and runs graspd's main job: installs the Debian packages, builds, starts the
+# daemon (which starts its perception, inference and planner workers) and the Simbody mock robot,
+# which renders its camera on a generated tabletop scene, sends each frame to graspd over DDS,
+# executes the best grasp in physics and prints grasps and outcomes until the scene is cleared or
+# it gives up. Overlays of every frame go to build/demo/. Then it prints the service status.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,21 +14,20 @@ cmake --build --preset release
 bin=build/release/bin
 out=${GRASPD_DEMO_OUT:-build/demo}
 domain=${GRASPD_DOMAIN:-42}
+objects=${GRASPD_DEMO_OBJECTS:-5}
+seed=${GRASPD_DEMO_SEED:-1}
 mkdir -p "$out"
 
-"$bin/graspd" --domain "$domain" 2>"$out/graspd.log" &
+# The simulated camera has the thesis's sensor noise: use the configuration for noisy depth.
+"$bin/graspd" --domain "$domain" --config deploy/noisy-depth.yaml 2>"$out/graspd.log" &
 daemon=$!
 trap 'kill -TERM $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
-
 echo "== graspd started (pid $daemon, domain $domain, log $out/graspd.log)"
-for scene in box cylinder wide-box; do
-  mkdir -p "$out/$scene"
-  "$bin/graspd-testscene" --scene "$scene" --out "$out/$scene" >/dev/null
-  echo
-  echo "== scene '$scene': graspctl request --depth $out/$scene/depth.png --camera $out/$scene/camera.json"
-  "$bin/graspctl" request --domain "$domain" --timeout 30 \
-    --depth "$out/$scene/depth.png" --camera "$out/$scene/camera.json" --overlay "$out/$scene/overlay.png"
-done
+
+echo "== graspd-mockrobot: tabletop scene, $objects objects, seed $seed"
+"$bin/graspd-mockrobot" --domain "$domain" --objects "$objects" --seed "$seed" --overlay-dir "$out"
+echo "== overlays in $out/"
+
 echo
 echo "== service status"
 "$bin/graspctl" status --domain "$domain"

@@ -70,6 +70,19 @@ TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
   EXPECT_TRUE(nlohmann::json::parse(s.out).at("ready").get<bool>());
 }
 
+class ClosedLoop : public DaemonTest {};
+
+TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
+  start(112, {"--config", std::string(GRASPD_SOURCE_DIR) + "/deploy/noisy-depth.yaml"});
+  const CommandRun r = run(bin_dir() + "/graspd-mockrobot --domain 112 --objects 1 --scenes 1 --seed 1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("attempt 1:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 of 1 objects cleared"), std::string::npos) << r.out;
+  auto status = client().status(std::chrono::seconds(5), true);
+  ASSERT_TRUE(status) << status.error();
+  EXPECT_GE(status->results_ok, 1u);
+}
+
 TEST(GraspctlAlone, StatusFailsWhenNoDaemonAnswers) {
   const CommandRun r = run(bin_dir() + "/graspctl status --domain 110 --timeout 1");
   EXPECT_NE(r.exit_code, 0);

@@ -1,0 +1,129 @@
+// graspd-mockrobot: a simulated robot that closes the loop through graspd. It holds a generated
+// scene, renders its depth camera (with the thesis's sensor noise), sends each frame to graspd
+// over DDS, executes the best grasp it gets back in Simbody physics, reports the outcome, and
+// repeats until the scene is cleared or it gives up.
+#include <filesystem>
+#include <iostream>
+#include <random>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <spdlog/spdlog.h>
+
+#include "graspd/client/client.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/common/config.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/grasp_trial.hpp"
+#include "graspd/sim/tabletop.hpp"
+
+namespace {
+
+cv::Mat1w to_millimetres(const cv::Mat1f& depth) {
+  cv::Mat1w mm(depth.size());
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth(v, u);
+      mm(v, u) = std::isnan(z) ? 0 : static_cast<uint16_t>(std::lround(z * 1000.0f));
+    }
+  return mm;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
+               "frames to a running graspd, executes the best grasp of each result and reports the outcome."};
+  graspd::CommonOptions options;
+  graspd::add_common_options(app, options);
+  int objects = 5, scenes = 1, max_failures = 2;
+  uint64_t seed = 1;
+  bool no_noise = false;
+  double timeout = 30;
+  std::string overlay_dir;
+  app.add_option("--objects", objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
+  app.add_option("--scenes", scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "scenes, cameras and noise are deterministic per seed");
+  app.add_option("--max-failures", max_failures, "next scene after this many consecutive failures (thesis: 2)");
+  app.add_option("--timeout", timeout, "seconds to wait for graspd and for each result");
+  app.add_option("--overlay-dir", overlay_dir, "write each frame's grasps as an overlay PNG here");
+  app.add_flag("--no-noise", no_noise, "exact depth instead of the structured-light noise model");
+  CLI11_PARSE(app, argc, argv);
+  graspd::setup_logging("mockrobot", options.log_level);
+  graspd::install_shutdown_handlers();
+  try {
+    const graspd::Config config = graspd::load_config(options.config_file);
+    graspd::client::Client client(options.domain_id, config.dds_xml());
+    auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
+    if (!ready) throw std::runtime_error(ready.error());
+    if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
+    const auto camera = graspd::sim::thesis_camera();
+    int attempts = 0, successes = 0, total = 0, cleared = 0;
+    for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
+      const uint64_t scene_seed = seed * 1000003u + static_cast<uint64_t>(k);
+      graspd::sim::TabletopScene scene = graspd::sim::make_tabletop_scene(objects, scene_seed);
+      std::mt19937_64 rng(scene_seed ^ 0x5bd1e995u);
+      total += static_cast<int>(scene.objects.size());
+      std::string shapes;
+      for (const auto& o : scene.objects) shapes += fmt::format(" {}={}", o.id, o.shape);
+      std::cout << fmt::format("scene {} (seed {}): {} objects:{}\n", k + 1, scene_seed, scene.objects.size(), shapes);
+      int failures = 0;
+      while (!scene.objects.empty() && failures < max_failures && !graspd::shutdown_requested()) {
+        const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
+        const Eigen::Isometry3d T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, M_PI / 3, theta);
+        auto image = scene.ray_cast_scene().render(camera, T);
+        if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, rng());
+        graspd::client::DepthRequest req;
+        req.depth = to_millimetres(image.depth);
+        req.camera.width = camera.width;
+        req.camera.height = camera.height;
+        req.camera.k = camera.k();
+        req.camera.T_base_camera = T;
+        auto result = client.request(req, std::chrono::duration<double>(timeout));
+        if (!result) throw std::runtime_error(result.error());
+        ++attempts;
+        std::string outcome;
+        if (!result->ok) {
+          outcome = "error: " + result->message;
+        } else if (result->grasps.empty()) {
+          outcome = "no proposal";
+        } else {
+          const auto& g = result->grasps.front();
+          const Eigen::Vector3d p = g.T_base_grasp.translation();
+          std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
+                                   attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
+          const auto trial = graspd::sim::run_grasp_trial(scene, g.T_base_grasp, g.width, config.gripper, {});
+          outcome = graspd::sim::to_string(trial.outcome);
+          if (trial.outcome == graspd::sim::TrialOutcome::Success) {
+            for (auto it = scene.objects.begin(); it != scene.objects.end(); ++it) {
+              if (it->id == trial.object_id) {
+                outcome += fmt::format(" (object {} {} lifted)", it->id, it->shape);
+                scene.objects.erase(it);
+                break;
+              }
+            }
+          }
+        }
+        if (!overlay_dir.empty()) {
+          graspd::client::CameraInfo info = req.camera;
+          cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", overlay_dir, k + 1, attempts),
+                      graspd::client::draw_overlay(req.depth, info, *result));
+        }
+        const bool success = outcome.rfind("success", 0) == 0;
+        successes += success;
+        cleared += success;
+        failures = success ? 0 : failures + 1;
+        std::cout << fmt::format("  attempt {}: {}\n", attempts, outcome) << std::flush;
+      }
+    }
+    std::cout << fmt::format("done: {} attempts, {} successes (GSR {:.1f}%), {} of {} objects cleared (CR {:.1f}%)\n",
+                             attempts, successes, attempts ? 100.0 * successes / attempts : 0.0, cleared, total,
+                             total ? 100.0 * cleared / total : 0.0);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}
