@@ -7,6 +7,7 @@ find_package(fcl REQUIRED)
 add_library(graspd_sim STATIC
   src/depth_camera.cpp
   src/depth_noise.cpp
+  src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp
   src/mesh.cpp

@@ -4,7 +4,7 @@
 // repeats until the scene is cleared or it gives up.
 #include <filesystem>
 #include <iostream>
-#include <random>
+#include <map>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -15,9 +15,7 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/sim/depth_noise.hpp"
-#include "graspd/sim/grasp_trial.hpp"
-#include "graspd/sim/tabletop.hpp"
+#include "graspd/sim/episode.hpp"
 
 namespace {
 
@@ -60,64 +58,55 @@ int main(int argc, char** argv) {
     if (!ready) throw std::runtime_error(ready.error());
     if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
     const auto camera = graspd::sim::thesis_camera();
-    int attempts = 0, successes = 0, total = 0, cleared = 0;
+    graspd::sim::EpisodeConfig episode_config;
+    episode_config.objects = objects;
+    episode_config.max_consecutive_failures = max_failures;
+    episode_config.noise = !no_noise;
+    int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
-      const uint64_t scene_seed = seed * 1000003u + static_cast<uint64_t>(k);
-      graspd::sim::TabletopScene scene = graspd::sim::make_tabletop_scene(objects, scene_seed);
-      std::mt19937_64 rng(scene_seed ^ 0x5bd1e995u);
-      total += static_cast<int>(scene.objects.size());
+      graspd::sim::TabletopEpisode episode(episode_config, seed, k);
+      total += episode.initial_objects();
       std::string shapes;
-      for (const auto& o : scene.objects) shapes += fmt::format(" {}={}", o.id, o.shape);
-      std::cout << fmt::format("scene {} (seed {}): {} objects:{}\n", k + 1, scene_seed, scene.objects.size(), shapes);
-      int failures = 0;
-      while (!scene.objects.empty() && failures < max_failures && !graspd::shutdown_requested()) {
-        const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
-        const Eigen::Isometry3d T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, M_PI / 3, theta);
-        auto image = scene.ray_cast_scene().render(camera, T);
-        if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, rng());
+      for (const auto& o : episode.scene().objects) shapes += fmt::format(" {}={}", o.id, o.shape);
+      std::cout << fmt::format("scene {} (seed {}): {} objects:{}\n", k + 1, episode.scene_seed(),
+                               episode.initial_objects(), shapes);
+      while (!episode.done() && !graspd::shutdown_requested()) {
+        const auto frame = episode.next_frame();
         graspd::client::DepthRequest req;
-        req.depth = to_millimetres(image.depth);
+        req.depth = to_millimetres(frame.image.depth);
         req.camera.width = camera.width;
         req.camera.height = camera.height;
         req.camera.k = camera.k();
-        req.camera.T_base_camera = T;
+        req.camera.T_base_camera = frame.T_world_camera;
         auto result = client.request(req, std::chrono::duration<double>(timeout));
         if (!result) throw std::runtime_error(result.error());
         ++attempts;
         std::string outcome;
-        if (!result->ok) {
-          outcome = "error: " + result->message;
-        } else if (result->grasps.empty()) {
-          outcome = "no proposal";
+        if (!result->ok || result->grasps.empty()) {
+          outcome = result->ok ? "no proposal" : "error: " + result->message;
+          episode.record_failure();
         } else {
           const auto& g = result->grasps.front();
           const Eigen::Vector3d p = g.T_base_grasp.translation();
           std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
-          const auto trial = graspd::sim::run_grasp_trial(scene, g.T_base_grasp, g.width, config.gripper, {});
+          std::map<int, std::string> shape_of;
+          for (const auto& o : episode.scene().objects) shape_of[o.id] = o.shape;
+          const auto trial = episode.execute(g.T_base_grasp, g.width, config.gripper);
           outcome = graspd::sim::to_string(trial.outcome);
           if (trial.outcome == graspd::sim::TrialOutcome::Success) {
-            for (auto it = scene.objects.begin(); it != scene.objects.end(); ++it) {
-              if (it->id == trial.object_id) {
-                outcome += fmt::format(" (object {} {} lifted)", it->id, it->shape);
-                scene.objects.erase(it);
-                break;
-              }
-            }
+            ++successes;
+            outcome += fmt::format(" (object {} {} lifted)", trial.object_id, shape_of[trial.object_id]);
           }
         }
         if (!overlay_dir.empty()) {
-          graspd::client::CameraInfo info = req.camera;
           cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", overlay_dir, k + 1, attempts),
-                      graspd::client::draw_overlay(req.depth, info, *result));
+                      graspd::client::draw_overlay(req.depth, req.camera, *result));
         }
-        const bool success = outcome.rfind("success", 0) == 0;
-        successes += success;
-        cleared += success;
-        failures = success ? 0 : failures + 1;
         std::cout << fmt::format("  attempt {}: {}\n", attempts, outcome) << std::flush;
       }
     }
+    const int cleared = successes;
     std::cout << fmt::format("done: {} attempts, {} successes (GSR {:.1f}%), {} of {} objects cleared (CR {:.1f}%)\n",
                              attempts, successes, attempts ? 100.0 * successes / attempts : 0.0, cleared, total,
                              total ? 100.0 * cleared / total : 0.0);

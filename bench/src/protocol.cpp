@@ -2,8 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <random>
-#include <set>
 
 #include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
@@ -13,7 +11,7 @@
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/perception/depth_frame.hpp"
 #include "graspd/planner/grasp_checker.hpp"
-#include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
 
@@ -37,58 +35,51 @@ ProtocolReport run_in_process(const ProtocolConfig& p, Config config,
 
   ProtocolReport report;
   report.config = p;
+  sim::EpisodeConfig episode_config;
+  episode_config.objects = p.objects;
+  episode_config.max_consecutive_failures = p.max_consecutive_failures;
+  episode_config.noise = p.noise;
+  episode_config.camera_distance = p.camera_distance;
+  episode_config.camera_phi_deg = p.camera_phi_deg;
   for (int k = 0; k < p.scenes; ++k) {
-    // The scene depends on the seed and its index only: every proposer sees the same scenes.
-    const uint64_t scene_seed = p.seed * 1000003u + static_cast<uint64_t>(k);
-    sim::TabletopScene scene = sim::make_tabletop_scene(p.objects, scene_seed);
-    std::mt19937_64 rng(scene_seed ^ 0x5bd1e995u);
-    report.objects += static_cast<int>(scene.objects.size());
-    std::set<int> visible;
+    sim::TabletopEpisode episode(episode_config, p.seed, k);
+    report.objects += episode.initial_objects();
     std::map<int, std::string> shape_of;
-    for (const auto& o : scene.objects) shape_of[o.id] = o.shape;
-    int failures = 0;
-    while (!scene.objects.empty() && failures < p.max_consecutive_failures) {
+    for (const auto& o : episode.scene().objects) shape_of[o.id] = o.shape;
+    while (!episode.done()) {
       Attempt a;
       a.scene = k;
-      const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
-      const Eigen::Isometry3d T_world_camera =
-          sim::camera_on_sphere(scene.workspace_centre, p.camera_distance, p.camera_phi_deg * M_PI / 180, theta);
-      auto image = scene.ray_cast_scene().render(camera, T_world_camera);
-      if (p.noise) image.depth = sim::add_depth_noise(image.depth, camera.fx, {}, rng());
-      for (int v = 0; v < image.mask.rows; ++v)
-        for (int u = 0; u < image.mask.cols; ++u)
-          if (image.mask(v, u) >= 2 && !std::isnan(image.depth(v, u))) visible.insert(image.mask(v, u));
-
+      const auto frame = episode.next_frame();
       // Perception, inference and planner exactly as the service chains them.
-      cv::Mat1f depth = image.depth.clone();
+      cv::Mat1f depth = frame.image.depth.clone();
       perception::clip_depth_range(depth, config.perception.min_depth, config.perception.max_depth);
       const auto t0 = Clock::now();
       std::vector<GraspProposal> grasps = proposer->propose({depth, camera, {}});
       a.proposer_ms = ms_since(t0);
       a.proposals = static_cast<int>(grasps.size());
       const auto t1 = Clock::now();
-      const auto map = perception::build_collision_map(depth, camera, T_world_camera, config.perception.octomap_resolution,
+      const auto map = perception::build_collision_map(depth, camera, frame.T_world_camera,
+                                                       config.perception.octomap_resolution,
                                                        config.perception.octomap_pixel_stride);
       const GraspProposal* chosen = nullptr;
       for (auto& g : grasps) {
-        g.set_base_from_camera(T_world_camera);
+        g.set_base_from_camera(frame.T_world_camera);
         if (checker.check(*map, g) == planner::GraspCheck::Clear) {
           chosen = &g;
           break;
         }
       }
       a.planner_ms = ms_since(t1);
-      if (grasps.empty()) {
-        a.outcome = "no proposal";
-      } else if (!chosen) {
-        a.outcome = "no plan";
+      if (!chosen) {
+        a.outcome = grasps.empty() ? "no proposal" : "no plan";
+        episode.record_failure();
       } else {
-        const sim::TrialResult r = sim::run_grasp_trial(scene, chosen->T_base_grasp, chosen->width, config.gripper, trial_config);
+        // Which object the grasp was meant for: the one under its visible contact pixel.
+        const int target = frame.image.mask(chosen->v, chosen->u);
+        const sim::TrialResult r = episode.execute(chosen->T_base_grasp, chosen->width, config.gripper, trial_config);
         a.outcome = sim::to_string(r.outcome);
         a.object_id = r.object_id;
         a.trial_s = r.wall_time_s;
-        // Which object the grasp was meant for: the one under its visible contact pixel.
-        const int target = image.mask(chosen->v, chosen->u);
         if (shape_of.count(target)) {
           auto& [tries, wins] = report.per_shape[shape_of[target]];
           ++tries;
@@ -100,20 +91,10 @@ ProtocolReport run_in_process(const ProtocolConfig& p, Config config,
       if (a.outcome == "success") {
         ++report.successes;
         ++report.cleared;
-        failures = 0;
-        // The grasped object leaves the scene.
-        for (auto it = scene.objects.begin(); it != scene.objects.end(); ++it) {
-          if (it->id == a.object_id) {
-            scene.objects.erase(it);
-            break;
-          }
-        }
-      } else {
-        ++failures;
       }
       report.log.push_back(a);
     }
-    report.visible += static_cast<int>(visible.size());
+    report.visible += static_cast<int>(episode.ever_visible().size());
     if (progress) progress(k + 1, p.scenes, report);
   }
   return report;

@@ -5,6 +5,7 @@
 
 #include "graspd/sim/depth_camera.hpp"
 #include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/episode.hpp"
 #include "graspd/sim/furniture.hpp"
 #include "graspd/sim/mesh.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -203,6 +204,24 @@ TEST(Domestic, RobotCamerasStandOutsideTheFootprintAtRobotHeightAndSeeTheSupport
     EXPECT_LT(z.z(), 0.3) << "looking up";
     EXPECT_TRUE(T.linear().isUnitary(1e-9));
   }
+}
+
+TEST(Episode, FramesRepeatPerSeedSeeTheObjectsAndTheSceneEndsAfterTheFailures) {
+  EpisodeConfig config;
+  config.objects = 2;
+  TabletopEpisode a(config, 4, 0), b(config, 4, 0), other(config, 4, 1);
+  const auto fa = a.next_frame(), fb = b.next_frame(), fo = other.next_frame();
+  EXPECT_TRUE(fa.T_world_camera.isApprox(fb.T_world_camera));
+  EXPECT_EQ(cv::countNonZero(fa.image.mask != fb.image.mask), 0);
+  EXPECT_FALSE(fa.T_world_camera.isApprox(fo.T_world_camera));
+  EXPECT_EQ(a.initial_objects(), 2);
+  EXPECT_FALSE(a.ever_visible().empty());
+  for (int id : a.ever_visible()) EXPECT_GE(id, 2);
+  EXPECT_FALSE(a.done());
+  a.record_failure();
+  EXPECT_FALSE(a.done());
+  a.record_failure();
+  EXPECT_TRUE(a.done()) << "tabletop: next scene after 2 consecutive failures";
 }
 
 }  // namespace
