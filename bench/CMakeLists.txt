@@ -10,7 +10,8 @@ add_library(graspd_bench STATIC src/protocol.cpp)
 target_include_directories(graspd_bench PUBLIC include)
 target_link_libraries(graspd_bench
   PUBLIC graspd_common nlohmann_json::nlohmann_json
-  PRIVATE graspd_inference graspd_perception graspd_planner graspd_sim graspd_octomap graspd_warnings)
+  PRIVATE graspd_inference graspd_perception graspd_planner graspd_sim graspd_octomap opencv_imgproc
+          opencv_imgcodecs graspd_warnings)
 
 add_executable(graspd-bench graspd_bench.cpp)
-target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_client graspd_warnings)
+target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_client graspd_sim opencv_imgcodecs graspd_warnings)

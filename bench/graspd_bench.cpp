@@ -1,5 +1,6 @@
 // graspd-bench: benchmarks against a live graspd over DDS.
 //   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -15,6 +16,9 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/sim/tabletop.hpp"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
@@ -90,21 +94,43 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
 }
 
 int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const std::string& config_file,
-                 const std::string& json_out) {
+                 const std::string& json_out, const std::string& report_dir) {
   if (!in_process) {
     throw std::runtime_error(
         "the run through the live service needs graspd-mockrobot, which is not built yet: use --in-process");
   }
   const graspd::Config config = graspd::load_config(config_file);
   const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> overlays;
+  if (!report_dir.empty()) std::filesystem::create_directories(report_dir);
+  const auto keep_overlay = [&](const graspd::bench::AttemptView& a) {
+    if (report_dir.empty() || overlays.size() >= 4) return;
+    graspd::client::CameraInfo camera;
+    const auto pinhole = graspd::sim::thesis_camera();
+    camera.width = pinhole.width;
+    camera.height = pinhole.height;
+    camera.k = pinhole.k();
+    camera.T_base_camera = a.T_world_camera;
+    graspd::client::Result shown;
+    shown.ok = true;
+    shown.grasps = a.grasps;
+    const std::string name = fmt::format("attempt{}_{}.png", overlays.size() + 1, a.attempt.outcome == "success" ? "success" : "failure");
+    cv::imwrite(report_dir + "/" + name, graspd::client::draw_overlay(a.depth, camera, shown));
+    overlays.push_back(name);
+  };
   const auto report = graspd::bench::run_in_process(
       p, config, [&](int done, int total, const graspd::bench::ProtocolReport& r) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::cerr << fmt::format("\rscene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", done, total,
                                  r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
                   << std::flush;
-      });
+      },
+      keep_overlay);
   std::cerr << "\n";
+  if (!report_dir.empty()) {
+    graspd::bench::write_markdown_report(report, report_dir, overlays);
+    std::cout << "report written to " << report_dir << "/report.md\n";
+  }
   const auto j = report.to_json();
   if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
   std::cout << fmt::format("{} n={} {} scenes, proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
@@ -146,12 +172,14 @@ int main(int argc, char** argv) {
   run->add_flag("--in-process", in_process, "call the libraries directly instead of the live service");
   run->add_flag("--no-noise", no_noise, "exact depth images");
   run->add_option("--json", json_out, "write the report as JSON (keys gsr, cr, vcr, fitness, attempts)");
+  std::string report_dir;
+  run->add_option("--report", report_dir, "write a Markdown report with figures into this folder");
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
   protocol.noise = !no_noise;
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json);
-    if (*run) return run_protocol(protocol, in_process, config_file, json_out);
+    if (*run) return run_protocol(protocol, in_process, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

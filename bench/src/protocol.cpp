@@ -3,7 +3,12 @@
 #include <chrono>
 #include <cmath>
 
+#include <fstream>
+
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <octomap/OcTree.h>
 
 #include "graspd/common/latency.hpp"
@@ -24,7 +29,8 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 }  // namespace
 
 ProtocolReport run_in_process(const ProtocolConfig& p, Config config,
-                              const std::function<void(int, int, const ProtocolReport&)>& progress) {
+                              const std::function<void(int, int, const ProtocolReport&)>& progress,
+                              const std::function<void(const AttemptView&)>& on_attempt) {
   if (p.protocol != "tabletop") throw std::invalid_argument("in-process protocol '" + p.protocol + "' is not available yet");
   config.inference.proposer = p.proposer;
   config.inference.random_seed = p.seed;
@@ -93,6 +99,7 @@ ProtocolReport run_in_process(const ProtocolConfig& p, Config config,
         ++report.cleared;
       }
       report.log.push_back(a);
+      if (on_attempt) on_attempt({report.log.back(), depth, frame.T_world_camera, grasps});
     }
     report.visible += static_cast<int>(episode.ever_visible().size());
     if (progress) progress(k + 1, p.scenes, report);
@@ -134,6 +141,48 @@ nlohmann::json ProtocolReport::to_json() const {
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"latency", {{"proposer", stats(proposer_ms, 1.0)}, {"planner", stats(planner_ms, 1.0)},
                        {"trial", stats(trial_s, 1000.0)}}}};
+}
+
+void write_markdown_report(const ProtocolReport& r, const std::string& dir, const std::vector<std::string>& overlays) {
+  // Failure causes as a bar chart.
+  const int bar_h = 28, width = 640, label_w = 170;
+  cv::Mat3b chart(static_cast<int>(r.outcomes.size()) * bar_h + 20, width, cv::Vec3b(255, 255, 255));
+  int row = 0, most = 1;
+  for (const auto& [outcome, n] : r.outcomes) most = std::max(most, n);
+  for (const auto& [outcome, n] : r.outcomes) {
+    const int y = 10 + row++ * bar_h;
+    const int w = (width - label_w - 60) * n / most;
+    const cv::Scalar colour = outcome == "success" ? cv::Scalar(80, 170, 60) : cv::Scalar(60, 90, 210);
+    cv::rectangle(chart, cv::Rect(label_w, y + 4, std::max(w, 1), bar_h - 8), colour, cv::FILLED);
+    cv::putText(chart, outcome, cv::Point(8, y + bar_h - 9), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(chart, std::to_string(n), cv::Point(label_w + w + 6, y + bar_h - 9), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  cv::imwrite(dir + "/outcomes.png", chart);
+
+  const auto pct = [](double v) { return fmt::format("{:.1f} %", 100 * v); };
+  std::ofstream md(dir + "/report.md");
+  md << fmt::format("# graspd benchmark: {} n = {}, proposer {}\n\n", r.config.protocol, r.config.objects, r.config.proposer);
+  md << fmt::format("{} scenes, seed {}, sensor noise {}.\n\n", r.config.scenes, r.config.seed, r.config.noise ? "on" : "off");
+  md << "| GSR | CR | VCR | fitness | attempts | successes | objects | ever visible |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << fmt::format("| {} | {} | {} | {:.3f} | {} | {} | {} | {} |\n\n", pct(r.gsr()), pct(r.cr()), pct(r.vcr()),
+                    r.fitness(), r.attempts, r.successes, r.objects, r.visible);
+  md << "## Outcomes of the attempts\n\n![outcomes](outcomes.png)\n\n| outcome | attempts |\n|---|---:|\n";
+  for (const auto& [outcome, n] : r.outcomes) md << fmt::format("| {} | {} |\n", outcome, n);
+  md << "\n## Success per object shape (attempts whose contact was on that shape)\n\n| shape | attempts | successes | rate |\n|---|---:|---:|---:|\n";
+  for (const auto& [shape, counts] : r.per_shape) {
+    md << fmt::format("| {} | {} | {} | {} |\n", shape, counts.first, counts.second,
+                      pct(counts.first ? double(counts.second) / counts.first : 0.0));
+  }
+  const auto j = r.to_json();
+  md << fmt::format("\n## Latency\n\nproposer p50 {:.1f} ms, p99 {:.1f} ms; planner p50 {:.1f} ms; grasp trial p50 {:.0f} ms, p99 {:.0f} ms.\n",
+                    j["latency"]["proposer"]["p50_ms"].get<double>(), j["latency"]["proposer"]["p99_ms"].get<double>(),
+                    j["latency"]["planner"]["p50_ms"].get<double>(), j["latency"]["trial"]["p50_ms"].get<double>(),
+                    j["latency"]["trial"]["p99_ms"].get<double>());
+  if (!overlays.empty()) {
+    md << "\n## First attempts (proposals on the depth the proposer saw; best in green)\n\n";
+    for (const auto& o : overlays) md << "![" << o << "](" << o << ")\n";
+  }
 }
 
 }  // namespace graspd::bench

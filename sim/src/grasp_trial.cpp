@@ -289,6 +289,39 @@ SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
   return SimTK::ContactGeometry::TriangleMesh(pm);
 }
 
+/// The scene with only the objects within reach of the gripper anywhere on its way from the
+/// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
+/// Objects the fingers can close on stay free bodies; the rest (`fixed`) only get in the way.
+TabletopScene reachable_part(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
+                             std::vector<SceneObject>& fixed) {
+  const Eigen::Vector3d grasp = T_world_grasp.translation();
+  const Eigen::Vector3d pre = grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
+  const Eigen::Vector3d lift = grasp + g.lift_height * Eigen::Vector3d::UnitZ();
+  const double reach = Eigen::Vector3d(0.5 * g.max_opening + g.finger_thickness, 0.5 * std::max(g.palm_width, g.finger_width),
+                                       g.finger_length + g.palm_depth)
+                           .norm();
+  const auto distance_to_segment = [](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - p).norm();
+  };
+  TabletopScene near = scene;
+  near.objects.clear();
+  for (const auto& o : scene.objects) {
+    const Eigen::AlignedBox3f b = o.mesh.bounds();
+    const Eigen::Vector3d centre = (o.T_world_object * b.center()).cast<double>();
+    const double radius = 0.5 * b.sizes().norm();
+    const double d = std::min(distance_to_segment(centre, pre, grasp), distance_to_segment(centre, grasp, lift));
+    const double to_fingers = (centre - grasp).norm();
+    if (to_fingers <= radius + 0.5 * g.max_opening + g.finger_thickness + 0.02) {
+      near.objects.push_back(o);
+    } else if (d <= radius + reach + 0.02) {
+      fixed.push_back(o);
+    }
+  }
+  return near;
+}
+
 struct SimOutcome {
   double final_width = 0;
   bool closed_fully = false;     ///< the fingers closed fully at the end of the close phase
@@ -301,7 +334,8 @@ struct SimOutcome {
   bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
 };
 
-SimOutcome simulate(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
+SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& fixed,
+                    const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
                     const TrialConfig& cfg) {
   using namespace SimTK;
   MultibodySystem system;
@@ -328,6 +362,15 @@ SimOutcome simulate(const TabletopScene& scene, const Eigen::Isometry3d& T_world
     Body::Rigid body(MassProperties(cfg.object_mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
     body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material, cfg.contact_thickness));
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
+  }
+  // Objects out of the fingers' reach are obstacles welded where they stand: no dynamics, and no
+  // resting contact with the table to integrate.
+  for (const auto& o : fixed) {
+    const Eigen::Isometry3d T = o.T_world_object.cast<double>();
+    Body::Rigid body(MassProperties(cfg.object_mass, Vec3(0), UnitInertia(1)));
+    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material, cfg.contact_thickness));
+    MobilizedBody::Weld(matter.Ground(), Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())), body,
+                        Transform());
   }
 
   // Gripper: palm on a prescribed Translation whose F frame carries the grasp rotation.
@@ -502,10 +545,13 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
     }
   }
 
-  // (b) Physics.
+  // (b) Physics, with only the objects the gripper can reach: the others cannot move, and every
+  // mesh body costs simulation time.
+  std::vector<SceneObject> fixed;
+  const TabletopScene near = reachable_part(scene, T_world_grasp, gripper, fixed);
   SimOutcome sim;
   try {
-    sim = simulate(scene, T_world_grasp, gripper, config);
+    sim = simulate(near, fixed, T_world_grasp, gripper, config);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }
@@ -535,8 +581,8 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
                       : "nothing lifted: best rise " + mm(sim.best_rise) + ", lowest point " + mm(sim.best_clearance) +
                             " above the table, width " + mm(sim.final_width) + proposed);
   }
-  result.object_id = scene.objects[static_cast<std::size_t>(sim.lifted)].id;
-  std::string detail = "lifted " + object_name(scene, static_cast<std::size_t>(sim.lifted)) + " by " +
+  result.object_id = near.objects[static_cast<std::size_t>(sim.lifted)].id;
+  std::string detail = "lifted " + object_name(near, static_cast<std::size_t>(sim.lifted)) + " by " +
                        mm(sim.best_rise) + ", width " + mm(sim.final_width) + proposed;
   if (sim.lifted_count > 1) detail += "; " + std::to_string(sim.lifted_count) + " objects lifted";
   return finish(TrialOutcome::Success, detail);

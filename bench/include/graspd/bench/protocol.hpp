@@ -11,7 +11,10 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <opencv2/core.hpp>
+
 #include "graspd/common/config.hpp"
+#include "graspd/common/grasp.hpp"
 
 namespace graspd::bench {
 
@@ -51,8 +54,22 @@ struct ProtocolReport {
   nlohmann::json to_json() const;
 };
 
-/// Runs the protocol; `progress(done_scenes, total_scenes)` is called after each scene.
+/// What an attempt saw and proposed (for overlays in the report).
+struct AttemptView {
+  const Attempt& attempt;
+  const cv::Mat1f& depth;                      ///< metres, as sent to the proposer
+  const Eigen::Isometry3d& T_world_camera;
+  const std::vector<GraspProposal>& grasps;    ///< the proposer's, best first
+};
+
+/// Runs the protocol; `progress(done_scenes, total_scenes)` is called after each scene and
+/// `on_attempt` after each attempt.
 ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
-                              const std::function<void(int, int, const ProtocolReport&)>& progress = {});
+                              const std::function<void(int, int, const ProtocolReport&)>& progress = {},
+                              const std::function<void(const AttemptView&)>& on_attempt = {});
+
+/// Writes `dir/report.md` with the metrics, the failure causes (and `dir/outcomes.png`, a bar
+/// chart of them) and the per-shape success; `overlays` are image file names in `dir` to show.
+void write_markdown_report(const ProtocolReport& report, const std::string& dir, const std::vector<std::string>& overlays);
 
 }  // namespace graspd::bench
