@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   render->add_option("--distance", distance, "camera distance to the workspace centre [m] (thesis: 0.6)");
   render->add_option("--phi", phi_deg, "camera polar angle from the vertical [deg] (thesis: 60)");
   render->add_flag("--no-noise", no_noise, "exact depth, without the structured-light noise model");
+  bool gpnet_ranges = false;
+  render->add_flag("--gpnet-ranges", gpnet_ranges,
+                   "tabletop: sample the camera from GP-net's ranges (d 0.4-1.1 m, phi 0-70 deg) "
+                   "instead of --distance/--phi");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -43,6 +47,10 @@ int main(int argc, char** argv) {
       const auto s = graspd::sim::make_tabletop_scene(objects, seed);
       rc = s.ray_cast_scene();
       const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);  // thesis: uniform
+      if (gpnet_ranges) {  // the ranges GP-net was trained on (thesis §4.3)
+        distance = std::uniform_real_distribution<double>(0.4, 1.1)(rng);
+        phi_deg = std::uniform_real_distribution<double>(0.0, 70.0)(rng);
+      }
       T = graspd::sim::camera_on_sphere(s.workspace_centre, distance, phi_deg * M_PI / 180, theta);
       summary = "tabletop, " + std::to_string(s.objects.size()) + " objects:";
       for (const auto& o : s.objects) summary += " " + std::to_string(o.id) + "=" + o.shape;
