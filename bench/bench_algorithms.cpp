@@ -3,6 +3,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/perception/collision_map.hpp"
@@ -54,9 +55,7 @@ BENCHMARK(BM_AnalyticProposer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 void BM_AnalyticProposerMillimetres(benchmark::State& state) {
   const auto& f = frame();
   graspd::inference::AnalyticProposer proposer(f.config.inference, f.config.gripper);
-  cv::Mat1f depth;
-  f.request.depth.convertTo(depth, CV_32F, 0.001);
-  depth.setTo(std::numeric_limits<float>::quiet_NaN(), f.request.depth == 0);
+  const cv::Mat1f depth = graspd::client::depth_in_metres(f.request.depth, 0.001);
   graspd::inference::DepthInput in{depth, graspd::testing::thesis_camera(), {}};
   size_t n = 0;
   for (auto _ : state) n = proposer.propose(in).size();

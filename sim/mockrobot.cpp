@@ -17,20 +17,6 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/sim/episode.hpp"
 
-namespace {
-
-cv::Mat1w to_millimetres(const cv::Mat1f& depth) {
-  cv::Mat1w mm(depth.size());
-  for (int v = 0; v < depth.rows; ++v)
-    for (int u = 0; u < depth.cols; ++u) {
-      const float z = depth(v, u);
-      mm(v, u) = std::isnan(z) ? 0 : static_cast<uint16_t>(std::lround(z * 1000.0f));
-    }
-  return mm;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
                "frames to a running graspd, executes the best grasp of each result and reports the outcome."};
@@ -73,7 +59,7 @@ int main(int argc, char** argv) {
       while (!episode.done() && !graspd::shutdown_requested()) {
         const auto frame = episode.next_frame();
         graspd::client::DepthRequest req;
-        req.depth = to_millimetres(frame.image.depth);
+        req.depth = graspd::client::depth_to_millimetres(frame.image.depth);
         req.camera.width = camera.width;
         req.camera.height = camera.height;
         req.camera.k = camera.k();

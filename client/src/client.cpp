@@ -14,33 +14,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const char* status_name(graspd_v1_ResultStatus s) {
-  switch (s) {
-    case graspd_v1_STATUS_OK: return "ok";
-    case graspd_v1_STATUS_INVALID_FRAME: return "invalid_frame";
-    case graspd_v1_STATUS_UNAVAILABLE: return "unavailable";
-    case graspd_v1_STATUS_WORKER_FAILED: return "worker_failed";
-    case graspd_v1_STATUS_TIMEOUT: return "timeout";
-    case graspd_v1_STATUS_INTERNAL_ERROR: return "internal_error";
-  }
-  return "unknown";
-}
-
-const char* worker_state_name(graspd_v1_WorkerState s) {
-  switch (s) {
-    case graspd_v1_WORKER_STARTING: return "starting";
-    case graspd_v1_WORKER_RUNNING: return "running";
-    case graspd_v1_WORKER_RESTARTING: return "restarting";
-    case graspd_v1_WORKER_STOPPED: return "stopped";
-  }
-  return "unknown";
-}
-
 Result to_result(const graspd_v1_GraspResult& r) {
   Result out;
   out.request_id = r.request_id;
   out.ok = r.status == graspd_v1_STATUS_OK;
-  out.status = status_name(r.status);
+  out.status = wire::result_status_name(r.status);
   out.message = wire::to_string(r.message);
   for (uint32_t i = 0; i < r.grasps._length; ++i) out.grasps.push_back(from_wire(r.grasps._buffer[i]));
   for (uint32_t i = 0; i < r.timings._length; ++i) {
@@ -56,7 +34,7 @@ StatusInfo to_status(const graspd_v1_ServiceStatus& s) {
   out.ready = s.ready;
   for (uint32_t i = 0; i < s.workers._length; ++i) {
     const auto& w = s.workers._buffer[i];
-    out.workers.push_back({wire::to_string(w.name), worker_state_name(w.state), w.pid, w.restarts, w.frames_served,
+    out.workers.push_back({wire::to_string(w.name), wire::worker_state_name(w.state), w.pid, w.restarts, w.frames_served,
                            w.errors, w.latency_p50_ms, w.latency_p99_ms});
   }
   out.requests_received = s.requests_received;

@@ -24,14 +24,18 @@ tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path) {
   return img;
 }
 
-bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
+cv::Mat1w depth_to_millimetres(const cv::Mat1f& depth_m) {
   cv::Mat1w mm(depth_m.size());
   for (int r = 0; r < depth_m.rows; ++r)
     for (int c = 0; c < depth_m.cols; ++c) {
       const float z = depth_m(r, c);
       mm(r, c) = std::isfinite(z) && z > 0 ? static_cast<uint16_t>(std::min(65535.0f, std::round(z * 1000.0f))) : 0;
     }
-  return cv::imwrite(path, mm);
+  return mm;
+}
+
+bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
+  return cv::imwrite(path, depth_to_millimetres(depth_m));
 }
 
 tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path) {

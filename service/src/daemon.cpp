@@ -18,16 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-const char* state_name(graspd_v1_WorkerState s) {
-  switch (s) {
-    case graspd_v1_WORKER_STARTING: return "starting";
-    case graspd_v1_WORKER_RUNNING: return "running";
-    case graspd_v1_WORKER_RESTARTING: return "restarting";
-    case graspd_v1_WORKER_STOPPED: return "stopped";
-  }
-  return "?";
-}
-
 /// One supervised worker process.
 struct WorkerSlot {
   std::string name;
@@ -150,7 +140,7 @@ struct Daemon::Impl {
 
   std::string not_ready_reason() const {
     for (const auto& w : workers) {
-      if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + state_name(w.state);
+      if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + wire::worker_state_name(w.state);
       if (!w.connected) return "worker " + w.name + " is not connected yet";
     }
     if (to_perception.matched() == 0) return "perception has not subscribed yet";

@@ -9,13 +9,18 @@ namespace {
 
 double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
-/// Adds a box part given in the furniture's local frame (centre, size) under pose T.
-void add_box(Furniture& f, const Eigen::Isometry3d& T, const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+/// Adds a part given in the furniture's local frame, centred at `centre`, under pose T.
+void add_part(Furniture& f, const Eigen::Isometry3d& T, const Eigen::Vector3d& centre, const TriangleMesh& mesh) {
   Eigen::Isometry3f local = Eigen::Isometry3f::Identity();
   local.translation() = centre.cast<float>();
-  TriangleMesh part = make_box(size.cast<float>()).transformed(T.cast<float>() * local);
+  TriangleMesh part = mesh.transformed(T.cast<float>() * local);
   for (const auto& v : part.vertices) f.footprint.extend(v.head<2>().cast<double>());
   f.parts.push_back(std::move(part));
+}
+
+/// Adds a box part (centre and size in the furniture's local frame).
+void add_box(Furniture& f, const Eigen::Isometry3d& T, const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+  add_part(f, T, centre, make_box(size.cast<float>()));
 }
 
 Eigen::Isometry3d random_yaw(std::mt19937_64& rng) {
@@ -45,11 +50,7 @@ Furniture make_round_table(std::mt19937_64& rng) {
   f.kind = "round_table";
   const Eigen::Isometry3d T = random_yaw(rng);
   const double h = uniform(rng, 0.4, 1.1), r = uniform(rng, 0.3, 0.6), top = 0.03;
-  Eigen::Isometry3f top_pose = Eigen::Isometry3f::Identity();
-  top_pose.translation() = Eigen::Vector3f(0, 0, static_cast<float>(h - top / 2));
-  TriangleMesh disc = make_cylinder(static_cast<float>(r), static_cast<float>(top), 24).transformed(T.cast<float>() * top_pose);
-  for (const auto& v : disc.vertices) f.footprint.extend(v.head<2>().cast<double>());
-  f.parts.push_back(std::move(disc));
+  add_part(f, T, {0, 0, h - top / 2}, make_cylinder(static_cast<float>(r), static_cast<float>(top), 24));
   add_box(f, T, {0, 0, (h - top) / 2}, {0.08, 0.08, h - top});
   // The square inscribed in the disc is the workspace.
   f.supports.push_back({T * Eigen::Vector3d(0, 0, h), {r * std::sqrt(2.0) - 0.04, r * std::sqrt(2.0) - 0.04}, yaw_of(T)});

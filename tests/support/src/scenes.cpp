@@ -1,5 +1,7 @@
 #include "graspd/testing/scenes.hpp"
 
+#include "graspd/client/files.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -26,13 +28,7 @@ client::DepthRequest make_request(const Scene& scene, const View& view, Renderin
   const Eigen::Isometry3d T = look_at_sphere({0, 0, 0.05}, view.distance, view.phi, view.theta);
   Rendering r = render(scene, cam, T);
   client::DepthRequest req;
-  cv::Mat1w mm(r.depth.size());
-  for (int v = 0; v < r.depth.rows; ++v)
-    for (int u = 0; u < r.depth.cols; ++u) {
-      const float z = r.depth(v, u);
-      mm(v, u) = std::isnan(z) ? 0 : static_cast<uint16_t>(std::lround(z * 1000.0f));
-    }
-  req.depth = mm;
+  req.depth = client::depth_to_millimetres(r.depth);
   req.camera.width = cam.width;
   req.camera.height = cam.height;
   req.camera.k = cam.k();

@@ -15,6 +15,9 @@ namespace graspd::client {
 
 /// Reads a 16-bit PNG (millimetres, CV_16UC1) or a 32-bit float TIFF (metres, CV_32FC1).
 tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path);
+/// Depth in metres (NaN = no reading) as 16UC1 millimetres, the way a camera driver sends it
+/// (0 = no reading; beyond 65.535 m saturates).
+cv::Mat1w depth_to_millimetres(const cv::Mat1f& depth_m);
 /// Writes depth as a 16-bit PNG in millimetres (0 = no reading).
 bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m);
 

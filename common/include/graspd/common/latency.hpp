@@ -2,6 +2,7 @@
 /// @file
 /// Percentiles over a sliding window of latencies.
 
+#include <chrono>
 #include <cstddef>
 #include <vector>
 
@@ -21,6 +22,11 @@ class LatencyWindow {
   size_t next_ = 0;
   std::vector<double> samples_;
 };
+
+/// Milliseconds since `start` (steady clock).
+inline double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
 
 /// Nearest-rank quantile of a sample set (copies and sorts); 0 for an empty set.
 double quantile(std::vector<double> values, double p);

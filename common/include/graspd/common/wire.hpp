@@ -58,6 +58,30 @@ std::vector<V> to_vector(const Seq& seq) {
   return std::vector<V>(seq._buffer, seq._buffer + seq._length);
 }
 
+/// The wire name of a result status ("ok", "invalid_frame", ...), as clients and JSON show it.
+inline const char* result_status_name(graspd_v1_ResultStatus s) {
+  switch (s) {
+    case graspd_v1_STATUS_OK: return "ok";
+    case graspd_v1_STATUS_INVALID_FRAME: return "invalid_frame";
+    case graspd_v1_STATUS_UNAVAILABLE: return "unavailable";
+    case graspd_v1_STATUS_WORKER_FAILED: return "worker_failed";
+    case graspd_v1_STATUS_TIMEOUT: return "timeout";
+    case graspd_v1_STATUS_INTERNAL_ERROR: return "internal_error";
+  }
+  return "unknown";
+}
+
+/// The name of a worker state ("starting", "running", "restarting", "stopped").
+inline const char* worker_state_name(graspd_v1_WorkerState s) {
+  switch (s) {
+    case graspd_v1_WORKER_STARTING: return "starting";
+    case graspd_v1_WORKER_RUNNING: return "running";
+    case graspd_v1_WORKER_RESTARTING: return "restarting";
+    case graspd_v1_WORKER_STOPPED: return "stopped";
+  }
+  return "unknown";
+}
+
 /// A null-safe view of a generated string field.
 inline std::string to_string(const char* s) { return s ? std::string(s) : std::string(); }
 

@@ -60,11 +60,6 @@ class WorkerLink {
   dds::Writer<graspd_v1_Heartbeat> heartbeats_;
 };
 
-/// Milliseconds since `start`.
-inline double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 /// Wall-clock now as a wire time stamp.
 graspd_v1_Time now_stamp();
 
