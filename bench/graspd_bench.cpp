@@ -143,7 +143,8 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"graspd-bench: benchmarks graspd through a live daemon over DDS."};
+  CLI::App app{"graspd-bench: benchmarks graspd: latency through a live daemon over DDS, and the thesis's\n"
+               "grasping protocols (in-process for now)."};
   app.set_version_flag("--version", std::string("graspd ") + graspd::version());
   app.require_subcommand(1);
   auto* lat = app.add_subcommand("latency", "send frames one at a time; report end-to-end and per-stage p50/p99");

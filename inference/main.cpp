@@ -6,6 +6,7 @@ int main(int argc, char** argv) {
   return graspd::run_worker_main<graspd::inference::InferenceNode>(
       argc, argv, "inference",
       "graspd-inference: the inference worker of graspd (started by graspd).\n"
-      "Runs the configured proposer (analytic antipodal sampler) on every prepared frame\n"
+      "Runs the configured proposer (analytic antipodal sampler, or the random floor) on every\n"
+      "prepared frame "
       "and publishes its grasp candidates in the camera and base frames.");
 }
