@@ -18,10 +18,12 @@
 namespace graspd::sim {
 
 struct SceneObject {
-  std::string shape;  ///< "box", "cylinder", "ellipsoid", "capsule", "superquadric"
+  std::string shape;  ///< "box", "cylinder", "ellipsoid", "capsule", "superquadric", ... or a mesh name
   TriangleMesh mesh;  ///< in the object frame (bounding-box centre)
   Eigen::Isometry3f T_world_object = Eigen::Isometry3f::Identity();
-  uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table)
+  uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table or furniture)
+  double mass = 0;      ///< kg; 0 = the trial's default (TrialConfig::object_mass)
+  double friction = 0;  ///< static friction coefficient; 0 = the trial's default
 };
 
 struct TabletopScene {
