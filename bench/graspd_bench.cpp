@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   graspd::bench::ProtocolConfig protocol;
   bool in_process = false, no_noise = false;
   std::string json_out, config_file;
-  run->add_option("--protocol", protocol.protocol, "tabletop (domestic needs furniture physics: not yet)")
+  run->add_option("--protocol", protocol.protocol, "tabletop (thesis §4.4.1) or domestic (tables, shelves, sideboards; §5.4)")
       ->check(CLI::IsMember({"tabletop", "domestic"}));
   run->add_option("--objects", protocol.objects, "objects per scene (thesis: 1 and 5)")->check(CLI::Range(1, 20));
   run->add_option("--scenes", protocol.scenes, "scenes")->check(CLI::PositiveNumber);

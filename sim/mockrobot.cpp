@@ -50,10 +50,10 @@ int main(int argc, char** argv) {
     episode_config.noise = !no_noise;
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
-      graspd::sim::TabletopEpisode episode(episode_config, seed, k);
+      graspd::sim::Episode episode(episode_config, seed, k);
       total += episode.initial_objects();
       std::string shapes;
-      for (const auto& o : episode.scene().objects) shapes += fmt::format(" {}={}", o.id, o.shape);
+      for (const auto& o : episode.objects()) shapes += fmt::format(" {}={}", o.id, o.shape);
       std::cout << fmt::format("scene {} (seed {}): {} objects:{}\n", k + 1, episode.scene_seed(),
                                episode.initial_objects(), shapes);
       while (!episode.done() && !graspd::shutdown_requested()) {
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
           std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
           std::map<int, std::string> shape_of;
-          for (const auto& o : episode.scene().objects) shape_of[o.id] = o.shape;
+          for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
           const auto trial = episode.execute(g.T_base_grasp, g.width, config.gripper);
           outcome = graspd::sim::to_string(trial.outcome);
           if (trial.outcome == graspd::sim::TrialOutcome::Success) {

@@ -25,84 +25,162 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
+  sim::EpisodeConfig c;
+  c.protocol = sim::parse_protocol(p.protocol);
+  c.objects = p.objects;
+  c.max_consecutive_failures = p.failure_limit();
+  c.noise = p.noise;
+  c.camera_distance = p.camera_distance;
+  c.camera_phi_deg = p.camera_phi_deg;
+  return c;
+}
+
+/// Perception, inference and planner exactly as the service chains them, on sim::Episode scenes.
+class InProcessBackend final : public Backend {
+ public:
+  InProcessBackend(const ProtocolConfig& p, Config config)
+      : protocol_(p), config_(std::move(config)), checker_(config_.gripper, config_.planner) {
+    config_.inference.proposer = p.proposer;
+    config_.inference.random_seed = p.seed;
+    proposer_ = inference::make_proposer(config_.inference, config_.gripper);
+  }
+
+  Scene load_scene(int index) override {
+    episode_ = std::make_unique<sim::Episode>(episode_config(protocol_), protocol_.seed, index);
+    Scene s;
+    s.kind = episode_->kind();
+    for (const auto& o : episode_->objects()) s.shapes[o.id] = o.shape;
+    return s;
+  }
+
+  Observation observe() override {
+    const PinholeCamera camera = sim::thesis_camera();
+    const auto frame = episode_->next_frame();
+    Observation o;
+    o.T_world_camera = frame.T_world_camera;
+    o.mask = frame.image.mask;
+    o.depth = frame.image.depth.clone();
+    perception::clip_depth_range(o.depth, config_.perception.min_depth, config_.perception.max_depth);
+    const auto t0 = Clock::now();
+    o.grasps = proposer_->propose({o.depth, camera, {}});
+    o.proposer_ms = ms_since(t0);
+    o.proposals = static_cast<int>(o.grasps.size());
+    const auto t1 = Clock::now();
+    const auto map = perception::build_collision_map(o.depth, camera, frame.T_world_camera,
+                                                     config_.perception.octomap_resolution,
+                                                     config_.perception.octomap_pixel_stride);
+    for (std::size_t i = 0; i < o.grasps.size(); ++i) {
+      o.grasps[i].set_base_from_camera(frame.T_world_camera);
+      if (o.chosen < 0 && checker_.check(*map, o.grasps[i]) == planner::GraspCheck::Clear) {
+        o.chosen = static_cast<int>(i);
+      }
+    }
+    o.planner_ms = ms_since(t1);
+    if (o.chosen < 0) {
+      o.failure = o.grasps.empty() ? "no proposal" : "no plan";
+      episode_->record_failure();
+    }
+    return o;
+  }
+
+  Execution execute(const GraspProposal& g) override {
+    const sim::TrialResult r = episode_->execute(g.T_base_grasp, g.width, config_.gripper, trial_config_);
+    return {sim::to_string(r.outcome), r.object_id, r.wall_time_s, r.detail};
+  }
+
+  int visible_objects() override { return static_cast<int>(episode_->ever_visible().size()); }
+
+ private:
+  ProtocolConfig protocol_;
+  Config config_;
+  std::unique_ptr<inference::Proposer> proposer_;
+  planner::GraspChecker checker_;
+  sim::TrialConfig trial_config_;
+  std::unique_ptr<sim::Episode> episode_;
+};
+
 }  // namespace
 
-ProtocolReport run_in_process(const ProtocolConfig& p, Config config,
-                              const std::function<void(int, int, const ProtocolReport&)>& progress,
-                              const std::function<void(const AttemptView&)>& on_attempt) {
-  if (p.protocol != "tabletop") throw std::invalid_argument("in-process protocol '" + p.protocol + "' is not available yet");
-  config.inference.proposer = p.proposer;
-  config.inference.random_seed = p.seed;
-  auto proposer = inference::make_proposer(config.inference, config.gripper);
-  const planner::GraspChecker checker(config.gripper, config.planner);
-  const sim::TrialConfig trial_config;
-  const PinholeCamera camera = sim::thesis_camera();
+int ProtocolConfig::failure_limit() const {
+  return max_consecutive_failures > 0 ? max_consecutive_failures : sim::default_max_failures(sim::parse_protocol(protocol));
+}
 
+std::unique_ptr<Backend> make_in_process_backend(const ProtocolConfig& protocol, Config config) {
+  sim::parse_protocol(protocol.protocol);  // throws for an unknown protocol before any work
+  return std::make_unique<InProcessBackend>(protocol, std::move(config));
+}
+
+ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
+                            const std::function<void(int, int, const ProtocolReport&)>& progress,
+                            const std::function<void(const AttemptView&)>& on_attempt) {
   ProtocolReport report;
   report.config = p;
-  sim::EpisodeConfig episode_config;
-  episode_config.objects = p.objects;
-  episode_config.max_consecutive_failures = p.max_consecutive_failures;
-  episode_config.noise = p.noise;
-  episode_config.camera_distance = p.camera_distance;
-  episode_config.camera_phi_deg = p.camera_phi_deg;
+  const int limit = p.failure_limit();
   for (int k = 0; k < p.scenes; ++k) {
-    sim::TabletopEpisode episode(episode_config, p.seed, k);
-    report.objects += episode.initial_objects();
-    std::map<int, std::string> shape_of;
-    for (const auto& o : episode.scene().objects) shape_of[o.id] = o.shape;
-    while (!episode.done()) {
+    const Backend::Scene scene = backend.load_scene(k);
+    Tally& group = report.per_furniture[scene.kind];
+    const int objects = static_cast<int>(scene.shapes.size());
+    report.objects += objects;
+    group.objects += objects;
+    int left = objects, failures = 0;
+    while (left > 0 && failures < limit) {
       Attempt a;
       a.scene = k;
-      const auto frame = episode.next_frame();
-      // Perception, inference and planner exactly as the service chains them.
-      cv::Mat1f depth = frame.image.depth.clone();
-      perception::clip_depth_range(depth, config.perception.min_depth, config.perception.max_depth);
-      const auto t0 = Clock::now();
-      std::vector<GraspProposal> grasps = proposer->propose({depth, camera, {}});
-      a.proposer_ms = ms_since(t0);
-      a.proposals = static_cast<int>(grasps.size());
-      const auto t1 = Clock::now();
-      const auto map = perception::build_collision_map(depth, camera, frame.T_world_camera,
-                                                       config.perception.octomap_resolution,
-                                                       config.perception.octomap_pixel_stride);
-      const GraspProposal* chosen = nullptr;
-      for (auto& g : grasps) {
-        g.set_base_from_camera(frame.T_world_camera);
-        if (checker.check(*map, g) == planner::GraspCheck::Clear) {
-          chosen = &g;
-          break;
-        }
-      }
-      a.planner_ms = ms_since(t1);
-      if (!chosen) {
-        a.outcome = grasps.empty() ? "no proposal" : "no plan";
-        episode.record_failure();
+      a.kind = scene.kind;
+      Backend::Observation o = backend.observe();
+      a.proposals = o.proposals;
+      a.proposer_ms = o.proposer_ms;
+      a.planner_ms = o.planner_ms;
+      if (o.chosen < 0) {
+        a.outcome = o.failure;
+        ++failures;
       } else {
+        const GraspProposal& g = o.grasps[static_cast<std::size_t>(o.chosen)];
         // Which object the grasp was meant for: the one under its visible contact pixel.
-        const int target = frame.image.mask(chosen->v, chosen->u);
-        const sim::TrialResult r = episode.execute(chosen->T_base_grasp, chosen->width, config.gripper, trial_config);
-        a.outcome = sim::to_string(r.outcome);
-        a.object_id = r.object_id;
-        a.trial_s = r.wall_time_s;
-        if (shape_of.count(target)) {
-          auto& [tries, wins] = report.per_shape[shape_of[target]];
+        const bool on_image = g.u >= 0 && g.v >= 0 && g.u < o.mask.cols && g.v < o.mask.rows;
+        const int target = on_image ? o.mask(g.v, g.u) : 0;
+        const Backend::Execution e = backend.execute(g);
+        a.outcome = e.outcome;
+        a.object_id = e.object_id;
+        a.trial_s = e.trial_s;
+        const bool success = e.outcome == "success";
+        if (success) {
+          --left;
+          failures = 0;
+        } else {
+          ++failures;
+        }
+        if (const auto it = scene.shapes.find(target); it != scene.shapes.end()) {
+          auto& [tries, wins] = report.per_shape[it->second];
           ++tries;
-          wins += r.outcome == sim::TrialOutcome::Success;
+          wins += success;
         }
       }
-      ++report.attempts;
-      ++report.outcomes[a.outcome];
-      if (a.outcome == "success") {
-        ++report.successes;
-        ++report.cleared;
+      const bool success = a.outcome == "success";
+      for (Tally* t : {static_cast<Tally*>(&report), &group}) {
+        ++t->attempts;
+        t->successes += success;
+        t->cleared += success;
       }
+      ++report.outcomes[a.outcome];
       report.log.push_back(a);
-      if (on_attempt) on_attempt({report.log.back(), depth, frame.T_world_camera, grasps});
+      if (on_attempt) on_attempt({report.log.back(), o.depth, o.T_world_camera, o.grasps});
     }
-    report.visible += static_cast<int>(episode.ever_visible().size());
+    const int visible = backend.visible_objects();
+    report.visible += visible;
+    group.visible += visible;
     if (progress) progress(k + 1, p.scenes, report);
   }
+  return report;
+}
+
+ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
+                              const std::function<void(int, int, const ProtocolReport&)>& progress,
+                              const std::function<void(const AttemptView&)>& on_attempt) {
+  auto backend = make_in_process_backend(protocol, std::move(config));
+  ProtocolReport report = run_protocol(*backend, protocol, progress, on_attempt);
+  report.backend = "in-process";
   return report;
 }
 
@@ -120,7 +198,14 @@ nlohmann::json ProtocolReport::to_json() const {
   const auto stats = [](const std::vector<double>& v, double scale) {
     return nlohmann::json{{"p50_ms", quantile(v, 0.5) * scale}, {"p99_ms", quantile(v, 0.99) * scale}};
   };
+  nlohmann::json furniture = nlohmann::json::object();
+  for (const auto& [kind, t] : per_furniture) {
+    furniture[kind] = {{"attempts", t.attempts}, {"successes", t.successes}, {"objects", t.objects},
+                       {"cleared", t.cleared},   {"visible", t.visible},     {"gsr", t.gsr()},
+                       {"cr", t.cr()},           {"vcr", t.vcr()},           {"fitness", t.fitness()}};
+  }
   return {{"protocol", config.protocol},
+          {"backend", backend},
           {"proposer", config.proposer},
           {"objects_per_scene", config.objects},
           {"scenes", config.scenes},
@@ -137,6 +222,8 @@ nlohmann::json ProtocolReport::to_json() const {
           {"fitness", fitness()},
           {"outcomes", outcomes},
           {"per_shape", shapes},
+          {"per_furniture", furniture},
+          {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"latency", {{"proposer", stats(proposer_ms, 1.0)}, {"planner", stats(planner_ms, 1.0)},
                        {"trial", stats(trial_s, 1000.0)}}}};
@@ -161,11 +248,23 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
 
   const auto pct = [](double v) { return fmt::format("{:.1f} %", 100 * v); };
   std::ofstream md(dir + "/report.md");
-  md << fmt::format("# graspd benchmark: {} n = {}, proposer {}\n\n", r.config.protocol, r.config.objects, r.config.proposer);
-  md << fmt::format("{} scenes, seed {}, sensor noise {}.\n\n", r.config.scenes, r.config.seed, r.config.noise ? "on" : "off");
-  md << "| GSR | CR | VCR | fitness | attempts | successes | objects | ever visible |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  md << fmt::format("| {} | {} | {} | {:.3f} | {} | {} | {} | {} |\n\n", pct(r.gsr()), pct(r.cr()), pct(r.vcr()),
-                    r.fitness(), r.attempts, r.successes, r.objects, r.visible);
+  const std::string objects =
+      r.config.protocol == "domestic" ? "objects Poisson(support area / 0.16 m²)" : fmt::format("n = {}", r.config.objects);
+  md << fmt::format("# graspd benchmark: {} {}, proposer {}\n\n", r.config.protocol, objects, r.config.proposer);
+  md << fmt::format("{} scenes, seed {}, sensor noise {}, next scene after {} consecutive failures, run {}.\n\n",
+                    r.config.scenes, r.config.seed, r.config.noise ? "on" : "off", r.config.failure_limit(),
+                    r.backend == "service" ? "through graspd and graspd-mockrobot over DDS" : "in-process");
+  md << "| scenes | GSR | CR | VCR | fitness | attempts | successes | objects | ever visible |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto metrics_row = [&](const std::string& name, const Tally& t) {
+    md << fmt::format("| {} | {} | {} | {} | {:.3f} | {} | {} | {} | {} |\n", name, pct(t.gsr()), pct(t.cr()),
+                      pct(t.vcr()), t.fitness(), t.attempts, t.successes, t.objects, t.visible);
+  };
+  metrics_row("all", r);
+  if (r.config.protocol == "domestic") {
+    for (const auto& [kind, t] : r.per_furniture) metrics_row(kind, t);
+  }
+  md << "\n";
   md << "## Outcomes of the attempts\n\n![outcomes](outcomes.png)\n\n| outcome | attempts |\n|---|---:|\n";
   for (const auto& [outcome, n] : r.outcomes) md << fmt::format("| {} | {} |\n", outcome, n);
   md << "\n## Success per object shape (attempts whose contact was on that shape)\n\n| shape | attempts | successes | rate |\n|---|---:|---:|---:|\n";

@@ -1,29 +1,55 @@
 #include "graspd/sim/episode.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "graspd/sim/depth_noise.hpp"
 
 namespace graspd::sim {
 
-TabletopEpisode::TabletopEpisode(const EpisodeConfig& config, uint64_t seed, int index)
-    : config_(config),
-      scene_seed_(seed * 1000003u + static_cast<uint64_t>(index)),
-      scene_(make_tabletop_scene(config.objects, scene_seed_)),
-      ray_cast_(scene_.ray_cast_scene()),
-      rng_(scene_seed_ ^ 0x5bd1e995u),
-      initial_objects_(static_cast<int>(scene_.objects.size())) {}
+const char* to_string(Protocol protocol) { return protocol == Protocol::Domestic ? "domestic" : "tabletop"; }
 
-bool TabletopEpisode::done() const {
-  return scene_.objects.empty() || failures_ >= config_.max_consecutive_failures;
+Protocol parse_protocol(const std::string& name) {
+  if (name == "tabletop") return Protocol::Tabletop;
+  if (name == "domestic") return Protocol::Domestic;
+  throw std::invalid_argument("unknown protocol '" + name + "' (tabletop or domestic)");
 }
 
-TabletopEpisode::Frame TabletopEpisode::next_frame() {
+int default_max_failures(Protocol protocol) { return protocol == Protocol::Domestic ? 5 : 2; }
+
+Episode::Episode(const EpisodeConfig& config, uint64_t seed, int index)
+    : config_(config), scene_seed_(seed * 1000003u + static_cast<uint64_t>(index)), rng_(scene_seed_ ^ 0x5bd1e995u) {
+  if (config.protocol == Protocol::Domestic) {
+    domestic_ = make_domestic_scene(scene_seed_);
+    kind_ = domestic_.furniture.kind;
+    ray_cast_ = domestic_.ray_cast_scene();
+  } else {
+    tabletop_ = make_tabletop_scene(config.objects, scene_seed_);
+    kind_ = "tabletop";
+    ray_cast_ = tabletop_.ray_cast_scene();
+  }
+  initial_objects_ = static_cast<int>(objects().size());
+}
+
+const std::vector<SceneObject>& Episode::objects() const {
+  return config_.protocol == Protocol::Domestic ? domestic_.objects : tabletop_.objects;
+}
+
+bool Episode::done() const { return objects().empty() || failures_ >= config_.max_consecutive_failures; }
+
+Episode::Frame Episode::next_frame() {
   const PinholeCamera camera = thesis_camera();
-  const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng_);  // thesis: uniform
   Frame f;
-  f.T_world_camera = camera_on_sphere(scene_.workspace_centre, config_.camera_distance,
-                                      config_.camera_phi_deg * M_PI / 180, theta);
+  if (config_.protocol == Protocol::Domestic) {
+    // The robot looks at a support that still holds objects, chosen uniformly.
+    std::vector<std::size_t> occupied(domestic_.support_of.begin(), domestic_.support_of.end());
+    const std::size_t k = occupied[std::uniform_int_distribution<std::size_t>(0, occupied.size() - 1)(rng_)];
+    f.T_world_camera = robot_camera_pose(domestic_.furniture, domestic_.furniture.supports[k], rng_);
+  } else {
+    const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng_);  // thesis: uniform
+    f.T_world_camera = camera_on_sphere(tabletop_.workspace_centre, config_.camera_distance,
+                                        config_.camera_phi_deg * M_PI / 180, theta);
+  }
   f.image = ray_cast_.render(camera, f.T_world_camera);
   if (config_.noise) f.image.depth = add_depth_noise(f.image.depth, camera.fx, {}, rng_());
   for (int v = 0; v < f.image.mask.rows; ++v)
@@ -32,22 +58,38 @@ TabletopEpisode::Frame TabletopEpisode::next_frame() {
   return f;
 }
 
-TrialResult TabletopEpisode::execute(const Eigen::Isometry3d& T_world_grasp, double width, const GripperConfig& gripper,
-                                     const TrialConfig& trial) {
-  TrialResult r = run_grasp_trial(scene_, T_world_grasp, width, gripper, trial);
+TrialResult Episode::execute(const Eigen::Isometry3d& T_world_grasp, double width, const GripperConfig& gripper,
+                             const TrialConfig& trial) {
+  const TrialResult r = config_.protocol == Protocol::Domestic
+                            ? run_grasp_trial(domestic_, T_world_grasp, width, gripper, trial)
+                            : run_grasp_trial(tabletop_, T_world_grasp, width, gripper, trial);
   if (r.outcome != TrialOutcome::Success) {
     ++failures_;
     return r;
   }
   failures_ = 0;
-  for (auto it = scene_.objects.begin(); it != scene_.objects.end(); ++it) {
-    if (it->id == r.object_id) {
-      scene_.objects.erase(it);
+  remove_object(r.object_id);
+  return r;
+}
+
+void Episode::remove_object(int id) {
+  if (config_.protocol == Protocol::Domestic) {
+    for (std::size_t i = 0; i < domestic_.objects.size(); ++i) {
+      if (domestic_.objects[i].id != id) continue;
+      domestic_.objects.erase(domestic_.objects.begin() + static_cast<std::ptrdiff_t>(i));
+      domestic_.support_of.erase(domestic_.support_of.begin() + static_cast<std::ptrdiff_t>(i));
+      break;
+    }
+    ray_cast_ = domestic_.ray_cast_scene();
+    return;
+  }
+  for (auto it = tabletop_.objects.begin(); it != tabletop_.objects.end(); ++it) {
+    if (it->id == id) {
+      tabletop_.objects.erase(it);
       break;
     }
   }
-  ray_cast_ = scene_.ray_cast_scene();
-  return r;
+  ray_cast_ = tabletop_.ray_cast_scene();
 }
 
 }  // namespace graspd::sim

@@ -96,37 +96,77 @@ Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const Gripper
 // ---------------------------------------------------------------------------------------------
 // FCL pre-checks.
 
-struct CollisionScene {
-  std::shared_ptr<fcl::Boxd> table;
-  Eigen::Isometry3d T_world_table_box = Eigen::Isometry3d::Identity();
-  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> objects;
-  std::vector<Eigen::Isometry3d> T_world_objects;
+/// The scene as a trial sees it: objects standing on horizontal supports, and static parts
+/// (the table, or the furniture's boards, walls and legs) for the geometric checks.
+struct TrialWorld {
+  std::vector<SceneObject> objects;
+  std::vector<int> support_of;    ///< per object, index into support_z
+  std::vector<double> support_z;  ///< heights of the support surfaces
+  struct Part {
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    Eigen::Isometry3d T_world = Eigen::Isometry3d::Identity();
+    std::string name;
+  };
+  std::vector<Part> parts;
+  /// Tabletop: the table top is a half-space every body touches, the gripper included. Otherwise
+  /// each support is a half-space only its own objects touch; the gripper meets furniture in the
+  /// geometric checks (a shelf board above an object is not a half-space anyone may be under).
+  bool table_plane = false;
 };
 
-CollisionScene make_collision_scene(const TabletopScene& scene) {
-  CollisionScene c;
-  const Eigen::AlignedBox3f tb = scene.table.bounds();
-  c.table = std::make_shared<fcl::Boxd>(tb.sizes().cast<double>());
-  c.T_world_table_box = scene.T_world_table.cast<double>();
-  c.T_world_table_box.translation() += c.T_world_table_box.linear() * tb.center().cast<double>();
-  for (const auto& o : scene.objects) {
-    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> vertices;
-    vertices.reserve(o.mesh.vertices.size());
-    for (const auto& v : o.mesh.vertices) vertices.push_back(v.cast<double>());
-    std::vector<fcl::Triangle> triangles;
-    triangles.reserve(o.mesh.triangles.size());
-    for (const auto& t : o.mesh.triangles) {
-      triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                             static_cast<std::size_t>(t[2]));
-    }
-    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    model->addSubModel(vertices, triangles);
-    model->endModel();
-    c.objects.push_back(std::move(model));
-    c.T_world_objects.push_back(o.T_world_object.cast<double>());
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_model(const TriangleMesh& mesh) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> vertices;
+  vertices.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) vertices.push_back(v.cast<double>());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
   }
-  return c;
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  model->addSubModel(vertices, triangles);
+  model->endModel();
+  return model;
+}
+
+TrialWorld world_of(const TabletopScene& scene) {
+  TrialWorld w;
+  w.objects = scene.objects;
+  w.support_of.assign(scene.objects.size(), 0);
+  w.support_z = {scene.table_height};
+  const Eigen::AlignedBox3f tb = scene.table.bounds();
+  TrialWorld::Part table{std::make_shared<fcl::Boxd>(tb.sizes().cast<double>()), scene.T_world_table.cast<double>(), "the table"};
+  table.T_world.translation() += table.T_world.linear() * tb.center().cast<double>();
+  w.parts.push_back(std::move(table));
+  w.table_plane = true;
+  return w;
+}
+
+TrialWorld world_of(const DomesticScene& scene) {
+  TrialWorld w;
+  w.objects = scene.objects;
+  for (const std::size_t k : scene.support_of) w.support_of.push_back(static_cast<int>(k));
+  for (const auto& s : scene.furniture.supports) w.support_z.push_back(s.centre.z());
+  for (const auto& part : scene.furniture.parts) {
+    w.parts.push_back({bvh_model(part), Eigen::Isometry3d::Identity(), "the " + scene.furniture.kind});
+  }
+  return w;
+}
+
+/// FCL models of the objects, in the order of TrialWorld::objects.
+struct ObjectModels {
+  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+  std::vector<Eigen::Isometry3d> T_world;
+};
+
+ObjectModels object_models(const TrialWorld& w) {
+  ObjectModels m;
+  for (const auto& o : w.objects) {
+    m.models.push_back(bvh_model(o.mesh));
+    m.T_world.push_back(o.T_world_object.cast<double>());
+  }
+  return m;
 }
 
 bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& Ta, const fcl::CollisionGeometryd& b,
@@ -157,7 +197,7 @@ bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp
   return false;
 }
 
-std::string object_name(const TabletopScene& scene, std::size_t i) {
+std::string object_name(const TrialWorld& scene, std::size_t i) {
   return scene.objects[i].shape + " " + std::to_string(scene.objects[i].id);
 }
 
@@ -289,11 +329,11 @@ SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
   return SimTK::ContactGeometry::TriangleMesh(pm);
 }
 
-/// The scene with only the objects within reach of the gripper anywhere on its way from the
+/// The world with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
 /// Objects the fingers can close on stay free bodies; the rest (`fixed`) only get in the way.
-TabletopScene reachable_part(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
-                             std::vector<SceneObject>& fixed) {
+TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
+                          std::vector<SceneObject>& fixed) {
   const Eigen::Vector3d grasp = T_world_grasp.translation();
   const Eigen::Vector3d pre = grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
   const Eigen::Vector3d lift = grasp + g.lift_height * Eigen::Vector3d::UnitZ();
@@ -305,9 +345,11 @@ TabletopScene reachable_part(const TabletopScene& scene, const Eigen::Isometry3d
     const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     return (a + t * ab - p).norm();
   };
-  TabletopScene near = scene;
+  TrialWorld near = world;
   near.objects.clear();
-  for (const auto& o : scene.objects) {
+  near.support_of.clear();
+  for (std::size_t i = 0; i < world.objects.size(); ++i) {
+    const SceneObject& o = world.objects[i];
     const Eigen::AlignedBox3f b = o.mesh.bounds();
     const Eigen::Vector3d centre = (o.T_world_object * b.center()).cast<double>();
     const double radius = 0.5 * b.sizes().norm();
@@ -315,6 +357,7 @@ TabletopScene reachable_part(const TabletopScene& scene, const Eigen::Isometry3d
     const double to_fingers = (centre - grasp).norm();
     if (to_fingers <= radius + 0.5 * g.max_opening + g.finger_thickness + 0.02) {
       near.objects.push_back(o);
+      near.support_of.push_back(world.support_of[i]);
     } else if (d <= radius + reach + 0.02) {
       fixed.push_back(o);
     }
@@ -334,7 +377,7 @@ struct SimOutcome {
   bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
 };
 
-SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& fixed,
+SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
                     const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
                     const TrialConfig& cfg) {
   using namespace SimTK;
@@ -347,28 +390,60 @@ SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& 
   Force::Gravity(forces, matter, -ZAxis, 9.81);
   const ContactMaterial material(cfg.contact_stiffness, cfg.contact_dissipation, cfg.static_friction,
                                  cfg.dynamic_friction, 0);
+  // An object's own friction (static; dynamic keeps the default ratio) where it has one.
+  const auto material_of = [&](const SceneObject& o) {
+    if (o.friction <= 0) return material;
+    return ContactMaterial(cfg.contact_stiffness, cfg.contact_dissipation, o.friction,
+                           o.friction * cfg.dynamic_friction / cfg.static_friction, 0);
+  };
+  // Surfaces that never move share one clique: no contact among them is ever computed.
+  const ContactCliqueId static_clique = ContactSurface::createNewContactClique();
+  const ContactCliqueId gripper_clique = ContactSurface::createNewContactClique();
 
-  // Table top: HalfSpace occupies x > 0 with outward normal -x in its own frame; a rotation of
-  // +90 deg about y maps -x to +z, so the solid is z < table_height.
-  matter.Ground().updBody().addContactSurface(Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, scene.table_height)),
-                                              ContactSurface(ContactGeometry::HalfSpace(), material));
+  // Supports: HalfSpace occupies x > 0 with outward normal -x in its own frame; a rotation of
+  // +90 deg about y maps -x to +z, so the solid is z < height. With a table plane every body
+  // touches it; otherwise a support's half-space touches only the objects standing on it (the
+  // others join its clique), never the gripper.
+  std::vector<ContactCliqueId> support_clique(scene.support_z.size());
+  for (std::size_t k = 0; k < scene.support_z.size(); ++k) {
+    const bool used = std::find(scene.support_of.begin(), scene.support_of.end(), static_cast<int>(k)) !=
+                      scene.support_of.end();
+    if (!used && !(scene.table_plane && k == 0)) continue;
+    ContactSurface plane(ContactGeometry::HalfSpace(), material);
+    plane.joinClique(static_clique);
+    if (!scene.table_plane) {
+      support_clique[k] = ContactSurface::createNewContactClique();
+      plane.joinClique(support_clique[k]);
+    }
+    matter.Ground().updBody().addContactSurface(Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, scene.support_z[k])), plane);
+  }
+  const auto join_other_supports = [&](ContactSurface& surface, int own_support) {
+    for (std::size_t k = 0; k < support_clique.size(); ++k) {
+      if (support_clique[k].isValid() && static_cast<int>(k) != own_support) surface.joinClique(support_clique[k]);
+    }
+  };
 
   // Objects: free bodies with mesh contact surfaces.
   std::vector<MobilizedBody::Free> objects;
-  for (const auto& o : scene.objects) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
     const Eigen::AlignedBox3f b = o.mesh.bounds();
     const Vec3 com = to_simtk(b.center().cast<double>());
     const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
-    Body::Rigid body(MassProperties(cfg.object_mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
-    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material, cfg.contact_thickness));
+    const double mass = o.mass > 0 ? o.mass : cfg.object_mass;
+    Body::Rigid body(MassProperties(mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
+    ContactSurface surface(contact_mesh(o.mesh), material_of(o), cfg.contact_thickness);
+    join_other_supports(surface, scene.support_of[i]);
+    body.addContactSurface(Transform(), surface);
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
   }
   // Objects out of the fingers' reach are obstacles welded where they stand: no dynamics, and no
-  // resting contact with the table to integrate.
+  // resting contact with their support to integrate.
   for (const auto& o : fixed) {
     const Eigen::Isometry3d T = o.T_world_object.cast<double>();
     Body::Rigid body(MassProperties(cfg.object_mass, Vec3(0), UnitInertia(1)));
-    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material, cfg.contact_thickness));
+    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material_of(o), cfg.contact_thickness)
+                                            .joinClique(static_clique));
     MobilizedBody::Weld(matter.Ground(), Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())), body,
                         Transform());
   }
@@ -388,10 +463,11 @@ SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& 
   path.segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
 
   const GripperBoxes boxes = gripper_boxes(g, g.max_opening);
-  const ContactCliqueId gripper_clique = ContactSurface::createNewContactClique();
   const auto box_surface = [&](const GripperBox& gb) {
-    return ContactSurface(contact_mesh(make_box(gb.size.cast<float>())), material, cfg.contact_thickness)
-        .joinClique(gripper_clique);
+    ContactSurface surface(contact_mesh(make_box(gb.size.cast<float>())), material, cfg.contact_thickness);
+    surface.joinClique(gripper_clique);
+    join_other_supports(surface, -1);
+    return surface;
   };
   Body::Rigid palm_body(MassProperties(kPalmMass, to_simtk(boxes.palm.centre),
                                        UnitInertia::brick(to_simtk(0.5 * boxes.palm.size))
@@ -477,7 +553,7 @@ SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& 
     const double rise = X.p()[2] - z0[i];
     double lowest = std::numeric_limits<double>::infinity();
     for (const auto& v : scene.objects[i].mesh.vertices) lowest = std::min(lowest, (X * Vec3(v.x(), v.y(), v.z()))[2]);
-    const double clearance = lowest - scene.table_height;
+    const double clearance = lowest - scene.support_z[static_cast<std::size_t>(scene.support_of[i])];
     const bool lifted = rise > 0.5 * g.lift_height && clearance > kTableClearance;
     // Report the highest-rising lifted object; without one, the highest-rising object at all.
     const bool better = lifted ? (out.lifted < 0 || rise > out.best_rise) : (out.lifted < 0 && rise > out.best_rise);
@@ -491,10 +567,8 @@ SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& 
   return out;
 }
 
-}  // namespace
-
-TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
-                            const GripperConfig& gripper, const TrialConfig& config) {
+TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                      const GripperConfig& gripper, const TrialConfig& config) {
   const auto start = std::chrono::steady_clock::now();
   if (!config.validate()) throw std::invalid_argument("run_grasp_trial: invalid TrialConfig");
   if (const auto errors = gripper.validate(); !errors.empty()) {
@@ -509,17 +583,19 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
   };
 
   // (a) Geometric pre-checks with the open gripper.
-  const CollisionScene cs = make_collision_scene(scene);
+  const ObjectModels cs = object_models(scene);
   const GripperBoxes boxes = gripper_boxes(gripper, gripper.max_opening);
   const GripperShapes shapes(boxes);
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;
-  if (gripper_hits(shapes, T_pre, *cs.table, cs.T_world_table_box)) {
-    return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with the table");
+  for (const auto& part : scene.parts) {
+    if (gripper_hits(shapes, T_pre, *part.geometry, part.T_world)) {
+      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part.name);
+    }
   }
-  for (std::size_t i = 0; i < cs.objects.size(); ++i) {
-    if (gripper_hits(shapes, T_pre, *cs.objects[i], cs.T_world_objects[i])) {
+  for (std::size_t i = 0; i < cs.models.size(); ++i) {
+    if (gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
       return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + object_name(scene, i));
     }
   }
@@ -527,20 +603,31 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
   for (int k = 1; k <= steps; ++k) {
     Eigen::Isometry3d T = T_pre;
     T.translation() += (gripper.pregrasp_offset * k / steps) * approach;
-    if (gripper_hits(shapes, T, *cs.table, cs.T_world_table_box)) {
-      return finish(TrialOutcome::ApproachCollides,
-                    "approach hits the table " + mm(gripper.pregrasp_offset * (steps - k) / steps) + " before the grasp");
+    for (const auto& part : scene.parts) {
+      if (gripper_hits(shapes, T, *part.geometry, part.T_world)) {
+        return finish(TrialOutcome::ApproachCollides, "approach hits " + part.name + " " +
+                                                          mm(gripper.pregrasp_offset * (steps - k) / steps) +
+                                                          " before the grasp");
+      }
+    }
+  }
+  // Furniture between the open fingers is what they would close on (a board's edge, a leg).
+  const Eigen::Isometry3d T_between = box_pose(T_world_grasp, shapes.between_box);
+  for (const auto& part : scene.parts) {
+    if (collide(shapes.between, T_between, *part.geometry, part.T_world)) {
+      return finish(TrialOutcome::GraspedFurniture, "the fingers close on " + part.name);
     }
   }
   Eigen::Isometry3d T_retreat = T_world_grasp;
   T_retreat.translation().z() += gripper.lift_height;
-  if (gripper_hits(shapes, T_retreat, *cs.table, cs.T_world_table_box)) {
-    return finish(TrialOutcome::RetreatCollides, "retreat pose collides with the table");
+  for (const auto& part : scene.parts) {
+    if (gripper_hits(shapes, T_retreat, *part.geometry, part.T_world)) {
+      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part.name);
+    }
   }
-  const Eigen::Isometry3d T_between = box_pose(T_world_grasp, shapes.between_box);
-  for (std::size_t i = 0; i < cs.objects.size(); ++i) {
-    if (collide(shapes.between, T_between, *cs.objects[i], cs.T_world_objects[i])) continue;  // being grasped
-    if (gripper_hits(shapes, T_retreat, *cs.objects[i], cs.T_world_objects[i])) {
+  for (std::size_t i = 0; i < cs.models.size(); ++i) {
+    if (collide(shapes.between, T_between, *cs.models[i], cs.T_world[i])) continue;  // being grasped
+    if (gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i])) {
       return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + object_name(scene, i));
     }
   }
@@ -548,7 +635,7 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
   // (b) Physics, with only the objects the gripper can reach: the others cannot move, and every
   // mesh body costs simulation time.
   std::vector<SceneObject> fixed;
-  const TabletopScene near = reachable_part(scene, T_world_grasp, gripper, fixed);
+  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, fixed);
   SimOutcome sim;
   try {
     sim = simulate(near, fixed, T_world_grasp, gripper, config);
@@ -586,6 +673,18 @@ TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d&
                        mm(sim.best_rise) + ", width " + mm(sim.final_width) + proposed;
   if (sim.lifted_count > 1) detail += "; " + std::to_string(sim.lifted_count) + " objects lifted";
   return finish(TrialOutcome::Success, detail);
+}
+
+}  // namespace
+
+TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                            const GripperConfig& gripper, const TrialConfig& config) {
+  return run_trial(world_of(scene), T_world_grasp, width, gripper, config);
+}
+
+TrialResult run_grasp_trial(const DomesticScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                            const GripperConfig& gripper, const TrialConfig& config) {
+  return run_trial(world_of(scene), T_world_grasp, width, gripper, config);
 }
 
 }  // namespace graspd::sim

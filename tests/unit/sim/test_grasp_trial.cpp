@@ -142,5 +142,66 @@ TEST(GraspTrial, BlockedRetreatCollides) {
   EXPECT_NE(r.detail.find("box 3"), std::string::npos) << r.detail;
 }
 
+// Domestic scenes: furniture parts are real obstacles (hand-made shelf: two boards 13 cm apart).
+constexpr double kLowerBoard = 0.5, kBoardGap = 0.13, kBoard = 0.02;
+
+DomesticScene shelf_with_box() {
+  DomesticScene scene;
+  scene.furniture.kind = "shelf";
+  for (const double top : {kLowerBoard, kLowerBoard + kBoardGap}) {
+    Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+    T.translation() = Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(top - 0.5 * kBoard));
+    scene.furniture.parts.push_back(make_box({0.8f, 0.4f, static_cast<float>(kBoard)}).transformed(T));
+  }
+  SupportSurface lower{{0, 0, kLowerBoard}, {0.76, 0.36}, 0};
+  lower.clearance = kBoardGap - kBoard;
+  scene.furniture.supports = {lower, {{0, 0, kLowerBoard + kBoardGap}, {0.76, 0.36}, 0}};
+  SceneObject box;
+  box.shape = "box";
+  box.mesh = make_box({kBoxSide, kBoxSide, 0.08f});
+  box.T_world_object.translation() = Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(kLowerBoard) + 0.04f);
+  box.id = 2;
+  scene.objects.push_back(box);
+  scene.support_of.push_back(0);
+  return scene;
+}
+
+TEST(DomesticTrial, SideGraspLiftsTheBoxOffItsShelfBoard) {
+  // Approach from the front (along world +y), closing along world x, TCP 3 cm above the board:
+  // with a 4 cm lift the palm (5 cm tall) stays below the board above.
+  const DomesticScene scene = shelf_with_box();
+  const Eigen::Isometry3d T =
+      grasp(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 0.0, kLowerBoard + 0.03));
+  GripperConfig gripper;
+  gripper.lift_height = 0.04;
+  const TrialResult r = run_grasp_trial(scene, T, 0.05, gripper, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
+  EXPECT_EQ(r.object_id, 2) << r.detail;
+}
+
+TEST(DomesticTrial, TheBoardAboveBlocksTopDownGraspsAndTheLift) {
+  const DomesticScene scene = shelf_with_box();
+  // Top-down: the pre-grasp pose 10 cm above the TCP is inside the board above.
+  const Eigen::Isometry3d top = grasp(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(),
+                                      Eigen::Vector3d(0, 0, kLowerBoard + 0.06));
+  const TrialResult a = run_grasp_trial(scene, top, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(a.outcome, TrialOutcome::ApproachCollides) << a.detail;
+  EXPECT_NE(a.detail.find("the shelf"), std::string::npos) << a.detail;
+  // From the front with the thesis's 7 cm lift: the lifted palm reaches into the board above.
+  const Eigen::Isometry3d side =
+      grasp(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 0, kLowerBoard + 0.05));
+  const TrialResult b = run_grasp_trial(scene, side, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(b.outcome, TrialOutcome::RetreatCollides) << b.detail;
+}
+
+TEST(DomesticTrial, FingersAroundTheBoardEdgeGraspFurniture) {
+  // Closing vertically across the front edge of the lower board, approaching from the front.
+  const DomesticScene scene = shelf_with_box();
+  const Eigen::Isometry3d T = grasp(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
+                                    Eigen::Vector3d(0.25, -0.2 + 0.02, kLowerBoard - 0.5 * kBoard));
+  const TrialResult r = run_grasp_trial(scene, T, 0.03, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::GraspedFurniture) << r.detail;
+}
+
 }  // namespace
 }  // namespace graspd::sim

@@ -1,6 +1,8 @@
 // The simulated depth camera, its noise model, the procedural meshes and tabletop scenes.
 #include <cmath>
 
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "graspd/sim/depth_camera.hpp"
@@ -209,7 +211,7 @@ TEST(Domestic, RobotCamerasStandOutsideTheFootprintAtRobotHeightAndSeeTheSupport
 TEST(Episode, FramesRepeatPerSeedSeeTheObjectsAndTheSceneEndsAfterTheFailures) {
   EpisodeConfig config;
   config.objects = 2;
-  TabletopEpisode a(config, 4, 0), b(config, 4, 0), other(config, 4, 1);
+  Episode a(config, 4, 0), b(config, 4, 0), other(config, 4, 1);
   const auto fa = a.next_frame(), fb = b.next_frame(), fo = other.next_frame();
   EXPECT_TRUE(fa.T_world_camera.isApprox(fb.T_world_camera));
   EXPECT_EQ(cv::countNonZero(fa.image.mask != fb.image.mask), 0);
@@ -222,6 +224,29 @@ TEST(Episode, FramesRepeatPerSeedSeeTheObjectsAndTheSceneEndsAfterTheFailures) {
   EXPECT_FALSE(a.done());
   a.record_failure();
   EXPECT_TRUE(a.done()) << "tabletop: next scene after 2 consecutive failures";
+}
+
+TEST(Episode, DomesticScenesLookAtOccupiedSupportsAndEndAfterFiveFailures) {
+  EpisodeConfig config;
+  config.protocol = Protocol::Domestic;
+  config.max_consecutive_failures = default_max_failures(Protocol::Domestic);
+  EXPECT_EQ(config.max_consecutive_failures, 5);
+  EXPECT_EQ(parse_protocol("domestic"), Protocol::Domestic);
+  EXPECT_THROW(parse_protocol("kitchen"), std::invalid_argument);
+  int seen = 0;
+  for (int k = 0; k < 4; ++k) {
+    Episode e(config, 9, k);
+    EXPECT_NE(e.kind(), "tabletop");
+    EXPECT_EQ(e.initial_objects(), static_cast<int>(e.domestic().objects.size()));
+    EXPECT_GE(e.initial_objects(), 1);
+    for (int i = 0; i < 3; ++i) e.next_frame();
+    seen += !e.ever_visible().empty();
+    for (int i = 0; i < 4; ++i) e.record_failure();
+    EXPECT_FALSE(e.done());
+    e.record_failure();
+    EXPECT_TRUE(e.done());
+  }
+  EXPECT_GE(seen, 3) << "robot-held cameras see the objects of most scenes within three views";
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
 #pragma once
 /// @file
-/// The thesis's benchmark protocols run in-process (thesis §4.4.1, DESIGN.md): the same perception,
-/// inference and planner libraries the service runs, the simulated camera and Simbody grasp trials.
-/// Identical scenes for every proposer of one seed.
+/// The thesis's benchmark protocols (thesis §4.4.1, §5.4, DESIGN.md) on simulated scenes with
+/// Simbody grasp trials, run in-process (the libraries the service runs) or through the live
+/// service and the mock robot (live.hpp). Identical scenes for every proposer of one seed.
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,38 +20,48 @@
 namespace graspd::bench {
 
 struct ProtocolConfig {
-  std::string protocol = "tabletop";
-  int objects = 1;                 ///< per scene
+  std::string protocol = "tabletop";  ///< "tabletop" or "domestic"
+  int objects = 1;                    ///< tabletop: per scene (domestic: Poisson of the support area)
   int scenes = 10;
   uint64_t seed = 1;
   std::string proposer = "analytic";
-  int max_consecutive_failures = 2;  ///< tabletop: next scene after 2 (thesis §4.4.1)
-  bool noise = true;                 ///< the thesis adds sensor noise to every image
-  double camera_distance = 0.6;      ///< m
-  double camera_phi_deg = 60;        ///< polar angle from the vertical
+  int max_consecutive_failures = 0;   ///< next scene after this many; 0 = the thesis's (tabletop 2, domestic 5)
+  bool noise = true;                  ///< the thesis adds sensor noise to every image
+  double camera_distance = 0.6;       ///< m, tabletop
+  double camera_phi_deg = 60;         ///< tabletop: polar angle from the vertical
+
+  /// The failure limit in force (max_consecutive_failures, or the protocol's default).
+  int failure_limit() const;
 };
 
 /// One grasp attempt.
 struct Attempt {
   int scene = 0;
+  std::string kind;     ///< the scene's furniture ("tabletop", "table", "shelf", ...)
   std::string outcome;  ///< "success", "approach collides", ..., "no plan", "no proposal"
   int object_id = -1;
-  int proposals = 0;    ///< from the proposer, before the planner
+  int proposals = 0;    ///< grasps proposed, before the planner
   double proposer_ms = 0, planner_ms = 0, trial_s = 0;
 };
 
-struct ProtocolReport {
-  ProtocolConfig config;
+/// Counts of one group of scenes (all of them, or one furniture type).
+struct Tally {
   int attempts = 0, successes = 0, objects = 0, cleared = 0, visible = 0;
-  std::map<std::string, int> outcomes;
-  std::vector<Attempt> log;
-  std::map<std::string, std::pair<int, int>> per_shape;  ///< shape -> (attempts on it, successes)
-
   double gsr() const { return attempts ? double(successes) / attempts : 0.0; }
   double cr() const { return objects ? double(cleared) / objects : 0.0; }
   double vcr() const { return visible ? double(cleared) / visible : 0.0; }
   double fitness() const { return 0.5 * (gsr() + vcr()); }
-  /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, latency percentiles.
+};
+
+struct ProtocolReport : Tally {
+  ProtocolConfig config;
+  std::string backend;  ///< "in-process" or "service"
+  std::map<std::string, int> outcomes;
+  std::vector<Attempt> log;
+  std::map<std::string, std::pair<int, int>> per_shape;  ///< shape -> (attempts on it, successes)
+  std::map<std::string, Tally> per_furniture;           ///< furniture type -> its scenes' counts
+
+  /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles.
   nlohmann::json to_json() const;
 };
 
@@ -59,11 +70,55 @@ struct AttemptView {
   const Attempt& attempt;
   const cv::Mat1f& depth;                      ///< metres, as sent to the proposer
   const Eigen::Isometry3d& T_world_camera;
-  const std::vector<GraspProposal>& grasps;    ///< the proposer's, best first
+  const std::vector<GraspProposal>& grasps;    ///< best first
 };
 
-/// Runs the protocol; `progress(done_scenes, total_scenes)` is called after each scene and
-/// `on_attempt` after each attempt.
+/// Where a protocol's attempts run: in this process, or through graspd and the mock robot. A
+/// backend holds the world (scenes, camera, physics) and the grasp planner; the protocol's rules
+/// (failure limit, metrics) live in run_protocol.
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  struct Scene {
+    std::string kind;                   ///< "tabletop" or the furniture type
+    std::map<int, std::string> shapes;  ///< object id -> shape
+  };
+  /// Starts scene `index` of the run (the same scene for every backend and proposer of a seed).
+  virtual Scene load_scene(int index) = 0;
+  struct Observation {
+    cv::Mat1f depth;                    ///< metres, as the planner received it
+    cv::Mat1w mask;                     ///< ground truth: instance id per pixel
+    Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+    std::vector<GraspProposal> grasps;  ///< best first
+    int chosen = -1;                    ///< index of the grasp to execute; -1 none
+    std::string failure;                ///< without a grasp: "no proposal" or "no plan"
+    int proposals = 0;
+    double proposer_ms = 0, planner_ms = 0;
+  };
+  /// A new camera view of the current scene and the planner's answer to it.
+  virtual Observation observe() = 0;
+  struct Execution {
+    std::string outcome;  ///< "success", "approach collides", "failed to grasp", ...
+    int object_id = -1;   ///< the lifted object
+    double trial_s = 0;
+    std::string detail;
+  };
+  /// Executes a grasp in the current scene; a lifted object leaves it.
+  virtual Execution execute(const GraspProposal& grasp) = 0;
+  /// Objects of the current scene seen in any of its frames so far.
+  virtual int visible_objects() = 0;
+};
+
+/// The perception, inference and planner libraries the service runs, on sim::Episode scenes.
+std::unique_ptr<Backend> make_in_process_backend(const ProtocolConfig& protocol, Config config);
+
+/// Runs the protocol on a backend; `progress(done_scenes, total_scenes, report)` is called after
+/// each scene and `on_attempt` after each attempt.
+ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& protocol,
+                            const std::function<void(int, int, const ProtocolReport&)>& progress = {},
+                            const std::function<void(const AttemptView&)>& on_attempt = {});
+
+/// run_protocol on the in-process backend.
 ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
                               const std::function<void(int, int, const ProtocolReport&)>& progress = {},
                               const std::function<void(const AttemptView&)>& on_attempt = {});

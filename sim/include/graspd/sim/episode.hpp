@@ -1,12 +1,15 @@
 #pragma once
 /// @file
-/// One tabletop scene as the benchmark protocols run it (thesis §4.4.1): a new camera on the
-/// sphere around the workspace for every attempt, one (noisy) image per attempt, the grasped
-/// object leaves the scene, and the scene ends when it is cleared or after too many consecutive
-/// failures. The in-process benchmark and the mock robot both drive their scenes through this.
+/// One benchmark scene as the protocols run it (thesis §4.4.1, §5.4): a new camera for every
+/// attempt (tabletop: on the sphere around the workspace; domestic: held by a robot standing at
+/// the furniture), one (noisy) image per attempt, a grasped object leaves the scene, and the scene
+/// ends when it is cleared or after too many consecutive failures. The in-process benchmark and
+/// the mock robot both drive their scenes through this.
 
 #include <random>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "graspd/common/config.hpp"
 #include "graspd/sim/depth_camera.hpp"
@@ -15,18 +18,28 @@
 
 namespace graspd::sim {
 
+enum class Protocol { Tabletop, Domestic };
+
+/// "tabletop" / "domestic"; parse_protocol throws std::invalid_argument for anything else.
+const char* to_string(Protocol protocol);
+Protocol parse_protocol(const std::string& name);
+
 struct EpisodeConfig {
-  int objects = 1;
-  int max_consecutive_failures = 2;  ///< tabletop: 2 (thesis §4.4.1)
+  Protocol protocol = Protocol::Tabletop;
+  int objects = 1;                   ///< tabletop: objects per scene (domestic: Poisson of the support area)
+  int max_consecutive_failures = 2;  ///< thesis: 2 for tabletop, 5 for domestic
   bool noise = true;
-  double camera_distance = 0.6;      ///< m
-  double camera_phi_deg = 60;        ///< polar angle from the vertical
+  double camera_distance = 0.6;      ///< m, tabletop camera sphere
+  double camera_phi_deg = 60;        ///< tabletop: polar angle from the vertical
 };
 
-class TabletopEpisode {
+/// The thesis's consecutive-failure limit of a protocol (tabletop 2, domestic 5).
+int default_max_failures(Protocol protocol);
+
+class Episode {
  public:
   /// Scene `index` of a run with `seed`: the same for every proposer of that seed.
-  TabletopEpisode(const EpisodeConfig& config, uint64_t seed, int index);
+  Episode(const EpisodeConfig& config, uint64_t seed, int index);
 
   /// Cleared, or too many failures in a row.
   bool done() const;
@@ -42,16 +55,25 @@ class TabletopEpisode {
   /// An attempt that never reached physics (no proposal, no plan) counts as a failure.
   void record_failure() { ++failures_; }
 
-  const TabletopScene& scene() const { return scene_; }
+  /// The objects still in the scene.
+  const std::vector<SceneObject>& objects() const;
+  /// "tabletop", or the furniture of a domestic scene ("table", "round_table", "shelf", "sideboard").
+  const std::string& kind() const { return kind_; }
   uint64_t scene_seed() const { return scene_seed_; }
   int initial_objects() const { return initial_objects_; }
   /// Ids of the objects seen in any frame so far (for VCR).
   const std::set<int>& ever_visible() const { return visible_; }
+  const TabletopScene& tabletop() const { return tabletop_; }
+  const DomesticScene& domestic() const { return domestic_; }
 
  private:
+  void remove_object(int id);
+
   EpisodeConfig config_;
   uint64_t scene_seed_;
-  TabletopScene scene_;
+  TabletopScene tabletop_;  ///< the scene of a tabletop episode (empty otherwise)
+  DomesticScene domestic_;  ///< the scene of a domestic episode (empty otherwise)
+  std::string kind_;
   RayCastScene ray_cast_;
   std::mt19937_64 rng_;
   int initial_objects_ = 0;

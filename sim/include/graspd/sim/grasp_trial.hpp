@@ -21,8 +21,8 @@ enum class TrialOutcome {
   ApproachCollides,  ///< the pre-grasp pose hits something, the approach sweep hits the table, or
                      ///< the simulated approach jams on an object (TrialConfig::approach_force_limit)
   FailedToGrasp,     ///< nothing was lifted, or the fingers closed fully (width <= min_closed_width)
-  GraspedFurniture,  ///< the fingers closed on furniture (reserved for furniture scenes; unused
-                     ///< with tabletop scenes, whose table is a fixed half-space)
+  GraspedFurniture,  ///< furniture (a board's edge, a leg, the table's rim) lies between the open
+                     ///< fingers at the grasp: they would close on it
   RetreatCollides,   ///< the lifted, open gripper hits the table or an object it did not grasp
 };
 
@@ -70,6 +70,13 @@ struct TrialResult {
 /// Throws std::invalid_argument for an invalid TrialConfig or GripperConfig and
 /// std::runtime_error when the simulation itself fails (integrator error).
 TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
+                            const GripperConfig& gripper, const TrialConfig& config);
+
+/// The same trial in a domestic scene. The furniture's parts take part in every geometric check
+/// (pre-grasp, approach sweep, between the fingers, retreat); in physics each object stands on its
+/// own support surface (a plane only the objects on it touch), so the gripper meets furniture in
+/// the geometric checks only.
+TrialResult run_grasp_trial(const DomesticScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
                             const GripperConfig& gripper, const TrialConfig& config);
 
 }  // namespace graspd::sim
