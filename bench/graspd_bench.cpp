@@ -1,5 +1,6 @@
 // graspd-bench: benchmarks against a live graspd over DDS.
 //   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
+//   run      the thesis's grasping protocols through graspd and graspd-mockrobot --serve (or in-process).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,12 +11,15 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
+#include "graspd/bench/live.hpp"
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/service/child_process.hpp"
 #include "graspd/sim/tabletop.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -93,12 +97,34 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
   return errors == 0 ? 0 : 1;
 }
 
-int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const std::string& config_file,
-                 const std::string& json_out, const std::string& report_dir) {
-  if (!in_process) {
-    throw std::runtime_error(
-        "the run through the live service needs graspd-mockrobot, which is not built yet: use --in-process");
+/// graspd and graspd-mockrobot --serve started beside this binary for one run (--spawn).
+/// They run the user's configuration with the proposer of the run (a copy in a temporary file)
+/// and log warnings only, so that the progress line stays readable.
+struct SpawnedService {
+  SpawnedService(uint32_t domain, const std::string& config_file, const std::string& proposer) {
+    YAML::Node yaml = config_file.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(config_file);
+    yaml["inference"]["proposer"] = proposer;
+    config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
+    std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
+    const std::string dir = graspd::service::executable_dir();
+    std::vector<std::string> args{"--domain", std::to_string(domain), "--config", config_copy, "--log-level", "warn"};
+    std::cerr << "starting graspd and graspd-mockrobot --serve on domain " << domain << " (proposer " << proposer << ")\n";
+    daemon = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd", args);
+    args.push_back("--serve");
+    robot = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd-mockrobot", args);
   }
+  ~SpawnedService() {
+    robot->stop(std::chrono::milliseconds(5000));
+    daemon->stop(std::chrono::milliseconds(5000));
+    std::error_code ignored;
+    std::filesystem::remove(config_copy, ignored);
+  }
+  std::string config_copy;
+  std::unique_ptr<graspd::service::ChildProcess> daemon, robot;
+};
+
+int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const graspd::bench::LiveOptions& live,
+                 bool spawn, const std::string& config_file, const std::string& json_out, const std::string& report_dir) {
   const graspd::Config config = graspd::load_config(config_file);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> overlays;
@@ -118,14 +144,18 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
     cv::imwrite(report_dir + "/" + name, graspd::client::draw_overlay(a.depth, camera, shown));
     overlays.push_back(name);
   };
-  const auto report = graspd::bench::run_in_process(
-      p, config, [&](int done, int total, const graspd::bench::ProtocolReport& r) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << fmt::format("\rscene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", done, total,
-                                 r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
-                  << std::flush;
-      },
-      keep_overlay);
+  const auto progress = [&](int done, int total, const graspd::bench::ProtocolReport& r) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << fmt::format("\rscene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", done, total,
+                             r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
+              << std::flush;
+  };
+  std::unique_ptr<SpawnedService> spawned;
+  if (!in_process && spawn) spawned = std::make_unique<SpawnedService>(live.domain_id, config_file, p.proposer);
+  graspd::bench::LiveOptions options = live;
+  options.dds_xml = config.dds_xml();
+  const auto report = in_process ? graspd::bench::run_in_process(p, config, progress, keep_overlay)
+                                 : graspd::bench::run_live(p, options, progress, keep_overlay);
   std::cerr << "\n";
   if (!report_dir.empty()) {
     graspd::bench::write_markdown_report(report, report_dir, overlays);
@@ -133,9 +163,16 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
   }
   const auto j = report.to_json();
   if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
-  std::cout << fmt::format("{} n={} {} scenes, proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
-                           p.protocol, p.objects, p.scenes, p.proposer, 100 * report.gsr(), report.successes,
-                           report.attempts, 100 * report.cr(), 100 * report.vcr(), report.fitness());
+  std::cout << fmt::format("{} {} {} scenes ({}), proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
+                           p.protocol, p.protocol == "domestic" ? std::string("") : fmt::format("n={}", p.objects),
+                           p.scenes, report.backend, p.proposer, 100 * report.gsr(), report.successes, report.attempts,
+                           100 * report.cr(), 100 * report.vcr(), report.fitness());
+  if (p.protocol == "domestic") {
+    for (const auto& [kind, t] : report.per_furniture) {
+      std::cout << fmt::format("  {:<12} GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%\n", kind, 100 * t.gsr(), t.successes,
+                               t.attempts, 100 * t.cr(), 100 * t.vcr());
+    }
+  }
   for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
   return 0;
 }
@@ -144,7 +181,7 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
 
 int main(int argc, char** argv) {
   CLI::App app{"graspd-bench: benchmarks graspd: latency through a live daemon over DDS, and the thesis's\n"
-               "grasping protocols (in-process for now)."};
+               "grasping protocols through graspd and graspd-mockrobot --serve over DDS (or --in-process)."};
   app.set_version_flag("--version", std::string("graspd ") + graspd::version());
   app.require_subcommand(1);
   auto* lat = app.add_subcommand("latency", "send frames one at a time; report end-to-end and per-stage p50/p99");
@@ -170,7 +207,16 @@ int main(int argc, char** argv) {
   run->add_option("--proposer", protocol.proposer, "analytic or random")->check(CLI::IsMember({"analytic", "random"}));
   run->add_option("--config", config_file, "graspd YAML configuration for perception, inference, planner")
       ->check(CLI::ExistingFile);
+  run->add_option("--max-failures", protocol.max_consecutive_failures,
+                  "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)")
+      ->check(CLI::PositiveNumber);
   run->add_flag("--in-process", in_process, "call the libraries directly instead of the live service");
+  graspd::bench::LiveOptions live;
+  bool spawn = false;
+  run->add_option("--domain", live.domain_id, "DDS domain of graspd and graspd-mockrobot --serve")->check(CLI::Range(0, 232));
+  run->add_option("--timeout", live.timeout_s, "seconds to wait for the service, the mock robot and each answer")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--spawn", spawn, "start graspd and graspd-mockrobot --serve (beside this binary) for the run");
   run->add_flag("--no-noise", no_noise, "exact depth images");
   run->add_option("--json", json_out, "write the report as JSON (keys gsr, cr, vcr, fitness, attempts)");
   std::string report_dir;
@@ -180,7 +226,7 @@ int main(int argc, char** argv) {
   protocol.noise = !no_noise;
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json);
-    if (*run) return run_protocol(protocol, in_process, config_file, json_out, report_dir);
+    if (*run) return run_protocol(protocol, in_process, live, spawn, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

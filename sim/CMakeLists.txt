@@ -22,5 +22,5 @@ target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 add_executable(graspd-sim graspd_sim.cpp)
 target_link_libraries(graspd-sim PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)
 
-add_executable(graspd-mockrobot mockrobot.cpp)
+add_executable(graspd-mockrobot mockrobot.cpp mock_world.cpp)
 target_link_libraries(graspd-mockrobot PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)

@@ -1,7 +1,9 @@
 // graspd-mockrobot: a simulated robot that closes the loop through graspd. It holds a generated
 // scene, renders its depth camera (with the thesis's sensor noise), sends each frame to graspd
 // over DDS, executes the best grasp it gets back in Simbody physics, reports the outcome, and
-// repeats until the scene is cleared or it gives up.
+// repeats until the scene is cleared or it gives up. With --serve it is the simulated world of a
+// benchmark instead (mock_world.hpp): scenes, frames and grasps on request over DDS.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -16,13 +18,17 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/sim/episode.hpp"
+#include "mock_world.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
-               "frames to a running graspd, executes the best grasp of each result and reports the outcome."};
+               "frames to a running graspd, executes the best grasp of each result and reports the outcome.\n"
+               "With --serve it waits for a benchmark (graspd-bench run) to drive it over DDS instead."};
   graspd::CommonOptions options;
   graspd::add_common_options(app, options);
-  int objects = 5, scenes = 1, max_failures = 2;
+  int objects = 5, scenes = 1, max_failures = 0;
+  std::string protocol = "tabletop";
+  bool serve = false;
   uint64_t seed = 1;
   bool no_noise = false;
   double timeout = 30;
@@ -30,7 +36,11 @@ int main(int argc, char** argv) {
   app.add_option("--objects", objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
   app.add_option("--scenes", scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "scenes, cameras and noise are deterministic per seed");
-  app.add_option("--max-failures", max_failures, "next scene after this many consecutive failures (thesis: 2)");
+  app.add_option("--protocol", protocol, "tabletop (objects on a table) or domestic (tables, shelves, sideboards)")
+      ->check(CLI::IsMember({"tabletop", "domestic"}));
+  app.add_option("--max-failures", max_failures,
+                 "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)");
+  app.add_flag("--serve", serve, "serve scenes, frames and grasp execution to a benchmark over DDS (graspd/v1/sim/*)");
   app.add_option("--timeout", timeout, "seconds to wait for graspd and for each result");
   app.add_option("--overlay-dir", overlay_dir, "write each frame's grasps as an overlay PNG here");
   app.add_flag("--no-noise", no_noise, "exact depth instead of the structured-light noise model");
@@ -39,14 +49,17 @@ int main(int argc, char** argv) {
   graspd::install_shutdown_handlers();
   try {
     const graspd::Config config = graspd::load_config(options.config_file);
+    if (serve) return graspd::sim::serve_world(options.domain_id, config, timeout);
     graspd::client::Client client(options.domain_id, config.dds_xml());
     auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
     if (!ready) throw std::runtime_error(ready.error());
     if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
     const auto camera = graspd::sim::thesis_camera();
     graspd::sim::EpisodeConfig episode_config;
+    episode_config.protocol = graspd::sim::parse_protocol(protocol);
     episode_config.objects = objects;
-    episode_config.max_consecutive_failures = max_failures;
+    episode_config.max_consecutive_failures =
+        max_failures > 0 ? max_failures : graspd::sim::default_max_failures(episode_config.protocol);
     episode_config.noise = !no_noise;
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
@@ -54,7 +67,7 @@ int main(int argc, char** argv) {
       total += episode.initial_objects();
       std::string shapes;
       for (const auto& o : episode.objects()) shapes += fmt::format(" {}={}", o.id, o.shape);
-      std::cout << fmt::format("scene {} (seed {}): {} objects:{}\n", k + 1, episode.scene_seed(),
+      std::cout << fmt::format("scene {} (seed {}, {}): {} objects:{}\n", k + 1, episode.scene_seed(), episode.kind(),
                                episode.initial_objects(), shapes);
       while (!episode.done() && !graspd::shutdown_requested()) {
         const auto frame = episode.next_frame();
@@ -68,11 +81,14 @@ int main(int argc, char** argv) {
         if (!result) throw std::runtime_error(result.error());
         ++attempts;
         std::string outcome;
-        if (!result->ok || result->grasps.empty()) {
-          outcome = result->ok ? "no proposal" : "error: " + result->message;
+        // The best collision-free grasp (with planner.publish_colliding the rejected ones follow it).
+        const auto best = std::find_if(result->grasps.begin(), result->grasps.end(),
+                                       [](const graspd::GraspProposal& g) { return g.collision_free; });
+        if (!result->ok || best == result->grasps.end()) {
+          outcome = !result->ok ? "error: " + result->message : result->grasps.empty() ? "no proposal" : "no plan";
           episode.record_failure();
         } else {
-          const auto& g = result->grasps.front();
+          const auto& g = *best;
           const Eigen::Vector3d p = g.T_base_grasp.translation();
           std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);

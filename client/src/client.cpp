@@ -123,8 +123,11 @@ tl::expected<StatusInfo, std::string> Client::wait_ready(std::chrono::duration<d
   return tl::unexpected(why);
 }
 
-uint64_t Client::send(const DepthRequest& req) {
-  const uint64_t id = impl_->id_prefix | impl_->next_id++;
+uint64_t Client::reserve_request_id() { return impl_->id_prefix | impl_->next_id++; }
+
+uint64_t Client::send(const DepthRequest& req) { return send(req, reserve_request_id()); }
+
+uint64_t Client::send(const DepthRequest& req, uint64_t id) {
   const cv::Mat depth = req.depth.isContinuous() ? req.depth : req.depth.clone();
   graspd_v1_DepthFrame f{};
   f.header.stamp = now_stamp();

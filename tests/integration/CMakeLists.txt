@@ -1,8 +1,9 @@
 # Multi-process tests: the real daemon and workers on a private DDS domain per test.
-add_executable(test_integration test_service.cpp test_graspctl.cpp)
-target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client GTest::gtest_main
+add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp)
+target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client graspd_sim GTest::gtest_main
                       opencv_imgcodecs opencv_imgproc graspd_warnings)
 target_compile_definitions(test_integration PRIVATE GRASPD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                            GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
-add_dependencies(test_integration graspd graspd-perception graspd-inference graspd-planner graspctl graspd-mockrobot)
-gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+add_dependencies(test_integration graspd graspd-perception graspd-inference graspd-planner graspctl graspd-mockrobot
+                 graspd-bench)
+gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)

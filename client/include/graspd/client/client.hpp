@@ -82,6 +82,12 @@ class Client {
   tl::expected<StatusInfo, std::string> wait_ready(std::chrono::duration<double> timeout);
   /// Sends a frame without waiting; returns its request id.
   uint64_t send(const DepthRequest& request);
+  /// Sends a frame under a request id of another client's (reserve_request_id) and returns it:
+  /// a camera publishing on behalf of that client, which then waits for the result.
+  uint64_t send(const DepthRequest& request, uint64_t request_id);
+  /// A request id of this client's sequence for a frame someone else sends (see send above);
+  /// wait_result accepts it like one of its own.
+  uint64_t reserve_request_id();
   /// Waits for the result of a request sent with send().
   tl::expected<Result, std::string> wait_result(uint64_t request_id, std::chrono::duration<double> timeout);
   /// wait_ready, send, wait_result, within one timeout. The error string is for the user.

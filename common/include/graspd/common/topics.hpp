@@ -18,4 +18,10 @@ inline constexpr const char* kWorkerResult = "graspd/v1/internal/worker_result";
 inline constexpr const char* kStageEvent = "graspd/v1/internal/stage_event";
 inline constexpr const char* kHeartbeat = "graspd/v1/internal/heartbeat";
 
+// Simulation only, between a benchmark and graspd-mockrobot --serve (graspd never reads them).
+inline constexpr const char* kSceneCommand = "graspd/v1/sim/scene_command";
+inline constexpr const char* kSceneState = "graspd/v1/sim/scene_state";
+inline constexpr const char* kExecuteGrasp = "graspd/v1/sim/execute_grasp";
+inline constexpr const char* kExecutionResult = "graspd/v1/sim/execution_result";
+
 }  // namespace graspd::topics

@@ -29,6 +29,10 @@ GRASPD_WIRE_TYPE(graspd_v1_CollisionMap)
 GRASPD_WIRE_TYPE(graspd_v1_GraspCandidates)
 GRASPD_WIRE_TYPE(graspd_v1_StageEvent)
 GRASPD_WIRE_TYPE(graspd_v1_Heartbeat)
+GRASPD_WIRE_TYPE(graspd_v1_sim_SceneCommand)
+GRASPD_WIRE_TYPE(graspd_v1_sim_SceneState)
+GRASPD_WIRE_TYPE(graspd_v1_sim_ExecuteGrasp)
+GRASPD_WIRE_TYPE(graspd_v1_sim_ExecutionResult)
 #undef GRASPD_WIRE_TYPE
 
 /// Lends a std::string to a sample field; the string must outlive the write (write copies).

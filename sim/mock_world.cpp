@@ -1,0 +1,204 @@
+#include "mock_world.hpp"
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "graspd/client/client.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/common/dds.hpp"
+#include "graspd/common/geometry.hpp"
+#include "graspd/common/grasp.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/wire.hpp"
+#include "graspd/sim/episode.hpp"
+
+namespace graspd::sim {
+namespace {
+
+graspd_v1_sim_ExecutionOutcome to_wire(TrialOutcome o) {
+  switch (o) {
+    case TrialOutcome::Success: return graspd_v1_sim_OUTCOME_SUCCESS;
+    case TrialOutcome::ApproachCollides: return graspd_v1_sim_OUTCOME_APPROACH_COLLIDES;
+    case TrialOutcome::FailedToGrasp: return graspd_v1_sim_OUTCOME_FAILED_TO_GRASP;
+    case TrialOutcome::GraspedFurniture: return graspd_v1_sim_OUTCOME_GRASPED_FURNITURE;
+    case TrialOutcome::RetreatCollides: return graspd_v1_sim_OUTCOME_RETREAT_COLLIDES;
+  }
+  return graspd_v1_sim_OUTCOME_ERROR;
+}
+
+/// The reply to a command, in C++ memory until it is written.
+struct StateReply {
+  uint32_t command_id = 0;
+  bool ok = true;
+  std::string message;
+  uint64_t request_id = 0;
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+  cv::Mat1w depth_mm, mask;
+};
+
+class World {
+ public:
+  World(uint32_t domain, const Config& config)
+      : config_(config),
+        participant_(domain, config.dds_xml()),
+        command_topic_(participant_, topics::kSceneCommand),
+        state_topic_(participant_, topics::kSceneState),
+        execute_topic_(participant_, topics::kExecuteGrasp),
+        result_topic_(participant_, topics::kExecutionResult),
+        commands_(participant_, command_topic_, dds::Qos::Reliable),
+        states_(participant_, state_topic_, dds::Qos::Reliable),
+        executes_(participant_, execute_topic_, dds::Qos::Reliable),
+        results_(participant_, result_topic_, dds::Qos::Reliable),
+        waitset_(participant_),
+        graspd_(domain, config.dds_xml()) {
+    waitset_.attach(commands_);
+    waitset_.attach(executes_);
+  }
+
+  void wait_for_graspd(double timeout_s) {
+    auto ready = graspd_.wait_ready(std::chrono::duration<double>(timeout_s));
+    if (!ready) throw std::runtime_error(ready.error());
+  }
+
+  void serve() {
+    spdlog::info("serving the simulated world on domain {} (topics graspd/v1/sim/*)", participant_.domain_id());
+    while (!shutdown_requested()) {
+      waitset_.wait(std::chrono::milliseconds(200));
+      commands_.take_each([&](const graspd_v1_sim_SceneCommand& c) { on_command(c); });
+      executes_.take_each([&](const graspd_v1_sim_ExecuteGrasp& e) { on_execute(e); });
+    }
+  }
+
+ private:
+  void on_command(const graspd_v1_sim_SceneCommand& c) {
+    StateReply reply;
+    reply.command_id = c.command_id;
+    try {
+      if (c.kind == graspd_v1_sim_COMMAND_LOAD_SCENE) {
+        load(c);
+      } else if (c.kind == graspd_v1_sim_COMMAND_CAPTURE) {
+        capture(c.request_id, reply);
+      } else {
+        throw std::invalid_argument(fmt::format("unknown command kind {}", static_cast<int>(c.kind)));
+      }
+    } catch (const std::exception& e) {
+      reply.ok = false;
+      reply.message = e.what();
+      spdlog::warn("command {}: {}", c.command_id, reply.message);
+    }
+    write_state(reply);
+  }
+
+  void load(const graspd_v1_sim_SceneCommand& c) {
+    EpisodeConfig ec;
+    ec.protocol = c.protocol == graspd_v1_sim_PROTOCOL_DOMESTIC ? Protocol::Domestic : Protocol::Tabletop;
+    if (c.objects < 1 || c.objects > 100) throw std::invalid_argument(fmt::format("objects {} not in [1, 100]", c.objects));
+    ec.objects = static_cast<int>(c.objects);
+    ec.noise = c.noise;
+    episode_ = std::make_unique<Episode>(ec, c.seed, static_cast<int>(c.scene_index));
+    spdlog::info("scene {} of seed {} ({}, {}): {} objects", c.scene_index, c.seed, to_string(ec.protocol),
+                 episode_->kind(), episode_->initial_objects());
+  }
+
+  void capture(uint64_t request_id, StateReply& reply) {
+    if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
+    const auto frame = episode_->next_frame();
+    const PinholeCamera camera = thesis_camera();
+    client::DepthRequest req;
+    req.depth = client::depth_to_millimetres(frame.image.depth);
+    req.camera.width = camera.width;
+    req.camera.height = camera.height;
+    req.camera.k = camera.k();
+    req.camera.T_base_camera = frame.T_world_camera;
+    graspd_.send(req, request_id);
+    reply.request_id = request_id;
+    reply.T_base_camera = frame.T_world_camera;
+    reply.depth_mm = req.depth;
+    reply.mask = frame.image.mask;
+    spdlog::debug("frame {} sent to graspd", request_id);
+  }
+
+  void write_state(const StateReply& r) {
+    graspd_v1_sim_SceneState s{};
+    s.command_id = r.command_id;
+    s.ok = r.ok;
+    s.message = wire::lend(r.message);
+    const std::string kind = episode_ ? episode_->kind() : "";
+    s.kind = wire::lend(kind);
+    std::vector<graspd_v1_sim_ObjectInfo> objects;
+    std::vector<uint16_t> visible;
+    if (episode_) {
+      for (const auto& o : episode_->objects()) objects.push_back({o.id, wire::lend(o.shape)});
+      for (const int id : episode_->ever_visible()) visible.push_back(static_cast<uint16_t>(id));
+    }
+    wire::lend(s.objects, objects);
+    wire::lend(s.ever_visible, visible);
+    s.request_id = r.request_id;
+    isometry_to_row_major(r.T_base_camera, s.T_base_camera);
+    s.width = static_cast<uint32_t>(r.mask.cols);
+    s.height = static_cast<uint32_t>(r.mask.rows);
+    const cv::Mat1w depth = r.depth_mm.isContinuous() ? r.depth_mm : cv::Mat1w(r.depth_mm.clone());
+    const cv::Mat1w mask = r.mask.isContinuous() ? r.mask : cv::Mat1w(r.mask.clone());
+    wire::lend(s.depth_mm, depth.ptr<uint16_t>(), depth.total());
+    wire::lend(s.mask, mask.ptr<uint16_t>(), mask.total());
+    states_.write(s);
+  }
+
+  void on_execute(const graspd_v1_sim_ExecuteGrasp& e) {
+    graspd_v1_sim_ExecutionResult out{};
+    out.request_id = e.request_id;
+    out.object_id = -1;
+    std::string detail;
+    try {
+      if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
+      if (!std::isfinite(e.width)) throw std::invalid_argument("width is not finite");
+      const TrialResult r = episode_->execute(pose_from_wire(e.pose_base), e.width, config_.gripper);
+      out.outcome = to_wire(r.outcome);
+      out.object_id = r.object_id;
+      out.trial_time_s = r.wall_time_s;
+      detail = r.detail;
+      spdlog::info("grasp of request {}: {} ({}), {} objects left", e.request_id, to_string(r.outcome), r.detail,
+                   episode_->objects().size());
+    } catch (const std::exception& ex) {
+      out.outcome = graspd_v1_sim_OUTCOME_ERROR;
+      detail = ex.what();
+      spdlog::warn("grasp of request {}: {}", e.request_id, detail);
+    }
+    out.detail = wire::lend(detail);
+    out.objects_left = episode_ ? static_cast<uint32_t>(episode_->objects().size()) : 0;
+    results_.write(out);
+  }
+
+  Config config_;
+  dds::Participant participant_;
+  dds::Topic<graspd_v1_sim_SceneCommand> command_topic_;
+  dds::Topic<graspd_v1_sim_SceneState> state_topic_;
+  dds::Topic<graspd_v1_sim_ExecuteGrasp> execute_topic_;
+  dds::Topic<graspd_v1_sim_ExecutionResult> result_topic_;
+  dds::Reader<graspd_v1_sim_SceneCommand> commands_;
+  dds::Writer<graspd_v1_sim_SceneState> states_;
+  dds::Reader<graspd_v1_sim_ExecuteGrasp> executes_;
+  dds::Writer<graspd_v1_sim_ExecutionResult> results_;
+  dds::WaitSet waitset_;
+  client::Client graspd_;
+  std::unique_ptr<Episode> episode_;
+};
+
+}  // namespace
+
+int serve_world(uint32_t domain_id, const Config& config, double timeout_s) {
+  World world(domain_id, config);
+  world.wait_for_graspd(timeout_s);
+  world.serve();
+  spdlog::info("stopped");
+  return 0;
+}
+
+}  // namespace graspd::sim
