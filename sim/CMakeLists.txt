@@ -10,9 +10,10 @@ add_library(graspd_sim STATIC
   src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp
+  src/internal/physics_geometry.cpp
   src/mesh.cpp
   src/tabletop.cpp)
-target_include_directories(graspd_sim PUBLIC include)
+target_include_directories(graspd_sim PUBLIC include PRIVATE src)
 target_link_libraries(graspd_sim
   PUBLIC graspd_common opencv_core
   PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings ${Simbody_LIBRARIES} fcl)

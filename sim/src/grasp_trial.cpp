@@ -10,10 +10,10 @@
 #include <vector>
 
 #include <Simbody.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
+
+#include "internal/physics_geometry.hpp"
 
 namespace graspd::sim {
 
@@ -39,6 +39,10 @@ bool TrialConfig::validate() const {
 }
 
 namespace {
+
+using internal::contact_mesh;
+using internal::to_simtk;
+using internal::to_simtk_rotation;
 
 // Physical constants of the simulated gripper that are not geometry (GripperConfig holds that).
 constexpr double kFingerMass = 0.05;  // kg per finger
@@ -99,7 +103,7 @@ Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const Gripper
 struct CollisionScene {
   std::shared_ptr<fcl::Boxd> table;
   Eigen::Isometry3d T_world_table_box = Eigen::Isometry3d::Identity();
-  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> objects;
+  std::vector<std::shared_ptr<internal::FclMesh>> objects;
   std::vector<Eigen::Isometry3d> T_world_objects;
 };
 
@@ -110,20 +114,7 @@ CollisionScene make_collision_scene(const TabletopScene& scene) {
   c.T_world_table_box = scene.T_world_table.cast<double>();
   c.T_world_table_box.translation() += c.T_world_table_box.linear() * tb.center().cast<double>();
   for (const auto& o : scene.objects) {
-    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> vertices;
-    vertices.reserve(o.mesh.vertices.size());
-    for (const auto& v : o.mesh.vertices) vertices.push_back(v.cast<double>());
-    std::vector<fcl::Triangle> triangles;
-    triangles.reserve(o.mesh.triangles.size());
-    for (const auto& t : o.mesh.triangles) {
-      triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                             static_cast<std::size_t>(t[2]));
-    }
-    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    model->addSubModel(vertices, triangles);
-    model->endModel();
-    c.objects.push_back(std::move(model));
+    c.objects.push_back(internal::fcl_mesh(o.mesh));
     c.T_world_objects.push_back(o.T_world_object.cast<double>());
   }
   return c;
@@ -268,26 +259,6 @@ class FingerController : public SimTK::Force::Custom::Implementation {
   SimTK::MobilizedBody::Slider near_, far_;
   Params p_;
 };
-
-SimTK::Vec3 to_simtk(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-SimTK::Rotation to_simtk_rotation(const Eigen::Matrix3d& R) {
-  SimTK::Mat33 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
-  return SimTK::Rotation(m);  // re-orthonormalised
-}
-
-SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
-  SimTK::PolygonalMesh pm;
-  for (const auto& v : mesh.vertices) pm.addVertex(SimTK::Vec3(v.x(), v.y(), v.z()));
-  SimTK::Array_<int> face(3);
-  for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) face[k] = t[k];
-    pm.addFace(face);
-  }
-  return SimTK::ContactGeometry::TriangleMesh(pm);
-}
 
 /// The scene with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
