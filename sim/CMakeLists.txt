@@ -12,6 +12,7 @@ add_library(graspd_sim STATIC
   src/grasp_trial.cpp
   src/internal/physics_geometry.cpp
   src/mesh.cpp
+  src/settle.cpp
   src/tabletop.cpp)
 target_include_directories(graspd_sim PUBLIC include PRIVATE src)
 target_link_libraries(graspd_sim
