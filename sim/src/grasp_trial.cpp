@@ -40,6 +40,7 @@ bool TrialConfig::validate() const {
 
 namespace {
 
+using internal::collide;
 using internal::contact_mesh;
 using internal::to_simtk;
 using internal::to_simtk_rotation;
@@ -118,14 +119,6 @@ CollisionScene make_collision_scene(const TabletopScene& scene) {
     c.T_world_objects.push_back(o.T_world_object.cast<double>());
   }
   return c;
-}
-
-bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& Ta, const fcl::CollisionGeometryd& b,
-             const Eigen::Isometry3d& Tb) {
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&a, Ta, &b, Tb, request, result);
-  return result.isCollision();
 }
 
 /// The open gripper (palm and both fingers) at T_world_grasp.
@@ -309,20 +302,14 @@ SimOutcome simulate(const TabletopScene& scene, const std::vector<SceneObject>& 
                     const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
                     const TrialConfig& cfg) {
   using namespace SimTK;
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  ContactTrackerSubsystem tracker(system);
-  CompliantContactSubsystem contact(system, tracker);
-  contact.setTransitionVelocity(cfg.transition_velocity);
-  Force::Gravity(forces, matter, -ZAxis, 9.81);
+  internal::ContactWorld world(cfg.transition_velocity);
+  MultibodySystem& system = world.system;
+  SimbodyMatterSubsystem& matter = world.matter;
+  GeneralForceSubsystem& forces = world.forces;
   const ContactMaterial material(cfg.contact_stiffness, cfg.contact_dissipation, cfg.static_friction,
                                  cfg.dynamic_friction, 0);
 
-  // Table top: HalfSpace occupies x > 0 with outward normal -x in its own frame; a rotation of
-  // +90 deg about y maps -x to +z, so the solid is z < table_height.
-  matter.Ground().updBody().addContactSurface(Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, scene.table_height)),
-                                              ContactSurface(ContactGeometry::HalfSpace(), material));
+  world.add_floor(scene.table_height, ContactSurface(ContactGeometry::HalfSpace(), material));  // the table top
 
   // Objects: free bodies with mesh contact surfaces.
   std::vector<MobilizedBody::Free> objects;

@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include <Simbody.h>
-#include <fcl/narrowphase/collision.h>
 
 #include "graspd/sim/tabletop.hpp"
 #include "internal/physics_geometry.hpp"
@@ -37,6 +36,7 @@ std::vector<std::string> SettleConfig::validate() const {
   positive(contact_stiffness, "contact_stiffness");
   non_negative(contact_dissipation, "contact_dissipation");
   positive(contact_thickness, "contact_thickness");
+  positive(contact_max_edge, "contact_max_edge");
   non_negative(angular_damping, "angular_damping");
   positive(integrator_accuracy, "integrator_accuracy");
   if (integrator_accuracy >= 1) errors.push_back("integrator_accuracy must be < 1");
@@ -80,14 +80,6 @@ TriangleMesh shrunk(const TriangleMesh& mesh, double by) {
   return out;
 }
 
-bool intersect(const FclMesh& a, const Eigen::Isometry3d& T_world_a, const FclMesh& b,
-               const Eigen::Isometry3d& T_world_b) {
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&a, T_world_a, &b, T_world_b, request, result);
-  return result.isCollision();
-}
-
 /// An object's FCL meshes for the intersection tests, shrunk by the tolerance it may sink into the
 /// furniture and by half of it for other objects (two objects together sink in by the tolerance).
 struct CollisionObject {
@@ -95,8 +87,30 @@ struct CollisionObject {
   Eigen::Isometry3d T_world = Eigen::Isometry3d::Identity();
 };
 
-CollisionObject collision_object(const SceneObject& o, const Eigen::Isometry3d& T_world, double tolerance) {
-  return {internal::fcl_mesh(shrunk(o.mesh, tolerance)), internal::fcl_mesh(shrunk(o.mesh, 0.5 * tolerance)), T_world};
+/// find_intersecting for the first `checked` objects (the rest only as obstacles).
+std::vector<bool> intersecting(const std::vector<SceneObject>& objects, const std::vector<TriangleMesh>& furniture,
+                               double tolerance, std::size_t checked) {
+  checked = std::min(checked, objects.size());
+  std::vector<CollisionObject> c;
+  for (const auto& o : objects) {
+    c.push_back({internal::fcl_mesh(shrunk(o.mesh, tolerance)), internal::fcl_mesh(shrunk(o.mesh, 0.5 * tolerance)),
+                 o.T_world_object.cast<double>()});
+  }
+  std::vector<std::shared_ptr<FclMesh>> parts;
+  for (const auto& part : furniture) parts.push_back(internal::fcl_mesh(part));
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  std::vector<bool> hit(checked, false);
+  for (std::size_t i = 0; i < checked; ++i) {
+    for (const auto& part : parts) hit[i] = hit[i] || internal::collide(*c[i].against_furniture, c[i].T_world, *part, identity);
+    for (std::size_t j = i + 1; j < objects.size(); ++j) {
+      const bool news = !hit[i] || (j < checked && !hit[j]);  // the pair could still change a verdict
+      if (news && internal::collide(*c[i].against_objects, c[i].T_world, *c[j].against_objects, c[j].T_world)) {
+        hit[i] = true;
+        if (j < checked) hit[j] = true;
+      }
+    }
+  }
+  return hit;
 }
 
 std::unique_ptr<SimTK::Integrator> make_integrator(const SimTK::MultibodySystem& system, SettleIntegrator kind) {
@@ -125,13 +139,9 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
   using namespace SimTK;
   using internal::contact_mesh;
   using internal::to_simtk;
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  ContactTrackerSubsystem tracker(system);
-  CompliantContactSubsystem contact(system, tracker);
-  contact.setTransitionVelocity(cfg.transition_velocity);
-  Force::Gravity(forces, matter, -ZAxis, 9.81);
+  internal::ContactWorld world(cfg.transition_velocity);
+  MultibodySystem& system = world.system;
+  SimbodyMatterSubsystem& matter = world.matter;
   const auto material = [&](const SceneObject& o) {
     const double mu_s = o.friction > 0 ? o.friction : cfg.static_friction;
     const double mu_d = cfg.static_friction > 0 ? mu_s * cfg.dynamic_friction / cfg.static_friction : 0.0;
@@ -141,10 +151,7 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
                                          cfg.dynamic_friction, 0);
   // Everything that cannot move is one clique: no contact forces between welded things to compute.
   const ContactCliqueId fixed = ContactSurface::createNewContactClique();
-  // HalfSpace occupies x > 0 of its frame (outward normal -x); +90 deg about y maps -x to +z.
-  matter.Ground().updBody().addContactSurface(
-      Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, support.centre.z())),
-      ContactSurface(ContactGeometry::HalfSpace(), support_material).joinClique(fixed));
+  world.add_floor(support.centre.z(), ContactSurface(ContactGeometry::HalfSpace(), support_material).joinClique(fixed));
 
   std::vector<MobilizedBody::Free> bodies;
   std::vector<std::pair<Eigen::Vector3d, double>> reach;
@@ -154,11 +161,12 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
     const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
     Body::Rigid body(MassProperties(o.mass > 0 ? o.mass : cfg.object_mass, com,
                                     UnitInertia::brick(half).shiftFromCentroid(-com)));
-    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material(o), cfg.contact_thickness));
+    body.addContactSurface(Transform(), ContactSurface(contact_mesh(internal::refined(o.mesh, cfg.contact_max_edge)),
+                                                       material(o), cfg.contact_thickness));
     bodies.emplace_back(matter.Ground(), Transform(), body, Transform());
     if (cfg.angular_damping > 0) {
       for (int k = 0; k < 3; ++k) {  // a Free mobilizer's first three u are its angular velocity
-        Force::MobilityLinearDamper(forces, bodies.back(), MobilizerUIndex(k), cfg.angular_damping);
+        Force::MobilityLinearDamper(world.forces, bodies.back(), MobilizerUIndex(k), cfg.angular_damping);
       }
     }
     // Falling over moves the centre by up to the object's radius, plus the radius itself.
@@ -174,7 +182,9 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
     if (!near) continue;
     Body::Rigid body(MassProperties(1, Vec3(0), UnitInertia(1)));
     body.addContactSurface(
-        Transform(), ContactSurface(contact_mesh(o.mesh), material(o), cfg.contact_thickness).joinClique(fixed));
+        Transform(), ContactSurface(contact_mesh(internal::refined(o.mesh, cfg.contact_max_edge)), material(o),
+                                    cfg.contact_thickness)
+                         .joinClique(fixed));
     MobilizedBody::Weld(matter.Ground(), to_simtk(o.T_world_object.cast<double>()), body, Transform());
   }
 
@@ -229,6 +239,11 @@ bool inside(const SupportSurface& support, const Eigen::Vector3d& p_world) {
 
 }  // namespace
 
+std::vector<bool> find_intersecting(const std::vector<SceneObject>& objects, const std::vector<TriangleMesh>& furniture,
+                                    double tolerance) {
+  return intersecting(objects, furniture, tolerance, objects.size());
+}
+
 SettleReport settle_objects(const std::vector<SceneObject>& objects, const SupportSurface& support,
                             const std::vector<SceneObject>& obstacles, const std::vector<TriangleMesh>& furniture,
                             const SettleConfig& config) {
@@ -246,30 +261,11 @@ SettleReport settle_objects(const std::vector<SceneObject>& objects, const Suppo
   }
   report.sim_time = motion.sim_time;
 
-  // Intersection tests on the final poses.
-  std::vector<CollisionObject> settled, fixed;
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    settled.push_back(collision_object(objects[i], motion.T_world[i], config.intersection_tolerance));
-  }
-  for (const auto& o : obstacles) {
-    fixed.push_back(collision_object(o, o.T_world_object.cast<double>(), config.intersection_tolerance));
-  }
-  std::vector<std::shared_ptr<FclMesh>> parts;
-  for (const auto& part : furniture) parts.push_back(internal::fcl_mesh(part));
-  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  std::vector<bool> intersects(objects.size(), false);
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    const CollisionObject& a = settled[i];
-    for (const auto& part : parts) intersects[i] = intersects[i] || intersect(*a.against_furniture, a.T_world, *part, identity);
-    for (const auto& b : fixed) {
-      intersects[i] = intersects[i] || intersect(*a.against_objects, a.T_world, *b.against_objects, b.T_world);
-    }
-    for (std::size_t j = i + 1; j < objects.size(); ++j) {
-      if (intersect(*a.against_objects, a.T_world, *settled[j].against_objects, settled[j].T_world)) {
-        intersects[i] = intersects[j] = true;
-      }
-    }
-  }
+  // Intersection tests on the final poses, among the settled objects and against the obstacles.
+  std::vector<SceneObject> all = objects;
+  for (std::size_t i = 0; i < objects.size(); ++i) all[i].T_world_object = motion.T_world[i].cast<float>();
+  all.insert(all.end(), obstacles.begin(), obstacles.end());
+  const std::vector<bool> intersects = intersecting(all, furniture, config.intersection_tolerance, objects.size());
 
   for (std::size_t i = 0; i < objects.size(); ++i) {
     SettleOutcome out;

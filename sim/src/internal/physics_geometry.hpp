@@ -30,8 +30,35 @@ inline SimTK::Transform to_simtk(const Eigen::Isometry3d& T) {
 /// The Eigen pose of a Simbody transform.
 Eigen::Isometry3d from_simtk(const SimTK::Transform& X);
 
+/// `mesh` with every triangle split uniformly (into k^2, the same k for all, shared edges split
+/// alike so the mesh stays closed) until no edge is longer than `max_edge` m. Simbody's
+/// half-space-mesh contact puts one spring at each face's centroid: a 12-triangle box resting on
+/// an edge sinks in until face centroids touch (3 cm measured) unless its faces are small.
+TriangleMesh refined(const TriangleMesh& mesh, double max_edge);
+
+/// A Simbody system with compliant contact and gravity (-z, 9.81 m/s^2): the setup the grasp
+/// trials and the settling share. Not movable: the subsystems refer to the system.
+struct ContactWorld {
+  explicit ContactWorld(double transition_velocity);
+  ContactWorld(const ContactWorld&) = delete;
+  ContactWorld& operator=(const ContactWorld&) = delete;
+
+  /// Adds a horizontal half-space (solid below z = height) to Ground.
+  void add_floor(double height, const SimTK::ContactSurface& surface);
+
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter;
+  SimTK::GeneralForceSubsystem forces;
+  SimTK::ContactTrackerSubsystem tracker;
+  SimTK::CompliantContactSubsystem contact;
+};
+
 /// An elastic-foundation contact mesh of `mesh` (its own frame).
 SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh);
+
+/// Whether two FCL geometries at their world poses overlap.
+bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& T_world_a, const fcl::CollisionGeometryd& b,
+             const Eigen::Isometry3d& T_world_b);
 
 /// An FCL bounding-volume hierarchy of `mesh` (its own frame).
 std::shared_ptr<FclMesh> fcl_mesh(const TriangleMesh& mesh);

@@ -73,6 +73,19 @@ TEST(Settle, TiltedCylinderFallsOverAndRests) {
   EXPECT_TRUE(axis_z > 0.99f || axis_z < 0.05f) << axis_z;
 }
 
+TEST(Settle, RandomlyRotatedBoxesFallOntoAFace) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<float> n01;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Matrix3f R = Eigen::Quaternionf(n01(rng), n01(rng), n01(rng), n01(rng)).normalized().toRotationMatrix();
+    const SceneObject box = dropped(make_box({0.04f, 0.06f, 0.09f}), 0.6, 0, R);
+    const SettleOutcome o = settle_objects({box}, workspace(), {}, table(), SettleConfig{}).objects.front();
+    EXPECT_TRUE(o.accepted()) << o.verdict();
+    EXPECT_GT(o.T_world_object.linear().cwiseAbs().row(2).maxCoeff(), 0.999f) << "one axis vertical: on a face";
+    EXPECT_NEAR(lowest_point(box, o.T_world_object), kHeight, 1.5e-3);
+  }
+}
+
 TEST(Settle, ObjectsBeyondTheWorkspaceOrInsideOthersAreRejected) {
   const SceneObject outside = dropped(make_box({0.04f, 0.04f, 0.04f}), 0.6 + 0.2, 0);
   const SceneObject a = dropped(make_box({0.04f, 0.04f, 0.04f}), 0.6, 0);

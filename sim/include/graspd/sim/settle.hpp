@@ -54,6 +54,9 @@ struct SettleConfig {
   double contact_stiffness = 1e6;    ///< Pa, elastic foundation
   double contact_dissipation = 0.9;  ///< s/m, Hunt-Crossley
   double contact_thickness = 0.01;   ///< m, elastic layer on every mesh (> 0)
+  /// m, longest triangle edge of the contact meshes (objects are refined to it): the half-space
+  /// contact springs sit at face centroids, so large faces let objects sink in on an edge.
+  double contact_max_edge = 0.02;
   /// N m s/rad, damping of every free object's angular velocity. The compliant contact has no
   /// rolling resistance: without it a lying ellipsoid or capsule rocks at ~0.1 m/s for many
   /// seconds. Zero at rest, so resting poses do not change; 0 switches it off.
@@ -99,5 +102,11 @@ struct SettleReport {
 SettleReport settle_objects(const std::vector<SceneObject>& objects, const SupportSurface& support,
                             const std::vector<SceneObject>& obstacles, const std::vector<TriangleMesh>& furniture,
                             const SettleConfig& config);
+
+/// Per object, whether its mesh interpenetrates another object's or one of the `furniture` meshes
+/// (world frame) by more than `tolerance` m (FCL on meshes shrunk about their centres: by the
+/// tolerance against furniture, by half of it each against another object).
+std::vector<bool> find_intersecting(const std::vector<SceneObject>& objects, const std::vector<TriangleMesh>& furniture,
+                                    double tolerance);
 
 }  // namespace graspd::sim
