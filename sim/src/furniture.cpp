@@ -1,6 +1,10 @@
 #include "graspd/sim/furniture.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "graspd/sim/tabletop.hpp"
 
@@ -30,6 +34,15 @@ Eigen::Isometry3d random_yaw(std::mt19937_64& rng) {
 }
 
 double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+/// The wall behind furniture at pose T whose back face is at local y = back.
+WallPlane wall_behind(const Eigen::Isometry3d& T, double back) {
+  return {T * Eigen::Vector3d(0, back, 0), T.linear() * -Eigen::Vector3d::UnitY()};
+}
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
 
 }  // namespace
 
@@ -68,6 +81,7 @@ Furniture make_shelf(std::mt19937_64& rng) {
   add_box(f, T, {-width / 2 - wall / 2, 0, height / 2}, {wall, depth, height});   // side walls
   add_box(f, T, {width / 2 + wall / 2, 0, height / 2}, {wall, depth, height});
   add_box(f, T, {0, depth / 2 + wall / 2, height / 2}, {width + 2 * wall, wall, height});  // back panel (+y)
+  f.walls.push_back(wall_behind(T, depth / 2 + wall));
   const double lowest = 0.1, spacing = (height - lowest) / levels;
   for (int i = 0; i <= levels; ++i) {
     const double z = lowest + i * spacing;
@@ -88,6 +102,7 @@ Furniture make_sideboard(std::mt19937_64& rng) {
   const Eigen::Isometry3d T = random_yaw(rng);
   const double h = uniform(rng, 0.6, 0.9), width = uniform(rng, 0.8, 1.6), depth = uniform(rng, 0.35, 0.5);
   add_box(f, T, {0, 0, h / 2}, {width, depth, h});  // the closed body
+  f.walls.push_back(wall_behind(T, depth / 2));
   f.supports.push_back({T * Eigen::Vector3d(0, 0, h), {width - 0.04, depth - 0.04}, yaw_of(T)});
   return f;
 }
@@ -101,26 +116,79 @@ Furniture make_random_furniture(std::mt19937_64& rng) {
   }
 }
 
-Eigen::Isometry3d robot_camera_pose(const Furniture& f, const SupportSurface& target, std::mt19937_64& rng) {
-  // The open side: anywhere around a table; for furniture at a wall, the front half (local -y).
-  const Eigen::Vector2d centre = f.footprint.center();
-  const double front = target.yaw - M_PI / 2;  // local -y in world
-  const double bearing = f.against_wall ? front + uniform(rng, -M_PI / 3, M_PI / 3) : uniform(rng, 0, 2 * M_PI);
-  const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
-  // Distance from the footprint's boundary along the bearing (footprint as its bounding box).
-  const Eigen::Vector2d half = 0.5 * f.footprint.sizes();
-  const double to_edge = std::min(std::abs(dir.x()) > 1e-9 ? half.x() / std::abs(dir.x()) : 1e9,
-                                  std::abs(dir.y()) > 1e-9 ? half.y() / std::abs(dir.y()) : 1e9);
-  const Eigen::Vector2d xy = centre + dir * (to_edge + uniform(rng, 0.1, 1.0));
-  const Eigen::Vector3d position(xy.x(), xy.y(), uniform(rng, 1.0, 1.55));
-  // Look at a point of the support dilated by 5 cm, between -0.05 and +0.2 m of its height.
-  const Eigen::Vector2d local(uniform(rng, -0.5, 0.5) * (target.size.x() + 0.1), uniform(rng, -0.5, 0.5) * (target.size.y() + 0.1));
-  const Eigen::Vector2d offset = Eigen::Rotation2Dd(target.yaw) * local;
-  const Eigen::Vector3d look(target.centre.x() + offset.x(), target.centre.y() + offset.y(),
-                             target.centre.z() + uniform(rng, -0.05, 0.2));
-  const Eigen::Vector3d d = position - look;
-  const double distance = d.norm();
-  return camera_on_sphere(look, distance, std::acos(std::clamp(d.z() / distance, -1.0, 1.0)), std::atan2(d.y(), d.x()));
+std::vector<Eigen::Vector2d> footprint_outline(const Furniture& f) {
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& part : f.parts)
+    for (const auto& v : part.vertices) points.push_back(v.head<2>().cast<double>());
+  std::sort(points.begin(), points.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (points.size() < 3) return points;
+  // Andrew's monotone chain: lower hull, then upper hull.
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0) --k;
+    hull[k++] = points[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p) {
+  bool inside = outline.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d& a = outline[i];
+    const Eigen::Vector2d& b = outline[(i + 1) % outline.size()];
+    inside &= cross(a, b, p) >= 0;
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return inside ? 0.0 : best;
+}
+
+Eigen::Isometry3d robot_camera_pose(const Furniture& f, const SupportSurface& target, std::mt19937_64& rng,
+                                    const RobotCameraRanges& ranges) {
+  constexpr int kSamples = 10000;
+  const std::vector<Eigen::Vector2d> outline = footprint_outline(f);
+  // How far each wall's furthest part stands into the room: cameras stand further out.
+  std::vector<double> front;
+  for (const auto& wall : f.walls) {
+    double d = 0;
+    for (const auto& v : outline) d = std::max(d, wall.distance({v.x(), v.y(), 0}));
+    front.push_back(d);
+  }
+  const Eigen::Vector2d lo = f.footprint.min().array() - ranges.max_distance;
+  const Eigen::Vector2d hi = f.footprint.max().array() + ranges.max_distance;
+  // Rejection sampling: uniform over the camera-origin region.
+  for (int k = 0; k < kSamples; ++k) {
+    const Eigen::Vector3d position(uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y()),
+                                   uniform(rng, ranges.min_height, ranges.max_height));
+    const double d = distance_to_outline(outline, position.head<2>());
+    if (d < ranges.min_distance || d > ranges.max_distance) continue;
+    bool clear = true;
+    for (std::size_t w = 0; w < f.walls.size(); ++w) {
+      const double to_wall = f.walls[w].distance(position);
+      clear &= to_wall >= ranges.min_wall_distance && to_wall > front[w];
+    }
+    if (!clear) continue;
+    const Eigen::Vector2d local(uniform(rng, -0.5, 0.5) * (target.size.x() + 2 * ranges.look_dilation),
+                                uniform(rng, -0.5, 0.5) * (target.size.y() + 2 * ranges.look_dilation));
+    const Eigen::Vector2d offset = Eigen::Rotation2Dd(target.yaw) * local;
+    const Eigen::Vector3d look(target.centre.x() + offset.x(), target.centre.y() + offset.y(),
+                               target.centre.z() + uniform(rng, -ranges.look_below, ranges.look_above));
+    const Eigen::Vector3d v = position - look;
+    const double distance = v.norm();
+    return camera_on_sphere(look, distance, std::acos(std::clamp(v.z() / distance, -1.0, 1.0)),
+                            std::atan2(v.y(), v.x()));
+  }
+  throw std::runtime_error("robot_camera_pose: no camera position in the camera-origin region of the " + f.kind +
+                           " (distance range, walls) in " + std::to_string(kSamples) + " samples");
 }
 
 }  // namespace graspd::sim

@@ -1,4 +1,5 @@
-// The simulated depth camera, its noise model, the procedural meshes and tabletop scenes.
+// The simulated depth camera, its noise model, the procedural meshes and furniture (scenes and
+// their cameras: test_scenes.cpp).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -119,27 +120,6 @@ TEST(DepthNoise, DeterministicPerSeedAndRemovesSilhouettes) {
   EXPECT_LT(max_error, 0.05);
 }
 
-TEST(Tabletop, ObjectsStandOnTheTableInTheWorkspaceWithoutOverlapDeterministically) {
-  for (uint64_t seed : {1u, 2u, 3u}) {
-    const TabletopScene s = make_tabletop_scene(5, seed);
-    ASSERT_EQ(s.objects.size(), 5u);
-    const TabletopScene again = make_tabletop_scene(5, seed);
-    for (size_t i = 0; i < s.objects.size(); ++i) {
-      const auto& o = s.objects[i];
-      EXPECT_EQ(o.shape, again.objects[i].shape);
-      EXPECT_TRUE(o.T_world_object.isApprox(again.objects[i].T_world_object));
-      const auto world = o.mesh.transformed(o.T_world_object).bounds();
-      EXPECT_NEAR(world.min().z(), s.table_height, 1e-4) << "resting on the table";
-      const Eigen::Vector2f c = o.T_world_object.translation().head<2>();
-      EXPECT_LE((c - s.workspace_centre.head<2>().cast<float>()).cwiseAbs().maxCoeff(), s.workspace_size / 2 + 1e-4);
-      for (size_t j = 0; j < i; ++j) {
-        const auto other = s.objects[j].mesh.transformed(s.objects[j].T_world_object).bounds();
-        EXPECT_FALSE(world.intersects(other) && world.intersection(other).volume() > 1e-6f) << i << " vs " << j;
-      }
-    }
-  }
-}
-
 TEST(Furniture, SupportsAreTheTopsOfBoardsWithinTheFootprint) {
   std::mt19937_64 rng(5);
   for (int i = 0; i < 40; ++i) {
@@ -167,42 +147,6 @@ TEST(Furniture, SupportsAreTheTopsOfBoardsWithinTheFootprint) {
       EXPECT_GE(f.supports.size(), 2u);
       EXPECT_LE(f.supports.size(), 6u);
     }
-  }
-}
-
-TEST(Domestic, ObjectsRestOnSupportsBelowTheirClearanceAndScenesRepeatPerSeed) {
-  for (uint64_t seed = 1; seed <= 10; ++seed) {
-    const DomesticScene s = make_domestic_scene(seed);
-    ASSERT_GE(s.objects.size(), 1u);
-    EXPECT_LE(s.objects.size(), 100u);
-    ASSERT_EQ(s.support_of.size(), s.objects.size());
-    for (size_t i = 0; i < s.objects.size(); ++i) {
-      const auto& o = s.objects[i];
-      const SupportSurface& support = s.furniture.supports[s.support_of[i]];
-      const auto world = o.mesh.transformed(o.T_world_object).bounds();
-      EXPECT_NEAR(world.min().z(), support.centre.z(), 1e-4);
-      EXPECT_LT(world.max().z() - world.min().z(), support.clearance);
-    }
-    const DomesticScene again = make_domestic_scene(seed);
-    ASSERT_EQ(again.objects.size(), s.objects.size());
-    EXPECT_EQ(again.furniture.kind, s.furniture.kind);
-  }
-}
-
-TEST(Domestic, RobotCamerasStandOutsideTheFootprintAtRobotHeightAndSeeTheSupport) {
-  std::mt19937_64 rng(9);
-  for (uint64_t seed = 1; seed <= 10; ++seed) {
-    const DomesticScene s = make_domestic_scene(seed);
-    const SupportSurface& target = s.furniture.supports.front();
-    const Eigen::Isometry3d T = robot_camera_pose(s.furniture, target, rng);
-    const Eigen::Vector3d p = T.translation();
-    EXPECT_GE(p.z(), 1.0 - 1e-9);
-    EXPECT_LE(p.z(), 1.55 + 1e-9);
-    EXPECT_FALSE(s.furniture.footprint.contains(p.head<2>())) << s.furniture.kind;
-    // The optical axis passes the support within its dilated extent and height band.
-    const Eigen::Vector3d z = T.linear().col(2);
-    EXPECT_LT(z.z(), 0.3) << "looking up";
-    EXPECT_TRUE(T.linear().isUnitary(1e-9));
   }
 }
 

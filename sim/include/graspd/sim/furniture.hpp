@@ -23,12 +23,21 @@ struct SupportSurface {
   double area() const { return size.x() * size.y(); }
 };
 
+/// A room wall: the vertical plane through `point` with the horizontal unit `normal` into the room.
+struct WallPlane {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
+  /// Signed distance of p from the wall, positive on the room side.
+  double distance(const Eigen::Vector3d& p) const { return normal.dot(p - point); }
+};
+
 struct Furniture {
   std::string kind;                   ///< "table", "round_table", "shelf", "sideboard"
   std::vector<TriangleMesh> parts;    ///< world-frame meshes (top, legs, boards, walls)
   std::vector<SupportSurface> supports;
   Eigen::AlignedBox2d footprint;      ///< world x-y bounds
   bool against_wall = false;          ///< shelves and sideboards stand at a wall (behind +y local)
+  std::vector<WallPlane> walls;       ///< the room walls near the furniture (one behind it when against_wall)
 };
 
 /// A rectangular table (0.4-1.1 m high, four legs) at the origin with random yaw.
@@ -42,9 +51,29 @@ Furniture make_sideboard(std::mt19937_64& rng);
 /// One of the above, uniformly.
 Furniture make_random_furniture(std::mt19937_64& rng);
 
-/// A camera pose as a robot would hold it (§5.2.2): height 1.0-1.55 m, standing 0.1-1.0 m from the
-/// footprint on the open side (never behind a wall), looking at a random point of the dilated
-/// footprint between the support height -0.05 and +0.2 m. Optical frame, world coordinates.
-Eigen::Isometry3d robot_camera_pose(const Furniture& furniture, const SupportSurface& target, std::mt19937_64& rng);
+/// The camera sampling spaces of thesis §5.2.2 (defaults: the thesis's values).
+struct RobotCameraRanges {
+  double min_height = 1.0, max_height = 1.55;  ///< m, camera height (PAL TIAGo's range)
+  double min_distance = 0.1, max_distance = 1.0;  ///< m, camera to the furniture's footprint
+  double min_wall_distance = 0.3;  ///< m, camera to every wall
+  double look_dilation = 0.05;     ///< m, the look-to region is the support dilated by this
+  double look_below = 0.05, look_above = 0.2;  ///< m, look-to heights around the support
+};
+
+/// A camera pose as a robot would hold it (§5.2.2), optical frame in world coordinates: a
+/// position uniform over the region min_distance-max_distance from the footprint (the convex hull
+/// of the furniture's parts, which is exact for its convex furniture), at least min_wall_distance
+/// from every wall and in front of the furniture (further from each wall than any of its parts:
+/// beside a shelf a camera sees only its side panel), at a uniform height; looking at a uniform
+/// point of `target` dilated by look_dilation, from look_below under to look_above over its
+/// height. Throws std::runtime_error when no position is found in 10,000 samples.
+Eigen::Isometry3d robot_camera_pose(const Furniture& furniture, const SupportSurface& target, std::mt19937_64& rng,
+                                    const RobotCameraRanges& ranges = {});
+
+/// The convex hull of the furniture's parts seen from above, counter-clockwise.
+std::vector<Eigen::Vector2d> footprint_outline(const Furniture& furniture);
+
+/// Distance from p to a counter-clockwise convex polygon, 0 inside.
+double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p);
 
 }  // namespace graspd::sim
