@@ -10,10 +10,10 @@
 #include <vector>
 
 #include <Simbody.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
+
+#include "internal/physics_geometry.hpp"
 
 namespace graspd::sim {
 
@@ -39,6 +39,11 @@ bool TrialConfig::validate() const {
 }
 
 namespace {
+
+using internal::collide;
+using internal::contact_mesh;
+using internal::to_simtk;
+using internal::to_simtk_rotation;
 
 // Physical constants of the simulated gripper that are not geometry (GripperConfig holds that).
 constexpr double kFingerMass = 0.05;  // kg per finger
@@ -114,21 +119,6 @@ struct TrialWorld {
   bool table_plane = false;
 };
 
-std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_model(const TriangleMesh& mesh) {
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) vertices.push_back(v.cast<double>());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) {
-    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
-  }
-  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  model->addSubModel(vertices, triangles);
-  model->endModel();
-  return model;
-}
 
 TrialWorld world_of(const TabletopScene& scene) {
   TrialWorld w;
@@ -149,32 +139,24 @@ TrialWorld world_of(const DomesticScene& scene) {
   for (const std::size_t k : scene.support_of) w.support_of.push_back(static_cast<int>(k));
   for (const auto& s : scene.furniture.supports) w.support_z.push_back(s.centre.z());
   for (const auto& part : scene.furniture.parts) {
-    w.parts.push_back({bvh_model(part), Eigen::Isometry3d::Identity(), "the " + scene.furniture.kind});
+    w.parts.push_back({internal::fcl_mesh(part), Eigen::Isometry3d::Identity(), "the " + scene.furniture.kind});
   }
   return w;
 }
 
 /// FCL models of the objects, in the order of TrialWorld::objects.
 struct ObjectModels {
-  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+  std::vector<std::shared_ptr<internal::FclMesh>> models;
   std::vector<Eigen::Isometry3d> T_world;
 };
 
 ObjectModels object_models(const TrialWorld& w) {
   ObjectModels m;
   for (const auto& o : w.objects) {
-    m.models.push_back(bvh_model(o.mesh));
+    m.models.push_back(internal::fcl_mesh(o.mesh));
     m.T_world.push_back(o.T_world_object.cast<double>());
   }
   return m;
-}
-
-bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& Ta, const fcl::CollisionGeometryd& b,
-             const Eigen::Isometry3d& Tb) {
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&a, Ta, &b, Tb, request, result);
-  return result.isCollision();
 }
 
 /// The open gripper (palm and both fingers) at T_world_grasp.
@@ -309,26 +291,6 @@ class FingerController : public SimTK::Force::Custom::Implementation {
   Params p_;
 };
 
-SimTK::Vec3 to_simtk(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-SimTK::Rotation to_simtk_rotation(const Eigen::Matrix3d& R) {
-  SimTK::Mat33 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
-  return SimTK::Rotation(m);  // re-orthonormalised
-}
-
-SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
-  SimTK::PolygonalMesh pm;
-  for (const auto& v : mesh.vertices) pm.addVertex(SimTK::Vec3(v.x(), v.y(), v.z()));
-  SimTK::Array_<int> face(3);
-  for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) face[k] = t[k];
-    pm.addFace(face);
-  }
-  return SimTK::ContactGeometry::TriangleMesh(pm);
-}
-
 /// The world with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
 /// Objects the fingers can close on stay free bodies; the rest (`fixed`) only get in the way.
@@ -381,13 +343,10 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
                     const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
                     const TrialConfig& cfg) {
   using namespace SimTK;
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  ContactTrackerSubsystem tracker(system);
-  CompliantContactSubsystem contact(system, tracker);
-  contact.setTransitionVelocity(cfg.transition_velocity);
-  Force::Gravity(forces, matter, -ZAxis, 9.81);
+  internal::ContactWorld world(cfg.transition_velocity);
+  MultibodySystem& system = world.system;
+  SimbodyMatterSubsystem& matter = world.matter;
+  GeneralForceSubsystem& forces = world.forces;
   const ContactMaterial material(cfg.contact_stiffness, cfg.contact_dissipation, cfg.static_friction,
                                  cfg.dynamic_friction, 0);
   // An object's own friction (static; dynamic keeps the default ratio) where it has one.
