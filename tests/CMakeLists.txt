@@ -24,7 +24,7 @@ set(GRASPD_TEST_LIBS graspd_client)
 graspd_unit_test(test_client unit/client/test_files.cpp)
 
 set(GRASPD_TEST_LIBS graspd_sim)
-graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp)
+graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_mesh.cpp)
 
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp)

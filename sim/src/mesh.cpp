@@ -1,9 +1,17 @@
 #include "graspd/sim/mesh.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <utility>
 
 namespace graspd::sim {
 namespace {
+
+constexpr float kPi = static_cast<float>(M_PI);
 
 /// Signed power used by superquadrics: sign(x) |x|^e.
 float spow(float x, float e) { return std::copysign(std::pow(std::abs(x), e), x); }
@@ -35,6 +43,149 @@ TriangleMesh lat_long_mesh(int rings, int segments, Fn point) {
   return m;
 }
 
+/// A profile polyline (r, z) revolved about z, `segments` around, segment s spanning the angles
+/// [phase + 2 pi s / segments, phase + 2 pi (s + 1) / segments]. The solid lies to the left of the
+/// profile's direction (counter-clockwise around it in the (r, z) half-plane); profile ends with
+/// r = 0 become one vertex on the axis.
+class Lathe {
+ public:
+  Lathe(const std::vector<Eigen::Vector2f>& profile, int segments, float phase)
+      : segments_(segments), pole_first_(profile.front().x() == 0.0f), pole_last_(profile.back().x() == 0.0f) {
+    first_.resize(profile.size());
+    for (size_t i = 0; i < profile.size(); ++i) {
+      first_[i] = static_cast<int>(mesh_.vertices.size());
+      const bool pole = (i == 0 && pole_first_) || (i + 1 == profile.size() && pole_last_);
+      for (int s = 0; s < (pole ? 1 : segments); ++s) {
+        const float a = phase + 2 * kPi * static_cast<float>(s) / static_cast<float>(segments);
+        mesh_.vertices.emplace_back(profile[i].x() * std::cos(a), profile[i].x() * std::sin(a), profile[i].y());
+      }
+    }
+  }
+
+  /// The vertex of profile point i at the start of segment s (any s for a pole).
+  int vertex(size_t i, int s) const {
+    const bool pole = (i == 0 && pole_first_) || (i + 1 == first_.size() && pole_last_);
+    return pole ? first_[i] : first_[i] + s % segments_;
+  }
+
+  /// Faces the surface between profile points i and i + 1 in every segment but those `skip` names.
+  template <class Skip>
+  TriangleMesh surface(Skip skip) && {
+    for (size_t i = 0; i + 1 < first_.size(); ++i) {
+      for (int s = 0; s < segments_; ++s) {
+        if (skip(i, s)) continue;
+        const int a = vertex(i, s), b = vertex(i, s + 1), c = vertex(i + 1, s + 1), d = vertex(i + 1, s);
+        if (a != b) mesh_.triangles.emplace_back(a, b, c);
+        if (c != d) mesh_.triangles.emplace_back(a, c, d);
+      }
+    }
+    return std::move(mesh_);
+  }
+  TriangleMesh surface() && {
+    return std::move(*this).surface([](size_t, int) { return false; });
+  }
+
+  TriangleMesh& mesh() { return mesh_; }
+
+ private:
+  TriangleMesh mesh_;
+  int segments_;
+  bool pole_first_, pole_last_;
+  std::vector<int> first_;  ///< per profile point, its first vertex
+};
+
+/// A band of quads from loop `from` to loop `to` (corresponding vertices), oriented so that each
+/// quad runs from[j] -> from[j+1] -> to[j+1] -> to[j]: a loop that bounds a removed face is passed
+/// as `from` in that face's order, and as `to` in the reverse.
+void join_loops(TriangleMesh& m, const std::vector<int>& from, const std::vector<int>& to) {
+  const size_t n = from.size();
+  for (size_t j = 0; j < n; ++j) {
+    const size_t k = (j + 1) % n;
+    m.triangles.emplace_back(from[j], from[k], to[k]);
+    m.triangles.emplace_back(from[j], to[k], to[j]);
+  }
+}
+
+float cross2(const Eigen::Vector2f& a, const Eigen::Vector2f& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Ear-clipping triangulation of a simple counter-clockwise polygon, as index triples.
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<Eigen::Vector2f>& p) {
+  std::vector<int> left(p.size());
+  for (size_t i = 0; i < p.size(); ++i) left[i] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> out;
+  while (left.size() > 3) {
+    const size_t n = left.size();
+    size_t ear = n;
+    for (size_t j = 0; j < n && ear == n; ++j) {
+      const int a = left[(j + n - 1) % n], b = left[j], c = left[(j + 1) % n];
+      if (cross2(p[b] - p[a], p[c] - p[b]) <= 0) continue;  // reflex
+      bool empty = true;
+      for (int q : left) {
+        if (q == a || q == b || q == c) continue;
+        empty &= !(cross2(p[b] - p[a], p[q] - p[a]) >= 0 && cross2(p[c] - p[b], p[q] - p[b]) >= 0 &&
+                   cross2(p[a] - p[c], p[q] - p[c]) >= 0);
+      }
+      if (empty) ear = j;
+    }
+    if (ear == n) throw std::logic_error("triangulate_polygon: not a simple counter-clockwise polygon");
+    out.push_back({left[(ear + n - 1) % n], left[ear], left[(ear + 1) % n]});
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(ear));
+  }
+  out.push_back({left[0], left[1], left[2]});
+  return out;
+}
+
+/// A simple counter-clockwise polygon in xy extruded to `thickness` along z, centred.
+TriangleMesh extrude(const std::vector<Eigen::Vector2f>& polygon, float thickness) {
+  TriangleMesh m;
+  const int n = static_cast<int>(polygon.size());
+  for (float z : {-0.5f * thickness, 0.5f * thickness}) {
+    for (const auto& q : polygon) m.vertices.emplace_back(q.x(), q.y(), z);
+  }
+  std::vector<int> bottom(n), top(n);
+  for (int i = 0; i < n; ++i) {
+    bottom[i] = i;
+    top[i] = n + i;
+  }
+  join_loops(m, bottom, top);
+  for (const auto& t : triangulate_polygon(polygon)) {
+    m.triangles.emplace_back(n + t[0], n + t[1], n + t[2]);
+    m.triangles.emplace_back(t[0], t[2], t[1]);
+  }
+  return m.centred();
+}
+
+/// A unit sphere: an icosahedron with every face split into 4^subdivisions, vertices on the sphere.
+TriangleMesh make_icosphere(int subdivisions) {
+  TriangleMesh m;
+  const float g = (1.0f + std::sqrt(5.0f)) / 2;  // golden ratio
+  for (const auto& v :
+       {Eigen::Vector3f(-1, g, 0), Eigen::Vector3f(1, g, 0), Eigen::Vector3f(-1, -g, 0), Eigen::Vector3f(1, -g, 0),
+        Eigen::Vector3f(0, -1, g), Eigen::Vector3f(0, 1, g), Eigen::Vector3f(0, -1, -g), Eigen::Vector3f(0, 1, -g),
+        Eigen::Vector3f(g, 0, -1), Eigen::Vector3f(g, 0, 1), Eigen::Vector3f(-g, 0, -1), Eigen::Vector3f(-g, 0, 1)}) {
+    m.vertices.push_back(v.normalized());
+  }
+  m.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    const auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto [it, added] = midpoint.emplace(key, static_cast<int>(m.vertices.size()));
+      if (added) m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
+      return it->second;
+    };
+    std::vector<Eigen::Vector3i> finer;
+    for (const auto& t : m.triangles) {
+      const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+      finer.insert(finer.end(), {{t[0], ab, ca}, {ab, t[1], bc}, {ca, bc, t[2]}, {ab, bc, ca}});
+    }
+    m.triangles = std::move(finer);
+  }
+  return m;
+}
+
 }  // namespace
 
 Eigen::AlignedBox3f TriangleMesh::bounds() const {
@@ -55,6 +206,33 @@ TriangleMesh TriangleMesh::transformed(const Eigen::Isometry3f& T) const {
   TriangleMesh m = *this;
   for (auto& v : m.vertices) v = T * v;
   return m;
+}
+
+TriangleMesh TriangleMesh::scaled(float s) const {
+  TriangleMesh m = *this;
+  for (auto& v : m.vertices) v *= s;
+  return m;
+}
+
+TriangleMesh TriangleMesh::centred() const {
+  const Eigen::Vector3f c = bounds().center();
+  TriangleMesh m = *this;
+  for (auto& v : m.vertices) v -= c;
+  return m;
+}
+
+bool TriangleMesh::is_closed() const {
+  // Each directed edge must appear once and its reverse once.
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
+    }
+  }
+  for (const auto& [edge, count] : directed) {
+    if (directed.count({edge.second, edge.first}) == 0) return false;
+  }
+  return !triangles.empty();
 }
 
 TriangleMesh make_box(const Eigen::Vector3f& size) {
@@ -109,6 +287,118 @@ TriangleMesh make_capsule(float radius, float height, int rings, int segments) {
     const float z = radius * std::sin(lat) + (lat >= 0 ? 0.5f * height : -0.5f * height);
     return Eigen::Vector3f(radius * std::cos(lat) * std::cos(lon), radius * std::cos(lat) * std::sin(lon), z);
   });
+}
+
+TriangleMesh make_mug(float radius, float height, float wall, float bottom, float handle_reach, int segments) {
+  // The outer wall has two holes, one segment wide and `wall` high, at 30 % and 80 % of the
+  // height on +x; the handle is a tube of that cross-section joining them along half an ellipse.
+  const float h = 0.5f * height, inner = radius - wall;
+  const float z_low = -h + 0.3f * height, z_high = -h + 0.8f * height;
+  const std::vector<Eigen::Vector2f> profile = {{0, -h},
+                                                {radius, -h},
+                                                {radius, z_low - 0.5f * wall},
+                                                {radius, z_low + 0.5f * wall},
+                                                {radius, z_high - 0.5f * wall},
+                                                {radius, z_high + 0.5f * wall},
+                                                {radius, h},
+                                                {inner, h},
+                                                {inner, -h + bottom},
+                                                {0, -h + bottom}};
+  constexpr size_t kLowHole = 2, kHighHole = 4;                         // profile edges
+  Lathe lathe(profile, segments, -kPi / static_cast<float>(segments));  // segment 0 centred on +x
+  const auto hole = [&](size_t i) {
+    return std::vector<int>{lathe.vertex(i, 0), lathe.vertex(i, 1), lathe.vertex(i + 1, 1), lathe.vertex(i + 1, 0)};
+  };
+  const std::vector<int> low = hole(kLowHole), high_hole = hole(kHighHole);
+  // The tube's sections at t in (0, pi): centre on the half ellipse, corners +-half_width along y
+  // and +-wall/2 along the path's normal in the xz plane (up at the low hole, down at the high).
+  const float x0 = radius * std::cos(kPi / static_cast<float>(segments));
+  const float half_width = radius * std::sin(kPi / static_cast<float>(segments));
+  const float zc = 0.5f * (z_low + z_high), rz = 0.5f * (z_high - z_low);
+  constexpr int kSections = 6;
+  TriangleMesh& m = lathe.mesh();
+  std::vector<int> previous = low;
+  for (int k = 1; k < kSections; ++k) {
+    const float t = kPi * static_cast<float>(k) / kSections;
+    const Eigen::Vector3f centre(x0 + handle_reach * std::sin(t), 0, zc - rz * std::cos(t));
+    const Eigen::Vector3f normal = Eigen::Vector3f(-rz * std::sin(t), 0, handle_reach * std::cos(t)).normalized();
+    std::vector<int> section;
+    constexpr std::array<std::pair<float, float>, 4> kCorners = {{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
+    for (const auto& [y, n] : kCorners) {
+      section.push_back(static_cast<int>(m.vertices.size()));
+      m.vertices.push_back(centre + Eigen::Vector3f(0, y * half_width, 0) + n * 0.5f * wall * normal);
+    }
+    join_loops(m, previous, section);
+    previous = std::move(section);
+  }
+  join_loops(m, previous, {high_hole[3], high_hole[2], high_hole[1], high_hole[0]});
+  return std::move(lathe)
+      .surface([&](size_t i, int s) { return s == 0 && (i == kLowHole || i == kHighHole); })
+      .centred();
+}
+
+TriangleMesh make_bowl(float radius, float height, float wall, int rings, int segments) {
+  if (!(height > radius - wall && height <= radius)) {
+    throw std::invalid_argument("make_bowl: needs radius - wall < height <= radius");
+  }
+  // Profile: the flat base, the outer sphere up to the rim (angles from the bottom pole), the rim,
+  // the inner sphere down to its bottom pole.
+  const float inner = radius - wall, base_angle = std::acos(height / radius);
+  std::vector<Eigen::Vector2f> profile = {{0, -height}};
+  for (int k = 0; k <= rings; ++k) {
+    const float a = base_angle + (kPi / 2 - base_angle) * static_cast<float>(k) / static_cast<float>(rings);
+    profile.emplace_back(radius * std::sin(a), -radius * std::cos(a));
+  }
+  for (int k = rings; k >= 0; --k) {
+    const float a = kPi / 2 * static_cast<float>(k) / static_cast<float>(rings);
+    profile.emplace_back(inner * std::sin(a), -inner * std::cos(a));
+  }
+  return Lathe(profile, segments, 0).surface().centred();
+}
+
+TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness) {
+  const float x = size.x(), y = size.y(), w = bar_width;
+  return extrude({{0, 0}, {x, 0}, {x, w}, {w, w}, {w, y}, {0, y}}, thickness);
+}
+
+TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness) {
+  const float a = 0.5f * size.x(), y = size.y(), w = bar_width, s = 0.5f * bar_width;
+  return extrude({{-s, 0}, {s, 0}, {s, y - w}, {a, y - w}, {a, y}, {-a, y}, {-a, y - w}, {-s, y - w}}, thickness);
+}
+
+TriangleMesh make_evolved(int complexity, uint64_t seed, float size, int subdivisions) {
+  complexity = std::clamp(complexity, 0, kMaxEvolvedComplexity);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  // Level 0: a random ellipsoid (convex). Each level adds two lobes or dents (60 % lobes), with
+  // amplitudes up to 0.25 + 0.07 level of the radius and angular widths narrowing from 0.8 rad.
+  const Eigen::Vector3f axes(1.0f, 0.7f + 0.3f * u01(rng), 0.7f + 0.3f * u01(rng));
+  struct Lobe {
+    Eigen::Vector3f direction;
+    float amplitude;
+  };
+  std::vector<Lobe> lobes;
+  const float max_amplitude = 0.25f + 0.07f * static_cast<float>(complexity);
+  const float width = 0.8f - 0.06f * static_cast<float>(complexity);
+  for (int k = 0; k < 2 * complexity; ++k) {
+    Eigen::Vector3f d(gauss(rng), gauss(rng), gauss(rng));
+    const float sign = u01(rng) < 0.6f ? 1.0f : -1.0f;
+    lobes.push_back({d.normalized(), sign * max_amplitude * (0.5f + 0.5f * u01(rng))});
+  }
+  // The radius stays >= 0.35 of the ellipsoid's: every vertex keeps its own ray from the centre.
+  constexpr float kMinRadius = 0.35f;
+  TriangleMesh m = make_icosphere(subdivisions);
+  for (auto& v : m.vertices) {
+    float factor = 1.0f;
+    for (const auto& lobe : lobes) {
+      const float angle = std::acos(std::clamp(v.dot(lobe.direction), -1.0f, 1.0f));
+      factor += lobe.amplitude * std::exp(-0.5f * angle * angle / (width * width));
+    }
+    v *= std::max(factor, kMinRadius) / v.cwiseQuotient(axes).norm();
+  }
+  m = m.centred();
+  return m.scaled(size / m.bounds().sizes().maxCoeff());
 }
 
 }  // namespace graspd::sim

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
 /// Triangle meshes and the procedural object shapes of the simulation (metres, object frame at
-/// the centre of the shape's bounding box, z up).
+/// the centre of the shape's bounding box, z up): box, cylinder, superquadric, ellipsoid/sphere,
+/// capsule, mug, bowl, L and T bars, and EGAD-like evolved blobs. Every shape is a closed,
+/// outward-oriented solid without self-intersections, as Simbody's elastic-foundation contact
+/// needs; its cost grows with the triangle count, so the defaults stay under ~400 triangles.
 
 #include <cstdint>
 #include <string>
@@ -22,6 +25,13 @@ struct TriangleMesh {
   double volume() const;
   /// The mesh with every vertex transformed.
   TriangleMesh transformed(const Eigen::Isometry3f& T) const;
+  /// The mesh with every vertex scaled by s about the origin.
+  TriangleMesh scaled(float s) const;
+  /// The mesh translated so that its bounding-box centre is the origin (the object frame).
+  TriangleMesh centred() const;
+  /// True when every edge is shared by exactly two triangles that run it in opposite
+  /// directions (closed and consistently oriented; says nothing about self-intersections).
+  bool is_closed() const;
 };
 
 /// A box of the given full size.
@@ -35,5 +45,35 @@ TriangleMesh make_superquadric(const Eigen::Vector3f& semi_axes, float e1, float
 TriangleMesh make_ellipsoid(const Eigen::Vector3f& semi_axes, int rings = 24, int segments = 32);
 /// A capsule about z: a cylinder of `height` between two hemispheres.
 TriangleMesh make_capsule(float radius, float height, int rings = 12, int segments = 32);
+
+/// A mug standing on z: a cylindrical cup of `radius` (outside) and `height` with walls `wall`
+/// thick, a closed bottom `bottom` thick, the cavity open at the top, and a C-shaped handle on
+/// the +x side reaching `handle_reach` out of the wall (handle bar: one segment wide, `wall`
+/// thick along its path). One closed solid (genus 1); 300 triangles at the defaults.
+TriangleMesh make_mug(float radius, float height, float wall, float bottom, float handle_reach, int segments = 16);
+
+/// A bowl: a hemispherical shell of outer `radius` (the rim's radius) and walls `wall` thick, its
+/// outer bottom cut flat at `height` below the rim so that it stands. Needs
+/// radius - wall < height <= radius (the floor is height - radius + wall thick). `rings` latitude
+/// steps on each of the outer and inner surfaces; 352 triangles at the defaults.
+TriangleMesh make_bowl(float radius, float height, float wall, int rings = 5, int segments = 16);
+
+/// A flat L: two bars `bar_width` wide, one along x and one along y, meeting in a corner, with
+/// the outer extents `size` (x, y) and `thickness` along z. 20 triangles.
+TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness);
+
+/// A flat T: a bar `bar_width` wide along x over the full size.x() and a stem `bar_width` wide
+/// from its middle along -y, the whole `size.y()` long; `thickness` along z. 28 triangles.
+TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness);
+
+/// Shape-complexity levels of make_evolved (EGAD's seven levels, Morrison et al. 2020).
+inline constexpr int kMaxEvolvedComplexity = 6;
+
+/// An irregular blob in the spirit of EGAD's evolved objects: a subdivided icosahedron whose
+/// radius is a random ellipsoid's times a sum of Gaussian lobes and dents. Complexity 0 is the
+/// convex ellipsoid; each level adds two lobes/dents, deeper and narrower. Star-shaped about its
+/// centre, so it never self-intersects. Deterministic per (complexity, seed); scaled so that its
+/// largest bounding-box extent is `size`. 320 triangles at the default 2 subdivisions.
+TriangleMesh make_evolved(int complexity, uint64_t seed, float size, int subdivisions = 2);
 
 }  // namespace graspd::sim
