@@ -17,6 +17,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # simulation: ray casting for the depth camera, physics grasp trials (FCL is listed above)
   libembree-dev libsimbody-dev
+  # object meshes from files (OBJ/STL/PLY)
+  libassimp-dev
 )
 
 missing=()

@@ -24,7 +24,8 @@ set(GRASPD_TEST_LIBS graspd_client)
 graspd_unit_test(test_client unit/client/test_files.cpp)
 
 set(GRASPD_TEST_LIBS graspd_sim)
-graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_mesh.cpp)
+graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_mesh.cpp
+                 unit/sim/test_mesh_io.cpp)
 
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp)
