@@ -17,8 +17,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # simulation: ray casting for the depth camera, physics grasp trials (FCL is listed above)
   libembree-dev libsimbody-dev
-  # object meshes from files (OBJ/STL/PLY)
-  libassimp-dev
+  # object meshes from files (OBJ/STL/PLY) and their masses from URDF
+  libassimp-dev liburdfdom-dev
 )
 
 missing=()

@@ -1,9 +1,11 @@
-# sim: procedural objects and scenes, the Embree depth camera and its noise model, physics grasp
-# trials (Simbody, FCL pre-checks), mesh files (assimp); all private to graspd_sim.
+# sim: procedural and file-based objects and scenes, the Embree depth camera and its noise model,
+# physics grasp trials (Simbody, FCL pre-checks), mesh files (assimp) and their URDF masses
+# (urdfdom); all private to graspd_sim.
 find_package(embree 3 REQUIRED)
 find_package(Simbody REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
 
 add_library(graspd_sim STATIC
   src/depth_camera.cpp
@@ -13,12 +15,13 @@ add_library(graspd_sim STATIC
   src/grasp_trial.cpp
   src/mesh.cpp
   src/mesh_io.cpp
+  src/objects.cpp
   src/tabletop.cpp)
 target_include_directories(graspd_sim PUBLIC include)
 target_link_libraries(graspd_sim
   PUBLIC graspd_common opencv_core
   PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings ${Simbody_LIBRARIES} fcl
-          assimp::assimp)
+          assimp::assimp urdfdom::urdfdom_model)
 # Simbody's headers warn under -Wall -Wextra -Wpedantic -Wshadow: include them as system headers.
 target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "graspd/sim/objects.hpp"
+
 namespace graspd::sim {
 
 RayCastScene TabletopScene::ray_cast_scene() const {
@@ -13,38 +15,7 @@ RayCastScene TabletopScene::ray_cast_scene() const {
   return scene;
 }
 
-SceneObject random_object(std::mt19937_64& rng) {
-  // Coarse tessellation: the elastic-foundation contact of the grasp trials costs per triangle
-  // (a 1,472-triangle ellipsoid took up to 65 s per trial, 288 triangles stay well under 1 s).
-  constexpr int kRings = 10, kSegments = 16;
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  const auto range = [&](float lo, float hi) { return lo + (hi - lo) * u01(rng); };
-  SceneObject o;
-  switch (std::uniform_int_distribution<int>(0, 4)(rng)) {
-    case 0:
-      o.shape = "box";
-      o.mesh = make_box({range(0.03f, 0.07f), range(0.03f, 0.10f), range(0.04f, 0.14f)});
-      break;
-    case 1:
-      o.shape = "cylinder";
-      o.mesh = make_cylinder(range(0.02f, 0.035f), range(0.05f, 0.14f), kSegments);
-      break;
-    case 2:
-      o.shape = "ellipsoid";
-      o.mesh = make_ellipsoid({range(0.02f, 0.035f), range(0.02f, 0.035f), range(0.02f, 0.05f)}, kRings, kSegments);
-      break;
-    case 3:
-      o.shape = "capsule";
-      o.mesh = make_capsule(range(0.015f, 0.03f), range(0.02f, 0.08f), kRings / 2, kSegments);
-      break;
-    default:
-      o.shape = "superquadric";
-      o.mesh = make_superquadric({range(0.02f, 0.035f), range(0.02f, 0.035f), range(0.025f, 0.06f)}, range(0.3f, 1.2f),
-                                 range(0.3f, 1.2f), kRings, kSegments);
-      break;
-  }
-  return o;
-}
+SceneObject random_object(std::mt19937_64& rng) { return ObjectCatalog::procedural().draw(rng); }
 
 std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
                                        std::vector<std::pair<Eigen::Vector2f, float>>& occupied) {

@@ -38,7 +38,8 @@ struct TabletopScene {
   RayCastScene ray_cast_scene() const;
 };
 
-/// A random procedural object that fits the 8 cm gripper in at least one direction.
+/// A random procedural object that fits the 8 cm gripper in at least one direction:
+/// ObjectCatalog::procedural().draw(rng) (objects.hpp).
 SceneObject random_object(std::mt19937_64& rng);
 
 /// Up to n random objects standing upright on a support surface with random yaw, not

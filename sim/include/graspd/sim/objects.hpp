@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Object sets for the scenes: the procedural shapes, or a folder of meshes (YCB, BigBIRD, EGAD,
+/// ...; thesis §5.2.1), each drawn at random with its scale, mass and friction.
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "graspd/common/config.hpp"
+#include "graspd/sim/mesh.hpp"
+#include "graspd/sim/mesh_io.hpp"
+#include "graspd/sim/tabletop.hpp"
+
+namespace graspd::sim {
+
+/// How a catalog sizes the objects it draws. "Width" is the object's smaller horizontal extent
+/// as it stands (bounding box, object frame): what a top or side grasp closes across.
+enum class ObjectScaling {
+  none,         ///< keep the sizes (YCB and BigBIRD in the domestic scenes, thesis §5.2.1)
+  gripper_fit,  ///< width = gripper_fit_fraction x gripper_opening (EGAD scaled to the gripper, §5.2.1)
+  width_range,  ///< width uniform in [width_min, width_max] (GP-net's training objects, §4.3)
+};
+
+/// How a catalog scales its objects and gives them mass and friction.
+struct ObjectCatalogConfig {
+  ObjectScaling scaling = ObjectScaling::none;
+  double gripper_opening = GripperConfig{}.max_opening;  ///< m, the PAL gripper's 0.08
+  double gripper_fit_fraction = 0.8;                     ///< gripper_fit: of the opening, a margin to close on
+  double width_min = 0.06;                               ///< m, width_range (thesis §4.3: 6 cm)
+  double width_max = 0.10;                               ///< m, width_range (thesis §4.3: 10 cm)
+  /// After scaling, every object is scaled again by a factor uniform in [jitter_min, jitter_max]
+  /// (thesis algorithm 5.1, line 6: s in [0.8, 1.2]).
+  bool jitter = false;
+  double jitter_min = 0.8;
+  double jitter_max = 1.2;
+  double friction_min = 0.5;  ///< static friction, uniform in [min, max]; min = max fixes it
+  double friction_max = 1.0;
+  double density = 400;    ///< kg/m^3, mass = density x volume where no URDF gives one
+  double mass_min = 0.02;  ///< kg, the density's mass is clamped to [mass_min, mass_max]
+  double mass_max = 2.0;
+  /// from_directory refuses open meshes: Simbody's elastic-foundation contact needs closed ones.
+  bool require_closed = true;
+  MeshLoadOptions mesh;  ///< how from_directory reads mesh files
+
+  /// One message per unusable value; empty when the configuration is valid.
+  std::vector<std::string> validate() const;
+};
+
+/// A set of objects that scenes draw from. Deterministic per rng state.
+class ObjectCatalog {
+ public:
+  /// box, cylinder, ellipsoid, capsule, superquadric, sphere, mug, bowl, l_shape, t_shape and
+  /// evolved_0 ... evolved_6, each kind equally likely (evolved: a random level and seed), at
+  /// random sizes that fit the 8 cm gripper in at least one direction before config.scaling.
+  /// Throws ConfigError on an invalid config.
+  static ObjectCatalog procedural(const ObjectCatalogConfig& config = {});
+
+  /// One object per entry of `dir`, in name order: a mesh file (.obj, .stl, .ply) named after its
+  /// stem, or a folder named after itself holding one mesh file and optionally one .urdf whose
+  /// links' <inertial><mass> give the mass. Entries starting with '.' are skipped. Throws
+  /// ConfigError naming the offending entry (unreadable, open or oversized mesh, bad URDF, other
+  /// files), or when `dir` holds no object or the config is invalid.
+  static ObjectCatalog from_directory(const std::string& dir, const ObjectCatalogConfig& config = {});
+
+  /// A random object: shape name, mesh (scaled, object frame at its bounding-box centre), mass
+  /// (URDF mass x scale^3, else density x volume, clamped) and friction; id 0, identity pose.
+  SceneObject draw(std::mt19937_64& rng) const;
+
+  /// The shape names draw() can return.
+  std::vector<std::string> names() const;
+  const ObjectCatalogConfig& config() const { return config_; }
+
+ private:
+  struct Entry {
+    std::string name;
+    TriangleMesh mesh;
+    double mass = 0;  ///< kg from a URDF; 0 = density x volume
+  };
+  explicit ObjectCatalog(const ObjectCatalogConfig& config);
+
+  ObjectCatalogConfig config_;
+  std::vector<Entry> entries_;  ///< empty: procedural
+};
+
+}  // namespace graspd::sim
