@@ -18,13 +18,14 @@ RayCastScene TabletopScene::ray_cast_scene() const {
 SceneObject random_object(std::mt19937_64& rng) { return ObjectCatalog::procedural().draw(rng); }
 
 std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
-                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied) {
+                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied,
+                                       const ObjectCatalog* catalog) {
   std::uniform_real_distribution<float> u01(0.0f, 1.0f);
   const Eigen::Rotation2Df yaw_surface(static_cast<float>(surface.yaw));
   std::vector<SceneObject> placed;
   for (int i = 0; i < n; ++i) {
     for (int attempt = 0; attempt < 100; ++attempt) {
-      SceneObject o = random_object(rng);
+      SceneObject o = catalog != nullptr ? catalog->draw(rng) : random_object(rng);
       const Eigen::AlignedBox3f b = o.mesh.bounds();
       if (b.sizes().z() > surface.clearance - 0.02) continue;
       const float radius = 0.5f * b.sizes().head<2>().norm();
@@ -48,7 +49,7 @@ std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uin
   return placed;
 }
 
-TabletopScene make_tabletop_scene(int n, uint64_t seed) {
+TabletopScene make_tabletop_scene(int n, uint64_t seed, const ObjectCatalog* catalog) {
   std::mt19937_64 rng(seed);
   TabletopScene scene;
   const Eigen::Vector3f table_size(1.0f, 0.8f, 0.04f);
@@ -57,7 +58,7 @@ TabletopScene make_tabletop_scene(int n, uint64_t seed) {
                                                       static_cast<float>(scene.table_height) - 0.5f * table_size.z());
   const SupportSurface workspace{scene.workspace_centre, {scene.workspace_size, scene.workspace_size}, 0.0};
   std::vector<std::pair<Eigen::Vector2f, float>> occupied;
-  scene.objects = place_objects(workspace, n, 2, rng, occupied);
+  scene.objects = place_objects(workspace, n, 2, rng, occupied, catalog);
   return scene;
 }
 
@@ -69,7 +70,7 @@ RayCastScene DomesticScene::ray_cast_scene() const {
   return scene;
 }
 
-DomesticScene make_domestic_scene(uint64_t seed) {
+DomesticScene make_domestic_scene(uint64_t seed, const ObjectCatalog* catalog) {
   std::mt19937_64 rng(seed);
   DomesticScene scene;
   scene.furniture = make_random_furniture(rng);
@@ -86,7 +87,7 @@ DomesticScene make_domestic_scene(uint64_t seed) {
   for (size_t k = 0; k < per_surface.size(); ++k) {
     occupied_on_surface.clear();  // shelves' boards are apart in height: overlap only per surface
     auto placed = place_objects(scene.furniture.supports[k], per_surface[k],
-                                static_cast<uint16_t>(2 + scene.objects.size()), rng, occupied_on_surface);
+                                static_cast<uint16_t>(2 + scene.objects.size()), rng, occupied_on_surface, catalog);
     for (auto& o : placed) {
       scene.support_of.push_back(k);
       scene.objects.push_back(std::move(o));

@@ -150,6 +150,28 @@ TEST(ObjectCatalog, ProceduralDrawsEveryKindClosedWithinBudgetAndGraspable) {
   EXPECT_EQ(drawn.size(), names.size()) << "every evolved level too";
 }
 
+TEST(ObjectCatalog, ScenesDrawFromTheCatalogTheyAreGiven) {
+  const ObjectCatalog catalog = ObjectCatalog::from_directory(object_folder().string());
+  const auto names = catalog.names();
+  const auto from_catalog = [&](const SceneObject& o) {
+    return std::find(names.begin(), names.end(), o.shape) != names.end();
+  };
+  const TabletopScene table = make_tabletop_scene(4, 3, &catalog);
+  ASSERT_EQ(table.objects.size(), 4u);
+  for (const auto& o : table.objects) {
+    EXPECT_TRUE(from_catalog(o)) << o.shape;
+    EXPECT_NEAR(o.mesh.transformed(o.T_world_object).bounds().min().z(), table.table_height, 1e-4);
+  }
+  const DomesticScene domestic = make_domestic_scene(3, &catalog);
+  ASSERT_FALSE(domestic.objects.empty());
+  for (const auto& o : domestic.objects) EXPECT_TRUE(from_catalog(o)) << o.shape;
+  const TabletopScene again = make_tabletop_scene(4, 3, &catalog);
+  for (size_t i = 0; i < table.objects.size(); ++i) {
+    EXPECT_EQ(table.objects[i].shape, again.objects[i].shape);
+    EXPECT_TRUE(table.objects[i].T_world_object.isApprox(again.objects[i].T_world_object));
+  }
+}
+
 /// The error of building a catalog from `dir`, or "" when it builds.
 std::string folder_error(const std::filesystem::path& dir, const ObjectCatalogConfig& config = {}) {
   try {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Tabletop scenes (thesis §4.4.1): a table, n procedural objects standing in a 30 x 30 cm
-/// workspace, and cameras on a sphere around the workspace centre. Deterministic per seed.
+/// Tabletop scenes (thesis §4.4.1): a table, n objects (procedural, or from an ObjectCatalog:
+/// objects.hpp) standing in a 30 x 30 cm workspace, and cameras on a sphere around the workspace
+/// centre. Deterministic per seed.
 /// Objects are placed upright on the table without overlap (settling in physics arrives with the
 /// Simbody mock robot).
 
@@ -17,8 +18,10 @@
 
 namespace graspd::sim {
 
+class ObjectCatalog;
+
 struct SceneObject {
-  std::string shape;  ///< "box", "cylinder", "ellipsoid", "capsule", "superquadric", ... or a mesh name
+  std::string shape;  ///< "box", "mug", "evolved_3", ... (ObjectCatalog::names()) or a mesh file's name
   TriangleMesh mesh;  ///< in the object frame (bounding-box centre)
   Eigen::Isometry3f T_world_object = Eigen::Isometry3f::Identity();
   uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table or furniture)
@@ -44,22 +47,26 @@ SceneObject random_object(std::mt19937_64& rng);
 
 /// Up to n random objects standing upright on a support surface with random yaw, not
 /// overlapping each other or `occupied` footprints (centre, radius; extended with the new ones),
-/// lower than the surface's clearance; ids from first_id on.
+/// lower than the surface's clearance; ids from first_id on. Objects come from `catalog`
+/// (nullptr: the procedural one).
 std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
-                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied);
+                                       std::vector<std::pair<Eigen::Vector2f, float>>& occupied,
+                                       const ObjectCatalog* catalog = nullptr);
 
-/// A table with n objects standing in the workspace without overlap.
-TabletopScene make_tabletop_scene(int objects, uint64_t seed);
+/// A table with n objects from `catalog` (nullptr: procedural) standing in the workspace
+/// without overlap.
+TabletopScene make_tabletop_scene(int objects, uint64_t seed, const ObjectCatalog* catalog = nullptr);
 
 /// A domestic scene (thesis algorithm 5.1, objects upright): one random piece of furniture and
-/// Poisson(area / 0.16 m^2) objects (clipped to [1, 100]) over its support surfaces.
+/// Poisson(area / 0.16 m^2) objects (clipped to [1, 100]) from `catalog` (nullptr: procedural)
+/// over its support surfaces.
 struct DomesticScene {
   Furniture furniture;
   std::vector<SceneObject> objects;
   std::vector<size_t> support_of;  ///< per object, the index of its support surface
   RayCastScene ray_cast_scene() const;
 };
-DomesticScene make_domestic_scene(uint64_t seed);
+DomesticScene make_domestic_scene(uint64_t seed, const ObjectCatalog* catalog = nullptr);
 
 /// A camera pose on a sphere around `target`: distance d, polar angle phi from the vertical,
 /// azimuth theta; optical frame (x right, y down, z towards the target).
