@@ -25,7 +25,8 @@ graspd_unit_test(test_client unit/client/test_files.cpp)
 
 set(GRASPD_TEST_LIBS graspd_sim)
 graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_mesh.cpp
-                 unit/sim/test_mesh_io.cpp unit/sim/test_objects.cpp)
+                 unit/sim/test_mesh_io.cpp unit/sim/test_objects.cpp
+                 unit/sim/test_shape_trials.cpp)
 
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp)

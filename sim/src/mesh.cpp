@@ -106,51 +106,73 @@ void join_loops(TriangleMesh& m, const std::vector<int>& from, const std::vector
   }
 }
 
-float cross2(const Eigen::Vector2f& a, const Eigen::Vector2f& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-/// Ear-clipping triangulation of a simple counter-clockwise polygon, as index triples.
-std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<Eigen::Vector2f>& p) {
-  std::vector<int> left(p.size());
-  for (size_t i = 0; i < p.size(); ++i) left[i] = static_cast<int>(i);
-  std::vector<std::array<int, 3>> out;
-  while (left.size() > 3) {
-    const size_t n = left.size();
-    size_t ear = n;
-    for (size_t j = 0; j < n && ear == n; ++j) {
-      const int a = left[(j + n - 1) % n], b = left[j], c = left[(j + 1) % n];
-      if (cross2(p[b] - p[a], p[c] - p[b]) <= 0) continue;  // reflex
-      bool empty = true;
-      for (int q : left) {
-        if (q == a || q == b || q == c) continue;
-        empty &= !(cross2(p[b] - p[a], p[q] - p[a]) >= 0 && cross2(p[c] - p[b], p[q] - p[b]) >= 0 &&
-                   cross2(p[a] - p[c], p[q] - p[c]) >= 0);
-      }
-      if (empty) ear = j;
-    }
-    if (ear == n) throw std::logic_error("triangulate_polygon: not a simple counter-clockwise polygon");
-    out.push_back({left[(ear + n - 1) % n], left[ear], left[(ear + 1) % n]});
-    left.erase(left.begin() + static_cast<std::ptrdiff_t>(ear));
+/// The breakpoints with steps longer than max_step split evenly.
+std::vector<float> refined(std::vector<float> breaks, float max_step) {
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  std::vector<float> out = {breaks.front()};
+  for (size_t i = 1; i < breaks.size(); ++i) {
+    const float step = breaks[i] - breaks[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(step / max_step - 1e-3f)));
+    for (int k = 1; k <= n; ++k) out.push_back(breaks[i - 1] + step * static_cast<float>(k) / static_cast<float>(n));
   }
-  out.push_back({left[0], left[1], left[2]});
   return out;
 }
 
-/// A simple counter-clockwise polygon in xy extruded to `thickness` along z, centred.
-TriangleMesh extrude(const std::vector<Eigen::Vector2f>& polygon, float thickness) {
+/// The union of axis-aligned rectangles in xy extruded to `thickness` along z, centred, on a grid
+/// with cells no longer than max_edge: large faces would leave the elastic-foundation contact,
+/// which samples each face at its centroid, without samples under a finger.
+TriangleMesh extrude_rectangles(const std::vector<Eigen::AlignedBox2f>& parts, float thickness, float max_edge) {
+  std::vector<float> x_breaks, y_breaks;
+  for (const auto& p : parts) {
+    x_breaks.insert(x_breaks.end(), {p.min().x(), p.max().x()});
+    y_breaks.insert(y_breaks.end(), {p.min().y(), p.max().y()});
+  }
+  const std::vector<float> xs = refined(x_breaks, max_edge), ys = refined(y_breaks, max_edge);
+  const std::vector<float> zs = refined({-0.5f * thickness, 0.5f * thickness}, max_edge);
+  const int nx = static_cast<int>(xs.size()) - 1, ny = static_cast<int>(ys.size()) - 1;
+  const int nz = static_cast<int>(zs.size()) - 1;
+  const auto inside = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return false;
+    const Eigen::Vector2f centre(0.5f * (xs[i] + xs[i + 1]), 0.5f * (ys[j] + ys[j + 1]));
+    return std::any_of(parts.begin(), parts.end(), [&](const auto& p) { return p.contains(centre); });
+  };
   TriangleMesh m;
-  const int n = static_cast<int>(polygon.size());
-  for (float z : {-0.5f * thickness, 0.5f * thickness}) {
-    for (const auto& q : polygon) m.vertices.emplace_back(q.x(), q.y(), z);
-  }
-  std::vector<int> bottom(n), top(n);
-  for (int i = 0; i < n; ++i) {
-    bottom[i] = i;
-    top[i] = n + i;
-  }
-  join_loops(m, bottom, top);
-  for (const auto& t : triangulate_polygon(polygon)) {
-    m.triangles.emplace_back(n + t[0], n + t[1], n + t[2]);
-    m.triangles.emplace_back(t[0], t[2], t[1]);
+  std::map<std::array<int, 3>, int> index_of;  // grid corner (i, j, k) -> vertex
+  const auto corner = [&](int i, int j, int k) {
+    const auto [it, added] = index_of.try_emplace({i, j, k}, static_cast<int>(m.vertices.size()));
+    if (added) m.vertices.emplace_back(xs[i], ys[j], zs[k]);
+    return it->second;
+  };
+  // A grid quad, turned so that its normal points along `outward`.
+  const auto quad = [&](std::array<int, 4> q, const Eigen::Vector3f& outward) {
+    const Eigen::Vector3f n = (m.vertices[q[1]] - m.vertices[q[0]]).cross(m.vertices[q[2]] - m.vertices[q[0]]);
+    if (n.dot(outward) < 0) std::swap(q[1], q[3]);
+    m.triangles.emplace_back(q[0], q[1], q[2]);
+    m.triangles.emplace_back(q[0], q[2], q[3]);
+  };
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      if (!inside(i, j)) continue;
+      quad({corner(i, j, nz), corner(i + 1, j, nz), corner(i + 1, j + 1, nz), corner(i, j + 1, nz)},
+           Eigen::Vector3f::UnitZ());
+      quad({corner(i, j, 0), corner(i + 1, j, 0), corner(i + 1, j + 1, 0), corner(i, j + 1, 0)},
+           -Eigen::Vector3f::UnitZ());
+      for (int k = 0; k < nz; ++k) {
+        if (!inside(i - 1, j))
+          quad({corner(i, j, k), corner(i, j + 1, k), corner(i, j + 1, k + 1), corner(i, j, k + 1)},
+               -Eigen::Vector3f::UnitX());
+        if (!inside(i + 1, j))
+          quad({corner(i + 1, j, k), corner(i + 1, j + 1, k), corner(i + 1, j + 1, k + 1), corner(i + 1, j, k + 1)},
+               Eigen::Vector3f::UnitX());
+        if (!inside(i, j - 1))
+          quad({corner(i, j, k), corner(i + 1, j, k), corner(i + 1, j, k + 1), corner(i, j, k + 1)},
+               -Eigen::Vector3f::UnitY());
+        if (!inside(i, j + 1))
+          quad({corner(i, j + 1, k), corner(i + 1, j + 1, k), corner(i + 1, j + 1, k + 1), corner(i, j + 1, k + 1)},
+               Eigen::Vector3f::UnitY());
+      }
+    }
   }
   return m.centred();
 }
@@ -356,14 +378,18 @@ TriangleMesh make_bowl(float radius, float height, float wall, int rings, int se
   return Lathe(profile, segments, 0).surface().centred();
 }
 
-TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness) {
-  const float x = size.x(), y = size.y(), w = bar_width;
-  return extrude({{0, 0}, {x, 0}, {x, w}, {w, w}, {w, y}, {0, y}}, thickness);
+TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge) {
+  const float w = bar_width;
+  return extrude_rectangles({Eigen::AlignedBox2f(Eigen::Vector2f(0, 0), Eigen::Vector2f(size.x(), w)),
+                             Eigen::AlignedBox2f(Eigen::Vector2f(0, 0), Eigen::Vector2f(w, size.y()))},
+                            thickness, max_edge);
 }
 
-TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness) {
-  const float a = 0.5f * size.x(), y = size.y(), w = bar_width, s = 0.5f * bar_width;
-  return extrude({{-s, 0}, {s, 0}, {s, y - w}, {a, y - w}, {a, y}, {-a, y}, {-a, y - w}, {-s, y - w}}, thickness);
+TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge) {
+  const float a = 0.5f * size.x(), y = size.y(), w = bar_width;
+  return extrude_rectangles({Eigen::AlignedBox2f(Eigen::Vector2f(-a, y - w), Eigen::Vector2f(a, y)),
+                             Eigen::AlignedBox2f(Eigen::Vector2f(-0.5f * w, 0), Eigen::Vector2f(0.5f * w, y))},
+                            thickness, max_edge);
 }
 
 TriangleMesh make_evolved(int complexity, uint64_t seed, float size, int subdivisions) {

@@ -1,5 +1,6 @@
 // The procedural object shapes: closed, outward, free of self-intersections, with their volume,
 // their bounds and a triangle count the elastic-foundation contact can afford.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -111,16 +112,30 @@ TEST(Mesh, BowlIsAThickHemisphericalShellWithAFlatBase) {
   EXPECT_THROW(make_bowl(r, r - wall, wall), std::invalid_argument) << "no floor";
 }
 
-TEST(Mesh, LAndTShapesAreExtrudedBars) {
+/// The longest edge of any triangle.
+float longest_edge(const TriangleMesh& m) {
+  float longest = 0;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, (m.vertices[t[k]] - m.vertices[t[(k + 1) % 3]]).norm());
+  }
+  return longest;
+}
+
+TEST(Mesh, LAndTShapesAreExtrudedBarsOnAFineGrid) {
   const Eigen::Vector2f size(0.12f, 0.09f);
-  const float w = 0.03f, t = 0.02f;
+  const float w = 0.03f, t = 0.02f, max_edge = 0.02f;
   const double area = w * size.x() + w * (size.y() - w);
   for (const auto& [name, m] : {std::pair{"L", make_l_shape(size, w, t)}, std::pair{"T", make_t_shape(size, w, t)}}) {
     expect_solid(m, name);
-    EXPECT_EQ(m.triangles.size(), name == std::string("L") ? 20u : 28u) << name;
     EXPECT_NEAR(m.volume(), area * t, 1e-9) << name;
     EXPECT_TRUE(m.bounds().sizes().isApprox(Eigen::Vector3f(size.x(), size.y(), t), 1e-6f)) << name;
+    EXPECT_LE(longest_edge(m), std::sqrt(2.0f) * max_edge + 1e-6f) << name << ": a cell's diagonal at most";
   }
+  EXPECT_EQ(make_l_shape(size, w, t).triangles.size(), 128u);
+  EXPECT_EQ(make_t_shape(size, w, t).triangles.size(), 140u);
+  // The largest of the procedural catalog's L and T stay within the budget.
+  EXPECT_LE(make_l_shape({0.14f, 0.14f}, 0.02f, 0.04f).triangles.size(), kTriangleBudget);
+  EXPECT_LE(make_t_shape({0.14f, 0.12f}, 0.02f, 0.04f).triangles.size(), kTriangleBudget);
 }
 
 /// Whether every vertex lies on or behind every face's plane.

@@ -59,12 +59,14 @@ TriangleMesh make_mug(float radius, float height, float wall, float bottom, floa
 TriangleMesh make_bowl(float radius, float height, float wall, int rings = 5, int segments = 16);
 
 /// A flat L: two bars `bar_width` wide, one along x and one along y, meeting in a corner, with
-/// the outer extents `size` (x, y) and `thickness` along z. 20 triangles.
-TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness);
+/// the outer extents `size` (x, y) and `thickness` along z. Faces are cut into a grid of cells no
+/// longer than max_edge, so that a finger on a side meets contact samples (~200 triangles for a
+/// 10 x 8 x 4 cm L).
+TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge = 0.02f);
 
 /// A flat T: a bar `bar_width` wide along x over the full size.x() and a stem `bar_width` wide
-/// from its middle along -y, the whole `size.y()` long; `thickness` along z. 28 triangles.
-TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness);
+/// from its middle along -y, the whole `size.y()` long; `thickness` along z; a grid as make_l_shape.
+TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge = 0.02f);
 
 /// Shape-complexity levels of make_evolved (EGAD's seven levels, Morrison et al. 2020).
 inline constexpr int kMaxEvolvedComplexity = 6;
