@@ -151,26 +151,29 @@ TriangleMesh extrude_rectangles(const std::vector<Eigen::AlignedBox2f>& parts, f
     m.triangles.emplace_back(q[0], q[1], q[2]);
     m.triangles.emplace_back(q[0], q[2], q[3]);
   };
+  // A cell's sides: the neighbour across it, its two corners (offsets from the cell's), outward.
+  struct Side {
+    int di, dj, ai, aj, bi, bj;
+    Eigen::Vector3f outward;
+  };
+  const std::array<Side, 4> sides = {{{-1, 0, 0, 0, 0, 1, -Eigen::Vector3f::UnitX()},
+                                      {1, 0, 1, 0, 1, 1, Eigen::Vector3f::UnitX()},
+                                      {0, -1, 0, 0, 1, 0, -Eigen::Vector3f::UnitY()},
+                                      {0, 1, 0, 1, 1, 1, Eigen::Vector3f::UnitY()}}};
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < ny; ++j) {
       if (!inside(i, j)) continue;
-      quad({corner(i, j, nz), corner(i + 1, j, nz), corner(i + 1, j + 1, nz), corner(i, j + 1, nz)},
-           Eigen::Vector3f::UnitZ());
-      quad({corner(i, j, 0), corner(i + 1, j, 0), corner(i + 1, j + 1, 0), corner(i, j + 1, 0)},
-           -Eigen::Vector3f::UnitZ());
-      for (int k = 0; k < nz; ++k) {
-        if (!inside(i - 1, j))
-          quad({corner(i, j, k), corner(i, j + 1, k), corner(i, j + 1, k + 1), corner(i, j, k + 1)},
-               -Eigen::Vector3f::UnitX());
-        if (!inside(i + 1, j))
-          quad({corner(i + 1, j, k), corner(i + 1, j + 1, k), corner(i + 1, j + 1, k + 1), corner(i + 1, j, k + 1)},
-               Eigen::Vector3f::UnitX());
-        if (!inside(i, j - 1))
-          quad({corner(i, j, k), corner(i + 1, j, k), corner(i + 1, j, k + 1), corner(i, j, k + 1)},
-               -Eigen::Vector3f::UnitY());
-        if (!inside(i, j + 1))
-          quad({corner(i, j + 1, k), corner(i + 1, j + 1, k), corner(i + 1, j + 1, k + 1), corner(i, j + 1, k + 1)},
-               Eigen::Vector3f::UnitY());
+      using Cap = std::pair<int, Eigen::Vector3f>;  // layer, outward
+      for (const auto& [k, outward] : {Cap{nz, Eigen::Vector3f::UnitZ()}, Cap{0, -Eigen::Vector3f::UnitZ()}}) {
+        quad({corner(i, j, k), corner(i + 1, j, k), corner(i + 1, j + 1, k), corner(i, j + 1, k)}, outward);
+      }
+      for (const Side& side : sides) {
+        if (inside(i + side.di, j + side.dj)) continue;
+        for (int k = 0; k < nz; ++k) {
+          const int a0 = corner(i + side.ai, j + side.aj, k), b0 = corner(i + side.bi, j + side.bj, k);
+          const int a1 = corner(i + side.ai, j + side.aj, k + 1), b1 = corner(i + side.bi, j + side.bj, k + 1);
+          quad({a0, b0, b1, a1}, side.outward);
+        }
       }
     }
   }
