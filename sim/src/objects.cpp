@@ -147,8 +147,9 @@ ObjectCatalog ObjectCatalog::from_directory(const std::string& dir, const Object
         const bool mesh = is_mesh_file(f.path()), urdf = lower(f.path().extension().string()) == ".urdf";
         if (!mesh && !urdf) continue;  // textures, .mtl, ...
         fs::path& slot = mesh ? mesh_file : urdf_file;
-        if (!slot.empty())
+        if (!slot.empty()) {
           throw entry_error(entry, mesh ? "holds more than one mesh file" : "holds more than one .urdf");
+        }
         slot = f.path();
       }
       if (mesh_file.empty()) throw entry_error(entry, "holds no mesh file (.obj, .stl, .ply)");
@@ -159,6 +160,9 @@ ObjectCatalog ObjectCatalog::from_directory(const std::string& dir, const Object
     }
     Entry e;
     e.name = fs::is_directory(entry) ? entry.filename().string() : entry.stem().string();
+    for (const auto& other : catalog.entries_) {
+      if (other.name == e.name) throw entry_error(entry, "a second object named '" + e.name + "'");
+    }
     try {
       e.mesh = load_mesh(mesh_file.string(), config.mesh);
     } catch (const std::runtime_error& error) {
@@ -178,13 +182,13 @@ ObjectCatalog ObjectCatalog::from_directory(const std::string& dir, const Object
 
 SceneObject ObjectCatalog::draw(std::mt19937_64& rng) const {
   Shape shape;
-  double urdf_mass = 0;
+  double given_mass = 0;  // kg, from a URDF
   if (entries_.empty()) {
     shape = procedural_shape(rng);
   } else {
     const Entry& e = entries_[std::uniform_int_distribution<size_t>(0, entries_.size() - 1)(rng)];
     shape = {e.name, e.mesh};
-    urdf_mass = e.mass;
+    given_mass = e.mass;
   }
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const auto range = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
@@ -206,8 +210,8 @@ SceneObject ObjectCatalog::draw(std::mt19937_64& rng) const {
   SceneObject o;
   o.shape = std::move(shape.name);
   o.mesh = scale == 1 ? std::move(shape.mesh) : shape.mesh.scaled(static_cast<float>(scale));
-  o.mass = urdf_mass > 0 ? urdf_mass * scale * scale * scale
-                         : std::clamp(config_.density * o.mesh.volume(), config_.mass_min, config_.mass_max);
+  o.mass = given_mass > 0 ? given_mass * scale * scale * scale
+                          : std::clamp(config_.density * o.mesh.volume(), config_.mass_min, config_.mass_max);
   o.friction = range(config_.friction_min, config_.friction_max);
   return o;
 }

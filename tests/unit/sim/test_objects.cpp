@@ -217,6 +217,9 @@ TEST(ObjectCatalog, BadFoldersNameTheOffendingEntry) {
   write_text(dir / "two" / "a.urdf", "<robot");
   EXPECT_NE(folder_error(dir).find("two: cannot parse a.urdf"), std::string::npos) << folder_error(dir);
   std::filesystem::remove(dir / "two" / "a.urdf");
+  write_text(dir / "cube" / "cube.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
+  EXPECT_NE(folder_error(dir).find("cube.obj: a second object named 'cube'"), std::string::npos) << folder_error(dir);
+  std::filesystem::remove_all(dir / "cube");
   write_text(dir / "two" / "b.ply", "ply\n");
   EXPECT_NE(folder_error(dir).find("two: holds more than one mesh file"), std::string::npos) << folder_error(dir);
 
