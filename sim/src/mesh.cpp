@@ -1,9 +1,17 @@
 #include "graspd/sim/mesh.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <utility>
 
 namespace graspd::sim {
 namespace {
+
+constexpr float kPi = static_cast<float>(M_PI);
 
 /// Signed power used by superquadrics: sign(x) |x|^e.
 float spow(float x, float e) { return std::copysign(std::pow(std::abs(x), e), x); }
@@ -35,6 +43,174 @@ TriangleMesh lat_long_mesh(int rings, int segments, Fn point) {
   return m;
 }
 
+/// A profile polyline (r, z) revolved about z, `segments` around, segment s spanning the angles
+/// [phase + 2 pi s / segments, phase + 2 pi (s + 1) / segments]. The solid lies to the left of the
+/// profile's direction (counter-clockwise around it in the (r, z) half-plane); profile ends with
+/// r = 0 become one vertex on the axis.
+class Lathe {
+ public:
+  Lathe(const std::vector<Eigen::Vector2f>& profile, int segments, float phase)
+      : segments_(segments), pole_first_(profile.front().x() == 0.0f), pole_last_(profile.back().x() == 0.0f) {
+    first_.resize(profile.size());
+    for (size_t i = 0; i < profile.size(); ++i) {
+      first_[i] = static_cast<int>(mesh_.vertices.size());
+      const bool pole = (i == 0 && pole_first_) || (i + 1 == profile.size() && pole_last_);
+      for (int s = 0; s < (pole ? 1 : segments); ++s) {
+        const float a = phase + 2 * kPi * static_cast<float>(s) / static_cast<float>(segments);
+        mesh_.vertices.emplace_back(profile[i].x() * std::cos(a), profile[i].x() * std::sin(a), profile[i].y());
+      }
+    }
+  }
+
+  /// The vertex of profile point i at the start of segment s (any s for a pole).
+  int vertex(size_t i, int s) const {
+    const bool pole = (i == 0 && pole_first_) || (i + 1 == first_.size() && pole_last_);
+    return pole ? first_[i] : first_[i] + s % segments_;
+  }
+
+  /// Faces the surface between profile points i and i + 1 in every segment but those `skip` names.
+  template <class Skip>
+  TriangleMesh surface(Skip skip) && {
+    for (size_t i = 0; i + 1 < first_.size(); ++i) {
+      for (int s = 0; s < segments_; ++s) {
+        if (skip(i, s)) continue;
+        const int a = vertex(i, s), b = vertex(i, s + 1), c = vertex(i + 1, s + 1), d = vertex(i + 1, s);
+        if (a != b) mesh_.triangles.emplace_back(a, b, c);
+        if (c != d) mesh_.triangles.emplace_back(a, c, d);
+      }
+    }
+    return std::move(mesh_);
+  }
+  TriangleMesh surface() && {
+    return std::move(*this).surface([](size_t, int) { return false; });
+  }
+
+  TriangleMesh& mesh() { return mesh_; }
+
+ private:
+  TriangleMesh mesh_;
+  int segments_;
+  bool pole_first_, pole_last_;
+  std::vector<int> first_;  ///< per profile point, its first vertex
+};
+
+/// A band of quads from loop `from` to loop `to` (corresponding vertices), oriented so that each
+/// quad runs from[j] -> from[j+1] -> to[j+1] -> to[j]: a loop that bounds a removed face is passed
+/// as `from` in that face's order, and as `to` in the reverse.
+void join_loops(TriangleMesh& m, const std::vector<int>& from, const std::vector<int>& to) {
+  const size_t n = from.size();
+  for (size_t j = 0; j < n; ++j) {
+    const size_t k = (j + 1) % n;
+    m.triangles.emplace_back(from[j], from[k], to[k]);
+    m.triangles.emplace_back(from[j], to[k], to[j]);
+  }
+}
+
+/// The breakpoints with steps longer than max_step split evenly.
+std::vector<float> refined(std::vector<float> breaks, float max_step) {
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  std::vector<float> out = {breaks.front()};
+  for (size_t i = 1; i < breaks.size(); ++i) {
+    const float step = breaks[i] - breaks[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(step / max_step - 1e-3f)));
+    for (int k = 1; k <= n; ++k) out.push_back(breaks[i - 1] + step * static_cast<float>(k) / static_cast<float>(n));
+  }
+  return out;
+}
+
+/// The union of axis-aligned rectangles in xy extruded to `thickness` along z, centred, on a grid
+/// with cells no longer than max_edge: large faces would leave the elastic-foundation contact,
+/// which samples each face at its centroid, without samples under a finger.
+TriangleMesh extrude_rectangles(const std::vector<Eigen::AlignedBox2f>& parts, float thickness, float max_edge) {
+  std::vector<float> x_breaks, y_breaks;
+  for (const auto& p : parts) {
+    x_breaks.insert(x_breaks.end(), {p.min().x(), p.max().x()});
+    y_breaks.insert(y_breaks.end(), {p.min().y(), p.max().y()});
+  }
+  const std::vector<float> xs = refined(x_breaks, max_edge), ys = refined(y_breaks, max_edge);
+  const std::vector<float> zs = refined({-0.5f * thickness, 0.5f * thickness}, max_edge);
+  const int nx = static_cast<int>(xs.size()) - 1, ny = static_cast<int>(ys.size()) - 1;
+  const int nz = static_cast<int>(zs.size()) - 1;
+  const auto inside = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return false;
+    const Eigen::Vector2f centre(0.5f * (xs[i] + xs[i + 1]), 0.5f * (ys[j] + ys[j + 1]));
+    return std::any_of(parts.begin(), parts.end(), [&](const auto& p) { return p.contains(centre); });
+  };
+  TriangleMesh m;
+  std::map<std::array<int, 3>, int> index_of;  // grid corner (i, j, k) -> vertex
+  const auto corner = [&](int i, int j, int k) {
+    const auto [it, added] = index_of.try_emplace({i, j, k}, static_cast<int>(m.vertices.size()));
+    if (added) m.vertices.emplace_back(xs[i], ys[j], zs[k]);
+    return it->second;
+  };
+  // A grid quad, turned so that its normal points along `outward`.
+  const auto quad = [&](std::array<int, 4> q, const Eigen::Vector3f& outward) {
+    const Eigen::Vector3f n = (m.vertices[q[1]] - m.vertices[q[0]]).cross(m.vertices[q[2]] - m.vertices[q[0]]);
+    if (n.dot(outward) < 0) std::swap(q[1], q[3]);
+    m.triangles.emplace_back(q[0], q[1], q[2]);
+    m.triangles.emplace_back(q[0], q[2], q[3]);
+  };
+  // A cell's sides: the neighbour across it, its two corners (offsets from the cell's), outward.
+  struct Side {
+    int di, dj, ai, aj, bi, bj;
+    Eigen::Vector3f outward;
+  };
+  const std::array<Side, 4> sides = {{{-1, 0, 0, 0, 0, 1, -Eigen::Vector3f::UnitX()},
+                                      {1, 0, 1, 0, 1, 1, Eigen::Vector3f::UnitX()},
+                                      {0, -1, 0, 0, 1, 0, -Eigen::Vector3f::UnitY()},
+                                      {0, 1, 0, 1, 1, 1, Eigen::Vector3f::UnitY()}}};
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      if (!inside(i, j)) continue;
+      using Cap = std::pair<int, Eigen::Vector3f>;  // layer, outward
+      for (const auto& [k, outward] : {Cap{nz, Eigen::Vector3f::UnitZ()}, Cap{0, -Eigen::Vector3f::UnitZ()}}) {
+        quad({corner(i, j, k), corner(i + 1, j, k), corner(i + 1, j + 1, k), corner(i, j + 1, k)}, outward);
+      }
+      for (const Side& side : sides) {
+        if (inside(i + side.di, j + side.dj)) continue;
+        for (int k = 0; k < nz; ++k) {
+          const int a0 = corner(i + side.ai, j + side.aj, k), b0 = corner(i + side.bi, j + side.bj, k);
+          const int a1 = corner(i + side.ai, j + side.aj, k + 1), b1 = corner(i + side.bi, j + side.bj, k + 1);
+          quad({a0, b0, b1, a1}, side.outward);
+        }
+      }
+    }
+  }
+  return m.centred();
+}
+
+/// A unit sphere: an icosahedron with every face split into 4^subdivisions, vertices on the sphere.
+TriangleMesh make_icosphere(int subdivisions) {
+  TriangleMesh m;
+  const float g = (1.0f + std::sqrt(5.0f)) / 2;  // golden ratio
+  for (const auto& v :
+       {Eigen::Vector3f(-1, g, 0), Eigen::Vector3f(1, g, 0), Eigen::Vector3f(-1, -g, 0), Eigen::Vector3f(1, -g, 0),
+        Eigen::Vector3f(0, -1, g), Eigen::Vector3f(0, 1, g), Eigen::Vector3f(0, -1, -g), Eigen::Vector3f(0, 1, -g),
+        Eigen::Vector3f(g, 0, -1), Eigen::Vector3f(g, 0, 1), Eigen::Vector3f(-g, 0, -1), Eigen::Vector3f(-g, 0, 1)}) {
+    m.vertices.push_back(v.normalized());
+  }
+  m.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    const auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto [it, added] = midpoint.emplace(key, static_cast<int>(m.vertices.size()));
+      if (added) m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
+      return it->second;
+    };
+    std::vector<Eigen::Vector3i> finer;
+    for (const auto& t : m.triangles) {
+      const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+      finer.insert(finer.end(), {{t[0], ab, ca}, {ab, t[1], bc}, {ca, bc, t[2]}, {ab, bc, ca}});
+    }
+    m.triangles = std::move(finer);
+  }
+  return m;
+}
+
 }  // namespace
 
 Eigen::AlignedBox3f TriangleMesh::bounds() const {
@@ -55,6 +231,33 @@ TriangleMesh TriangleMesh::transformed(const Eigen::Isometry3f& T) const {
   TriangleMesh m = *this;
   for (auto& v : m.vertices) v = T * v;
   return m;
+}
+
+TriangleMesh TriangleMesh::scaled(float s) const {
+  TriangleMesh m = *this;
+  for (auto& v : m.vertices) v *= s;
+  return m;
+}
+
+TriangleMesh TriangleMesh::centred() const {
+  const Eigen::Vector3f c = bounds().center();
+  TriangleMesh m = *this;
+  for (auto& v : m.vertices) v -= c;
+  return m;
+}
+
+bool TriangleMesh::is_closed() const {
+  // Each directed edge must appear once and its reverse once.
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
+    }
+  }
+  for (const auto& [edge, count] : directed) {
+    if (directed.count({edge.second, edge.first}) == 0) return false;
+  }
+  return !triangles.empty();
 }
 
 TriangleMesh make_box(const Eigen::Vector3f& size) {
@@ -109,6 +312,122 @@ TriangleMesh make_capsule(float radius, float height, int rings, int segments) {
     const float z = radius * std::sin(lat) + (lat >= 0 ? 0.5f * height : -0.5f * height);
     return Eigen::Vector3f(radius * std::cos(lat) * std::cos(lon), radius * std::cos(lat) * std::sin(lon), z);
   });
+}
+
+TriangleMesh make_mug(float radius, float height, float wall, float bottom, float handle_reach, int segments) {
+  // The outer wall has two holes, one segment wide and `wall` high, at 30 % and 80 % of the
+  // height on +x; the handle is a tube of that cross-section joining them along half an ellipse.
+  const float h = 0.5f * height, inner = radius - wall;
+  const float z_low = -h + 0.3f * height, z_high = -h + 0.8f * height;
+  const std::vector<Eigen::Vector2f> profile = {{0, -h},
+                                                {radius, -h},
+                                                {radius, z_low - 0.5f * wall},
+                                                {radius, z_low + 0.5f * wall},
+                                                {radius, z_high - 0.5f * wall},
+                                                {radius, z_high + 0.5f * wall},
+                                                {radius, h},
+                                                {inner, h},
+                                                {inner, -h + bottom},
+                                                {0, -h + bottom}};
+  constexpr size_t kLowHole = 2, kHighHole = 4;                         // profile edges
+  Lathe lathe(profile, segments, -kPi / static_cast<float>(segments));  // segment 0 centred on +x
+  const auto hole = [&](size_t i) {
+    return std::vector<int>{lathe.vertex(i, 0), lathe.vertex(i, 1), lathe.vertex(i + 1, 1), lathe.vertex(i + 1, 0)};
+  };
+  const std::vector<int> low = hole(kLowHole), high_hole = hole(kHighHole);
+  // The tube's sections at t in (0, pi): centre on the half ellipse, corners +-half_width along y
+  // and +-wall/2 along the path's normal in the xz plane (up at the low hole, down at the high).
+  const float x0 = radius * std::cos(kPi / static_cast<float>(segments));
+  const float half_width = radius * std::sin(kPi / static_cast<float>(segments));
+  const float zc = 0.5f * (z_low + z_high), rz = 0.5f * (z_high - z_low);
+  constexpr int kSections = 6;
+  TriangleMesh& m = lathe.mesh();
+  std::vector<int> previous = low;
+  for (int k = 1; k < kSections; ++k) {
+    const float t = kPi * static_cast<float>(k) / kSections;
+    const Eigen::Vector3f centre(x0 + handle_reach * std::sin(t), 0, zc - rz * std::cos(t));
+    const Eigen::Vector3f normal = Eigen::Vector3f(-rz * std::sin(t), 0, handle_reach * std::cos(t)).normalized();
+    std::vector<int> section;
+    constexpr std::array<std::pair<float, float>, 4> kCorners = {{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
+    for (const auto& [y, n] : kCorners) {
+      section.push_back(static_cast<int>(m.vertices.size()));
+      m.vertices.push_back(centre + Eigen::Vector3f(0, y * half_width, 0) + n * 0.5f * wall * normal);
+    }
+    join_loops(m, previous, section);
+    previous = std::move(section);
+  }
+  join_loops(m, previous, {high_hole[3], high_hole[2], high_hole[1], high_hole[0]});
+  return std::move(lathe)
+      .surface([&](size_t i, int s) { return s == 0 && (i == kLowHole || i == kHighHole); })
+      .centred();
+}
+
+TriangleMesh make_bowl(float radius, float height, float wall, int rings, int segments) {
+  if (!(height > radius - wall && height <= radius)) {
+    throw std::invalid_argument("make_bowl: needs radius - wall < height <= radius");
+  }
+  // Profile: the flat base, the outer sphere up to the rim (angles from the bottom pole), the rim,
+  // the inner sphere down to its bottom pole.
+  const float inner = radius - wall, base_angle = std::acos(height / radius);
+  std::vector<Eigen::Vector2f> profile = {{0, -height}};
+  for (int k = 0; k <= rings; ++k) {
+    const float a = base_angle + (kPi / 2 - base_angle) * static_cast<float>(k) / static_cast<float>(rings);
+    profile.emplace_back(radius * std::sin(a), -radius * std::cos(a));
+  }
+  for (int k = rings; k >= 0; --k) {
+    const float a = kPi / 2 * static_cast<float>(k) / static_cast<float>(rings);
+    profile.emplace_back(inner * std::sin(a), -inner * std::cos(a));
+  }
+  return Lathe(profile, segments, 0).surface().centred();
+}
+
+TriangleMesh make_l_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge) {
+  const float w = bar_width;
+  return extrude_rectangles({Eigen::AlignedBox2f(Eigen::Vector2f(0, 0), Eigen::Vector2f(size.x(), w)),
+                             Eigen::AlignedBox2f(Eigen::Vector2f(0, 0), Eigen::Vector2f(w, size.y()))},
+                            thickness, max_edge);
+}
+
+TriangleMesh make_t_shape(const Eigen::Vector2f& size, float bar_width, float thickness, float max_edge) {
+  const float a = 0.5f * size.x(), y = size.y(), w = bar_width;
+  return extrude_rectangles({Eigen::AlignedBox2f(Eigen::Vector2f(-a, y - w), Eigen::Vector2f(a, y)),
+                             Eigen::AlignedBox2f(Eigen::Vector2f(-0.5f * w, 0), Eigen::Vector2f(0.5f * w, y))},
+                            thickness, max_edge);
+}
+
+TriangleMesh make_evolved(int complexity, uint64_t seed, float size, int subdivisions) {
+  complexity = std::clamp(complexity, 0, kMaxEvolvedComplexity);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  // Level 0: a random ellipsoid (convex). Each level adds two lobes or dents (60 % lobes), with
+  // amplitudes up to 0.25 + 0.07 level of the radius and angular widths narrowing from 0.8 rad.
+  const Eigen::Vector3f axes(1.0f, 0.7f + 0.3f * u01(rng), 0.7f + 0.3f * u01(rng));
+  struct Lobe {
+    Eigen::Vector3f direction;
+    float amplitude;
+  };
+  std::vector<Lobe> lobes;
+  const float max_amplitude = 0.25f + 0.07f * static_cast<float>(complexity);
+  const float width = 0.8f - 0.06f * static_cast<float>(complexity);
+  for (int k = 0; k < 2 * complexity; ++k) {
+    Eigen::Vector3f d(gauss(rng), gauss(rng), gauss(rng));
+    const float sign = u01(rng) < 0.6f ? 1.0f : -1.0f;
+    lobes.push_back({d.normalized(), sign * max_amplitude * (0.5f + 0.5f * u01(rng))});
+  }
+  // The radius stays >= 0.35 of the ellipsoid's: every vertex keeps its own ray from the centre.
+  constexpr float kMinRadius = 0.35f;
+  TriangleMesh m = make_icosphere(subdivisions);
+  for (auto& v : m.vertices) {
+    float factor = 1.0f;
+    for (const auto& lobe : lobes) {
+      const float angle = std::acos(std::clamp(v.dot(lobe.direction), -1.0f, 1.0f));
+      factor += lobe.amplitude * std::exp(-0.5f * angle * angle / (width * width));
+    }
+    v *= std::max(factor, kMinRadius) / v.cwiseQuotient(axes).norm();
+  }
+  m = m.centred();
+  return m.scaled(size / m.bounds().sizes().maxCoeff());
 }
 
 }  // namespace graspd::sim

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// Tabletop scenes (thesis §4.4.1): a table, n procedural objects in a 30 x 30 cm workspace,
-/// and cameras on a sphere around the workspace centre; domestic scenes (thesis algorithm 5.1) on
-/// furniture. Objects are dropped and settled in physics (settle.hpp), half of them upright with
-/// random yaw and half with a random rotation. Deterministic per seed.
+/// Tabletop scenes (thesis §4.4.1): a table, n objects (procedural, or from an ObjectCatalog:
+/// objects.hpp) in a 30 x 30 cm workspace, and cameras on a sphere around the workspace centre;
+/// domestic scenes (thesis algorithm 5.1) on furniture. Objects are dropped and settled in physics
+/// (settle.hpp), half of them upright with random yaw and half with a random rotation.
+/// Deterministic per seed.
 
 #include <cstdint>
 #include <random>
@@ -18,8 +19,10 @@
 
 namespace graspd::sim {
 
+class ObjectCatalog;
+
 struct SceneObject {
-  std::string shape;  ///< "box", "cylinder", "ellipsoid", "capsule", "superquadric", ... or a mesh name
+  std::string shape;  ///< "box", "mug", "evolved_3", ... (ObjectCatalog::names()) or a mesh file's name
   TriangleMesh mesh;  ///< in the object frame (bounding-box centre)
   Eigen::Isometry3f T_world_object = Eigen::Isometry3f::Identity();
   uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table or furniture)
@@ -40,6 +43,7 @@ struct PlacementOptions {
   bool pile = false;
   double attempts_per_object = 2;  ///< placement attempts per object asked for (alg. 5.1 line 3: 2 n_o)
   SettleConfig settle_config;
+  const ObjectCatalog* catalog = nullptr;  ///< where objects come from; nullptr: the procedural set
 };
 
 /// What placing objects took (summed over support surfaces).
@@ -69,7 +73,8 @@ struct TabletopScene {
   RayCastScene ray_cast_scene() const;
 };
 
-/// A random procedural object that fits the 8 cm gripper in at least one direction.
+/// A random procedural object that fits the 8 cm gripper in at least one direction:
+/// ObjectCatalog::procedural().draw(rng) (objects.hpp).
 SceneObject random_object(std::mt19937_64& rng);
 
 /// Up to n random objects on a support surface (thesis alg. 5.1 lines 3-14): each upright with
@@ -78,7 +83,8 @@ SceneObject random_object(std::mt19937_64& rng);
 /// unless options.pile; lower than the surface's clearance; dropped and settled on the surface
 /// among the objects placed before it and checked against `furniture` (world-frame meshes) when
 /// options.settle. Rejected objects are resampled within options.attempts_per_object x n
-/// attempts. Ids from first_id on. `stats`, when given, is added to.
+/// attempts. Objects come from options.catalog (nullptr: the procedural set). Ids from first_id
+/// on. `stats`, when given, is added to.
 std::vector<SceneObject> place_objects(const SupportSurface& surface, int n, uint16_t first_id, std::mt19937_64& rng,
                                        std::vector<std::pair<Eigen::Vector2f, float>>& occupied,
                                        const std::vector<TriangleMesh>& furniture = {},
