@@ -207,6 +207,14 @@ int main(int argc, char** argv) {
   run->add_option("--proposer", protocol.proposer, "analytic or random")->check(CLI::IsMember({"analytic", "random"}));
   run->add_option("--config", config_file, "graspd YAML configuration for perception, inference, planner")
       ->check(CLI::ExistingFile);
+  run->add_option("--object-set", protocol.object_set,
+                  "draw the objects from this folder: mesh files (.obj/.stl/.ply) or one folder per object with its "
+                  "mesh and, optionally, a URDF with its mass (default: the procedural shapes)")
+      ->check(CLI::ExistingDirectory);
+  run->add_option("--object-scaling", protocol.object_scaling,
+                  "for --object-set: none (keep sizes, as YCB), gripper_fit (EGAD: fit the gripper), width_range "
+                  "(6-10 cm wide, GP-net's training objects)")
+      ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
   run->add_option("--max-failures", protocol.max_consecutive_failures,
                   "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)")
       ->check(CLI::PositiveNumber);

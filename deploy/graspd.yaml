@@ -46,7 +46,7 @@ inference:
     min_support_points: 6
     neighbourhood_stride_px: 3
 planner:
-  collision_margin: 0.005
+  collision_margin: 0.002
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false

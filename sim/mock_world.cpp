@@ -102,6 +102,14 @@ class World {
     if (c.objects < 1 || c.objects > 100) throw std::invalid_argument(fmt::format("objects {} not in [1, 100]", c.objects));
     ec.objects = static_cast<int>(c.objects);
     ec.noise = c.noise;
+    const std::string object_set = c.object_set ? c.object_set : "";
+    const std::string scaling = c.object_scaling && *c.object_scaling ? c.object_scaling : "none";
+    if (object_set != catalog_dir_ || scaling != catalog_scaling_) {  // load a folder once, not per scene
+      catalog_ = load_object_set(object_set, parse_object_scaling(scaling));
+      catalog_dir_ = object_set;
+      catalog_scaling_ = scaling;
+    }
+    ec.catalog = catalog_;
     episode_ = std::make_unique<Episode>(ec, c.seed, static_cast<int>(c.scene_index));
     spdlog::info("scene {} of seed {} ({}, {}): {} objects", c.scene_index, c.seed, to_string(ec.protocol),
                  episode_->kind(), episode_->initial_objects());
@@ -189,6 +197,8 @@ class World {
   dds::WaitSet waitset_;
   client::Client graspd_;
   std::unique_ptr<Episode> episode_;
+  std::shared_ptr<const ObjectCatalog> catalog_;
+  std::string catalog_dir_, catalog_scaling_ = "none";
 };
 
 }  // namespace

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   graspd::CommonOptions options;
   graspd::add_common_options(app, options);
   int objects = 5, scenes = 1, max_failures = 0;
-  std::string protocol = "tabletop";
+  std::string protocol = "tabletop", object_set, object_scaling = "none";
   bool serve = false;
   uint64_t seed = 1;
   bool no_noise = false;
@@ -40,6 +40,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"tabletop", "domestic"}));
   app.add_option("--max-failures", max_failures,
                  "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)");
+  app.add_option("--object-set", object_set,
+                 "draw the objects from this folder of meshes (a mesh file, or a folder with its mesh and URDF, per "
+                 "object); default: the procedural shapes")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--object-scaling", object_scaling, "for --object-set: none, gripper_fit or width_range")
+      ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
   app.add_flag("--serve", serve, "serve scenes, frames and grasp execution to a benchmark over DDS (graspd/v1/sim/*)");
   app.add_option("--timeout", timeout, "seconds to wait for graspd and for each result");
   app.add_option("--overlay-dir", overlay_dir, "write each frame's grasps as an overlay PNG here");
@@ -58,6 +64,8 @@ int main(int argc, char** argv) {
     graspd::sim::EpisodeConfig episode_config;
     episode_config.protocol = graspd::sim::parse_protocol(protocol);
     episode_config.objects = objects;
+    episode_config.catalog =
+        graspd::sim::load_object_set(object_set, graspd::sim::parse_object_scaling(object_scaling));
     episode_config.max_consecutive_failures =
         max_failures > 0 ? max_failures : graspd::sim::default_max_failures(episode_config.protocol);
     episode_config.noise = !no_noise;

@@ -84,12 +84,16 @@ class LiveBackend final : public Backend {
     c.seed = protocol_.seed;
     c.scene_index = static_cast<uint32_t>(index);
     c.noise = protocol_.noise;
+    c.object_set = wire::lend(protocol_.object_set);
+    c.object_scaling = wire::lend(protocol_.object_scaling);
     state_ = command(c);
     return {state_.kind, state_.shapes};
   }
 
   Observation observe() override {
     graspd_v1_sim_SceneCommand c{};
+    const std::string none;
+    c.object_set = c.object_scaling = wire::lend(none);
     c.kind = graspd_v1_sim_COMMAND_CAPTURE;
     c.request_id = graspd_.reserve_request_id();
     state_ = command(c);

@@ -33,6 +33,7 @@ sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   c.noise = p.noise;
   c.camera_distance = p.camera_distance;
   c.camera_phi_deg = p.camera_phi_deg;
+  c.catalog = sim::load_object_set(p.object_set, sim::parse_object_scaling(p.object_scaling));
   return c;
 }
 
@@ -44,10 +45,11 @@ class InProcessBackend final : public Backend {
     config_.inference.proposer = p.proposer;
     config_.inference.random_seed = p.seed;
     proposer_ = inference::make_proposer(config_.inference, config_.gripper);
+    episode_config_ = episode_config(p);  // loads the object set once
   }
 
   Scene load_scene(int index) override {
-    episode_ = std::make_unique<sim::Episode>(episode_config(protocol_), protocol_.seed, index);
+    episode_ = std::make_unique<sim::Episode>(episode_config_, protocol_.seed, index);
     Scene s;
     s.kind = episode_->kind();
     for (const auto& o : episode_->objects()) s.shapes[o.id] = o.shape;
@@ -72,8 +74,12 @@ class InProcessBackend final : public Backend {
                                                      config_.perception.octomap_pixel_stride);
     for (std::size_t i = 0; i < o.grasps.size(); ++i) {
       o.grasps[i].set_base_from_camera(frame.T_world_camera);
-      if (o.chosen < 0 && checker_.check(*map, o.grasps[i]) == planner::GraspCheck::Clear) {
-        o.chosen = static_cast<int>(i);
+      const planner::GraspCheck check = checker_.check(*map, o.grasps[i]);
+      o.grasps[i].collision_free = check == planner::GraspCheck::Clear;
+      if (o.grasps[i].collision_free) {
+        if (o.chosen < 0) o.chosen = static_cast<int>(i);
+      } else {
+        ++o.rejections[planner::to_string(check)];
       }
     }
     o.planner_ms = ms_since(t1);
@@ -97,6 +103,7 @@ class InProcessBackend final : public Backend {
   std::unique_ptr<inference::Proposer> proposer_;
   planner::GraspChecker checker_;
   sim::TrialConfig trial_config_;
+  sim::EpisodeConfig episode_config_;
   std::unique_ptr<sim::Episode> episode_;
 };
 
@@ -164,6 +171,7 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
         t->cleared += success;
       }
       ++report.outcomes[a.outcome];
+      for (const auto& [why, n] : o.rejections) report.rejections[why] += n;
       report.log.push_back(a);
       if (on_attempt) on_attempt({report.log.back(), o.depth, o.T_world_camera, o.grasps});
     }
@@ -211,6 +219,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"scenes", config.scenes},
           {"seed", config.seed},
           {"noise", config.noise},
+          {"object_set", config.object_set.empty() ? std::string("procedural") : config.object_set},
           {"attempts", attempts},
           {"successes", successes},
           {"objects", objects},
@@ -223,6 +232,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"outcomes", outcomes},
           {"per_shape", shapes},
           {"per_furniture", furniture},
+          {"planner_rejections", rejections},
           {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"latency", {{"proposer", stats(proposer_ms, 1.0)}, {"planner", stats(planner_ms, 1.0)},

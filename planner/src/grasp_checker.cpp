@@ -120,8 +120,15 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   if (collides(voxels, T, open)) return GraspCheck::GraspCollides;
   for (const auto& P : approach_poses)
     if (collides(voxels, P, open)) return GraspCheck::ApproachCollides;
+  // What lies between the fingers at the grasp is what they hold: it rises with them, so it is no
+  // obstacle to the lift.
+  const Eigen::Isometry3d T_grasp_base = T.inverse();
+  std::vector<Voxel> obstacles;
+  for (const auto& v : voxels) {
+    if (!closed.between.contains(T_grasp_base * v.centre, v.half * std::sqrt(3.0))) obstacles.push_back(v);
+  }
   for (const auto& P : lift_poses)
-    if (collides(voxels, P, closed)) return GraspCheck::LiftCollides;
+    if (collides(obstacles, P, closed)) return GraspCheck::LiftCollides;
   return GraspCheck::Clear;
 }
 

@@ -17,14 +17,23 @@ Protocol parse_protocol(const std::string& name) {
 
 int default_max_failures(Protocol protocol) { return protocol == Protocol::Domestic ? 5 : 2; }
 
+std::shared_ptr<const ObjectCatalog> load_object_set(const std::string& dir, ObjectScaling scaling) {
+  if (dir.empty()) return nullptr;
+  ObjectCatalogConfig config;
+  config.scaling = scaling;
+  return std::make_shared<const ObjectCatalog>(ObjectCatalog::from_directory(dir, config));
+}
+
 Episode::Episode(const EpisodeConfig& config, uint64_t seed, int index)
     : config_(config), scene_seed_(seed * 1000003u + static_cast<uint64_t>(index)), rng_(scene_seed_ ^ 0x5bd1e995u) {
+  PlacementOptions placement;
+  placement.catalog = config.catalog.get();
   if (config.protocol == Protocol::Domestic) {
-    domestic_ = make_domestic_scene(scene_seed_);
+    domestic_ = make_domestic_scene(scene_seed_, placement);
     kind_ = domestic_.furniture.kind;
     ray_cast_ = domestic_.ray_cast_scene();
   } else {
-    tabletop_ = make_tabletop_scene(config.objects, scene_seed_);
+    tabletop_ = make_tabletop_scene(config.objects, scene_seed_, placement);
     kind_ = "tabletop";
     ray_cast_ = tabletop_.ray_cast_scene();
   }

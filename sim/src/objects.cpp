@@ -104,6 +104,22 @@ void throw_if_invalid(const ObjectCatalogConfig& config) {
 
 }  // namespace
 
+const char* to_string(ObjectScaling scaling) {
+  switch (scaling) {
+    case ObjectScaling::none: return "none";
+    case ObjectScaling::gripper_fit: return "gripper_fit";
+    case ObjectScaling::width_range: return "width_range";
+  }
+  return "none";
+}
+
+ObjectScaling parse_object_scaling(const std::string& name) {
+  for (const ObjectScaling s : {ObjectScaling::none, ObjectScaling::gripper_fit, ObjectScaling::width_range}) {
+    if (name == to_string(s)) return s;
+  }
+  throw std::invalid_argument("unknown object scaling '" + name + "' (none, gripper_fit or width_range)");
+}
+
 std::vector<std::string> ObjectCatalogConfig::validate() const {
   std::vector<std::string> problems;
   const auto range = [&](double lo, double hi, const char* name) {

@@ -69,7 +69,11 @@ class GraspCheckerTest : public ::testing::Test {
     return GraspChecker(gripper_, planner_).check(map, g);
   }
   GripperConfig gripper_;
-  PlannerConfig planner_;
+  PlannerConfig planner_ = [] {
+    PlannerConfig p;
+    p.collision_margin = 0.005;  // the layout the tests below are drawn for
+    return p;
+  }();
   octomap::OcTree map_{kResolution};
 };
 

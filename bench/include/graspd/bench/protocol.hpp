@@ -29,6 +29,8 @@ struct ProtocolConfig {
   bool noise = true;                  ///< the thesis adds sensor noise to every image
   double camera_distance = 0.6;       ///< m, tabletop
   double camera_phi_deg = 60;         ///< tabletop: polar angle from the vertical
+  std::string object_set;             ///< folder of meshes the objects come from; empty: procedural
+  std::string object_scaling = "none";  ///< for object_set: none, gripper_fit or width_range
 
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;
@@ -60,6 +62,7 @@ struct ProtocolReport : Tally {
   std::vector<Attempt> log;
   std::map<std::string, std::pair<int, int>> per_shape;  ///< shape -> (attempts on it, successes)
   std::map<std::string, Tally> per_furniture;           ///< furniture type -> its scenes' counts
+  std::map<std::string, int> rejections;                ///< planner check -> grasps it rejected (in-process)
 
   /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles.
   nlohmann::json to_json() const;
@@ -92,6 +95,7 @@ class Backend {
     std::vector<GraspProposal> grasps;  ///< best first
     int chosen = -1;                    ///< index of the grasp to execute; -1 none
     std::string failure;                ///< without a grasp: "no proposal" or "no plan"
+    std::map<std::string, int> rejections;  ///< the planner's reasons for rejected grasps (in-process only)
     int proposals = 0;
     double proposer_ms = 0, planner_ms = 0;
   };

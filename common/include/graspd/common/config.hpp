@@ -87,7 +87,7 @@ struct InferenceConfig {
 };
 
 struct PlannerConfig {
-  double collision_margin = 0.005;      ///< m, added around the gripper model
+  double collision_margin = 0.002;      ///< m, added around the gripper model (2 mm: a 5 mm margin rejected most grasps on lying objects)
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)

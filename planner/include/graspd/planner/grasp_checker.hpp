@@ -8,7 +8,8 @@
 /// dilated by half the voxel size. Voxels in the space between the fingers are ignored: that is
 /// the object. Because a voxel holding the object's surface can have its centre up to half a
 /// voxel diagonal outside that surface, the ignored region reaches that far too: obstacles closer
-/// than about one voxel to the contact surfaces cannot be told apart from the object.
+/// than about one voxel to the contact surfaces cannot be told apart from the object. On the lift,
+/// what was between the fingers at the grasp rises with them and is no obstacle either.
 
 #include <cstdint>
 #include <memory>

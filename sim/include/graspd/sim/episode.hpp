@@ -6,6 +6,7 @@
 /// ends when it is cleared or after too many consecutive failures. The in-process benchmark and
 /// the mock robot both drive their scenes through this.
 
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
@@ -14,6 +15,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/sim/depth_camera.hpp"
 #include "graspd/sim/grasp_trial.hpp"
+#include "graspd/sim/objects.hpp"
 #include "graspd/sim/tabletop.hpp"
 
 namespace graspd::sim {
@@ -31,7 +33,13 @@ struct EpisodeConfig {
   bool noise = true;
   double camera_distance = 0.6;      ///< m, tabletop camera sphere
   double camera_phi_deg = 60;        ///< tabletop: polar angle from the vertical
+  /// Where the objects come from; null: the procedural set (ObjectCatalog::procedural()).
+  std::shared_ptr<const ObjectCatalog> catalog;
 };
+
+/// The catalog of a benchmark's --object-set: a folder of meshes (ObjectCatalog::from_directory)
+/// with a scaling rule, or the procedural set (null) for an empty path.
+std::shared_ptr<const ObjectCatalog> load_object_set(const std::string& dir, ObjectScaling scaling);
 
 /// The thesis's consecutive-failure limit of a protocol (tabletop 2, domestic 5).
 int default_max_failures(Protocol protocol);

@@ -22,6 +22,10 @@ enum class ObjectScaling {
   width_range,  ///< width uniform in [width_min, width_max] (GP-net's training objects, §4.3)
 };
 
+/// "none", "gripper_fit", "width_range"; parse_object_scaling throws std::invalid_argument otherwise.
+const char* to_string(ObjectScaling scaling);
+ObjectScaling parse_object_scaling(const std::string& name);
+
 /// How a catalog scales its objects and gives them mass and friction.
 struct ObjectCatalogConfig {
   ObjectScaling scaling = ObjectScaling::none;
