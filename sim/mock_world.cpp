@@ -15,7 +15,7 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/common/topics.hpp"
+#include "graspd/common/sim_topics.hpp"
 #include "graspd/common/wire.hpp"
 #include "graspd/sim/episode.hpp"
 
@@ -48,14 +48,11 @@ class World {
   World(uint32_t domain, const Config& config)
       : config_(config),
         participant_(domain, config.dds_xml()),
-        command_topic_(participant_, topics::kSceneCommand),
-        state_topic_(participant_, topics::kSceneState),
-        execute_topic_(participant_, topics::kExecuteGrasp),
-        result_topic_(participant_, topics::kExecutionResult),
-        commands_(participant_, command_topic_, dds::Qos::Reliable),
-        states_(participant_, state_topic_, dds::Qos::Reliable),
-        executes_(participant_, execute_topic_, dds::Qos::Reliable),
-        results_(participant_, result_topic_, dds::Qos::Reliable),
+        topics_(participant_),
+        commands_(participant_, topics_.command, dds::Qos::Reliable),
+        states_(participant_, topics_.state, dds::Qos::Reliable),
+        executes_(participant_, topics_.execute, dds::Qos::Reliable),
+        results_(participant_, topics_.result, dds::Qos::Reliable),
         waitset_(participant_),
         graspd_(domain, config.dds_xml()) {
     waitset_.attach(commands_);
@@ -186,10 +183,7 @@ class World {
 
   Config config_;
   dds::Participant participant_;
-  dds::Topic<graspd_v1_sim_SceneCommand> command_topic_;
-  dds::Topic<graspd_v1_sim_SceneState> state_topic_;
-  dds::Topic<graspd_v1_sim_ExecuteGrasp> execute_topic_;
-  dds::Topic<graspd_v1_sim_ExecutionResult> result_topic_;
+  dds::SimTopics topics_;
   dds::Reader<graspd_v1_sim_SceneCommand> commands_;
   dds::Writer<graspd_v1_sim_SceneState> states_;
   dds::Reader<graspd_v1_sim_ExecuteGrasp> executes_;

@@ -9,8 +9,7 @@
 #include "graspd/client/client.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/geometry.hpp"
-#include "graspd/common/topics.hpp"
-#include "graspd/common/wire.hpp"
+#include "graspd/common/sim_topics.hpp"
 
 namespace graspd::bench {
 namespace {
@@ -45,14 +44,11 @@ class LiveBackend final : public Backend {
       : protocol_(p),
         options_(o),
         participant_(o.domain_id, o.dds_xml),
-        command_topic_(participant_, topics::kSceneCommand),
-        state_topic_(participant_, topics::kSceneState),
-        execute_topic_(participant_, topics::kExecuteGrasp),
-        result_topic_(participant_, topics::kExecutionResult),
-        commands_(participant_, command_topic_, dds::Qos::Reliable),
-        states_(participant_, state_topic_, dds::Qos::Reliable),
-        executes_(participant_, execute_topic_, dds::Qos::Reliable),
-        results_(participant_, result_topic_, dds::Qos::Reliable),
+        topics_(participant_),
+        commands_(participant_, topics_.command, dds::Qos::Reliable),
+        states_(participant_, topics_.state, dds::Qos::Reliable),
+        executes_(participant_, topics_.execute, dds::Qos::Reliable),
+        results_(participant_, topics_.result, dds::Qos::Reliable),
         state_wait_(participant_),
         result_wait_(participant_),
         graspd_(o.domain_id, o.dds_xml) {
@@ -189,10 +185,7 @@ class LiveBackend final : public Backend {
   ProtocolConfig protocol_;
   LiveOptions options_;
   dds::Participant participant_;
-  dds::Topic<graspd_v1_sim_SceneCommand> command_topic_;
-  dds::Topic<graspd_v1_sim_SceneState> state_topic_;
-  dds::Topic<graspd_v1_sim_ExecuteGrasp> execute_topic_;
-  dds::Topic<graspd_v1_sim_ExecutionResult> result_topic_;
+  dds::SimTopics topics_;
   dds::Writer<graspd_v1_sim_SceneCommand> commands_;
   dds::Reader<graspd_v1_sim_SceneState> states_;
   dds::Writer<graspd_v1_sim_ExecuteGrasp> executes_;

@@ -11,9 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon_fixture.hpp"
-#include "graspd/common/dds.hpp"
-#include "graspd/common/topics.hpp"
-#include "graspd/common/wire.hpp"
+#include "graspd/common/sim_topics.hpp"
 #include "graspd/sim/episode.hpp"
 
 namespace graspd::integration {
@@ -109,14 +107,11 @@ TEST_F(MockWorld, BadRequestsAreAnsweredWithErrorsAndTheWorldKeepsServing) {
   start(115);
   service::ChildProcess robot(bin_dir() + "/graspd-mockrobot", {"--domain", "115", "--serve"});
   dds::Participant p(115);
-  dds::Topic<graspd_v1_sim_SceneCommand> command_topic(p, topics::kSceneCommand);
-  dds::Topic<graspd_v1_sim_SceneState> state_topic(p, topics::kSceneState);
-  dds::Topic<graspd_v1_sim_ExecuteGrasp> execute_topic(p, topics::kExecuteGrasp);
-  dds::Topic<graspd_v1_sim_ExecutionResult> result_topic(p, topics::kExecutionResult);
-  dds::Writer<graspd_v1_sim_SceneCommand> commands(p, command_topic, dds::Qos::Reliable);
-  dds::Reader<graspd_v1_sim_SceneState> states(p, state_topic, dds::Qos::Reliable);
-  dds::Writer<graspd_v1_sim_ExecuteGrasp> executes(p, execute_topic, dds::Qos::Reliable);
-  dds::Reader<graspd_v1_sim_ExecutionResult> results(p, result_topic, dds::Qos::Reliable);
+  const dds::SimTopics topics(p);
+  dds::Writer<graspd_v1_sim_SceneCommand> commands(p, topics.command, dds::Qos::Reliable);
+  dds::Reader<graspd_v1_sim_SceneState> states(p, topics.state, dds::Qos::Reliable);
+  dds::Writer<graspd_v1_sim_ExecuteGrasp> executes(p, topics.execute, dds::Qos::Reliable);
+  dds::Reader<graspd_v1_sim_ExecutionResult> results(p, topics.result, dds::Qos::Reliable);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!(commands.matched() && states.matched() && executes.matched() && results.matched()) &&
          std::chrono::steady_clock::now() < deadline) {
