@@ -164,7 +164,7 @@ class World {
     try {
       if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
       if (!std::isfinite(e.width)) throw std::invalid_argument("width is not finite");
-      const TrialResult r = episode_->execute(pose_from_wire(e.pose_base), e.width, config_.gripper);
+      const TrialResult r = episode_->execute(gripper_, pose_from_wire(e.pose_base), e.width);
       out.outcome = to_wire(r.outcome);
       out.object_id = r.object_id;
       out.trial_time_s = r.wall_time_s;
@@ -182,6 +182,7 @@ class World {
   }
 
   Config config_;
+  FreeFlyingGripper gripper_{config_.gripper};
   dds::Participant participant_;
   dds::SimTopics topics_;
   dds::Reader<graspd_v1_sim_SceneCommand> commands_;

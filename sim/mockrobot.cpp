@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
     episode_config.max_consecutive_failures =
         max_failures > 0 ? max_failures : graspd::sim::default_max_failures(episode_config.protocol);
     episode_config.noise = !no_noise;
+    const graspd::sim::FreeFlyingGripper gripper(config.gripper);
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
       graspd::sim::Episode episode(episode_config, seed, k);
@@ -102,7 +103,7 @@ int main(int argc, char** argv) {
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
           std::map<int, std::string> shape_of;
           for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
-          const auto trial = episode.execute(g.T_base_grasp, g.width, config.gripper);
+          const auto trial = episode.execute(gripper, g.T_base_grasp, g.width);
           outcome = graspd::sim::to_string(trial.outcome);
           if (trial.outcome == graspd::sim::TrialOutcome::Success) {
             ++successes;

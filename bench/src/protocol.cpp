@@ -91,7 +91,7 @@ class InProcessBackend final : public Backend {
   }
 
   Execution execute(const GraspProposal& g) override {
-    const sim::TrialResult r = episode_->execute(g.T_base_grasp, g.width, config_.gripper, trial_config_);
+    const sim::TrialResult r = episode_->execute(gripper_, g.T_base_grasp, g.width);
     return {sim::to_string(r.outcome), r.object_id, r.wall_time_s, r.detail};
   }
 
@@ -102,7 +102,7 @@ class InProcessBackend final : public Backend {
   Config config_;
   std::unique_ptr<inference::Proposer> proposer_;
   planner::GraspChecker checker_;
-  sim::TrialConfig trial_config_;
+  sim::FreeFlyingGripper gripper_{config_.gripper};
   sim::EpisodeConfig episode_config_;
   std::unique_ptr<sim::Episode> episode_;
 };

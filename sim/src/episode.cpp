@@ -67,11 +67,9 @@ Episode::Frame Episode::next_frame() {
   return f;
 }
 
-TrialResult Episode::execute(const Eigen::Isometry3d& T_world_grasp, double width, const GripperConfig& gripper,
-                             const TrialConfig& trial) {
-  const TrialResult r = config_.protocol == Protocol::Domestic
-                            ? run_grasp_trial(domestic_, T_world_grasp, width, gripper, trial)
-                            : run_grasp_trial(tabletop_, T_world_grasp, width, gripper, trial);
+TrialResult Episode::execute(const GraspExecutor& executor, const Eigen::Isometry3d& T_world_grasp, double width) {
+  const TrialResult r = config_.protocol == Protocol::Domestic ? executor.execute(domestic_, T_world_grasp, width)
+                                                               : executor.execute(tabletop_, T_world_grasp, width);
   if (r.outcome != TrialOutcome::Success) {
     ++failures_;
     return r;

@@ -14,6 +14,7 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/sim/depth_camera.hpp"
+#include "graspd/sim/executor.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/objects.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -57,9 +58,8 @@ class Episode {
     DepthImage image;
   };
   Frame next_frame();
-  /// Executes a grasp in physics; a lifted object leaves the scene.
-  TrialResult execute(const Eigen::Isometry3d& T_world_grasp, double width, const GripperConfig& gripper,
-                      const TrialConfig& trial = {});
+  /// Executes a grasp with `executor`; a lifted object leaves the scene.
+  TrialResult execute(const GraspExecutor& executor, const Eigen::Isometry3d& T_world_grasp, double width);
   /// An attempt that never reached physics (no proposal, no plan) counts as a failure.
   void record_failure() { ++failures_; }
 
