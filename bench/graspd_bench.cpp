@@ -157,6 +157,7 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
   const auto report = in_process ? graspd::bench::run_in_process(p, config, progress, keep_overlay)
                                  : graspd::bench::run_live(p, options, progress, keep_overlay);
   std::cerr << "\n";
+  if (report.interrupted) std::cerr << "interrupted: the figures cover the attempts made so far\n";
   if (!report_dir.empty()) {
     graspd::bench::write_markdown_report(report, report_dir, overlays);
     std::cout << "report written to " << report_dir << "/report.md\n";
@@ -174,7 +175,7 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
     }
   }
   for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
-  return 0;
+  return report.interrupted ? 130 : 0;
 }
 
 }  // namespace

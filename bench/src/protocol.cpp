@@ -12,6 +12,7 @@
 #include <octomap/OcTree.h>
 
 #include "graspd/common/latency.hpp"
+#include "graspd/common/runtime.hpp"
 #include "graspd/inference/proposer.hpp"
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/perception/depth_frame.hpp"
@@ -124,14 +125,14 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
   ProtocolReport report;
   report.config = p;
   const int limit = p.failure_limit();
-  for (int k = 0; k < p.scenes; ++k) {
+  for (int k = 0; k < p.scenes && !shutdown_requested(); ++k) {
     const Backend::Scene scene = backend.load_scene(k);
     Tally& group = report.per_furniture[scene.kind];
     const int objects = static_cast<int>(scene.shapes.size());
     report.objects += objects;
     group.objects += objects;
     int left = objects, failures = 0;
-    while (left > 0 && failures < limit) {
+    while (left > 0 && failures < limit && !shutdown_requested()) {
       Attempt a;
       a.scene = k;
       a.kind = scene.kind;
@@ -175,6 +176,9 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
       report.log.push_back(a);
       if (on_attempt) on_attempt({report.log.back(), o.depth, o.T_world_camera, o.grasps});
     }
+    if (shutdown_requested()) {  // SIGINT/SIGTERM: report what was measured, this scene included
+      report.interrupted = true;
+    }
     const int visible = backend.visible_objects();
     report.visible += visible;
     group.visible += visible;
@@ -214,6 +218,7 @@ nlohmann::json ProtocolReport::to_json() const {
   }
   return {{"protocol", config.protocol},
           {"backend", backend},
+          {"interrupted", interrupted},
           {"proposer", config.proposer},
           {"objects_per_scene", config.objects},
           {"scenes", config.scenes},

@@ -58,6 +58,7 @@ struct Tally {
 struct ProtocolReport : Tally {
   ProtocolConfig config;
   std::string backend;  ///< "in-process" or "service"
+  bool interrupted = false;  ///< stopped early by SIGINT/SIGTERM: the counts cover the scenes run
   std::map<std::string, int> outcomes;
   std::vector<Attempt> log;
   std::map<std::string, std::pair<int, int>> per_shape;  ///< shape -> (attempts on it, successes)
@@ -117,7 +118,8 @@ class Backend {
 std::unique_ptr<Backend> make_in_process_backend(const ProtocolConfig& protocol, Config config);
 
 /// Runs the protocol on a backend; `progress(done_scenes, total_scenes, report)` is called after
-/// each scene and `on_attempt` after each attempt.
+/// each scene and `on_attempt` after each attempt. Stops after the current attempt on SIGINT or
+/// SIGTERM (runtime.hpp), with report.interrupted set.
 ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& protocol,
                             const std::function<void(int, int, const ProtocolReport&)>& progress = {},
                             const std::function<void(const AttemptView&)>& on_attempt = {});
