@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
   std::string json_out, config_file;
   run->add_option("--protocol", protocol.protocol, "tabletop (thesis §4.4.1) or domestic (tables, shelves, sideboards; §5.4)")
       ->check(CLI::IsMember({"tabletop", "domestic"}));
-  run->add_option("--objects", protocol.objects, "objects per scene (thesis: 1 and 5)")->check(CLI::Range(1, 20));
+  run->add_option("--objects", protocol.objects, "objects per tabletop scene (thesis: 1 and 5; domestic: Poisson of the support area)")->check(CLI::Range(1, 20));
   run->add_option("--scenes", protocol.scenes, "scenes")->check(CLI::PositiveNumber);
   run->add_option("--seed", protocol.seed, "scenes, cameras and noise are deterministic per seed");
   run->add_option("--proposer", protocol.proposer, "analytic or random")->check(CLI::IsMember({"analytic", "random"}));
