@@ -131,12 +131,7 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
   if (!report_dir.empty()) std::filesystem::create_directories(report_dir);
   const auto keep_overlay = [&](const graspd::bench::AttemptView& a) {
     if (report_dir.empty() || overlays.size() >= 4) return;
-    graspd::client::CameraInfo camera;
-    const auto pinhole = graspd::sim::thesis_camera();
-    camera.width = pinhole.width;
-    camera.height = pinhole.height;
-    camera.k = pinhole.k();
-    camera.T_base_camera = a.T_world_camera;
+    const auto camera = graspd::client::camera_info(graspd::sim::thesis_camera(), a.T_world_camera);
     graspd::client::Result shown;
     shown.ok = true;
     shown.grasps = a.grasps;

@@ -65,11 +65,7 @@ int main(int argc, char** argv) {
     auto image = rc.render(camera, T);
     if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, seed);
     std::filesystem::create_directories(out_dir);
-    graspd::client::CameraInfo info;
-    info.width = camera.width;
-    info.height = camera.height;
-    info.k = camera.k();
-    info.T_base_camera = T;
+    const graspd::client::CameraInfo info = graspd::client::camera_info(camera, T);
     if (!graspd::client::write_depth_png(out_dir + "/depth.png", image.depth) ||
         !cv::imwrite(out_dir + "/mask.png", image.mask)) {
       throw std::runtime_error("cannot write into " + out_dir);

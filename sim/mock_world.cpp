@@ -118,10 +118,7 @@ class World {
     const PinholeCamera camera = thesis_camera();
     client::DepthRequest req;
     req.depth = client::depth_to_millimetres(frame.image.depth);
-    req.camera.width = camera.width;
-    req.camera.height = camera.height;
-    req.camera.k = camera.k();
-    req.camera.T_base_camera = frame.T_world_camera;
+    req.camera = client::camera_info(camera, frame.T_world_camera);
     graspd_.send(req, request_id);
     reply.request_id = request_id;
     reply.T_base_camera = frame.T_world_camera;

@@ -82,10 +82,7 @@ int main(int argc, char** argv) {
         const auto frame = episode.next_frame();
         graspd::client::DepthRequest req;
         req.depth = graspd::client::depth_to_millimetres(frame.image.depth);
-        req.camera.width = camera.width;
-        req.camera.height = camera.height;
-        req.camera.k = camera.k();
-        req.camera.T_base_camera = frame.T_world_camera;
+        req.camera = graspd::client::camera_info(camera, frame.T_world_camera);
         auto result = client.request(req, std::chrono::duration<double>(timeout));
         if (!result) throw std::runtime_error(result.error());
         ++attempts;

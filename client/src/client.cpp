@@ -52,6 +52,15 @@ std::string builtin_xml() { return Config{}.dds_xml(); }
 
 }  // namespace
 
+CameraInfo camera_info(const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera) {
+  CameraInfo info;
+  info.width = camera.width;
+  info.height = camera.height;
+  info.k = camera.k();
+  info.T_base_camera = T_base_camera;
+  return info;
+}
+
 struct Client::Impl {
   dds::Participant participant;
   dds::Topic<graspd_v1_DepthFrame> frame_topic;

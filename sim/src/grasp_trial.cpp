@@ -119,7 +119,6 @@ struct TrialWorld {
   bool table_plane = false;
 };
 
-
 TrialWorld world_of(const TabletopScene& scene) {
   TrialWorld w;
   w.objects = scene.objects;
@@ -177,6 +176,14 @@ bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp
     if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
   }
   return false;
+}
+
+/// The first static part the open gripper at T_world_grasp hits, or null.
+const TrialWorld::Part* part_hit(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const TrialWorld& world) {
+  for (const auto& part : world.parts) {
+    if (gripper_hits(g, T_world_grasp, *part.geometry, part.T_world)) return &part;
+  }
+  return nullptr;
 }
 
 std::string object_name(const TrialWorld& scene, std::size_t i) {
@@ -307,9 +314,10 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
     const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     return (a + t * ab - p).norm();
   };
-  TrialWorld near = world;
-  near.objects.clear();
-  near.support_of.clear();
+  TrialWorld near;  // the world without its objects; those within reach are added below
+  near.support_z = world.support_z;
+  near.parts = world.parts;
+  near.table_plane = world.table_plane;
   for (std::size_t i = 0; i < world.objects.size(); ++i) {
     const SceneObject& o = world.objects[i];
     const Eigen::AlignedBox3f b = o.mesh.bounds();
@@ -548,10 +556,8 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;
-  for (const auto& part : scene.parts) {
-    if (gripper_hits(shapes, T_pre, *part.geometry, part.T_world)) {
-      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part.name);
-    }
+  if (const auto* part = part_hit(shapes, T_pre, scene)) {
+    return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part->name);
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
     if (gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
@@ -562,12 +568,10 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   for (int k = 1; k <= steps; ++k) {
     Eigen::Isometry3d T = T_pre;
     T.translation() += (gripper.pregrasp_offset * k / steps) * approach;
-    for (const auto& part : scene.parts) {
-      if (gripper_hits(shapes, T, *part.geometry, part.T_world)) {
-        return finish(TrialOutcome::ApproachCollides, "approach hits " + part.name + " " +
-                                                          mm(gripper.pregrasp_offset * (steps - k) / steps) +
-                                                          " before the grasp");
-      }
+    if (const auto* part = part_hit(shapes, T, scene)) {
+      return finish(TrialOutcome::ApproachCollides, "approach hits " + part->name + " " +
+                                                        mm(gripper.pregrasp_offset * (steps - k) / steps) +
+                                                        " before the grasp");
     }
   }
   // Furniture between the open fingers is what they would close on (a board's edge, a leg).
@@ -579,10 +583,8 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   }
   Eigen::Isometry3d T_retreat = T_world_grasp;
   T_retreat.translation().z() += gripper.lift_height;
-  for (const auto& part : scene.parts) {
-    if (gripper_hits(shapes, T_retreat, *part.geometry, part.T_world)) {
-      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part.name);
-    }
+  if (const auto* part = part_hit(shapes, T_retreat, scene)) {
+    return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part->name);
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
     if (collide(shapes.between, T_between, *cs.models[i], cs.T_world[i])) continue;  // being grasped

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <thread>
 
@@ -32,6 +33,16 @@ std::string temp_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+/// Polls `done` every 20 ms until it is true or `timeout` passes; returns its last answer.
+bool eventually(const std::function<bool()>& done, std::chrono::seconds timeout = std::chrono::seconds(30)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
 }
 
 const std::string kBenchmarkConfig = std::string(GRASPD_SOURCE_DIR) + "/deploy/benchmark.yaml";
@@ -112,11 +123,7 @@ TEST_F(MockWorld, BadRequestsAreAnsweredWithErrorsAndTheWorldKeepsServing) {
   dds::Reader<graspd_v1_sim_SceneState> states(p, topics.state, dds::Qos::Reliable);
   dds::Writer<graspd_v1_sim_ExecuteGrasp> executes(p, topics.execute, dds::Qos::Reliable);
   dds::Reader<graspd_v1_sim_ExecutionResult> results(p, topics.result, dds::Qos::Reliable);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!(commands.matched() && states.matched() && executes.matched() && results.matched()) &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  eventually([&] { return commands.matched() && states.matched() && executes.matched() && results.matched(); });
   ASSERT_TRUE(commands.matched() && results.matched()) << "graspd-mockrobot --serve did not come up";
 
   struct Reply {
@@ -127,13 +134,12 @@ TEST_F(MockWorld, BadRequestsAreAnsweredWithErrorsAndTheWorldKeepsServing) {
   const auto send = [&](graspd_v1_sim_SceneCommand c) {
     commands.write(c);
     std::optional<Reply> got;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (!got && std::chrono::steady_clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    eventually([&] {
       states.take_each([&](const graspd_v1_sim_SceneState& s) {
         if (s.command_id == c.command_id) got = Reply{s.ok, s.message, s.kind, s.objects._length, s.mask._length};
       });
-    }
+      return got.has_value();
+    });
     return got;
   };
   graspd_v1_sim_SceneCommand capture{};
@@ -151,13 +157,12 @@ TEST_F(MockWorld, BadRequestsAreAnsweredWithErrorsAndTheWorldKeepsServing) {
   grasp.width = 0.05;
   executes.write(grasp);
   std::optional<graspd_v1_sim_ExecutionOutcome> outcome;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!outcome && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  eventually([&] {
     results.take_each([&](const graspd_v1_sim_ExecutionResult& e) {
       if (e.request_id == 7) outcome = e.outcome;
     });
-  }
+    return outcome.has_value();
+  });
   ASSERT_TRUE(outcome);
   EXPECT_EQ(*outcome, graspd_v1_sim_OUTCOME_ERROR);
 

@@ -29,11 +29,7 @@ client::DepthRequest make_request(const Scene& scene, const View& view, Renderin
   Rendering r = render(scene, cam, T);
   client::DepthRequest req;
   req.depth = client::depth_to_millimetres(r.depth);
-  req.camera.width = cam.width;
-  req.camera.height = cam.height;
-  req.camera.k = cam.k();
-  req.camera.depth_unit = 0.001;
-  req.camera.T_base_camera = T;
+  req.camera = client::camera_info(cam, T);  // depth_unit 0.001: millimetres
   if (rendering) *rendering = std::move(r);
   return req;
 }

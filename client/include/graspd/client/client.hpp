@@ -31,6 +31,9 @@ struct CameraInfo {
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
 };
 
+/// The camera of a frame from a pinhole model (no distortion) and its pose in the base frame.
+CameraInfo camera_info(const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera);
+
 /// One frame to send. depth is CV_16UC1 (millimetres) or CV_32FC1 (metres).
 struct DepthRequest {
   cv::Mat depth;
