@@ -30,7 +30,7 @@ void WorkerLink::accepted(uint64_t request_id) {
   events_.write(e);
 }
 
-void WorkerLink::fail(uint64_t request_id, const graspd_v1_Header& header, graspd_v1_ResultStatus status,
+void WorkerLink::fail(uint64_t request_id, const graspd_v1_FrameHeader& header, graspd_v1_ResultStatus status,
                       const std::string& message) {
   spdlog::warn("request {}: {}", request_id, message);
   graspd_v1_GraspResult r{};

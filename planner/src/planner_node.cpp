@@ -61,7 +61,7 @@ struct PlannerNode::Impl {
 
   void plan(uint64_t id, PendingCandidates& c, PendingMap& m) {
     const auto start = Clock::now();
-    const graspd_v1_Header header{c.stamp, wire::lend(base_frame)};
+    const graspd_v1_FrameHeader header{c.stamp, wire::lend(base_frame)};
     if (!m.tree) {
       link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: " + m.error);
       link.record(ms_since(start), false);
@@ -126,7 +126,7 @@ struct PlannerNode::Impl {
     }
     for (auto it = pending_candidates.begin(); it != pending_candidates.end();) {
       if (it->second.arrived < deadline) {
-        const graspd_v1_Header header{it->second.stamp, wire::lend(base_frame)};
+        const graspd_v1_FrameHeader header{it->second.stamp, wire::lend(base_frame)};
         link.fail(it->first, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: no collision map arrived for the request");
         link.record(0, false);
         it = pending_candidates.erase(it);
@@ -167,7 +167,7 @@ struct PlannerNode::Impl {
           join(id);
         } catch (const std::exception& e) {
           auto c = pending_candidates.find(id);
-          const graspd_v1_Header header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
+          const graspd_v1_FrameHeader header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
                                         wire::lend(base_frame)};
           link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, std::string("planner failed: ") + e.what());
           link.record(0, false);

@@ -28,7 +28,7 @@ class WorkerLink {
   /// Tells the daemon this worker now holds `request_id`.
   void accepted(uint64_t request_id);
   /// Answers a request with an error (the daemon forwards it as the request's one result).
-  void fail(uint64_t request_id, const graspd_v1_Header& header, graspd_v1_ResultStatus status,
+  void fail(uint64_t request_id, const graspd_v1_FrameHeader& header, graspd_v1_ResultStatus status,
             const std::string& message);
   /// Publishes a final result (the planner's ok answer).
   void finish(const graspd_v1_GraspResult& result);
@@ -67,8 +67,8 @@ graspd_v1_Time now_stamp();
 struct HeaderCopy {
   graspd_v1_Time stamp{};
   std::string frame_id;
-  explicit HeaderCopy(const graspd_v1_Header& h) : stamp(h.stamp), frame_id(wire::to_string(h.frame_id)) {}
-  graspd_v1_Header lend() const { return {stamp, wire::lend(frame_id)}; }
+  explicit HeaderCopy(const graspd_v1_FrameHeader& h) : stamp(h.stamp), frame_id(wire::to_string(h.frame_id)) {}
+  graspd_v1_FrameHeader lend() const { return {stamp, wire::lend(frame_id)}; }
 };
 
 }  // namespace graspd
