@@ -1,5 +1,6 @@
 #include "graspd/common/config.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -146,10 +147,42 @@ std::vector<std::string> ServiceConfig::validate() const {
   return e;
 }
 
+namespace {
+bool valid_ros_name(const std::string& name) {
+  if (name.empty() || name.back() == '/' || name.find("//") != std::string::npos) return false;
+  for (char ch : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '/')) return false;
+  }
+  return !std::isdigit(static_cast<unsigned char>(name[name[0] == '/' ? 1 : 0]));
+}
+}  // namespace
+
+std::vector<std::string> Ros2Config::validate() const {
+  std::vector<std::string> e;
+  for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"image_topic", image_topic},
+                                  {"camera_info_topic", camera_info_topic},
+                                  {"poses_topic", poses_topic},
+                                  {"grasps_topic", grasps_topic}}) {
+    require(e, valid_ros_name(name),
+            std::string("ros2.") + key + " must be a ROS 2 topic name such as /camera/depth/image_rect_raw (got '" +
+                name + "')");
+  }
+  require(e, !base_frame.empty(), "ros2.base_frame must not be empty");
+  require(e, T_base_camera.empty() || T_base_camera.size() == 16,
+          "ros2.T_base_camera must have 16 values (row-major 4x4) or be empty (use TF)");
+  require(e, pair_tolerance_s >= 0, "ros2.pair_tolerance_s must be >= 0");
+  require(e, tf_tolerance_s >= 0, "ros2.tf_tolerance_s must be >= 0");
+  require(e, tf_cache_s > 0, "ros2.tf_cache_s must be > 0");
+  require(e, wait_s >= 0, "ros2.wait_s must be >= 0");
+  require(e, max_in_flight >= 1, "ros2.max_in_flight must be >= 1");
+  require(e, log_period_s >= 0, "ros2.log_period_s must be >= 0");
+  return e;
+}
+
 std::vector<std::string> Config::validate() const {
   std::vector<std::string> all;
   for (auto part : {gripper.validate(), perception.validate(), inference.validate(),
-                    planner.validate(), service.validate()}) {
+                    planner.validate(), service.validate(), ros2.validate()}) {
     all.insert(all.end(), part.begin(), part.end());
   }
   return all;
@@ -194,6 +227,16 @@ std::string Config::summary() const {
   emit(s, "request_timeout_s", service.request_timeout_s, f);
   emit(s, "heartbeat_timeout_s", service.heartbeat_timeout_s, f);
   emit(s, "max_in_flight", service.max_in_flight, f);
+  s << "}, ros2: {";
+  f = true;
+  emit(s, "enabled", ros2.enabled ? "true" : "false", f);
+  if (ros2.enabled) {
+    emit(s, "image_topic", ros2.image_topic, f);
+    emit(s, "camera_info_topic", ros2.camera_info_topic, f);
+    emit(s, "poses_topic", ros2.poses_topic, f);
+    emit(s, "base_frame", ros2.base_frame, f);
+    emit(s, "transform", ros2.T_base_camera.empty() ? "tf" : "static", f);
+  }
   s << "}}";
   return s.str();
 }
@@ -208,7 +251,7 @@ Config load_config(const std::string& path) {
       throw ConfigError("cannot read config '" + path + "': " + e.msg);
     }
     if (root && !root.IsNull() && !root.IsMap()) throw ConfigError("config '" + path + "' must be a YAML map");
-    const std::set<std::string> sections{"dds", "gripper", "perception", "inference", "planner", "service"};
+    const std::set<std::string> sections{"dds", "gripper", "perception", "inference", "planner", "service", "ros2"};
     for (const auto& kv : root) {
       if (!sections.count(kv.first.as<std::string>())) {
         throw ConfigError("config '" + path + "': unknown section '" + kv.first.as<std::string>() + "'");
@@ -267,6 +310,15 @@ Config load_config(const std::string& path) {
           .get("restart_backoff_max_s", s.restart_backoff_max_s)
           .get("stable_after_s", s.stable_after_s).get("status_period_s", s.status_period_s)
           .get("max_in_flight", s.max_in_flight).finish();
+      auto& r = c.ros2;
+      SectionReader(root, "ros2")
+          .get("enabled", r.enabled).get("image_topic", r.image_topic)
+          .get("camera_info_topic", r.camera_info_topic).get("poses_topic", r.poses_topic)
+          .get("grasps_topic", r.grasps_topic).get("base_frame", r.base_frame)
+          .get("camera_frame", r.camera_frame).get("T_base_camera", r.T_base_camera)
+          .get("pair_tolerance_s", r.pair_tolerance_s).get("tf_tolerance_s", r.tf_tolerance_s)
+          .get("tf_cache_s", r.tf_cache_s).get("wait_s", r.wait_s)
+          .get("max_in_flight", r.max_in_flight).get("log_period_s", r.log_period_s).finish();
     } catch (const ConfigError& e) {
       throw ConfigError("config '" + path + "': " + e.what());
     }

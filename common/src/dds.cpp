@@ -87,6 +87,16 @@ dds_qos_t* make_qos(Qos profile) {
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 5);
       dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
       break;
+    case Qos::RosDefault:
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      break;
+    case Qos::RosStatic:
+      dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 100);
+      dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+      break;
   }
   return qos;
 }

@@ -11,6 +11,7 @@
 #include "graspd/common/worker.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/service/request_tracker.hpp"
+#include "ros2_front_end.hpp"
 
 namespace graspd::service {
 namespace {
@@ -62,6 +63,7 @@ struct Daemon::Impl {
   Clock::time_point last_status{};
   uint64_t status_counted = 0;  // received + answered at the last status
   std::string proposer;
+  std::unique_ptr<Ros2FrontEnd> ros2;  // ros2.enabled
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -91,9 +93,19 @@ struct Daemon::Impl {
       w.stage = stage_of(w.name);
       w.backoff_s = config.service.restart_backoff_initial_s;
     }
+    if (config.ros2.enabled) ros2 = std::make_unique<Ros2FrontEnd>(p, config.ros2, waitset);
   }
 
   // ---- results ----
+
+  /// A result goes back the way its request came: the native topic or the ROS 2 front end.
+  void deliver(const graspd_v1_GraspResult& r) {
+    if (ros2 && ros2->owns(r.request_id)) {
+      ros2->publish(r);
+    } else {
+      results.write(r);
+    }
+  }
 
   void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v1_ResultStatus code, const std::string& message) {
     graspd_v1_GraspResult r{};
@@ -102,7 +114,7 @@ struct Daemon::Impl {
     r.request_id = id;
     r.status = code;
     r.message = wire::lend(message);
-    results.write(r);
+    deliver(r);
     ++answered_error;
     spdlog::warn("request {}: {}", id, message);
   }
@@ -126,7 +138,7 @@ struct Daemon::Impl {
     const std::string total = "service_total";
     timings.push_back({wire::lend(total), total_ms});
     wire::lend(out.timings, timings);
-    results.write(out);
+    deliver(out);
     if (r.status == graspd_v1_STATUS_OK) {
       ++answered_ok;
       spdlog::info("request {}: {} grasps in {:.1f} ms", r.request_id, r.grasps._length, total_ms);
@@ -145,6 +157,16 @@ struct Daemon::Impl {
     }
     if (to_perception.matched() == 0) return "perception has not subscribed yet";
     return "";
+  }
+
+  void on_native_request(const graspd_v1_DepthFrame& f) {
+    if (f.request_id & Ros2FrontEnd::kRequestIdBit) {
+      ++received;
+      publish_error(f.request_id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_INVALID_FRAME,
+                    "request ids with bit 63 set are reserved for graspd's ROS 2 front end");
+      return;
+    }
+    on_request(f);
   }
 
   void on_request(const graspd_v1_DepthFrame& f) {
@@ -288,7 +310,13 @@ struct Daemon::Impl {
       heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
       events.take_each([&](const graspd_v1_StageEvent& e) { tracker.advance(e.request_id, stage_of(wire::to_string(e.worker))); });
       worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
-      requests.take_each([&](const graspd_v1_DepthFrame& f) { on_request(f); });
+      requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
+      if (ros2) {
+        // Images the front end answered itself count as requests answered with an error.
+        const auto polled = ros2->poll(Clock::now(), [&](const graspd_v1_DepthFrame& f) { on_request(f); });
+        received += polled.rejected;
+        answered_error += polled.rejected;
+      }
       supervise();
       for (const auto& req : tracker.expire(Clock::now())) {
         answer(req, graspd_v1_STATUS_TIMEOUT,
@@ -307,6 +335,7 @@ struct Daemon::Impl {
       if (since > Seconds(config.service.status_period_s) || (changed && since > std::chrono::milliseconds(100))) {
         status_counted = received + answered_ok + answered_error;
         publish_status();
+        if (ros2) ros2->publish_status();
         last_status = Clock::now();
       }
     }
@@ -320,6 +349,7 @@ struct Daemon::Impl {
     }
     for (const auto& req : tracker.drain()) answer(req, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
     publish_status();
+    if (ros2) ros2->publish_status();
   }
 };
 

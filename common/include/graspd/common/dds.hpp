@@ -56,6 +56,8 @@ enum class Qos {
   Latest,      ///< RELIABLE, KEEP_LAST 1, TRANSIENT_LOCAL: state a late joiner needs (status)
   Heartbeat,   ///< BEST_EFFORT, KEEP_LAST 1, VOLATILE: liveness
   SensorData,  ///< BEST_EFFORT, KEEP_LAST 5, VOLATILE: matches ROS 2 sensor-data writers
+  RosDefault,  ///< RELIABLE, KEEP_LAST 10, VOLATILE: ROS 2's default publisher QoS (results to ROS)
+  RosStatic,   ///< RELIABLE, KEEP_LAST 100, TRANSIENT_LOCAL: reads rt/tf_static (latched broadcasters)
 };
 
 /// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI

@@ -8,6 +8,13 @@ namespace graspd::topics {
 inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
 inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
+inline constexpr const char* kRos2Status = "graspd/v1/ros2_status";
+
+// ROS 2 (rmw_cyclonedds maps the ROS topic /x to the DDS topic rt/x); the camera topics and the
+// result topics are configured (ros2.*), the TF topics are fixed by ROS.
+inline constexpr const char* kRosTopicPrefix = "rt";
+inline constexpr const char* kRosTf = "rt/tf";
+inline constexpr const char* kRosTfStatic = "rt/tf_static";
 
 // Internal, between the daemon and its workers.
 inline constexpr const char* kWorkerFrame = "graspd/v1/internal/frame";

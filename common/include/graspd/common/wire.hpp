@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The generated IDL types (C99, from idl/graspd.idl) and the glue that lets the C++ DDS layer
+/// The generated IDL types (C99, from idl/graspd.idl and idl/ros2.idl) and the glue that lets the C++ DDS layer
 /// use them: a descriptor per type, and helpers that lend C++ memory to a sample for writing.
 
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "graspd.h"
+#include "ros2.h"
 
 namespace graspd::wire {
 
@@ -24,6 +25,7 @@ struct TopicTraits;
 GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
 GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
 GRASPD_WIRE_TYPE(graspd_v1_ServiceStatus)
+GRASPD_WIRE_TYPE(graspd_v1_Ros2Status)
 GRASPD_WIRE_TYPE(graspd_v1_PreparedFrame)
 GRASPD_WIRE_TYPE(graspd_v1_CollisionMap)
 GRASPD_WIRE_TYPE(graspd_v1_GraspCandidates)
@@ -33,6 +35,11 @@ GRASPD_WIRE_TYPE(graspd_v1_sim_SceneCommand)
 GRASPD_WIRE_TYPE(graspd_v1_sim_SceneState)
 GRASPD_WIRE_TYPE(graspd_v1_sim_ExecuteGrasp)
 GRASPD_WIRE_TYPE(graspd_v1_sim_ExecutionResult)
+GRASPD_WIRE_TYPE(sensor_msgs_msg_dds__Image_)
+GRASPD_WIRE_TYPE(sensor_msgs_msg_dds__CameraInfo_)
+GRASPD_WIRE_TYPE(tf2_msgs_msg_dds__TFMessage_)
+GRASPD_WIRE_TYPE(geometry_msgs_msg_dds__PoseArray_)
+GRASPD_WIRE_TYPE(graspd_msgs_msg_dds__GraspArray_)
 #undef GRASPD_WIRE_TYPE
 
 /// Lends a std::string to a sample field; the string must outlive the write (write copies).

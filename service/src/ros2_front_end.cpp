@@ -1,0 +1,204 @@
+#include "ros2_front_end.hpp"
+
+#include <array>
+#include <deque>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "graspd/common/runtime.hpp"
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+#include "graspd/ros2/frame_assembler.hpp"
+#include "graspd/ros2/names.hpp"
+
+namespace graspd::service {
+
+using ros2::FrameAssembler;
+using ros2::InputProblem;
+
+struct Ros2FrontEnd::Impl {
+  const Ros2Config& config;
+  const std::string image_topic, info_topic, poses_topic, grasps_topic;
+  dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
+  dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
+  dds::Topic<tf2_msgs_msg_dds__TFMessage_> tf_t, tf_static_t;
+  dds::Topic<geometry_msgs_msg_dds__PoseArray_> poses_t;
+  dds::Topic<graspd_msgs_msg_dds__GraspArray_> grasps_t;
+  dds::Topic<graspd_v1_Ros2Status> status_t;
+  dds::Reader<sensor_msgs_msg_dds__Image_> images;
+  dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos;
+  std::unique_ptr<dds::Reader<tf2_msgs_msg_dds__TFMessage_>> tf, tf_static;  // none with a fixed pose
+  dds::Writer<geometry_msgs_msg_dds__PoseArray_> poses;
+  dds::Writer<graspd_msgs_msg_dds__GraspArray_> grasps;
+  dds::Writer<graspd_v1_Ros2Status> status;
+
+  FrameAssembler assembler;
+  std::deque<FrameAssembler::Ready> pending;  // ready, waiting for room in the pipeline
+  std::set<uint64_t> in_flight;
+  uint64_t next_id = 1;
+
+  // Counters of the Ros2Status.
+  uint64_t images_received = 0, infos_received = 0, transforms_received = 0, served = 0, published = 0,
+           skipped_busy = 0;
+  std::array<uint64_t, 5> problems{};
+  std::string last_error;
+
+  // Rate-limited logging, per problem.
+  std::array<Clock::time_point, 5> last_logged{};
+  std::array<uint64_t, 5> unlogged{};
+
+  Impl(const dds::Participant& p, const Ros2Config& c, dds::WaitSet& waitset)
+      : config(c),
+        image_topic(ros2::dds_topic(c.image_topic)),
+        info_topic(ros2::dds_topic(c.camera_info_topic)),
+        poses_topic(ros2::dds_topic(c.poses_topic)),
+        grasps_topic(ros2::dds_topic(c.grasps_topic)),
+        image_t(p, image_topic),
+        info_t(p, info_topic),
+        tf_t(p, topics::kRosTf),
+        tf_static_t(p, topics::kRosTfStatic),
+        poses_t(p, poses_topic),
+        grasps_t(p, grasps_topic),
+        status_t(p, topics::kRos2Status),
+        images(p, image_t, dds::Qos::SensorData),
+        infos(p, info_t, dds::Qos::SensorData),
+        poses(p, poses_t, dds::Qos::RosDefault),
+        grasps(p, grasps_t, dds::Qos::RosDefault),
+        status(p, status_t, dds::Qos::Latest),
+        assembler(c) {
+    waitset.attach(images);
+    waitset.attach(infos);
+    if (c.T_base_camera.empty()) {
+      tf = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_t, dds::Qos::SensorData);
+      tf_static = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_static_t, dds::Qos::RosStatic);
+      waitset.attach(*tf);
+      waitset.attach(*tf_static);
+    }
+    spdlog::info("ROS 2 front end: depth images on {} with {}, camera pose {}; grasps on {} and {} in frame '{}'",
+                 image_topic, info_topic,
+                 c.T_base_camera.empty()
+                     ? "from TF (rt/tf, rt/tf_static) for frame '" +
+                           (c.camera_frame.empty() ? std::string("<image frame_id>") : c.camera_frame) + "'"
+                     : std::string("fixed (ros2.T_base_camera)"),
+                 poses_topic, grasps_topic, c.base_frame);
+  }
+
+  void reject(const ros2::Stamp& stamp, const ros2::InputError& error, Clock::time_point now) {
+    const auto k = static_cast<size_t>(error.problem);
+    ++problems[k];
+    last_error = std::string(ros2::problem_name(error.problem)) + ": " + error.message;
+    const auto msg = ros2::rejection(stamp, config.base_frame, error);
+    grasps.write(msg.sample());
+    ++published;
+    const auto period = std::chrono::duration<double>(config.log_period_s);
+    if (last_logged[k] == Clock::time_point{} || now - last_logged[k] >= period) {
+      spdlog::warn("ROS 2 image not served ({}): {}{}", ros2::problem_name(error.problem), error.message,
+                   unlogged[k] ? fmt::format(" [{} more like it in the last {} s]", unlogged[k], config.log_period_s)
+                               : std::string());
+      last_logged[k] = now;
+      unlogged[k] = 0;
+    } else {
+      ++unlogged[k];
+    }
+  }
+
+  Poll poll(Clock::time_point now, const std::function<void(const graspd_v1_DepthFrame&)>& submit) {
+    Poll result;
+    infos.take_each([&](const sensor_msgs_msg_dds__CameraInfo_& m) {
+      ++infos_received;
+      assembler.add_camera_info(ros2::CameraInfoMessage::copy_of(m));
+    });
+    if (tf_static) {
+      tf_static->take_each(
+          [&](const tf2_msgs_msg_dds__TFMessage_& m) { transforms_received += assembler.add_transforms(m, true); });
+      tf->take_each(
+          [&](const tf2_msgs_msg_dds__TFMessage_& m) { transforms_received += assembler.add_transforms(m, false); });
+    }
+    images.take_each([&](const sensor_msgs_msg_dds__Image_& m) {
+      ++images_received;
+      if (auto bad = assembler.add_image(ros2::ImageMessage::copy_of(m), now)) {
+        reject(bad->stamp, bad->error, now);
+        ++result.rejected;
+      }
+    });
+    std::vector<FrameAssembler::Ready> ready;
+    std::vector<FrameAssembler::Rejected> rejected;
+    assembler.poll(now, ready, rejected);
+    for (const auto& r : rejected) {
+      reject(r.stamp, r.error, now);
+      ++result.rejected;
+    }
+    for (auto& r : ready) pending.push_back(std::move(r));
+    // Room in the pipeline, or one image (the newest) waiting for it.
+    const auto capacity = static_cast<size_t>(config.max_in_flight);
+    const size_t room = capacity - std::min(in_flight.size(), capacity);
+    while (pending.size() > std::max<size_t>(room, 1)) {
+      pending.pop_front();
+      ++skipped_busy;
+    }
+    while (!pending.empty() && in_flight.size() < capacity) {
+      auto r = std::move(pending.front());
+      pending.pop_front();
+      const ros2::Stamp stamp = r.image.stamp;
+      const uint64_t id = kRequestIdBit | next_id++;
+      auto frame = ros2::to_depth_frame(std::move(r.image), r.info, r.T_base_camera, id, image_topic);
+      if (!frame) {
+        reject(stamp, frame.error(), now);
+        ++result.rejected;
+        continue;
+      }
+      in_flight.insert(id);
+      ++served;
+      ++result.submitted;
+      submit(frame->sample());
+    }
+    return result;
+  }
+
+  void publish(const graspd_v1_GraspResult& r) {
+    in_flight.erase(r.request_id);
+    if (r.status == graspd_v1_STATUS_OK) poses.write(ros2::to_pose_array(r, config.base_frame).sample());
+    grasps.write(ros2::to_grasp_array(r, config.base_frame).sample());
+    ++published;
+  }
+
+  void publish_status() {
+    graspd_v1_Ros2Status s{};
+    const std::string transform_source = config.T_base_camera.empty() ? "tf" : "static";
+    s.header = {now_stamp(), wire::lend(config.base_frame)};
+    s.image_topic = wire::lend(image_topic);
+    s.camera_info_topic = wire::lend(info_topic);
+    s.poses_topic = wire::lend(poses_topic);
+    s.grasps_topic = wire::lend(grasps_topic);
+    s.base_frame = wire::lend(config.base_frame);
+    s.transform_source = wire::lend(transform_source);
+    s.image_writers = images.matched();
+    s.images_received = images_received;
+    s.camera_infos_received = infos_received;
+    s.transforms_received = transforms_received;
+    s.images_served = served;
+    s.results_published = published;
+    s.skipped_busy = skipped_busy;
+    s.no_camera_info = problems[static_cast<size_t>(InputProblem::NoCameraInfo)];
+    s.no_transform = problems[static_cast<size_t>(InputProblem::NoTransform)];
+    s.unsupported_encoding = problems[static_cast<size_t>(InputProblem::UnsupportedEncoding)];
+    s.size_mismatch = problems[static_cast<size_t>(InputProblem::SizeMismatch)];
+    s.invalid_camera_info = problems[static_cast<size_t>(InputProblem::InvalidCameraInfo)];
+    s.last_error = wire::lend(last_error);
+    status.write(s);
+  }
+};
+
+Ros2FrontEnd::Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset)
+    : impl_(std::make_unique<Impl>(participant, config, waitset)) {}
+Ros2FrontEnd::~Ros2FrontEnd() = default;
+Ros2FrontEnd::Poll Ros2FrontEnd::poll(Clock::time_point now,
+                                      const std::function<void(const graspd_v1_DepthFrame&)>& submit) {
+  return impl_->poll(now, submit);
+}
+bool Ros2FrontEnd::owns(uint64_t request_id) const { return impl_->in_flight.count(request_id) > 0; }
+void Ros2FrontEnd::publish(const graspd_v1_GraspResult& result) { impl_->publish(result); }
+void Ros2FrontEnd::publish_status() { impl_->publish_status(); }
+
+}  // namespace graspd::service

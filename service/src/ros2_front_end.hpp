@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// The daemon's ROS 2 front end (ros2.enabled): reads a ROS 2 camera's depth image and
+/// camera_info, and TF, on rt/ topics; hands each image it can serve to the pipeline as a
+/// DepthFrame; publishes each answer as geometry_msgs/PoseArray and graspd_msgs/GraspArray.
+/// Images it cannot serve are answered with a GraspArray error, counted and logged (rate-limited).
+
+#include <chrono>
+#include <functional>
+#include <memory>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/dds.hpp"
+
+namespace graspd::service {
+
+class Ros2FrontEnd {
+ public:
+  using Clock = std::chrono::steady_clock;
+  /// Request ids of images from ROS 2 have this bit set; native clients must keep it clear.
+  static constexpr uint64_t kRequestIdBit = uint64_t{1} << 63;
+
+  /// Opens the rt/ readers and writers and attaches the readers to the daemon's wait set.
+  Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset);
+  ~Ros2FrontEnd();
+
+  /// What one poll did.
+  struct Poll {
+    size_t submitted = 0;  ///< images handed to the pipeline
+    size_t rejected = 0;   ///< images answered with an error by the front end itself
+  };
+  /// Takes what arrived and calls submit(frame) for every image to serve now (at most
+  /// ros2.max_in_flight at a time; a newer image replaces one waiting for room).
+  Poll poll(Clock::time_point now, const std::function<void(const graspd_v1_DepthFrame&)>& submit);
+
+  /// Whether a request in flight came from this front end.
+  bool owns(uint64_t request_id) const;
+
+  /// Publishes the answer to one of its requests (owns(result.request_id)).
+  void publish(const graspd_v1_GraspResult& result);
+
+  /// Publishes the Ros2Status.
+  void publish_status();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspd::service
