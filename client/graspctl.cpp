@@ -137,6 +137,17 @@ int main(int argc, char** argv) {
                                    w.name, w.state, w.pid, w.restarts, w.frames_served, w.errors, w.latency_p50_ms,
                                    w.latency_p99_ms);
         }
+        if (s->ros2) {
+          const auto& r = *s->ros2;
+          std::cout << fmt::format("ROS 2: {} + {} ({} camera writers), pose from {}, grasps on {} and {} in '{}'\n",
+                                   r.image_topic, r.camera_info_topic, r.image_writers, r.transform_source,
+                                   r.poses_topic, r.grasps_topic, r.base_frame);
+          std::cout << fmt::format("  images {} served {} skipped (busy) {}; not served: no camera_info {}, no "
+                                   "transform {}, encoding {}, size {}, camera_info {}\n",
+                                   r.images_received, r.images_served, r.skipped_busy, r.no_camera_info,
+                                   r.no_transform, r.unsupported_encoding, r.size_mismatch, r.invalid_camera_info);
+          if (!r.last_error.empty()) std::cout << "  last: " << r.last_error << "\n";
+        }
       }
       return 0;
     }

@@ -48,6 +48,30 @@ StatusInfo to_status(const graspd_v1_ServiceStatus& s) {
   return out;
 }
 
+Ros2Info to_ros2(const graspd_v1_Ros2Status& s) {
+  Ros2Info o;
+  o.image_topic = wire::to_string(s.image_topic);
+  o.camera_info_topic = wire::to_string(s.camera_info_topic);
+  o.poses_topic = wire::to_string(s.poses_topic);
+  o.grasps_topic = wire::to_string(s.grasps_topic);
+  o.base_frame = wire::to_string(s.base_frame);
+  o.transform_source = wire::to_string(s.transform_source);
+  o.image_writers = s.image_writers;
+  o.images_received = s.images_received;
+  o.camera_infos_received = s.camera_infos_received;
+  o.transforms_received = s.transforms_received;
+  o.images_served = s.images_served;
+  o.results_published = s.results_published;
+  o.skipped_busy = s.skipped_busy;
+  o.no_camera_info = s.no_camera_info;
+  o.no_transform = s.no_transform;
+  o.unsupported_encoding = s.unsupported_encoding;
+  o.size_mismatch = s.size_mismatch;
+  o.invalid_camera_info = s.invalid_camera_info;
+  o.last_error = wire::to_string(s.last_error);
+  return o;
+}
+
 std::string builtin_xml() { return Config{}.dds_xml(); }
 
 }  // namespace
@@ -66,11 +90,14 @@ struct Client::Impl {
   dds::Topic<graspd_v1_DepthFrame> frame_topic;
   dds::Topic<graspd_v1_GraspResult> result_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
+  dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Reader<graspd_v1_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
+  dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::WaitSet waitset;
   std::optional<StatusInfo> last_status;
+  std::optional<Ros2Info> last_ros2;
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
   uint64_t id_prefix;
   uint32_t next_id = 1;
@@ -80,9 +107,11 @@ struct Client::Impl {
         frame_topic(participant, topics::kDepthFrame),
         result_topic(participant, topics::kGraspResult),
         status_topic(participant, topics::kServiceStatus),
+        ros2_topic(participant, topics::kRos2Status),
         frames(participant, frame_topic, dds::Qos::Reliable),
         results(participant, result_topic, dds::Qos::Reliable),
         statuses(participant, status_topic, dds::Qos::Latest),
+        ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
         waitset(participant) {
     waitset.attach(results);
     waitset.attach(statuses);
@@ -92,6 +121,7 @@ struct Client::Impl {
 
   void pump(std::chrono::milliseconds wait) {
     waitset.wait(wait);
+    ros2_statuses.take_each([&](const graspd_v1_Ros2Status& s) { last_ros2 = to_ros2(s); });
     statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
   }
 };
@@ -114,7 +144,9 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
                           " within " + std::to_string(timeout.count()) + " s (is graspd running with --domain " +
                           std::to_string(impl_->participant.domain_id()) + "?)");
   }
-  return *impl_->last_status;
+  StatusInfo s = *impl_->last_status;
+  s.ros2 = impl_->last_ros2;
+  return s;
 }
 
 tl::expected<StatusInfo, std::string> Client::wait_ready(std::chrono::duration<double> timeout) {

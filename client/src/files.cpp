@@ -111,11 +111,25 @@ json status_to_json(const StatusInfo& s) {
                        {"frames_served", w.frames_served}, {"errors", w.errors},
                        {"latency_p50_ms", w.latency_p50_ms}, {"latency_p99_ms", w.latency_p99_ms}});
   }
-  return {{"version", s.version}, {"uptime_s", s.uptime_s}, {"ready", s.ready}, {"workers", workers},
-          {"requests_received", s.requests_received}, {"results_ok", s.results_ok},
-          {"results_error", s.results_error}, {"in_flight", s.in_flight},
-          {"latency_p50_ms", s.latency_p50_ms}, {"latency_p99_ms", s.latency_p99_ms},
-          {"proposer", s.proposer}, {"model", s.model}};
+  json out{{"version", s.version}, {"uptime_s", s.uptime_s}, {"ready", s.ready}, {"workers", workers},
+            {"requests_received", s.requests_received}, {"results_ok", s.results_ok},
+            {"results_error", s.results_error}, {"in_flight", s.in_flight},
+            {"latency_p50_ms", s.latency_p50_ms}, {"latency_p99_ms", s.latency_p99_ms},
+            {"proposer", s.proposer}, {"model", s.model}};
+  if (s.ros2) {
+    const auto& r = *s.ros2;
+    out["ros2"] = {{"image_topic", r.image_topic}, {"camera_info_topic", r.camera_info_topic},
+                   {"poses_topic", r.poses_topic}, {"grasps_topic", r.grasps_topic},
+                   {"base_frame", r.base_frame}, {"transform_source", r.transform_source},
+                   {"image_writers", r.image_writers}, {"images_received", r.images_received},
+                   {"camera_infos_received", r.camera_infos_received},
+                   {"transforms_received", r.transforms_received}, {"images_served", r.images_served},
+                   {"results_published", r.results_published}, {"skipped_busy", r.skipped_busy},
+                   {"no_camera_info", r.no_camera_info}, {"no_transform", r.no_transform},
+                   {"unsupported_encoding", r.unsupported_encoding}, {"size_mismatch", r.size_mismatch},
+                   {"invalid_camera_info", r.invalid_camera_info}, {"last_error", r.last_error}};
+  }
+  return out;
 }
 
 cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit) {

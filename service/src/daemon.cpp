@@ -19,6 +19,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
+/// How the logs name a request: its id, or the ROS 2 image it came from.
+std::string request_name(uint64_t id) {
+  if (id & Ros2FrontEnd::kRequestIdBit) return fmt::format("ROS 2 image #{}", id & ~Ros2FrontEnd::kRequestIdBit);
+  return fmt::format("request {}", id);
+}
+
 /// One supervised worker process.
 struct WorkerSlot {
   std::string name;
@@ -116,7 +122,7 @@ struct Daemon::Impl {
     r.message = wire::lend(message);
     deliver(r);
     ++answered_error;
-    spdlog::warn("request {}: {}", id, message);
+    spdlog::warn("{}: {}", request_name(id), message);
   }
 
   void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
@@ -127,7 +133,7 @@ struct Daemon::Impl {
   void on_worker_result(const graspd_v1_GraspResult& r) {
     auto req = tracker.complete(r.request_id);
     if (!req) {
-      spdlog::debug("request {}: late answer from a worker dropped (already answered)", r.request_id);
+      spdlog::debug("{}: late answer from a worker dropped (already answered)", request_name(r.request_id));
       return;
     }
     const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - req->received).count();
@@ -141,10 +147,10 @@ struct Daemon::Impl {
     deliver(out);
     if (r.status == graspd_v1_STATUS_OK) {
       ++answered_ok;
-      spdlog::info("request {}: {} grasps in {:.1f} ms", r.request_id, r.grasps._length, total_ms);
+      spdlog::info("{}: {} grasps in {:.1f} ms", request_name(r.request_id), r.grasps._length, total_ms);
     } else {
       ++answered_error;
-      spdlog::info("request {}: error answered in {:.1f} ms: {}", r.request_id, total_ms, wire::to_string(r.message));
+      spdlog::info("{}: error answered in {:.1f} ms: {}", request_name(r.request_id), total_ms, wire::to_string(r.message));
     }
   }
 
@@ -197,7 +203,7 @@ struct Daemon::Impl {
       }
       return;
     }
-    spdlog::debug("request {}: {}x{} {} frame forwarded", id, f.width, f.height, wire::to_string(f.encoding));
+    spdlog::debug("{}: {}x{} {} frame forwarded", request_name(id), f.width, f.height, wire::to_string(f.encoding));
   }
 
   // ---- supervision ----

@@ -62,6 +62,18 @@ struct WorkerInfo {
   double latency_p50_ms = 0, latency_p99_ms = 0;
 };
 
+/// The ROS 2 front end's counters (graspd/v1/ros2_status), when the daemon runs it.
+struct Ros2Info {
+  std::string image_topic, camera_info_topic, poses_topic, grasps_topic;  ///< DDS names (rt/...)
+  std::string base_frame, transform_source;                               ///< "tf" or "static"
+  uint32_t image_writers = 0;
+  uint64_t images_received = 0, camera_infos_received = 0, transforms_received = 0;
+  uint64_t images_served = 0, results_published = 0, skipped_busy = 0;
+  uint64_t no_camera_info = 0, no_transform = 0, unsupported_encoding = 0, size_mismatch = 0,
+           invalid_camera_info = 0;
+  std::string last_error;
+};
+
 struct StatusInfo {
   std::string version;
   double uptime_s = 0;
@@ -71,6 +83,7 @@ struct StatusInfo {
   uint32_t in_flight = 0;
   double latency_p50_ms = 0, latency_p99_ms = 0;
   std::string proposer, model;
+  std::optional<Ros2Info> ros2;  ///< present when the daemon runs its ROS 2 front end
 };
 
 class Client {
