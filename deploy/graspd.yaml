@@ -59,3 +59,18 @@ service:
   stable_after_s: 10.0
   status_period_s: 1.0
   max_in_flight: 64
+ros2:                          # the ROS 2 front end (docs/ros2.md); topic names are ROS 2 names
+  enabled: false               # true: read a ROS 2 depth camera on rt/ topics, answer as ROS 2 messages
+  image_topic: /camera/depth/image_rect_raw    # sensor_msgs/Image, 16UC1 (mm) or 32FC1 (m)
+  camera_info_topic: /camera/depth/camera_info # sensor_msgs/CameraInfo of the same stamp
+  poses_topic: /graspd/grasp_poses             # geometry_msgs/PoseArray out (base frame, best first)
+  grasps_topic: /graspd/grasps                 # graspd_msgs/GraspArray out (ros2/graspd_msgs)
+  base_frame: base_link        # TF frame the grasps are reported in
+  camera_frame: ""             # TF frame of the depth optical frame; empty = the image's frame_id
+  T_base_camera: []            # 16 values, row-major: a fixed camera, TF not read
+  pair_tolerance_s: 0.005      # image and camera_info stamps at most this far apart
+  tf_tolerance_s: 0.1          # a dynamic transform at most this far from the image stamp
+  tf_cache_s: 10.0
+  wait_s: 0.5                  # an image waits this long for its camera_info and transform
+  max_in_flight: 1             # images in the pipeline at once; a newer one replaces one waiting
+  log_period_s: 5.0            # the same input problem is logged at most this often

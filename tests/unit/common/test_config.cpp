@@ -176,3 +176,38 @@ TEST(ConfigDdsXml, UnreadableFileThrows) {
 
 }  // namespace
 }  // namespace graspd
+
+namespace graspd {
+namespace {
+
+TEST(LoadConfig, Ros2SectionIsReadAndChecked) {
+  const Config c = load_config(write_yaml(
+      "ros2:\n  enabled: true\n  image_topic: /head_camera/depth/image_raw\n  base_frame: torso\n"
+      "  T_base_camera: [1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 1.2, 0, 0, 0, 1]\n"));
+  EXPECT_TRUE(c.ros2.enabled);
+  EXPECT_EQ(c.ros2.image_topic, "/head_camera/depth/image_raw");
+  EXPECT_EQ(c.ros2.base_frame, "torso");
+  ASSERT_EQ(c.ros2.T_base_camera.size(), 16u);
+  EXPECT_DOUBLE_EQ(c.ros2.T_base_camera[11], 1.2);
+  EXPECT_FALSE(Config{}.ros2.enabled) << "off unless asked for";
+
+  Config bad;
+  bad.ros2.image_topic = "/camera/depth//image";
+  bad.ros2.poses_topic = "/graspd/grasp poses";
+  bad.ros2.T_base_camera = {1, 0, 0};
+  const auto errors = bad.validate();
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_NE(errors[0].find("ros2.image_topic"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("ros2.poses_topic"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find("16 values"), std::string::npos) << errors[2];
+}
+
+TEST(LoadConfig, ShippedConfigFilesLoad) {
+  for (const char* file : {"graspd.yaml", "ros2.yaml", "noisy-depth.yaml", "benchmark.yaml"}) {
+    EXPECT_NO_THROW(load_config(std::string(GRASPD_SOURCE_DIR) + "/deploy/" + file)) << file;
+  }
+  EXPECT_TRUE(load_config(std::string(GRASPD_SOURCE_DIR) + "/deploy/ros2.yaml").ros2.enabled);
+}
+
+}  // namespace
+}  // namespace graspd
