@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "command_line.hpp"
 #include "daemon_fixture.hpp"
 #include "graspd/client/files.hpp"
 #include "graspd/testing/scenes.hpp"
@@ -13,35 +14,16 @@
 namespace graspd::integration {
 namespace {
 
-struct CommandRun {
-  int exit_code;
-  std::string out;
-};
-
-CommandRun run(const std::string& command) {
-  CommandRun r{-1, ""};
-  FILE* p = popen((command + " 2>/dev/null").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 class Graspctl : public DaemonTest {};
 
 TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
   start(109);
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = scratch_dir().string();
   const auto req = testing::make_request(testing::named_scene("box"), {});
-  ASSERT_TRUE(cv::imwrite(dir + "/depth.png", req.depth));
-  std::ofstream(dir + "/camera.json") << client::camera_to_json(req.camera).dump();
+  const RequestFiles files = write_request_files(dir, req);
   const std::string overlay = dir + "/overlay.png";
-  std::remove(overlay.c_str());
-  const CommandRun r = run(bin_dir() + "/graspctl request --domain 109 --depth " + dir + "/depth.png --camera " + dir +
-                    "/camera.json --json --overlay " + overlay);
+  const CommandRun r = run_command(bin_dir() + "/graspctl request --domain 109 --depth " + files.depth + " --camera " +
+                                   files.camera + " --json --overlay " + overlay);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("status"), "ok");
@@ -60,12 +42,12 @@ TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
   auto bad = req.camera;
   bad.k[0] = -1;
   std::ofstream(dir + "/bad_camera.json") << client::camera_to_json(bad).dump();
-  const CommandRun e = run(bin_dir() + "/graspctl request --domain 109 --depth " + dir + "/depth.png --camera " + dir +
-                    "/bad_camera.json --json");
+  const CommandRun e = run_command(bin_dir() + "/graspctl request --domain 109 --depth " + files.depth + " --camera " +
+                                   dir + "/bad_camera.json --json");
   EXPECT_NE(e.exit_code, 0);
   EXPECT_EQ(nlohmann::json::parse(e.out).at("status"), "error");
 
-  const CommandRun s = run(bin_dir() + "/graspctl status --domain 109 --json");
+  const CommandRun s = run_command(bin_dir() + "/graspctl status --domain 109 --json");
   ASSERT_EQ(s.exit_code, 0);
   EXPECT_TRUE(nlohmann::json::parse(s.out).at("ready").get<bool>());
 }
@@ -74,7 +56,7 @@ class ClosedLoop : public DaemonTest {};
 
 TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
   start(112, {"--config", std::string(GRASPD_SOURCE_DIR) + "/deploy/noisy-depth.yaml"});
-  const CommandRun r = run(bin_dir() + "/graspd-mockrobot --domain 112 --objects 1 --scenes 1 --seed 1");
+  const CommandRun r = run_command(bin_dir() + "/graspd-mockrobot --domain 112 --objects 1 --scenes 1 --seed 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("attempt 1:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1 of 1 objects cleared"), std::string::npos) << r.out;
@@ -84,7 +66,7 @@ TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
 }
 
 TEST(GraspctlAlone, StatusFailsWhenNoDaemonAnswers) {
-  const CommandRun r = run(bin_dir() + "/graspctl status --domain 110 --timeout 1");
+  const CommandRun r = run_command(bin_dir() + "/graspctl status --domain 110 --timeout 1");
   EXPECT_NE(r.exit_code, 0);
 }
 
