@@ -13,6 +13,7 @@ endif()
 option(GRASPD_WERROR "Treat warnings in graspd's own code as errors" ON)
 option(GRASPD_SANITIZE "Build with AddressSanitizer + LeakSanitizer" OFF)
 option(GRASPD_BUILD_TESTS "Build the test suite" ON)
+option(GRASPD_FASTDDS_CLIENT "Build graspd-fastdds-client, a client on Fast DDS that shares only the IDL" ON)
 
 if(GRASPD_SANITIZE)
   add_compile_options(-fsanitize=address -fno-omit-frame-pointer)

@@ -9,3 +9,8 @@ target_link_libraries(graspd_client
 
 add_executable(graspctl graspctl.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client opencv_imgcodecs graspd_warnings)
+
+# An independent client on another DDS stack: it shares the IDL with graspd and nothing else.
+if(GRASPD_FASTDDS_CLIENT)
+  add_subdirectory(fastdds)
+endif()

@@ -8,6 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config
   # middleware: Eclipse Cyclone DDS (C API + idlc)
   cyclonedds-dev cyclonedds-tools
+  # graspd-fastdds-client (GRASPD_FASTDDS_CLIENT): Fast DDS 2.9 and its IDL generator (Java)
+  libfastrtps-dev fastddsgen default-jre-headless
   # numerics, images, 3-D maps, planning, collision
   libeigen3-dev libopencv-dev liboctomap-dev libompl-dev libfcl-dev
   libboost-filesystem-dev libboost-system-dev
