@@ -6,15 +6,16 @@ target_compile_definitions(test_integration PRIVATE GRASPD_BIN_DIR="${CMAKE_RUNT
                            GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 add_dependencies(test_integration graspd graspd-perception graspd-inference graspd-planner graspctl graspd-mockrobot
                  graspd-bench)
+# Tests of the ROS 2 path and of the Fast DDS client are named ros2.<suite>.<test> and
+# fastdds.<suite>.<test>, so that `ctest -R 'ros2|fastdds'` selects them (ctest -R is case-sensitive).
+gtest_discover_tests(test_integration TEST_FILTER "Ros2*" TEST_PREFIX "ros2." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 300)
 if(GRASPD_FASTDDS_CLIENT)
   # Runs the Fast DDS client as a child process only: nothing of Fast DDS is linked here.
   target_sources(test_integration PRIVATE test_fastdds.cpp)
   add_dependencies(test_integration graspd-fastdds-client)
-  # Its tests are named fastdds.<suite>.<test>, so that `ctest -R fastdds` selects them.
   gtest_discover_tests(test_integration TEST_FILTER "FastDds*" TEST_PREFIX "fastdds." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS integration TIMEOUT 300)
-  gtest_discover_tests(test_integration TEST_FILTER "-FastDds*" DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS integration TIMEOUT 300)
-else()
-  gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+gtest_discover_tests(test_integration TEST_FILTER "-FastDds*:Ros2*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 300)

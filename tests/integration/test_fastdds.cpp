@@ -60,6 +60,73 @@ TEST_F(FastDdsClient, NativeFrameGetsTheSameGraspsAsGraspctl) {
   }
 }
 
+constexpr uint32_t kRos2Domain = 119;
+constexpr uint32_t kRos2MissingTfDomain = 122;
+
+/// The poses of graspctl's result JSON ([x,y,z], [w,x,y,z]) against a PoseArray's, to 1e-6.
+void expect_same_poses(const json& graspctl_grasps, const json& poses) {
+  ASSERT_GT(graspctl_grasps.size(), 0u);
+  ASSERT_EQ(poses.size(), graspctl_grasps.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const std::string g = "pose " + std::to_string(i) + " ";
+    expect_near_all(poses[i].at("position"), graspctl_grasps[i].at("position"), 1e-6, g + "position");
+    expect_near_all(poses[i].at("orientation"), graspctl_grasps[i].at("orientation"), 1e-6, g + "orientation");
+  }
+}
+
+TEST_F(FastDdsClient, Ros2CameraGetsGraspctlsGraspsAsAPoseArray) {
+  start(kRos2Domain, {"--config", std::string(GRASPD_SOURCE_DIR) + "/deploy/ros2.yaml"});
+  const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
+  const std::string args =
+      " --domain " + std::to_string(kRos2Domain) + " --depth " + files.depth + " --camera " + files.camera;
+  const CommandRun cyclone = run_command(bin_dir() + "/graspctl request --json --timeout 30" + args);
+  ASSERT_EQ(cyclone.exit_code, 0) << cyclone.out << cyclone.err;
+  const json expected = json::parse(cyclone.out).at("grasps");
+
+  for (const std::string tf : {"static", "dynamic"}) {
+    SCOPED_TRACE("--tf " + tf);
+    const CommandRun ros2 = run_command(fastdds_client() + " ros2 --timeout 30 --tf " + tf + args);
+    ASSERT_EQ(ros2.exit_code, 0) << ros2.out << ros2.err;
+    const json got = json::parse(ros2.out);
+    EXPECT_EQ(got.at("status"), "ok");
+    EXPECT_EQ(got.at("frame_id"), "base_link");
+    expect_same_poses(expected, got.at("poses"));
+    // The GraspArray carries the same grasps with what a PoseArray cannot say.
+    ASSERT_EQ(got.at("grasps").size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_NEAR(got.at("grasps")[i].at("width").get<double>(), expected[i].at("width").get<double>(), 1e-9);
+      EXPECT_EQ(got.at("grasps")[i].at("pixel"), expected[i].at("pixel"));
+    }
+  }
+}
+
+TEST_F(FastDdsClient, Ros2CameraWithoutTransformIsCountedAndTheServiceKeepsServing) {
+  start(kRos2MissingTfDomain, {"--config", std::string(GRASPD_SOURCE_DIR) + "/deploy/ros2.yaml"});
+  const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
+  const std::string args =
+      " --domain " + std::to_string(kRos2MissingTfDomain) + " --depth " + files.depth + " --camera " + files.camera;
+
+  const CommandRun missing = run_command(fastdds_client() + " ros2 --timeout 30 --tf none" + args);
+  EXPECT_EQ(missing.exit_code, 1) << missing.out << missing.err;
+  const json refused = json::parse(missing.out);
+  EXPECT_EQ(refused.at("status"), "invalid_input");
+  EXPECT_NE(refused.at("message").get<std::string>().find("no transform"), std::string::npos) << missing.out;
+  EXPECT_TRUE(refused.at("poses").empty());
+
+  const CommandRun status = run_command(bin_dir() + "/graspctl status --json" + std::string(" --domain ") +
+                                        std::to_string(kRos2MissingTfDomain));
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  const json s = json::parse(status.out);
+  ASSERT_TRUE(s.contains("ros2")) << status.out;
+  EXPECT_GE(s.at("ros2").at("no_transform").get<int>(), 1) << status.out;
+  EXPECT_GE(s.at("results_error").get<int>(), 1) << status.out;
+  EXPECT_TRUE(s.at("ready").get<bool>());
+
+  const CommandRun served = run_command(fastdds_client() + " ros2 --timeout 30 --tf static" + args);
+  ASSERT_EQ(served.exit_code, 0) << served.out << served.err;
+  EXPECT_FALSE(json::parse(served.out).at("poses").empty());
+}
+
 TEST(FastDdsClientAlone, NativeTimesOutWhenNoGraspdAnswers) {
   const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
   const double timeout_s = 2.0;

@@ -315,7 +315,7 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
 }
 
 TEST_F(Ros2FrontEnd, NativeRequestIdsWithTheReservedBitAreRefused) {
-  start(120, {"--config", ros2_config()});
+  start(121, {"--config", ros2_config()});
   const auto req = testing::make_request(testing::named_scene("box"), {});
   const uint64_t id = client().send(req, (uint64_t{1} << 63) | client().reserve_request_id());
   std::optional<client::Result> answer;
