@@ -28,13 +28,18 @@ void add_connection_options(CLI::App* app, uint32_t& domain, double& timeout, Tr
   app->add_option("--peer", transport.peers,
                   "IPv4 address of a host to discover graspd on (repeatable; default: the --interface address)")
       ->allow_extra_args(false);
+  app->add_option("--profile", transport.profile_file,
+                  "Fast DDS XML profiles file: its default participant profile replaces --interface and --peer "
+                  "(e.g. deploy/fastdds-loopback.xml, the file for ROS 2 nodes on rmw_fastrtps)")
+      ->check(CLI::ExistingFile);
 }
 
-std::string peers_text(const TransportOptions& t) {
-  if (t.peers.empty()) return t.interface_address;
-  std::string s;
-  for (const auto& p : t.peers) s += (s.empty() ? "" : ",") + p;
-  return s;
+/// How the log names the transport: the interface and peers, or the profile file that replaces them.
+std::string transport_text(const TransportOptions& t) {
+  if (!t.profile_file.empty()) return "Fast DDS profile " + t.profile_file;
+  std::string peers;
+  for (const auto& p : t.peers) peers += (peers.empty() ? "" : ",") + p;
+  return "interface " + t.interface_address + ", peers " + (peers.empty() ? t.interface_address : peers);
 }
 
 }  // namespace
@@ -107,8 +112,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*native_cmd) {
-      spdlog::info("native: domain {}, timeout {} s, interface {}, peers {}, depth {}, camera {}", native.domain,
-                   native.timeout_s, native.transport.interface_address, peers_text(native.transport),
+      spdlog::info("native: domain {}, timeout {} s, {}, depth {}, camera {}", native.domain,
+                   native.timeout_s, transport_text(native.transport),
                    native.depth_file, native.camera_file);
       return run_native(native);
     }
@@ -122,9 +127,9 @@ int main(int argc, char** argv) {
       ros2.stamp = *stamp;
     }
     spdlog::info(
-        "ros2: domain {}, timeout {} s, interface {}, peers {}, image {}, camera_info {}, poses {}, grasps {}, "
+        "ros2: domain {}, timeout {} s, {}, image {}, camera_info {}, poses {}, grasps {}, "
         "tf {} ({} -> {}), depth {}, camera {}",
-        ros2.domain, ros2.timeout_s, ros2.transport.interface_address, peers_text(ros2.transport), ros2.image_topic,
+        ros2.domain, ros2.timeout_s, transport_text(ros2.transport), ros2.image_topic,
         ros2.camera_info_topic, ros2.poses_topic, ros2.grasps_topic, tf_mode, ros2.base_frame, ros2.camera_frame,
         ros2.depth_file, ros2.camera_file);
     return run_ros2(ros2);

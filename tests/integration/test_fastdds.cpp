@@ -83,9 +83,12 @@ TEST_F(FastDdsClient, Ros2CameraGetsGraspctlsGraspsAsAPoseArray) {
   ASSERT_EQ(cyclone.exit_code, 0) << cyclone.out << cyclone.err;
   const json expected = json::parse(cyclone.out).at("grasps");
 
-  for (const std::string tf : {"static", "dynamic"}) {
-    SCOPED_TRACE("--tf " + tf);
-    const CommandRun ros2 = run_command(fastdds_client() + " ros2 --timeout 30 --tf " + tf + args);
+  // Latched TF with the Fast DDS profile a ROS 2 node on rmw_fastrtps is given (docs/ros2.md), and
+  // TF on rt/tf with the client's own transport settings.
+  const std::string profile = " --profile " + std::string(GRASPD_SOURCE_DIR) + "/deploy/fastdds-loopback.xml";
+  for (const std::string& options : {" --tf static" + profile, std::string(" --tf dynamic")}) {
+    SCOPED_TRACE(options);
+    const CommandRun ros2 = run_command(fastdds_client() + " ros2 --timeout 30" + options + args);
     ASSERT_EQ(ros2.exit_code, 0) << ros2.out << ros2.err;
     const json got = json::parse(ros2.out);
     EXPECT_EQ(got.at("status"), "ok");

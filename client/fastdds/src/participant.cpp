@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -36,7 +37,25 @@ std::vector<std::string> host_addresses() {
   return out;
 }
 
+/// The default participant profile of a Fast DDS XML file, read the way rmw_fastrtps reads it:
+/// through FASTRTPS_DEFAULT_PROFILES_FILE, before the factory loads its profiles.
+dds::DomainParticipantQos profile_qos(const std::string& file) {
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", file.c_str(), 1);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (factory->load_profiles() != ReturnCode::RETCODE_OK) {
+    throw DdsError("cannot load the Fast DDS profiles in '" + file + "'");
+  }
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (qos.transport().use_builtin_transports) {
+    throw DdsError("'" + file + "' has no default participant profile with its own transport (is_default_profile=\"true\", "
+                   "useBuiltinTransports false)");
+  }
+  qos.name("graspd-fastdds-client");
+  return qos;
+}
+
 dds::DomainParticipantQos participant_qos(const TransportOptions& transport) {
+  if (!transport.profile_file.empty()) return profile_qos(transport.profile_file);
   if (!IPLocator::isIPv4(transport.interface_address)) {
     throw DdsError("--interface '" + transport.interface_address + "' is not an IPv4 address");
   }

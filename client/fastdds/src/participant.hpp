@@ -27,6 +27,7 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 struct TransportOptions {
   std::string interface_address = "127.0.0.1";  ///< IPv4 address of the network interface to use
   std::vector<std::string> peers;               ///< IPv4 hosts to discover; empty = interface_address
+  std::string profile_file;  ///< Fast DDS XML whose default participant profile replaces the two above
 };
 
 /// Highest Cyclone participant index graspd's config lets a participant take (MaxAutoParticipantIndex).
