@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
                "Runs in the foreground, starts graspd-perception, graspd-inference and graspd-planner\n"
                "(found beside this binary) on the same domain, restarts them when they die, and\n"
                "answers every depth frame on 'graspd/v1/depth_frame' with one result on\n"
-               "'graspd/v1/grasp_result'. Stop it with SIGINT or SIGTERM."};
+               "'graspd/v1/grasp_result'. With ros2.enabled in the config (deploy/ros2.yaml) it also\n"
+               "reads a ROS 2 depth camera and TF on rt/ topics and publishes geometry_msgs/PoseArray\n"
+               "and graspd_msgs/GraspArray (docs/ros2.md). Stop it with SIGINT or SIGTERM."};
   graspd::CommonOptions options;
   graspd::add_common_options(app, options);
   CLI11_PARSE(app, argc, argv);
