@@ -1,7 +1,7 @@
 // The graspd_msgs ROS 2 interface package (ros2/graspd_msgs/msg/*.msg) and the wire types graspd
 // writes (idl/ros2.idl) must agree field for field, or a ROS 2 node reads garbage.
 #include <fstream>
-#include <regex>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -36,35 +36,51 @@ std::string idl_type(const std::string& msg_type, const std::string& package) {
   return pkg + "::msg::dds_::" + name + "_";
 }
 
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
 /// Fields and constants of a .msg file, in IDL spelling; arrays as sequence<T> / name[N].
+/// (Plain string handling: std::regex trips GCC 12's -Wmaybe-uninitialized under ASan.)
 void parse_msg(const std::string& text, const std::string& package, std::vector<Field>& fields,
                std::vector<Field>& constants) {
   std::istringstream lines(text);
-  const std::regex constant(R"(^\s*(\S+)\s+([A-Z][A-Z0-9_]*)\s*=\s*(\S+)\s*$)");
-  const std::regex field(R"(^\s*([A-Za-z0-9_/]+)(\[(\d*)\])?\s+([a-z][a-z0-9_]*)\s*$)");
   std::string line;
   while (std::getline(lines, line)) {
-    line = line.substr(0, line.find('#'));
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    std::smatch m;
-    if (std::regex_match(line, m, constant)) {
-      constants.push_back({idl_type(m[1], package), m[2].str() + "=" + m[3].str()});
-    } else if (std::regex_match(line, m, field)) {
-      const std::string type = idl_type(m[1], package);
-      if (!m[2].matched) {
-        fields.push_back({type, m[4]});
-      } else if (m[3].length() == 0) {
-        fields.push_back({"sequence<" + type + ">", m[4]});
-      } else {
-        fields.push_back({type, m[4].str() + "[" + m[3].str() + "]"});
-      }
+    line = trim(line.substr(0, line.find('#')));
+    if (line.empty()) continue;
+    const auto space = line.find_first_of(" \t");
+    ASSERT_NE(space, std::string::npos) << "cannot read .msg line: " << line;
+    std::string type = line.substr(0, space);
+    const std::string rest = trim(line.substr(space));
+    if (const auto eq = rest.find('='); eq != std::string::npos) {
+      constants.push_back({idl_type(type, package), trim(rest.substr(0, eq)) + "=" + trim(rest.substr(eq + 1))});
+      continue;
+    }
+    const auto bracket = type.find('[');
+    if (bracket == std::string::npos) {
+      fields.push_back({idl_type(type, package), rest});
+      continue;
+    }
+    const std::string bound = type.substr(bracket + 1, type.size() - bracket - 2);
+    type = idl_type(type.substr(0, bracket), package);
+    if (bound.empty()) {
+      fields.push_back({"sequence<" + type + ">", rest});
     } else {
-      ADD_FAILURE() << "cannot read .msg line: " << line;
+      fields.push_back({type, rest + "[" + bound + "]"});
     }
   }
 }
 
-/// The body of `keyword name { ... };` in the IDL text (no nested braces inside).
+/// The body of `head { ... };` in the IDL text (no nested braces inside).
 std::string idl_block(const std::string& idl, const std::string& head) {
   const auto start = idl.find(head);
   if (start == std::string::npos) return "";
@@ -72,24 +88,31 @@ std::string idl_block(const std::string& idl, const std::string& head) {
   return idl.substr(open + 1, close - open - 1);
 }
 
-std::vector<Field> idl_members(const std::string& block) {
-  std::vector<Field> out;
-  const std::regex member(R"(^\s*(.+?)\s+([A-Za-z0-9_]+(\[\d+\])?)\s*;)");
+/// The statements of an IDL block, comments removed, split into words.
+std::vector<std::vector<std::string>> idl_statements(const std::string& block) {
+  std::vector<std::vector<std::string>> out;
   std::istringstream lines(block);
   std::string line;
   while (std::getline(lines, line)) {
-    line = line.substr(0, line.find("//"));
-    std::smatch m;
-    if (std::regex_search(line, m, member)) out.push_back({m[1], m[2]});
+    line = trim(line.substr(0, line.find("//")));
+    if (line.empty() || line.back() != ';') continue;
+    out.push_back(words(line.substr(0, line.size() - 1)));
+  }
+  return out;
+}
+
+std::vector<Field> idl_members(const std::string& block) {
+  std::vector<Field> out;
+  for (const auto& w : idl_statements(block)) {
+    if (w.size() == 2) out.push_back({w[0], w[1]});
   }
   return out;
 }
 
 std::vector<Field> idl_constants(const std::string& block) {
   std::vector<Field> out;
-  const std::regex constant(R"(const\s+(\S+)\s+([A-Z0-9_]+)\s*=\s*([^;\s]+)\s*;)");
-  for (std::sregex_iterator it(block.begin(), block.end(), constant), end; it != end; ++it) {
-    out.push_back({(*it)[1], (*it)[2].str() + "=" + (*it)[3].str()});
+  for (const auto& w : idl_statements(block)) {
+    if (w.size() == 5 && w[0] == "const" && w[3] == "=") out.push_back({w[1], w[2] + "=" + w[4]});
   }
   return out;
 }
