@@ -59,3 +59,6 @@ target_compile_definitions(graspd-fastdds-client PRIVATE GRASPD_VERSION="${PROJE
 target_link_libraries(graspd-fastdds-client PRIVATE
   graspd_fastdds_types opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog
   tl::expected graspd_warnings)
+if(GRASPD_SANITIZE)
+  target_sources(graspd-fastdds-client PRIVATE src/asan_options.cpp)
+endif()

@@ -135,6 +135,7 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   if (fresh) {
     impl_->pump(std::chrono::milliseconds(0));
     impl_->last_status.reset();
+    impl_->last_ros2.reset();
   }
   while (!impl_->last_status && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
   // Take what else is queued so the newest status wins.
@@ -143,6 +144,11 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
     return tl::unexpected(std::string("no graspd answered on domain ") + std::to_string(impl_->participant.domain_id()) +
                           " within " + std::to_string(timeout.count()) + " s (is graspd running with --domain " +
                           std::to_string(impl_->participant.domain_id()) + "?)");
+  }
+  // A daemon with its ROS 2 front end publishes a Ros2Status beside the ServiceStatus: once its
+  // writer is matched, wait (within the timeout) for the sample, which follows the match.
+  while (!impl_->last_ros2 && impl_->ros2_statuses.matched() > 0 && Clock::now() < deadline) {
+    impl_->pump(std::chrono::milliseconds(20));
   }
   StatusInfo s = *impl_->last_status;
   s.ros2 = impl_->last_ros2;

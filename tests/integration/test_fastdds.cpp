@@ -116,13 +116,19 @@ TEST_F(FastDdsClient, Ros2CameraWithoutTransformIsCountedAndTheServiceKeepsServi
   EXPECT_NE(refused.at("message").get<std::string>().find("no transform"), std::string::npos) << missing.out;
   EXPECT_TRUE(refused.at("poses").empty());
 
-  const CommandRun status = run_command(bin_dir() + "/graspctl status --json" + std::string(" --domain ") +
-                                        std::to_string(kRos2MissingTfDomain));
-  ASSERT_EQ(status.exit_code, 0) << status.err;
-  const json s = json::parse(status.out);
-  ASSERT_TRUE(s.contains("ros2")) << status.out;
-  EXPECT_GE(s.at("ros2").at("no_transform").get<int>(), 1) << status.out;
-  EXPECT_GE(s.at("results_error").get<int>(), 1) << status.out;
+  // The daemon publishes its status every second and soon after a change.
+  json s;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  do {
+    const CommandRun status =
+        run_command(bin_dir() + "/graspctl status --json --domain " + std::to_string(kRos2MissingTfDomain));
+    ASSERT_EQ(status.exit_code, 0) << status.err;
+    s = json::parse(status.out);
+  } while (!(s.contains("ros2") && s.at("ros2").at("no_transform").get<int>() >= 1) &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_TRUE(s.contains("ros2")) << s.dump();
+  EXPECT_GE(s.at("ros2").at("no_transform").get<int>(), 1) << s.dump();
+  EXPECT_GE(s.at("results_error").get<int>(), 1) << s.dump();
   EXPECT_TRUE(s.at("ready").get<bool>());
 
   const CommandRun served = run_command(fastdds_client() + " ros2 --timeout 30 --tf static" + args);
