@@ -3,8 +3,11 @@
 //   run      the thesis's grasping protocols through graspd and graspd-mockrobot --serve (or in-process).
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -17,6 +20,7 @@
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
+#include "graspd/client/ros2_camera.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/service/child_process.hpp"
@@ -38,8 +42,46 @@ std::string machine_description() {
   return fmt::format("{}, {} cores", model, std::thread::hardware_concurrency());
 }
 
+/// One timed frame: end-to-end milliseconds, grasps and the service's stage timings; nullopt when
+/// the answer was an error.
+struct Timed {
+  double ms = 0;
+  size_t grasps = 0;
+  std::vector<std::pair<std::string, double>> stages;
+};
+
+/// Sends one frame at a time as a native client and waits for its result.
+std::function<std::optional<Timed>()> native_sender(graspd::client::Client& client,
+                                                    const graspd::client::DepthRequest& req) {
+  return [&client, &req]() -> std::optional<Timed> {
+    const auto start = std::chrono::steady_clock::now();
+    const uint64_t id = client.send(req);
+    auto result = client.wait_result(id, std::chrono::seconds(30));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (!result) throw std::runtime_error(result.error());
+    if (!result->ok) return std::nullopt;
+    return Timed{ms, result->grasps.size(), result->timings_ms};
+  };
+}
+
+/// Sends one frame at a time as a ROS 2 camera (Image + CameraInfo, pose on rt/tf_static) and
+/// waits for the PoseArray: graspd's ROS 2 front end (docs/ros2.md) end to end.
+std::function<std::optional<Timed>()> ros2_sender(graspd::client::Ros2Camera& camera,
+                                                  const graspd::client::DepthRequest& req) {
+  return [&camera, &req, n = uint32_t{0}]() mutable -> std::optional<Timed> {
+    graspd::client::Ros2Camera::Shot shot{req.depth, req.camera, {1, ++n}};
+    const auto start = std::chrono::steady_clock::now();
+    camera.publish(shot);
+    const auto answer = camera.await(shot, std::chrono::seconds(30));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (!answer.status) throw std::runtime_error("no answer from graspd's ROS 2 front end within 30 s");
+    if (!answer.ok()) return std::nullopt;
+    return Timed{ms, answer.poses.size(), {}};
+  };
+}
+
 int latency(uint32_t domain, const std::string& depth_file, const std::string& camera_file, int frames, int warmup,
-            bool as_json) {
+            bool as_json, bool over_ros2) {
   auto depth = graspd::client::read_depth_image(depth_file);
   if (!depth) throw std::runtime_error(depth.error());
   auto camera = graspd::client::read_camera_file(camera_file);
@@ -51,31 +93,42 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
   graspd::client::Client client(domain);
   auto ready = client.wait_ready(std::chrono::seconds(30));
   if (!ready) throw std::runtime_error(ready.error());
+  std::unique_ptr<graspd::client::Ros2Camera> ros2_camera;
+  std::function<std::optional<Timed>()> send_one = native_sender(client, req);
+  if (over_ros2) {
+    const auto status = client.status(std::chrono::seconds(5));
+    if (!status || !status->ros2) {
+      throw std::runtime_error("graspd on this domain runs no ROS 2 front end (ros2.enabled: --config deploy/ros2.yaml)");
+    }
+    ros2_camera = std::make_unique<graspd::client::Ros2Camera>(domain);
+    if (!ros2_camera->wait_connected(std::chrono::seconds(30))) {
+      throw std::runtime_error("graspd's ROS 2 front end did not match the camera topics within 30 s");
+    }
+    ros2_camera->broadcast(req.camera.T_base_camera, /*is_static=*/true);
+    send_one = ros2_sender(*ros2_camera, req);
+  }
 
   std::vector<double> end_to_end;
   std::map<std::string, std::vector<double>> stages;
   size_t grasps = 0;
   int errors = 0;
   for (int i = 0; i < warmup + frames && !graspd::shutdown_requested(); ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const uint64_t id = client.send(req);
-    auto result = client.wait_result(id, std::chrono::seconds(30));
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (!result) throw std::runtime_error(result.error());
+    const auto timed = send_one();
     if (i < warmup) continue;
-    if (!result->ok) {
+    if (!timed) {
       ++errors;
       continue;
     }
-    end_to_end.push_back(ms);
-    grasps += result->grasps.size();
-    for (const auto& [stage, stage_ms] : result->timings_ms) stages[stage].push_back(stage_ms);
+    end_to_end.push_back(timed->ms);
+    grasps += timed->grasps;
+    for (const auto& [stage, stage_ms] : timed->stages) stages[stage].push_back(stage_ms);
   }
   const auto stats = [](const std::vector<double>& v) {
     return nlohmann::json{{"p50_ms", graspd::quantile(v, 0.5)}, {"p99_ms", graspd::quantile(v, 0.99)},
                           {"n", v.size()}};
   };
   nlohmann::json report{{"frames", frames},
+                        {"path", over_ros2 ? "ros2" : "native"},
                         {"errors", errors},
                         {"image", fmt::format("{}x{}", depth->cols, depth->rows)},
                         {"grasps_per_frame", end_to_end.empty() ? 0.0 : double(grasps) / end_to_end.size()},
@@ -85,8 +138,9 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
   if (as_json) {
     std::cout << report.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("graspd latency, {} frames of {} ({} errors), {}\n", frames, report["image"].get<std::string>(),
-                             errors, report["machine"].get<std::string>());
+    std::cout << fmt::format("graspd latency{}, {} frames of {} ({} errors), {}\n",
+                             over_ros2 ? " through the ROS 2 front end" : "", frames,
+                             report["image"].get<std::string>(), errors, report["machine"].get<std::string>());
     std::cout << fmt::format("  {:<16} {:>9} {:>9}\n", "stage", "p50 [ms]", "p99 [ms]");
     std::cout << fmt::format("  {:<16} {:>9.2f} {:>9.2f}\n", "end_to_end", report["end_to_end"]["p50_ms"].get<double>(),
                              report["end_to_end"]["p99_ms"].get<double>());
@@ -191,6 +245,10 @@ int main(int argc, char** argv) {
   lat->add_option("--frames", frames, "frames to time")->check(CLI::PositiveNumber);
   lat->add_option("--warmup", warmup, "frames sent first and not timed")->check(CLI::NonNegativeNumber);
   lat->add_flag("--json", as_json, "print the report as JSON (keys p50_ms, p99_ms)");
+  bool over_ros2 = false;
+  lat->add_flag("--ros2", over_ros2,
+                "send the frames as a ROS 2 camera (sensor_msgs Image + CameraInfo, pose on /tf_static) and time "
+                "until the PoseArray (graspd needs ros2.enabled: --config deploy/ros2.yaml)");
   auto* run = app.add_subcommand("run", "run a benchmark protocol (thesis §4.4.1) and report GSR, CR, VCR, fitness");
   graspd::bench::ProtocolConfig protocol;
   bool in_process = false, no_noise = false;
@@ -229,7 +287,7 @@ int main(int argc, char** argv) {
   graspd::install_shutdown_handlers();
   protocol.noise = !no_noise;
   try {
-    if (*lat) return latency(domain, depth, camera, frames, warmup, as_json);
+    if (*lat) return latency(domain, depth, camera, frames, warmup, as_json, over_ros2);
     if (*run) return run_protocol(protocol, in_process, live, spawn, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";

@@ -1,11 +1,12 @@
 # The client library knows the IDL and the public topics, never the workers.
 add_library(graspd_client STATIC
   src/client.cpp
-  src/files.cpp)
+  src/files.cpp
+  src/ros2_camera.cpp)
 target_include_directories(graspd_client PUBLIC include)
 target_link_libraries(graspd_client
   PUBLIC graspd_common opencv_core tl::expected nlohmann_json::nlohmann_json
-  PRIVATE opencv_imgproc opencv_imgcodecs graspd_warnings)
+  PRIVATE graspd_ros2 opencv_imgproc opencv_imgcodecs graspd_warnings)
 
 add_executable(graspctl graspctl.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client opencv_imgcodecs graspd_warnings)
