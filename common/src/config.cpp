@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cyclonedds_xml.hpp"  // generated: kBuiltinCycloneXml
+#include "graspd/common/geometry.hpp"
 
 namespace graspd {
 namespace {
@@ -170,6 +171,10 @@ std::vector<std::string> Ros2Config::validate() const {
   require(e, !base_frame.empty(), "ros2.base_frame must not be empty");
   require(e, T_base_camera.empty() || T_base_camera.size() == 16,
           "ros2.T_base_camera must have 16 values (row-major 4x4) or be empty (use TF)");
+  if (T_base_camera.size() == 16) {
+    const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T_base_camera.data());
+    if (auto why = rigid_transform_error(m)) e.push_back("ros2.T_base_camera is not a rigid transform: " + *why);
+  }
   require(e, pair_tolerance_s >= 0, "ros2.pair_tolerance_s must be >= 0");
   require(e, tf_tolerance_s >= 0, "ros2.tf_tolerance_s must be >= 0");
   require(e, tf_cache_s > 0, "ros2.tf_cache_s must be > 0");

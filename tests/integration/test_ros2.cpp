@@ -71,7 +71,9 @@ TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
   EXPECT_EQ(s->ros2->no_transform, 0u);
 
   // A burst faster than graspd serves: the newest image is served, the ones it replaced while
-  // the pipeline was full are counted, and every image read is accounted for.
+  // the pipeline was full are counted, and every image read is accounted for. (Best-effort
+  // samples may be dropped on the way, so the counts are those graspd read.)
+  const uint64_t received_before = s->ros2->images_received, skipped_before = s->ros2->skipped_busy;
   client::Ros2Camera::Shot burst = shot;
   for (uint32_t i = 1; i <= 6; ++i) {
     burst.stamp = {1700000001, i};
@@ -84,15 +86,19 @@ TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
       client(),
       [](const client::StatusInfo& st) {
         const auto& r = *st.ros2;
-        return r.images_received == r.images_served + r.skipped_busy + r.no_camera_info + r.no_transform +
-                                        r.unsupported_encoding + r.size_mismatch + r.invalid_camera_info &&
-               r.results_published == r.images_served + r.no_camera_info + r.no_transform +
-                                          r.unsupported_encoding + r.size_mismatch + r.invalid_camera_info;
+        const uint64_t refused =
+            r.no_camera_info + r.no_transform + r.unsupported_encoding + r.size_mismatch + r.invalid_camera_info;
+        return r.images_received == r.images_served + r.skipped_busy + refused &&
+               r.results_published == r.images_served + refused;
       },
       std::chrono::seconds(10));
   ASSERT_TRUE(s) << "images read by graspd are not all accounted for";
-  EXPECT_GE(s->ros2->skipped_busy, 1u);
-  EXPECT_GE(s->ros2->images_received, 5u);
+  const uint64_t burst_read = s->ros2->images_received - received_before;
+  EXPECT_GE(burst_read, 1u);
+  // Three or more read within the ~35 ms the first one takes: at least one was replaced.
+  if (burst_read >= 3) {
+    EXPECT_GE(s->ros2->skipped_busy - skipped_before, 1u) << burst_read << " read";
+  }
 }
 
 TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
@@ -163,6 +169,15 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
   auto native = client().request(req, std::chrono::seconds(30));
   ASSERT_TRUE(native) << native.error();
   EXPECT_TRUE(native->ok) << native->message;
+}
+
+TEST_F(Ros2FrontEnd, IsOffByDefault) {
+  start(123);
+  client::Ros2Camera camera(123);
+  EXPECT_FALSE(camera.wait_connected(std::chrono::seconds(3))) << "graspd opened rt/ topics without ros2.enabled";
+  auto s = client().status(std::chrono::seconds(5));
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_FALSE(s->ros2) << "a Ros2Status without the front end";
 }
 
 TEST_F(Ros2FrontEnd, NativeRequestIdsWithTheReservedBitAreRefused) {

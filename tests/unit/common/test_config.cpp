@@ -200,6 +200,11 @@ TEST(LoadConfig, Ros2SectionIsReadAndChecked) {
   EXPECT_NE(errors[0].find("ros2.image_topic"), std::string::npos) << errors[0];
   EXPECT_NE(errors[1].find("ros2.poses_topic"), std::string::npos) << errors[1];
   EXPECT_NE(errors[2].find("16 values"), std::string::npos) << errors[2];
+
+  Config scaled;
+  scaled.ros2.T_base_camera = {2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 1};
+  ASSERT_EQ(scaled.validate().size(), 1u);
+  EXPECT_NE(scaled.validate()[0].find("not a rigid transform"), std::string::npos) << scaled.validate()[0];
 }
 
 TEST(LoadConfig, ShippedConfigFilesLoad) {
