@@ -35,7 +35,7 @@ size_t FrameAssembler::add_transforms(const tf2_msgs_msg_dds__TFMessage_& messag
   return transforms_.add(message, is_static);
 }
 
-tl::expected<FrameAssembler::Ready, InputError> FrameAssembler::try_assemble(const ImageMessage& image) const {
+tl::expected<FrameAssembler::Resolved, InputError> FrameAssembler::resolve(const ImageMessage& image) const {
   const CameraInfoMessage* info = nullptr;
   double best = config_.pair_tolerance_s;
   for (const auto& candidate : infos_) {
@@ -54,11 +54,7 @@ tl::expected<FrameAssembler::Ready, InputError> FrameAssembler::try_assemble(con
                     "ros2.wait_s)",
                     config_.pair_tolerance_s, image.stamp.seconds(), seen, config_.wait_s)});
   }
-  Ready ready{image, *info, Eigen::Isometry3d::Identity()};
-  if (fixed_T_base_camera_) {
-    ready.T_base_camera = *fixed_T_base_camera_;
-    return ready;
-  }
+  if (fixed_T_base_camera_) return Resolved{info, *fixed_T_base_camera_};
   const std::string camera_frame = config_.camera_frame.empty() ? image.frame_id : config_.camera_frame;
   if (camera_frame.empty()) {
     return tl::unexpected(InputError{InputProblem::NoTransform,
@@ -70,25 +66,24 @@ tl::expected<FrameAssembler::Ready, InputError> FrameAssembler::try_assemble(con
                                      fmt::format("no transform {} <- {} at {:.6f} s: {}", config_.base_frame,
                                                  camera_frame, image.stamp.seconds(), T.error())});
   }
-  ready.T_base_camera = *T;
-  return ready;
+  return Resolved{info, *T};
 }
 
 void FrameAssembler::poll(Clock::time_point now, std::vector<Ready>& ready, std::vector<Rejected>& rejected) {
   const auto wait = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.wait_s));
   std::deque<Waiting> still;
   for (auto& w : waiting_) {
-    auto assembled = try_assemble(w.image);
-    if (assembled) {
-      ready.push_back(std::move(*assembled));
+    auto resolved = resolve(w.image);
+    if (resolved) {
+      ready.push_back({std::move(w.image), *resolved->info, resolved->T_base_camera});
     } else if (now - w.arrived >= wait) {
-      rejected.push_back({w.image.stamp, w.image.frame_id, assembled.error()});
+      rejected.push_back({w.image.stamp, w.image.frame_id, resolved.error()});
     } else {
       still.push_back(std::move(w));
     }
   }
   while (still.size() > kMaxWaiting) {
-    auto why = try_assemble(still.front().image);
+    auto why = resolve(still.front().image);
     rejected.push_back({still.front().image.stamp, still.front().image.frame_id, why.error()});
     still.pop_front();
   }

@@ -53,8 +53,13 @@ class FrameAssembler {
     ImageMessage image;
     Clock::time_point arrived;
   };
-  /// Ready, or why not (yet).
-  tl::expected<Ready, InputError> try_assemble(const ImageMessage& image) const;
+  /// What an image needs besides itself.
+  struct Resolved {
+    const CameraInfoMessage* info;
+    Eigen::Isometry3d T_base_camera;
+  };
+  /// Its camera_info and pose, or why not (yet).
+  tl::expected<Resolved, InputError> resolve(const ImageMessage& image) const;
 
   const Ros2Config& config_;
   std::optional<Eigen::Isometry3d> fixed_T_base_camera_;

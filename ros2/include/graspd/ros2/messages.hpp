@@ -12,6 +12,7 @@
 #include <tl/expected.hpp>
 
 #include "graspd/common/wire.hpp"
+#include "graspd/ros2/names.hpp"
 
 namespace graspd::ros2 {
 
@@ -30,7 +31,7 @@ struct InputError {
 struct Stamp {
   int32_t sec = 0;
   uint32_t nanosec = 0;
-  double seconds() const { return sec + 1e-9 * nanosec; }
+  double seconds() const { return ros2::seconds(sec, nanosec); }
   bool operator==(const Stamp& o) const { return sec == o.sec && nanosec == o.nanosec; }
 };
 
