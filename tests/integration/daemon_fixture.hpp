@@ -2,9 +2,12 @@
 // Starts the real graspd (which starts its real workers) on a private DDS domain, and a real
 // client on the same domain. Every test uses its own domain so tests can run in parallel.
 
+#include <chrono>
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +17,16 @@
 namespace graspd::integration {
 
 inline std::string bin_dir() { return GRASPD_BIN_DIR; }
+
+/// Polls `done` every 20 ms until it is true or `timeout` passes; returns its last answer.
+inline bool eventually(const std::function<bool()>& done, std::chrono::seconds timeout = std::chrono::seconds(30)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
 
 class DaemonTest : public ::testing::Test {
  protected:

@@ -35,16 +35,6 @@ std::string temp_dir(const std::string& name) {
   return dir.string();
 }
 
-/// Polls `done` every 20 ms until it is true or `timeout` passes; returns its last answer.
-bool eventually(const std::function<bool()>& done, std::chrono::seconds timeout = std::chrono::seconds(30)) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
-
 const std::string kBenchmarkConfig = std::string(GRASPD_SOURCE_DIR) + "/deploy/benchmark.yaml";
 
 TEST(ServiceBenchmark, TabletopFiveObjectsThroughTheServiceReportsEveryMetric) {

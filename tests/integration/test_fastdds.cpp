@@ -118,14 +118,15 @@ TEST_F(FastDdsClient, Ros2CameraWithoutTransformIsCountedAndTheServiceKeepsServi
 
   // The daemon publishes its status every second and soon after a change.
   json s;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  do {
-    const CommandRun status =
-        run_command(bin_dir() + "/graspctl status --json --domain " + std::to_string(kRos2MissingTfDomain));
-    ASSERT_EQ(status.exit_code, 0) << status.err;
-    s = json::parse(status.out);
-  } while (!(s.contains("ros2") && s.at("ros2").at("no_transform").get<int>() >= 1) &&
-           std::chrono::steady_clock::now() < deadline);
+  eventually(
+      [&] {
+        const CommandRun status =
+            run_command(bin_dir() + "/graspctl status --json --domain " + std::to_string(kRos2MissingTfDomain));
+        EXPECT_EQ(status.exit_code, 0) << status.err;
+        s = status.exit_code == 0 ? json::parse(status.out) : json::object();
+        return s.contains("ros2") && s.at("ros2").at("no_transform").get<int>() >= 1;
+      },
+      std::chrono::seconds(10));
   ASSERT_TRUE(s.contains("ros2")) << s.dump();
   EXPECT_GE(s.at("ros2").at("no_transform").get<int>(), 1) << s.dump();
   EXPECT_GE(s.at("results_error").get<int>(), 1) << s.dump();

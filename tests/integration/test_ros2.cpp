@@ -27,12 +27,15 @@ std::string ros2_config(const std::string& extra = "") {
 /// Polls the status until pred holds (the daemon publishes it every status period).
 template <class Pred>
 std::optional<client::StatusInfo> status_when(client::Client& c, Pred pred, std::chrono::seconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    auto s = c.status(std::chrono::seconds(2), true);
-    if (s && s->ros2 && pred(*s)) return *s;
-  }
-  return std::nullopt;
+  std::optional<client::StatusInfo> found;
+  eventually(
+      [&] {
+        auto s = c.status(std::chrono::seconds(2), true);
+        if (s && s->ros2 && pred(*s)) found = *s;
+        return found.has_value();
+      },
+      timeout);
+  return found;
 }
 
 class Ros2FrontEnd : public DaemonTest {};
