@@ -19,12 +19,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-/// How the logs name a request: its id, or the ROS 2 image it came from.
-std::string request_name(uint64_t id) {
-  if (id & Ros2FrontEnd::kRequestIdBit) return fmt::format("ROS 2 image #{}", id & ~Ros2FrontEnd::kRequestIdBit);
-  return fmt::format("request {}", id);
-}
-
 /// One supervised worker process.
 struct WorkerSlot {
   std::string name;
@@ -104,6 +98,13 @@ struct Daemon::Impl {
 
   // ---- results ----
 
+  /// How the logs name a request: the ROS 2 image it came from, or its id. (Ask before the
+  /// answer is delivered: the front end forgets a request once it is answered.)
+  std::string request_name(uint64_t id) const {
+    if (ros2 && ros2->owns(id)) return fmt::format("ROS 2 image #{}", id & ~Ros2FrontEnd::kRequestIdBit);
+    return fmt::format("request {}", id);
+  }
+
   /// A result goes back the way its request came: the native topic or the ROS 2 front end.
   void deliver(const graspd_v1_GraspResult& r) {
     if (ros2 && ros2->owns(r.request_id)) {
@@ -120,9 +121,10 @@ struct Daemon::Impl {
     r.request_id = id;
     r.status = code;
     r.message = wire::lend(message);
+    const std::string name = request_name(id);
     deliver(r);
     ++answered_error;
-    spdlog::warn("{}: {}", request_name(id), message);
+    spdlog::warn("{}: {}", name, message);
   }
 
   void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
@@ -144,13 +146,14 @@ struct Daemon::Impl {
     const std::string total = "service_total";
     timings.push_back({wire::lend(total), total_ms});
     wire::lend(out.timings, timings);
+    const std::string name = request_name(r.request_id);
     deliver(out);
     if (r.status == graspd_v1_STATUS_OK) {
       ++answered_ok;
-      spdlog::info("{}: {} grasps in {:.1f} ms", request_name(r.request_id), r.grasps._length, total_ms);
+      spdlog::info("{}: {} grasps in {:.1f} ms", name, r.grasps._length, total_ms);
     } else {
       ++answered_error;
-      spdlog::info("{}: error answered in {:.1f} ms: {}", request_name(r.request_id), total_ms, wire::to_string(r.message));
+      spdlog::info("{}: error answered in {:.1f} ms: {}", name, total_ms, wire::to_string(r.message));
     }
   }
 
@@ -306,6 +309,7 @@ struct Daemon::Impl {
     s.proposer = wire::lend(proposer);
     s.model = wire::lend(model);
     status.write(s);
+    if (ros2) ros2->publish_status();  // right after: clients read the two together
   }
 
   void run() {
@@ -341,7 +345,6 @@ struct Daemon::Impl {
       if (since > Seconds(config.service.status_period_s) || (changed && since > std::chrono::milliseconds(100))) {
         status_counted = received + answered_ok + answered_error;
         publish_status();
-        if (ros2) ros2->publish_status();
         last_status = Clock::now();
       }
     }
@@ -355,7 +358,6 @@ struct Daemon::Impl {
     }
     for (const auto& req : tracker.drain()) answer(req, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
     publish_status();
-    if (ros2) ros2->publish_status();
   }
 };
 
