@@ -103,8 +103,15 @@ struct Ros2FrontEnd::Impl {
     }
   }
 
+  uint64_t refused() const {
+    uint64_t n = 0;
+    for (uint64_t p : problems) n += p;
+    return n;
+  }
+
   Poll poll(Clock::time_point now, const std::function<void(const graspd_v1_DepthFrame&)>& submit) {
     Poll result;
+    const uint64_t refused_before = refused();
     infos.take_each([&](const sensor_msgs_msg_dds__CameraInfo_& m) {
       ++infos_received;
       assembler.add_camera_info(ros2::CameraInfoMessage::copy_of(m));
@@ -117,18 +124,12 @@ struct Ros2FrontEnd::Impl {
     }
     images.take_each([&](const sensor_msgs_msg_dds__Image_& m) {
       ++images_received;
-      if (auto bad = assembler.add_image(ros2::ImageMessage::copy_of(m), now)) {
-        reject(bad->stamp, bad->error, now);
-        ++result.rejected;
-      }
+      if (auto bad = assembler.add_image(ros2::ImageMessage::copy_of(m), now)) reject(bad->stamp, bad->error, now);
     });
     std::vector<FrameAssembler::Ready> ready;
     std::vector<FrameAssembler::Rejected> rejected;
     assembler.poll(now, ready, rejected);
-    for (const auto& r : rejected) {
-      reject(r.stamp, r.error, now);
-      ++result.rejected;
-    }
+    for (const auto& r : rejected) reject(r.stamp, r.error, now);
     for (auto& r : ready) pending.push_back(std::move(r));
     // Room in the pipeline, or one image (the newest) waiting for it.
     const auto capacity = static_cast<size_t>(config.max_in_flight);
@@ -145,7 +146,6 @@ struct Ros2FrontEnd::Impl {
       auto frame = ros2::to_depth_frame(std::move(r.image), r.info, r.T_base_camera, id, image_topic);
       if (!frame) {
         reject(stamp, frame.error(), now);
-        ++result.rejected;
         continue;
       }
       in_flight.insert(id);
@@ -153,6 +153,7 @@ struct Ros2FrontEnd::Impl {
       ++result.submitted;
       submit(frame->sample());
     }
+    result.rejected = refused() - refused_before;
     return result;
   }
 
