@@ -38,6 +38,23 @@ std::optional<client::StatusInfo> status_when(client::Client& c, Pred pred, std:
   return found;
 }
 
+/// Publishes a shot and waits for graspd's answer. Image and camera_info are best effort: the
+/// first samples after matching can be lost before graspd's reader has matched the writer. When
+/// graspd answers "no camera_info" for a shot that carried one, the camera_info was lost on the
+/// way, and the shot is sent again under the next stamp (at most 3 times).
+client::Ros2Camera::Answer shoot(client::Ros2Camera& camera, client::Ros2Camera::Shot& shot,
+                                 std::chrono::seconds timeout) {
+  client::Ros2Camera::Answer a;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    camera.publish(shot);
+    a = camera.await(shot, timeout);
+    const bool info_lost = shot.with_info && a.message.find("no camera_info within") != std::string::npos;
+    if (!info_lost) break;
+    ++shot.stamp.nanosec;
+  }
+  return a;
+}
+
 class Ros2FrontEnd : public DaemonTest {};
 
 TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
@@ -51,9 +68,8 @@ TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
   client::Ros2Camera camera(117);
   ASSERT_TRUE(camera.wait_connected(std::chrono::seconds(20))) << "graspd did not match the ROS 2 topics";
   camera.broadcast(req.camera.T_base_camera, /*is_static=*/true);
-  const client::Ros2Camera::Shot shot{req.depth, req.camera, {1700000000, 250000000}};
-  camera.publish(shot);
-  const auto answer = camera.await(shot, std::chrono::seconds(30));
+  client::Ros2Camera::Shot shot{req.depth, req.camera, {1700000000, 250000000}};
+  const auto answer = shoot(camera, shot, std::chrono::seconds(30));
   ASSERT_TRUE(answer.status) << "no GraspArray for the image";
   ASSERT_EQ(*answer.status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_OK) << answer.message;
   EXPECT_EQ(answer.poses_frame, kBase);
@@ -112,9 +128,8 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
   const uint8_t kInvalid = graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INVALID_INPUT;
 
   // No transform yet: answered after ros2.wait_s.
-  const client::Ros2Camera::Shot no_tf{req.depth, req.camera, {100, 0}};
-  camera.publish(no_tf);
-  auto a = camera.await(no_tf, std::chrono::seconds(20));
+  client::Ros2Camera::Shot no_tf{req.depth, req.camera, {100, 0}};
+  auto a = shoot(camera, no_tf, std::chrono::seconds(20));
   ASSERT_TRUE(a.status);
   EXPECT_EQ(*a.status, kInvalid);
   EXPECT_NE(a.message.find("no transform base_link <- camera_depth_optical_frame"), std::string::npos) << a.message;
@@ -130,8 +145,7 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
 
   camera.broadcast(req.camera.T_base_camera, /*is_static=*/true);
   client::Ros2Camera::Shot small_info{req.depth, req.camera, {102, 0}, "", 320, 240};
-  camera.publish(small_info);
-  a = camera.await(small_info, std::chrono::seconds(20));
+  a = shoot(camera, small_info, std::chrono::seconds(20));
   ASSERT_TRUE(a.status);
   EXPECT_EQ(*a.status, kInvalid);
   EXPECT_NE(a.message.find("camera_info is 320x240"), std::string::npos) << a.message;
@@ -159,10 +173,9 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
   cv::Mat1f metres;
   req.depth.convertTo(metres, CV_32F, 0.001);
   metres.setTo(std::numeric_limits<float>::quiet_NaN(), req.depth == 0);
-  const client::Ros2Camera::Shot good{metres, req.camera, {104, 0}};
+  client::Ros2Camera::Shot good{metres, req.camera, {104, 0}};
   camera.broadcast(req.camera.T_base_camera, /*is_static=*/false, good.stamp);
-  camera.publish(good);
-  a = camera.await(good, std::chrono::seconds(30));
+  a = shoot(camera, good, std::chrono::seconds(30));
   ASSERT_TRUE(a.status);
   EXPECT_EQ(*a.status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_OK) << a.message;
   EXPECT_TRUE(a.has_poses);
