@@ -10,7 +10,8 @@ function(graspd_unit_test name)
 endfunction()
 
 set(GRASPD_TEST_LIBS graspd_common)
-graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_latency.cpp)
+graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_latency.cpp
+                 unit/common/test_worker_link.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
 graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp

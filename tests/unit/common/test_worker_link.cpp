@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "graspd/common/topics.hpp"
+#include "graspd/common/worker.hpp"
+
+namespace graspd {
+namespace {
+
+constexpr uint32_t kDomain = 130;  // this test's own: no other test uses it
+
+// The daemon reads heartbeats between other work; when it is busy (a 600 KB ROS 2 image, a slow
+// ASan build) several arrive before it reads. Each worker's latest must still be there, or a
+// healthy worker looks silent and is killed.
+TEST(WorkerLink, EachWorkersLatestHeartbeatWaitsForABusyReader) {
+  dds::Participant participant(kDomain);
+  dds::Topic<graspd_v1_Heartbeat> topic(participant, topics::kHeartbeat);
+  dds::Reader<graspd_v1_Heartbeat> daemon_side(participant, topic, dds::Qos::Heartbeat);
+
+  const std::vector<std::string> names{"perception", "inference", "planner"};
+  std::vector<std::unique_ptr<WorkerLink>> links;
+  for (const auto& name : names) links.push_back(std::make_unique<WorkerLink>(participant, name, ServiceConfig{}));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (daemon_side.matched() < names.size() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(daemon_side.matched(), names.size());
+
+  for (auto& link : links) link->start_heartbeats([] { return true; });
+  // Several heartbeat periods pass without a read, as in a busy daemon loop.
+  std::this_thread::sleep_for(std::chrono::duration<double>(4 * ServiceConfig{}.heartbeat_period_s));
+  for (auto& link : links) link->stop_heartbeats();
+
+  std::set<std::string> heard;
+  daemon_side.take_each([&](const graspd_v1_Heartbeat& h) {
+    heard.insert(h.worker);
+    EXPECT_TRUE(h.connected);
+  });
+  EXPECT_EQ(heard, std::set<std::string>(names.begin(), names.end()));
+}
+
+}  // namespace
+}  // namespace graspd
