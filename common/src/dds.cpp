@@ -92,6 +92,11 @@ dds_qos_t* make_qos(Qos profile) {
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
       dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
       break;
+    case Qos::RosTf:
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 100);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      break;
     case Qos::RosStatic:
       dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 100);

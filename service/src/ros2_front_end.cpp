@@ -70,7 +70,7 @@ struct Ros2FrontEnd::Impl {
     waitset.attach(images);
     waitset.attach(infos);
     if (c.T_base_camera.empty()) {
-      tf = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_t, dds::Qos::SensorData);
+      tf = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_t, dds::Qos::RosTf);
       tf_static = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_static_t, dds::Qos::RosStatic);
       waitset.attach(*tf);
       waitset.attach(*tf_static);

@@ -58,6 +58,9 @@ enum class Qos {
   SensorData,  ///< BEST_EFFORT, KEEP_LAST 5, VOLATILE: matches ROS 2 sensor-data writers
   RosDefault,  ///< RELIABLE, KEEP_LAST 10, VOLATILE: ROS 2's default publisher QoS (results to ROS)
   RosStatic,   ///< RELIABLE, KEEP_LAST 100, TRANSIENT_LOCAL: reads rt/tf_static (latched broadcasters)
+  RosTf,       ///< BEST_EFFORT, KEEP_LAST 100, VOLATILE: reads rt/tf, which every broadcaster of a robot
+               ///< shares (one unkeyed instance): deep like tf2_ros's listener, so a burst of one
+               ///< broadcaster never overwrites another's transforms before they are read
 };
 
 /// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI
