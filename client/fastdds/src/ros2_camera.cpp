@@ -274,6 +274,10 @@ int run_ros2(const Ros2Options& o) {
 
   const auto publish = [&] {
     if (o.tf == TfMode::kDynamic) transforms->write(&tf);  // a live broadcaster sends it around every image
+    // A camera streaming at 30 Hz makes up for a lost best-effort camera_info with the next frame;
+    // this client sends one image, so it sends the camera_info on both sides of it (graspd pairs
+    // by stamp, and a second camera_info of the same stamp changes nothing).
+    infos->write(&info);
     images->write(&image);
     infos->write(&info);
     if (o.tf == TfMode::kDynamic) transforms->write(&tf);
