@@ -108,6 +108,15 @@ tl::expected<DepthImage, std::string> read_depth_file(const std::string& path, c
   return out;
 }
 
+tl::expected<RequestFiles, std::string> read_request_files(const std::string& camera_path,
+                                                           const std::string& depth_path) {
+  auto camera = read_camera_file(camera_path);
+  if (!camera) return tl::unexpected(camera.error());
+  auto depth = read_depth_file(depth_path, *camera);
+  if (!depth) return tl::unexpected(depth.error());
+  return RequestFiles{std::move(*camera), std::move(*depth)};
+}
+
 RigidTransform camera_pose(const CameraFile& camera) {
   const auto& T = camera.T_base_camera;
   const cv::Matx33d R(T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]);

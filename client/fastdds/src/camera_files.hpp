@@ -47,6 +47,15 @@ tl::expected<CameraFile, std::string> read_camera_file(const std::string& path);
 /// size. A 16-bit image whose unit is not the millimetre travels as 32FC1 metres.
 tl::expected<DepthImage, std::string> read_depth_file(const std::string& path, const CameraFile& camera);
 
+/// The two files of one request, read and checked together.
+struct RequestFiles {
+  CameraFile camera;
+  DepthImage depth;
+};
+/// read_camera_file, then read_depth_file against that camera; the first error.
+tl::expected<RequestFiles, std::string> read_request_files(const std::string& camera_path,
+                                                           const std::string& depth_path);
+
 /// T_base_camera as translation + quaternion: the pose of the camera frame in the base frame.
 RigidTransform camera_pose(const CameraFile& camera);
 

@@ -13,6 +13,7 @@
 #include "exit_codes.hpp"
 #include "graspdPubSubTypes.h"
 #include "shutdown.hpp"
+#include "wire.hpp"
 
 namespace graspd::fastdds {
 namespace {
@@ -64,11 +65,10 @@ const char* status_name(v1::ResultStatus s) {
 }
 
 v1::DepthFrame make_frame(const CameraFile& camera, DepthImage depth, uint64_t request_id) {
-  const auto since_epoch = std::chrono::system_clock::now().time_since_epoch();
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(since_epoch).count();
+  const Stamp now = now_stamp();
   v1::DepthFrame f;
-  f.header().stamp().sec(static_cast<int32_t>(ns / 1'000'000'000));
-  f.header().stamp().nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
+  f.header().stamp().sec(now.sec);
+  f.header().stamp().nanosec(now.nanosec);
   f.header().frame_id("camera_optical_frame");
   f.request_id(request_id);
   f.stream_id("");
@@ -88,22 +88,19 @@ v1::DepthFrame make_frame(const CameraFile& camera, DepthImage depth, uint64_t r
   return f;
 }
 
-json point(const v1::Point& p) { return {p.x(), p.y(), p.z()}; }
-json quaternion_wxyz(const v1::Quaternion& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-
 /// The keys and their order of graspctl's result_to_json (client/src/files.cpp).
 json result_json(const v1::GraspResult& r) {
   json grasps = json::array();
   for (const auto& g : r.grasps()) {
-    grasps.push_back({{"position", point(g.pose_base().position())},
-                      {"orientation", quaternion_wxyz(g.pose_base().orientation())},
+    grasps.push_back({{"position", point_json(g.pose_base().position())},
+                      {"orientation", quaternion_wxyz_json(g.pose_base().orientation())},
                       {"width", g.width()},
                       {"confidence", g.confidence()},
-                      {"contact", point(g.contact_base())},
+                      {"contact", point_json(g.contact_base())},
                       {"pixel", {g.pixel_u(), g.pixel_v()}},
-                      {"position_camera", point(g.pose_camera().position())},
-                      {"orientation_camera", quaternion_wxyz(g.pose_camera().orientation())},
-                      {"contact_camera", point(g.contact_camera())},
+                      {"position_camera", point_json(g.pose_camera().position())},
+                      {"orientation_camera", quaternion_wxyz_json(g.pose_camera().orientation())},
+                      {"contact_camera", point_json(g.contact_camera())},
                       {"collision_free", g.collision_free()}});
   }
   json timing = json::object();
@@ -118,23 +115,13 @@ json result_json(const v1::GraspResult& r) {
 uint64_t default_request_id() { return (static_cast<uint64_t>(getpid()) << 32) | 1u; }
 
 int run_native(const NativeOptions& o) {
-  auto camera = read_camera_file(o.camera_file);
-  if (!camera) {
-    spdlog::error("{}", camera.error());
-    return kExitBadInput;
-  }
-  auto depth = read_depth_file(o.depth_file, *camera);
-  if (!depth) {
-    spdlog::error("{}", depth.error());
+  auto files = read_request_files(o.camera_file, o.depth_file);
+  if (!files) {
+    spdlog::error("{}", files.error());
     return kExitBadInput;
   }
   const uint64_t request_id = o.request_id != 0 ? o.request_id : default_request_id();
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
-  const auto interrupted = [] {
-    spdlog::warn("interrupted");
-    return interrupted_exit_code(shutdown_signal());
-  };
+  const auto deadline = deadline_after(o.timeout_s);
 
   Participant participant(o.domain, o.transport);
   auto frame_qos = writer_qos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, dds::KEEP_ALL_HISTORY_QOS);
@@ -165,7 +152,7 @@ int run_native(const NativeOptions& o) {
     case WaitOutcome::kDone:
       break;
     case WaitOutcome::kInterrupted:
-      return interrupted();
+      return report_interrupted();
     case WaitOutcome::kTimedOut: {
       if (!have_status && matched_readers(frames) == 0) {
         spdlog::error("no graspd on DDS domain {} within {} s (is graspd running with --domain {}?)", o.domain,
@@ -192,9 +179,9 @@ int run_native(const NativeOptions& o) {
     return false;
   };
   if (wait_until(Clock::now() + kHeartbeatSettle, heartbeat, kHeartbeatInterval) == WaitOutcome::kInterrupted) {
-    return interrupted();
+    return report_interrupted();
   }
-  v1::DepthFrame frame = make_frame(*camera, std::move(*depth), request_id);
+  v1::DepthFrame frame = make_frame(files->camera, std::move(files->depth), request_id);
   spdlog::info("sending request {} ({}x{} {}) to graspd {} on domain {}", request_id, frame.width(), frame.height(),
                frame.encoding(), status.version(), o.domain);
   if (!frames->write(&frame)) {
@@ -219,7 +206,7 @@ int run_native(const NativeOptions& o) {
     case WaitOutcome::kDone:
       break;
     case WaitOutcome::kInterrupted:
-      return interrupted();
+      return report_interrupted();
     case WaitOutcome::kTimedOut:
       spdlog::error("no result for request {} within {} s", request_id, o.timeout_s);
       return kExitTimeout;

@@ -60,12 +60,6 @@ const char* grasp_array_status_name(uint8_t s) {
   }
 }
 
-Stamp now_stamp() {
-  const auto ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  return {static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)};
-}
-
 std_msgs::msg::dds_::Header_ header(const Stamp& stamp, const std::string& frame_id) {
   std_msgs::msg::dds_::Header_ h;
   h.stamp().sec(stamp.sec);
@@ -123,24 +117,21 @@ tf2::TFMessage_ make_tf(const CameraFile& camera, const Ros2Options& o, const St
   return msg;
 }
 
-json point(const gm::Point_& p) { return {p.x(), p.y(), p.z()}; }
-json quaternion_wxyz(const gm::Quaternion_& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-
 json answer_json(const gm::PoseArray_* poses, const gd::GraspArray_* grasps, const Stamp& stamp) {
   json pose_list = json::array();
   if (poses) {
     for (const auto& p : poses->poses()) {
-      pose_list.push_back({{"position", point(p.position())}, {"orientation", quaternion_wxyz(p.orientation())}});
+      pose_list.push_back({{"position", point_json(p.position())}, {"orientation", quaternion_wxyz_json(p.orientation())}});
     }
   }
   json grasp_list = json::array();
   if (grasps) {
     for (const auto& g : grasps->grasps()) {
-      grasp_list.push_back({{"position", point(g.pose().position())},
-                            {"orientation", quaternion_wxyz(g.pose().orientation())},
+      grasp_list.push_back({{"position", point_json(g.pose().position())},
+                            {"orientation", quaternion_wxyz_json(g.pose().orientation())},
                             {"width", g.width()},
                             {"confidence", g.confidence()},
-                            {"contact", point(g.contact())},
+                            {"contact", point_json(g.contact())},
                             {"pixel", {g.pixel_u(), g.pixel_v()}},
                             {"collision_free", g.collision_free()}});
     }
@@ -191,29 +182,20 @@ std::string dds_topic_of(const std::string& ros_name) {
 }
 
 int run_ros2(const Ros2Options& o) {
-  auto camera = read_camera_file(o.camera_file);
-  if (!camera) {
-    spdlog::error("{}", camera.error());
+  auto files = read_request_files(o.camera_file, o.depth_file);
+  if (!files) {
+    spdlog::error("{}", files.error());
     return kExitBadInput;
   }
-  auto depth = read_depth_file(o.depth_file, *camera);
-  if (!depth) {
-    spdlog::error("{}", depth.error());
-    return kExitBadInput;
-  }
+  const CameraFile& camera = files->camera;
   const Stamp stamp = o.stamp.value_or(now_stamp());
   const auto h = header(stamp, o.camera_frame);
-  const std::string encoding = depth->encoding;
-  sm::Image_ image = make_image(std::move(*depth), h);
-  sm::CameraInfo_ info = make_camera_info(*camera, h);
-  tf2::TFMessage_ tf = make_tf(*camera, o, stamp);
+  const std::string encoding = files->depth.encoding;
+  sm::Image_ image = make_image(std::move(files->depth), h);
+  sm::CameraInfo_ info = make_camera_info(camera, h);
+  tf2::TFMessage_ tf = make_tf(camera, o, stamp);
 
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
-  const auto interrupted = [] {
-    spdlog::warn("interrupted");
-    return interrupted_exit_code(shutdown_signal());
-  };
+  const auto deadline = deadline_after(o.timeout_s);
 
   Participant participant(o.domain, o.transport);
   const auto sensor = writer_qos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS,
@@ -246,7 +228,7 @@ int run_ros2(const Ros2Options& o) {
     case WaitOutcome::kDone:
       break;
     case WaitOutcome::kInterrupted:
-      return interrupted();
+      return report_interrupted();
     case WaitOutcome::kTimedOut:
       spdlog::error(
           "no graspd ROS 2 front end on DDS domain {} within {} s: readers of {} {}, of {} {}; writers of "
@@ -261,7 +243,7 @@ int run_ros2(const Ros2Options& o) {
     // The transform must be in graspd's buffer before the image arrives, or graspd cannot place it.
     const auto tf_deadline = std::min(deadline, Clock::now() + kTfMatchWait);
     if (wait_until(tf_deadline, [&] { return matched_readers(transforms) > 0; }) == WaitOutcome::kInterrupted) {
-      return interrupted();
+      return report_interrupted();
     }
     if (matched_readers(transforms) == 0) {
       spdlog::warn("no reader of {} matched: graspd may not know where the camera is",
@@ -270,7 +252,7 @@ int run_ros2(const Ros2Options& o) {
       transforms->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
     }
   }
-  if (wait_until(settled, [] { return false; }) == WaitOutcome::kInterrupted) return interrupted();
+  if (wait_until(settled, [] { return false; }) == WaitOutcome::kInterrupted) return report_interrupted();
 
   const auto publish = [&] {
     if (o.tf == TfMode::kDynamic) transforms->write(&tf);  // a live broadcaster sends it around every image
@@ -307,7 +289,7 @@ int run_ros2(const Ros2Options& o) {
     return false;
   };
   const WaitOutcome outcome = wait_until(deadline, answered);
-  if (outcome == WaitOutcome::kInterrupted) return interrupted();
+  if (outcome == WaitOutcome::kInterrupted) return report_interrupted();
   const bool failed = grasp_array && grasp_array->status() != gd::GraspArray_Constants::STATUS_OK;
   if (outcome == WaitOutcome::kTimedOut && !failed) {
     spdlog::error("no answer to the image stamped {}.{:09d} within {} s (PoseArray on {}: {}, GraspArray on {}: {})",

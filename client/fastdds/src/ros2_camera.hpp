@@ -11,17 +11,12 @@
 #include <tl/expected.hpp>
 
 #include "participant.hpp"
+#include "wire.hpp"
 
 namespace graspd::fastdds {
 
 /// How the camera pose reaches graspd: a latched static transform, a live broadcaster, or not at all.
 enum class TfMode { kStatic, kDynamic, kNone };
-
-/// builtin_interfaces/Time.
-struct Stamp {
-  int32_t sec = 0;
-  uint32_t nanosec = 0;
-};
 
 struct Ros2Options {
   std::string depth_file;

@@ -4,6 +4,10 @@
 #include <csignal>
 #include <thread>
 
+#include <spdlog/spdlog.h>
+
+#include "exit_codes.hpp"
+
 namespace graspd::fastdds {
 namespace {
 
@@ -24,6 +28,16 @@ void install_shutdown_handlers() {
 
 bool shutdown_requested() { return g_signal.load() != 0; }
 int shutdown_signal() { return g_signal.load(); }
+
+std::chrono::steady_clock::time_point deadline_after(double seconds) {
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+int report_interrupted() {
+  spdlog::warn("interrupted");
+  return interrupted_exit_code(shutdown_signal());
+}
 
 WaitOutcome wait_until(std::chrono::steady_clock::time_point deadline, const std::function<bool()>& done,
                        std::chrono::milliseconds poll) {

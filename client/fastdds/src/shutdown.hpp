@@ -15,6 +15,11 @@ bool shutdown_requested();
 /// The signal that arrived, 0 when none.
 int shutdown_signal();
 
+/// The time point `seconds` from now (a subcommand's --timeout).
+std::chrono::steady_clock::time_point deadline_after(double seconds);
+/// Logs that a signal ended the wait and returns the exit status for it (128 + the signal).
+int report_interrupted();
+
 enum class WaitOutcome { kDone, kTimedOut, kInterrupted };
 
 /// Calls `done` every `poll` until it returns true, the deadline passes or a signal arrives.
