@@ -18,18 +18,11 @@
 
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
+#include "graspd/testing/scratch_dir.hpp"
 
 namespace graspd::integration {
 
-/// An empty folder for the running test (removed and made again).
-inline std::filesystem::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                    ("graspd_" + std::string(info->test_suite_name()) + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using testing::scratch_dir;
 
 struct CommandRun {
   int exit_code = -1;  ///< -1 when it did not exit normally

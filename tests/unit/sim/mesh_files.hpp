@@ -10,18 +10,11 @@
 #include <gtest/gtest.h>
 
 #include "graspd/sim/mesh.hpp"
+#include "graspd/testing/scratch_dir.hpp"
 
 namespace graspd::sim::testing {
 
-/// An empty folder for the running test (removed and made again).
-inline std::filesystem::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                    ("graspd_" + std::string(info->test_suite_name()) + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using graspd::testing::scratch_dir;
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::create_directories(path.parent_path());
