@@ -101,8 +101,11 @@ void Ros2Camera::publish(const Shot& s) {
   // P = [K | 0] for a monocular camera.
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) info.p[4 * r + c] = s.camera.k[3 * r + c];
+  // One shot is not a 30 Hz stream whose next frame makes up for a lost best-effort camera_info:
+  // it goes out on both sides of the image (graspd pairs by stamp; the second changes nothing).
   if (s.with_info) impl_->infos.write(info);
   impl_->images.write(image);
+  if (s.with_info) impl_->infos.write(info);
 }
 
 Ros2Camera::Answer Ros2Camera::await(const Shot& shot, std::chrono::duration<double> timeout) {

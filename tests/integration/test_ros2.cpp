@@ -40,8 +40,8 @@ std::optional<client::StatusInfo> status_when(client::Client& c, Pred pred, std:
 
 /// Publishes a shot and waits for graspd's answer. Image and camera_info are best effort: the
 /// first samples after matching can be lost before graspd's reader has matched the writer. When
-/// graspd answers "no camera_info" for a shot that carried one, the camera_info was lost on the
-/// way, and the shot is sent again under the next stamp (at most 3 times).
+/// graspd answers "no camera_info" for a shot that carried one, both of its camera_infos were
+/// lost on the way, and the shot is sent again under the next stamp (at most 3 times).
 client::Ros2Camera::Answer shoot(client::Ros2Camera& camera, client::Ros2Camera::Shot& shot,
                                  std::chrono::seconds timeout) {
   client::Ros2Camera::Answer a;

@@ -71,7 +71,7 @@ class Ros2Camera {
   /// Publishes the camera pose (base frame <- camera frame): latched on rt/tf_static, or on rt/tf
   /// with `stamp` as a live broadcaster would.
   void broadcast(const Eigen::Isometry3d& T_base_camera, bool is_static, Stamp stamp = {});
-  /// Publishes the image (and its camera_info), best effort as ROS 2 sensor data.
+  /// Publishes the image (and its camera_info, before and after it), best effort as ROS 2 sensor data.
   void publish(const Shot& shot);
   /// Waits for the answer to the shot's stamp: the GraspArray, and the PoseArray when it is ok.
   /// Sensor data is best effort, so the shot is sent again when nothing came back for 2 s.
