@@ -206,7 +206,7 @@ cv::Mat1f smooth_depth(const cv::Mat1f& depth, int diameter_px, double depth_sig
 }
 
 AnalyticProposer::AnalyticProposer(const InferenceConfig& inference, const GripperConfig& gripper)
-    : config_(inference), gripper_(gripper) {}
+    : config_(inference), gripper_(gripper), open_(GripperGeometry::at_opening(gripper, approach_opening(gripper))) {}
 
 bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& camera, int u, int v, int stride,
                                 GraspProposal& out) const {
@@ -219,7 +219,7 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   const float t = static_cast<float>(gripper_.finger_thickness);
   const float m = static_cast<float>(cfg.width_margin);
   const float tol = static_cast<float>(cfg.contact_tolerance);
-  const float max_open = static_cast<float>(gripper_.max_opening);
+  const float max_open = static_cast<float>(open_.opening);  // what it closes from
   const float half_fw = static_cast<float>(gripper_.finger_width / 2);
   const float tip = static_cast<float>(gripper_.fingertip_offset);
   const float back = static_cast<float>(gripper_.finger_length - gripper_.fingertip_offset);
@@ -255,7 +255,8 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   }
 
   // Gather every point the gripper could touch in any hinge rotation.
-  const float reach_a = max_open + t + 2 * m;
+  // Fingers and palm around a TCP at most max_opening / 2 along x from the contact.
+  const float reach_a = static_cast<float>(gripper_.max_opening) + t + 2 * m;
   const float reach_bc = std::max(half_pw, half_fw) + m;
   const float reach_c = back + palm_depth + m;
   const float radius = std::sqrt(reach_a * reach_a + reach_bc * reach_bc + reach_c * reach_c);
@@ -314,22 +315,24 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
       far_edge[bin] = std::max(far_edge[bin], n.a);
     }
     if (too_wide || support < cfg.min_support_points || width < cfg.min_width) continue;
-    // Pass 2: fingers (opened to width + margins) and palm must be clear; measure pad coverage.
+    // Pass 2: the open gripper (the one gripper model, grown by the margin) centred on the TCP
+    // must be clear, and so must what the near finger sweeps closing onto the contact; the rest
+    // between the pads is the object. Measure pad coverage.
     bool collides = false;
     bool pad[kBins][kBins] = {};
     const float pad_half = std::max(tip, 0.01f);
-    const float palm_lo = 0.5f * width - 0.5f * max_open - t - m, palm_hi = 0.5f * width + 0.5f * max_open + t + m;
+    const GripperBox held = open_.held(width).inflated(tol);
+    GripperBox sweep = open_.near_sweep(width);
+    sweep.min.y() -= m;
+    sweep.max.y() += m;
+    const auto solids = open_.solids();
     for (const auto& n : near) {
       const float b = n.d.dot(y), c = n.d.dot(z);
-      const bool finger_span = std::abs(b) <= half_fw + m && c >= -back - m && c <= tip + m;
-      if (finger_span && ((n.a >= -(t + m) && n.a < -tol) || (n.a > width + tol && n.a <= width + m + t + m))) {
-        collides = true;
-        break;
-      }
-      if (c < -back && c >= -back - palm_depth && std::abs(b) <= half_pw && n.a >= palm_lo && n.a <= palm_hi) {
-        collides = true;
-        break;
-      }
+      const Eigen::Vector3d q(n.a - 0.5 * width, b, c);  // in the grasp frame (TCP at c1 + width/2 x)
+      if (held.contains(q)) continue;
+      collides = sweep.contains(q) && q.x() < -0.5 * width - tol;
+      for (const auto& part : solids) collides = collides || part.contains(q, m);
+      if (collides) break;
       if (std::abs(n.a) <= 3 * tol && std::abs(b) <= half_fw && std::abs(c) <= pad_half) {
         const int bb = std::clamp(static_cast<int>((b + half_fw) / (2 * half_fw) * kBins), 0, kBins - 1);
         const int cc = std::clamp(static_cast<int>((c + pad_half) / (2 * pad_half) * kBins), 0, kBins - 1);

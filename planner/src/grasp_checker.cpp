@@ -1,5 +1,7 @@
 #include "graspd/planner/grasp_checker.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -13,25 +15,10 @@ const char* to_string(GraspCheck check) {
     case GraspCheck::FromBelow: return "approach from below";
     case GraspCheck::GraspCollides: return "grasp pose collides";
     case GraspCheck::ApproachCollides: return "approach collides";
+    case GraspCheck::CloseCollides: return "closing collides";
     case GraspCheck::LiftCollides: return "lift collides";
   }
   return "unknown";
-}
-
-GripperModel GripperModel::at_width(const GripperConfig& g, double width, double margin) {
-  const double half_open = 0.5 * width + margin;
-  const double back = g.finger_length - g.fingertip_offset;
-  const double hw = 0.5 * g.finger_width + margin;
-  GripperModel m;
-  m.near_finger = {{-half_open - g.finger_thickness - margin, -hw, -back - margin},
-                   {-half_open, hw, g.fingertip_offset + margin}};
-  m.far_finger = {{half_open, -hw, -back - margin},
-                  {half_open + g.finger_thickness + margin, hw, g.fingertip_offset + margin}};
-  const double palm_half_x = 0.5 * g.max_opening + g.finger_thickness + margin;
-  m.palm = {{-palm_half_x, -0.5 * g.palm_width - margin, -back - g.palm_depth - margin},
-            {palm_half_x, 0.5 * g.palm_width + margin, -back}};
-  m.between = {{-half_open, -hw, -back}, {half_open, hw, g.fingertip_offset}};
-  return m;
 }
 
 GraspChecker::GraspChecker(const GripperConfig& gripper, const PlannerConfig& planner)
@@ -44,8 +31,21 @@ struct Voxel {
   double half;
 };
 
-/// World-frame corners of a grasp-frame box.
-void extend(Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& T, const Box& b) {
+/// The checked gripper: the open gripper's solid parts grown by the collision margin, and the
+/// region the object takes between its fingers.
+struct CheckedGripper {
+  std::array<GripperBox, 3> solids;
+  GripperBox object;
+};
+
+CheckedGripper checked(const GripperGeometry& g, double width, double margin) {
+  CheckedGripper c{g.solids(), g.held(width)};
+  for (auto& b : c.solids) b = b.inflated(margin);
+  return c;
+}
+
+/// Base-frame corners of a grasp-frame box.
+void extend(Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& T, const GripperBox& b) {
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d corner((i & 1) ? b.max.x() : b.min.x(), (i & 2) ? b.max.y() : b.min.y(),
                                  (i & 4) ? b.max.z() : b.min.z());
@@ -53,14 +53,19 @@ void extend(Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& T, const Box& 
   }
 }
 
-bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_gripper, const GripperModel& m) {
-  const Eigen::Isometry3d T_gripper_base = T_base_gripper.inverse();
+/// Whether a voxel could hold the surface of what lies in `region` (its centre within half a
+/// voxel diagonal of it).
+bool in_region(const GripperBox& region, const Eigen::Vector3d& q, const Voxel& v) {
+  return region.contains(q, v.half * std::sqrt(3.0));
+}
+
+bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_grasp, const CheckedGripper& g) {
+  const Eigen::Isometry3d T_grasp_base = T_base_grasp.inverse();
   for (const auto& v : voxels) {
-    const Eigen::Vector3d q = T_gripper_base * v.centre;
-    if (m.between.contains(q, v.half * std::sqrt(3.0))) continue;  // the object itself
-    if (m.palm.contains(q, v.half) || m.near_finger.contains(q, v.half) || m.far_finger.contains(q, v.half)) {
-      return true;
-    }
+    const Eigen::Vector3d q = T_grasp_base * v.centre;
+    if (in_region(g.object, q, v)) continue;  // the object itself
+    for (const auto& b : g.solids)
+      if (b.contains(q, v.half)) return true;
   }
   return false;
 }
@@ -73,38 +78,17 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   if (std::asin(std::clamp(approach.z(), -1.0, 1.0)) > planner_.max_upward_approach_deg * M_PI / 180.0) {
     return GraspCheck::FromBelow;
   }
-  const double margin = planner_.collision_margin;
-  const GripperModel open = GripperModel::at_width(gripper_, grasp.width, margin);
-  const GripperModel closed = GripperModel::at_width(gripper_, grasp.width, 0.0);
-
-  // Poses along the approach (pre-grasp -> grasp) and the lift (grasp -> up).
-  const auto steps = [&](double length) { return std::max(1, static_cast<int>(std::ceil(length / planner_.sweep_step))); };
-  const int approach_steps = steps(gripper_.pregrasp_offset);
-  const int lift_steps = steps(gripper_.lift_height);
-  std::vector<Eigen::Isometry3d> approach_poses, lift_poses;
-  for (int i = approach_steps; i >= 1; --i) {
-    Eigen::Isometry3d P = T;
-    P.translation() -= approach * (gripper_.pregrasp_offset * i / approach_steps);
-    approach_poses.push_back(P);
-  }
-  for (int i = 1; i <= lift_steps; ++i) {
-    Eigen::Isometry3d P = T;
-    P.translation().z() += gripper_.lift_height * i / lift_steps;
-    lift_poses.push_back(P);
-  }
+  const GripperGeometry open_geometry = GripperGeometry::at_opening(gripper_, approach_opening(gripper_));
+  const CheckedGripper open = checked(open_geometry, grasp.width, planner_.collision_margin);
+  const GraspMotion motion = grasp_motion(gripper_, T, planner_.sweep_step);
 
   // The occupied voxels anywhere near the whole motion, fetched once.
   Eigen::AlignedBox3d bounds;
-  for (const auto* poses : {&approach_poses, &lift_poses}) {
-    for (const auto& P : *poses) {
-      extend(bounds, P, open.palm);
-      extend(bounds, P, open.near_finger);
-      extend(bounds, P, open.far_finger);
-    }
+  for (const auto* poses : {&motion.approach, &motion.lift}) {
+    for (const auto& P : *poses)
+      for (const auto& b : open.solids) extend(bounds, P, b);
   }
-  extend(bounds, T, open.palm);
-  extend(bounds, T, open.near_finger);
-  extend(bounds, T, open.far_finger);
+  for (const auto& b : open.solids) extend(bounds, T, b);
   const double pad = map.getResolution();
   const octomap::point3d lo(static_cast<float>(bounds.min().x() - pad), static_cast<float>(bounds.min().y() - pad),
                             static_cast<float>(bounds.min().z() - pad));
@@ -117,18 +101,28 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
     voxels.push_back({Eigen::Vector3d(c.x(), c.y(), c.z()), 0.5 * it.getSize()});
   }
 
+  // The open gripper at the grasp, then from the pre-grasp pose along the approach.
   if (collides(voxels, T, open)) return GraspCheck::GraspCollides;
-  for (const auto& P : approach_poses)
+  for (const auto& P : motion.approach)
     if (collides(voxels, P, open)) return GraspCheck::ApproachCollides;
-  // What lies between the fingers at the grasp is what they hold: it rises with them, so it is no
-  // obstacle to the lift.
+  // The closing sweep of the near finger onto the visible contact.
   const Eigen::Isometry3d T_grasp_base = T.inverse();
+  GripperBox near_sweep = open_geometry.near_sweep(grasp.width);
+  near_sweep.min.y() -= planner_.collision_margin;
+  near_sweep.max.y() += planner_.collision_margin;
+  for (const auto& v : voxels) {
+    const Eigen::Vector3d q = T_grasp_base * v.centre;
+    if (near_sweep.contains(q, v.half) && !in_region(open.object, q, v)) return GraspCheck::CloseCollides;
+  }
+  // What lies between the fingers at the grasp is what they hold: it rises with them, so it is no
+  // obstacle to the lift. The gripper lifts open as wide as it approached (as the trial checks the
+  // retreat: the fingers' final width is not known before they close).
   std::vector<Voxel> obstacles;
   for (const auto& v : voxels) {
-    if (!closed.between.contains(T_grasp_base * v.centre, v.half * std::sqrt(3.0))) obstacles.push_back(v);
+    if (!in_region(open.object, T_grasp_base * v.centre, v)) obstacles.push_back(v);
   }
-  for (const auto& P : lift_poses)
-    if (collides(obstacles, P, closed)) return GraspCheck::LiftCollides;
+  for (const auto& P : motion.lift)
+    if (collides(obstacles, P, open)) return GraspCheck::LiftCollides;
   return GraspCheck::Clear;
 }
 

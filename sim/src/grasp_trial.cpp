@@ -13,6 +13,7 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
 
+#include "graspd/common/gripper.hpp"
 #include "internal/physics_geometry.hpp"
 
 namespace graspd::sim {
@@ -67,34 +68,11 @@ constexpr double kApproachReport = 0.01;  // s, interval at which the approach f
 constexpr int kInternalStepLimit = 100000;
 
 // ---------------------------------------------------------------------------------------------
-// Gripper geometry in the grasp frame (origin at the TCP, x closing, z approach).
-
-struct GripperBox {
-  Eigen::Vector3d size;
-  Eigen::Vector3d centre;  ///< in the grasp frame (boxes are axis-aligned with it)
-};
-
-struct GripperBoxes {
-  GripperBox palm, near_finger, far_finger;
-  GripperBox between;  ///< the space swept by the finger pads between the open fingers
-};
-
-GripperBoxes gripper_boxes(const GripperConfig& g, double opening) {
-  const double back = g.finger_length - g.fingertip_offset;  // finger roots at z = -back
-  const double finger_z = g.fingertip_offset - 0.5 * g.finger_length;
-  GripperBoxes b;
-  b.near_finger = {{g.finger_thickness, g.finger_width, g.finger_length},
-                   {-0.5 * opening - 0.5 * g.finger_thickness, 0, finger_z}};
-  b.far_finger = {{g.finger_thickness, g.finger_width, g.finger_length},
-                  {0.5 * opening + 0.5 * g.finger_thickness, 0, finger_z}};
-  b.palm = {{g.max_opening + 2 * g.finger_thickness, g.palm_width, g.palm_depth}, {0, 0, -back - 0.5 * g.palm_depth}};
-  b.between = {{opening, g.finger_width, g.finger_length}, {0, 0, finger_z}};
-  return b;
-}
+// Gripper geometry: the one model (graspd/common/gripper.hpp) at the opening it approaches with.
 
 Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const GripperBox& b) {
   Eigen::Isometry3d T = T_world_grasp;
-  T.translation() += T_world_grasp.linear() * b.centre;
+  T.translation() += T_world_grasp.linear() * b.centre();
   return T;
 }
 
@@ -160,10 +138,10 @@ ObjectModels object_models(const TrialWorld& w) {
 
 /// The open gripper (palm and both fingers) at T_world_grasp.
 struct GripperShapes {
-  explicit GripperShapes(const GripperBoxes& b)
+  explicit GripperShapes(const GripperGeometry& b)
       : boxes{b.palm, b.near_finger, b.far_finger},
-        shapes{fcl::Boxd(b.palm.size), fcl::Boxd(b.near_finger.size), fcl::Boxd(b.far_finger.size)},
-        between_box(b.between), between(b.between.size) {}
+        shapes{fcl::Boxd(b.palm.size()), fcl::Boxd(b.near_finger.size()), fcl::Boxd(b.far_finger.size())},
+        between_box(b.between), between(b.between.size()) {}
   GripperBox boxes[3];
   fcl::Boxd shapes[3];
   GripperBox between_box;
@@ -429,32 +407,34 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   path.segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
   path.segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
 
-  const GripperBoxes boxes = gripper_boxes(g, g.max_opening);
+  const GripperGeometry boxes = GripperGeometry::at_opening(g, approach_opening(g));
   const auto box_surface = [&](const GripperBox& gb) {
-    ContactSurface surface(contact_mesh(make_box(gb.size.cast<float>())), material, cfg.contact_thickness);
+    ContactSurface surface(contact_mesh(make_box(gb.size().cast<float>())), material, cfg.contact_thickness);
     surface.joinClique(gripper_clique);
     join_other_supports(surface, -1);
     return surface;
   };
-  Body::Rigid palm_body(MassProperties(kPalmMass, to_simtk(boxes.palm.centre),
-                                       UnitInertia::brick(to_simtk(0.5 * boxes.palm.size))
-                                           .shiftFromCentroid(-to_simtk(boxes.palm.centre))));
-  palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre)), box_surface(boxes.palm));
+  Body::Rigid palm_body(MassProperties(kPalmMass, to_simtk(boxes.palm.centre()),
+                                       UnitInertia::brick(to_simtk(0.5 * boxes.palm.size()))
+                                           .shiftFromCentroid(-to_simtk(boxes.palm.centre()))));
+  palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre())), box_surface(boxes.palm));
   MobilizedBody::Translation palm(matter.Ground(), Transform(R_GF), palm_body, Transform());
   Motion::Custom(palm, new PalmMotion(path, R_GF));
 
   // Fingers: sliders along the palm's x axis, q = x of the finger's inner (pad) face.
   const auto finger = [&](double side) {
-    const Vec3 c(side * 0.5 * g.finger_thickness, 0, boxes.far_finger.centre.z());
+    const Vec3 c(side * 0.5 * g.finger_thickness, 0, boxes.far_finger.centre().z());
     Body::Rigid body(MassProperties(kFingerMass, c,
-                                    UnitInertia::brick(to_simtk(0.5 * boxes.far_finger.size)).shiftFromCentroid(-c)));
+                                    UnitInertia::brick(to_simtk(0.5 * boxes.far_finger.size())).shiftFromCentroid(-c)));
     body.addContactSurface(Transform(c), box_surface(boxes.far_finger));
     return MobilizedBody::Slider(palm, Transform(), body, Transform());
   };
   MobilizedBody::Slider near_finger = finger(-1), far_finger = finger(+1);
-  const double open_q = 0.5 * g.max_opening;
-  Force::MobilityLinearStop(forces, near_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, -open_q, 0);
-  Force::MobilityLinearStop(forces, far_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, 0, open_q);
+  // The fingers start (and are held before closing) at the approach opening; the end stops are
+  // the fully open and the fully closed gripper.
+  const double open_q = 0.5 * boxes.opening, stop_q = 0.5 * g.max_opening;
+  Force::MobilityLinearStop(forces, near_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, -stop_q, 0);
+  Force::MobilityLinearStop(forces, far_finger, MobilizerQIndex(0), kStopStiffness, kStopDissipation, 0, stop_q);
   FingerController::Params params;
   params.open_q = open_q;
   params.t_close = t_close;
@@ -551,8 +531,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
 
   // (a) Geometric pre-checks with the open gripper.
   const ObjectModels cs = object_models(scene);
-  const GripperBoxes boxes = gripper_boxes(gripper, gripper.max_opening);
-  const GripperShapes shapes(boxes);
+  const GripperShapes shapes(GripperGeometry::at_opening(gripper, approach_opening(gripper)));
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;

@@ -1,12 +1,15 @@
 // Collision checks of the gripper model against hand-made OctoMaps (planner/grasp_checker.hpp),
 // with the default gripper and planner configuration.
 //
-// Geometry used throughout (defaults, width 0.04, margin 0.005; grasp frame, metres):
-//   near finger x [-0.040, -0.025], far finger x [0.025, 0.040], both y +-0.015, z [-0.045, 0.015]
-//   palm x +-0.055, y +-0.03, z [-0.075, -0.04]; between x +-0.025, y +-0.015, z [-0.04, 0.01]
-// A voxel (resolution 0.02, half size 0.01) collides when its centre is in a box grown by 0.01 and
-// is ignored when its centre is in `between` grown by 0.01 * sqrt(3) = 0.0173. Grasps are placed so
-// that the voxel centres used sit at known grasp-frame offsets (checked by expect_voxel_at()).
+// Geometry used throughout (the open gripper of common/gripper.hpp: opening 0.08, width 0.04,
+// margin 0.005; grasp frame, metres):
+//   near finger x [-0.055, -0.035], far finger x [0.035, 0.055], both y +-0.015, z [-0.045, 0.015]
+//   palm x +-0.055, y +-0.03, z [-0.075, -0.035]
+//   the object (held): x [-0.02, 0.04], y +-0.01, z [-0.04, 0.01] (visible contact to far pad)
+// A voxel (resolution 0.02, half size 0.01) collides when its centre is in a part grown by 0.01
+// and is the object when its centre is in `held` grown by 0.01 * sqrt(3) = 0.0173 (x from -0.0373
+// to 0.0573). Grasps are placed so that the voxel centres used sit at known grasp-frame offsets
+// (checked by expect_voxel_at()).
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -18,6 +21,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/common/gripper.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {
@@ -77,37 +81,10 @@ class GraspCheckerTest : public ::testing::Test {
   octomap::OcTree map_{kResolution};
 };
 
-// The box layout of the model: fingers either side of the TCP along x, palm behind them.
-TEST(GripperModel, AtWidthLayout) {
-  const GripperConfig g;
-  const GripperModel m = GripperModel::at_width(g, kWidth, 0.005);
-  EXPECT_TRUE(m.near_finger.min.isApprox(Eigen::Vector3d(-0.04, -0.015, -0.045)));
-  EXPECT_TRUE(m.near_finger.max.isApprox(Eigen::Vector3d(-0.025, 0.015, 0.015)));
-  EXPECT_TRUE(m.far_finger.min.isApprox(Eigen::Vector3d(0.025, -0.015, -0.045)));
-  EXPECT_TRUE(m.far_finger.max.isApprox(Eigen::Vector3d(0.04, 0.015, 0.015)));
-  EXPECT_TRUE(m.palm.min.isApprox(Eigen::Vector3d(-0.055, -0.03, -0.075)));
-  EXPECT_TRUE(m.palm.max.isApprox(Eigen::Vector3d(0.055, 0.03, -0.04)));
-  EXPECT_TRUE(m.between.min.isApprox(Eigen::Vector3d(-0.025, -0.015, -0.04)));
-  EXPECT_TRUE(m.between.max.isApprox(Eigen::Vector3d(0.025, 0.015, 0.01)));
-
-  // Opening wider moves the fingers out; the palm (sized for max_opening) stays.
-  const GripperModel wide = GripperModel::at_width(g, 0.08, 0.0);
-  EXPECT_NEAR(wide.near_finger.max.x(), -0.04, 1e-12);
-  EXPECT_NEAR(wide.far_finger.max.x(), 0.05, 1e-12);
-  EXPECT_NEAR(wide.palm.max.x(), 0.05, 1e-12);
-}
-
-TEST(GripperModel, BoxContainsWithDilation) {
-  const Box b{{0, 0, 0}, {1, 1, 1}};
-  EXPECT_TRUE(b.contains({0.5, 0.5, 0.5}, 0));
-  EXPECT_FALSE(b.contains({1.05, 0.5, 0.5}, 0));
-  EXPECT_TRUE(b.contains({1.05, 0.5, 0.5}, 0.1));
-  EXPECT_FALSE(b.contains({0.5, -0.2, 0.5}, 0.1));
-}
-
 TEST(GraspCheck, Names) {
   EXPECT_STREQ(to_string(GraspCheck::Clear), "clear");
   EXPECT_STREQ(to_string(GraspCheck::ApproachCollides), "approach collides");
+  EXPECT_STREQ(to_string(GraspCheck::CloseCollides), "closing collides");
   EXPECT_STREQ(to_string(GraspCheck::LiftCollides), "lift collides");
 }
 
@@ -126,39 +103,65 @@ TEST_F(GraspCheckerTest, ObjectBetweenFingersIsClear) {
   expect_voxel_at(map_, g, {-0.025, 0.0, 0.0});
   ASSERT_EQ(map_.getNumLeafNodes(), 27u);
 
-  // Without the 'between' rule the contact-side voxels would hit the near finger.
-  const GripperModel m = GripperModel::at_width(gripper_, kWidth, planner_.collision_margin);
+  // Without the object's region the contact-side voxels would be in the open near finger's sweep.
+  const GripperGeometry open = GripperGeometry::at_opening(gripper_, approach_opening(gripper_));
   const Eigen::Vector3d contact_voxel(-0.025, 0.0, 0.0);
-  ASSERT_TRUE(m.near_finger.contains(contact_voxel, 0.5 * kResolution));
-  ASSERT_TRUE(m.between.contains(contact_voxel, 0.5 * kResolution * std::sqrt(3.0)));
+  ASSERT_TRUE(open.near_sweep(kWidth).contains(contact_voxel, 0.5 * kResolution));
+  ASSERT_TRUE(open.held(kWidth).contains(contact_voxel, 0.5 * kResolution * std::sqrt(3.0)));
 
   EXPECT_EQ(check(map_, g), GraspCheck::Clear);
 }
 
-// Occupied space in the near finger's margin at the grasp pose.
-TEST_F(GraspCheckerTest, WallAtNearFingerCollides) {
-  const GraspProposal g = top_down();
-  for (double y : {-0.02, 0.0, 0.02})
-    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.045, y, z});
-  expect_voxel_at(map_, g, {-0.045, 0.0, 0.0});
-  EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
-}
-
-// The same wall 2 cm further out (1.5 cm clear of finger + margin) is clear: the finger test is tight.
-TEST_F(GraspCheckerTest, WallBesideNearFingerIsClear) {
-  const GraspProposal g = top_down();
-  for (double y : {-0.02, 0.0, 0.02})
-    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.065, y, z});
-  expect_voxel_at(map_, g, {-0.065, 0.0, 0.0});
-  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
-}
-
-TEST_F(GraspCheckerTest, WallAtFarFingerCollides) {
+// The standing cylinder: a width proposed from the visible half underestimates the far
+// side. The gripper approaches open, so the far side's voxels 4.5 cm from the TCP are the object
+// (the old model put the far finger at the proposed width + margin: inside the object).
+TEST_F(GraspCheckerTest, FarSideWiderThanProposedIsTheObject) {
   const GraspProposal g = top_down_shifted();
-  for (double y : {-0.02, 0.0, 0.02})
-    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {0.045, y, z});
+  for (double x : {-0.015, 0.005, 0.025, 0.045})
+    for (double z : {-0.02, 0.0}) occupy(map_, g, {x, 0.0, z});
   expect_voxel_at(map_, g, {0.045, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+// Occupied space in the open near finger at the grasp pose.
+TEST_F(GraspCheckerTest, WallAtNearFingerCollides) {
+  const GraspProposal g = from_side();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.04, y, z});
+  expect_voxel_at(map_, g, {-0.04, 0.0, 0.0});
   EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
+}
+
+// The same wall 4 cm further out (1.5 cm clear of finger + margin + half a voxel) is clear.
+TEST_F(GraspCheckerTest, WallBesideNearFingerIsClear) {
+  const GraspProposal g = from_side();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {-0.08, y, z});
+  expect_voxel_at(map_, g, {-0.08, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
+}
+
+// Beyond the far pad (and the object's region) the open far finger hits it.
+TEST_F(GraspCheckerTest, WallAtFarFingerCollides) {
+  const GraspProposal g = from_side();
+  for (double y : {-0.02, 0.0, 0.02})
+    for (double z : {-0.02, 0.0, 0.02}) occupy(map_, g, {0.06, y, z});
+  expect_voxel_at(map_, g, {0.06, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::GraspCollides);
+}
+
+// A thin grasp (1 cm): something 2.4 cm in front of the visible contact is between the open near
+// finger and the contact, clear of the finger itself: the closing finger meets it first.
+TEST_F(GraspCheckerTest, SomethingInFrontOfTheContactMakesClosingCollide) {
+  GraspProposal g = from_side();
+  g.width = 0.01;
+  g.T_base_grasp.translation() += g.T_base_grasp.linear() * Eigen::Vector3d(0.004, 0, 0);
+  occupy(map_, g, {-0.024, 0.0, 0.0});
+  expect_voxel_at(map_, g, {-0.024, 0.0, 0.0});
+  EXPECT_EQ(check(map_, g), GraspCheck::CloseCollides);
+  // Control: at the contact it is the object.
+  g.width = 0.03;
+  EXPECT_EQ(check(map_, g), GraspCheck::Clear);
 }
 
 // Something right behind the fingers is in the palm.
@@ -184,8 +187,8 @@ TEST_F(GraspCheckerTest, ObstacleInPregraspCorridorMakesApproachCollide) {
 }
 
 // 6 cm above the TCP (base z) and 6 cm back (over the palm): clear of the open gripper at the grasp
-// and along the approach (palm top + margin + half voxel = 4.5 cm), hit once the closed gripper has
-// been lifted 3 cm.
+// and along the approach (palm top + margin + half voxel = 5 cm), hit once the gripper has been
+// lifted 2 cm.
 TEST_F(GraspCheckerTest, ObstacleAbovePalmMakesLiftCollide) {
   const GraspProposal g = from_side();
   const Eigen::Vector3d above(0.0, 0.06, -0.06);  // grasp y = base up
@@ -194,8 +197,8 @@ TEST_F(GraspCheckerTest, ObstacleAbovePalmMakesLiftCollide) {
   EXPECT_TRUE((g.T_base_grasp * above - g.T_base_grasp.translation()).isApprox(Eigen::Vector3d(-0.06, 0, 0.06)));
   EXPECT_EQ(check(map_, g), GraspCheck::LiftCollides);
 
-  // Control: a 2 cm lift stops short of it.
-  gripper_.lift_height = 0.02;
+  // Control: a 1 cm lift stops short of it.
+  gripper_.lift_height = 0.01;
   EXPECT_EQ(check(map_, g), GraspCheck::Clear);
 }
 

@@ -13,6 +13,7 @@
 ///      far side and width margin; NMS in pixel space; the survivors are re-evaluated at full
 ///      pixel resolution for an exact width.
 
+#include "graspd/common/gripper.hpp"
 #include "graspd/inference/proposer.hpp"
 
 namespace graspd::inference {
@@ -53,6 +54,7 @@ class AnalyticProposer final : public Proposer {
 
   InferenceConfig config_;
   GripperConfig gripper_;
+  GripperGeometry open_;  ///< the gripper as it approaches and closes (graspd/common/gripper.hpp)
 };
 
 }  // namespace graspd::inference

@@ -1,15 +1,19 @@
 #pragma once
 /// @file
-/// Collision checks of the gripper model against the OctoMap of what the camera saw: at the grasp,
-/// along the approach from the pre-grasp pose, and along the lift (DESIGN.md execution).
+/// Collision checks of the gripper against the OctoMap of what the camera saw, along the motion
+/// that is executed (DESIGN.md execution; the model is graspd/common/gripper.hpp, the same the
+/// proposer and the grasp trial use): the open gripper (approach_opening) at the pre-grasp pose,
+/// along the approach and at the grasp; the closing sweep; the lift with what it holds.
 ///
-/// The model is three boxes in the grasp frame (palm, and two fingers opened to the grasp width
-/// plus planner.collision_margin). An occupied voxel collides when its centre lies in a box
-/// dilated by half the voxel size. Voxels in the space between the fingers are ignored: that is
-/// the object. Because a voxel holding the object's surface can have its centre up to half a
-/// voxel diagonal outside that surface, the ignored region reaches that far too: obstacles closer
-/// than about one voxel to the contact surfaces cannot be told apart from the object. On the lift,
-/// what was between the fingers at the grasp rises with them and is no obstacle either.
+/// The solid parts (palm, two fingers) are grown by planner.collision_margin. An occupied voxel
+/// collides when its centre lies in a part dilated by half the voxel size. The object is what lies
+/// between the open fingers from the visible contact (x = -width / 2) to the far pad
+/// (GripperGeometry::held: the unseen far side may be wider than proposed). Because a voxel
+/// holding the object's surface can have its centre up to half a voxel diagonal outside that
+/// surface, the object's region reaches that far too: obstacles closer than about one voxel to it
+/// cannot be told apart from the object. The closing sweep: the near finger closes from its open
+/// position onto the visible contact, so the space it sweeps must be free. On the lift, what was
+/// the object at the grasp rises with the gripper and is no obstacle.
 
 #include <cstdint>
 #include <memory>
@@ -20,6 +24,7 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/common/gripper.hpp"
 
 namespace octomap {
 class OcTree;
@@ -31,29 +36,14 @@ namespace graspd::planner {
 enum class GraspCheck {
   Clear,
   FromBelow,          ///< approach points upward more than planner.max_upward_approach_deg
-  GraspCollides,      ///< palm or a finger overlaps occupied space at the grasp pose
-  ApproachCollides,   ///< ... on the way from the pre-grasp pose
+  GraspCollides,      ///< the open gripper overlaps occupied space at the grasp pose
+  ApproachCollides,   ///< ... at the pre-grasp pose or on the way from it
+  CloseCollides,      ///< the near finger would touch something before the visible contact
   LiftCollides,       ///< ... while lifting
 };
 
 /// A readable name for a check outcome ("clear", "approach collides", ...).
 const char* to_string(GraspCheck check);
-
-/// An axis-aligned box in the grasp frame.
-struct Box {
-  Eigen::Vector3d min, max;
-  bool contains(const Eigen::Vector3d& p, double dilation) const {
-    return (p.array() >= min.array() - dilation).all() && (p.array() <= max.array() + dilation).all();
-  }
-};
-
-/// The gripper in its grasp frame for an opening width (origin at the TCP, x closing, z approach).
-struct GripperModel {
-  Box palm, near_finger, far_finger;
-  Box between;  ///< the space between the fingers (the object)
-
-  static GripperModel at_width(const GripperConfig& gripper, double width, double margin);
-};
 
 class GraspChecker {
  public:

@@ -64,7 +64,8 @@ struct TrialResult {
 
 /// Runs one grasp trial on `scene` with the grasp frame `T_world_grasp` (origin at the TCP,
 /// x = closing axis, z = approach direction). `width` is the proposed opening; as in the thesis
-/// the gripper approaches fully open (gripper.max_opening), so `width` is only reported.
+/// the gripper approaches open (approach_opening(gripper), graspd/common/gripper.hpp: the same model
+/// the planner checks and the proposer tests), so `width` is only reported.
 /// Sequence: pre-grasp gripper.pregrasp_offset back along -z, linear approach, close with
 /// gripper.close_force, lift gripper.lift_height along world +z, hold.
 /// Throws std::invalid_argument for an invalid TrialConfig or GripperConfig and

@@ -1,0 +1,56 @@
+#include "graspd/common/gripper.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace graspd {
+
+GripperGeometry GripperGeometry::at_opening(const GripperConfig& g, double opening) {
+  const double back = g.finger_length - g.fingertip_offset;  // finger roots at z = -back
+  const double half = 0.5 * opening, hw = 0.5 * g.finger_width;
+  GripperGeometry m;
+  m.opening = opening;
+  m.near_finger = {{-half - g.finger_thickness, -hw, -back}, {-half, hw, g.fingertip_offset}};
+  m.far_finger = {{half, -hw, -back}, {half + g.finger_thickness, hw, g.fingertip_offset}};
+  // The palm spans the fully open gripper whatever the opening: the finger guides stay in it.
+  const double palm_half_x = 0.5 * g.max_opening + g.finger_thickness;
+  m.palm = {{-palm_half_x, -0.5 * g.palm_width, -back - g.palm_depth}, {palm_half_x, 0.5 * g.palm_width, -back}};
+  m.between = {{-half, -hw, -back}, {half, hw, g.fingertip_offset}};
+  return m;
+}
+
+GripperBox GripperGeometry::near_sweep(double width) const {
+  GripperBox sweep = between;
+  sweep.max.x() = std::clamp(-0.5 * width, between.min.x(), between.max.x());
+  return sweep;
+}
+
+GripperBox GripperGeometry::held(double width) const {
+  GripperBox object = between;
+  object.min.x() = std::clamp(-0.5 * width, between.min.x(), between.max.x());
+  return object;
+}
+
+double approach_opening(const GripperConfig& g) { return g.pregrasp_opening > 0 ? g.pregrasp_opening : g.max_opening; }
+
+GraspMotion grasp_motion(const GripperConfig& g, const Eigen::Isometry3d& T, double step) {
+  const auto steps = [&](double length) { return std::max(1, static_cast<int>(std::ceil(length / step))); };
+  GraspMotion m;
+  m.grasp = T;
+  const Eigen::Vector3d approach = T.linear().col(2);
+  const int n_approach = steps(g.pregrasp_offset);
+  for (int i = n_approach; i >= 1; --i) {
+    Eigen::Isometry3d P = T;
+    P.translation() -= approach * (g.pregrasp_offset * i / n_approach);
+    m.approach.push_back(P);
+  }
+  const int n_lift = steps(g.lift_height);
+  for (int i = 1; i <= n_lift; ++i) {
+    Eigen::Isometry3d P = T;
+    P.translation().z() += g.lift_height * i / n_lift;
+    m.lift.push_back(P);
+  }
+  return m;
+}
+
+}  // namespace graspd
