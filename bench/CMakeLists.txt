@@ -5,15 +5,22 @@ if(GRASPD_BUILD_TESTS)
                         benchmark::benchmark graspd_octomap graspd_warnings)
 endif()
 
-# The protocols: in-process (the service's libraries plus the simulation) and live (graspd and
-# graspd-mockrobot --serve over DDS).
-add_library(graspd_bench STATIC src/protocol.cpp src/live.cpp)
+# The protocols. graspd_bench: the in-process pipeline (the workers' stage code chained in one
+# process) on the simulation, and the report; it builds without DDS. graspd_bench_live: the same
+# protocols through graspd and graspd-mockrobot --serve over DDS.
+add_library(graspd_bench STATIC src/pipeline.cpp src/protocol.cpp)
 target_include_directories(graspd_bench PUBLIC include)
 target_link_libraries(graspd_bench
-  PUBLIC graspd_common nlohmann_json::nlohmann_json
-  PRIVATE graspd_client graspd_inference graspd_perception graspd_planner graspd_sim graspd_octomap opencv_imgproc
-          opencv_imgcodecs graspd_warnings)
+  PUBLIC graspd_core graspd_client_files nlohmann_json::nlohmann_json tl::expected
+  PRIVATE graspd_inference graspd_perception graspd_planner graspd_sim graspd_octomap opencv_imgproc opencv_imgcodecs
+          graspd_warnings)
+graspd_assert_no_dds(graspd_bench)
+
+add_library(graspd_bench_live STATIC src/live.cpp)
+target_link_libraries(graspd_bench_live
+  PUBLIC graspd_bench
+  PRIVATE graspd_client graspd_sim graspd_warnings)
 
 add_executable(graspd-bench graspd_bench.cpp)
-target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_client graspd_service graspd_sim opencv_imgcodecs yaml-cpp
-                      graspd_warnings)
+target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_bench_live graspd_client graspd_service graspd_sim
+                      opencv_imgcodecs yaml-cpp graspd_warnings)

@@ -182,7 +182,12 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
   const graspd::Config config = graspd::load_config(config_file);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> overlays;
-  if (!report_dir.empty()) std::filesystem::create_directories(report_dir);
+  for (const auto& made : {graspd::client::make_output_dir(report_dir), graspd::client::make_parent_dir(json_out)}) {
+    if (!made) {
+      std::cerr << "graspd-bench: " << made.error() << "\n";
+      return 2;
+    }
+  }
   const auto keep_overlay = [&](const graspd::bench::AttemptView& a) {
     if (report_dir.empty() || overlays.size() >= 4) return;
     const auto camera = graspd::client::camera_info(graspd::sim::thesis_camera(), a.T_world_camera);
@@ -212,7 +217,11 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
     std::cout << "report written to " << report_dir << "/report.md\n";
   }
   const auto j = report.to_json();
-  if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
+  if (!json_out.empty()) {
+    std::ofstream out(json_out);
+    out << j.dump(2) << "\n";
+    if (!out) std::cerr << "graspd-bench: cannot write " << json_out << "\n";
+  }
   std::cout << fmt::format("{} {} {} scenes ({}), proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
                            p.protocol, p.protocol == "domestic" ? std::string("") : fmt::format("n={}", p.objects),
                            p.scenes, report.backend, p.proposer, 100 * report.gsr(), report.successes, report.attempts,

@@ -1,10 +1,16 @@
+# graspd_planner: the collision checks and the planner stage, no DDS; graspd_planner_node: the
+# worker's DDS adapter around them.
 add_library(graspd_planner STATIC
   src/grasp_checker.cpp
-  src/planner_node.cpp)
+  src/planner_stage.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
-  PUBLIC graspd_common graspd_octomap
+  PUBLIC graspd_core graspd_octomap
   PRIVATE graspd_warnings)
 
+add_library(graspd_planner_node STATIC src/planner_node.cpp)
+target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_dds PRIVATE graspd_warnings)
+
 add_executable(graspd-planner main.cpp)
-target_link_libraries(graspd-planner PRIVATE graspd_planner graspd_warnings)
+target_link_libraries(graspd-planner PRIVATE graspd_planner_node graspd_warnings)
+graspd_assert_no_dds(graspd_planner)

@@ -7,4 +7,4 @@ add_library(graspd_ros2 STATIC
   src/names.cpp
   src/transform_buffer.cpp)
 target_include_directories(graspd_ros2 PUBLIC include)
-target_link_libraries(graspd_ros2 PUBLIC graspd_common tl::expected PRIVATE graspd_warnings)
+target_link_libraries(graspd_ros2 PUBLIC graspd_dds tl::expected PRIVATE graspd_warnings)

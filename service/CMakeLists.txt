@@ -4,7 +4,7 @@ add_library(graspd_service STATIC
   src/request_tracker.cpp
   src/ros2_front_end.cpp)
 target_include_directories(graspd_service PUBLIC include)
-target_link_libraries(graspd_service PUBLIC graspd_common PRIVATE graspd_ros2 graspd_warnings)
+target_link_libraries(graspd_service PUBLIC graspd_dds PRIVATE graspd_ros2 graspd_warnings)
 
 add_executable(graspd main.cpp)
 target_link_libraries(graspd PRIVATE graspd_service graspd_warnings)

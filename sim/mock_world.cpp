@@ -14,6 +14,7 @@
 #include "graspd/common/dds.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/sim_topics.hpp"
 #include "graspd/common/wire.hpp"

@@ -9,8 +9,9 @@ function(graspd_unit_test name)
   gtest_discover_tests(${name} TEST_PREFIX "${GRASPD_TEST_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-set(GRASPD_TEST_LIBS graspd_common)
-graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_latency.cpp
+set(GRASPD_TEST_LIBS graspd_dds)
+graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_gripper.cpp
+                 unit/common/test_latency.cpp
                  unit/common/test_worker_link.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
@@ -36,6 +37,15 @@ graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp un
                  unit/sim/test_shape_trials.cpp)
 
 set(GRASPD_TEST_LIBS graspd_bench)
-graspd_unit_test(test_bench unit/bench/test_protocol.cpp)
+graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp)
+
+# One pipeline, no DDS in the algorithms (DESIGN.md): the libraries are checked at configure time
+# (graspd_assert_no_dds); this checks the linked result — the algorithm tests and the in-process
+# benchmark's tests are executables without Cyclone.
+add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds
+         COMMAND sh -c "for t in \"$@\"; do if ldd \"$t\" | grep -q libddsc; then echo \"$t links Cyclone DDS\"; exit 1; fi; done; echo \"$# executables without Cyclone DDS\""
+                 sh $<TARGET_FILE:test_perception> $<TARGET_FILE:test_inference> $<TARGET_FILE:test_planner>
+                    $<TARGET_FILE:test_sim> $<TARGET_FILE:test_bench>)
+set_tests_properties(BuildGraph.AlgorithmTestsLinkNoDds PROPERTIES LABELS unit)
 
 add_subdirectory(integration)

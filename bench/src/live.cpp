@@ -9,6 +9,7 @@
 #include "graspd/client/client.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/geometry.hpp"
+#include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/sim_topics.hpp"
 
 namespace graspd::bench {

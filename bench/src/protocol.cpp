@@ -9,14 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <octomap/OcTree.h>
 
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/inference/proposer.hpp"
-#include "graspd/perception/collision_map.hpp"
-#include "graspd/perception/depth_frame.hpp"
-#include "graspd/planner/grasp_checker.hpp"
+#include "graspd/bench/pipeline.hpp"
+#include "graspd/client/files.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -24,7 +21,6 @@
 namespace graspd::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   sim::EpisodeConfig c;
@@ -38,15 +34,19 @@ sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   return c;
 }
 
-/// Perception, inference and planner exactly as the service chains them, on sim::Episode scenes.
+/// The service's pipeline (bench::Pipeline: the workers' stage code, chained in one process) on
+/// sim::Episode scenes, each frame packed as graspd-mockrobot sends it (16UC1 millimetres).
 class InProcessBackend final : public Backend {
  public:
   InProcessBackend(const ProtocolConfig& p, Config config)
-      : protocol_(p), config_(std::move(config)), checker_(config_.gripper, config_.planner) {
-    config_.inference.proposer = p.proposer;
-    config_.inference.random_seed = p.seed;
-    proposer_ = inference::make_proposer(config_.inference, config_.gripper);
+      : protocol_(p), config_(with_proposer(std::move(config), p)), pipeline_(config_) {
     episode_config_ = episode_config(p);  // loads the object set once
+  }
+
+  static Config with_proposer(Config c, const ProtocolConfig& p) {
+    c.inference.proposer = p.proposer;
+    c.inference.random_seed = p.seed;
+    return c;
   }
 
   Scene load_scene(int index) override {
@@ -58,34 +58,29 @@ class InProcessBackend final : public Backend {
   }
 
   Observation observe() override {
-    const PinholeCamera camera = sim::thesis_camera();
     const auto frame = episode_->next_frame();
+    client::DepthRequest request;
+    request.depth = client::depth_to_millimetres(frame.image.depth);
+    request.camera = client::camera_info(sim::thesis_camera(), frame.T_world_camera);
     Observation o;
     o.T_world_camera = frame.T_world_camera;
     o.mask = frame.image.mask;
-    o.depth = frame.image.depth.clone();
-    perception::clip_depth_range(o.depth, config_.perception.min_depth, config_.perception.max_depth);
-    const auto t0 = Clock::now();
-    o.grasps = proposer_->propose({o.depth, camera, {}});
-    o.proposer_ms = ms_since(t0);
-    o.proposals = static_cast<int>(o.grasps.size());
-    const auto t1 = Clock::now();
-    const auto map = perception::build_collision_map(o.depth, camera, frame.T_world_camera,
-                                                     config_.perception.octomap_resolution,
-                                                     config_.perception.octomap_pixel_stride);
-    for (std::size_t i = 0; i < o.grasps.size(); ++i) {
-      o.grasps[i].set_base_from_camera(frame.T_world_camera);
-      const planner::GraspCheck check = checker_.check(*map, o.grasps[i]);
-      o.grasps[i].collision_free = check == planner::GraspCheck::Clear;
-      if (o.grasps[i].collision_free) {
-        if (o.chosen < 0) o.chosen = static_cast<int>(i);
-      } else {
-        ++o.rejections[planner::to_string(check)];
-      }
+    auto answer = pipeline_.answer(request);
+    if (!answer) {
+      o.failure = "service error: invalid_frame";
+      request.depth.convertTo(o.depth, CV_32F, 0.001);
+      episode_->record_failure();
+      return o;
     }
-    o.planner_ms = ms_since(t1);
+    o.depth = answer->depth;
+    o.grasps = std::move(answer->grasps);
+    o.proposals = static_cast<int>(answer->proposals);
+    o.proposer_ms = answer->inference_ms;
+    o.planner_ms = answer->planner_ms;
+    o.rejections = answer->rejected;
+    if (answer->clear > 0) o.chosen = 0;
     if (o.chosen < 0) {
-      o.failure = o.grasps.empty() ? "no proposal" : "no plan";
+      o.failure = answer->proposals == 0 ? "no proposal" : "no plan";
       episode_->record_failure();
     }
     return o;
@@ -101,8 +96,7 @@ class InProcessBackend final : public Backend {
  private:
   ProtocolConfig protocol_;
   Config config_;
-  std::unique_ptr<inference::Proposer> proposer_;
-  planner::GraspChecker checker_;
+  Pipeline pipeline_;
   sim::FreeFlyingGripper gripper_{config_.gripper};
   sim::EpisodeConfig episode_config_;
   std::unique_ptr<sim::Episode> episode_;

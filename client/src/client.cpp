@@ -6,6 +6,7 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 
@@ -72,18 +73,13 @@ Ros2Info to_ros2(const graspd_v1_Ros2Status& s) {
   return o;
 }
 
+DeliveryInfo to_delivery(const graspd_v1_DeliveryStatus& s) {
+  return {s.write_errors, s.results_undelivered, wire::to_string(s.last_error)};
+}
+
 std::string builtin_xml() { return Config{}.dds_xml(); }
 
 }  // namespace
-
-CameraInfo camera_info(const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera) {
-  CameraInfo info;
-  info.width = camera.width;
-  info.height = camera.height;
-  info.k = camera.k();
-  info.T_base_camera = T_base_camera;
-  return info;
-}
 
 struct Client::Impl {
   dds::Participant participant;
@@ -91,13 +87,16 @@ struct Client::Impl {
   dds::Topic<graspd_v1_GraspResult> result_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
+  dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Reader<graspd_v1_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
+  dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
   dds::WaitSet waitset;
   std::optional<StatusInfo> last_status;
   std::optional<Ros2Info> last_ros2;
+  std::optional<DeliveryInfo> last_delivery;
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
   uint64_t id_prefix;
   uint32_t next_id = 1;
@@ -108,10 +107,12 @@ struct Client::Impl {
         result_topic(participant, topics::kGraspResult),
         status_topic(participant, topics::kServiceStatus),
         ros2_topic(participant, topics::kRos2Status),
+        delivery_topic(participant, topics::kDeliveryStatus),
         frames(participant, frame_topic, dds::Qos::Reliable),
         results(participant, result_topic, dds::Qos::Reliable),
         statuses(participant, status_topic, dds::Qos::Latest),
         ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
+        delivery_statuses(participant, delivery_topic, dds::Qos::Latest),
         waitset(participant) {
     waitset.attach(results);
     waitset.attach(statuses);
@@ -122,6 +123,7 @@ struct Client::Impl {
   void pump(std::chrono::milliseconds wait) {
     waitset.wait(wait);
     ros2_statuses.take_each([&](const graspd_v1_Ros2Status& s) { last_ros2 = to_ros2(s); });
+    delivery_statuses.take_each([&](const graspd_v1_DeliveryStatus& s) { last_delivery = to_delivery(s); });
     statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
   }
 };
@@ -136,6 +138,7 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
     impl_->pump(std::chrono::milliseconds(0));
     impl_->last_status.reset();
     impl_->last_ros2.reset();
+    impl_->last_delivery.reset();
   }
   while (!impl_->last_status && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
   // Take what else is queued so the newest status wins.
@@ -150,8 +153,13 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   while (!impl_->last_ros2 && impl_->ros2_statuses.matched() > 0 && Clock::now() < deadline) {
     impl_->pump(std::chrono::milliseconds(20));
   }
+  // The same for the DeliveryStatus, which every daemon publishes right after its status.
+  while (!impl_->last_delivery && impl_->delivery_statuses.matched() > 0 && Clock::now() < deadline) {
+    impl_->pump(std::chrono::milliseconds(20));
+  }
   StatusInfo s = *impl_->last_status;
   s.ros2 = impl_->last_ros2;
+  s.delivery = impl_->last_delivery;
   return s;
 }
 

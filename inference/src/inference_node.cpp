@@ -2,16 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
-#include "graspd/inference/proposer.hpp"
+#include "graspd/inference/inference_stage.hpp"
 
 namespace graspd::inference {
 
 struct InferenceNode::Impl {
   const Config& config;
-  std::unique_ptr<Proposer> proposer;
+  InferenceStage stage;  // the same code graspd-bench --in-process runs
   WorkerLink link;
   dds::Topic<graspd_v1_PreparedFrame> prepared_topic;
   dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
@@ -21,7 +22,7 @@ struct InferenceNode::Impl {
 
   Impl(dds::Participant& p, const Config& c)
       : config(c),
-        proposer(make_proposer(c.inference, c.gripper)),
+        stage(c.inference, c.gripper),
         link(p, "inference", c.service),
         prepared_topic(p, topics::kPreparedFrame),
         candidates_topic(p, topics::kCandidates),
@@ -35,33 +36,24 @@ struct InferenceNode::Impl {
     const auto start = std::chrono::steady_clock::now();
     link.accepted(f.request_id);
     const int w = static_cast<int>(f.camera.width), h = static_cast<int>(f.camera.height);
-    DepthInput input;
     // Borrowed for the duration of this call: the sample stays on loan until serve() returns.
-    input.depth = cv::Mat1f(h, w, const_cast<float*>(f.depth._buffer));
-    input.camera = PinholeCamera::from_k(w, h, f.camera.k);
-    if (f.target.kind == graspd_v1_TARGET_MASK) input.target = cv::Mat1b(h, w, f.target.mask._buffer);
-
-    std::vector<GraspProposal> grasps = proposer->propose(input);
-    const Eigen::Isometry3d T_base_camera = isometry_from_row_major(f.T_base_camera);
+    const cv::Mat1f depth(h, w, const_cast<float*>(f.depth._buffer));
+    const cv::Mat1b target = f.target.kind == graspd_v1_TARGET_MASK ? cv::Mat1b(h, w, f.target.mask._buffer) : cv::Mat1b();
+    const std::vector<GraspProposal> grasps = stage.propose(depth, PinholeCamera::from_k(w, h, f.camera.k), target,
+                                                            isometry_from_row_major(f.T_base_camera));
     std::vector<graspd_v1_Grasp> wire_grasps;
     wire_grasps.reserve(grasps.size());
-    for (auto& g : grasps) {
-      // Target-driven grasping (thesis §5.6): whatever the proposer, the contact must be on target.
-      if (!input.target.empty() && input.target(g.v, g.u) == 0) continue;
-      g.set_base_from_camera(T_base_camera);
-      wire_grasps.push_back(to_wire(g));
-    }
-
+    for (const auto& g : grasps) wire_grasps.push_back(to_wire(g));
     graspd_v1_GraspCandidates out{};
     out.header = f.header;
     out.request_id = f.request_id;
     std::copy(std::begin(f.T_base_camera), std::end(f.T_base_camera), out.T_base_camera);
-    const std::string name = proposer->name(), stage = "inference";
+    const std::string name = stage.proposer_name(), stage_name = "inference";
     out.proposer = wire::lend(name);
     wire::lend(out.grasps, wire_grasps);
     std::vector<graspd_v1_StageTiming> timings(f.timings._buffer, f.timings._buffer + f.timings._length);
     const double ms = ms_since(start);
-    timings.push_back({wire::lend(stage), ms});
+    timings.push_back({wire::lend(stage_name), ms});
     wire::lend(out.timings, timings);
     candidates.write(out);
     link.record(ms, true);
@@ -69,8 +61,8 @@ struct InferenceNode::Impl {
   }
 
   void run() {
-    spdlog::info("inference ready: proposer '{}', {} threads", proposer->name(), config.inference.threads);
-    link.start_heartbeats([this] { return candidates.matched() > 0; }, proposer->name());
+    spdlog::info("inference ready: proposer '{}', {} threads", stage.proposer_name(), config.inference.threads);
+    link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name());
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each([&](const graspd_v1_PreparedFrame& f) {

@@ -6,8 +6,7 @@
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/perception/collision_map.hpp"
-#include "graspd/perception/depth_frame.hpp"
-#include "graspd/perception/frame_averager.hpp"
+#include "graspd/perception/perception_stage.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -48,7 +47,7 @@ struct PerceptionNode::Impl {
   dds::Writer<graspd_v1_PreparedFrame> prepared;
   dds::Writer<graspd_v1_CollisionMap> maps;
   dds::WaitSet waitset;
-  FrameAverager averager;
+  PerceptionStage stage;  // the same code graspd-bench --in-process runs
 
   Impl(dds::Participant& p, const Config& c)
       : config(c),
@@ -60,7 +59,7 @@ struct PerceptionNode::Impl {
         prepared(p, prepared_topic, dds::Qos::Reliable),
         maps(p, map_topic, dds::Qos::Reliable),
         waitset(p),
-        averager(c.perception.average_frames, std::chrono::duration<double>(c.perception.average_max_age_s)) {
+        stage(c.perception) {
     waitset.attach(frames);
   }
 
@@ -70,49 +69,38 @@ struct PerceptionNode::Impl {
     link.accepted(id);
     const HeaderCopy header(f.header);
 
-    auto valid = validate_frame(view_of(f), config.perception);
-    if (!valid) {
-      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME, "invalid frame: " + valid.error());
+    auto prepared_frame = stage.prepare(view_of(f), wire::to_string(f.stream_id));
+    if (!prepared_frame) {
+      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME, prepared_frame.error());
       link.record(ms_since(start), false);
       return;
     }
-    // The averager keeps its own copies, so clipping below never changes its history.
-    cv::Mat1f depth = averager.add(wire::to_string(f.stream_id), valid->depth);
-    const size_t in_range = clip_depth_range(depth, config.perception.min_depth, config.perception.max_depth);
-    if (in_range == 0) {
-      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME,
-                fmt::format("invalid frame: no depth reading within [{}, {}] m", config.perception.min_depth,
-                            config.perception.max_depth));
-      link.record(ms_since(start), false);
-      return;
-    }
+    const ValidFrame& valid = prepared_frame->frame;
+    const cv::Mat1f& depth = valid.depth;
 
     // The map goes first: once the prepared frame is out, downstream never waits on this worker.
-    const auto map_start = std::chrono::steady_clock::now();
-    auto tree = build_collision_map(depth, valid->camera, valid->T_base_camera,
-                                    config.perception.octomap_resolution, config.perception.octomap_pixel_stride);
-    const std::vector<uint8_t> bytes = serialize_octree(*tree);
+    const std::vector<uint8_t> bytes = serialize_octree(*prepared_frame->map);
     graspd_v1_CollisionMap map{};
     map.request_id = id;
     map.resolution = config.perception.octomap_resolution;
     wire::lend(map.octree, bytes);
     maps.write(map);
-    const double map_ms = ms_since(map_start);
+    const double map_ms = prepared_frame->map_ms;
 
     graspd_v1_PreparedFrame out{};
     out.header = header.lend();
     out.request_id = id;
-    out.camera.width = static_cast<uint32_t>(valid->camera.width);
-    out.camera.height = static_cast<uint32_t>(valid->camera.height);
-    const auto k = valid->camera.k();
+    out.camera.width = static_cast<uint32_t>(valid.camera.width);
+    out.camera.height = static_cast<uint32_t>(valid.camera.height);
+    const auto k = valid.camera.k();
     std::copy(k.begin(), k.end(), out.camera.k);
     const std::string no_distortion;  // perception removed it
     out.camera.distortion_model = wire::lend(no_distortion);
-    isometry_to_row_major(valid->T_base_camera, out.T_base_camera);
+    isometry_to_row_major(valid.T_base_camera, out.T_base_camera);
     wire::lend(out.depth, depth.ptr<float>(0), depth.total());
-    if (!valid->target.empty()) {
+    if (!valid.target.empty()) {
       out.target.kind = graspd_v1_TARGET_MASK;
-      wire::lend(out.target.mask, valid->target.data, valid->target.total());
+      wire::lend(out.target.mask, valid.target.data, valid.target.total());
     } else {
       out.target.kind = graspd_v1_TARGET_NONE;
     }
@@ -123,8 +111,8 @@ struct PerceptionNode::Impl {
     wire::lend(out.timings, timings);
     prepared.write(out);
     link.record(ms_since(start), true);
-    spdlog::debug("request {}: prepared {} valid pixels, map {} leaves ({} bytes) in {:.1f} ms", id, in_range,
-                  tree->getNumLeafNodes(), bytes.size(), total_ms);
+    spdlog::debug("request {}: prepared {} valid pixels, map {} leaves ({} bytes) in {:.1f} ms", id,
+                  prepared_frame->valid_pixels, prepared_frame->map->getNumLeafNodes(), bytes.size(), total_ms);
   }
 
   void run() {

@@ -6,10 +6,11 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/common/grasp.hpp"
+#include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
-#include "graspd/planner/grasp_checker.hpp"
+#include "graspd/planner/planner_stage.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -35,7 +36,7 @@ struct PendingMap {
 
 struct PlannerNode::Impl {
   const Config& config;
-  GraspChecker checker;
+  PlannerStage stage;  // the same code graspd-bench --in-process runs
   WorkerLink link;
   dds::Topic<graspd_v1_CollisionMap> map_topic;
   dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
@@ -48,7 +49,7 @@ struct PlannerNode::Impl {
 
   Impl(dds::Participant& p, const Config& c)
       : config(c),
-        checker(c.gripper, c.planner),
+        stage(c.gripper, c.planner),
         link(p, "planner", c.service),
         map_topic(p, topics::kCollisionMap),
         candidates_topic(p, topics::kCandidates),
@@ -67,22 +68,10 @@ struct PlannerNode::Impl {
       link.record(ms_since(start), false);
       return;
     }
+    const Plan answer = stage.plan(*m.tree, std::move(c.grasps));
     std::vector<graspd_v1_Grasp> ranked;
-    std::map<GraspCheck, int> rejected;
-    std::vector<graspd_v1_Grasp> colliding;
-    for (auto& g : c.grasps) {
-      const GraspCheck outcome = checker.check(*m.tree, g);
-      g.collision_free = outcome == GraspCheck::Clear;
-      if (g.collision_free) {
-        ranked.push_back(to_wire(g));
-      } else {
-        ++rejected[outcome];
-        if (config.planner.publish_colliding) colliding.push_back(to_wire(g));
-      }
-    }
-    // Collision-free first, each group in the proposer's order (best confidence first).
-    ranked.insert(ranked.end(), colliding.begin(), colliding.end());
-
+    ranked.reserve(answer.grasps.size());
+    for (const auto& g : answer.grasps) ranked.push_back(to_wire(g));
     graspd_v1_GraspResult r{};
     r.header = header;
     r.request_id = id;
@@ -105,9 +94,8 @@ struct PlannerNode::Impl {
     link.finish(r);
     link.record(ms, true);
     std::string why;
-    for (const auto& [check, n] : rejected) why += fmt::format(", {} {}", n, to_string(check));
-    spdlog::debug("request {}: {} of {} grasps clear{} ({:.1f} ms)", id, ranked.size() - colliding.size(),
-                  c.grasps.size(), why, ms);
+    for (const auto& [check, n] : answer.rejected) why += fmt::format(", {} {}", n, to_string(check));
+    spdlog::debug("request {}: {} grasps clear{} ({:.1f} ms)", id, answer.clear, why, ms);
   }
 
   void join(uint64_t id) {

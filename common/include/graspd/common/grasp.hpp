@@ -1,13 +1,11 @@
 #pragma once
 /// @file
-/// A grasp proposal in C++ terms and its conversion to and from the wire type.
+/// A grasp proposal in C++ terms (its wire conversions: graspd/common/grasp_wire.hpp).
 
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
-
-#include "graspd/common/wire.hpp"
 
 namespace graspd {
 
@@ -26,11 +24,5 @@ struct GraspProposal {
   /// Fills the base-frame fields from the camera-frame ones.
   void set_base_from_camera(const Eigen::Isometry3d& T_base_camera);
 };
-
-/// Wire <-> C++.
-GraspProposal from_wire(const graspd_v1_Grasp& g);
-graspd_v1_Grasp to_wire(const GraspProposal& g);
-graspd_v1_Pose pose_to_wire(const Eigen::Isometry3d& T);
-Eigen::Isometry3d pose_from_wire(const graspd_v1_Pose& p);
 
 }  // namespace graspd

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The service's pipeline in one process (DESIGN.md "One pipeline"): the perception, inference
+/// and planner stages chained exactly as graspd's three workers chain them over DDS, on a frame
+/// exactly as a client sends it. graspd-bench --in-process runs it, so its figures are figures of
+/// the service; it builds without DDS.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <tl/expected.hpp>
+
+#include "graspd/client/client.hpp"  // the request and camera types only (graspd_client_files)
+#include "graspd/common/config.hpp"
+#include "graspd/common/grasp.hpp"
+
+namespace graspd::perception {
+class PerceptionStage;
+}
+namespace graspd::inference {
+class InferenceStage;
+}
+namespace graspd::planner {
+class PlannerStage;
+}
+
+namespace graspd::bench {
+
+/// graspd's answer to one frame, with what the service's logs and timings show.
+struct PipelineAnswer {
+  std::vector<GraspProposal> grasps;     ///< as graspd answers: collision-free first, best first
+  size_t clear = 0;                      ///< the first `clear` grasps are collision-free
+  size_t proposals = 0;                  ///< what the proposer returned (on target)
+  std::map<std::string, int> rejected;   ///< planner rejections by reason ("approach collides", ...)
+  cv::Mat1f depth;                       ///< the depth inference saw (metres, averaged, clipped)
+  double perception_ms = 0, collision_map_ms = 0, inference_ms = 0, planner_ms = 0;
+};
+
+class Pipeline {
+ public:
+  /// @throws ConfigError when a stage cannot be built (unknown proposer, ...)
+  explicit Pipeline(const Config& config);
+  ~Pipeline();
+
+  /// Answers one request as graspd would; the error is the message graspd answers an invalid
+  /// frame with.
+  tl::expected<PipelineAnswer, std::string> answer(const client::DepthRequest& request);
+  /// The proposer's name, as the service status reports it.
+  std::string proposer_name() const;
+
+ private:
+  std::unique_ptr<perception::PerceptionStage> perception_;
+  std::unique_ptr<inference::InferenceStage> inference_;
+  std::unique_ptr<planner::PlannerStage> planner_;
+};
+
+}  // namespace graspd::bench

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// The perception stage of the one pipeline (DESIGN.md): everything graspd does with a frame
+/// before inference, without DDS. graspd-perception calls it for every frame it takes off the
+/// wire, and graspd-bench --in-process for every frame the simulated camera renders, so a
+/// benchmark figure is a figure of the service.
+
+#include <memory>
+#include <string>
+
+#include <tl/expected.hpp>
+
+#include "graspd/common/config.hpp"
+#include "graspd/perception/depth_frame.hpp"
+#include "graspd/perception/frame_averager.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace graspd::perception {
+
+/// One frame after perception: what inference sees and what the planner checks against.
+struct PreparedFrame {
+  ValidFrame frame;          ///< depth in metres, averaged over its stream, clipped to the range
+  size_t valid_pixels = 0;   ///< readings left within [min_depth, max_depth]
+  std::unique_ptr<octomap::OcTree> map;  ///< occupied space in the base frame
+  double prepare_ms = 0;     ///< validation, conversion, averaging, clipping
+  double map_ms = 0;         ///< the OctoMap
+
+  PreparedFrame();
+  PreparedFrame(PreparedFrame&&) noexcept;
+  PreparedFrame& operator=(PreparedFrame&&) noexcept;
+  ~PreparedFrame();
+};
+
+class PerceptionStage {
+ public:
+  explicit PerceptionStage(const PerceptionConfig& config);
+
+  /// Validates and converts one frame as a client sent it (the error says what to fix, prefixed
+  /// "invalid frame: "), averages it with the recent frames of `stream_id`
+  /// (perception.average_frames; an empty id is never averaged), clips it to the depth range
+  /// (a frame with no reading left is invalid) and builds its collision map.
+  tl::expected<PreparedFrame, std::string> prepare(const DepthFrameView& frame, const std::string& stream_id);
+
+ private:
+  PerceptionConfig config_;
+  FrameAverager averager_;
+};
+
+}  // namespace graspd::perception
