@@ -15,10 +15,15 @@ namespace {
 
 using graspd::client::Client;
 
-int fail(const std::string& message) {
+int fail(const std::string& message, int code = 1) {
   std::cerr << "graspctl: " << message << "\n";
-  return 1;
+  return code;
 }
+
+// graspctl status exit codes (as pg_isready's): scripts wait for readiness with them.
+constexpr int kStatusReady = 0;
+constexpr int kStatusNotReady = 1;
+constexpr int kStatusNoAnswer = 2;
 
 void print_result(const graspd::client::Result& r) {
   std::cout << fmt::format("request {}: {}{}\n", r.request_id, r.ok ? "ok" : r.status,
@@ -65,9 +70,14 @@ int main(int argc, char** argv) {
   request->add_flag("--json", as_json, "print one JSON object");
   request->add_option("--overlay", overlay_file, "write the grasps drawn on the colourised depth (PNG)");
 
-  auto* status = app.add_subcommand("status", "print the service status; non-zero when no daemon answers");
+  auto* status = app.add_subcommand(
+      "status", "print the service status; exit 0 when graspd is ready, 1 when it answers but is not ready, 2 when "
+                "no daemon answers");
+  double wait_s = 0;
   status->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  status->add_option("--timeout", timeout, "seconds to wait for a daemon")->default_val(5.0);
+  status->add_option("--timeout", timeout, "seconds to wait for a daemon's answer")->default_val(5.0);
+  status->add_option("--wait", wait_s, "wait up to this many seconds for graspd to be ready (then as without)")
+      ->check(CLI::NonNegativeNumber);
   status->add_flag("--json", as_json, "print one JSON object");
 
   auto* watch = app.add_subcommand("watch", "print every result graspd publishes until Ctrl-C");
@@ -109,6 +119,7 @@ int main(int argc, char** argv) {
         print_result(*result);
       }
       if (!overlay_file.empty()) {
+        if (const auto made = graspd::client::make_parent_dir(overlay_file); !made) return fail(made.error());
         const cv::Mat3b overlay = graspd::client::draw_overlay(*depth, *camera, *result);
         if (!cv::imwrite(overlay_file, overlay)) return fail("cannot write overlay '" + overlay_file + "'");
         if (!as_json) std::cout << "overlay written to " << overlay_file << "\n";
@@ -122,8 +133,10 @@ int main(int argc, char** argv) {
     }
     if (*status) {
       Client client(domain);
-      auto s = client.status(std::chrono::duration<double>(timeout));
-      if (!s) return fail(s.error());
+      // --wait: until ready (or the time is up); then the newest status, whatever it says.
+      const bool became_ready = wait_s > 0 && client.wait_ready(std::chrono::duration<double>(wait_s)).has_value();
+      auto s = client.status(std::chrono::duration<double>(wait_s > 0 && !became_ready ? 0.0 : timeout));
+      if (!s) return fail(s.error(), kStatusNoAnswer);
       if (as_json) {
         std::cout << graspd::client::status_to_json(*s).dump() << "\n";
       } else {
@@ -148,8 +161,12 @@ int main(int argc, char** argv) {
                                    r.no_transform, r.unsupported_encoding, r.size_mismatch, r.invalid_camera_info);
           if (!r.last_error.empty()) std::cout << "  last: " << r.last_error << "\n";
         }
+        if (s->delivery && s->delivery->write_errors > 0) {
+          std::cout << fmt::format("failed writes {} (answers lost {}), last: {}\n", s->delivery->write_errors,
+                                   s->delivery->results_undelivered, s->delivery->last_error);
+        }
       }
-      return 0;
+      return s->ready ? kStatusReady : kStatusNotReady;
     }
     if (*watch) {
       Client client(domain);

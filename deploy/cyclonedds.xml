@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   Cyclone DDS configuration for graspd on one host (loopback only), tuned for 600 KB depth frames
-  (see docs/dds.md). graspd uses this file unless CYCLONEDDS_URI is set or dds.config names another.
+  (see docs/dds.md). graspd uses this file unless dds.config_file names another or CYCLONEDDS_URI is set.
   For several hosts, copy it, name your network interface instead of "lo", and keep the tuning.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">

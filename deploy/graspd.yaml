@@ -4,6 +4,7 @@ dds:
   config_file: ""              # Cyclone XML; empty = deploy/cyclonedds.xml (built in)
 gripper:                       # PAL-like parallel jaw (DESIGN.md)
   max_opening: 0.08
+  pregrasp_opening: 0          # opening it approaches and closes from; 0 = max_opening (fully open)
   finger_length: 0.05
   finger_thickness: 0.01
   finger_width: 0.02
@@ -59,6 +60,9 @@ service:
   stable_after_s: 10.0
   status_period_s: 1.0
   max_in_flight: 64
+  result_history: 256          # results kept for a client that stopped reading (0 = keep all: it blocks writes)
+  startup_timeout_s: 20.0      # a started worker's first heartbeat may take this long
+  error_log_period_s: 5.0      # a failed DDS write is logged at most this often (all are counted)
 ros2:                          # the ROS 2 front end (docs/ros2.md); topic names are ROS 2 names
   enabled: false               # true: read a ROS 2 depth camera on rt/ topics, answer as ROS 2 messages
   image_topic: /camera/depth/image_rect_raw    # sensor_msgs/Image, 16UC1 (mm) or 32FC1 (m)

@@ -1,6 +1,7 @@
 #include "graspd/client/files.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,29 @@
 namespace graspd::client {
 
 using nlohmann::json;
+
+CameraInfo camera_info(const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera) {
+  CameraInfo info;
+  info.width = camera.width;
+  info.height = camera.height;
+  info.k = camera.k();
+  info.T_base_camera = T_base_camera;
+  return info;
+}
+
+tl::expected<void, std::string> make_output_dir(const std::string& dir) {
+  if (dir.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return tl::unexpected("cannot create the folder '" + dir + "': " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) return tl::unexpected("'" + dir + "' exists and is not a folder");
+  return {};
+}
+
+tl::expected<void, std::string> make_parent_dir(const std::string& file) {
+  const auto parent = std::filesystem::path(file).parent_path();
+  return parent.empty() ? tl::expected<void, std::string>{} : make_output_dir(parent.string());
+}
 
 tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path) {
   cv::Mat img = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
@@ -116,6 +140,11 @@ json status_to_json(const StatusInfo& s) {
             {"results_error", s.results_error}, {"in_flight", s.in_flight},
             {"latency_p50_ms", s.latency_p50_ms}, {"latency_p99_ms", s.latency_p99_ms},
             {"proposer", s.proposer}, {"model", s.model}};
+  if (s.delivery) {
+    out["delivery"] = {{"write_errors", s.delivery->write_errors},
+                       {"results_undelivered", s.delivery->results_undelivered},
+                       {"last_error", s.delivery->last_error}};
+  }
   if (s.ros2) {
     const auto& r = *s.ros2;
     out["ros2"] = {{"image_topic", r.image_topic}, {"camera_info_topic", r.camera_info_topic},

@@ -1,6 +1,7 @@
 #include "graspd/common/config.hpp"
 
 #include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -10,6 +11,7 @@
 
 #include "cyclonedds_xml.hpp"  // generated: kBuiltinCycloneXml
 #include "graspd/common/geometry.hpp"
+#include "graspd/common/gripper.hpp"
 
 namespace graspd {
 namespace {
@@ -73,6 +75,8 @@ void emit(std::ostringstream& s, const char* key, const T& value, bool& first) {
 std::vector<std::string> GripperConfig::validate() const {
   std::vector<std::string> e;
   require(e, max_opening > 0, "gripper.max_opening must be > 0");
+  require(e, pregrasp_opening >= 0 && pregrasp_opening <= max_opening,
+          "gripper.pregrasp_opening must be in [0, max_opening] (0 = max_opening)");
   require(e, finger_length > 0 && finger_thickness > 0 && finger_width > 0,
           "gripper finger dimensions must be > 0");
   require(e, fingertip_offset >= 0 && fingertip_offset < finger_length,
@@ -145,6 +149,9 @@ std::vector<std::string> ServiceConfig::validate() const {
   require(e, stable_after_s > 0, "service.stable_after_s must be > 0");
   require(e, status_period_s > 0, "service.status_period_s must be > 0");
   require(e, max_in_flight >= 1, "service.max_in_flight must be >= 1");
+  require(e, result_history >= 0, "service.result_history must be >= 0 (0 = keep all)");
+  require(e, startup_timeout_s >= heartbeat_timeout_s, "service.startup_timeout_s must be >= heartbeat_timeout_s");
+  require(e, error_log_period_s >= 0, "service.error_log_period_s must be >= 0");
   return e;
 }
 
@@ -194,7 +201,11 @@ std::vector<std::string> Config::validate() const {
 }
 
 std::string Config::dds_xml() const {
-  if (dds.config_file.empty()) return kBuiltinCycloneXml;
+  if (dds.config_file.empty()) {
+    // CYCLONEDDS_URI, when set, is Cyclone's own way to configure a process: let it through.
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    return uri && *uri ? std::string() : std::string(kBuiltinCycloneXml);
+  }
   std::ifstream in(dds.config_file);
   if (!in) throw ConfigError("dds.config_file: cannot read '" + dds.config_file + "'");
   std::stringstream s;
@@ -207,6 +218,7 @@ std::string Config::summary() const {
   bool f = true;
   s << "{dds: {config_file: '" << dds.config_file << "'}, gripper: {";
   emit(s, "max_opening", gripper.max_opening, f);
+  emit(s, "pregrasp_opening", approach_opening(gripper), f);
   emit(s, "finger_length", gripper.finger_length, f);
   emit(s, "pregrasp_offset", gripper.pregrasp_offset, f);
   emit(s, "close_force", gripper.close_force, f);
@@ -232,6 +244,7 @@ std::string Config::summary() const {
   emit(s, "request_timeout_s", service.request_timeout_s, f);
   emit(s, "heartbeat_timeout_s", service.heartbeat_timeout_s, f);
   emit(s, "max_in_flight", service.max_in_flight, f);
+  emit(s, "result_history", service.result_history, f);
   s << "}, ros2: {";
   f = true;
   emit(s, "enabled", ros2.enabled ? "true" : "false", f);
@@ -266,7 +279,8 @@ Config load_config(const std::string& path) {
       SectionReader(root, "dds").get("config_file", c.dds.config_file).finish();
       auto& g = c.gripper;
       SectionReader(root, "gripper")
-          .get("max_opening", g.max_opening).get("finger_length", g.finger_length)
+          .get("max_opening", g.max_opening).get("pregrasp_opening", g.pregrasp_opening)
+          .get("finger_length", g.finger_length)
           .get("finger_thickness", g.finger_thickness).get("finger_width", g.finger_width)
           .get("fingertip_offset", g.fingertip_offset).get("palm_depth", g.palm_depth)
           .get("palm_width", g.palm_width).get("pregrasp_offset", g.pregrasp_offset)
@@ -314,7 +328,8 @@ Config load_config(const std::string& path) {
           .get("restart_backoff_initial_s", s.restart_backoff_initial_s)
           .get("restart_backoff_max_s", s.restart_backoff_max_s)
           .get("stable_after_s", s.stable_after_s).get("status_period_s", s.status_period_s)
-          .get("max_in_flight", s.max_in_flight).finish();
+          .get("max_in_flight", s.max_in_flight).get("result_history", s.result_history)
+          .get("startup_timeout_s", s.startup_timeout_s).get("error_log_period_s", s.error_log_period_s).finish();
       auto& r = c.ros2;
       SectionReader(root, "ros2")
           .get("enabled", r.enabled).get("image_topic", r.image_topic)

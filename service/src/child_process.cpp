@@ -4,12 +4,24 @@
 #include <cstring>
 #include <stdexcept>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
 namespace graspd::service {
 namespace {
+/// Closes every descriptor above stderr in a forked child (async-signal-safe: no allocation).
+/// Without it a worker inherits the daemon's DDS sockets and files (fork/exec keeps every
+/// descriptor that is not close-on-exec, and Cyclone's sockets are not).
+void close_inherited_descriptors() {
+  if (close_range(3, ~0U, 0) == 0) return;
+  // Kernels before 5.9 have no close_range: close one by one up to the descriptor limit.
+  rlimit limit{};
+  const rlim_t n = getrlimit(RLIMIT_NOFILE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY ? limit.rlim_cur : 65536;
+  for (rlim_t fd = 3; fd < n; ++fd) close(static_cast<int>(fd));
+}
+
 std::string describe(int status) {
   if (WIFEXITED(status)) return "exited with " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
@@ -31,6 +43,7 @@ ChildProcess::ChildProcess(const std::string& path, const std::vector<std::strin
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
     setpgid(0, 0);  // own process group: Ctrl-C in a terminal reaches only the daemon, which stops us
+    close_inherited_descriptors();
     execv(path.c_str(), argv.data());
     _exit(127);
   }

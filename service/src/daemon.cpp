@@ -43,6 +43,7 @@ struct Daemon::Impl {
   dds::Topic<graspd_v1_DepthFrame> public_frame_topic;
   dds::Topic<graspd_v1_GraspResult> public_result_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
+  dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Topic<graspd_v1_DepthFrame> worker_frame_topic;
   dds::Topic<graspd_v1_GraspResult> worker_result_topic;
   dds::Topic<graspd_v1_StageEvent> event_topic;
@@ -50,6 +51,7 @@ struct Daemon::Impl {
   dds::Reader<graspd_v1_DepthFrame> requests;
   dds::Writer<graspd_v1_GraspResult> results;
   dds::Writer<graspd_v1_ServiceStatus> status;
+  dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
   dds::Writer<graspd_v1_DepthFrame> to_perception;
   dds::Reader<graspd_v1_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
@@ -64,6 +66,10 @@ struct Daemon::Impl {
   uint64_t status_counted = 0;  // received + answered at the last status
   std::string proposer;
   std::unique_ptr<Ros2FrontEnd> ros2;  // ros2.enabled
+  // Failed DDS writes (DeliveryStatus): counted, logged at most every service.error_log_period_s.
+  uint64_t write_errors = 0, results_undelivered = 0, errors_unlogged = 0;
+  std::string last_write_error;
+  Clock::time_point last_error_log{};
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -71,13 +77,15 @@ struct Daemon::Impl {
         public_frame_topic(p, topics::kDepthFrame),
         public_result_topic(p, topics::kGraspResult),
         status_topic(p, topics::kServiceStatus),
+        delivery_topic(p, topics::kDeliveryStatus),
         worker_frame_topic(p, topics::kWorkerFrame),
         worker_result_topic(p, topics::kWorkerResult),
         event_topic(p, topics::kStageEvent),
         heartbeat_topic(p, topics::kHeartbeat),
         requests(p, public_frame_topic, dds::Qos::Reliable),
-        results(p, public_result_topic, dds::Qos::Reliable),
+        results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
+        delivery_status(p, delivery_topic, dds::Qos::Latest),
         to_perception(p, worker_frame_topic, dds::Qos::Reliable),
         worker_results(p, worker_result_topic, dds::Qos::Reliable),
         events(p, event_topic, dds::Qos::Reliable),
@@ -93,7 +101,40 @@ struct Daemon::Impl {
       w.stage = stage_of(w.name);
       w.backoff_s = config.service.restart_backoff_initial_s;
     }
-    if (config.ros2.enabled) ros2 = std::make_unique<Ros2FrontEnd>(p, config.ros2, waitset);
+    if (config.ros2.enabled) {
+      ros2 = std::make_unique<Ros2FrontEnd>(p, config.ros2, waitset,
+                                            [this](const std::string& what, const std::function<void()>& write) {
+                                              return guarded_write(what, write);
+                                            });
+    }
+  }
+
+  // ---- writes ----
+
+  /// Runs one DDS write. A failure (a reliable write that blocked past its max_blocking_time on a
+  /// reader that stopped acknowledging, or any other DDS error) never ends the daemon: it is
+  /// counted in the DeliveryStatus, logged at most once per service.error_log_period_s (with the
+  /// number of failures not logged since), and the caller goes on serving.
+  template <class Write>
+  bool guarded_write(const std::string& what, Write&& write) {
+    try {
+      write();
+      return true;
+    } catch (const std::exception& e) {
+      ++write_errors;
+      last_write_error = what + ": " + e.what();
+      const auto now = Clock::now();
+      if (last_error_log == Clock::time_point{} ||
+          now - last_error_log >= Seconds(config.service.error_log_period_s)) {
+        spdlog::error("could not publish {} (failed writes not logged since the last one: {})", last_write_error,
+                      errors_unlogged);
+        last_error_log = now;
+        errors_unlogged = 0;
+      } else {
+        ++errors_unlogged;
+      }
+      return false;
+    }
   }
 
   // ---- results ----
@@ -106,12 +147,14 @@ struct Daemon::Impl {
   }
 
   /// A result goes back the way its request came: the native topic or the ROS 2 front end.
-  void deliver(const graspd_v1_GraspResult& r) {
-    if (ros2 && ros2->owns(r.request_id)) {
-      ros2->publish(r);
-    } else {
-      results.write(r);
-    }
+  /// False when the write failed (counted; the answer is lost).
+  bool deliver(const graspd_v1_GraspResult& r) {
+    const std::string what = "the answer to " + request_name(r.request_id);
+    const bool ok = (ros2 && ros2->owns(r.request_id))
+                        ? ros2->publish(r)  // its writes go through guarded_write
+                        : guarded_write(what + " on " + std::string(topics::kGraspResult), [&] { results.write(r); });
+    if (!ok) ++results_undelivered;
+    return ok;
   }
 
   void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v1_ResultStatus code, const std::string& message) {
@@ -122,9 +165,9 @@ struct Daemon::Impl {
     r.status = code;
     r.message = wire::lend(message);
     const std::string name = request_name(id);
-    deliver(r);
+    const bool delivered = deliver(r);
     ++answered_error;
-    spdlog::warn("{}: {}", name, message);
+    spdlog::warn("{}: {}{}", name, message, delivered ? "" : " (answer not delivered)");
   }
 
   void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
@@ -147,13 +190,13 @@ struct Daemon::Impl {
     timings.push_back({wire::lend(total), total_ms});
     wire::lend(out.timings, timings);
     const std::string name = request_name(r.request_id);
-    deliver(out);
+    const char* lost = deliver(out) ? "" : " (answer not delivered)";
     if (r.status == graspd_v1_STATUS_OK) {
       ++answered_ok;
-      spdlog::info("{}: {} grasps in {:.1f} ms", name, r.grasps._length, total_ms);
+      spdlog::info("{}: {} grasps in {:.1f} ms{}", name, r.grasps._length, total_ms, lost);
     } else {
       ++answered_error;
-      spdlog::info("{}: error answered in {:.1f} ms: {}", name, total_ms, wire::to_string(r.message));
+      spdlog::info("{}: error answered in {:.1f} ms: {}{}", name, total_ms, wire::to_string(r.message), lost);
     }
   }
 
@@ -198,11 +241,9 @@ struct Daemon::Impl {
                     "request id " + std::to_string(id) + " is already in flight");
       return;
     }
-    try {
-      to_perception.write(f);
-    } catch (const dds::Error& e) {
+    if (!guarded_write(request_name(id) + " to perception", [&] { to_perception.write(f); })) {
       if (auto req = tracker.complete(id)) {
-        answer(*req, graspd_v1_STATUS_UNAVAILABLE, std::string("could not hand the frame to perception: ") + e.what());
+        answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
       }
       return;
     }
@@ -246,8 +287,14 @@ struct Daemon::Impl {
           on_death(w, *how);
           continue;
         }
-        if (now - w.last_heartbeat > Seconds(config.service.heartbeat_timeout_s)) {
-          spdlog::error("worker {} sent no heartbeat for {:.1f} s: killing it", w.name, config.service.heartbeat_timeout_s);
+        // A starting worker has until its first heartbeat service.startup_timeout_s (it loads
+        // its configuration, joins the domain, matches its topics); a running one
+        // service.heartbeat_timeout_s between heartbeats.
+        const bool starting = w.state == graspd_v1_WORKER_STARTING && w.last_heartbeat == w.started;
+        const double limit = starting ? config.service.startup_timeout_s : config.service.heartbeat_timeout_s;
+        if (now - w.last_heartbeat > Seconds(limit)) {
+          spdlog::error("worker {} sent no heartbeat for {:.1f} s{}: killing it", w.name, limit,
+                        starting ? " since it was started" : "");
           w.process->signal(SIGKILL);
           continue;  // reaped and restarted on the next pass
         }
@@ -308,8 +355,15 @@ struct Daemon::Impl {
     s.latency_p99_ms = latency.percentile(0.99);
     s.proposer = wire::lend(proposer);
     s.model = wire::lend(model);
-    status.write(s);
-    if (ros2) ros2->publish_status();  // right after: clients read the two together
+    guarded_write(std::string("the status on ") + topics::kServiceStatus, [&] { status.write(s); });
+    // Right after: clients read them together.
+    graspd_v1_DeliveryStatus d{};
+    d.header = s.header;
+    d.write_errors = write_errors;
+    d.results_undelivered = results_undelivered;
+    d.last_error = wire::lend(last_write_error);
+    guarded_write(std::string("the delivery status on ") + topics::kDeliveryStatus, [&] { delivery_status.write(d); });
+    if (ros2) ros2->publish_status();
   }
 
   void run() {
@@ -327,6 +381,9 @@ struct Daemon::Impl {
         received += polled.rejected;
         answered_error += polled.rejected;
       }
+      // Again right before the heartbeat deadlines are checked: a write that blocked above (a
+      // client that stopped acknowledging) must not make a healthy worker look hung.
+      heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
       supervise();
       for (const auto& req : tracker.expire(Clock::now())) {
         answer(req, graspd_v1_STATUS_TIMEOUT,
@@ -341,9 +398,9 @@ struct Daemon::Impl {
       }
       // Periodically, and soon after the counters change (at most every 100 ms).
       const auto since = Clock::now() - last_status;
-      const bool changed = received + answered_ok + answered_error != status_counted;
+      const bool changed = received + answered_ok + answered_error + write_errors != status_counted;
       if (since > Seconds(config.service.status_period_s) || (changed && since > std::chrono::milliseconds(100))) {
-        status_counted = received + answered_ok + answered_error;
+        status_counted = received + answered_ok + answered_error + write_errors;
         publish_status();
         last_status = Clock::now();
       }

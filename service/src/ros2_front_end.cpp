@@ -19,6 +19,7 @@ using ros2::InputProblem;
 
 struct Ros2FrontEnd::Impl {
   const Ros2Config& config;
+  WriteGuard guard;
   const std::string image_topic, info_topic, poses_topic, grasps_topic;
   dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
   dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
@@ -48,8 +49,9 @@ struct Ros2FrontEnd::Impl {
   std::array<Clock::time_point, 5> last_logged{};
   std::array<uint64_t, 5> unlogged{};
 
-  Impl(const dds::Participant& p, const Ros2Config& c, dds::WaitSet& waitset)
+  Impl(const dds::Participant& p, const Ros2Config& c, dds::WaitSet& waitset, WriteGuard g)
       : config(c),
+        guard(std::move(g)),
         image_topic(ros2::dds_topic(c.image_topic)),
         info_topic(ros2::dds_topic(c.camera_info_topic)),
         poses_topic(ros2::dds_topic(c.poses_topic)),
@@ -89,8 +91,7 @@ struct Ros2FrontEnd::Impl {
     ++problems[k];
     last_error = std::string(ros2::problem_name(error.problem)) + ": " + error.message;
     const auto msg = ros2::rejection(stamp, config.base_frame, error);
-    grasps.write(msg.sample());
-    ++published;
+    if (guard("the refusal of a ROS 2 image on " + grasps_topic, [&] { grasps.write(msg.sample()); })) ++published;
     const auto period = std::chrono::duration<double>(config.log_period_s);
     if (last_logged[k] == Clock::time_point{} || now - last_logged[k] >= period) {
       spdlog::warn("ROS 2 image not served ({}): {}{}", ros2::problem_name(error.problem), error.message,
@@ -157,11 +158,17 @@ struct Ros2FrontEnd::Impl {
     return result;
   }
 
-  void publish(const graspd_v1_GraspResult& r) {
+  bool publish(const graspd_v1_GraspResult& r) {
     in_flight.erase(r.request_id);
-    if (r.status == graspd_v1_STATUS_OK) poses.write(ros2::to_pose_array(r, config.base_frame).sample());
-    grasps.write(ros2::to_grasp_array(r, config.base_frame).sample());
-    ++published;
+    bool ok = true;
+    if (r.status == graspd_v1_STATUS_OK) {
+      const auto poses_msg = ros2::to_pose_array(r, config.base_frame);
+      ok = guard(poses_topic, [&] { poses.write(poses_msg.sample()); });
+    }
+    const auto grasps_msg = ros2::to_grasp_array(r, config.base_frame);
+    ok = guard(grasps_topic, [&] { grasps.write(grasps_msg.sample()); }) && ok;
+    if (ok) ++published;
+    return ok;
   }
 
   void publish_status() {
@@ -187,19 +194,20 @@ struct Ros2FrontEnd::Impl {
     s.size_mismatch = problems[static_cast<size_t>(InputProblem::SizeMismatch)];
     s.invalid_camera_info = problems[static_cast<size_t>(InputProblem::InvalidCameraInfo)];
     s.last_error = wire::lend(last_error);
-    status.write(s);
+    guard(std::string("the status on ") + topics::kRos2Status, [&] { status.write(s); });
   }
 };
 
-Ros2FrontEnd::Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset)
-    : impl_(std::make_unique<Impl>(participant, config, waitset)) {}
+Ros2FrontEnd::Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset,
+                           WriteGuard guard)
+    : impl_(std::make_unique<Impl>(participant, config, waitset, std::move(guard))) {}
 Ros2FrontEnd::~Ros2FrontEnd() = default;
 Ros2FrontEnd::Poll Ros2FrontEnd::poll(Clock::time_point now,
                                       const std::function<void(const graspd_v1_DepthFrame&)>& submit) {
   return impl_->poll(now, submit);
 }
 bool Ros2FrontEnd::owns(uint64_t request_id) const { return impl_->in_flight.count(request_id) > 0; }
-void Ros2FrontEnd::publish(const graspd_v1_GraspResult& result) { impl_->publish(result); }
+bool Ros2FrontEnd::publish(const graspd_v1_GraspResult& result) { return impl_->publish(result); }
 void Ros2FrontEnd::publish_status() { impl_->publish_status(); }
 
 }  // namespace graspd::service

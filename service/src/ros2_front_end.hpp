@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
@@ -20,8 +21,14 @@ class Ros2FrontEnd {
   /// Request ids of images from ROS 2 have this bit set; native clients must keep it clear.
   static constexpr uint64_t kRequestIdBit = uint64_t{1} << 63;
 
-  /// Opens the rt/ readers and writers and attaches the readers to the daemon's wait set.
-  Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset);
+  /// Runs one write and says whether it succeeded: the daemon's, which counts and logs a failure
+  /// and never lets it escape.
+  using WriteGuard = std::function<bool(const std::string& what, const std::function<void()>& write)>;
+
+  /// Opens the rt/ readers and writers and attaches the readers to the daemon's wait set. Every
+  /// write of the front end goes through `guard`.
+  Ros2FrontEnd(const dds::Participant& participant, const Ros2Config& config, dds::WaitSet& waitset,
+               WriteGuard guard);
   ~Ros2FrontEnd();
 
   /// What one poll did.
@@ -36,8 +43,9 @@ class Ros2FrontEnd {
   /// Whether a request in flight came from this front end.
   bool owns(uint64_t request_id) const;
 
-  /// Publishes the answer to one of its requests (owns(result.request_id)).
-  void publish(const graspd_v1_GraspResult& result);
+  /// Publishes the answer to one of its requests (owns(result.request_id)); false when a write
+  /// failed.
+  bool publish(const graspd_v1_GraspResult& result);
 
   /// Publishes the Ros2Status.
   void publish_status();

@@ -1,5 +1,7 @@
 // graspctl as a user runs it: files in, JSON out, exit codes.
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -65,9 +67,45 @@ TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
   EXPECT_GE(status->results_ok, 1u);
 }
 
-TEST(GraspctlAlone, StatusFailsWhenNoDaemonAnswers) {
+// graspctl status exits 0 when graspd is ready, 1 when it answers but is not, and --wait waits
+// for readiness: scripts start graspd and wait with it.
+TEST_F(Graspctl, StatusExitCodeSaysWhetherGraspdIsReadyAndWaitWaitsForIt) {
+  const std::string dir = scratch_dir().string();
+  // A worker that dies stays down for a minute: graspd answers, but is not ready.
+  std::ofstream(dir + "/slow_restart.yaml") << "service:\n  restart_backoff_initial_s: 60\n  restart_backoff_max_s: 60\n";
+  launch(126, {"--config", dir + "/slow_restart.yaml"});
+  const CommandRun waited = run_command(bin_dir() + "/graspctl status --domain 126 --wait 60 --json");
+  ASSERT_EQ(waited.exit_code, 0) << waited.out << waited.err;
+  EXPECT_TRUE(nlohmann::json::parse(waited.out).at("ready").get<bool>());
+
+  const int planner = worker_pid("planner");
+  ASSERT_GT(planner, 0);
+  ASSERT_EQ(kill(planner, SIGKILL), 0);
+  ASSERT_TRUE(eventually([&] {
+    auto s = client().status(std::chrono::seconds(2), true);
+    return s && !s->ready;
+  }));
+  const CommandRun not_ready = run_command(bin_dir() + "/graspctl status --domain 126");
+  EXPECT_EQ(not_ready.exit_code, 1) << not_ready.out << not_ready.err;
+  EXPECT_NE(not_ready.out.find("NOT READY"), std::string::npos) << not_ready.out;
+  const CommandRun still = run_command(bin_dir() + "/graspctl status --domain 126 --wait 1 --json");
+  EXPECT_EQ(still.exit_code, 1) << still.out << still.err;
+  EXPECT_FALSE(nlohmann::json::parse(still.out).at("ready").get<bool>());
+}
+
+TEST(GraspctlAlone, StatusExitsTwoWhenNoDaemonAnswers) {
   const CommandRun r = run_command(bin_dir() + "/graspctl status --domain 110 --timeout 1");
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const CommandRun w = run_command(bin_dir() + "/graspctl status --domain 110 --wait 1");
+  EXPECT_EQ(w.exit_code, 2) << w.err;
+}
+
+// Every --out folder is created where missing (graspd-testscene, as the README runs it).
+TEST(GraspctlAlone, TestsceneCreatesItsOutputFolder) {
+  const auto dir = scratch_dir() / "not" / "there" / "yet";
+  const CommandRun r = run_command(bin_dir() + "/graspd-testscene --scene box --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"depth.png", "camera.json", "mask.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
 }
 
 }  // namespace

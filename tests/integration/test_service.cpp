@@ -1,15 +1,21 @@
 // graspd end to end over DDS: real daemon, real workers, real client, exact test frames.
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "daemon_fixture.hpp"
+#include "graspd/bench/pipeline.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/testing/scenes.hpp"
+#include "graspd/testing/scratch_dir.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -48,6 +54,32 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   std::set<std::string> stages;
   for (const auto& [stage, ms] : result->timings_ms) stages.insert(stage);
   for (const char* s : {"perception", "inference", "planner", "service_total"}) EXPECT_TRUE(stages.count(s)) << s;
+}
+
+// One pipeline: graspd's three workers over DDS answer a frame exactly as the in-process pipeline
+// of graspd-bench --in-process does (the same stage code, the same default configuration).
+TEST_F(Service, AnswersExactlyAsTheInProcessPipeline) {
+  start(125);
+  for (const char* scene : {"box", "cylinder"}) {
+    const client::DepthRequest req = make_request(named_scene(scene), {});
+    auto live = client().request(req, 20s);
+    ASSERT_TRUE(live) << live.error();
+    ASSERT_TRUE(live->ok) << live->message;
+    bench::Pipeline pipeline{Config{}};
+    auto local = pipeline.answer(req);
+    ASSERT_TRUE(local) << local.error();
+    ASSERT_EQ(live->grasps.size(), local->grasps.size()) << scene;
+    ASSERT_FALSE(live->grasps.empty()) << scene;
+    for (size_t i = 0; i < live->grasps.size(); ++i) {
+      const auto &a = live->grasps[i], &b = local->grasps[i];
+      EXPECT_LT((a.T_base_grasp.matrix() - b.T_base_grasp.matrix()).norm(), 1e-6) << scene << " grasp " << i;
+      EXPECT_NEAR(a.width, b.width, 1e-9);
+      EXPECT_NEAR(a.confidence, b.confidence, 1e-9);
+      EXPECT_EQ(a.u, b.u);
+      EXPECT_EQ(a.v, b.v);
+      EXPECT_EQ(a.collision_free, b.collision_free);
+    }
+  }
 }
 
 TEST_F(Service, StandingCylinderClosesThroughItsAxis) {
@@ -235,6 +267,133 @@ INSTANTIATE_TEST_SUITE_P(EachWorker, WorkerDeath,
                                            std::pair<std::string, uint32_t>{"inference", 106},
                                            std::pair<std::string, uint32_t>{"planner", 107}),
                          [](const auto& param_info) { return param_info.param.first; });
+
+/// What a process's descriptors above stderr refer to ("socket:[4711]", "pipe:[12]", a path).
+std::set<std::string> descriptor_targets(int pid) {
+  std::set<std::string> targets;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    if (std::stoi(e.path().filename().string()) <= 2) continue;
+    const auto target = std::filesystem::read_symlink(e.path(), ec);
+    if (!ec) targets.insert(target.string());
+  }
+  return targets;
+}
+
+// Workers are started with stdin, stdout and stderr only: none holds one of the daemon's DDS
+// sockets (or any other socket or pipe of the daemon's).
+TEST_F(Service, WorkersHoldNoDescriptorOfTheDaemons) {
+  start(124);
+  const auto daemon_targets = descriptor_targets(daemon().pid());
+  size_t daemon_sockets = 0;
+  for (const auto& t : daemon_targets) daemon_sockets += t.rfind("socket:", 0) == 0;
+  ASSERT_GT(daemon_sockets, 0u) << "graspd holds no socket: is /proc readable?";
+  for (const char* w : {"perception", "inference", "planner"}) {
+    const int pid = worker_pid(w);
+    ASSERT_GT(pid, 0) << w;
+    for (const auto& t : descriptor_targets(pid)) {
+      if (t.rfind("socket:", 0) != 0 && t.rfind("pipe:", 0) != 0) continue;
+      EXPECT_EQ(daemon_targets.count(t), 0u) << "worker " << w << " holds the daemon's " << t;
+    }
+  }
+}
+
+/// A client that stops reading: `graspctl watch` (a reader of every result), SIGSTOPped once it
+/// has printed a result, so its DDS threads stop acknowledging. Its participant's lease (60 s in
+/// the test's Cyclone XML) keeps graspd from dropping it while the test runs.
+class StoppedClient {
+ public:
+  StoppedClient(uint32_t domain, const std::string& cyclone_xml, const std::string& out)
+      : out_(out),
+        process_("/bin/sh", {"-c", "exec env CYCLONEDDS_URI=file://" + cyclone_xml + " " + bin_dir() +
+                                       "/graspctl watch --json --domain " + std::to_string(domain) + " > " + out}) {}
+  ~StoppedClient() { process_.signal(SIGCONT); }
+  bool printed_something() const { return std::filesystem::exists(out_) && std::filesystem::file_size(out_) > 0; }
+  void stop() { process_.signal(SIGSTOP); }
+  void resume() { process_.signal(SIGCONT); }
+
+ private:
+  std::string out_;
+  service::ChildProcess process_;
+};
+
+/// The tuned loopback XML with a 64 kB writer history limit (a stopped reader fills it after ~30
+/// results) and a 60 s lease; graspd (dds.config_file) and the stopped client both use it.
+std::string write_test_dds_config(const std::filesystem::path& dir, int result_history) {
+  std::ifstream in(std::string(GRASPD_SOURCE_DIR) + "/deploy/cyclonedds.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = xml.find(from);
+    if (at != std::string::npos) xml.replace(at, from.size(), to);
+    return at != std::string::npos;
+  };
+  EXPECT_TRUE(replace("<LeaseDuration>3s</LeaseDuration>", "<LeaseDuration>60s</LeaseDuration>"));
+  EXPECT_TRUE(replace("<WhcHigh>4MiB</WhcHigh>", "<WhcHigh>64kB</WhcHigh>"));
+  EXPECT_TRUE(replace("<WhcHighInit>4MiB</WhcHighInit>", "<WhcHighInit>64kB</WhcHighInit>"));
+  std::ofstream((dir / "cyclonedds.xml").string()) << xml;
+  std::ofstream((dir / "graspd.yaml").string()) << "dds:\n  config_file: " << (dir / "cyclonedds.xml").string()
+                                                 << "\nservice:\n  result_history: " << result_history << "\n";
+  return (dir / "graspd.yaml").string();
+}
+
+// One client stopped while another streams frames: with the default KEEP_LAST result history the
+// stopped client loses its oldest results, and every frame of the other is answered; graspd never
+// blocks on it and counts no failed write.
+TEST_F(Service, StoppedClientDoesNotBlockTheOthers) {
+  const auto dir = testing::scratch_dir();
+  start(127, {"--config", write_test_dds_config(dir, 4)});
+  StoppedClient stopped(127, (dir / "cyclonedds.xml").string(), (dir / "watch.json").string());
+  const client::DepthRequest req = make_request(named_scene("box"), {});
+  ASSERT_TRUE(eventually([&] {
+    auto r = client().request(req, 20s);
+    return r && r->ok && stopped.printed_something();
+  }));
+  stopped.stop();
+  for (int i = 0; i < 60; ++i) {
+    auto r = client().request(req, 10s);
+    ASSERT_TRUE(r) << "frame " << i << ": " << r.error();
+    ASSERT_TRUE(r->ok) << "frame " << i << ": " << r->message;
+  }
+  EXPECT_FALSE(daemon().poll()) << "graspd ended";
+  auto s = client().status(5s, true);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(s->delivery);
+  EXPECT_EQ(s->delivery->write_errors, 0u) << s->delivery->last_error;
+}
+
+// With service.result_history 0 (KEEP_ALL) a stopped client blocks each result write for 1 s until
+// it fails: graspd logs and counts every failed write, stays up and keeps serving, and is back to
+// normal once the client reads again. (Before, the first failed write ended the daemon.)
+TEST_F(Service, FailedResultWritesAreCountedAndGraspdKeepsServing) {
+  const auto dir = testing::scratch_dir();
+  start(128, {"--config", write_test_dds_config(dir, 0)});
+  StoppedClient stopped(128, (dir / "cyclonedds.xml").string(), (dir / "watch.json").string());
+  const client::DepthRequest req = make_request(named_scene("box"), {});
+  ASSERT_TRUE(eventually([&] {
+    auto r = client().request(req, 20s);
+    return r && r->ok && stopped.printed_something();
+  }));
+  stopped.stop();
+  bool counted = false;
+  for (int i = 0; i < 120 && !counted; ++i) {
+    client().wait_result(client().send(req), 3s);  // answers may be lost now: that is the point
+    auto s = client().status(5s, true);
+    ASSERT_TRUE(s) << s.error();
+    counted = s->delivery && s->delivery->write_errors > 0 && s->delivery->results_undelivered > 0;
+  }
+  ASSERT_TRUE(counted) << "no failed write after 120 frames";
+  EXPECT_FALSE(daemon().poll()) << "graspd ended on a failed write";
+  auto s = client().status(5s, true);
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_TRUE(s->ready);
+  EXPECT_NE(s->delivery->last_error.find(topics::kGraspResult), std::string::npos) << s->delivery->last_error;
+
+  stopped.resume();
+  ASSERT_TRUE(eventually([&] {
+    auto r = client().request(req, 10s);
+    return r && r->ok;
+  })) << "graspd did not serve again after the client resumed";
+}
 
 TEST_F(Service, SigtermStopsGraspdAndLeavesNoWorkerRunning) {
   start(108);

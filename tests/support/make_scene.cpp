@@ -16,13 +16,17 @@ int main(int argc, char** argv) {
   graspd::testing::View view;
   double yaw_deg = 20;
   app.add_option("--scene", scene_name, "box, cylinder, wide-box or empty")->check(CLI::IsMember({"box", "cylinder", "wide-box", "empty"}));
-  app.add_option("--out", out_dir, "output folder (must exist)")->required()->check(CLI::ExistingDirectory);
+  app.add_option("--out", out_dir, "output folder (created where missing)")->required();
   app.add_option("--distance", view.distance, "camera distance to the object [m]");
   double phi_deg = 50, theta_deg = 34;
   app.add_option("--phi", phi_deg, "camera polar angle from the vertical [deg]");
   app.add_option("--theta", theta_deg, "camera azimuth [deg]");
   app.add_option("--yaw", yaw_deg, "object yaw [deg]");
   CLI11_PARSE(app, argc, argv);
+  if (const auto made = graspd::client::make_output_dir(out_dir); !made) {
+    std::cerr << "graspd-testscene: " << made.error() << "\n";
+    return 1;
+  }
   view.phi = phi_deg * M_PI / 180;
   view.theta = theta_deg * M_PI / 180;
   graspd::testing::Rendering r;
@@ -32,7 +36,12 @@ int main(int argc, char** argv) {
     std::cerr << "graspd-testscene: cannot write into " << out_dir << "\n";
     return 1;
   }
-  std::ofstream(camera) << graspd::client::camera_to_json(req.camera).dump(2) << "\n";
+  std::ofstream camera_out(camera);
+  camera_out << graspd::client::camera_to_json(req.camera).dump(2) << "\n";
+  if (!camera_out) {
+    std::cerr << "graspd-testscene: cannot write " << camera << "\n";
+    return 1;
+  }
   std::cout << "wrote " << depth << ", " << camera << ", " << mask << "\n";
   return 0;
 }

@@ -10,8 +10,11 @@
 #include <thread>
 #include <vector>
 
+#include <dirent.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "graspd/service/child_process.hpp"
 
@@ -99,6 +102,38 @@ TEST(ChildProcess, DestructorLeavesNoProcess) {
   errno = 0;
   EXPECT_EQ(kill(pid, 0), -1);
   EXPECT_EQ(errno, ESRCH);
+}
+
+/// The descriptor numbers a process holds (from /proc/PID/fd).
+std::vector<int> open_descriptors(pid_t pid) {
+  std::vector<int> fds;
+  DIR* dir = opendir(("/proc/" + std::to_string(pid) + "/fd").c_str());
+  if (!dir) return fds;
+  while (const dirent* e = readdir(dir)) {
+    if (e->d_name[0] != '.') fds.push_back(std::stoi(e->d_name));
+  }
+  closedir(dir);
+  return fds;
+}
+
+// Sockets and files the parent holds without close-on-exec (as Cyclone's are) do not reach the
+// child: it starts with stdin, stdout and stderr only.
+TEST(ChildProcess, InheritsOnlyStandardStreams) {
+  const int sock = socket(AF_INET, SOCK_DGRAM, 0);  // no SOCK_CLOEXEC, like a DDS socket
+  ASSERT_GE(sock, 3);
+  ChildProcess child("/bin/sleep", {"30"});
+  std::vector<int> fds;
+  // /proc/PID/fd shows the parent's table until exec has run: wait for sleep's own.
+  for (int i = 0; i < 200; ++i) {
+    std::this_thread::sleep_for(milliseconds(10));
+    fds = open_descriptors(child.pid());
+    char exe[256] = {};
+    const ssize_t n = readlink(("/proc/" + std::to_string(child.pid()) + "/exe").c_str(), exe, sizeof exe - 1);
+    if (n > 0 && std::string(exe, static_cast<size_t>(n)).find("sleep") != std::string::npos) break;
+  }
+  close(sock);
+  for (const int fd : fds) EXPECT_LE(fd, 2) << "the child holds descriptor " << fd << " of its parent";
+  EXPECT_FALSE(fds.empty());
 }
 
 // A path that cannot be executed must not look like a running worker.

@@ -62,6 +62,13 @@ struct WorkerInfo {
   double latency_p50_ms = 0, latency_p99_ms = 0;
 };
 
+/// What the daemon could not publish (graspd/v1/delivery_status): failed DDS writes.
+struct DeliveryInfo {
+  uint64_t write_errors = 0;         ///< failed writes on any of graspd's writers
+  uint64_t results_undelivered = 0;  ///< answers to requests among them
+  std::string last_error;            ///< the newest, with the topic and Cyclone's code
+};
+
 /// The ROS 2 front end's counters (graspd/v1/ros2_status), when the daemon runs it.
 struct Ros2Info {
   std::string image_topic, camera_info_topic, poses_topic, grasps_topic;  ///< DDS names (rt/...)
@@ -84,6 +91,7 @@ struct StatusInfo {
   double latency_p50_ms = 0, latency_p99_ms = 0;
   std::string proposer, model;
   std::optional<Ros2Info> ros2;  ///< present when the daemon runs its ROS 2 front end
+  std::optional<DeliveryInfo> delivery;  ///< present once the daemon's DeliveryStatus arrived
 };
 
 class Client {

@@ -15,6 +15,12 @@ namespace graspd::client {
 
 /// Reads a 16-bit PNG (millimetres, CV_16UC1) or a 32-bit float TIFF (metres, CV_32FC1).
 tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path);
+
+/// Creates the output folder `dir` and its parents where missing (every --out and --report of the
+/// tools); an error naming the folder and the reason when it cannot.
+tl::expected<void, std::string> make_output_dir(const std::string& dir);
+/// The same for the folder a file is about to be written into (--json FILE, --overlay FILE).
+tl::expected<void, std::string> make_parent_dir(const std::string& file);
 /// Depth in metres (NaN = no reading) as 16UC1 millimetres, the way a camera driver sends it
 /// (0 = no reading; beyond 65.535 m saturates).
 cv::Mat1w depth_to_millimetres(const cv::Mat1f& depth_m);

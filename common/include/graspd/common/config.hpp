@@ -20,6 +20,9 @@ class ConfigError : public std::runtime_error {
 /// z approach, origin at the TCP between the finger pads.
 struct GripperConfig {
   double max_opening = 0.08;       ///< m, PAL gripper stroke (DESIGN.md)
+  /// m, the opening it approaches, closes from and retreats with; 0 = fully open (max_opening),
+  /// as in the thesis. Smaller fits between clutter, but a grasp wider than it cannot be taken.
+  double pregrasp_opening = 0;
   double finger_length = 0.05;     ///< m along z
   double finger_thickness = 0.01;  ///< m along x
   double finger_width = 0.02;      ///< m along y
@@ -99,11 +102,18 @@ struct ServiceConfig {
   double request_timeout_s = 10.0;       ///< a request unanswered this long gets a timeout error
   double heartbeat_period_s = 0.25;      ///< workers publish a heartbeat this often
   double heartbeat_timeout_s = 3.0;      ///< silent this long = hung, killed and restarted
+  double startup_timeout_s = 20.0;       ///< a started worker's first heartbeat may take this long
   double restart_backoff_initial_s = 0.2;
   double restart_backoff_max_s = 5.0;
   double stable_after_s = 10.0;          ///< running this long resets the back-off
   double status_period_s = 1.0;
   int max_in_flight = 64;                ///< more concurrent requests are answered "unavailable"
+  /// Results kept for a client that has not acknowledged them (graspd/v1/grasp_result writer,
+  /// KEEP_LAST): a client that stops reading loses its oldest results instead of blocking the
+  /// answers to everyone else. 0 = KEEP_ALL: a stopped client blocks each write for 1 s, then the
+  /// write fails (logged and counted in the DeliveryStatus) and its answer is lost for all.
+  int result_history = 256;
+  double error_log_period_s = 5.0;       ///< the same kind of DDS write error is logged at most this often
 
   std::vector<std::string> validate() const;
 };
@@ -144,7 +154,8 @@ struct Config {
   std::vector<std::string> validate() const;
   /// The effective configuration as one-line YAML (flow style) for the start-up log.
   std::string summary() const;
-  /// The Cyclone XML text this configuration selects (dds.config_file or the built-in one).
+  /// The Cyclone XML text this configuration selects: dds.config_file's, else none when
+  /// CYCLONEDDS_URI is set (Cyclone reads it), else the built-in one (deploy/cyclonedds.xml).
   std::string dds_xml() const;
 };
 

@@ -109,8 +109,12 @@ uint32_t matched_count(dds_entity_t endpoint, bool is_writer);
 template <class T>
 class Writer {
  public:
-  Writer(const Participant& participant, const Topic<T>& topic, Qos profile) {
+  /// @param keep_last > 0: keep only the newest `keep_last` samples for a reader that has not
+  ///        acknowledged them (KEEP_LAST instead of the profile's history), so that a reader that
+  ///        stops acknowledging never blocks a write; 0: the profile's history
+  Writer(const Participant& participant, const Topic<T>& topic, Qos profile, int keep_last = 0) {
     dds_qos_t* qos = make_qos(profile);
+    if (keep_last > 0) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, keep_last);
     dds_entity_t w = dds_create_writer(participant.handle(), topic.handle(), qos, nullptr);
     dds_delete_qos(qos);
     entity_ = Entity(check(w, "dds_create_writer"));

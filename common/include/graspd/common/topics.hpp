@@ -9,6 +9,7 @@ inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
 inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
 inline constexpr const char* kRos2Status = "graspd/v1/ros2_status";
+inline constexpr const char* kDeliveryStatus = "graspd/v1/delivery_status";
 
 // ROS 2 (rmw_cyclonedds maps the ROS topic /x to the DDS topic rt/x); the camera topics and the
 // result topics are configured (ros2.*), the TF topics are fixed by ROS.

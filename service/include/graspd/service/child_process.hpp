@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// A child process owned by RAII: started with fork/exec, told to die with its parent
+/// A child process owned by RAII: started with fork/exec holding only stdin, stdout and stderr of
+/// its parent's descriptors, told to die with its parent
 /// (PR_SET_PDEATHSIG), reaped without blocking, and stopped (SIGTERM, then SIGKILL) on destruction.
 
 #include <chrono>
