@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -246,18 +248,177 @@ TriangleMesh TriangleMesh::centred() const {
   return m;
 }
 
-bool TriangleMesh::is_closed() const {
-  // Each directed edge must appear once and its reverse once.
+std::size_t TriangleMesh::open_edge_count() const {
   std::map<std::pair<int, int>, int> directed;
   for (const auto& t : triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  }
+  std::size_t open = 0;
+  for (const auto& [edge, count] : directed) {
+    if (count > 1 || directed.count({edge.second, edge.first}) == 0) ++open;
+  }
+  return open;
+}
+
+bool TriangleMesh::is_closed() const { return !triangles.empty() && open_edge_count() == 0; }
+
+std::size_t TriangleMesh::part_count() const { return triangles.empty() ? 0 : part_starts.size() + 1; }
+
+TriangleMesh TriangleMesh::part(std::size_t k) const {
+  const std::size_t begin = k == 0 ? 0 : part_starts.at(k - 1);
+  const std::size_t end = k < part_starts.size() ? part_starts[k] : triangles.size();
+  TriangleMesh out;
+  std::map<int, int> index;
+  for (std::size_t i = begin; i < end; ++i) {
+    Eigen::Vector3i t;
+    for (int c = 0; c < 3; ++c) {
+      const auto [it, added] = index.try_emplace(triangles[i][c], static_cast<int>(out.vertices.size()));
+      if (added) out.vertices.push_back(vertices[static_cast<std::size_t>(triangles[i][c])]);
+      t[c] = it->second;
+    }
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+std::vector<TriangleMesh> TriangleMesh::parts() const {
+  std::vector<TriangleMesh> out;
+  for (std::size_t k = 0; k < part_count(); ++k) out.push_back(part(k));
+  return out;
+}
+
+void TriangleMesh::append_parts(const TriangleMesh& other) {
+  if (other.triangles.empty()) return;
+  const int offset = static_cast<int>(vertices.size());
+  const std::size_t first = triangles.size();
+  if (!triangles.empty()) part_starts.push_back(first);
+  for (const std::size_t start : other.part_starts) part_starts.push_back(first + start);
+  vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (const auto& t : other.triangles) triangles.push_back(t + Eigen::Vector3i::Constant(offset));
+}
+
+TriangleMesh convex_hull(const std::vector<Eigen::Vector3f>& points) {
+  std::vector<Eigen::Vector3d> p;
+  p.reserve(points.size());
+  Eigen::AlignedBox3d box;
+  for (const auto& v : points) {
+    p.push_back(v.cast<double>());
+    box.extend(p.back());
+  }
+  if (p.size() < 4) return {};
+  const double eps = 1e-6 * std::max(box.sizes().norm(), std::numeric_limits<double>::min());
+  // The first tetrahedron: extreme points that span a volume.
+  const auto farthest = [&](auto&& distance) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      if (distance(p[i]) > distance(p[best])) best = i;
+    }
+    return best;
+  };
+  const std::size_t i0 = farthest([&](const Eigen::Vector3d& q) { return -q.x(); });
+  const std::size_t i1 = farthest([&](const Eigen::Vector3d& q) { return (q - p[i0]).norm(); });
+  const Eigen::Vector3d axis = (p[i1] - p[i0]).normalized();
+  const std::size_t i2 = farthest([&](const Eigen::Vector3d& q) { return (q - p[i0]).cross(axis).norm(); });
+  const Eigen::Vector3d normal = (p[i1] - p[i0]).cross(p[i2] - p[i0]);
+  if (normal.norm() <= eps * (p[i1] - p[i0]).norm()) return {};
+  const Eigen::Vector3d unit_normal = normal.normalized();
+  const std::size_t i3 = farthest([&](const Eigen::Vector3d& q) { return std::abs((q - p[i0]).dot(unit_normal)); });
+  if (std::abs((p[i3] - p[i0]).dot(unit_normal)) <= eps) return {};
+
+  struct Face {
+    std::array<int, 3> v;
+    Eigen::Vector3d n;  ///< unit outward normal
+    double d;           ///< n . x = d on the face
+    bool alive = true;
+  };
+  std::vector<Face> faces;
+  const Eigen::Vector3d inside = 0.25 * (p[i0] + p[i1] + p[i2] + p[i3]);
+  const auto add_face = [&](int a, int b, int c) {
+    Face f{{a, b, c}, (p[b] - p[a]).cross(p[c] - p[a]), 0};
+    const double length = f.n.norm();
+    if (length > 0) f.n /= length;
+    f.d = f.n.dot(p[a]);
+    faces.push_back(f);
+  };
+  const int t[4] = {static_cast<int>(i0), static_cast<int>(i1), static_cast<int>(i2), static_cast<int>(i3)};
+  for (const auto& [a, b, c] : {std::array<int, 3>{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}}) {
+    // Turned so that the tetrahedron's centre is behind every face.
+    const Eigen::Vector3d n = (p[t[b]] - p[t[a]]).cross(p[t[c]] - p[t[a]]);
+    if (n.dot(inside - p[t[a]]) < 0) {
+      add_face(t[a], t[b], t[c]);
+    } else {
+      add_face(t[a], t[c], t[b]);
     }
   }
-  for (const auto& [edge, count] : directed) {
-    if (directed.count({edge.second, edge.first}) == 0) return false;
+  // Each further point outside the hull replaces the faces it sees by a cone from the horizon.
+  std::set<std::pair<int, int>> visible_edges;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int q = static_cast<int>(i);
+    if (q == t[0] || q == t[1] || q == t[2] || q == t[3]) continue;
+    visible_edges.clear();
+    std::vector<std::size_t> visible;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (faces[f].alive && faces[f].n.dot(p[i]) - faces[f].d > eps) visible.push_back(f);
+    }
+    if (visible.empty()) continue;
+    for (const std::size_t f : visible) {
+      faces[f].alive = false;
+      for (int k = 0; k < 3; ++k) visible_edges.emplace(faces[f].v[k], faces[f].v[(k + 1) % 3]);
+    }
+    for (const auto& [a, b] : visible_edges) {
+      if (visible_edges.count({b, a}) == 0) add_face(a, b, q);  // a horizon edge
+    }
   }
-  return !triangles.empty();
+  TriangleMesh hull;
+  std::map<int, int> index;
+  for (const Face& f : faces) {
+    if (!f.alive) continue;
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      const auto [it, added] = index.try_emplace(f.v[k], static_cast<int>(hull.vertices.size()));
+      if (added) hull.vertices.push_back(points[static_cast<std::size_t>(f.v[k])]);
+      tri[k] = it->second;
+    }
+    hull.triangles.push_back(tri);
+  }
+  return hull;
+}
+
+tl::expected<ContactMesh, std::string> closed_for_contact(const TriangleMesh& mesh) {
+  ContactMesh out;
+  const std::size_t n = mesh.part_count();
+  if (n == 0) return tl::make_unexpected(std::string("the mesh has no triangles"));
+  std::size_t hulls = 0, flat = 0, open_edges = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    TriangleMesh part = mesh.part(k);
+    if (!part.is_closed()) {
+      const std::size_t open = part.open_edge_count();
+      part = convex_hull(part.vertices);
+      if (part.triangles.empty()) {
+        ++flat;
+        continue;
+      }
+      ++hulls;
+      open_edges += open;
+    }
+    out.mesh.append_parts(part);
+  }
+  const auto parts = [&](std::size_t count) {
+    return n == 1 ? std::string() : std::to_string(count) + " of its " + std::to_string(n) + " parts ";
+  };
+  if (out.mesh.triangles.empty()) {
+    return tl::make_unexpected(std::string(n == 1 ? "the mesh is" : "every part is") +
+                               " open and flat (no volume, so no convex hull to use for contact)");
+  }
+  if (hulls > 0) {
+    out.repair = parts(hulls) + "not closed (" + std::to_string(open_edges) + " open edges): " +
+                 (n == 1 ? "its convex hull is" : "their convex hulls are") + " used for contact";
+  }
+  if (flat > 0) {
+    if (!out.repair.empty()) out.repair += "; ";
+    out.repair += parts(flat) + "open and flat: left out of contact";
+  }
+  return out;
 }
 
 TriangleMesh make_box(const Eigen::Vector3f& size) {

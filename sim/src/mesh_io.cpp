@@ -1,6 +1,9 @@
 #include "graspd/sim/mesh_io.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -17,61 +20,166 @@ std::runtime_error load_error(const std::string& path, const std::string& what) 
   return std::runtime_error("load_mesh: " + path + ": " + what);
 }
 
-/// The mesh without the vertices no triangle uses (they would widen the bounds).
-TriangleMesh without_unused_vertices(const TriangleMesh& m) {
-  std::vector<int> index(m.vertices.size(), -1);
+/// All parts joined at identical positions into one part.
+TriangleMesh welded(const TriangleMesh& m) {
   TriangleMesh out;
-  for (const auto& t : m.triangles) {
-    Eigen::Vector3i u;
-    for (int k = 0; k < 3; ++k) {
-      if (index[t[k]] < 0) {
-        index[t[k]] = static_cast<int>(out.vertices.size());
-        out.vertices.push_back(m.vertices[t[k]]);
-      }
-      u[k] = index[t[k]];
-    }
-    out.triangles.push_back(u);
+  std::map<std::array<float, 3>, int> index_of;
+  std::vector<int> index(m.vertices.size());
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    const auto& v = m.vertices[i];
+    const auto [it, added] = index_of.try_emplace({v.x(), v.y(), v.z()}, static_cast<int>(out.vertices.size()));
+    if (added) out.vertices.push_back(v);
+    index[i] = it->second;
   }
+  for (const auto& t : m.triangles) out.triangles.emplace_back(index[t[0]], index[t[1]], index[t[2]]);
   return out;
+}
+
+/// One part of the file: the faces of one node's meshes, corners joined at identical positions
+/// (assimp gives every corner of an OBJ face with per-corner normals a vertex of its own).
+class PartBuilder {
+ public:
+  void add_face(const std::vector<aiVector3D>& corners) {
+    std::vector<int> ids;
+    for (const auto& c : corners) {
+      const auto [it, added] = index_of_.try_emplace({c.x, c.y, c.z}, static_cast<int>(mesh_.vertices.size()));
+      if (added) mesh_.vertices.emplace_back(c.x, c.y, c.z);
+      if (ids.empty() || ids.back() != it->second) ids.push_back(it->second);
+    }
+    while (ids.size() > 1 && ids.front() == ids.back()) ids.pop_back();
+    if (ids.size() < 3) return;  // a point or a line
+    std::vector<Eigen::Vector3f> positions;
+    for (const int id : ids) positions.push_back(mesh_.vertices[static_cast<std::size_t>(id)]);
+    for (const auto& t : triangulate_polygon(positions)) {
+      const Eigen::Vector3i tri(ids[static_cast<std::size_t>(t[0])], ids[static_cast<std::size_t>(t[1])],
+                                ids[static_cast<std::size_t>(t[2])]);
+      const auto& v = mesh_.vertices;
+      if ((v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).squaredNorm() == 0) continue;
+      mesh_.triangles.push_back(tri);
+    }
+  }
+  TriangleMesh& mesh() { return mesh_; }
+
+ private:
+  TriangleMesh mesh_;
+  std::map<std::array<float, 3>, int> index_of_;
+};
+
+void collect_parts(const aiScene& scene, const aiNode& node, const aiMatrix4x4& T_parent,
+                   std::vector<TriangleMesh>& parts) {
+  const aiMatrix4x4 T = T_parent * node.mTransformation;
+  if (node.mNumMeshes > 0) {
+    PartBuilder part;
+    std::vector<aiVector3D> corners;
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
+      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        corners.clear();
+        for (unsigned i = 0; i < face.mNumIndices; ++i) corners.push_back(T * mesh.mVertices[face.mIndices[i]]);
+        part.add_face(corners);
+      }
+    }
+    if (!part.mesh().triangles.empty()) parts.push_back(std::move(part.mesh()));
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) collect_parts(scene, *node.mChildren[c], T, parts);
+}
+
+/// Twice the signed area of the 2-D triangle (a, b, c): positive counter-clockwise.
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, v = c - a;
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+/// The smallest angle of the triangle, as its sine (for comparing ears).
+double smallest_angle_sine(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const double area2 = std::abs(cross2(a, b, c));
+  const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
+  // sin(angle at a) = area2 / (ab ca), and so on; the smallest is opposite the shortest edge.
+  const double longest_pair = std::max({ab * ca, ab * bc, bc * ca});
+  return longest_pair > 0 ? area2 / longest_pair : 0;
 }
 
 }  // namespace
 
+std::vector<Eigen::Vector3i> triangulate_polygon(const std::vector<Eigen::Vector3f>& corners) {
+  const int n = static_cast<int>(corners.size());
+  std::vector<Eigen::Vector3i> out;
+  if (n < 3) return out;
+  if (n == 3) return {{0, 1, 2}};
+  // The polygon's plane: Newell's normal, and two axes in it.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d a = corners[static_cast<std::size_t>(i)].cast<double>();
+    const Eigen::Vector3d b = corners[static_cast<std::size_t>((i + 1) % n)].cast<double>();
+    normal += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
+                              (a.x() - b.x()) * (a.y() + b.y()));
+  }
+  std::vector<int> left(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) left[static_cast<std::size_t>(i)] = i;
+  const auto fan = [&]() {
+    for (std::size_t k = 1; k + 1 < left.size(); ++k) out.emplace_back(left[0], left[k], left[k + 1]);
+    return out;
+  };
+  if (!(normal.norm() > 0)) return fan();
+  normal.normalize();
+  const Eigen::Vector3d x_axis = normal.unitOrthogonal(), y_axis = normal.cross(x_axis);
+  std::vector<Eigen::Vector2d> q;
+  for (const auto& c : corners) q.emplace_back(c.cast<double>().dot(x_axis), c.cast<double>().dot(y_axis));
+
+  while (left.size() > 3) {
+    const std::size_t m = left.size();
+    std::size_t best = m;
+    double best_quality = -1, best_turn = 0;
+    std::size_t most_convex = m;
+    for (std::size_t k = 0; k < m; ++k) {
+      const int a = left[(k + m - 1) % m], b = left[k], c = left[(k + 1) % m];
+      const double turn = cross2(q[a], q[b], q[c]);
+      if (!(turn > 0)) continue;  // reflex, or a corner on a straight edge: no ear
+      if (most_convex == m || turn > best_turn) {
+        most_convex = k;
+        best_turn = turn;
+      }
+      bool empty = true;  // no other corner inside the ear or on its boundary
+      for (std::size_t j = 0; j < m && empty; ++j) {
+        const int d = left[j];
+        if (d == a || d == b || d == c || q[d] == q[a] || q[d] == q[b] || q[d] == q[c]) continue;
+        empty = !(cross2(q[a], q[b], q[d]) >= 0 && cross2(q[b], q[c], q[d]) >= 0 && cross2(q[c], q[a], q[d]) >= 0);
+      }
+      if (!empty) continue;
+      const double quality = smallest_angle_sine(q[a], q[b], q[c]);
+      if (quality > best_quality) {
+        best = k;
+        best_quality = quality;
+      }
+    }
+    if (best == m) best = most_convex;  // not a simple polygon: the sharpest convex corner
+    if (best == m) return fan();        // no convex corner at all
+    out.emplace_back(left[(best + m - 1) % m], left[best], left[(best + 1) % m]);
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  out.emplace_back(left[0], left[1], left[2]);
+  return out;
+}
+
 TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
   Assimp::Importer importer;
-  // Only positions matter; without normals and texture coordinates, JoinIdenticalVertices joins
-  // the corners that faces share. Points, lines and zero-area triangles are dropped.
+  // Polygons as the file has them: assimp's Triangulate fans a quad from its first corner, which
+  // gives a zero-area triangle where that corner's neighbours lie on a straight edge, and its
+  // FindDegenerates drops every triangle under 1e-6 file units^2 (1 mm^2 of a metre file: the
+  // small faces of convex decompositions). Either opens a closed mesh; we triangulate ourselves.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                                           aiComponent_COLORS | aiComponent_TEXCOORDS);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                  aiProcess_FindDegenerates | aiProcess_SortByPType | aiProcess_PreTransformVertices);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_RemoveComponent);
   if (scene == nullptr) throw load_error(path, importer.GetErrorString());
-  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) throw load_error(path, "assimp read an incomplete scene");
-
-  // One mesh for all of the file's meshes; corners that meet across meshes are joined as well.
-  TriangleMesh m;
-  std::map<std::array<float, 3>, int> index_of;
-  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
-    const aiMesh& part = *scene->mMeshes[k];
-    std::vector<int> index(part.mNumVertices);
-    for (unsigned i = 0; i < part.mNumVertices; ++i) {
-      const aiVector3D& v = part.mVertices[i];
-      const auto [it, added] = index_of.try_emplace({v.x, v.y, v.z}, static_cast<int>(m.vertices.size()));
-      if (added) m.vertices.emplace_back(options.unit * v.x, options.unit * v.y, options.unit * v.z);
-      index[i] = it->second;
-    }
-    for (unsigned f = 0; f < part.mNumFaces; ++f) {
-      const aiFace& face = part.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      const Eigen::Vector3i t(index[face.mIndices[0]], index[face.mIndices[1]], index[face.mIndices[2]]);
-      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
-      if ((m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).squaredNorm() == 0) continue;
-      m.triangles.push_back(t);
-    }
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
+    throw load_error(path, "assimp read an incomplete scene");
   }
+
+  std::vector<TriangleMesh> parts;
+  collect_parts(*scene, *scene->mRootNode, aiMatrix4x4(), parts);
+  TriangleMesh m;
+  for (const auto& part : parts) m.append_parts(part);
   if (m.triangles.empty()) throw load_error(path, "no triangles in the file");
   if (m.triangles.size() > options.max_triangles) {
     throw load_error(path, std::to_string(m.triangles.size()) + " triangles, more than the limit of " +
@@ -79,10 +187,21 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
                                " (grasp trials cost per triangle): decimate the mesh first (e.g. quadric edge "
                                "collapse in MeshLab or Blender) or raise max_triangles");
   }
-  if (m.is_closed() && m.volume() < 0) {
-    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  // Groups that only together close a surface are one part.
+  const bool every_part_closed =
+      std::all_of(parts.begin(), parts.end(), [](const TriangleMesh& p) { return p.is_closed(); });
+  if (!every_part_closed && parts.size() > 1) {
+    if (TriangleMesh whole = welded(m); whole.is_closed()) m = std::move(whole);
   }
-  return without_unused_vertices(m).centred();
+  TriangleMesh out;
+  for (TriangleMesh part : m.parts()) {
+    if (part.is_closed() && part.volume() < 0) {
+      for (auto& t : part.triangles) std::swap(t[1], t[2]);
+    }
+    out.append_parts(part);
+  }
+  for (auto& v : out.vertices) v *= options.unit;
+  return options.centre ? out.centred() : out;
 }
 
 }  // namespace graspd::sim

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -180,6 +183,86 @@ TEST(Mesh, EvolvedShapesGrowLobesWithComplexityAndRepeatPerSeed) {
   }
   EXPECT_EQ(concave_at_top_level, 4);
   EXPECT_FALSE(make_evolved(3, 1, size).vertices[5].isApprox(make_evolved(3, 2, size).vertices[5]));
+}
+
+TEST(ConvexHull, IsClosedOutwardAndHoldsEveryPoint) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 500; ++i) {
+    Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    if (p.norm() <= 1) points.push_back(0.03f * p);
+  }
+  const TriangleMesh hull = convex_hull(points);
+  EXPECT_TRUE(hull.is_closed());
+  EXPECT_TRUE(convex(hull));
+  EXPECT_LT(hull.volume(), 4.0 / 3 * M_PI * 0.03 * 0.03 * 0.03);
+  EXPECT_GT(hull.volume(), 0.6 * 4.0 / 3 * M_PI * 0.03 * 0.03 * 0.03);
+  for (const auto& t : hull.triangles) {
+    const Eigen::Vector3f a = hull.vertices[t[0]];
+    const Eigen::Vector3f n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a).normalized();
+    for (const auto& p : points) EXPECT_LE(n.dot(p - a), 1e-6f);
+  }
+  // A box's corners, its face centres and its centre: the 12 triangles of the box.
+  TriangleMesh box = make_box({0.02f, 0.03f, 0.04f});
+  std::vector<Eigen::Vector3f> box_points = box.vertices;
+  box_points.emplace_back(0, 0, 0.02f);
+  box_points.emplace_back(0, 0, 0);
+  const TriangleMesh box_hull = convex_hull(box_points);
+  EXPECT_TRUE(box_hull.is_closed());
+  EXPECT_EQ(box_hull.triangles.size(), 12u);
+  EXPECT_NEAR(box_hull.volume(), 0.02 * 0.03 * 0.04, 1e-9);
+  // No volume: no hull.
+  EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5f, 0.5f, 0}}).triangles.empty());
+  EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}).triangles.empty());
+}
+
+TEST(ClosedForContact, OpenPartsGetTheirHullAndFlatOnesAreLeftOut) {
+  const TriangleMesh box = make_box({0.04f, 0.04f, 0.04f});
+  const auto as_is = closed_for_contact(box);
+  ASSERT_TRUE(as_is);
+  EXPECT_EQ(as_is->repair, "");
+  EXPECT_EQ(as_is->mesh.triangles.size(), 12u);
+
+  TriangleMesh open = box;
+  open.triangles.pop_back();  // a hole
+  const auto hull = closed_for_contact(open);
+  ASSERT_TRUE(hull);
+  EXPECT_TRUE(hull->mesh.is_closed());
+  EXPECT_NEAR(hull->mesh.volume(), box.volume(), 1e-9);
+  EXPECT_EQ(hull->repair, "not closed (3 open edges): its convex hull is used for contact");
+
+  // Parts: a closed box, an open one, a flat square.
+  TriangleMesh parts = box;
+  parts.append_parts(open.transformed(Eigen::Isometry3f(Eigen::Translation3f(0.1f, 0, 0))));
+  TriangleMesh flat;
+  flat.vertices = {{0, 0, 0}, {0.01f, 0, 0}, {0.01f, 0.01f, 0}, {0, 0.01f, 0}};
+  flat.triangles = {{0, 1, 2}, {0, 2, 3}};
+  parts.append_parts(flat);
+  ASSERT_EQ(parts.part_count(), 3u);
+  const auto mixed = closed_for_contact(parts);
+  ASSERT_TRUE(mixed);
+  EXPECT_EQ(mixed->mesh.part_count(), 2u);
+  EXPECT_TRUE(mixed->mesh.is_closed());
+  EXPECT_EQ(mixed->repair,
+            "1 of its 3 parts not closed (3 open edges): their convex hulls are used for contact; "
+            "1 of its 3 parts open and flat: left out of contact");
+  const auto none = closed_for_contact(flat);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().find("flat"), std::string::npos) << none.error();
+}
+
+TEST(TriangleMesh, PartsKeepTheirOwnVerticesThroughTransforms) {
+  TriangleMesh m = make_box({0.02f, 0.02f, 0.02f});
+  m.append_parts(make_box({0.02f, 0.02f, 0.02f}).transformed(Eigen::Isometry3f(Eigen::Translation3f(0.02f, 0, 0))));
+  EXPECT_EQ(m.part_count(), 2u);
+  EXPECT_EQ(m.vertices.size(), 16u);  // the touching faces' corners are not shared
+  EXPECT_TRUE(m.is_closed());
+  const TriangleMesh moved = m.scaled(2).centred();
+  ASSERT_EQ(moved.part_count(), 2u);
+  EXPECT_EQ(moved.part(1).triangles.size(), 12u);
+  EXPECT_NEAR(moved.part(1).volume(), 8 * 0.02 * 0.02 * 0.02, 1e-9);
+  EXPECT_NEAR(moved.part(1).bounds().min().x(), 0.0f, 1e-6f);
 }
 
 }  // namespace

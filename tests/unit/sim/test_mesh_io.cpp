@@ -8,6 +8,9 @@
 namespace graspd::sim {
 namespace {
 
+using testing::BoxFaces;
+using testing::ObjWriter;
+using testing::box_faces;
 using testing::scratch_dir;
 using testing::write_text;
 
@@ -79,6 +82,103 @@ TEST(MeshIo, PlyInsideOutIsTurnedOutwardAndDegenerateFacesDropped) {
   const auto path = scratch_dir() / "box.ply";
   write_text(path, ply);
   expect_box(load_mesh(path.string()), 1.0f);
+}
+
+/// The file's mesh, read back.
+TriangleMesh load_text(const std::string& name, const std::string& text, const MeshLoadOptions& options = {}) {
+  const auto path = scratch_dir() / name;
+  write_text(path, text);
+  return load_mesh(path.string(), options);
+}
+
+void expect_closed_parts(const TriangleMesh& m, std::size_t parts, double volume) {
+  ASSERT_EQ(m.part_count(), parts);
+  for (std::size_t k = 0; k < parts; ++k) {
+    EXPECT_TRUE(m.part(k).is_closed()) << "part " << k << ": " << m.part(k).open_edge_count() << " open edges";
+    EXPECT_GT(m.part(k).volume(), 0) << "part " << k;
+  }
+  EXPECT_TRUE(m.is_closed());
+  EXPECT_NEAR(m.volume(), volume, 1e-4 * volume);
+}
+
+// assimp's Triangulate fans a quad from its first corner: where that corner's neighbours lie on a
+// straight edge, the first triangle has zero area, is dropped, and the closed box opens.
+TEST(MeshIo, QuadsWithACornerOnAStraightEdgeStayClosed) {
+  ObjWriter obj;
+  obj.object("box");
+  box_faces(obj, {0, 0, 0}, {0.04f, 0.04f, 0.04f}, BoxFaces::collinear_quads);
+  const TriangleMesh m = load_text("collinear_quads.obj", obj.text());
+  expect_closed_parts(m, 1, 0.04 * 0.04 * 0.04);
+  EXPECT_EQ(m.triangles.size(), 36u);  // 18 quads, two triangles each
+  for (const auto& t : m.triangles) {
+    EXPECT_GT((m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm(), 0);
+  }
+}
+
+// assimp's FindDegenerates drops every triangle under 1e-6 file units^2 unless told not to: in a
+// file in metres, every face under 1 mm^2 (a convex decomposition's small parts, fine quads).
+TEST(MeshIo, SmallTrianglesOfAMetreFileAreKept) {
+  ObjWriter obj;
+  obj.object("fine");
+  box_faces(obj, {0, 0, 0}, {0.01f, 0.01f, 0.01f}, BoxFaces::grid, 8);  // 1.25 mm quads
+  const TriangleMesh m = load_text("fine_box.obj", obj.text());
+  EXPECT_EQ(m.triangles.size(), 6u * 8 * 8 * 2);
+  expect_closed_parts(m, 1, 1e-6);
+}
+
+TEST(MeshIo, NgonsWithPerCornerNormalsAreTriangulatedBetweenTheirCorners) {
+  ObjWriter obj;
+  obj.object("octagons");
+  box_faces(obj, {0, 0, 0}, {0.04f, 0.02f, 0.03f}, BoxFaces::octagons);
+  // A concave n-gon: an L-shaped prism, its caps one hexagon each, its sides quads.
+  obj.object("l_prism");
+  const std::vector<Eigen::Vector2f> l = {{0, 0}, {0.03f, 0}, {0.03f, 0.01f}, {0.01f, 0.01f}, {0.01f, 0.03f}, {0, 0.03f}};
+  std::vector<Eigen::Vector3f> top, bottom;
+  for (const auto& p : l) top.emplace_back(p.x() + 0.1f, p.y(), 0.01f);
+  for (auto it = l.rbegin(); it != l.rend(); ++it) bottom.emplace_back(it->x() + 0.1f, it->y(), 0.0f);
+  obj.face(top);
+  obj.face(bottom);
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    const auto& a = l[i];
+    const auto& b = l[(i + 1) % l.size()];
+    obj.face({{a.x() + 0.1f, a.y(), 0}, {b.x() + 0.1f, b.y(), 0}, {b.x() + 0.1f, b.y(), 0.01f}, {a.x() + 0.1f, a.y(), 0.01f}});
+  }
+  const TriangleMesh m = load_text("ngons.obj", obj.text());
+  expect_closed_parts(m, 2, 0.04 * 0.02 * 0.03 + 0.01 * (0.03 * 0.03 - 0.02 * 0.02));
+  EXPECT_EQ(m.part(0).triangles.size(), 6u * 6);  // an octagon is six triangles
+  EXPECT_EQ(m.part(1).triangles.size(), 2u * 4 + 6u * 2);
+}
+
+// The parts of a convex decomposition touch: joined across parts, the shared face's edges would be
+// in four triangles and neither part closed.
+TEST(MeshIo, PartsThatTouchStayApartAndClosedEach) {
+  ObjWriter obj;
+  obj.object("lower");
+  box_faces(obj, {0, 0, 0}, {0.04f, 0.04f, 0.02f}, BoxFaces::collinear_quads);
+  obj.object("upper");
+  box_faces(obj, {0, 0, 0.02f}, {0.04f, 0.04f, 0.05f}, BoxFaces::collinear_quads);
+  obj.object("handle");  // small: its faces are under 1 mm^2
+  box_faces(obj, {0.04f, 0.015f, 0.02f}, {0.0408f, 0.0158f, 0.0208f}, BoxFaces::quads);
+  const TriangleMesh m = load_text("vhacd.obj", obj.text());
+  expect_closed_parts(m, 3, 0.04 * 0.04 * 0.05 + 0.0008 * 0.0008 * 0.0008);
+  EXPECT_TRUE(m.bounds().max().isApprox(Eigen::Vector3f(0.0204f, 0.02f, 0.025f), 1e-4f));
+}
+
+TEST(MeshIo, TriangulatedPolygonsHaveNoZeroAreaTriangles) {
+  // A triangle with a corner at the middle of each edge, and a square with three corners on one side.
+  for (const std::vector<Eigen::Vector3f>& polygon :
+       {std::vector<Eigen::Vector3f>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1.5f, 1, 0}, {1, 2, 0}, {0.5f, 1, 0}},
+        std::vector<Eigen::Vector3f>{{0, 0, 0}, {0.25f, 0, 0}, {0.5f, 0, 0}, {0.75f, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}}) {
+    const auto triangles = triangulate_polygon(polygon);
+    ASSERT_EQ(triangles.size(), polygon.size() - 2);
+    double area = 0;
+    for (const auto& t : triangles) {
+      const Eigen::Vector3f n = (polygon[t[1]] - polygon[t[0]]).cross(polygon[t[2]] - polygon[t[0]]);
+      EXPECT_GT(n.z(), 1e-6f) << "a zero-area or flipped triangle";
+      area += 0.5 * n.z();
+    }
+    EXPECT_NEAR(area, polygon.size() == 6 ? 2.0 : 1.0, 1e-6);
+  }
 }
 
 TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {

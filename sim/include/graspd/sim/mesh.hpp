@@ -6,18 +6,34 @@
 /// outward-oriented solid without self-intersections, as Simbody's elastic-foundation contact
 /// needs; its cost grows with the triangle count, so the defaults stay under ~400 triangles.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <tl/expected.hpp>
 
 namespace graspd::sim {
 
-/// An indexed triangle mesh, counter-clockwise faces seen from outside.
+/// An indexed triangle mesh, counter-clockwise faces seen from outside. It may be several parts
+/// of one body (the convex parts of a convex decomposition): consecutive runs of triangles that
+/// share no vertex with each other, each closed on its own.
 struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Eigen::Vector3i> triangles;
+  /// The first triangle of every part after the first, ascending; empty: one part. Triangles
+  /// appended later belong to the last part.
+  std::vector<std::size_t> part_starts;
+
+  /// How many parts the mesh has (1 for a mesh without part_starts, 0 when it has no triangles).
+  std::size_t part_count() const;
+  /// Part k as a mesh of its own (its vertices only, renumbered).
+  TriangleMesh part(std::size_t k) const;
+  /// Every part as a mesh of its own.
+  std::vector<TriangleMesh> parts() const;
+  /// Appends `other` as new parts (its vertices renumbered after this mesh's).
+  void append_parts(const TriangleMesh& other);
 
   /// Axis-aligned bounds of the vertices.
   Eigen::AlignedBox3f bounds() const;
@@ -30,9 +46,29 @@ struct TriangleMesh {
   /// The mesh translated so that its bounding-box centre is the origin (the object frame).
   TriangleMesh centred() const;
   /// True when every edge is shared by exactly two triangles that run it in opposite
-  /// directions (closed and consistently oriented; says nothing about self-intersections).
+  /// directions (closed and consistently oriented; says nothing about self-intersections). With
+  /// parts that share no vertex, true exactly when every part is closed.
   bool is_closed() const;
+  /// Directed edges without their reverse, or used more than once: 0 for a closed mesh.
+  std::size_t open_edge_count() const;
 };
+
+/// The convex hull of the points as a closed, outward mesh of one part (incremental hull in
+/// double precision; points within 1e-6 of the points' extent of a face count as on it). Empty when the
+/// points span no volume (fewer than 4, or all on a plane).
+TriangleMesh convex_hull(const std::vector<Eigen::Vector3f>& points);
+
+/// A mesh made usable for the elastic-foundation contact, and what that took.
+struct ContactMesh {
+  TriangleMesh mesh;   ///< every part closed and outward
+  std::string repair;  ///< what was done to the mesh, for the user; empty: used as it is
+};
+
+/// The mesh with every part closed: closed parts as they are; an open part (holes, or faces that
+/// disagree in orientation) replaced by its convex hull, as the parts of a convex decomposition
+/// are convex anyway; a part with no volume (flat) dropped. The error, a reason for the user, when
+/// no part is left.
+tl::expected<ContactMesh, std::string> closed_for_contact(const TriangleMesh& mesh);
 
 /// A box of the given full size.
 TriangleMesh make_box(const Eigen::Vector3f& size);
