@@ -399,9 +399,11 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
     const double mass = o.mass > 0 ? o.mass : cfg.object_mass;
     Body::Rigid body(MassProperties(mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
-    ContactSurface surface(contact_mesh(o.mesh), material_of(o), cfg.contact_thickness);
-    join_other_supports(surface, scene.support_of[i]);
-    body.addContactSurface(Transform(), surface);
+    for (const auto& geometry : internal::contact_meshes(o.mesh)) {  // a convex decomposition: one per part
+      ContactSurface surface(geometry, material_of(o), cfg.contact_thickness);
+      join_other_supports(surface, scene.support_of[i]);
+      body.addContactSurface(Transform(), surface);
+    }
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
   }
   // Objects out of the fingers' reach are obstacles welded where they stand: no dynamics, and no
@@ -409,8 +411,10 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   for (const auto& o : fixed) {
     const Eigen::Isometry3d T = o.T_world_object.cast<double>();
     Body::Rigid body(MassProperties(cfg.object_mass, Vec3(0), UnitInertia(1)));
-    body.addContactSurface(Transform(), ContactSurface(contact_mesh(o.mesh), material_of(o), cfg.contact_thickness)
-                                            .joinClique(static_clique));
+    for (const auto& geometry : internal::contact_meshes(o.mesh)) {
+      body.addContactSurface(Transform(),
+                             ContactSurface(geometry, material_of(o), cfg.contact_thickness).joinClique(static_clique));
+    }
     MobilizedBody::Weld(matter.Ground(), Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())), body,
                         Transform());
   }

@@ -137,7 +137,6 @@ struct Motion {
 Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& support,
                 const std::vector<SceneObject>& obstacles, const SettleConfig& cfg) {
   using namespace SimTK;
-  using internal::contact_mesh;
   using internal::to_simtk;
   internal::ContactWorld world(cfg.transition_velocity);
   MultibodySystem& system = world.system;
@@ -161,8 +160,9 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
     const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
     Body::Rigid body(MassProperties(o.mass > 0 ? o.mass : cfg.object_mass, com,
                                     UnitInertia::brick(half).shiftFromCentroid(-com)));
-    body.addContactSurface(Transform(), ContactSurface(contact_mesh(internal::refined(o.mesh, cfg.contact_max_edge)),
-                                                       material(o), cfg.contact_thickness));
+    for (const auto& geometry : internal::contact_meshes(o.mesh, cfg.contact_max_edge)) {
+      body.addContactSurface(Transform(), ContactSurface(geometry, material(o), cfg.contact_thickness));
+    }
     bodies.emplace_back(matter.Ground(), Transform(), body, Transform());
     if (cfg.angular_damping > 0) {
       for (int k = 0; k < 3; ++k) {  // a Free mobilizer's first three u are its angular velocity
@@ -181,10 +181,10 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
                                   [&](const auto& r) { return (r.first - centre).norm() < r.second + radius; });
     if (!near) continue;
     Body::Rigid body(MassProperties(1, Vec3(0), UnitInertia(1)));
-    body.addContactSurface(
-        Transform(), ContactSurface(contact_mesh(internal::refined(o.mesh, cfg.contact_max_edge)), material(o),
-                                    cfg.contact_thickness)
-                         .joinClique(fixed));
+    for (const auto& geometry : internal::contact_meshes(o.mesh, cfg.contact_max_edge)) {
+      body.addContactSurface(Transform(),
+                             ContactSurface(geometry, material(o), cfg.contact_thickness).joinClique(fixed));
+    }
     MobilizedBody::Weld(matter.Ground(), to_simtk(o.T_world_object.cast<double>()), body, Transform());
   }
 

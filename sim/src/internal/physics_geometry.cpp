@@ -105,6 +105,16 @@ SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh) {
   return SimTK::ContactGeometry::TriangleMesh(pm);
 }
 
+std::vector<SimTK::ContactGeometry::TriangleMesh> contact_meshes(const TriangleMesh& mesh, double max_edge) {
+  std::vector<SimTK::ContactGeometry::TriangleMesh> out;
+  if (mesh.part_count() == 1) {
+    out.push_back(contact_mesh(max_edge > 0 ? refined(mesh, max_edge) : mesh));
+    return out;
+  }
+  for (const TriangleMesh& part : mesh.parts()) out.push_back(contact_mesh(max_edge > 0 ? refined(part, max_edge) : part));
+  return out;
+}
+
 bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& T_world_a, const fcl::CollisionGeometryd& b,
              const Eigen::Isometry3d& T_world_b) {
   fcl::CollisionRequestd request;

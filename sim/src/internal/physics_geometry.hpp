@@ -5,6 +5,7 @@
 /// and FCL.
 
 #include <memory>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <Simbody.h>
@@ -55,6 +56,11 @@ struct ContactWorld {
 
 /// An elastic-foundation contact mesh of `mesh` (its own frame).
 SimTK::ContactGeometry::TriangleMesh contact_mesh(const TriangleMesh& mesh);
+
+/// One contact mesh per part of `mesh` (the convex pieces of a decomposition are each a contact
+/// surface of their own on the same body: Simbody needs every mesh closed, and parts that touch
+/// or overlap are not one closed surface), each refined to `max_edge` (0: as it is).
+std::vector<SimTK::ContactGeometry::TriangleMesh> contact_meshes(const TriangleMesh& mesh, double max_edge = 0);
 
 /// Whether two FCL geometries at their world poses overlap.
 bool collide(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& T_world_a, const fcl::CollisionGeometryd& b,
