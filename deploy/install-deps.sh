@@ -19,8 +19,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # simulation: ray casting for the depth camera, physics grasp trials (FCL is listed above)
   libembree-dev libsimbody-dev
-  # object meshes from files (OBJ/STL/PLY) and their masses from URDF
-  libassimp-dev liburdfdom-dev
+  # object meshes from files (OBJ/STL/PLY) and their masses from URDF; TinyXML (urdfdom's own XML
+  # parser) for the pybullet <contact> friction urdfdom does not read
+  libassimp-dev liburdfdom-dev libtinyxml-dev
 )
 
 missing=()

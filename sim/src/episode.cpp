@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <spdlog/spdlog.h>
+
 #include "graspd/sim/depth_noise.hpp"
 
 namespace graspd::sim {
@@ -21,7 +23,21 @@ std::shared_ptr<const ObjectCatalog> load_object_set(const std::string& dir, Obj
   if (dir.empty()) return nullptr;
   ObjectCatalogConfig config;
   config.scaling = scaling;
-  return std::make_shared<const ObjectCatalog>(ObjectCatalog::from_directory(dir, config));
+  auto catalog = std::make_shared<const ObjectCatalog>(ObjectCatalog::from_directory(dir, config));
+  std::size_t as_written = 0, refused = 0;
+  for (const ObjectSetEntry& e : catalog->report()) {
+    if (!e.usable) {
+      ++refused;
+      spdlog::warn("object set {}: {} refused: {}", dir, e.name, e.note);
+    } else if (!e.note.empty()) {
+      spdlog::info("object set {}: {}: {}", dir, e.name, e.note);
+    } else {
+      ++as_written;
+    }
+  }
+  spdlog::info("object set {}: {} objects ({} as written), {} refused", dir, catalog->names().size(), as_written,
+               refused);
+  return catalog;
 }
 
 Episode::Episode(const EpisodeConfig& config, uint64_t seed, int index)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <utility>
 
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 namespace graspd::sim {
@@ -75,23 +76,161 @@ bool is_mesh_file(const fs::path& p) {
   return ext == ".obj" || ext == ".stl" || ext == ".ply";
 }
 
-ConfigError entry_error(const fs::path& entry, const std::string& what) {
-  return ConfigError("object catalog: " + entry.string() + ": " + what);
-}
-
 /// The summed <inertial><mass> of the URDF's links; 0 when none has one.
-double urdf_mass(const fs::path& urdf, const fs::path& entry) {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf.string());
-  if (!model) throw entry_error(entry, "cannot parse " + urdf.filename().string() + " (urdfdom says why above)");
+double urdf_mass(const urdf::ModelInterface& model, const fs::path& urdf) {
   double mass = 0;
-  for (const auto& [name, link] : model->links_) {
+  for (const auto& [name, link] : model.links_) {
     if (!link->inertial) continue;
     if (!(link->inertial->mass > 0)) {
-      throw entry_error(entry, urdf.filename().string() + ": link '" + name + "' has a mass that is not positive");
+      throw ConfigError(urdf.filename().string() + ": link '" + name + "' has a mass that is not positive");
     }
     mass += link->inertial->mass;
   }
   return mass;
+}
+
+/// pybullet's friction extension, <link><contact><lateral_friction value=".."/></contact></link>,
+/// which urdfdom does not read; 0 when the link has none.
+double urdf_lateral_friction(const fs::path& urdf, const std::string& link_name) {
+  TiXmlDocument doc(urdf.string());
+  if (!doc.LoadFile() || doc.RootElement() == nullptr) return 0;
+  for (const TiXmlElement* link = doc.RootElement()->FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    const char* name = link->Attribute("name");
+    if (name == nullptr || link_name != name) continue;
+    const TiXmlElement* contact = link->FirstChildElement("contact");
+    const TiXmlElement* friction = contact ? contact->FirstChildElement("lateral_friction") : nullptr;
+    double value = 0;
+    if (friction == nullptr || friction->QueryDoubleAttribute("value", &value) != TIXML_SUCCESS) return 0;
+    if (!(value > 0 && std::isfinite(value))) {
+      throw ConfigError(urdf.filename().string() + ": link '" + link_name + "': lateral_friction " +
+                        std::to_string(value) + " is not positive");
+    }
+    return value;
+  }
+  return 0;
+}
+
+/// The file a URDF's <mesh filename> names: relative to the URDF's folder; package:// and
+/// file:// prefixes as ROS and pybullet write them (a package's path is looked up in the folder).
+fs::path urdf_mesh_path(const std::string& filename, const fs::path& folder) {
+  std::string name = filename;
+  for (const std::string prefix : {"file://", "package://"}) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    name = name.substr(prefix.size());
+    if (prefix == "package://") {
+      const fs::path in_package = fs::path(name).lexically_relative(*fs::path(name).begin());
+      if (fs::exists(folder / in_package)) return folder / in_package;
+      return folder / fs::path(name).filename();
+    }
+  }
+  const fs::path p(name);
+  return p.is_absolute() ? p : folder / p;
+}
+
+Eigen::Isometry3f to_eigen(const urdf::Pose& pose) {
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+  T.linear() = Eigen::Quaternionf(static_cast<float>(pose.rotation.w), static_cast<float>(pose.rotation.x),
+                                  static_cast<float>(pose.rotation.y), static_cast<float>(pose.rotation.z))
+                   .normalized()
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3f(static_cast<float>(pose.position.x), static_cast<float>(pose.position.y),
+                                    static_cast<float>(pose.position.z));
+  return T;
+}
+
+/// One <collision> or <visual> geometry in the link frame: its mesh file (scaled) or primitive,
+/// moved by its origin.
+TriangleMesh urdf_geometry(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin, const fs::path& urdf,
+                           MeshLoadOptions options) {
+  if (!geometry) throw ConfigError(urdf.filename().string() + ": an element without geometry");
+  // Coarse primitives, as the procedural shapes: contact costs per triangle.
+  constexpr int kRings = 10, kSegments = 16;
+  TriangleMesh m;
+  switch (geometry->type) {
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+      const fs::path file = urdf_mesh_path(mesh.filename, urdf.parent_path());
+      if (!fs::exists(file)) {
+        throw ConfigError(urdf.filename().string() + " names " + mesh.filename + ", which is not there");
+      }
+      options.centre = false;
+      try {
+        m = load_mesh(file.string(), options);
+      } catch (const std::runtime_error& e) {
+        throw ConfigError(e.what());
+      }
+      const Eigen::Vector3f scale(static_cast<float>(mesh.scale.x), static_cast<float>(mesh.scale.y),
+                                  static_cast<float>(mesh.scale.z));
+      if (!(scale.minCoeff() > 0)) throw ConfigError(urdf.filename().string() + ": a mesh scale is not positive");
+      for (auto& v : m.vertices) v = v.cwiseProduct(scale);
+      if (scale.prod() < 0) {
+        for (auto& t : m.triangles) std::swap(t[1], t[2]);
+      }
+      break;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*geometry);
+      m = make_box(Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z).cast<float>());
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*geometry);
+      m = make_cylinder(static_cast<float>(c.radius), static_cast<float>(c.length), kSegments);
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const float r = static_cast<float>(static_cast<const urdf::Sphere&>(*geometry).radius);
+      m = make_ellipsoid({r, r, r}, kRings, kSegments);
+      break;
+    }
+  }
+  return m.transformed(to_eigen(origin));
+}
+
+/// What a URDF gives an object, in its link frame.
+struct UrdfObject {
+  TriangleMesh collision, visual;
+  double mass = 0, friction = 0;
+  std::vector<std::string> collision_files;  ///< for the report
+  std::string visual_problem;                ///< why the <visual> geometry is not used; empty: it is
+};
+
+UrdfObject read_urdf(const fs::path& urdf, const ObjectCatalogConfig& config) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf.string());
+  if (!model) throw ConfigError("cannot parse " + urdf.filename().string() + " (urdfdom says why above)");
+  UrdfObject out;
+  out.mass = urdf_mass(*model, urdf);
+  urdf::LinkConstSharedPtr geometry_link;
+  for (const auto& [name, link] : model->links_) {
+    if (link->collision_array.empty() && link->visual_array.empty()) continue;
+    if (geometry_link) {
+      throw ConfigError(urdf.filename().string() + ": links '" + geometry_link->name + "' and '" + name +
+                        "' both have geometry; only one-link objects are supported");
+    }
+    geometry_link = link;
+  }
+  if (!geometry_link) return out;  // a URDF for the mass only
+  MeshLoadOptions visual_options = config.mesh;
+  visual_options.max_triangles = config.max_visual_triangles;
+  auto collisions = geometry_link->collision_array;
+  if (collisions.empty() && geometry_link->collision) collisions.push_back(geometry_link->collision);
+  auto visuals = geometry_link->visual_array;
+  if (visuals.empty() && geometry_link->visual) visuals.push_back(geometry_link->visual);
+  for (const auto& c : collisions) {
+    out.collision.append_parts(urdf_geometry(c->geometry, c->origin, urdf, config.mesh));
+    if (c->geometry && c->geometry->type == urdf::Geometry::MESH) {
+      out.collision_files.push_back(static_cast<const urdf::Mesh&>(*c->geometry).filename);
+    }
+  }
+  try {
+    for (const auto& v : visuals) out.visual.append_parts(urdf_geometry(v->geometry, v->origin, urdf, visual_options));
+  } catch (const ConfigError& e) {  // the camera can still see the collision mesh
+    out.visual = {};
+    out.visual_problem = std::string("visual mesh unusable (") + e.what() + "): the camera sees the collision mesh";
+  }
+  out.friction = urdf_lateral_friction(urdf, geometry_link->name);
+  return out;
 }
 
 void throw_if_invalid(const ObjectCatalogConfig& config) {
@@ -139,6 +278,7 @@ std::vector<std::string> ObjectCatalogConfig::validate() const {
   if (!(density > 0 && std::isfinite(density))) problems.emplace_back("density must be positive");
   range(mass_min, mass_max, "mass_min/mass_max");
   if (mesh.max_triangles == 0) problems.emplace_back("mesh.max_triangles must be positive");
+  if (max_visual_triangles == 0) problems.emplace_back("max_visual_triangles must be positive");
   if (!(mesh.unit > 0)) problems.emplace_back("mesh.unit must be positive");
   return problems;
 }
@@ -146,6 +286,75 @@ std::vector<std::string> ObjectCatalogConfig::validate() const {
 ObjectCatalog::ObjectCatalog(const ObjectCatalogConfig& config) : config_(config) { throw_if_invalid(config_); }
 
 ObjectCatalog ObjectCatalog::procedural(const ObjectCatalogConfig& config) { return ObjectCatalog(config); }
+
+ObjectCatalog::Entry ObjectCatalog::load_entry(const std::string& path, std::string& note) const {
+  const fs::path entry(path);
+  std::vector<std::string> notes;
+  fs::path urdf_file;
+  std::vector<fs::path> mesh_files;
+  if (fs::is_directory(entry)) {
+    std::vector<fs::path> files;
+    for (const auto& f : fs::directory_iterator(entry)) files.push_back(f.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      if (is_mesh_file(f)) mesh_files.push_back(f);
+      if (lower(f.extension().string()) != ".urdf") continue;  // textures, .mtl, ...
+      if (!urdf_file.empty()) throw ConfigError("holds more than one .urdf");
+      urdf_file = f;
+    }
+  } else if (is_mesh_file(entry)) {
+    mesh_files.push_back(entry);
+  } else {
+    throw ConfigError("neither a mesh file (.obj, .stl, .ply) nor a folder");
+  }
+
+  Entry e;
+  e.name = fs::is_directory(entry) ? entry.filename().string() : entry.stem().string();
+  UrdfObject from_urdf;
+  if (!urdf_file.empty()) from_urdf = read_urdf(urdf_file, config_);
+  std::string contact_source;
+  if (!from_urdf.visual_problem.empty()) notes.push_back(from_urdf.visual_problem);
+  if (!from_urdf.collision.triangles.empty()) {
+    e.mesh = std::move(from_urdf.collision);
+    contact_source = "collision mesh";
+    for (const auto& f : from_urdf.collision_files) contact_source += " " + fs::path(f).filename().string();
+  } else if (!from_urdf.visual.triangles.empty()) {
+    e.mesh = from_urdf.visual;  // a URDF with only a <visual>: its geometry is all there is
+    notes.push_back("the URDF has no <collision>: its <visual> geometry is used for contact");
+  } else {
+    if (mesh_files.empty()) throw ConfigError("holds no mesh file (.obj, .stl, .ply)");
+    if (mesh_files.size() > 1) {
+      throw ConfigError("holds " + std::to_string(mesh_files.size()) +
+                        " mesh files and no .urdf whose <collision> and <visual> say which is which");
+    }
+    const fs::path& mesh_file = mesh_files.front();
+    try {
+      e.mesh = load_mesh(mesh_file.string(), config_.mesh);
+    } catch (const std::runtime_error& error) {
+      throw ConfigError(error.what());
+    }
+    contact_source = "mesh " + mesh_file.filename().string();
+  }
+  if (config_.require_closed) {
+    auto contact = closed_for_contact(e.mesh);
+    if (!contact) throw ConfigError(contact_source + ": " + contact.error());
+    if (!contact->repair.empty()) notes.push_back(contact_source + ": " + contact->repair);
+    e.mesh = std::move(contact->mesh);
+  }
+  // The object frame: the contact mesh's bounding-box centre; the visual mesh moves with it.
+  const Eigen::Vector3f centre = e.mesh.bounds().center();
+  e.mesh = e.mesh.centred();
+  if (!from_urdf.visual.triangles.empty() && e.mesh.triangles.size() > 0) {
+    e.visual = from_urdf.visual.transformed(Eigen::Isometry3f(Eigen::Translation3f(-centre)));
+  }
+  if (e.mesh.part_count() > 1) {
+    notes.insert(notes.begin(), std::to_string(e.mesh.part_count()) + " convex parts");
+  }
+  e.mass = from_urdf.mass;
+  e.friction = from_urdf.friction;
+  for (const auto& n : notes) note += (note.empty() ? "" : "; ") + n;
+  return e;
+}
 
 ObjectCatalog ObjectCatalog::from_directory(const std::string& dir, const ObjectCatalogConfig& config) {
   ObjectCatalog catalog(config);
@@ -156,55 +365,42 @@ ObjectCatalog ObjectCatalog::from_directory(const std::string& dir, const Object
     if (e.path().filename().string().front() != '.') entries.push_back(e.path());
   }
   std::sort(entries.begin(), entries.end());
+  std::string refused;
   for (const auto& entry : entries) {
-    fs::path mesh_file, urdf_file;
-    if (fs::is_directory(entry)) {
-      for (const auto& f : fs::directory_iterator(entry)) {
-        const bool mesh = is_mesh_file(f.path()), urdf = lower(f.path().extension().string()) == ".urdf";
-        if (!mesh && !urdf) continue;  // textures, .mtl, ...
-        fs::path& slot = mesh ? mesh_file : urdf_file;
-        if (!slot.empty()) {
-          throw entry_error(entry, mesh ? "holds more than one mesh file" : "holds more than one .urdf");
-        }
-        slot = f.path();
-      }
-      if (mesh_file.empty()) throw entry_error(entry, "holds no mesh file (.obj, .stl, .ply)");
-    } else if (is_mesh_file(entry)) {
-      mesh_file = entry;
-    } else {
-      throw entry_error(entry, "neither a mesh file (.obj, .stl, .ply) nor a folder");
-    }
-    Entry e;
-    e.name = fs::is_directory(entry) ? entry.filename().string() : entry.stem().string();
-    for (const auto& other : catalog.entries_) {
-      if (other.name == e.name) throw entry_error(entry, "a second object named '" + e.name + "'");
-    }
+    ObjectSetEntry r;
+    r.entry = entry.string();
+    r.name = fs::is_directory(entry) ? entry.filename().string() : entry.stem().string();
     try {
-      e.mesh = load_mesh(mesh_file.string(), config.mesh);
-    } catch (const std::runtime_error& error) {
-      throw entry_error(entry, error.what());
+      for (const auto& other : catalog.entries_) {
+        if (other.name == r.name) throw ConfigError("a second object named '" + r.name + "'");
+      }
+      catalog.entries_.push_back(catalog.load_entry(entry.string(), r.note));
+      r.usable = true;
+    } catch (const ConfigError& error) {
+      r.note = error.what();
+      refused += " " + entry.filename().string() + ": " + r.note + ";";
     }
-    if (config.require_closed && !e.mesh.is_closed()) {
-      throw entry_error(entry,
-                        "the mesh is not closed (every edge in two faces, opposite ways), as the grasp "
-                        "trials' contact needs; repair it, or set require_closed = false for ray casting only");
-    }
-    if (!urdf_file.empty()) e.mass = urdf_mass(urdf_file, entry);
-    catalog.entries_.push_back(std::move(e));
+    catalog.report_.push_back(std::move(r));
   }
-  if (catalog.entries_.empty()) throw ConfigError("object catalog: " + dir + " holds no objects");
+  if (catalog.entries_.empty()) {
+    throw ConfigError("object catalog: " + dir + " holds no objects" + (refused.empty() ? "" : " that can be used:" + refused));
+  }
   return catalog;
 }
 
 SceneObject ObjectCatalog::draw(std::mt19937_64& rng) const {
   Shape shape;
   double given_mass = 0;  // kg, from a URDF
+  double given_friction = 0;
+  TriangleMesh visual;
   if (entries_.empty()) {
     shape = procedural_shape(rng);
   } else {
     const Entry& e = entries_[std::uniform_int_distribution<size_t>(0, entries_.size() - 1)(rng)];
     shape = {e.name, e.mesh};
+    visual = e.visual;
     given_mass = e.mass;
+    given_friction = e.friction;
   }
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const auto range = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
@@ -226,9 +422,11 @@ SceneObject ObjectCatalog::draw(std::mt19937_64& rng) const {
   SceneObject o;
   o.shape = std::move(shape.name);
   o.mesh = scale == 1 ? std::move(shape.mesh) : shape.mesh.scaled(static_cast<float>(scale));
+  o.visual = scale == 1 ? std::move(visual) : visual.scaled(static_cast<float>(scale));
   o.mass = given_mass > 0 ? given_mass * scale * scale * scale
                           : std::clamp(config_.density * o.mesh.volume(), config_.mass_min, config_.mass_max);
-  o.friction = range(config_.friction_min, config_.friction_max);
+  o.friction = range(config_.friction_min, config_.friction_max);  // drawn always: the same rng sequence
+  if (given_friction > 0) o.friction = given_friction;
   return o;
 }
 

@@ -10,7 +10,7 @@ namespace graspd::sim {
 RayCastScene TabletopScene::ray_cast_scene() const {
   RayCastScene scene;
   scene.add(table, T_world_table, 1);
-  for (const auto& o : objects) scene.add(o.mesh, o.T_world_object, o.id);
+  for (const auto& o : objects) scene.add(o.visual.triangles.empty() ? o.mesh : o.visual, o.T_world_object, o.id);
   scene.commit();
   return scene;
 }
@@ -138,7 +138,7 @@ TabletopScene make_tabletop_scene(int n, uint64_t seed, const PlacementOptions& 
 RayCastScene DomesticScene::ray_cast_scene() const {
   RayCastScene scene;
   for (const auto& part : furniture.parts) scene.add(part, Eigen::Isometry3f::Identity(), 1);
-  for (const auto& o : objects) scene.add(o.mesh, o.T_world_object, o.id);
+  for (const auto& o : objects) scene.add(o.visual.triangles.empty() ? o.mesh : o.visual, o.T_world_object, o.id);
   scene.commit();
   return scene;
 }

@@ -1,6 +1,7 @@
 // Object catalogs: the procedural set, a folder of meshes with URDF masses, and the scaling rules.
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -186,52 +187,208 @@ std::string folder_error(const std::filesystem::path& dir, const ObjectCatalogCo
   return "";
 }
 
-TEST(ObjectCatalog, BadFoldersNameTheOffendingEntry) {
+/// The report of `catalog` for the entry whose file or folder is called `filename`.
+ObjectSetEntry report_of(const ObjectCatalog& catalog, const std::string& filename) {
+  for (const auto& e : catalog.report()) {
+    if (std::filesystem::path(e.entry).filename() == filename) return e;
+  }
+  ADD_FAILURE() << filename << " is not in the report";
+  return {};
+}
+
+TEST(ObjectCatalog, UnusableEntriesAreReportedAndLeftOut) {
   const auto dir = scratch_dir();
   EXPECT_NE(folder_error(dir).find("holds no objects"), std::string::npos);
   EXPECT_NE(folder_error(dir / "missing").find("is not a folder"), std::string::npos);
 
-  write_text(dir / "cube.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
-  EXPECT_EQ(folder_error(dir), "");
   write_text(dir / "notes.txt", "a note");
-  EXPECT_NE(folder_error(dir).find("notes.txt: neither a mesh file"), std::string::npos) << folder_error(dir);
-  std::filesystem::remove(dir / "notes.txt");
-
+  EXPECT_NE(folder_error(dir).find("holds no objects that can be used: notes.txt: neither a mesh file"),
+            std::string::npos)
+      << folder_error(dir);
+  write_text(dir / "cube.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
   write_text(dir / "empty" / "readme.md", "no mesh");
-  EXPECT_NE(folder_error(dir).find("empty: holds no mesh file"), std::string::npos) << folder_error(dir);
-  write_text(dir / "empty" / "a.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0\n");
-  EXPECT_NE(folder_error(dir).find("empty: load_mesh"), std::string::npos) << folder_error(dir);
-  std::filesystem::remove_all(dir / "empty");
-
+  write_text(dir / "broken" / "a.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0\n");
+  write_text(dir / "mass" / "a.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
+  write_text(dir / "mass" / "a.urdf",
+             "<robot name='x'><link name='l'><inertial><mass value='-1'/>"
+             "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>");
+  write_text(dir / "unparsed" / "a.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
+  write_text(dir / "unparsed" / "a.urdf", "<robot");
+  write_text(dir / "cube" / "cube.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
+  write_text(dir / "two" / "a.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
+  write_text(dir / "two" / "b.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
   TriangleMesh open = make_box({0.05f, 0.05f, 0.05f});
   open.triangles.pop_back();
   write_text(dir / "open.obj", obj_text(open));
-  EXPECT_NE(folder_error(dir).find("open.obj: the mesh is not closed"), std::string::npos) << folder_error(dir);
+
+  const ObjectCatalog catalog = ObjectCatalog::from_directory(dir.string());
+  EXPECT_EQ(catalog.names(), (std::vector<std::string>{"cube", "open"}));
+  const auto refused = [&](const std::string& entry, const std::string& reason) {
+    const ObjectSetEntry e = report_of(catalog, entry);
+    EXPECT_FALSE(e.usable) << entry;
+    EXPECT_NE(e.note.find(reason), std::string::npos) << entry << ": " << e.note;
+  };
+  refused("notes.txt", "neither a mesh file");
+  refused("empty", "holds no mesh file");
+  refused("broken", "load_mesh");
+  refused("mass", "a.urdf: link 'l' has a mass that is not positive");
+  refused("unparsed", "cannot parse a.urdf");
+  refused("cube.obj", "a second object named 'cube'");
+  refused("two", "holds 2 mesh files and no .urdf");
+  EXPECT_TRUE(report_of(catalog, "cube").usable);
+  EXPECT_EQ(report_of(catalog, "cube").note, "");
+  const ObjectSetEntry hull = report_of(catalog, "open.obj");
+  EXPECT_TRUE(hull.usable);
+  EXPECT_EQ(hull.note, "mesh open.obj: not closed (3 open edges): its convex hull is used for contact");
   ObjectCatalogConfig ray_casting;
   ray_casting.require_closed = false;
-  EXPECT_EQ(folder_error(dir, ray_casting), "");
-  std::filesystem::remove(dir / "open.obj");
-
-  write_text(dir / "two" / "a.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
-  write_text(dir / "two" / "a.urdf",
-             "<robot name='x'><link name='l'><inertial><mass value='-1'/>"
-             "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>");
-  EXPECT_NE(folder_error(dir).find("two: a.urdf: link 'l' has a mass that is not positive"), std::string::npos)
-      << folder_error(dir);
-  write_text(dir / "two" / "a.urdf", "<robot");
-  EXPECT_NE(folder_error(dir).find("two: cannot parse a.urdf"), std::string::npos) << folder_error(dir);
-  std::filesystem::remove(dir / "two" / "a.urdf");
-  write_text(dir / "cube" / "cube.obj", obj_text(make_box({0.05f, 0.05f, 0.05f})));
-  EXPECT_NE(folder_error(dir).find("cube.obj: a second object named 'cube'"), std::string::npos) << folder_error(dir);
-  std::filesystem::remove_all(dir / "cube");
-  write_text(dir / "two" / "b.ply", "ply\n");
-  EXPECT_NE(folder_error(dir).find("two: holds more than one mesh file"), std::string::npos) << folder_error(dir);
+  EXPECT_EQ(report_of(ObjectCatalog::from_directory(dir.string(), ray_casting), "open.obj").note, "");
 
   ObjectCatalogConfig bad;
   bad.width_min = 0.2;
   bad.friction_min = -1;
   EXPECT_THROW(ObjectCatalog::procedural(bad), ConfigError);
   EXPECT_EQ(bad.validate().size(), 2u);
+}
+
+/// pybullet's and YCB's layout: a URDF naming a textured visual mesh and a convex decomposition.
+std::string model_urdf(const std::string& collision, const std::string& collision_origin, const std::string& scale,
+                       double mass, double friction) {
+  return R"(<?xml version="1.0"?>
+<robot name="object">
+  <link name="baseLink">
+    <contact>
+      <lateral_friction value=")" +
+         std::to_string(friction) + R"("/>
+      <rolling_friction value="0.0"/>
+    </contact>
+    <inertial>
+      <origin rpy="0 0 0" xyz="0 0 0"/>
+      <mass value=")" +
+         std::to_string(mass) + R"("/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/>
+    </inertial>
+    <visual>
+      <origin rpy="0 0 0" xyz="0 0 0"/>
+      <geometry>
+        <mesh filename="textured_simple_reoriented.obj" scale=")" +
+         scale + R"("/>
+      </geometry>
+      <material name="white"><color rgba="1 1 1 1"/></material>
+    </visual>
+    <collision>
+      <origin )" +
+         collision_origin + R"(/>
+      <geometry>
+        <mesh filename=")" +
+         collision + R"(" scale=")" + scale + R"("/>
+      </geometry>
+    </collision>
+  </link>
+</robot>
+)";
+}
+
+/// A visual OBJ as published: material library, texture coordinates, normals, triangles.
+std::string textured_obj(const TriangleMesh& m) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "mtllib textured.mtl\nusemtl material_0\n";
+  for (const auto& v : m.vertices) s << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << "\nvt 0.5 0.5\nvn 0 0 1\n";
+  for (const auto& t : m.triangles) {
+    s << "f";
+    for (int k = 0; k < 3; ++k) s << ' ' << t[k] + 1 << '/' << t[k] + 1 << '/' << t[k] + 1;
+    s << '\n';
+  }
+  return s.str();
+}
+
+/// A public-format object set: blocks/ (a convex decomposition of three touching parts in quads
+/// with corners on straight edges, one under 1 mm^2 per face, the collision mesh shifted in its
+/// file and put back by the URDF origin), tiny/ (one part of 0.4 mm^2 faces, scaled and turned by
+/// the URDF), leaky/ (a collision mesh with a hole) and flat/ (a flat one).
+std::filesystem::path public_object_set() {
+  using testing::BoxFaces;
+  using testing::ObjWriter;
+  using testing::box_faces;
+  const auto dir = scratch_dir();
+  const auto visual_files = [&](const std::filesystem::path& folder, const TriangleMesh& visual) {
+    write_text(folder / "textured_simple_reoriented.obj", textured_obj(visual));
+    write_text(folder / "textured.mtl", "newmtl material_0\nmap_Kd texture_map.png\n");
+    write_text(folder / "texture_map.png", "not an image");
+  };
+  ObjWriter blocks;
+  blocks.object("convex_0");
+  box_faces(blocks, {0, 0, -0.01f}, {0.04f, 0.04f, 0.01f}, BoxFaces::collinear_quads);
+  blocks.object("convex_1");
+  box_faces(blocks, {0, 0, 0.01f}, {0.04f, 0.04f, 0.04f}, BoxFaces::collinear_quads);
+  blocks.object("convex_2");
+  box_faces(blocks, {0.04f, 0.015f, 0.02f}, {0.0408f, 0.0158f, 0.0208f}, BoxFaces::quads);
+  write_text(dir / "blocks" / "collision_vhacd.obj", blocks.text());
+  write_text(dir / "blocks" / "model.urdf", model_urdf("collision_vhacd.obj", R"(xyz="0 0 0.01" rpy="0 0 0")", "1 1 1", 0.3, 0.8));
+  visual_files(dir / "blocks", make_box({0.0408f, 0.04f, 0.05f}).transformed(
+                                   Eigen::Isometry3f(Eigen::Translation3f(0.0204f, 0.02f, 0.025f))));
+
+  ObjWriter tiny;
+  tiny.object("convex_0");
+  box_faces(tiny, {0, 0, 0}, {0.01f, 0.005f, 0.005f}, BoxFaces::grid, 8);
+  write_text(dir / "tiny" / "collision_vhacd.obj", tiny.text());
+  write_text(dir / "tiny" / "model.urdf", model_urdf("collision_vhacd.obj", R"(xyz="0 0 0" rpy="0 0 1.5707963")", "2 2 2", 0.05, 0.5));
+  visual_files(dir / "tiny", make_ellipsoid({0.01f, 0.005f, 0.005f}, 8, 12));
+
+  TriangleMesh leaky = make_box({0.03f, 0.05f, 0.06f});
+  leaky.triangles.pop_back();
+  write_text(dir / "leaky" / "collision_vhacd.obj", obj_text(leaky));
+  write_text(dir / "leaky" / "model.urdf", model_urdf("package://leaky/collision_vhacd.obj", R"(xyz="0 0 0")", "1 1 1", 0.2, 1.0));
+  visual_files(dir / "leaky", make_box({0.03f, 0.05f, 0.06f}));
+
+  write_text(dir / "flat" / "collision_vhacd.obj", "v 0 0 0\nv 0.05 0 0\nv 0.05 0.05 0\nv 0 0.05 0\nf 1//1 2//1 3//1 4//1\nvn 0 0 1\n");
+  write_text(dir / "flat" / "model.urdf", model_urdf("collision_vhacd.obj", R"(xyz="0 0 0")", "1 1 1", 0.1, 0.5));
+  visual_files(dir / "flat", make_box({0.05f, 0.05f, 0.001f}));
+  return dir;
+}
+
+TEST(ObjectCatalog, PublicObjectSetsUseTheUrdfsCollisionAndVisualMeshes) {
+  const ObjectCatalog catalog = ObjectCatalog::from_directory(public_object_set().string());
+  EXPECT_EQ(catalog.names(), (std::vector<std::string>{"blocks", "leaky", "tiny"}));
+  EXPECT_EQ(report_of(catalog, "blocks").note, "3 convex parts");
+  EXPECT_EQ(report_of(catalog, "tiny").note, "");
+  EXPECT_EQ(report_of(catalog, "leaky").note,
+            "collision mesh collision_vhacd.obj: not closed (3 open edges): its convex hull is used for contact");
+  EXPECT_FALSE(report_of(catalog, "flat").usable);
+  EXPECT_NE(report_of(catalog, "flat").note.find("flat"), std::string::npos) << report_of(catalog, "flat").note;
+
+  const auto drawn = draw_many(catalog, 30, 7);
+  const SceneObject& blocks = drawn.at("blocks").front();
+  ASSERT_EQ(blocks.mesh.part_count(), 3u);
+  EXPECT_TRUE(blocks.mesh.is_closed());
+  EXPECT_NEAR(blocks.mesh.volume(), 0.04 * 0.04 * 0.05 + 0.0008 * 0.0008 * 0.0008, 1e-8);
+  EXPECT_DOUBLE_EQ(blocks.mass, 0.3);
+  EXPECT_DOUBLE_EQ(blocks.friction, 0.8);
+  // The collision origin puts the shifted decomposition back onto the visual mesh.
+  ASSERT_EQ(blocks.visual.triangles.size(), 12u);
+  EXPECT_TRUE(blocks.visual.bounds().min().isApprox(blocks.mesh.bounds().min(), 1e-4f));
+  EXPECT_TRUE(blocks.visual.bounds().max().isApprox(blocks.mesh.bounds().max(), 1e-4f));
+
+  const SceneObject& tiny = drawn.at("tiny").front();
+  EXPECT_EQ(tiny.mesh.part_count(), 1u);
+  EXPECT_EQ(tiny.mesh.triangles.size(), 6u * 8 * 8 * 2) << "no small triangle dropped";
+  EXPECT_TRUE(tiny.mesh.is_closed());
+  EXPECT_TRUE(tiny.mesh.bounds().sizes().isApprox(Eigen::Vector3f(0.01f, 0.02f, 0.01f), 1e-4f))
+      << "scaled by 2 and turned 90 degrees about z: " << tiny.mesh.bounds().sizes().transpose();
+  EXPECT_TRUE(tiny.visual.bounds().sizes().isApprox(Eigen::Vector3f(0.04f, 0.02f, 0.02f), 1e-3f))
+      << "the visual mesh is scaled, not turned: " << tiny.visual.bounds().sizes().transpose();
+
+  const SceneObject& leaky = drawn.at("leaky").front();
+  EXPECT_TRUE(leaky.mesh.is_closed());
+  EXPECT_NEAR(leaky.mesh.volume(), 0.03 * 0.05 * 0.06, 1e-9);
+
+  // Scenes render the visual meshes and settle the decompositions as several convex pieces.
+  PlacementOptions options;
+  options.catalog = &catalog;
+  const TabletopScene table = make_tabletop_scene(3, 4, options);
+  EXPECT_FALSE(table.objects.empty());
+  for (const auto& o : table.objects) EXPECT_FALSE(o.visual.triangles.empty()) << o.shape;
 }
 
 }  // namespace

@@ -39,7 +39,9 @@ struct EpisodeConfig {
 };
 
 /// The catalog of a benchmark's --object-set: a folder of meshes (ObjectCatalog::from_directory)
-/// with a scaling rule, or the procedural set (null) for an empty path.
+/// with a scaling rule, or the procedural set (null) for an empty path. Logs, once, one line per
+/// object that needed repair or was refused (with the reason) and a summary; throws ConfigError
+/// only when no object of the folder is usable.
 std::shared_ptr<const ObjectCatalog> load_object_set(const std::string& dir, ObjectScaling scaling);
 
 /// The thesis's consecutive-failure limit of a protocol (tabletop 2, domestic 5).

@@ -23,7 +23,8 @@ class ObjectCatalog;
 
 struct SceneObject {
   std::string shape;  ///< "box", "mug", "evolved_3", ... (ObjectCatalog::names()) or a mesh file's name
-  TriangleMesh mesh;  ///< in the object frame (bounding-box centre)
+  TriangleMesh mesh;  ///< contact geometry in the object frame (bounding-box centre); parts: convex pieces
+  TriangleMesh visual;  ///< what the camera sees, in the object frame; empty: mesh
   Eigen::Isometry3f T_world_object = Eigen::Isometry3f::Identity();
   uint16_t id = 0;    ///< instance id (2, 3, ...; 1 is the table or furniture)
   double mass = 0;      ///< kg; 0 = the trial's default (TrialConfig::object_mass)
