@@ -263,7 +263,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   run->add_option("--object-set", protocol.object_set,
                   "draw the objects from this folder: mesh files (.obj/.stl/.ply) or one folder per object with its "
-                  "mesh and, optionally, a URDF with its mass (default: the procedural shapes)")
+                  "mesh, or a URDF naming its collision and visual meshes as pybullet's and YCB's (default: the "
+                  "procedural shapes)")
       ->check(CLI::ExistingDirectory);
   run->add_option("--object-scaling", protocol.object_scaling,
                   "for --object-set: none (keep sizes, as YCB), gripper_fit (EGAD: fit the gripper), width_range "

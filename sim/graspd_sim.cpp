@@ -10,6 +10,7 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/sim/depth_noise.hpp"
+#include "graspd/sim/episode.hpp"
 #include "graspd/sim/tabletop.hpp"
 
 int main(int argc, char** argv) {
@@ -35,6 +36,12 @@ int main(int argc, char** argv) {
   render->add_flag("--gpnet-ranges", gpnet_ranges,
                    "tabletop: sample the camera from GP-net's ranges (d 0.4-1.1 m, phi 0-70 deg) "
                    "instead of --distance/--phi");
+  std::string object_set, object_scaling = "none";
+  render->add_option("--object-set", object_set,
+                     "objects from this folder instead of the procedural set: mesh files, or one folder per "
+                     "object (a mesh, or a URDF naming its collision and visual meshes, as pybullet's and YCB's)");
+  render->add_option("--object-scaling", object_scaling, "with --object-set: none, gripper_fit or width_range")
+      ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -43,8 +50,11 @@ int main(int argc, char** argv) {
     Eigen::Isometry3d T;
     graspd::sim::RayCastScene rc;
     std::string summary;
+    const auto catalog = graspd::sim::load_object_set(object_set, graspd::sim::parse_object_scaling(object_scaling));
+    graspd::sim::PlacementOptions placement;
+    placement.catalog = catalog.get();
     if (scene == "tabletop") {
-      const auto s = graspd::sim::make_tabletop_scene(objects, seed);
+      const auto s = graspd::sim::make_tabletop_scene(objects, seed, placement);
       rc = s.ray_cast_scene();
       const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);  // thesis: uniform
       if (gpnet_ranges) {  // the ranges GP-net was trained on (thesis §4.3)
@@ -55,7 +65,7 @@ int main(int argc, char** argv) {
       summary = "tabletop, " + std::to_string(s.objects.size()) + " objects:";
       for (const auto& o : s.objects) summary += " " + std::to_string(o.id) + "=" + o.shape;
     } else {
-      const auto s = graspd::sim::make_domestic_scene(seed);
+      const auto s = graspd::sim::make_domestic_scene(seed, placement);
       rc = s.ray_cast_scene();
       const size_t k = std::uniform_int_distribution<size_t>(0, s.furniture.supports.size() - 1)(rng);
       T = graspd::sim::robot_camera_pose(s.furniture, s.furniture.supports[k], rng);

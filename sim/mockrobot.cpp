@@ -41,8 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-failures", max_failures,
                  "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)");
   app.add_option("--object-set", object_set,
-                 "draw the objects from this folder of meshes (a mesh file, or a folder with its mesh and URDF, per "
-                 "object); default: the procedural shapes")
+                 "draw the objects from this folder of meshes (a mesh file, or a folder with its mesh or a URDF "
+                 "naming its collision and visual meshes, per object); default: the procedural shapes")
       ->check(CLI::ExistingDirectory);
   app.add_option("--object-scaling", object_scaling, "for --object-set: none, gripper_fit or width_range")
       ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
