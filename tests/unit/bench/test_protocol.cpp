@@ -1,5 +1,6 @@
 // The tabletop protocol in-process on identical scenes: the analytic proposer grasps, the random
 // floor does not (issue "what must hold": GSR >= 40 % vs < 15 %).
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -76,6 +77,64 @@ TEST(DomesticProtocol, ObjectsComeFromTheObjectSetAndEveryFurnitureTypeIsCounted
   EXPECT_EQ(sum.objects, r.objects);
   EXPECT_EQ(sum.successes, r.successes);
   EXPECT_EQ(r.to_json().at("max_consecutive_failures").get<int>(), 2);
+}
+
+/// One part ("o name") of an OBJ: the box [lo, hi] as quads with per-corner normals, its vertices
+/// numbered from `first` (1-based, over the whole file).
+std::string box_part(const std::string& name, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                     int first) {
+  std::string obj = "o " + name + "\n";
+  for (int i = 0; i < 8; ++i) {
+    obj += "v " + std::to_string(i & 1 ? hi[0] : lo[0]) + " " + std::to_string(i & 2 ? hi[1] : lo[1]) + " " +
+           std::to_string(i & 4 ? hi[2] : lo[2]) + "\n";
+  }
+  const int quads[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5}, {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
+  for (const auto& q : quads) {
+    obj += "f";
+    for (const int k : q) obj += " " + std::to_string(first + k - 1) + "//1";
+    obj += "\n";
+  }
+  return obj;
+}
+
+std::string object_urdf(double mass) {
+  return "<?xml version='1.0'?><robot name='o'><link name='baseLink'><contact><lateral_friction value='1.0'/>"
+         "</contact><inertial><mass value='" +
+         std::to_string(mass) +
+         "'/><inertia ixx='1e-4' ixy='0' ixz='0' iyy='1e-4' iyz='0' izz='1e-4'/></inertial><visual><geometry>"
+         "<mesh filename='textured_simple_reoriented.obj' scale='1 1 1'/></geometry></visual><collision><geometry>"
+         "<mesh filename='collision_vhacd.obj' scale='1 1 1'/></geometry></collision></link></robot>\n";
+}
+
+TEST(TabletopProtocol, APublicFormatObjectSetRunsAndUnusableObjectsAreReportedNotFatal) {
+  const auto dir = std::filesystem::temp_directory_path() / ("graspd-public-set-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "crate");
+  std::filesystem::create_directories(dir / "sheet");
+  // A 5 x 5 x 8 cm crate as a convex decomposition of two touching boxes, and its visual mesh.
+  std::ofstream(dir / "crate" / "collision_vhacd.obj")
+      << "vn 0 0 1\n" + box_part("convex_0", {0, 0, 0}, {0.05, 0.05, 0.04}, 1) +
+             box_part("convex_1", {0, 0, 0.04}, {0.05, 0.05, 0.08}, 9);
+  std::ofstream(dir / "crate" / "textured_simple_reoriented.obj")
+      << "vn 0 0 1\n" + box_part("visual", {0, 0, 0}, {0.05, 0.05, 0.08}, 1);
+  std::ofstream(dir / "crate" / "model.urdf") << object_urdf(0.2);
+  std::ofstream(dir / "sheet" / "collision_vhacd.obj") << "v 0 0 0\nv 0.05 0 0\nv 0.05 0.05 0\nv 0 0.05 0\nf 1 2 3 4\n";
+  std::ofstream(dir / "sheet" / "textured_simple_reoriented.obj") << "v 0 0 0\nv 0.05 0 0\nv 0.05 0.05 0\nf 1 2 3\n";
+  std::ofstream(dir / "sheet" / "model.urdf") << object_urdf(0.1);
+  ProtocolConfig p;
+  p.objects = 1;
+  p.scenes = 2;
+  p.seed = 1;
+  p.object_set = dir.string();
+  Config config;
+  config.inference.analytic.smoothing_px = 5;
+  const ProtocolReport r = run_in_process(p, config);
+  EXPECT_GT(r.attempts, 0);
+  EXPECT_EQ(r.objects, 2);
+  for (const auto& [shape, counts] : r.per_shape) EXPECT_EQ(shape, "crate");
+  // With no usable object the run cannot start.
+  std::filesystem::remove_all(dir / "crate");
+  EXPECT_THROW(run_in_process(p, config), ConfigError);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
