@@ -6,6 +6,7 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
+#include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/sim/depth_noise.hpp"
@@ -62,6 +63,33 @@ void BM_AnalyticProposerMillimetres(benchmark::State& state) {
   state.counters["proposals"] = static_cast<double>(n);
 }
 BENCHMARK(BM_AnalyticProposerMillimetres)->Unit(benchmark::kMillisecond);
+
+// The inference stage as graspd-inference runs it, default configuration: the clean box frame
+// against a noisy 5-object tabletop frame (the thesis's sensor noise, as graspd-sim render and the
+// mock robot make it), in one run. The target: noisy no slower than 1.5x clean.
+const cv::Mat1f& noisy_tabletop_depth() {
+  static const cv::Mat1f depth = [] {
+    const auto scene = graspd::sim::make_tabletop_scene(5, 3);
+    const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
+    const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
+    // Packed as a camera driver sends it and read back as perception does (millimetres).
+    return graspd::client::depth_in_metres(
+        graspd::client::depth_to_millimetres(graspd::sim::add_depth_noise(image.depth, 620.3, {}, 3)), 0.001);
+  }();
+  return depth;
+}
+
+void BM_InferenceStage(benchmark::State& state) {
+  const auto& f = frame();
+  graspd::inference::InferenceStage stage(f.config.inference, f.config.gripper);
+  const cv::Mat1f depth = state.range(0) == 0 ? graspd::client::depth_in_metres(f.request.depth, 0.001)
+                                              : noisy_tabletop_depth();
+  size_t n = 0;
+  for (auto _ : state) n = stage.propose(depth, graspd::sim::thesis_camera(), {}, Eigen::Isometry3d::Identity()).size();
+  state.counters["proposals"] = static_cast<double>(n);
+  state.SetLabel(state.range(0) == 0 ? "clean box frame" : "noisy 5-object tabletop frame");
+}
+BENCHMARK(BM_InferenceStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_CollisionMap(benchmark::State& state) {
   const auto& f = frame();

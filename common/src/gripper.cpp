@@ -28,13 +28,18 @@ GripperBox GripperGeometry::near_sweep(double width) const {
 GripperBox GripperGeometry::held(double width) const {
   GripperBox object = between;
   object.min.x() = std::clamp(-0.5 * width, between.min.x(), between.max.x());
+  // Beside the pads (along y) nothing of the gripper is between the fingers either: an object
+  // wider than the fingers (a tall cylinder grasped from the side) reaches there, up to the palm.
+  object.min.y() = std::min(between.min.y(), palm.min.y());
+  object.max.y() = std::max(between.max.y(), palm.max.y());
   return object;
 }
 
 double approach_opening(const GripperConfig& g) { return g.pregrasp_opening > 0 ? g.pregrasp_opening : g.max_opening; }
 
 GraspMotion grasp_motion(const GripperConfig& g, const Eigen::Isometry3d& T, double step) {
-  const auto steps = [&](double length) { return std::max(1, static_cast<int>(std::ceil(length / step))); };
+  // At most `step` apart; 0.07 / 0.01 is 7.000000000000001 in floating point, which is 7 steps.
+  const auto steps = [&](double length) { return std::max(1, static_cast<int>(std::ceil(length / step - 1e-9))); };
   GraspMotion m;
   m.grasp = T;
   const Eigen::Vector3d approach = T.linear().col(2);

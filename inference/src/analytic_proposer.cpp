@@ -325,19 +325,25 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
     GripperBox sweep = open_.near_sweep(width);
     sweep.min.y() -= m;
     sweep.max.y() += m;
-    const auto solids = open_.solids();
+    // The fingers keep the margin all round; the palm at its sides only (an object may reach the
+    // finger roots, as it may in physics).
+    GripperBox palm = open_.palm;
+    palm.min.x() -= m;
+    palm.max.x() += m;
+    const GripperBox solids[] = {open_.near_finger.inflated(m), open_.far_finger.inflated(m), palm};
     for (const auto& n : near) {
       const float b = n.d.dot(y), c = n.d.dot(z);
       const Eigen::Vector3d q(n.a - 0.5 * width, b, c);  // in the grasp frame (TCP at c1 + width/2 x)
-      if (held.contains(q)) continue;
-      collides = sweep.contains(q) && q.x() < -0.5 * width - tol;
-      for (const auto& part : solids) collides = collides || part.contains(q, m);
-      if (collides) break;
+      // The near pad's contact patch once closed (at the visible contact).
       if (std::abs(n.a) <= 3 * tol && std::abs(b) <= half_fw && std::abs(c) <= pad_half) {
         const int bb = std::clamp(static_cast<int>((b + half_fw) / (2 * half_fw) * kBins), 0, kBins - 1);
         const int cc = std::clamp(static_cast<int>((c + pad_half) / (2 * pad_half) * kBins), 0, kBins - 1);
         pad[bb][cc] = true;
       }
+      if (held.contains(q)) continue;
+      collides = sweep.contains(q) && q.x() < -0.5 * width - tol;
+      for (const auto& part : solids) collides = collides || part.contains(q);
+      if (collides) break;
     }
     if (collides) continue;
 

@@ -9,6 +9,7 @@
 
 #include "daemon_fixture.hpp"
 #include "graspd/client/ros2_camera.hpp"
+#include "graspd/common/wire.hpp"
 #include "graspd/testing/scenes.hpp"
 
 namespace graspd::integration {

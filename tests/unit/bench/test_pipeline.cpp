@@ -30,7 +30,9 @@ TEST(Pipeline, StandingCylinderSeenLowGetsAGraspThroughItsAxis) {
   const auto answer = pipeline.answer(testing::make_request(testing::named_scene("cylinder"), view));
   ASSERT_TRUE(answer) << answer.error();
   ASSERT_GT(answer->proposals, 0u);
-  ASSERT_GT(answer->clear, 0u) << "every proposal rejected";
+  std::string why;
+  for (const auto& [reason, n] : answer->rejected) why += " " + std::to_string(n) + " " + reason;
+  ASSERT_GT(answer->clear, 0u) << answer->proposals << " proposals, every one rejected:" << why;
   const GraspProposal& best = answer->grasps.front();
   EXPECT_TRUE(best.collision_free);
   EXPECT_LT(closing_line_to_axis(best), 0.015);

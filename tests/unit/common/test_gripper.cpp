@@ -45,7 +45,10 @@ TEST(GripperGeometry, NearSweepAndHeldSplitTheSpaceBetweenThePads) {
   EXPECT_NEAR(sweep.max.x(), -0.02, 1e-12);
   EXPECT_NEAR(held.min.x(), -0.02, 1e-12);
   EXPECT_NEAR(held.max.x(), 0.04, 1e-12);
-  EXPECT_TRUE(held.min.tail<2>().isApprox(m.between.min.tail<2>()));
+  EXPECT_NEAR(held.min.z(), m.between.min.z(), 1e-12);
+  EXPECT_NEAR(held.max.z(), m.between.max.z(), 1e-12);
+  EXPECT_NEAR(held.min.y(), -0.025, 1e-12);  // as wide as the palm: objects are wider than the fingers
+  EXPECT_NEAR(held.max.y(), 0.025, 1e-12);
   // Wider than the opening: nothing to sweep, all of it is the object.
   EXPECT_NEAR(m.near_sweep(0.2).max.x(), -0.04, 1e-12);
   EXPECT_NEAR(m.held(0.2).min.x(), -0.04, 1e-12);

@@ -5,7 +5,7 @@
 // margin 0.005; grasp frame, metres):
 //   near finger x [-0.055, -0.035], far finger x [0.035, 0.055], both y +-0.015, z [-0.045, 0.015]
 //   palm x +-0.055, y +-0.03, z [-0.075, -0.035]
-//   the object (held): x [-0.02, 0.04], y +-0.01, z [-0.04, 0.01] (visible contact to far pad)
+//   the object (held): x [-0.02, 0.04], y +-0.025 (the palm's width), z [-0.04, 0.01]
 // A voxel (resolution 0.02, half size 0.01) collides when its centre is in a part grown by 0.01
 // and is the object when its centre is in `held` grown by 0.01 * sqrt(3) = 0.0173 (x from -0.0373
 // to 0.0573). Grasps are placed so that the voxel centres used sit at known grasp-frame offsets

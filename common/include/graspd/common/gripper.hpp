@@ -50,9 +50,11 @@ struct GripperGeometry {
   /// What the near finger sweeps while it closes from this opening onto the visible contact at
   /// x = -width / 2: anything in it is touched before that contact.
   GripperBox near_sweep(double width) const;
-  /// The rest of the space between the pads, from the visible contact to the far pad: the object
-  /// of a grasp `width` wide. It reaches the far pad because a proposed width can underestimate
-  /// the side the camera does not see; whatever the far finger meets there is what it closes on.
+  /// The rest of the space between the fingers, from the visible contact to the far pad and as
+  /// wide (along y) as the palm: the object of a grasp `width` wide. It reaches the far pad because
+  /// a proposed width can underestimate the side the camera does not see (whatever the far finger
+  /// meets there is what it closes on), and beyond the pads' width because objects are wider than
+  /// the fingers (nothing of the gripper is there: the fingers are outside it, the palm behind it).
   GripperBox held(double width) const;
 };
 
