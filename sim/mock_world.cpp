@@ -29,6 +29,7 @@ graspd_v1_sim_ExecutionOutcome to_wire(TrialOutcome o) {
     case TrialOutcome::FailedToGrasp: return graspd_v1_sim_OUTCOME_FAILED_TO_GRASP;
     case TrialOutcome::GraspedFurniture: return graspd_v1_sim_OUTCOME_GRASPED_FURNITURE;
     case TrialOutcome::RetreatCollides: return graspd_v1_sim_OUTCOME_RETREAT_COLLIDES;
+    case TrialOutcome::Overrun: return graspd_v1_sim_OUTCOME_TRIAL_OVERRUN;
   }
   return graspd_v1_sim_OUTCOME_ERROR;
 }

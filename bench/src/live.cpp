@@ -24,6 +24,7 @@ const char* outcome_name(graspd_v1_sim_ExecutionOutcome o) {
     case graspd_v1_sim_OUTCOME_GRASPED_FURNITURE: return "grasped furniture";
     case graspd_v1_sim_OUTCOME_RETREAT_COLLIDES: return "retreat collides";
     case graspd_v1_sim_OUTCOME_ERROR: return "execution error";
+    case graspd_v1_sim_OUTCOME_TRIAL_OVERRUN: return "trial overrun";
   }
   return "execution error";
 }

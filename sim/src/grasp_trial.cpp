@@ -24,6 +24,7 @@ const char* to_string(TrialOutcome outcome) {
     case TrialOutcome::FailedToGrasp: return "failed to grasp";
     case TrialOutcome::GraspedFurniture: return "grasped furniture";
     case TrialOutcome::RetreatCollides: return "retreat collides";
+    case TrialOutcome::Overrun: return "trial overrun";
   }
   return "unknown";
 }
@@ -35,7 +36,8 @@ bool TrialConfig::validate() const {
          dynamic_friction >= 0 && static_friction >= dynamic_friction && positive(contact_stiffness) &&
          std::isfinite(contact_dissipation) && contact_dissipation >= 0 && positive(contact_thickness) &&
          positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
-         positive(transition_velocity) && positive(approach_force_limit);
+         positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 &&
+         std::isfinite(max_wall_time_s) && max_wall_time_s >= 0;
 }
 
 namespace {
@@ -62,9 +64,9 @@ constexpr double kStopDissipation = 1;  // s/m
 constexpr double kTableClearance = 1e-3;  // m, a lifted object's lowest vertex must be this far above the table
 constexpr double kSweepStep = 0.005;      // m, sampling of the approach sweep against the table
 constexpr double kApproachReport = 0.01;  // s, interval at which the approach force is sampled
-// Integrator steps allowed per stepTo() call; CPodes' default (500) prints "mxstep" errors on hard
-// contact transients and then continues anyway.
-constexpr int kInternalStepLimit = 100000;
+// The integrator returns to the trial after at most this many steps, so that the budget
+// (TrialConfig::max_steps, max_wall_time_s) is checked while a phase runs.
+constexpr int kStepsPerBudgetCheck = 100;
 
 // ---------------------------------------------------------------------------------------------
 // Gripper geometry in the grasp frame (origin at the TCP, x closing, z approach).
@@ -345,6 +347,14 @@ struct SimOutcome {
   double sim_time = 0;
   double max_approach_force = 0; ///< N, largest force the prescribed palm motion needed while approaching
   bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
+  // Cost of the simulation, per phase (approach, close, lift and hold).
+  int steps[3] = {0, 0, 0};      ///< integrator steps taken
+  double wall_s[3] = {0, 0, 0};  ///< s, wall-clock time
+  int contacts[3] = {0, 0, 0};   ///< contact pairs with a force at the end of the phase
+  int mesh_faces = 0;            ///< triangles of the free objects' contact meshes
+  int realizations = 0;          ///< system realizations (force evaluations) of the integrator
+  bool overrun = false;          ///< the budget (TrialConfig::max_steps, max_wall_time_s) ran out
+  int overrun_phase = 0;         ///< where it ran out: 0 approach, 1 close, 2 lift and hold
 };
 
 SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
@@ -390,6 +400,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     }
   };
 
+  SimOutcome out;
   // Objects: free bodies with mesh contact surfaces.
   std::vector<MobilizedBody::Free> objects;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -401,6 +412,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     Body::Rigid body(MassProperties(mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
     ContactSurface surface(contact_mesh(o.mesh), material_of(o), cfg.contact_thickness);
     join_other_supports(surface, scene.support_of[i]);
+    out.mesh_faces += static_cast<int>(o.mesh.triangles.size());
     body.addContactSurface(Transform(), surface);
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
   }
@@ -477,11 +489,48 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
   integrator.setAccuracy(cfg.integrator_accuracy);
   integrator.setMaximumStepSize(cfg.max_step);
-  integrator.setInternalStepLimit(kInternalStepLimit);
+  integrator.setInternalStepLimit(kStepsPerBudgetCheck);
   TimeStepper stepper(system, integrator);
+  // Return on ReachedStepLimit too: without this TimeStepper::stepTo() ignores the step limit and
+  // runs on for as many steps as the phase takes (minutes on a stiff contact).
+  stepper.setReportAllSignificantStates(true);
   stepper.initialize(state);
 
-  SimOutcome out;
+  using Clock = std::chrono::steady_clock;
+  const auto sim_start = Clock::now();
+  auto phase_start = sim_start;
+  int phase = 0;
+  // Integrates to time t; false (out.overrun set) when the budget runs out first.
+  const auto advance = [&](double t) {
+    while (integrator.getTime() < t) {
+      if (stepper.stepTo(t) == Integrator::EndOfSimulation) break;
+      const int steps = integrator.getNumStepsTaken();
+      const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
+      if (steps >= cfg.max_steps || (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
+        out.overrun = true;
+        out.overrun_phase = phase;
+        out.sim_time = integrator.getTime();
+        return false;
+      }
+    }
+    return true;
+  };
+  int steps_before = 0;
+  const auto end_phase = [&](int done) {
+    State s = integrator.getState();
+    system.realize(s, Stage::Dynamics);
+    out.contacts[done] = world.contact.getNumContactForces(s);
+    out.steps[done] = integrator.getNumStepsTaken() - steps_before;
+    steps_before = integrator.getNumStepsTaken();
+    out.realizations = integrator.getNumRealizations();
+    out.wall_s[done] = std::chrono::duration<double>(Clock::now() - phase_start).count();
+    phase_start = Clock::now();
+  };
+  const auto overran = [&]() {
+    end_phase(phase);
+    out.final_width = far_finger.getOneQ(integrator.getState(), 0) - near_finger.getOneQ(integrator.getState(), 0);
+    return out;
+  };
   const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
   // Approach, watching how hard the prescribed motion has to push (the arm's force).
   const auto motion_force = [&](const State& s) {
@@ -493,24 +542,30 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   };
   const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
   for (int k = 1; k <= approach_reports; ++k) {
-    stepper.stepTo(t_approach * k / approach_reports);
+    if (!advance(t_approach * k / approach_reports)) return overran();
     out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
     if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
+      end_phase(0);
       out.jammed = true;
       out.final_width = width(integrator.getState());
       out.sim_time = integrator.getTime();
       return out;
     }
   }
+  end_phase(0);
+  phase = 1;
   // Fingers that closed fully on nothing cannot grasp: stop before the lift.
-  stepper.stepTo(t_lift);
+  if (!advance(t_lift)) return overran();
+  end_phase(1);
+  phase = 2;
   if (width(integrator.getState()) <= g.min_closed_width) {
     out.closed_fully = true;
     out.final_width = width(integrator.getState());
     out.sim_time = integrator.getTime();
     return out;
   }
-  stepper.stepTo(t_end);
+  if (!advance(t_end)) return overran();
+  end_phase(2);
   State final_state = integrator.getState();
   system.realize(final_state, Stage::Position);
   out.final_width = width(final_state);
@@ -604,16 +659,28 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }
   result.final_width = sim.final_width;
+  result.integrator_steps = sim.steps[0] + sim.steps[1] + sim.steps[2];
+  result.sim_time_s = sim.sim_time;
 
   // (c) Outcome.
   char text[160];
   std::snprintf(text, sizeof text, " (proposed width %.1f mm, peak approach force %.1f N)", width * 1000,
                 sim.max_approach_force);
-  const std::string proposed = text;
+  std::string proposed = text;
+  std::snprintf(text, sizeof text, " [%zu free, %zu fixed; sim %.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d faces, %d realizations]",
+                near.objects.size(), fixed.size(), sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2], sim.wall_s[0], sim.wall_s[1], sim.wall_s[2],
+                sim.contacts[0], sim.contacts[1], sim.contacts[2], sim.mesh_faces, sim.realizations);
+  proposed += text;
+  if (sim.overrun) {
+    static const char* const kPhase[] = {"approach", "close", "lift"};
+    std::snprintf(text, sizeof text, "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %.1f s wall)",
+                  kPhase[sim.overrun_phase], sim.sim_time, config.max_steps, config.max_wall_time_s);
+    return finish(TrialOutcome::Overrun, text + proposed);
+  }
   if (sim.jammed) {
     std::snprintf(text, sizeof text, "approach jammed at t = %.2f s: the arm had to push with %.1f N (limit %.1f N)",
                   sim.sim_time, sim.max_approach_force, config.approach_force_limit);
-    return finish(TrialOutcome::ApproachCollides, text);
+    return finish(TrialOutcome::ApproachCollides, text + proposed);
   }
   if (sim.closed_fully) {
     return finish(TrialOutcome::FailedToGrasp, "fingers closed fully, width " + mm(sim.final_width) + proposed);

@@ -52,6 +52,7 @@ TEST(GraspTrial, OutcomeNamesMatchTheThesis) {
   EXPECT_STREQ(to_string(TrialOutcome::FailedToGrasp), "failed to grasp");
   EXPECT_STREQ(to_string(TrialOutcome::GraspedFurniture), "grasped furniture");
   EXPECT_STREQ(to_string(TrialOutcome::RetreatCollides), "retreat collides");
+  EXPECT_STREQ(to_string(TrialOutcome::Overrun), "trial overrun");
 }
 
 TEST(GraspTrial, ConfigValidation) {
@@ -63,12 +64,42 @@ TEST(GraspTrial, ConfigValidation) {
   c.dynamic_friction = c.static_friction + 0.1;
   EXPECT_FALSE(c.validate());
   c = TrialConfig{};
+  c.max_steps = 0;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
+  c.max_wall_time_s = -1;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
   c.contact_thickness = 0;
   EXPECT_FALSE(c.validate());
   c.contact_thickness = 0.01;
   EXPECT_THROW(run_grasp_trial(one_box_scene(), top_down_grasp(one_box_scene()), 0.05, GripperConfig{},
                                [] { TrialConfig bad; bad.approach_speed = -1; return bad; }()),
                std::invalid_argument);
+}
+
+// A trial has a bounded cost: past its step budget it stops and says so instead of running on.
+TEST(GraspTrial, TrialOverItsStepBudgetEndsAsOverrun) {
+  const TabletopScene scene = one_box_scene();
+  TrialConfig config;
+  config.max_steps = 50;  // the centred grasp needs several hundred
+  const TrialResult r = run_grasp_trial(scene, top_down_grasp(scene), 0.05, GripperConfig{}, config);
+  EXPECT_EQ(r.outcome, TrialOutcome::Overrun) << r.detail;
+  EXPECT_EQ(r.object_id, -1) << r.detail;
+  EXPECT_NE(r.detail.find("budget"), std::string::npos) << r.detail;
+  // Checked at least every 100 integrator steps, so it stops soon after the budget.
+  EXPECT_GE(r.integrator_steps, 50) << r.detail;
+  EXPECT_LE(r.integrator_steps, 50 + 100) << r.detail;
+  EXPECT_LT(r.sim_time_s, 0.5) << r.detail;  // still in the approach (0.5 s at the defaults)
+}
+
+TEST(GraspTrial, DefaultBudgetDecidesTheBoxTrial) {
+  const TabletopScene scene = one_box_scene();
+  const TrialResult r = run_grasp_trial(scene, top_down_grasp(scene), 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
+  EXPECT_GT(r.integrator_steps, 0) << r.detail;
+  EXPECT_LT(r.integrator_steps, TrialConfig{}.max_steps) << r.detail;
+  EXPECT_GT(r.sim_time_s, 1.5) << r.detail;  // approach 0.5 + close 0.5 + lift 0.5 + hold 0.3 s
 }
 
 TEST(GraspTrial, CentredTopDownGraspLiftsTheBox) {

@@ -24,9 +24,12 @@ enum class TrialOutcome {
   GraspedFurniture,  ///< furniture (a board's edge, a leg, the table's rim) lies between the open
                      ///< fingers at the grasp: they would close on it
   RetreatCollides,   ///< the lifted, open gripper hits the table or an object it did not grasp
+  Overrun,           ///< not a grasp outcome: the simulation ran out of its budget
+                     ///< (TrialConfig::max_steps, max_wall_time_s) before the trial was decided
 };
 
-/// "success", "approach collides", "failed to grasp", "grasped furniture", "retreat collides".
+/// "success", "approach collides", "failed to grasp", "grasped furniture", "retreat collides",
+/// "trial overrun".
 const char* to_string(TrialOutcome outcome);
 
 /// Simulation parameters of a grasp trial. The gripper geometry and the execution distances
@@ -49,6 +52,13 @@ struct TrialConfig {
   /// this: the gripper has jammed on an object (fingertips or palm landing on it) instead of
   /// pushing it aside. The gripper's own weight and inertia take ~7 N; jams measure 200-900 N.
   double approach_force_limit = 30;
+  /// Budget of one trial's simulation, in integrator steps (all phases together). A trial that
+  /// needs more ends as TrialOutcome::Overrun instead of running on: a stiff contact transient can
+  /// otherwise take 10^4-10^5 steps of milliseconds each. A decided trial takes 0.3-3 k steps.
+  int max_steps = 10000;
+  /// s of wall-clock time for the simulation, checked every 100 steps; 0 = no limit. Off by
+  /// default: unlike max_steps it makes outcomes depend on the machine and its load.
+  double max_wall_time_s = 0;
 
   /// True when every value is usable (positive, finite, dynamic <= static friction, ...).
   bool validate() const;
@@ -59,6 +69,8 @@ struct TrialResult {
   int object_id = -1;        ///< the grasped object's id, -1 for none
   double final_width = 0;    ///< m, finger opening at the end of the simulation (0 when not simulated)
   double wall_time_s = 0;    ///< s, wall-clock time of the whole trial, pre-checks included
+  int integrator_steps = 0;  ///< integrator steps the simulation took (0 when not simulated)
+  double sim_time_s = 0;     ///< s, simulated time reached (0 when not simulated)
   std::string detail;        ///< human-readable explanation of the outcome
 };
 
