@@ -37,7 +37,8 @@ bool TrialConfig::validate() const {
          std::isfinite(contact_dissipation) && contact_dissipation >= 0 && positive(contact_thickness) &&
          positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
          positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 &&
-         std::isfinite(max_wall_time_s) && max_wall_time_s >= 0;
+         std::isfinite(max_wall_time_s) && max_wall_time_s >= 0 && std::isfinite(free_object_margin) &&
+         free_object_margin >= 0 && positive(finger_mesh_max_edge);
 }
 
 namespace {
@@ -302,9 +303,10 @@ class FingerController : public SimTK::Force::Custom::Implementation {
 
 /// The world with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
-/// Objects the fingers can close on stay free bodies; the rest (`fixed`) only get in the way.
+/// Objects the open fingers can touch on their way in stay free bodies; the rest (`fixed`) only
+/// get in the way and are welded.
 TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
-                          std::vector<SceneObject>& fixed) {
+                          double free_margin, std::vector<SceneObject>& fixed) {
   const Eigen::Vector3d grasp = T_world_grasp.translation();
   const Eigen::Vector3d pre = grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
   const Eigen::Vector3d lift = grasp + g.lift_height * Eigen::Vector3d::UnitZ();
@@ -326,8 +328,18 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
     const Eigen::Vector3d centre = (o.T_world_object * b.center()).cast<double>();
     const double radius = 0.5 * b.sizes().norm();
     const double d = std::min(distance_to_segment(centre, pre, grasp), distance_to_segment(centre, grasp, lift));
-    const double to_fingers = (centre - grasp).norm();
-    if (to_fingers <= radius + 0.5 * g.max_opening + g.finger_thickness + 0.02) {
+    // Free only where the fingers can touch it: the object's bounding box in the grasp frame
+    // (x closing, z approach) comes within free_margin of the box the open fingers sweep from the
+    // pre-grasp pose to the grasp.
+    const Eigen::Isometry3d T_grasp_object = T_world_grasp.inverse() * o.T_world_object.cast<double>();
+    Eigen::AlignedBox3d in_grasp;
+    for (const auto& v : o.mesh.vertices) in_grasp.extend(T_grasp_object * v.cast<double>());
+    const Eigen::AlignedBox3d swept(Eigen::Vector3d(-0.5 * g.max_opening - g.finger_thickness - free_margin,
+                                                    -0.5 * g.finger_width - free_margin,
+                                                    g.fingertip_offset - g.finger_length - g.pregrasp_offset - free_margin),
+                                    Eigen::Vector3d(0.5 * g.max_opening + g.finger_thickness + free_margin,
+                                                    0.5 * g.finger_width + free_margin, g.fingertip_offset + free_margin));
+    if (swept.intersects(in_grasp)) {
       near.objects.push_back(o);
       near.support_of.push_back(world.support_of[i]);
     } else if (d <= radius + reach + 0.02) {
@@ -443,7 +455,10 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
 
   const GripperBoxes boxes = gripper_boxes(g, g.max_opening);
   const auto box_surface = [&](const GripperBox& gb) {
-    ContactSurface surface(contact_mesh(make_box(gb.size.cast<float>())), material, cfg.contact_thickness);
+    // Fingers on a grid (internal::grid_box); the palm only ever meets an object in a jam.
+    const TriangleMesh mesh = &gb == &boxes.palm ? make_box(gb.size.cast<float>())
+                                                 : internal::grid_box(gb.size.cast<float>(), cfg.finger_mesh_max_edge);
+    ContactSurface surface(contact_mesh(mesh), material, cfg.contact_thickness);
     surface.joinClique(gripper_clique);
     join_other_supports(surface, -1);
     return surface;
@@ -651,7 +666,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   // (b) Physics, with only the objects the gripper can reach: the others cannot move, and every
   // mesh body costs simulation time.
   std::vector<SceneObject> fixed;
-  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, fixed);
+  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, config.free_object_margin, fixed);
   SimOutcome sim;
   try {
     sim = simulate(near, fixed, T_world_grasp, gripper, config);

@@ -70,6 +70,12 @@ TEST(GraspTrial, ConfigValidation) {
   c.max_wall_time_s = -1;
   EXPECT_FALSE(c.validate());
   c = TrialConfig{};
+  c.finger_mesh_max_edge = 0;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
+  c.free_object_margin = -0.01;
+  EXPECT_FALSE(c.validate());
+  c = TrialConfig{};
   c.contact_thickness = 0;
   EXPECT_FALSE(c.validate());
   c.contact_thickness = 0.01;

@@ -45,13 +45,22 @@ struct TrialConfig {
   double contact_stiffness = 1e6;     ///< Pa (force/area per unit strain), elastic foundation
   double contact_dissipation = 0.9;   ///< s/m, Hunt-Crossley dissipation
   double contact_thickness = 0.01;    ///< m, elastic layer thickness on every contact mesh (> 0)
-  double integrator_accuracy = 1e-2;  ///< CPodes (BDF, Newton) relative accuracy
+  /// m, largest cell of the finger contact meshes (a grid on every side, internal::grid_box). Two
+  /// triangles per pad made the contact switch on all at once: 3 x 10^4 steps, 153 s in one trial.
+  double finger_mesh_max_edge = 0.02;
+  /// CPodes (BDF, Newton) relative accuracy. 5e-2: the same outcomes as 1e-2 on the protocol's
+  /// 5-object scenes (seed 9) with a third fewer integrator steps.
+  double integrator_accuracy = 5e-2;
   double max_step = 0.005;            ///< s, largest integrator step
   double transition_velocity = 3e-3;  ///< m/s, stick-slip transition velocity of the friction model
   /// N, the arm gives up (approach collides) when the prescribed approach needs more force than
   /// this: the gripper has jammed on an object (fingertips or palm landing on it) instead of
   /// pushing it aside. The gripper's own weight and inertia take ~7 N; jams measure 200-900 N.
   double approach_force_limit = 30;
+  /// m. Only objects whose bounding box (in the grasp frame) comes this close to the box the open
+  /// fingers sweep (pre-grasp to grasp) are free bodies in physics; the others within reach are
+  /// welded where they stand. Every free body adds 13 states to the integrator's Newton Jacobian.
+  double free_object_margin = 0.01;
   /// Budget of one trial's simulation, in integrator steps (all phases together). A trial that
   /// needs more ends as TrialOutcome::Overrun instead of running on: a stiff contact transient can
   /// otherwise take 10^4-10^5 steps of milliseconds each. A decided trial takes 0.3-3 k steps.
