@@ -1,5 +1,6 @@
 #include "graspd/bench/protocol.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -152,6 +153,7 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
         a.outcome = e.outcome;
         a.object_id = e.object_id;
         a.trial_s = e.trial_s;
+        a.detail = e.detail;
         const bool success = e.outcome == "success";
         if (success) {
           --left;
@@ -216,6 +218,7 @@ nlohmann::json ProtocolReport::to_json() const {
                        {"cleared", t.cleared},   {"visible", t.visible},     {"gsr", t.gsr()},
                        {"cr", t.cr()},           {"vcr", t.vcr()},           {"fitness", t.fitness()}};
   }
+  const auto overruns = outcomes.find(sim::to_string(sim::TrialOutcome::Overrun));
   return {{"protocol", config.protocol},
           {"backend", backend},
           {"interrupted", interrupted},
@@ -235,6 +238,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"vcr", vcr()},
           {"fitness", fitness()},
           {"outcomes", outcomes},
+          {"trial_overruns", overruns == outcomes.end() ? 0 : overruns->second},
           {"per_shape", shapes},
           {"per_furniture", furniture},
           {"planner_rejections", rejections},
@@ -280,18 +284,33 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
     for (const auto& [kind, t] : r.per_furniture) metrics_row(kind, t);
   }
   md << "\n";
+  const auto j = r.to_json();
   md << "## Outcomes of the attempts\n\n![outcomes](outcomes.png)\n\n| outcome | attempts |\n|---|---:|\n";
   for (const auto& [outcome, n] : r.outcomes) md << fmt::format("| {} | {} |\n", outcome, n);
+  md << fmt::format("\nTrial overruns (the simulation ran out of its step budget; counted as failed attempts, not as a "
+                    "grasp failure cause): {}.\n",
+                    j["trial_overruns"].get<int>());
   md << "\n## Success per object shape (attempts whose contact was on that shape)\n\n| shape | attempts | successes | rate |\n|---|---:|---:|---:|\n";
   for (const auto& [shape, counts] : r.per_shape) {
     md << fmt::format("| {} | {} | {} | {} |\n", shape, counts.first, counts.second,
                       pct(counts.first ? double(counts.second) / counts.first : 0.0));
   }
-  const auto j = r.to_json();
   md << fmt::format("\n## Latency\n\nproposer p50 {:.1f} ms, p99 {:.1f} ms; planner p50 {:.1f} ms; grasp trial p50 {:.0f} ms, p99 {:.0f} ms.\n",
                     j["latency"]["proposer"]["p50_ms"].get<double>(), j["latency"]["proposer"]["p99_ms"].get<double>(),
                     j["latency"]["planner"]["p50_ms"].get<double>(), j["latency"]["trial"]["p50_ms"].get<double>(),
                     j["latency"]["trial"]["p99_ms"].get<double>());
+  std::vector<const Attempt*> slowest;
+  for (const auto& a : r.log) {
+    if (a.trial_s > 0) slowest.push_back(&a);
+  }
+  std::sort(slowest.begin(), slowest.end(), [](const Attempt* a, const Attempt* b) { return a->trial_s > b->trial_s; });
+  slowest.resize(std::min<std::size_t>(slowest.size(), 5));
+  if (!slowest.empty()) {
+    md << "\n## Slowest grasp trials\n\n| scene | outcome | trial [s] | detail |\n|---:|---|---:|---|\n";
+    for (const Attempt* a : slowest) {
+      md << fmt::format("| {} | {} | {:.2f} | {} |\n", a->scene, a->outcome, a->trial_s, a->detail);
+    }
+  }
   if (!overlays.empty()) {
     md << "\n## First attempts (proposals on the depth the proposer saw; best in green)\n\n";
     for (const auto& o : overlays) md << "![" << o << "](" << o << ")\n";

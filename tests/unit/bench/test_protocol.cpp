@@ -23,6 +23,47 @@ ProtocolReport run(const std::string& proposer) {
   return run_in_process(p, config);
 }
 
+/// One scene of one object whose every grasp overruns the trial's budget.
+class OverrunBackend final : public Backend {
+ public:
+  Scene load_scene(int) override { return {"tabletop", {{2, "box"}}}; }
+  Observation observe() override {
+    Observation o;
+    o.depth = cv::Mat1f(4, 4, 0.5f);
+    o.mask = cv::Mat1w(4, 4, static_cast<uint16_t>(2));
+    o.grasps.resize(1);
+    o.chosen = 0;
+    o.proposals = 1;
+    return o;
+  }
+  Execution execute(const GraspProposal&) override {
+    return {"trial overrun", -1, 0.25, "simulation budget exceeded in the lift"};
+  }
+  int visible_objects() override { return 1; }
+};
+
+TEST(ProtocolReport, TrialOverrunsAreCountedApart) {
+  ProtocolConfig p;
+  p.scenes = 1;
+  OverrunBackend backend;
+  const ProtocolReport r = run_protocol(backend, p);
+  EXPECT_EQ(r.attempts, 2);  // the tabletop limit: two consecutive failures
+  EXPECT_EQ(r.successes, 0);
+  const auto j = r.to_json();
+  EXPECT_EQ(j["trial_overruns"], 2);
+  EXPECT_EQ(j["outcomes"]["trial overrun"], 2);
+  EXPECT_FALSE(j["outcomes"].contains("failed to grasp"));
+  const std::string dir = ::testing::TempDir() + "/overrun_report_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  write_markdown_report(r, dir, {});
+  std::ifstream md(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Trial overruns"), std::string::npos) << text;
+  EXPECT_NE(text.find("| trial overrun | 2 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("simulation budget exceeded in the lift"), std::string::npos) << text;  // slowest trials
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TabletopProtocol, AnalyticGraspsAndTheRandomFloorDoesNotOnTheSameScenes) {
   const ProtocolReport analytic = run("analytic");
   const ProtocolReport random = run("random");

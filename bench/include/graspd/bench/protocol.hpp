@@ -44,6 +44,7 @@ struct Attempt {
   int object_id = -1;
   int proposals = 0;    ///< grasps proposed, before the planner
   double proposer_ms = 0, planner_ms = 0, trial_s = 0;
+  std::string detail;   ///< the trial's explanation of its outcome (empty without a trial)
 };
 
 /// Counts of one group of scenes (all of them, or one furniture type).
