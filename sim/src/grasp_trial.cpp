@@ -65,9 +65,13 @@ constexpr double kStopDissipation = 1;  // s/m
 constexpr double kTableClearance = 1e-3;  // m, a lifted object's lowest vertex must be this far above the table
 constexpr double kSweepStep = 0.005;      // m, sampling of the approach sweep against the table
 constexpr double kApproachReport = 0.01;  // s, interval at which the approach force is sampled
-// The integrator returns to the trial after at most this many steps, so that the budget
-// (TrialConfig::max_steps, max_wall_time_s) is checked while a phase runs.
-constexpr int kStepsPerBudgetCheck = 100;
+// The trial checks its budget (TrialConfig::max_steps, max_wall_time_s) after every this much
+// simulated time (report times interpolate; they do not restart the integrator).
+constexpr double kBudgetCheckInterval = 0.01;  // s
+// Per stepTo() call, the integrator's step limit is this share of max_steps, so that a budget is
+// not overshot by more within one check interval. (CPodes prints an "mxstep" error each time the
+// limit is hit, so it must not be hit by a trial that is within its budget.)
+constexpr int kStepLimitShare = 10;
 
 // ---------------------------------------------------------------------------------------------
 // Gripper geometry in the grasp frame (origin at the TCP, x closing, z approach).
@@ -504,7 +508,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
   integrator.setAccuracy(cfg.integrator_accuracy);
   integrator.setMaximumStepSize(cfg.max_step);
-  integrator.setInternalStepLimit(kStepsPerBudgetCheck);
+  integrator.setInternalStepLimit(std::max(1, cfg.max_steps / kStepLimitShare));  // read at initialize()
   TimeStepper stepper(system, integrator);
   // Return on ReachedStepLimit too: without this TimeStepper::stepTo() ignores the step limit and
   // runs on for as many steps as the phase takes (minutes on a stiff contact).
@@ -518,7 +522,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   // Integrates to time t; false (out.overrun set) when the budget runs out first.
   const auto advance = [&](double t) {
     while (integrator.getTime() < t) {
-      if (stepper.stepTo(t) == Integrator::EndOfSimulation) break;
+      if (stepper.stepTo(std::min(t, integrator.getTime() + kBudgetCheckInterval)) == Integrator::EndOfSimulation) break;
       const int steps = integrator.getNumStepsTaken();
       const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
       if (steps >= cfg.max_steps || (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {

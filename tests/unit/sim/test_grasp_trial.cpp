@@ -93,9 +93,9 @@ TEST(GraspTrial, TrialOverItsStepBudgetEndsAsOverrun) {
   EXPECT_EQ(r.outcome, TrialOutcome::Overrun) << r.detail;
   EXPECT_EQ(r.object_id, -1) << r.detail;
   EXPECT_NE(r.detail.find("budget"), std::string::npos) << r.detail;
-  // Checked at least every 100 integrator steps, so it stops soon after the budget.
+  // Checked every 10 ms simulated and at most max_steps / 10 steps apart: it stops soon after.
   EXPECT_GE(r.integrator_steps, 50) << r.detail;
-  EXPECT_LE(r.integrator_steps, 50 + 100) << r.detail;
+  EXPECT_LE(r.integrator_steps, 50 + 5) << r.detail;
   EXPECT_LT(r.sim_time_s, 0.5) << r.detail;  // still in the approach (0.5 s at the defaults)
 }
 

@@ -65,7 +65,7 @@ struct TrialConfig {
   /// needs more ends as TrialOutcome::Overrun instead of running on: a stiff contact transient can
   /// otherwise take 10^4-10^5 steps of milliseconds each. A decided trial takes 0.3-3 k steps.
   int max_steps = 10000;
-  /// s of wall-clock time for the simulation, checked every 100 steps; 0 = no limit. Off by
+  /// s of wall-clock time for the simulation, checked every 10 ms simulated; 0 = no limit. Off by
   /// default: unlike max_steps it makes outcomes depend on the machine and its load.
   double max_wall_time_s = 0;
 
