@@ -47,7 +47,7 @@ struct TrialConfig {
   double contact_thickness = 0.01;    ///< m, elastic layer thickness on every contact mesh (> 0)
   /// m, largest cell of the finger contact meshes (a grid on every side, internal::grid_box). Two
   /// triangles per pad made the contact switch on all at once: 3 x 10^4 steps, 153 s in one trial.
-  double finger_mesh_max_edge = 0.02;
+  double finger_mesh_max_edge = 0.01;
   /// CPodes (BDF, Newton) relative accuracy. 5e-2: the same outcomes as 1e-2 on the protocol's
   /// 5-object scenes (seed 9) with a third fewer integrator steps.
   double integrator_accuracy = 5e-2;
