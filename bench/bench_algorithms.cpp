@@ -1,4 +1,6 @@
 // Micro-benchmarks of the algorithms on one 640x480 frame of the box scene (Google Benchmark).
+#include <algorithm>
+
 #include <benchmark/benchmark.h>
 
 #include <octomap/OcTree.h>
@@ -120,6 +122,53 @@ void BM_GraspTrial(benchmark::State& state) {
   state.counters["success_rate"] = benchmark::Counter(successes, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_GraspTrial)->Unit(benchmark::kMillisecond);
+
+// Grasp trials in 5-object scenes (issue target: p50 <= 0.5 s, p99 <= 2 s): a top-down grasp at
+// the top of every object of three settled tabletop scenes (placed as the protocol places them),
+// closing across its narrower horizontal side.
+// Trials that stop at the geometric pre-checks are not counted; overruns are counted apart.
+void BM_GraspTrialFiveObjects(benchmark::State& state) {
+  static const std::vector<graspd::sim::TabletopScene> scenes = [] {
+    std::vector<graspd::sim::TabletopScene> s;
+    for (uint64_t seed = 1; seed <= 3; ++seed) s.push_back(graspd::sim::make_tabletop_scene(5, seed));
+    return s;
+  }();
+  const graspd::GripperConfig gripper;
+  const graspd::sim::TrialConfig config;
+  std::vector<double> wall_s;
+  int trials = 0, overruns = 0, successes = 0;
+  for (auto _ : state) {
+    for (const auto& scene : scenes) {
+      for (const auto& o : scene.objects) {
+        Eigen::AlignedBox3d box;
+        for (const auto& v : o.mesh.vertices) box.extend((o.T_world_object * v).cast<double>());
+        const bool across_x = box.sizes().x() <= box.sizes().y();
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear().col(0) = across_x ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+        T.linear().col(2) = -Eigen::Vector3d::UnitZ();
+        T.linear().col(1) = T.linear().col(2).cross(T.linear().col(0));
+        T.translation() = Eigen::Vector3d(box.center().x(), box.center().y(), box.max().z() - 0.02);
+        const auto r = graspd::sim::run_grasp_trial(scene, T, 0.05, gripper, config);
+        if (r.integrator_steps == 0) continue;  // decided by the geometric pre-checks
+        ++trials;
+        wall_s.push_back(r.wall_time_s);
+        overruns += r.outcome == graspd::sim::TrialOutcome::Overrun;
+        successes += r.outcome == graspd::sim::TrialOutcome::Success;
+      }
+    }
+  }
+  std::sort(wall_s.begin(), wall_s.end());
+  const auto quantile = [&](double q) {
+    return wall_s.empty() ? 0.0 : wall_s[static_cast<std::size_t>(q * static_cast<double>(wall_s.size() - 1) + 0.5)];
+  };
+  state.counters["trials"] = trials;
+  state.counters["p50_ms"] = 1000 * quantile(0.5);
+  state.counters["p99_ms"] = 1000 * quantile(0.99);
+  state.counters["max_ms"] = wall_s.empty() ? 0.0 : 1000 * wall_s.back();
+  state.counters["overruns"] = overruns;
+  state.counters["successes"] = successes;
+}
+BENCHMARK(BM_GraspTrialFiveObjects)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
