@@ -338,11 +338,11 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
     const Eigen::Isometry3d T_grasp_object = T_world_grasp.inverse() * o.T_world_object.cast<double>();
     Eigen::AlignedBox3d in_grasp;
     for (const auto& v : o.mesh.vertices) in_grasp.extend(T_grasp_object * v.cast<double>());
-    const Eigen::AlignedBox3d swept(Eigen::Vector3d(-0.5 * g.max_opening - g.finger_thickness - free_margin,
-                                                    -0.5 * g.finger_width - free_margin,
-                                                    g.fingertip_offset - g.finger_length - g.pregrasp_offset - free_margin),
-                                    Eigen::Vector3d(0.5 * g.max_opening + g.finger_thickness + free_margin,
-                                                    0.5 * g.finger_width + free_margin, g.fingertip_offset + free_margin));
+    const Eigen::AlignedBox3d swept(
+        Eigen::Vector3d(-0.5 * g.max_opening - g.finger_thickness - free_margin, -0.5 * g.finger_width - free_margin,
+                        g.fingertip_offset - g.finger_length - g.pregrasp_offset - free_margin),
+        Eigen::Vector3d(0.5 * g.max_opening + g.finger_thickness + free_margin, 0.5 * g.finger_width + free_margin,
+                        g.fingertip_offset + free_margin));
     if (swept.intersects(in_grasp)) {
       near.objects.push_back(o);
       near.support_of.push_back(world.support_of[i]);
@@ -522,7 +522,8 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   // Integrates to time t; false (out.overrun set) when the budget runs out first.
   const auto advance = [&](double t) {
     while (integrator.getTime() < t) {
-      if (stepper.stepTo(std::min(t, integrator.getTime() + kBudgetCheckInterval)) == Integrator::EndOfSimulation) break;
+      if (stepper.stepTo(std::min(t, integrator.getTime() + kBudgetCheckInterval)) == Integrator::EndOfSimulation)
+        break;
       const int steps = integrator.getNumStepsTaken();
       const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
       if (steps >= cfg.max_steps || (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
@@ -682,17 +683,21 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   result.sim_time_s = sim.sim_time;
 
   // (c) Outcome.
-  char text[160];
+  char text[256];
   std::snprintf(text, sizeof text, " (proposed width %.1f mm, peak approach force %.1f N)", width * 1000,
                 sim.max_approach_force);
   std::string proposed = text;
-  std::snprintf(text, sizeof text, " [%zu free, %zu fixed; sim %.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d faces, %d realizations]",
-                near.objects.size(), fixed.size(), sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2], sim.wall_s[0], sim.wall_s[1], sim.wall_s[2],
-                sim.contacts[0], sim.contacts[1], sim.contacts[2], sim.mesh_faces, sim.realizations);
+  std::snprintf(text, sizeof text,
+                " [%zu free, %zu fixed; sim %.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d "
+                "faces, %d realizations]",
+                near.objects.size(), fixed.size(), sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2],
+                sim.wall_s[0], sim.wall_s[1], sim.wall_s[2], sim.contacts[0], sim.contacts[1], sim.contacts[2],
+                sim.mesh_faces, sim.realizations);
   proposed += text;
   if (sim.overrun) {
     static const char* const kPhase[] = {"approach", "close", "lift"};
-    std::snprintf(text, sizeof text, "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %.1f s wall)",
+    std::snprintf(text, sizeof text,
+                  "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %.1f s wall)",
                   kPhase[sim.overrun_phase], sim.sim_time, config.max_steps, config.max_wall_time_s);
     return finish(TrialOutcome::Overrun, text + proposed);
   }

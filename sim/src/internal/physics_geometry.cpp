@@ -91,7 +91,8 @@ TriangleMesh grid_box(const Eigen::Vector3f& size, double max_edge) {
   const auto vertex = [&](int i, int j, int k) {
     const auto [it, added] = index_of.try_emplace({i, j, k}, static_cast<int>(m.vertices.size()));
     if (added) {
-      m.vertices.emplace_back(size.x() * (static_cast<float>(i) / n[0] - 0.5f), size.y() * (static_cast<float>(j) / n[1] - 0.5f),
+      m.vertices.emplace_back(size.x() * (static_cast<float>(i) / n[0] - 0.5f),
+                              size.y() * (static_cast<float>(j) / n[1] - 0.5f),
                               size.z() * (static_cast<float>(k) / n[2] - 0.5f));
     }
     return it->second;
@@ -112,7 +113,8 @@ TriangleMesh grid_box(const Eigen::Vector3f& size, double max_edge) {
             ijk[c] = corners[k][1];
             q[k] = vertex(ijk[0], ijk[1], ijk[2]);
           }
-          const Eigen::Vector3f normal = (m.vertices[q[1]] - m.vertices[q[0]]).cross(m.vertices[q[2]] - m.vertices[q[0]]);
+          const Eigen::Vector3f normal =
+              (m.vertices[q[1]] - m.vertices[q[0]]).cross(m.vertices[q[2]] - m.vertices[q[0]]);
           if (normal[a] * outward < 0) std::swap(q[1], q[3]);
           m.triangles.emplace_back(q[0], q[1], q[2]);
           m.triangles.emplace_back(q[0], q[2], q[3]);
