@@ -25,6 +25,7 @@ const char* to_string(TrialOutcome outcome) {
     case TrialOutcome::FailedToGrasp: return "failed to grasp";
     case TrialOutcome::GraspedFurniture: return "grasped furniture";
     case TrialOutcome::RetreatCollides: return "retreat collides";
+    case TrialOutcome::Overrun: return "trial overrun";
   }
   return "unknown";
 }
@@ -36,7 +37,9 @@ bool TrialConfig::validate() const {
          dynamic_friction >= 0 && static_friction >= dynamic_friction && positive(contact_stiffness) &&
          std::isfinite(contact_dissipation) && contact_dissipation >= 0 && positive(contact_thickness) &&
          positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
-         positive(transition_velocity) && positive(approach_force_limit);
+         positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 &&
+         std::isfinite(max_wall_time_s) && max_wall_time_s >= 0 && std::isfinite(free_object_margin) &&
+         free_object_margin >= 0 && positive(finger_mesh_max_edge);
 }
 
 namespace {
@@ -63,9 +66,13 @@ constexpr double kStopDissipation = 1;  // s/m
 constexpr double kTableClearance = 1e-3;  // m, a lifted object's lowest vertex must be this far above the table
 constexpr double kSweepStep = 0.005;      // m, sampling of the approach sweep against the table
 constexpr double kApproachReport = 0.01;  // s, interval at which the approach force is sampled
-// Integrator steps allowed per stepTo() call; CPodes' default (500) prints "mxstep" errors on hard
-// contact transients and then continues anyway.
-constexpr int kInternalStepLimit = 100000;
+// The trial checks its budget (TrialConfig::max_steps, max_wall_time_s) after every this much
+// simulated time (report times interpolate; they do not restart the integrator).
+constexpr double kBudgetCheckInterval = 0.01;  // s
+// Per stepTo() call, the integrator's step limit is this share of max_steps, so that a budget is
+// not overshot by more within one check interval. (CPodes prints an "mxstep" error each time the
+// limit is hit, so it must not be hit by a trial that is within its budget.)
+constexpr int kStepLimitShare = 10;
 
 // ---------------------------------------------------------------------------------------------
 // Gripper geometry: the one model (graspd/common/gripper.hpp) at the opening it approaches with.
@@ -278,9 +285,10 @@ class FingerController : public SimTK::Force::Custom::Implementation {
 
 /// The world with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
-/// Objects the fingers can close on stay free bodies; the rest (`fixed`) only get in the way.
+/// Objects the open fingers can touch on their way in stay free bodies; the rest (`fixed`) only
+/// get in the way and are welded.
 TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
-                          std::vector<SceneObject>& fixed) {
+                          double free_margin, std::vector<SceneObject>& fixed) {
   const Eigen::Vector3d grasp = T_world_grasp.translation();
   const Eigen::Vector3d pre = grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
   const Eigen::Vector3d lift = grasp + g.lift_height * Eigen::Vector3d::UnitZ();
@@ -292,6 +300,13 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
     const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     return (a + t * ab - p).norm();
   };
+  // The open fingers (the one gripper model) and the space between them, swept from the pre-grasp
+  // pose to the grasp, grown by free_margin.
+  const GripperGeometry open = GripperGeometry::at_opening(g, approach_opening(g));
+  GripperBox fingers{open.near_finger.min, open.far_finger.max};
+  fingers.min.z() -= g.pregrasp_offset;
+  fingers = fingers.inflated(free_margin);
+  const Eigen::AlignedBox3d swept(fingers.min, fingers.max);
   TrialWorld near;  // the world without its objects; those within reach are added below
   near.support_z = world.support_z;
   near.parts = world.parts;
@@ -302,8 +317,13 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
     const Eigen::Vector3d centre = (o.T_world_object * b.center()).cast<double>();
     const double radius = 0.5 * b.sizes().norm();
     const double d = std::min(distance_to_segment(centre, pre, grasp), distance_to_segment(centre, grasp, lift));
-    const double to_fingers = (centre - grasp).norm();
-    if (to_fingers <= radius + 0.5 * g.max_opening + g.finger_thickness + 0.02) {
+    // Free only where the fingers can touch it: the object's bounding box in the grasp frame
+    // (x closing, z approach) comes within free_margin of the box the open fingers sweep from the
+    // pre-grasp pose to the grasp.
+    const Eigen::Isometry3d T_grasp_object = T_world_grasp.inverse() * o.T_world_object.cast<double>();
+    Eigen::AlignedBox3d in_grasp;
+    for (const auto& v : o.mesh.vertices) in_grasp.extend(T_grasp_object * v.cast<double>());
+    if (swept.intersects(in_grasp)) {
       near.objects.push_back(o);
       near.support_of.push_back(world.support_of[i]);
     } else if (d <= radius + reach + 0.02) {
@@ -323,6 +343,14 @@ struct SimOutcome {
   double sim_time = 0;
   double max_approach_force = 0; ///< N, largest force the prescribed palm motion needed while approaching
   bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
+  // Cost of the simulation, per phase (approach, close, lift and hold).
+  int steps[3] = {0, 0, 0};      ///< integrator steps taken
+  double wall_s[3] = {0, 0, 0};  ///< s, wall-clock time
+  int contacts[3] = {0, 0, 0};   ///< contact pairs with a force at the end of the phase
+  int mesh_faces = 0;            ///< triangles of the free objects' contact meshes
+  int realizations = 0;          ///< system realizations (force evaluations) of the integrator
+  bool overrun = false;          ///< the budget (TrialConfig::max_steps, max_wall_time_s) ran out
+  int overrun_phase = 0;         ///< where it ran out: 0 approach, 1 close, 2 lift and hold
 };
 
 SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
@@ -368,6 +396,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     }
   };
 
+  SimOutcome out;
   // Objects: free bodies with mesh contact surfaces.
   std::vector<MobilizedBody::Free> objects;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -382,6 +411,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
       join_other_supports(surface, scene.support_of[i]);
       body.addContactSurface(Transform(), surface);
     }
+    out.mesh_faces += static_cast<int>(o.mesh.triangles.size());
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
   }
   // Objects out of the fingers' reach are obstacles welded where they stand: no dynamics, and no
@@ -413,7 +443,10 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
 
   const GripperGeometry boxes = GripperGeometry::at_opening(g, approach_opening(g));
   const auto box_surface = [&](const GripperBox& gb) {
-    ContactSurface surface(contact_mesh(make_box(gb.size().cast<float>())), material, cfg.contact_thickness);
+    // Fingers on a grid (internal::grid_box); the palm only ever meets an object in a jam.
+    const TriangleMesh mesh = &gb == &boxes.palm ? make_box(gb.size().cast<float>())
+                                                 : internal::grid_box(gb.size().cast<float>(), cfg.finger_mesh_max_edge);
+    ContactSurface surface(contact_mesh(mesh), material, cfg.contact_thickness);
     surface.joinClique(gripper_clique);
     join_other_supports(surface, -1);
     return surface;
@@ -461,11 +494,49 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
   integrator.setAccuracy(cfg.integrator_accuracy);
   integrator.setMaximumStepSize(cfg.max_step);
-  integrator.setInternalStepLimit(kInternalStepLimit);
+  integrator.setInternalStepLimit(std::max(1, cfg.max_steps / kStepLimitShare));  // read at initialize()
   TimeStepper stepper(system, integrator);
+  // Return on ReachedStepLimit too: without this TimeStepper::stepTo() ignores the step limit and
+  // runs on for as many steps as the phase takes (minutes on a stiff contact).
+  stepper.setReportAllSignificantStates(true);
   stepper.initialize(state);
 
-  SimOutcome out;
+  using Clock = std::chrono::steady_clock;
+  const auto sim_start = Clock::now();
+  auto phase_start = sim_start;
+  int phase = 0;
+  // Integrates to time t; false (out.overrun set) when the budget runs out first.
+  const auto advance = [&](double t) {
+    while (integrator.getTime() < t) {
+      if (stepper.stepTo(std::min(t, integrator.getTime() + kBudgetCheckInterval)) == Integrator::EndOfSimulation)
+        break;
+      const int steps = integrator.getNumStepsTaken();
+      const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
+      if (steps >= cfg.max_steps || (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
+        out.overrun = true;
+        out.overrun_phase = phase;
+        out.sim_time = integrator.getTime();
+        return false;
+      }
+    }
+    return true;
+  };
+  int steps_before = 0;
+  const auto end_phase = [&](int done) {
+    State s = integrator.getState();
+    system.realize(s, Stage::Dynamics);
+    out.contacts[done] = world.contact.getNumContactForces(s);
+    out.steps[done] = integrator.getNumStepsTaken() - steps_before;
+    steps_before = integrator.getNumStepsTaken();
+    out.realizations = integrator.getNumRealizations();
+    out.wall_s[done] = std::chrono::duration<double>(Clock::now() - phase_start).count();
+    phase_start = Clock::now();
+  };
+  const auto overran = [&]() {
+    end_phase(phase);
+    out.final_width = far_finger.getOneQ(integrator.getState(), 0) - near_finger.getOneQ(integrator.getState(), 0);
+    return out;
+  };
   const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
   // Approach, watching how hard the prescribed motion has to push (the arm's force).
   const auto motion_force = [&](const State& s) {
@@ -477,24 +548,30 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   };
   const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
   for (int k = 1; k <= approach_reports; ++k) {
-    stepper.stepTo(t_approach * k / approach_reports);
+    if (!advance(t_approach * k / approach_reports)) return overran();
     out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
     if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
+      end_phase(0);
       out.jammed = true;
       out.final_width = width(integrator.getState());
       out.sim_time = integrator.getTime();
       return out;
     }
   }
+  end_phase(0);
+  phase = 1;
   // Fingers that closed fully on nothing cannot grasp: stop before the lift.
-  stepper.stepTo(t_lift);
+  if (!advance(t_lift)) return overran();
+  end_phase(1);
+  phase = 2;
   if (width(integrator.getState()) <= g.min_closed_width) {
     out.closed_fully = true;
     out.final_width = width(integrator.getState());
     out.sim_time = integrator.getTime();
     return out;
   }
-  stepper.stepTo(t_end);
+  if (!advance(t_end)) return overran();
+  end_phase(2);
   State final_state = integrator.getState();
   system.realize(final_state, Stage::Position);
   out.final_width = width(final_state);
@@ -579,7 +656,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   // (b) Physics, with only the objects the gripper can reach: the others cannot move, and every
   // mesh body costs simulation time.
   std::vector<SceneObject> fixed;
-  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, fixed);
+  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, config.free_object_margin, fixed);
   SimOutcome sim;
   try {
     sim = simulate(near, fixed, T_world_grasp, gripper, config);
@@ -587,16 +664,32 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }
   result.final_width = sim.final_width;
+  result.integrator_steps = sim.steps[0] + sim.steps[1] + sim.steps[2];
+  result.sim_time_s = sim.sim_time;
 
   // (c) Outcome.
-  char text[160];
+  char text[256];
   std::snprintf(text, sizeof text, " (proposed width %.1f mm, peak approach force %.1f N)", width * 1000,
                 sim.max_approach_force);
-  const std::string proposed = text;
+  std::string proposed = text;
+  std::snprintf(text, sizeof text,
+                " [%zu free, %zu fixed; sim %.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d "
+                "faces, %d realizations]",
+                near.objects.size(), fixed.size(), sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2],
+                sim.wall_s[0], sim.wall_s[1], sim.wall_s[2], sim.contacts[0], sim.contacts[1], sim.contacts[2],
+                sim.mesh_faces, sim.realizations);
+  proposed += text;
+  if (sim.overrun) {
+    static const char* const kPhase[] = {"approach", "close", "lift"};
+    std::snprintf(text, sizeof text,
+                  "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %.1f s wall)",
+                  kPhase[sim.overrun_phase], sim.sim_time, config.max_steps, config.max_wall_time_s);
+    return finish(TrialOutcome::Overrun, text + proposed);
+  }
   if (sim.jammed) {
     std::snprintf(text, sizeof text, "approach jammed at t = %.2f s: the arm had to push with %.1f N (limit %.1f N)",
                   sim.sim_time, sim.max_approach_force, config.approach_force_limit);
-    return finish(TrialOutcome::ApproachCollides, text);
+    return finish(TrialOutcome::ApproachCollides, text + proposed);
   }
   if (sim.closed_fully) {
     return finish(TrialOutcome::FailedToGrasp, "fingers closed fully, width " + mm(sim.final_width) + proposed);
