@@ -34,6 +34,8 @@ inference:
     max_proposals: 10
   analytic:
     sample_stride_px: 6
+    smoothing_px: 5            # bilateral filter before normals: every real sensor's depth is noisy (0 = off)
+    smoothing_depth_sigma: 0.01
     normal_radius_px: 3
     max_depth_jump: 0.01
     concavity_tolerance: 0.1
@@ -45,7 +47,7 @@ inference:
     width_band: 0.015
     contact_tolerance: 0.003
     min_support_points: 6
-    neighbourhood_stride_px: 3
+    neighbourhood_stride_px: 4  # coarse pass; the best are evaluated again at every pixel
 planner:
   collision_margin: 0.002
   sweep_step: 0.01

@@ -19,7 +19,7 @@ seed=${GRASPD_DEMO_SEED:-1}
 mkdir -p "$out"
 
 # The simulated camera has the thesis's sensor noise: use the configuration for noisy depth.
-"$bin/graspd" --domain "$domain" --config deploy/noisy-depth.yaml 2>"$out/graspd.log" &
+"$bin/graspd" --domain "$domain" 2>"$out/graspd.log" &
 daemon=$!
 trap 'kill -TERM $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
 echo "== graspd started (pid $daemon, domain $domain, log $out/graspd.log)"

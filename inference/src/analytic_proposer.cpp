@@ -233,25 +233,32 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   const Eigen::Vector3f x = -vec(n0);
   const Eigen::Vector3f ray = c1.normalized();
 
-  // Quick test over the closing region only: is there anything behind the contact to close on?
+  // Quick test over the closing region only: is there anything behind the contact to close on,
+  // at least min_width deep? (A surface point whose normal noise tilts the closing axis into its
+  // own surface finds support just behind the contact, never an object's far side.)
   {
     const Eigen::Vector3f centre = c1 + 0.5f * max_open * x;
     const float axis_r2 = back * back + half_fw * half_fw;
     const double r = std::sqrt(0.25 * max_open * max_open + axis_r2);
     const Eigen::Vector2d pc = camera.project(centre.cast<double>());
     const cv::Rect w = window_for(camera, pc.x(), pc.y(), centre.z(), r);
+    const float min_width = static_cast<float>(cfg.min_width);
     int support = 0;
-    for (int vv = w.y; vv < w.y + w.height && support < cfg.min_support_points; vv += stride) {
+    bool deep = false;
+    for (int vv = w.y; vv < w.y + w.height && !(deep && support >= cfg.min_support_points); vv += stride) {
       const cv::Vec3f* row = maps.points.ptr<cv::Vec3f>(vv);
       const int* labels = maps.segments.ptr<int>(vv);
       for (int uu = w.x; uu < w.x + w.width; uu += stride) {
         if (labels[uu] != segment) continue;
         const Eigen::Vector3f d = vec(row[uu]) - c1;
         const float a = d.dot(x);
-        if (a > tol && a <= max_open && (d - a * x).squaredNorm() <= axis_r2) ++support;
+        if (a > tol && a <= max_open && (d - a * x).squaredNorm() <= axis_r2) {
+          ++support;
+          deep = deep || a >= min_width;
+        }
       }
     }
-    if (support < cfg.min_support_points) return false;
+    if (support < cfg.min_support_points || !deep) return false;
   }
 
   // Gather every point the gripper could touch in any hinge rotation.

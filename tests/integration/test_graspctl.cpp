@@ -57,7 +57,7 @@ TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
 class ClosedLoop : public DaemonTest {};
 
 TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
-  start(112, {"--config", std::string(GRASPD_SOURCE_DIR) + "/deploy/noisy-depth.yaml"});
+  start(112);  // the defaults: the mock robot's frames are noisy, as a real sensor's
   const CommandRun r = run_command(bin_dir() + "/graspd-mockrobot --domain 112 --objects 1 --scenes 1 --seed 1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("attempt 1:"), std::string::npos) << r.out;

@@ -208,7 +208,7 @@ TEST(LoadConfig, Ros2SectionIsReadAndChecked) {
 }
 
 TEST(LoadConfig, ShippedConfigFilesLoad) {
-  for (const char* file : {"graspd.yaml", "ros2.yaml", "noisy-depth.yaml", "benchmark.yaml"}) {
+  for (const char* file : {"graspd.yaml", "ros2.yaml", "benchmark.yaml"}) {
     EXPECT_NO_THROW(load_config(std::string(GRASPD_SOURCE_DIR) + "/deploy/" + file)) << file;
   }
   EXPECT_TRUE(load_config(std::string(GRASPD_SOURCE_DIR) + "/deploy/ros2.yaml").ros2.enabled);

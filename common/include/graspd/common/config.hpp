@@ -63,7 +63,9 @@ struct NmsConfig {
 /// The analytic antipodal proposer (inference/analytic_proposer.hpp).
 struct AnalyticConfig {
   int sample_stride_px = 6;            ///< contact candidates on this pixel grid
-  int smoothing_px = 0;                ///< bilateral filter diameter before normals (0 = off)
+  /// Bilateral filter diameter before normals (0 = off). On by default: every real sensor's depth
+  /// is noisy, and without it the analytic proposer finds little on it (docs/benchmarks.md).
+  int smoothing_px = 5;
   double smoothing_depth_sigma = 0.01; ///< m, the filter's range sigma
   int normal_radius_px = 3;            ///< central differences over +-r px
   double max_depth_jump = 0.01;        ///< m, a larger jump inside the normal stencil = an edge
@@ -76,7 +78,8 @@ struct AnalyticConfig {
   double width_band = 0.015;           ///< m beside the fingers where the far side's extent is read
   double contact_tolerance = 0.003;    ///< m, points this close to the finger pad count as contact
   int min_support_points = 6;          ///< observed points between the fingers
-  int neighbourhood_stride_px = 3;     ///< pixel stride when gathering points near a contact
+  int neighbourhood_stride_px = 4;     ///< pixel stride when gathering points near a contact (coarse pass;
+                                       ///< the best are evaluated again at every pixel)
 };
 
 struct InferenceConfig {
