@@ -20,7 +20,7 @@ perception:
   max_depth: 1.5
   average_frames: 1            # 10 on the thesis's real robot (§5.4)
   average_max_age_s: 2.0
-  octomap_resolution: 0.02
+  octomap_resolution: 0.01     # m; an obstacle within about one voxel of the object is taken for it
   octomap_pixel_stride: 2
   max_image_dimension: 8192
   min_image_dimension: 8

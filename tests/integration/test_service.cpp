@@ -339,16 +339,27 @@ std::string write_test_dds_config(const std::filesystem::path& dir, int result_h
 // One client stopped while another streams frames: with the default KEEP_LAST result history the
 // stopped client loses its oldest results, and every frame of the other is answered; graspd never
 // blocks on it and counts no failed write.
-TEST_F(Service, StoppedClientDoesNotBlockTheOthers) {
-  const auto dir = testing::scratch_dir();
-  start(127, {"--config", write_test_dds_config(dir, 4)});
-  StoppedClient stopped(127, (dir / "cyclonedds.xml").string(), (dir / "watch.json").string());
-  const client::DepthRequest req = make_request(named_scene("box"), {});
-  ASSERT_TRUE(eventually([&] {
-    auto r = client().request(req, 20s);
-    return r && r->ok && stopped.printed_something();
-  }));
-  stopped.stop();
+class Delivery : public DaemonTest {
+ protected:
+  /// Starts graspd with the test's DDS configuration and `result_history`, and a client that is
+  /// stopped once it has read a result of ours.
+  void start_and_stop_a_client(uint32_t domain, int result_history) {
+    const auto dir = testing::scratch_dir();
+    start(domain, {"--config", write_test_dds_config(dir, result_history)});
+    stopped_ = std::make_unique<StoppedClient>(domain, (dir / "cyclonedds.xml").string(), (dir / "watch.json").string());
+    ASSERT_TRUE(eventually([&] {
+      auto r = client().request(req_, 20s);
+      return r && r->ok && stopped_->printed_something();
+    }));
+    stopped_->stop();
+  }
+  const client::DepthRequest req_ = make_request(named_scene("box"), {});
+  std::unique_ptr<StoppedClient> stopped_;
+};
+
+TEST_F(Delivery, StoppedClientDoesNotBlockTheOthers) {
+  start_and_stop_a_client(127, 4);
+  const client::DepthRequest& req = req_;
   for (int i = 0; i < 60; ++i) {
     auto r = client().request(req, 10s);
     ASSERT_TRUE(r) << "frame " << i << ": " << r.error();
@@ -364,16 +375,9 @@ TEST_F(Service, StoppedClientDoesNotBlockTheOthers) {
 // With service.result_history 0 (KEEP_ALL) a stopped client blocks each result write for 1 s until
 // it fails: graspd logs and counts every failed write, stays up and keeps serving, and is back to
 // normal once the client reads again. (Before, the first failed write ended the daemon.)
-TEST_F(Service, FailedResultWritesAreCountedAndGraspdKeepsServing) {
-  const auto dir = testing::scratch_dir();
-  start(128, {"--config", write_test_dds_config(dir, 0)});
-  StoppedClient stopped(128, (dir / "cyclonedds.xml").string(), (dir / "watch.json").string());
-  const client::DepthRequest req = make_request(named_scene("box"), {});
-  ASSERT_TRUE(eventually([&] {
-    auto r = client().request(req, 20s);
-    return r && r->ok && stopped.printed_something();
-  }));
-  stopped.stop();
+TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
+  start_and_stop_a_client(128, 0);
+  const client::DepthRequest& req = req_;
   bool counted = false;
   for (int i = 0; i < 120 && !counted; ++i) {
     client().wait_result(client().send(req), 3s);  // answers may be lost now: that is the point
@@ -388,7 +392,7 @@ TEST_F(Service, FailedResultWritesAreCountedAndGraspdKeepsServing) {
   EXPECT_TRUE(s->ready);
   EXPECT_NE(s->delivery->last_error.find(topics::kGraspResult), std::string::npos) << s->delivery->last_error;
 
-  stopped.resume();
+  stopped_->resume();
   ASSERT_TRUE(eventually([&] {
     auto r = client().request(req, 10s);
     return r && r->ok;

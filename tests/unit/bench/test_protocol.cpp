@@ -19,9 +19,7 @@ ProtocolReport run(const std::string& proposer) {
   p.scenes = 10;
   p.seed = 1;
   p.proposer = proposer;
-  Config config;
-  config.inference.analytic.smoothing_px = 5;  // the thesis's sensor noise is on
-  return run_in_process(p, config);
+  return run_in_process(p, Config{});  // the defaults are for noisy depth (the thesis's sensor noise is on)
 }
 
 /// One scene of one object whose every grasp overruns the trial's budget.
@@ -101,9 +99,7 @@ TEST(DomesticProtocol, ObjectsComeFromTheObjectSetAndEveryFurnitureTypeIsCounted
   p.seed = 2;
   p.max_consecutive_failures = 2;
   p.object_set = dir.string();
-  Config config;
-  config.inference.analytic.smoothing_px = 5;
-  const ProtocolReport r = run_in_process(p, config);
+  const ProtocolReport r = run_in_process(p, Config{});
   std::filesystem::remove_all(dir);
   EXPECT_GT(r.attempts, 0);
   for (const auto& [shape, counts] : r.per_shape) EXPECT_TRUE(shape == "tea_box" || shape == "flat_box") << shape;
@@ -166,15 +162,13 @@ TEST(TabletopProtocol, APublicFormatObjectSetRunsAndUnusableObjectsAreReportedNo
   p.scenes = 2;
   p.seed = 1;
   p.object_set = dir.string();
-  Config config;
-  config.inference.analytic.smoothing_px = 5;
-  const ProtocolReport r = run_in_process(p, config);
+  const ProtocolReport r = run_in_process(p, Config{});
   EXPECT_GT(r.attempts, 0);
   EXPECT_EQ(r.objects, 2);
   for (const auto& [shape, counts] : r.per_shape) EXPECT_EQ(shape, "crate");
   // With no usable object the run cannot start.
   std::filesystem::remove_all(dir / "crate");
-  EXPECT_THROW(run_in_process(p, config), ConfigError);
+  EXPECT_THROW(run_in_process(p, Config{}), ConfigError);
   std::filesystem::remove_all(dir);
 }
 

@@ -46,7 +46,9 @@ struct PerceptionConfig {
   double max_depth = 1.5;             ///< m, readings farther are dropped
   int average_frames = 1;             ///< nan-mean over the last N frames of a stream (10 on the real robot, §5.4)
   double average_max_age_s = 2.0;     ///< frames older than this are not averaged in
-  double octomap_resolution = 0.02;   ///< m
+  /// m. 1 cm: the planner cannot tell an obstacle within about one voxel of the object from the
+  /// object; at 2 cm the table under a low object was (tabletop GSR 26 %, 1 cm 35 %, docs/benchmarks.md).
+  double octomap_resolution = 0.01;
   int octomap_pixel_stride = 2;       ///< every n-th pixel in u and v goes into the map
   int max_image_dimension = 8192;     ///< px, larger frames are rejected as absurd
   int min_image_dimension = 8;        ///< px
