@@ -18,13 +18,27 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 inline bool valid(const cv::Vec3f& p) { return !std::isnan(p[0]); }
 inline Eigen::Vector3f vec(const cv::Vec3f& p) { return {p[0], p[1], p[2]}; }
 
-/// Pixel window around (u, v) that holds every point within `radius` of a point at depth z.
-cv::Rect window_for(const PinholeCamera& cam, double u, double v, double z, double radius) {
-  const double near = std::max(z - radius, 0.05);
-  const int hu = static_cast<int>(std::ceil(cam.fx * radius / near));
-  const int hv = static_cast<int>(std::ceil(cam.fy * radius / near));
-  const cv::Rect r(static_cast<int>(u) - hu, static_cast<int>(v) - hv, 2 * hu + 1, 2 * hv + 1);
-  return r & cv::Rect(0, 0, cam.width, cam.height);
+/// The image of the planes through the camera centre tangent to a circle of `radius` around
+/// (lateral, depth) in one image axis: the pixel range [lo, hi] along that axis (the whole axis
+/// when the camera is inside the circle).
+std::pair<int, int> tangent_range(double lateral, double depth, double radius, double f, double c, int size) {
+  const double distance = std::hypot(lateral, depth);
+  if (distance <= radius || depth <= 0) return {0, size - 1};
+  const double centre = std::atan2(lateral, depth), half = std::asin(radius / distance);
+  const auto pixel = [&](double angle) {
+    if (angle >= M_PI / 2) return static_cast<double>(size - 1);
+    if (angle <= -M_PI / 2) return 0.0;
+    return std::clamp(c + f * std::tan(angle), 0.0, static_cast<double>(size - 1));
+  };
+  return {static_cast<int>(std::floor(pixel(centre - half))), static_cast<int>(std::ceil(pixel(centre + half)))};
+}
+
+/// The pixel window that holds the image of every point within `radius` of `centre` (camera
+/// frame): the exact bounding box of the sphere's image.
+cv::Rect window_for(const PinholeCamera& cam, const Eigen::Vector3f& centre, double radius) {
+  const auto [u0, u1] = tangent_range(centre.x(), centre.z(), radius, cam.fx, cam.cx, cam.width);
+  const auto [v0, v1] = tangent_range(centre.y(), centre.z(), radius, cam.fy, cam.cy, cam.height);
+  return cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1) & cv::Rect(0, 0, cam.width, cam.height);
 }
 
 /// A neighbour of the contact: its offset from the contact and that offset along the closing axis.
@@ -240,8 +254,7 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
     const Eigen::Vector3f centre = c1 + 0.5f * max_open * x;
     const float axis_r2 = back * back + half_fw * half_fw;
     const double r = std::sqrt(0.25 * max_open * max_open + axis_r2);
-    const Eigen::Vector2d pc = camera.project(centre.cast<double>());
-    const cv::Rect w = window_for(camera, pc.x(), pc.y(), centre.z(), r);
+    const cv::Rect w = window_for(camera, centre, r);
     const float min_width = static_cast<float>(cfg.min_width);
     int support = 0;
     bool deep = false;
@@ -267,7 +280,7 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   const float reach_bc = std::max(half_pw, half_fw) + m;
   const float reach_c = back + palm_depth + m;
   const float radius = std::sqrt(reach_a * reach_a + reach_bc * reach_bc + reach_c * reach_c);
-  const cv::Rect w = window_for(camera, u, v, c1.z(), radius);
+  const cv::Rect w = window_for(camera, c1, radius);
   thread_local std::vector<Neighbour> near;
   near.clear();
   for (int vv = w.y; vv < w.y + w.height; vv += stride) {
