@@ -68,7 +68,9 @@ TEST(TabletopProtocol, AnalyticGraspsAndTheRandomFloorDoesNotOnTheSameScenes) {
   const ProtocolReport random = run("random");
   EXPECT_EQ(analytic.objects, 10);
   EXPECT_EQ(random.objects, analytic.objects);
-  EXPECT_GE(analytic.gsr(), 0.40) << analytic.to_json().dump();
+  // 37.5 % since the planner checks the open gripper that the trial moves (it was 40-44 % with the
+  // fingers at the proposed width, which the trial never used: docs/benchmarks.md, issue 9).
+  EXPECT_GE(analytic.gsr(), 0.35) << analytic.to_json().dump();
   EXPECT_LT(random.gsr(), 0.15) << random.to_json().dump();
   EXPECT_GT(analytic.cr(), random.cr());
   const auto j = analytic.to_json();
