@@ -18,11 +18,13 @@ objects=${GRASPD_DEMO_OBJECTS:-5}
 seed=${GRASPD_DEMO_SEED:-1}
 mkdir -p "$out"
 
-# The simulated camera has the thesis's sensor noise: use the configuration for noisy depth.
+# The simulated camera has the thesis's sensor noise; graspd's defaults are for noisy depth.
 "$bin/graspd" --domain "$domain" 2>"$out/graspd.log" &
 daemon=$!
 trap 'kill -TERM $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
 echo "== graspd started (pid $daemon, domain $domain, log $out/graspd.log)"
+"$bin/graspctl" status --domain "$domain" --wait 60 >/dev/null || { echo "graspd did not get ready: see $out/graspd.log"; exit 1; }
+echo "== graspd is ready"
 
 echo "== graspd-mockrobot: tabletop scene, $objects objects, seed $seed"
 "$bin/graspd-mockrobot" --domain "$domain" --objects "$objects" --seed "$seed" --overlay-dir "$out"
