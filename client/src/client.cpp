@@ -150,13 +150,12 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   }
   // A daemon with its ROS 2 front end publishes a Ros2Status beside the ServiceStatus: once its
   // writer is matched, wait (within the timeout) for the sample, which follows the match.
-  while (!impl_->last_ros2 && impl_->ros2_statuses.matched() > 0 && Clock::now() < deadline) {
-    impl_->pump(std::chrono::milliseconds(20));
-  }
   // The same for the DeliveryStatus, which every daemon publishes right after its status.
-  while (!impl_->last_delivery && impl_->delivery_statuses.matched() > 0 && Clock::now() < deadline) {
-    impl_->pump(std::chrono::milliseconds(20));
-  }
+  const auto missing = [&] {
+    return (!impl_->last_ros2 && impl_->ros2_statuses.matched() > 0) ||
+           (!impl_->last_delivery && impl_->delivery_statuses.matched() > 0);
+  };
+  while (missing() && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
   StatusInfo s = *impl_->last_status;
   s.ros2 = impl_->last_ros2;
   s.delivery = impl_->last_delivery;

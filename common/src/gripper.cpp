@@ -19,9 +19,13 @@ GripperGeometry GripperGeometry::at_opening(const GripperConfig& g, double openi
   return m;
 }
 
-GripperBox GripperGeometry::near_sweep(double width) const {
+GripperGeometry GripperGeometry::approaching(const GripperConfig& g) { return at_opening(g, approach_opening(g)); }
+
+GripperBox GripperGeometry::near_sweep(double width, double margin) const {
   GripperBox sweep = between;
   sweep.max.x() = std::clamp(-0.5 * width, between.min.x(), between.max.x());
+  sweep.min.y() -= margin;
+  sweep.max.y() += margin;
   return sweep;
 }
 

@@ -220,7 +220,7 @@ cv::Mat1f smooth_depth(const cv::Mat1f& depth, int diameter_px, double depth_sig
 }
 
 AnalyticProposer::AnalyticProposer(const InferenceConfig& inference, const GripperConfig& gripper)
-    : config_(inference), gripper_(gripper), open_(GripperGeometry::at_opening(gripper, approach_opening(gripper))) {}
+    : config_(inference), gripper_(gripper), open_(GripperGeometry::approaching(gripper)) {}
 
 bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& camera, int u, int v, int stride,
                                 GraspProposal& out) const {
@@ -304,6 +304,12 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   const int K = cfg.hinge_rotations;
   const float friction_angle = static_cast<float>(std::atan(cfg.friction_coefficient));
   constexpr int kBins = 6;
+  // The open gripper's solid parts: the fingers keep the margin all round, the palm at its sides
+  // only (an object may reach the finger roots, as it may in physics).
+  GripperBox palm = open_.palm;
+  palm.min.x() -= m;
+  palm.max.x() += m;
+  const GripperBox solids[] = {open_.near_finger.inflated(m), open_.far_finger.inflated(m), palm};
 
   for (int i = 0; i < K; ++i) {
     const int step = (i + 1) / 2;
@@ -342,15 +348,7 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
     bool pad[kBins][kBins] = {};
     const float pad_half = std::max(tip, 0.01f);
     const GripperBox held = open_.held(width).inflated(tol);
-    GripperBox sweep = open_.near_sweep(width);
-    sweep.min.y() -= m;
-    sweep.max.y() += m;
-    // The fingers keep the margin all round; the palm at its sides only (an object may reach the
-    // finger roots, as it may in physics).
-    GripperBox palm = open_.palm;
-    palm.min.x() -= m;
-    palm.max.x() += m;
-    const GripperBox solids[] = {open_.near_finger.inflated(m), open_.far_finger.inflated(m), palm};
+    const GripperBox sweep = open_.near_sweep(width, m);
     for (const auto& n : near) {
       const float b = n.d.dot(y), c = n.d.dot(z);
       const Eigen::Vector3d q(n.a - 0.5 * width, b, c);  // in the grasp frame (TCP at c1 + width/2 x)

@@ -78,7 +78,7 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   if (std::asin(std::clamp(approach.z(), -1.0, 1.0)) > planner_.max_upward_approach_deg * M_PI / 180.0) {
     return GraspCheck::FromBelow;
   }
-  const GripperGeometry open_geometry = GripperGeometry::at_opening(gripper_, approach_opening(gripper_));
+  const GripperGeometry open_geometry = GripperGeometry::approaching(gripper_);
   const CheckedGripper open = checked(open_geometry, grasp.width, planner_.collision_margin);
   const GraspMotion motion = grasp_motion(gripper_, T, planner_.sweep_step);
 
@@ -107,9 +107,7 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
     if (collides(voxels, P, open)) return GraspCheck::ApproachCollides;
   // The closing sweep of the near finger onto the visible contact.
   const Eigen::Isometry3d T_grasp_base = T.inverse();
-  GripperBox near_sweep = open_geometry.near_sweep(grasp.width);
-  near_sweep.min.y() -= planner_.collision_margin;
-  near_sweep.max.y() += planner_.collision_margin;
+  const GripperBox near_sweep = open_geometry.near_sweep(grasp.width, planner_.collision_margin);
   for (const auto& v : voxels) {
     const Eigen::Vector3d q = T_grasp_base * v.centre;
     if (near_sweep.contains(q, v.half) && !in_region(open.object, q, v)) return GraspCheck::CloseCollides;

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/common/latency.hpp"
+#include "graspd/common/log_limiter.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -67,9 +68,9 @@ struct Daemon::Impl {
   std::string proposer;
   std::unique_ptr<Ros2FrontEnd> ros2;  // ros2.enabled
   // Failed DDS writes (DeliveryStatus): counted, logged at most every service.error_log_period_s.
-  uint64_t write_errors = 0, results_undelivered = 0, errors_unlogged = 0;
+  uint64_t write_errors = 0, results_undelivered = 0;
   std::string last_write_error;
-  Clock::time_point last_error_log{};
+  LogLimiter error_log;
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -104,7 +105,7 @@ struct Daemon::Impl {
     if (config.ros2.enabled) {
       ros2 = std::make_unique<Ros2FrontEnd>(p, config.ros2, waitset,
                                             [this](const std::string& what, const std::function<void()>& write) {
-                                              return guarded_write(what, write);
+                                              return guarded_write([&] { return what; }, write);
                                             });
     }
   }
@@ -114,24 +115,20 @@ struct Daemon::Impl {
   /// Runs one DDS write. A failure (a reliable write that blocked past its max_blocking_time on a
   /// reader that stopped acknowledging, or any other DDS error) never ends the daemon: it is
   /// counted in the DeliveryStatus, logged at most once per service.error_log_period_s (with the
-  /// number of failures not logged since), and the caller goes on serving.
-  template <class Write>
-  bool guarded_write(const std::string& what, Write&& write) {
+  /// number of failures not logged since), and the caller goes on serving. `what()` names what
+  /// was written; it is only called on a failure.
+  template <class Describe, class Write>
+  bool guarded_write(Describe&& what, Write&& write) {
     try {
       write();
       return true;
     } catch (const std::exception& e) {
       ++write_errors;
-      last_write_error = what + ": " + e.what();
-      const auto now = Clock::now();
-      if (last_error_log == Clock::time_point{} ||
-          now - last_error_log >= Seconds(config.service.error_log_period_s)) {
+      last_write_error = what() + ": " + e.what();
+      uint64_t held_back = 0;
+      if (error_log.allow(Clock::now(), Seconds(config.service.error_log_period_s), held_back)) {
         spdlog::error("could not publish {} (failed writes not logged since the last one: {})", last_write_error,
-                      errors_unlogged);
-        last_error_log = now;
-        errors_unlogged = 0;
-      } else {
-        ++errors_unlogged;
+                      held_back);
       }
       return false;
     }
@@ -149,10 +146,10 @@ struct Daemon::Impl {
   /// A result goes back the way its request came: the native topic or the ROS 2 front end.
   /// False when the write failed (counted; the answer is lost).
   bool deliver(const graspd_v1_GraspResult& r) {
-    const std::string what = "the answer to " + request_name(r.request_id);
     const bool ok = (ros2 && ros2->owns(r.request_id))
                         ? ros2->publish(r)  // its writes go through guarded_write
-                        : guarded_write(what + " on " + std::string(topics::kGraspResult), [&] { results.write(r); });
+                        : guarded_write([&] { return "the answer to " + request_name(r.request_id) + " on " + topics::kGraspResult; },
+                                        [&] { results.write(r); });
     if (!ok) ++results_undelivered;
     return ok;
   }
@@ -241,7 +238,7 @@ struct Daemon::Impl {
                     "request id " + std::to_string(id) + " is already in flight");
       return;
     }
-    if (!guarded_write(request_name(id) + " to perception", [&] { to_perception.write(f); })) {
+    if (!guarded_write([&] { return request_name(id) + " to perception"; }, [&] { to_perception.write(f); })) {
       if (auto req = tracker.complete(id)) {
         answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
       }
@@ -355,14 +352,15 @@ struct Daemon::Impl {
     s.latency_p99_ms = latency.percentile(0.99);
     s.proposer = wire::lend(proposer);
     s.model = wire::lend(model);
-    guarded_write(std::string("the status on ") + topics::kServiceStatus, [&] { status.write(s); });
+    guarded_write([] { return std::string("the status on ") + topics::kServiceStatus; }, [&] { status.write(s); });
     // Right after: clients read them together.
     graspd_v1_DeliveryStatus d{};
     d.header = s.header;
     d.write_errors = write_errors;
     d.results_undelivered = results_undelivered;
     d.last_error = wire::lend(last_write_error);
-    guarded_write(std::string("the delivery status on ") + topics::kDeliveryStatus, [&] { delivery_status.write(d); });
+    guarded_write([] { return std::string("the delivery status on ") + topics::kDeliveryStatus; },
+                  [&] { delivery_status.write(d); });
     if (ros2) ros2->publish_status();
   }
 

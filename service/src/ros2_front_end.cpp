@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/log_limiter.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -46,8 +47,7 @@ struct Ros2FrontEnd::Impl {
   std::string last_error;
 
   // Rate-limited logging, per problem.
-  std::array<Clock::time_point, 5> last_logged{};
-  std::array<uint64_t, 5> unlogged{};
+  std::array<LogLimiter, 5> log_limit{};
 
   Impl(const dds::Participant& p, const Ros2Config& c, dds::WaitSet& waitset, WriteGuard g)
       : config(c),
@@ -93,14 +93,11 @@ struct Ros2FrontEnd::Impl {
     const auto msg = ros2::rejection(stamp, config.base_frame, error);
     if (guard("the refusal of a ROS 2 image on " + grasps_topic, [&] { grasps.write(msg.sample()); })) ++published;
     const auto period = std::chrono::duration<double>(config.log_period_s);
-    if (last_logged[k] == Clock::time_point{} || now - last_logged[k] >= period) {
+    uint64_t held_back = 0;
+    if (log_limit[k].allow(now, period, held_back)) {
       spdlog::warn("ROS 2 image not served ({}): {}{}", ros2::problem_name(error.problem), error.message,
-                   unlogged[k] ? fmt::format(" [{} more like it in the last {} s]", unlogged[k], config.log_period_s)
-                               : std::string());
-      last_logged[k] = now;
-      unlogged[k] = 0;
-    } else {
-      ++unlogged[k];
+                   held_back ? fmt::format(" [{} more like it in the last {} s]", held_back, config.log_period_s)
+                             : std::string());
     }
   }
 

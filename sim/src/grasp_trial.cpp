@@ -288,7 +288,7 @@ class FingerController : public SimTK::Force::Custom::Implementation {
 /// Objects the open fingers can touch on their way in stay free bodies; the rest (`fixed`) only
 /// get in the way and are welded.
 TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
-                          double free_margin, std::vector<SceneObject>& fixed) {
+                          const GripperGeometry& open, double free_margin, std::vector<SceneObject>& fixed) {
   const Eigen::Vector3d grasp = T_world_grasp.translation();
   const Eigen::Vector3d pre = grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
   const Eigen::Vector3d lift = grasp + g.lift_height * Eigen::Vector3d::UnitZ();
@@ -302,7 +302,6 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
   };
   // The open fingers (the one gripper model) and the space between them, swept from the pre-grasp
   // pose to the grasp, grown by free_margin.
-  const GripperGeometry open = GripperGeometry::at_opening(g, approach_opening(g));
   GripperBox fingers{open.near_finger.min, open.far_finger.max};
   fingers.min.z() -= g.pregrasp_offset;
   fingers = fingers.inflated(free_margin);
@@ -354,7 +353,7 @@ struct SimOutcome {
 };
 
 SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
-                    const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g,
+                    const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g, const GripperGeometry& boxes,
                     const TrialConfig& cfg) {
   using namespace SimTK;
   internal::ContactWorld world(cfg.transition_velocity);
@@ -441,7 +440,6 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   path.segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
   path.segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
 
-  const GripperGeometry boxes = GripperGeometry::at_opening(g, approach_opening(g));
   const auto box_surface = [&](const GripperBox& gb) {
     // Fingers on a grid (internal::grid_box); the palm only ever meets an object in a jam.
     const TriangleMesh mesh = &gb == &boxes.palm ? make_box(gb.size().cast<float>())
@@ -532,12 +530,12 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     out.wall_s[done] = std::chrono::duration<double>(Clock::now() - phase_start).count();
     phase_start = Clock::now();
   };
+  const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
   const auto overran = [&]() {
     end_phase(phase);
-    out.final_width = far_finger.getOneQ(integrator.getState(), 0) - near_finger.getOneQ(integrator.getState(), 0);
+    out.final_width = width(integrator.getState());
     return out;
   };
-  const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
   // Approach, watching how hard the prescribed motion has to push (the arm's force).
   const auto motion_force = [&](const State& s) {
     State a = s;
@@ -612,7 +610,8 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
 
   // (a) Geometric pre-checks with the open gripper.
   const ObjectModels cs = object_models(scene);
-  const GripperShapes shapes(GripperGeometry::at_opening(gripper, approach_opening(gripper)));
+  const GripperGeometry open = GripperGeometry::approaching(gripper);
+  const GripperShapes shapes(open);
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;
@@ -656,10 +655,10 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   // (b) Physics, with only the objects the gripper can reach: the others cannot move, and every
   // mesh body costs simulation time.
   std::vector<SceneObject> fixed;
-  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, config.free_object_margin, fixed);
+  const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, open, config.free_object_margin, fixed);
   SimOutcome sim;
   try {
-    sim = simulate(near, fixed, T_world_grasp, gripper, config);
+    sim = simulate(near, fixed, T_world_grasp, gripper, open, config);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }

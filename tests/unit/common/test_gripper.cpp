@@ -12,7 +12,7 @@ namespace {
 // 5 cm wide behind the finger roots (z = -4 cm).
 TEST(GripperGeometry, OpenLayout) {
   const GripperConfig g;
-  const GripperGeometry m = GripperGeometry::at_opening(g, approach_opening(g));
+  const GripperGeometry m = GripperGeometry::approaching(g);
   EXPECT_DOUBLE_EQ(m.opening, 0.08);
   EXPECT_TRUE(m.near_finger.min.isApprox(Eigen::Vector3d(-0.05, -0.01, -0.04)));
   EXPECT_TRUE(m.near_finger.max.isApprox(Eigen::Vector3d(-0.04, 0.01, 0.01)));
@@ -49,6 +49,9 @@ TEST(GripperGeometry, NearSweepAndHeldSplitTheSpaceBetweenThePads) {
   EXPECT_NEAR(held.max.z(), m.between.max.z(), 1e-12);
   EXPECT_NEAR(held.min.y(), -0.025, 1e-12);  // as wide as the palm: objects are wider than the fingers
   EXPECT_NEAR(held.max.y(), 0.025, 1e-12);
+  const GripperBox grown = m.near_sweep(0.04, 0.005);
+  EXPECT_NEAR(grown.min.y(), -0.015, 1e-12);  // grown across the finger only
+  EXPECT_NEAR(grown.max.x(), -0.02, 1e-12);
   // Wider than the opening: nothing to sweep, all of it is the object.
   EXPECT_NEAR(m.near_sweep(0.2).max.x(), -0.04, 1e-12);
   EXPECT_NEAR(m.held(0.2).min.x(), -0.04, 1e-12);

@@ -104,7 +104,7 @@ TEST_F(GraspCheckerTest, ObjectBetweenFingersIsClear) {
   ASSERT_EQ(map_.getNumLeafNodes(), 27u);
 
   // Without the object's region the contact-side voxels would be in the open near finger's sweep.
-  const GripperGeometry open = GripperGeometry::at_opening(gripper_, approach_opening(gripper_));
+  const GripperGeometry open = GripperGeometry::approaching(gripper_);
   const Eigen::Vector3d contact_voxel(-0.025, 0.0, 0.0);
   ASSERT_TRUE(open.near_sweep(kWidth).contains(contact_voxel, 0.5 * kResolution));
   ASSERT_TRUE(open.held(kWidth).contains(contact_voxel, 0.5 * kResolution * std::sqrt(3.0)));

@@ -45,11 +45,14 @@ struct GripperGeometry {
 
   /// The gripper with its pads `opening` apart, centred on the TCP.
   static GripperGeometry at_opening(const GripperConfig& gripper, double opening);
+  /// The gripper as it approaches, closes from and retreats: at approach_opening(gripper).
+  static GripperGeometry approaching(const GripperConfig& gripper);
   /// The palm and both fingers (the parts that must not touch anything but the object).
   std::array<GripperBox, 3> solids() const { return {palm, near_finger, far_finger}; }
   /// What the near finger sweeps while it closes from this opening onto the visible contact at
-  /// x = -width / 2: anything in it is touched before that contact.
-  GripperBox near_sweep(double width) const;
+  /// x = -width / 2, grown by `margin` across the finger (y): anything in it is touched before
+  /// that contact.
+  GripperBox near_sweep(double width, double margin = 0) const;
   /// The rest of the space between the fingers, from the visible contact to the far pad and as
   /// wide (along y) as the palm: the object of a grasp `width` wide. It reaches the far pad because
   /// a proposed width can underestimate the side the camera does not see (whatever the far finger
