@@ -37,7 +37,7 @@ bool TrialConfig::validate() const {
          dynamic_friction >= 0 && static_friction >= dynamic_friction && positive(contact_stiffness) &&
          std::isfinite(contact_dissipation) && contact_dissipation >= 0 && positive(contact_thickness) &&
          positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
-         positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 &&
+         positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 && max_realizations > 0 &&
          std::isfinite(max_wall_time_s) && max_wall_time_s >= 0 && std::isfinite(free_object_margin) &&
          free_object_margin >= 0 && positive(finger_mesh_max_edge);
 }
@@ -73,6 +73,15 @@ constexpr double kBudgetCheckInterval = 0.01;  // s
 // not overshot by more within one check interval. (CPodes prints an "mxstep" error each time the
 // limit is hit, so it must not be hit by a trial that is within its budget.)
 constexpr int kStepLimitShare = 10;
+// The close phase ends early once both fingers have moved slower than kStallSpeed (relative to
+// the palm) at kStallChecks budget checks in a row, and at least kMinCloseTime after closing began.
+constexpr double kStallSpeed = 2e-3;   // m/s
+constexpr int kStallChecks = 5;        // 50 ms
+constexpr double kMinCloseTime = 0.1;  // s
+// The simulation starts this far (m) before the first pose of the approach sweep at which the
+// open gripper touches an object (or before the grasp pose when it touches none on the way): the
+// objects settle on their supports for at least ~0.15 s before the fingers reach anything.
+constexpr double kApproachLeadIn = 0.02;
 
 // ---------------------------------------------------------------------------------------------
 // Gripper geometry: the one model (graspd/common/gripper.hpp) at the opening it approaches with.
@@ -195,6 +204,17 @@ struct Segment {
 struct PalmPath {
   std::vector<Segment> segments;  ///< in time order; the palm rests at the ends between them
 
+  /// The time at which segment `k` has covered `share` (0..1) of its way.
+  double time_at(std::size_t k, double share) const {
+    const Segment& seg = segments[k];
+    double lo = 0, hi = 1;  // the profile is monotonic: bisect on u
+    for (int i = 0; i < 50; ++i) {
+      const double u = 0.5 * (lo + hi);
+      (u * u * u * (10 - 15 * u + 6 * u * u) < share ? lo : hi) = u;
+    }
+    return seg.t0 + 0.5 * (lo + hi) * seg.duration;
+  }
+
   void eval(double t, SimTK::Vec3& p, SimTK::Vec3& v, SimTK::Vec3& acc) const {
     p = segments.front().a;
     v = acc = SimTK::Vec3(0);
@@ -221,7 +241,8 @@ struct PalmPath {
 /// Prescribes the palm's Translation mobilizer (q = p_F, the TCP in the grasp-rotated F frame).
 class PalmMotion : public SimTK::Motion::Custom::Implementation {
  public:
-  PalmMotion(PalmPath path, const SimTK::Rotation& R_GF) : path_(std::move(path)), R_FG_(~R_GF) {}
+  /// `path` is shared with the trial, which moves the lift earlier when the fingers have stalled.
+  PalmMotion(std::shared_ptr<const PalmPath> path, const SimTK::Rotation& R_GF) : path_(std::move(path)), R_FG_(~R_GF) {}
   Implementation* clone() const override { return new PalmMotion(*this); }
   SimTK::Motion::Level getLevel(const SimTK::State&) const override { return SimTK::Motion::Position; }
   void calcPrescribedPosition(const SimTK::State& s, int nq, SimTK::Real* q) const override {
@@ -237,11 +258,11 @@ class PalmMotion : public SimTK::Motion::Custom::Implementation {
  private:
   void write(const SimTK::State& s, int derivative, int nq, SimTK::Real* out) const {
     SimTK::Vec3 p, v, a;
-    path_.eval(s.getTime(), p, v, a);
+    path_->eval(s.getTime(), p, v, a);
     const SimTK::Vec3 w = R_FG_ * (derivative == 0 ? p : derivative == 1 ? v : a);
     for (int i = 0; i < nq && i < 3; ++i) out[i] = w[i];
   }
-  PalmPath path_;
+  std::shared_ptr<const PalmPath> path_;
   SimTK::Rotation R_FG_;
 };
 
@@ -340,6 +361,7 @@ struct SimOutcome {
   double best_rise = -std::numeric_limits<double>::infinity();
   double best_clearance = 0;     ///< lowest vertex above the table of the best-rising object
   double sim_time = 0;
+  double sim_start = 0;          ///< s, where the simulation started on the approach
   double max_approach_force = 0; ///< N, largest force the prescribed palm motion needed while approaching
   bool jammed = false;           ///< the approach stopped: max_approach_force > approach_force_limit
   // Cost of the simulation, per phase (approach, close, lift and hold).
@@ -352,9 +374,12 @@ struct SimOutcome {
   int overrun_phase = 0;         ///< where it ran out: 0 approach, 1 close, 2 lift and hold
 };
 
+/// `approach_start` (m from the pre-grasp pose along the approach) is where the simulation starts:
+/// the gripper is already moving there as it would be on the whole approach, and nothing it meets
+/// before that point (the FCL sweep in run_trial says) is simulated.
 SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
                     const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g, const GripperGeometry& boxes,
-                    const TrialConfig& cfg) {
+                    const TrialConfig& cfg, double approach_start) {
   using namespace SimTK;
   internal::ContactWorld world(cfg.transition_velocity);
   MultibodySystem& system = world.system;
@@ -433,12 +458,12 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const Eigen::Vector3d p_lift = p_grasp + g.lift_height * Eigen::Vector3d::UnitZ();
   const double t_approach = g.pregrasp_offset / cfg.approach_speed;
   const double t_close = t_approach;
-  const double t_lift = t_close + cfg.close_time;
+  double t_lift = t_close + cfg.close_time;
   const double lift_duration = g.lift_height / cfg.lift_speed;
-  const double t_end = t_lift + lift_duration + cfg.hold_time;
-  PalmPath path;
-  path.segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
-  path.segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
+  auto path = std::make_shared<PalmPath>();
+  path->segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
+  path->segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
+  const double t_start = path->time_at(0, std::clamp(approach_start / g.pregrasp_offset, 0.0, 1.0));
 
   const auto box_surface = [&](const GripperBox& gb) {
     // Fingers on a grid (internal::grid_box); the palm only ever meets an object in a jam.
@@ -479,6 +504,8 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
 
   // Initial state.
   State state = system.realizeTopology();
+  state.setTime(t_start);
+  out.sim_start = t_start;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const Eigen::Isometry3d T = scene.objects[i].T_world_object.cast<double>();
     objects[i].setQToFitTransform(state, Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())));
@@ -510,7 +537,8 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
         break;
       const int steps = integrator.getNumStepsTaken();
       const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
-      if (steps >= cfg.max_steps || (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
+      if (steps >= cfg.max_steps || integrator.getNumRealizations() >= cfg.max_realizations ||
+          (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
         out.overrun = true;
         out.overrun_phase = phase;
         out.sim_time = integrator.getTime();
@@ -546,6 +574,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   };
   const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
   for (int k = 1; k <= approach_reports; ++k) {
+    if (t_approach * k / approach_reports <= t_start) continue;
     if (!advance(t_approach * k / approach_reports)) return overran();
     out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
     if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
@@ -558,8 +587,24 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   }
   end_phase(0);
   phase = 1;
-  // Fingers that closed fully on nothing cannot grasp: stop before the lift.
-  if (!advance(t_lift)) return overran();
+  // Close until the fingers have stalled (on the object, or fully closed at their stop) or
+  // close_time has passed; the lift starts then, as a gripper that reports "grasped" would let it.
+  int still = 0;
+  while (integrator.getTime() < t_lift) {
+    if (!advance(std::min(t_lift, integrator.getTime() + kBudgetCheckInterval))) return overran();
+    const State& s = integrator.getState();
+    const bool stalled = integrator.getTime() >= t_close + kMinCloseTime &&
+                         std::abs(near_finger.getOneU(s, 0)) < kStallSpeed &&
+                         std::abs(far_finger.getOneU(s, 0)) < kStallSpeed;
+    still = stalled ? still + 1 : 0;
+    if (still < kStallChecks || integrator.getTime() >= t_lift) continue;
+    // Move the lift to now. The integrator may have stepped past the reported time: start the
+    // lift after the furthest time it has evaluated, so the path it has seen stays the same.
+    path->segments[1].t0 = std::max(integrator.getTime(), integrator.getAdvancedTime());
+    t_lift = path->segments[1].t0;
+    break;
+  }
+  const double t_end = t_lift + lift_duration + cfg.hold_time;
   end_phase(1);
   phase = 2;
   if (width(integrator.getState()) <= g.min_closed_width) {
@@ -623,16 +668,23 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
       return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + object_name(scene, i));
     }
   }
+  // The sweep also finds where the open gripper first touches an object: physics starts shortly
+  // before that (nothing happens to the scene on the way there).
   const int steps = std::max(1, static_cast<int>(std::ceil(gripper.pregrasp_offset / kSweepStep)));
+  double first_touch = gripper.pregrasp_offset;  // m from the pre-grasp pose
   for (int k = 1; k <= steps; ++k) {
     Eigen::Isometry3d T = T_pre;
-    T.translation() += (gripper.pregrasp_offset * k / steps) * approach;
+    const double travelled = gripper.pregrasp_offset * k / steps;
+    T.translation() += travelled * approach;
     if (const auto* part = part_hit(shapes, T, scene)) {
       return finish(TrialOutcome::ApproachCollides, "approach hits " + part->name + " " +
-                                                        mm(gripper.pregrasp_offset * (steps - k) / steps) +
-                                                        " before the grasp");
+                                                        mm(gripper.pregrasp_offset - travelled) + " before the grasp");
+    }
+    for (std::size_t i = 0; i < cs.models.size() && first_touch == gripper.pregrasp_offset; ++i) {
+      if (gripper_hits(shapes, T, *cs.models[i], cs.T_world[i])) first_touch = gripper.pregrasp_offset * (k - 1) / steps;
     }
   }
+  const double approach_start = std::max(0.0, first_touch - kApproachLeadIn);
   // Furniture between the open fingers is what they would close on (a board's edge, a leg).
   const Eigen::Isometry3d T_between = box_pose(T_world_grasp, shapes.between_box);
   for (const auto& part : scene.parts) {
@@ -658,31 +710,33 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, open, config.free_object_margin, fixed);
   SimOutcome sim;
   try {
-    sim = simulate(near, fixed, T_world_grasp, gripper, open, config);
+    sim = simulate(near, fixed, T_world_grasp, gripper, open, config, approach_start);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }
   result.final_width = sim.final_width;
   result.integrator_steps = sim.steps[0] + sim.steps[1] + sim.steps[2];
   result.sim_time_s = sim.sim_time;
+  result.sim_start_s = sim.sim_start;
 
   // (c) Outcome.
-  char text[256];
+  char text[384];
   std::snprintf(text, sizeof text, " (proposed width %.1f mm, peak approach force %.1f N)", width * 1000,
                 sim.max_approach_force);
   std::string proposed = text;
   std::snprintf(text, sizeof text,
-                " [%zu free, %zu fixed; sim %.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d "
+                " [%zu free, %zu fixed; sim %.2f-%.2f s: %d/%d/%d steps, %.2f/%.2f/%.2f s wall, %d/%d/%d contacts, %d "
                 "faces, %d realizations]",
-                near.objects.size(), fixed.size(), sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2],
+                near.objects.size(), fixed.size(), sim.sim_start, sim.sim_time, sim.steps[0], sim.steps[1], sim.steps[2],
                 sim.wall_s[0], sim.wall_s[1], sim.wall_s[2], sim.contacts[0], sim.contacts[1], sim.contacts[2],
                 sim.mesh_faces, sim.realizations);
   proposed += text;
   if (sim.overrun) {
     static const char* const kPhase[] = {"approach", "close", "lift"};
     std::snprintf(text, sizeof text,
-                  "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %.1f s wall)",
-                  kPhase[sim.overrun_phase], sim.sim_time, config.max_steps, config.max_wall_time_s);
+                  "simulation budget exceeded in the %s at t = %.2f s (limits: %d steps, %d realizations, %.1f s wall)",
+                  kPhase[sim.overrun_phase], sim.sim_time, config.max_steps, config.max_realizations,
+                  config.max_wall_time_s);
     return finish(TrialOutcome::Overrun, text + proposed);
   }
   if (sim.jammed) {

@@ -88,7 +88,7 @@ TEST(GraspTrial, ConfigValidation) {
 TEST(GraspTrial, TrialOverItsStepBudgetEndsAsOverrun) {
   const TabletopScene scene = one_box_scene();
   TrialConfig config;
-  config.max_steps = 50;  // the centred grasp needs several hundred
+  config.max_steps = 50;  // the centred grasp needs a few hundred
   const TrialResult r = run_grasp_trial(scene, top_down_grasp(scene), 0.05, GripperConfig{}, config);
   EXPECT_EQ(r.outcome, TrialOutcome::Overrun) << r.detail;
   EXPECT_EQ(r.object_id, -1) << r.detail;
@@ -96,7 +96,36 @@ TEST(GraspTrial, TrialOverItsStepBudgetEndsAsOverrun) {
   // Checked every 10 ms simulated and at most max_steps / 10 steps apart: it stops soon after.
   EXPECT_GE(r.integrator_steps, 50) << r.detail;
   EXPECT_LE(r.integrator_steps, 50 + 5) << r.detail;
-  EXPECT_LT(r.sim_time_s, 0.5) << r.detail;  // still in the approach (0.5 s at the defaults)
+  EXPECT_LT(r.sim_time_s, 1.0) << r.detail;  // before the lift (approach 0.5 s, close <= 0.5 s)
+}
+
+// The same bound on the integrator's real unit of work, force evaluations: a stick-slip grip
+// can need ~20 of them per step.
+TEST(GraspTrial, TrialOverItsRealizationBudgetEndsAsOverrun) {
+  const TabletopScene scene = one_box_scene();
+  TrialConfig config;
+  config.max_realizations = 300;  // the centred grasp needs a few thousand
+  const TrialResult r = run_grasp_trial(scene, top_down_grasp(scene), 0.05, GripperConfig{}, config);
+  EXPECT_EQ(r.outcome, TrialOutcome::Overrun) << r.detail;
+  EXPECT_NE(r.detail.find("300 realizations"), std::string::npos) << r.detail;
+  EXPECT_LT(r.integrator_steps, TrialConfig{}.max_steps / 10) << r.detail;
+}
+
+// Physics starts shortly before the open gripper first touches something on its approach: late
+// for the centred grasp (the fingers pass beside the box), early for a finger that lands on the
+// box top 3.5 cm before the grasp pose (and jams there, as it did on the whole approach).
+TEST(GraspTrial, ApproachIsSimulatedFromShortlyBeforeTheFirstTouch) {
+  const TabletopScene scene = one_box_scene();
+  const TrialResult centred = run_grasp_trial(scene, top_down_grasp(scene), 0.05, GripperConfig{}, TrialConfig{});
+  ASSERT_EQ(centred.outcome, TrialOutcome::Success) << centred.detail;
+  const double t_approach = GripperConfig{}.pregrasp_offset / TrialConfig{}.approach_speed;
+  EXPECT_GT(centred.sim_start_s, 0.6 * t_approach) << centred.detail;
+  EXPECT_LT(centred.sim_start_s, t_approach) << centred.detail;
+  const TrialResult landing = run_grasp_trial(scene, top_down_grasp(scene, Eigen::Vector3d(0.06, 0, 0)), 0.05,
+                                              GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(landing.outcome, TrialOutcome::ApproachCollides) << landing.detail;
+  EXPECT_NE(landing.detail.find("jammed"), std::string::npos) << landing.detail;
+  EXPECT_LT(landing.sim_start_s, centred.sim_start_s - 0.05) << landing.detail;
 }
 
 TEST(GraspTrial, DefaultBudgetDecidesTheBoxTrial) {
@@ -105,7 +134,10 @@ TEST(GraspTrial, DefaultBudgetDecidesTheBoxTrial) {
   EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
   EXPECT_GT(r.integrator_steps, 0) << r.detail;
   EXPECT_LT(r.integrator_steps, TrialConfig{}.max_steps) << r.detail;
-  EXPECT_GT(r.sim_time_s, 1.5) << r.detail;  // approach 0.5 + close 0.5 + lift 0.5 + hold 0.3 s
+  // Approach 0.5 s, close until the fingers stall (at least 0.1 s, at most 0.5 s), lift 0.5 s,
+  // hold 0.3 s: the fingers stop on the box well before close_time is over.
+  EXPECT_GT(r.sim_time_s, 1.4) << r.detail;
+  EXPECT_LT(r.sim_time_s, 1.7) << r.detail;
 }
 
 TEST(GraspTrial, CentredTopDownGraspLiftsTheBox) {

@@ -52,7 +52,10 @@ struct TrialConfig {
   /// 5-object scenes (seed 9) with a third fewer integrator steps.
   double integrator_accuracy = 5e-2;
   double max_step = 0.005;            ///< s, largest integrator step
-  double transition_velocity = 3e-3;  ///< m/s, stick-slip transition velocity of the friction model
+  /// m/s, stick-slip transition velocity of the friction model. 1e-2: with 3e-3 the held
+  /// object's stick-slip made CPodes rebuild its Jacobian at almost every step of the lift
+  /// (seed-1 5-object protocol: trial p99 6.0 s against 3.4 s; creep in the grip stays < 1 mm).
+  double transition_velocity = 1e-2;
   /// N, the arm gives up (approach collides) when the prescribed approach needs more force than
   /// this: the gripper has jammed on an object (fingertips or palm landing on it) instead of
   /// pushing it aside. The gripper's own weight and inertia take ~7 N; jams measure 200-900 N.
@@ -65,6 +68,9 @@ struct TrialConfig {
   /// needs more ends as TrialOutcome::Overrun instead of running on: a stiff contact transient can
   /// otherwise take 10^4-10^5 steps of milliseconds each. A decided trial takes 0.3-3 k steps.
   int max_steps = 10000;
+  /// The same budget in system realizations (force evaluations, the integrator's unit of work):
+  /// a stick-slip grip can need ~20 per step while CPodes rebuilds its Newton Jacobian.
+  int max_realizations = 40000;
   /// s of wall-clock time for the simulation, checked every 10 ms simulated; 0 = no limit. Off by
   /// default: unlike max_steps it makes outcomes depend on the machine and its load.
   double max_wall_time_s = 0;
@@ -80,6 +86,9 @@ struct TrialResult {
   double wall_time_s = 0;    ///< s, wall-clock time of the whole trial, pre-checks included
   int integrator_steps = 0;  ///< integrator steps the simulation took (0 when not simulated)
   double sim_time_s = 0;     ///< s, simulated time reached (0 when not simulated)
+  /// s, simulated time at which physics started: the approach is simulated only from shortly
+  /// before the open gripper first touches an object (FCL sweep); before that nothing moves.
+  double sim_start_s = 0;
   std::string detail;        ///< human-readable explanation of the outcome
 };
 
@@ -88,7 +97,8 @@ struct TrialResult {
 /// the gripper approaches open (approach_opening(gripper), graspd/common/gripper.hpp: the same model
 /// the planner checks and the proposer tests), so `width` is only reported.
 /// Sequence: pre-grasp gripper.pregrasp_offset back along -z, linear approach, close with
-/// gripper.close_force, lift gripper.lift_height along world +z, hold.
+/// gripper.close_force until the fingers stall (at most close_time), lift gripper.lift_height along
+/// world +z, hold.
 /// Throws std::invalid_argument for an invalid TrialConfig or GripperConfig and
 /// std::runtime_error when the simulation itself fails (integrator error).
 TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
