@@ -57,26 +57,20 @@ TEST(GraspTrial, OutcomeNamesMatchTheThesis) {
 
 TEST(GraspTrial, ConfigValidation) {
   EXPECT_TRUE(TrialConfig{}.validate());
-  TrialConfig c;
-  c.max_step = 0;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.dynamic_friction = c.static_friction + 0.1;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.max_steps = 0;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.max_wall_time_s = -1;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.finger_mesh_max_edge = 0;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.free_object_margin = -0.01;
-  EXPECT_FALSE(c.validate());
-  c = TrialConfig{};
-  c.contact_thickness = 0;
+  // The default configuration with one field changed.
+  const auto with = [](auto change) {
+    TrialConfig c;
+    change(c);
+    return c;
+  };
+  EXPECT_FALSE(with([](TrialConfig& c) { c.max_step = 0; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.dynamic_friction = c.static_friction + 0.1; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.max_steps = 0; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.max_realizations = 0; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.max_wall_time_s = -1; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.finger_mesh_max_edge = 0; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.free_object_margin = -0.01; }).validate());
+  TrialConfig c = with([](TrialConfig& t) { t.contact_thickness = 0; });
   EXPECT_FALSE(c.validate());
   c.contact_thickness = 0.01;
   EXPECT_THROW(run_grasp_trial(one_box_scene(), top_down_grasp(one_box_scene()), 0.05, GripperConfig{},
