@@ -13,6 +13,7 @@ add_library(graspd_sim STATIC
   src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp
+  src/internal/finger_contact.cpp
   src/internal/physics_geometry.cpp
   src/mesh.cpp
   src/mesh_io.cpp

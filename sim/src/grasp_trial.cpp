@@ -7,6 +7,8 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Simbody.h>
@@ -14,6 +16,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "graspd/common/gripper.hpp"
+#include "internal/finger_contact.hpp"
 #include "internal/physics_geometry.hpp"
 
 namespace graspd::sim {
@@ -39,7 +42,7 @@ bool TrialConfig::validate() const {
          positive(integrator_accuracy) && integrator_accuracy < 1 && positive(max_step) &&
          positive(transition_velocity) && positive(approach_force_limit) && max_steps > 0 && max_realizations > 0 &&
          std::isfinite(max_wall_time_s) && max_wall_time_s >= 0 && std::isfinite(free_object_margin) &&
-         free_object_margin >= 0 && positive(finger_mesh_max_edge);
+         free_object_margin >= 0 && positive(finger_contact_spacing);
 }
 
 namespace {
@@ -388,10 +391,13 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const ContactMaterial material(cfg.contact_stiffness, cfg.contact_dissipation, cfg.static_friction,
                                  cfg.dynamic_friction, 0);
   // An object's own friction (static; dynamic keeps the default ratio) where it has one.
+  const auto friction_of = [&](const SceneObject* o) {
+    const double us = o && o->friction > 0 ? o->friction : cfg.static_friction;
+    return std::pair<double, double>(us, us * cfg.dynamic_friction / cfg.static_friction);
+  };
   const auto material_of = [&](const SceneObject& o) {
-    if (o.friction <= 0) return material;
-    return ContactMaterial(cfg.contact_stiffness, cfg.contact_dissipation, o.friction,
-                           o.friction * cfg.dynamic_friction / cfg.static_friction, 0);
+    const auto [us, ud] = friction_of(&o);
+    return ContactMaterial(cfg.contact_stiffness, cfg.contact_dissipation, us, ud, 0);
   };
   // Surfaces that never move share one clique: no contact among them is ever computed.
   const ContactCliqueId static_clique = ContactSurface::createNewContactClique();
@@ -420,6 +426,19 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     }
   };
 
+  // What the fingers touch (internal::FingerContact, below): every object, free or welded, with
+  // the contact meshes its body has and a point-contact material of the same values.
+  const auto point_material = [&](const SceneObject* o) {
+    internal::PointContactMaterial m;
+    m.stiffness = cfg.contact_stiffness;
+    m.thickness = cfg.contact_thickness;
+    m.dissipation = cfg.contact_dissipation;
+    std::tie(m.static_friction, m.dynamic_friction) = friction_of(o);
+    m.transition_velocity = cfg.transition_velocity;
+    return m;
+  };
+  std::vector<internal::FingerContact::Object> touchable;
+
   SimOutcome out;
   // Objects: free bodies with mesh contact surfaces.
   std::vector<MobilizedBody::Free> objects;
@@ -430,25 +449,29 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     const Vec3 half = to_simtk(0.5 * b.sizes().cast<double>());
     const double mass = o.mass > 0 ? o.mass : cfg.object_mass;
     Body::Rigid body(MassProperties(mass, com, UnitInertia::brick(half).shiftFromCentroid(-com)));
-    for (const auto& geometry : internal::contact_meshes(o.mesh)) {  // a convex decomposition: one per part
+    auto parts = internal::contact_meshes(o.mesh);  // a convex decomposition: one per part
+    for (const auto& geometry : parts) {
       ContactSurface surface(geometry, material_of(o), cfg.contact_thickness);
       join_other_supports(surface, scene.support_of[i]);
       body.addContactSurface(Transform(), surface);
     }
     out.mesh_faces += static_cast<int>(o.mesh.triangles.size());
     objects.emplace_back(matter.Ground(), Transform(), body, Transform());
+    touchable.push_back({objects.back(), &o.mesh, std::move(parts), point_material(&o)});
   }
   // Objects out of the fingers' reach are obstacles welded where they stand: no dynamics, and no
   // resting contact with their support to integrate.
   for (const auto& o : fixed) {
     const Eigen::Isometry3d T = o.T_world_object.cast<double>();
     Body::Rigid body(MassProperties(cfg.object_mass, Vec3(0), UnitInertia(1)));
-    for (const auto& geometry : internal::contact_meshes(o.mesh)) {
+    auto parts = internal::contact_meshes(o.mesh);
+    for (const auto& geometry : parts) {
       body.addContactSurface(Transform(),
                              ContactSurface(geometry, material_of(o), cfg.contact_thickness).joinClique(static_clique));
     }
-    MobilizedBody::Weld(matter.Ground(), Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())), body,
-                        Transform());
+    const MobilizedBody::Weld weld(matter.Ground(), Transform(to_simtk_rotation(T.linear()), to_simtk(T.translation())),
+                                   body, Transform());
+    touchable.push_back({weld, &o.mesh, std::move(parts), point_material(&o)});
   }
 
   // Gripper: palm on a prescribed Translation whose F frame carries the grasp rotation.
@@ -465,31 +488,38 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   path->segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
   const double t_start = path->time_at(0, std::clamp(approach_start / g.pregrasp_offset, 0.0, 1.0));
 
-  const auto box_surface = [&](const GripperBox& gb) {
-    // Fingers on a grid (internal::grid_box); the palm only ever meets an object in a jam.
-    const TriangleMesh mesh = &gb == &boxes.palm ? make_box(gb.size().cast<float>())
-                                                 : internal::grid_box(gb.size().cast<float>(), cfg.finger_mesh_max_edge);
-    ContactSurface surface(contact_mesh(mesh), material, cfg.contact_thickness);
-    surface.joinClique(gripper_clique);
-    join_other_supports(surface, -1);
-    return surface;
-  };
+  // The palm only ever meets an object in a jam: Simbody's mesh contact. The fingers' contact is
+  // internal::FingerContact below.
   Body::Rigid palm_body(MassProperties(kPalmMass, to_simtk(boxes.palm.centre()),
                                        UnitInertia::brick(to_simtk(0.5 * boxes.palm.size()))
                                            .shiftFromCentroid(-to_simtk(boxes.palm.centre()))));
-  palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre())), box_surface(boxes.palm));
+  {
+    ContactSurface surface(contact_mesh(make_box(boxes.palm.size().cast<float>())), material, cfg.contact_thickness);
+    surface.joinClique(gripper_clique);
+    join_other_supports(surface, -1);
+    palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre())), surface);
+  }
   MobilizedBody::Translation palm(matter.Ground(), Transform(R_GF), palm_body, Transform());
   Motion::Custom(palm, new PalmMotion(path, R_GF));
 
-  // Fingers: sliders along the palm's x axis, q = x of the finger's inner (pad) face.
+  // Fingers: sliders along the palm's x axis, q = x of the finger's inner (pad) face; the finger's
+  // box is centred at finger_centre(side) in its body frame.
+  const auto finger_centre = [&](double side) {
+    return Eigen::Vector3d(side * 0.5 * g.finger_thickness, 0, boxes.far_finger.centre().z());
+  };
   const auto finger = [&](double side) {
-    const Vec3 c(side * 0.5 * g.finger_thickness, 0, boxes.far_finger.centre().z());
+    const Vec3 c = to_simtk(finger_centre(side));
     Body::Rigid body(MassProperties(kFingerMass, c,
                                     UnitInertia::brick(to_simtk(0.5 * boxes.far_finger.size())).shiftFromCentroid(-c)));
-    body.addContactSurface(Transform(c), box_surface(boxes.far_finger));
     return MobilizedBody::Slider(palm, Transform(), body, Transform());
   };
   MobilizedBody::Slider near_finger = finger(-1), far_finger = finger(+1);
+  std::vector<internal::FingerContact::Finger> pads = {{near_finger, finger_centre(-1), boxes.far_finger.size()},
+                                                       {far_finger, finger_centre(+1), boxes.far_finger.size()}};
+  auto* finger_contact = new internal::FingerContact(
+      std::move(pads), std::move(touchable), cfg.finger_contact_spacing, point_material(nullptr),
+      scene.table_plane ? scene.support_z[0] : std::numeric_limits<double>::quiet_NaN());
+  Force::Custom(forces, finger_contact);  // owns finger_contact
   // The fingers start (and are held before closing) at the approach opening; the end stops are
   // the fully open and the fully closed gripper.
   const double open_q = 0.5 * boxes.opening, stop_q = 0.5 * g.max_opening;
@@ -551,7 +581,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const auto end_phase = [&](int done) {
     State s = integrator.getState();
     system.realize(s, Stage::Dynamics);
-    out.contacts[done] = world.contact.getNumContactForces(s);
+    out.contacts[done] = world.contact.getNumContactForces(s) + finger_contact->count_touching_pairs(s);
     out.steps[done] = integrator.getNumStepsTaken() - steps_before;
     steps_before = integrator.getNumStepsTaken();
     out.realizations = integrator.getNumRealizations();

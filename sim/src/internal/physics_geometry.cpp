@@ -1,7 +1,6 @@
 #include "internal/physics_geometry.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <map>
@@ -81,47 +80,6 @@ TriangleMesh refined(const TriangleMesh& mesh, double max_edge) {
       }
   }
   return out;
-}
-
-TriangleMesh grid_box(const Eigen::Vector3f& size, double max_edge) {
-  int n[3];
-  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(size[a] / max_edge - 1e-6)));
-  TriangleMesh m;
-  std::map<std::tuple<int, int, int>, int> index_of;  // lattice point on the surface -> vertex
-  const auto vertex = [&](int i, int j, int k) {
-    const auto [it, added] = index_of.try_emplace({i, j, k}, static_cast<int>(m.vertices.size()));
-    if (added) {
-      m.vertices.emplace_back(size.x() * (static_cast<float>(i) / n[0] - 0.5f),
-                              size.y() * (static_cast<float>(j) / n[1] - 0.5f),
-                              size.z() * (static_cast<float>(k) / n[2] - 0.5f));
-    }
-    return it->second;
-  };
-  // Face normal to axis a at side (0 or n[a]): a grid over the other two axes b, c.
-  for (int a = 0; a < 3; ++a) {
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    for (const int side : {0, n[a]}) {
-      const float outward = side == 0 ? -1.0f : 1.0f;
-      for (int u = 0; u < n[b]; ++u)
-        for (int v = 0; v < n[c]; ++v) {
-          std::array<int, 4> q;
-          const int corners[4][2] = {{u, v}, {u + 1, v}, {u + 1, v + 1}, {u, v + 1}};
-          for (int k = 0; k < 4; ++k) {
-            int ijk[3];
-            ijk[a] = side;
-            ijk[b] = corners[k][0];
-            ijk[c] = corners[k][1];
-            q[k] = vertex(ijk[0], ijk[1], ijk[2]);
-          }
-          const Eigen::Vector3f normal =
-              (m.vertices[q[1]] - m.vertices[q[0]]).cross(m.vertices[q[2]] - m.vertices[q[0]]);
-          if (normal[a] * outward < 0) std::swap(q[1], q[3]);
-          m.triangles.emplace_back(q[0], q[1], q[2]);
-          m.triangles.emplace_back(q[0], q[2], q[3]);
-        }
-    }
-  }
-  return m;
 }
 
 ContactWorld::ContactWorld(double transition_velocity)

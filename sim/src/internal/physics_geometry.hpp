@@ -37,13 +37,6 @@ Eigen::Isometry3d from_simtk(const SimTK::Transform& X);
 /// an edge sinks in until face centroids touch (3 cm measured) unless its faces are small.
 TriangleMesh refined(const TriangleMesh& mesh, double max_edge);
 
-/// A box of `size` centred at the origin whose faces are grids of cells no longer than `max_edge`
-/// m along each axis (closed, shared vertices). Simbody's mesh-mesh elastic foundation puts a spring
-/// at every face centroid of both meshes: a two-triangle finger pad switches one spring of the
-/// whole pad's area on and off as its centroid crosses an object's surface, and the integrator
-/// then crawls through the transient (~10^4 steps measured); a grid pad engages gradually.
-TriangleMesh grid_box(const Eigen::Vector3f& size, double max_edge);
-
 /// A Simbody system with compliant contact and gravity (-z, 9.81 m/s^2): the setup the grasp
 /// trials and the settling share. Not movable: the subsystems refer to the system.
 struct ContactWorld {

@@ -68,7 +68,7 @@ TEST(GraspTrial, ConfigValidation) {
   EXPECT_FALSE(with([](TrialConfig& c) { c.max_steps = 0; }).validate());
   EXPECT_FALSE(with([](TrialConfig& c) { c.max_realizations = 0; }).validate());
   EXPECT_FALSE(with([](TrialConfig& c) { c.max_wall_time_s = -1; }).validate());
-  EXPECT_FALSE(with([](TrialConfig& c) { c.finger_mesh_max_edge = 0; }).validate());
+  EXPECT_FALSE(with([](TrialConfig& c) { c.finger_contact_spacing = 0; }).validate());
   EXPECT_FALSE(with([](TrialConfig& c) { c.free_object_margin = -0.01; }).validate());
   TrialConfig c = with([](TrialConfig& t) { t.contact_thickness = 0; });
   EXPECT_FALSE(c.validate());

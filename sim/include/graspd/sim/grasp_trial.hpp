@@ -45,9 +45,12 @@ struct TrialConfig {
   double contact_stiffness = 1e6;     ///< Pa (force/area per unit strain), elastic foundation
   double contact_dissipation = 0.9;   ///< s/m, Hunt-Crossley dissipation
   double contact_thickness = 0.01;    ///< m, elastic layer thickness on every contact mesh (> 0)
-  /// m, largest cell of the finger contact meshes (a grid on every side, internal::grid_box). Two
-  /// triangles per pad made the contact switch on all at once: 3 x 10^4 steps, 153 s in one trial.
-  double finger_mesh_max_edge = 0.01;
+  /// m between the contact points spread over each finger's box (cell centres of a grid on every
+  /// side). The fingers touch objects and the table through these points and the objects'
+  /// vertices (a compliant point contact of the same material), not Simbody's mesh-mesh contact,
+  /// which made a trial 4-7x slower (docs/benchmarks.md). 7.5 mm and 1.5 cm cost the same within
+  /// the noise with the same outcomes in BM_GraspTrialFiveObjects; 5 mm costs 1.5x.
+  double finger_contact_spacing = 0.01;
   /// CPodes (BDF, Newton) relative accuracy. 5e-2: the same outcomes as 1e-2 on the protocol's
   /// 5-object scenes (seed 9) with a third fewer integrator steps.
   double integrator_accuracy = 5e-2;
