@@ -81,6 +81,7 @@ add_subdirectory(ros2)
 add_subdirectory(service)
 add_subdirectory(client)
 add_subdirectory(sim)
+add_subdirectory(datagen)
 add_subdirectory(bench)
 
 if(GRASPD_BUILD_TESTS)

@@ -7,6 +7,7 @@
 
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
+#include "graspd/datagen/antipodal.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
@@ -197,6 +198,31 @@ void BM_GraspTrialFiveObjects(benchmark::State& state) {
   state.counters["successes"] = successes;
 }
 BENCHMARK(BM_GraspTrialFiveObjects)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The data generator's pre-sampled grasps: up to 100 antipodal grasps with robust force closure
+// per object (default AntipodalConfig), over the objects of three 5-object tabletop scenes.
+void BM_AntipodalSampler(benchmark::State& state) {
+  static const std::vector<graspd::sim::SceneObject> objects = [] {
+    std::vector<graspd::sim::SceneObject> all;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      for (auto& o : graspd::sim::make_tabletop_scene(5, seed).objects) all.push_back(std::move(o));
+    }
+    return all;
+  }();
+  const graspd::GripperConfig gripper;
+  const graspd::datagen::AntipodalConfig config;
+  std::size_t grasps = 0, runs = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      grasps += graspd::datagen::sample_antipodal_grasps(objects[i].mesh, gripper, config, i).size();
+    }
+    ++runs;
+  }
+  state.counters["objects"] = static_cast<double>(objects.size());
+  state.counters["grasps_per_object"] = static_cast<double>(grasps) / static_cast<double>(runs * objects.size());
+  // Per object: the benchmark's time per iteration divided by the objects (see "objects").
+}
+BENCHMARK(BM_AntipodalSampler)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

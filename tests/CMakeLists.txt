@@ -42,6 +42,9 @@ target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_include_directories(test_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE ${Simbody_LIBRARIES})
 
+set(GRASPD_TEST_LIBS graspd_datagen)
+graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp)
+
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp)
 
@@ -51,7 +54,7 @@ graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipelin
 add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds
          COMMAND sh -c "for t in \"$@\"; do if ldd \"$t\" | grep -q libddsc; then echo \"$t links Cyclone DDS\"; exit 1; fi; done; echo \"$# executables without Cyclone DDS\""
                  sh $<TARGET_FILE:test_perception> $<TARGET_FILE:test_inference> $<TARGET_FILE:test_planner>
-                    $<TARGET_FILE:test_sim> $<TARGET_FILE:test_bench>)
+                    $<TARGET_FILE:test_sim> $<TARGET_FILE:test_datagen> $<TARGET_FILE:test_bench>)
 set_tests_properties(BuildGraph.AlgorithmTestsLinkNoDds PROPERTIES LABELS unit)
 
 add_subdirectory(integration)

@@ -57,7 +57,8 @@ void RayCastScene::commit() {
   impl_->committed = true;
 }
 
-double RayCastScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, uint16_t* id) const {
+double RayCastScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, uint16_t* id,
+                          Eigen::Vector3d* normal) const {
   if (!impl_->committed) throw std::logic_error("RayCastScene::cast before commit()");
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -75,6 +76,7 @@ double RayCastScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1.0;
   if (id) *id = impl_->ids[rh.hit.geomID];
+  if (normal) *normal = Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
   return rh.ray.tfar;
 }
 

@@ -36,7 +36,10 @@ class RayCastScene {
   /// Renders from a camera (optical frame in world); returns beyond max_range become no return.
   DepthImage render(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_camera, double max_range = 4.0) const;
   /// The first hit along a world ray (distance), or a negative value; for visibility tests.
-  double cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, uint16_t* id = nullptr) const;
+  /// `normal`, when given, gets the hit triangle's unit normal in the world frame, oriented as its
+  /// vertices wind (outward for a closed, outward-wound mesh).
+  double cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, uint16_t* id = nullptr,
+              Eigen::Vector3d* normal = nullptr) const;
 
  private:
   struct Impl;
