@@ -8,12 +8,14 @@ find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 add_library(graspd_sim STATIC
+  src/clearance.cpp
   src/depth_camera.cpp
   src/depth_noise.cpp
   src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp
   src/internal/finger_contact.cpp
+  src/internal/gripper_shapes.cpp
   src/internal/physics_geometry.cpp
   src/mesh.cpp
   src/mesh_io.cpp

@@ -43,7 +43,7 @@ target_include_directories(test_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE ${Simbody_LIBRARIES})
 
 set(GRASPD_TEST_LIBS graspd_datagen)
-graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp)
+graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp unit/datagen/test_hinge.cpp)
 
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp)

@@ -12,11 +12,10 @@
 #include <vector>
 
 #include <Simbody.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/narrowphase/collision.h>
 
 #include "graspd/common/gripper.hpp"
 #include "internal/finger_contact.hpp"
+#include "internal/gripper_shapes.hpp"
 #include "internal/physics_geometry.hpp"
 
 namespace graspd::sim {
@@ -67,7 +66,6 @@ constexpr double kStopStiffness = 1e5;  // N/m
 constexpr double kStopDissipation = 1;  // s/m
 // Outcome thresholds.
 constexpr double kTableClearance = 1e-3;  // m, a lifted object's lowest vertex must be this far above the table
-constexpr double kSweepStep = 0.005;      // m, sampling of the approach sweep against the table
 constexpr double kApproachReport = 0.01;  // s, interval at which the approach force is sampled
 // The trial checks its budget (TrialConfig::max_steps, max_wall_time_s) after every this much
 // simulated time (report times interpolate; they do not restart the integrator).
@@ -87,16 +85,8 @@ constexpr double kMinCloseTime = 0.1;  // s
 constexpr double kApproachLeadIn = 0.02;
 
 // ---------------------------------------------------------------------------------------------
-// Gripper geometry: the one model (graspd/common/gripper.hpp) at the opening it approaches with.
-
-Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const GripperBox& b) {
-  Eigen::Isometry3d T = T_world_grasp;
-  T.translation() += T_world_grasp.linear() * b.centre();
-  return T;
-}
-
-// ---------------------------------------------------------------------------------------------
-// FCL pre-checks.
+// FCL pre-checks: the open gripper of the one model and the scene as internal/gripper_shapes.hpp
+// builds them (the data generator's clearance checks use the same).
 
 /// The scene as a trial sees it: objects standing on horizontal supports, and static parts
 /// (the table, or the furniture's boards, walls and legs) for the geometric checks.
@@ -104,11 +94,7 @@ struct TrialWorld {
   std::vector<SceneObject> objects;
   std::vector<int> support_of;    ///< per object, index into support_z
   std::vector<double> support_z;  ///< heights of the support surfaces
-  struct Part {
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
-    Eigen::Isometry3d T_world = Eigen::Isometry3d::Identity();
-    std::string name;
-  };
+  using Part = internal::StaticPart;
   std::vector<Part> parts;
   /// Tabletop: the table top is a half-space every body touches, the gripper included. Otherwise
   /// each support is a half-space only its own objects touch; the gripper meets furniture in the
@@ -121,10 +107,7 @@ TrialWorld world_of(const TabletopScene& scene) {
   w.objects = scene.objects;
   w.support_of.assign(scene.objects.size(), 0);
   w.support_z = {scene.table_height};
-  const Eigen::AlignedBox3f tb = scene.table.bounds();
-  TrialWorld::Part table{std::make_shared<fcl::Boxd>(tb.sizes().cast<double>()), scene.T_world_table.cast<double>(), "the table"};
-  table.T_world.translation() += table.T_world.linear() * tb.center().cast<double>();
-  w.parts.push_back(std::move(table));
+  w.parts = internal::static_parts(scene);
   w.table_plane = true;
   return w;
 }
@@ -134,53 +117,8 @@ TrialWorld world_of(const DomesticScene& scene) {
   w.objects = scene.objects;
   for (const std::size_t k : scene.support_of) w.support_of.push_back(static_cast<int>(k));
   for (const auto& s : scene.furniture.supports) w.support_z.push_back(s.centre.z());
-  for (const auto& part : scene.furniture.parts) {
-    w.parts.push_back({internal::fcl_mesh(part), Eigen::Isometry3d::Identity(), "the " + scene.furniture.kind});
-  }
+  w.parts = internal::static_parts(scene);
   return w;
-}
-
-/// FCL models of the objects, in the order of TrialWorld::objects.
-struct ObjectModels {
-  std::vector<std::shared_ptr<internal::FclMesh>> models;
-  std::vector<Eigen::Isometry3d> T_world;
-};
-
-ObjectModels object_models(const TrialWorld& w) {
-  ObjectModels m;
-  for (const auto& o : w.objects) {
-    m.models.push_back(internal::fcl_mesh(o.mesh));
-    m.T_world.push_back(o.T_world_object.cast<double>());
-  }
-  return m;
-}
-
-/// The open gripper (palm and both fingers) at T_world_grasp.
-struct GripperShapes {
-  explicit GripperShapes(const GripperGeometry& b)
-      : boxes{b.palm, b.near_finger, b.far_finger},
-        shapes{fcl::Boxd(b.palm.size()), fcl::Boxd(b.near_finger.size()), fcl::Boxd(b.far_finger.size())},
-        between_box(b.between), between(b.between.size()) {}
-  GripperBox boxes[3];
-  fcl::Boxd shapes[3];
-  GripperBox between_box;
-  fcl::Boxd between;
-};
-
-bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
-                  const Eigen::Isometry3d& T_world_other) {
-  for (int i = 0; i < 3; ++i) {
-    if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
-  }
-  return false;
-}
-
-/// The first static part the open gripper at T_world_grasp hits, or null.
-const TrialWorld::Part* part_hit(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const TrialWorld& world) {
-  for (const auto& part : world.parts) {
-    if (gripper_hits(g, T_world_grasp, *part.geometry, part.T_world)) return &part;
-  }
-  return nullptr;
 }
 
 std::string object_name(const TrialWorld& scene, std::size_t i) {
@@ -684,52 +622,51 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   };
 
   // (a) Geometric pre-checks with the open gripper.
-  const ObjectModels cs = object_models(scene);
+  const internal::ObjectModels cs = internal::object_models(scene.objects);
   const GripperGeometry open = GripperGeometry::approaching(gripper);
-  const GripperShapes shapes(open);
+  const internal::GripperShapes shapes(open);
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;
-  if (const auto* part = part_hit(shapes, T_pre, scene)) {
+  if (const auto* part = internal::part_hit(shapes, T_pre, scene.parts)) {
     return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part->name);
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
-    if (gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
+    if (internal::gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
       return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + object_name(scene, i));
     }
   }
   // The sweep also finds where the open gripper first touches an object: physics starts shortly
   // before that (nothing happens to the scene on the way there).
-  const int steps = std::max(1, static_cast<int>(std::ceil(gripper.pregrasp_offset / kSweepStep)));
+  const int steps = std::max(1, static_cast<int>(std::ceil(gripper.pregrasp_offset / internal::kApproachSweepStep)));
   double first_touch = gripper.pregrasp_offset;  // m from the pre-grasp pose
   for (int k = 1; k <= steps; ++k) {
     Eigen::Isometry3d T = T_pre;
     const double travelled = gripper.pregrasp_offset * k / steps;
     T.translation() += travelled * approach;
-    if (const auto* part = part_hit(shapes, T, scene)) {
+    if (const auto* part = internal::part_hit(shapes, T, scene.parts)) {
       return finish(TrialOutcome::ApproachCollides, "approach hits " + part->name + " " +
                                                         mm(gripper.pregrasp_offset - travelled) + " before the grasp");
     }
     for (std::size_t i = 0; i < cs.models.size() && first_touch == gripper.pregrasp_offset; ++i) {
-      if (gripper_hits(shapes, T, *cs.models[i], cs.T_world[i])) first_touch = gripper.pregrasp_offset * (k - 1) / steps;
+      if (internal::gripper_hits(shapes, T, *cs.models[i], cs.T_world[i])) first_touch = gripper.pregrasp_offset * (k - 1) / steps;
     }
   }
   const double approach_start = std::max(0.0, first_touch - kApproachLeadIn);
   // Furniture between the open fingers is what they would close on (a board's edge, a leg).
-  const Eigen::Isometry3d T_between = box_pose(T_world_grasp, shapes.between_box);
   for (const auto& part : scene.parts) {
-    if (collide(shapes.between, T_between, *part.geometry, part.T_world)) {
+    if (internal::between_hits(shapes, T_world_grasp, *part.geometry, part.T_world)) {
       return finish(TrialOutcome::GraspedFurniture, "the fingers close on " + part.name);
     }
   }
   Eigen::Isometry3d T_retreat = T_world_grasp;
   T_retreat.translation().z() += gripper.lift_height;
-  if (const auto* part = part_hit(shapes, T_retreat, scene)) {
+  if (const auto* part = internal::part_hit(shapes, T_retreat, scene.parts)) {
     return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part->name);
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
-    if (collide(shapes.between, T_between, *cs.models[i], cs.T_world[i])) continue;  // being grasped
-    if (gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i])) {
+    if (internal::between_hits(shapes, T_world_grasp, *cs.models[i], cs.T_world[i])) continue;  // being grasped
+    if (internal::gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i])) {
       return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + object_name(scene, i));
     }
   }

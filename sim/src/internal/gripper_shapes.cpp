@@ -1,0 +1,58 @@
+#include "internal/gripper_shapes.hpp"
+
+#include <fcl/narrowphase/collision.h>
+
+namespace graspd::sim::internal {
+
+Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const GripperBox& b) {
+  Eigen::Isometry3d T = T_world_grasp;
+  T.translation() += T_world_grasp.linear() * b.centre();
+  return T;
+}
+
+std::vector<StaticPart> static_parts(const TabletopScene& scene) {
+  const Eigen::AlignedBox3f tb = scene.table.bounds();
+  StaticPart table{std::make_shared<fcl::Boxd>(tb.sizes().cast<double>()), scene.T_world_table.cast<double>(), "the table"};
+  table.T_world.translation() += table.T_world.linear() * tb.center().cast<double>();
+  return {table};
+}
+
+std::vector<StaticPart> static_parts(const DomesticScene& scene) {
+  std::vector<StaticPart> parts;
+  for (const auto& part : scene.furniture.parts) {
+    parts.push_back({fcl_mesh(part), Eigen::Isometry3d::Identity(), "the " + scene.furniture.kind});
+  }
+  return parts;
+}
+
+ObjectModels object_models(const std::vector<SceneObject>& objects) {
+  ObjectModels m;
+  for (const auto& o : objects) {
+    m.models.push_back(fcl_mesh(o.mesh));
+    m.T_world.push_back(o.T_world_object.cast<double>());
+  }
+  return m;
+}
+
+bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
+                  const Eigen::Isometry3d& T_world_other) {
+  for (int i = 0; i < 3; ++i) {
+    if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
+  }
+  return false;
+}
+
+const StaticPart* part_hit(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp,
+                           const std::vector<StaticPart>& parts) {
+  for (const auto& part : parts) {
+    if (gripper_hits(g, T_world_grasp, *part.geometry, part.T_world)) return &part;
+  }
+  return nullptr;
+}
+
+bool between_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
+                  const Eigen::Isometry3d& T_world_other) {
+  return collide(g.between, box_pose(T_world_grasp, g.between_box), other, T_world_other);
+}
+
+}  // namespace graspd::sim::internal
