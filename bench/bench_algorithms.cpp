@@ -8,6 +8,8 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
+#include "graspd/datagen/hinge.hpp"
+#include "graspd/sim/clearance.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
@@ -223,6 +225,34 @@ void BM_AntipodalSampler(benchmark::State& state) {
   // Per object: the benchmark's time per iteration divided by the objects (see "objects").
 }
 BENCHMARK(BM_AntipodalSampler)->Unit(benchmark::kMillisecond);
+
+// The data generator's clearance labels: every pre-sampled grasp of every object of a 5-object
+// tabletop scene, 12 rotations each against the whole scene (GraspClearance).
+void BM_HingeLabels(benchmark::State& state) {
+  static const graspd::sim::TabletopScene scene = graspd::sim::make_tabletop_scene(5, 1);
+  const graspd::GripperConfig gripper;
+  static const std::vector<std::vector<graspd::datagen::AntipodalGrasp>> grasps = [&] {
+    std::vector<std::vector<graspd::datagen::AntipodalGrasp>> g;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      g.push_back(graspd::datagen::sample_antipodal_grasps(scene.objects[i].mesh, gripper, {}, i));
+    }
+    return g;
+  }();
+  const graspd::sim::GraspClearance clearance(scene, gripper);
+  std::size_t labelled = 0, positive = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      const Eigen::Isometry3d T = scene.objects[i].T_world_object.cast<double>();
+      for (const auto& g : grasps[i]) {
+        positive += graspd::datagen::label_hinges(clearance, i, g, T).any();
+        ++labelled;
+      }
+    }
+  }
+  state.counters["grasps"] = static_cast<double>(labelled) / static_cast<double>(state.iterations());
+  state.counters["positive_share"] = labelled ? static_cast<double>(positive) / static_cast<double>(labelled) : 0.0;
+}
+BENCHMARK(BM_HingeLabels)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

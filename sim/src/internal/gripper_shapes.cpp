@@ -13,6 +13,7 @@ Eigen::Isometry3d box_pose(const Eigen::Isometry3d& T_world_grasp, const Gripper
 std::vector<StaticPart> static_parts(const TabletopScene& scene) {
   const Eigen::AlignedBox3f tb = scene.table.bounds();
   StaticPart table{std::make_shared<fcl::Boxd>(tb.sizes().cast<double>()), scene.T_world_table.cast<double>(), "the table"};
+  table.geometry->computeLocalAABB();
   table.T_world.translation() += table.T_world.linear() * tb.center().cast<double>();
   return {table};
 }
@@ -34,8 +35,23 @@ ObjectModels object_models(const std::vector<SceneObject>& objects) {
   return m;
 }
 
+GripperShapes::GripperShapes(const GripperGeometry& b)
+    : boxes{b.palm, b.near_finger, b.far_finger},
+      shapes{fcl::Boxd(b.palm.size()), fcl::Boxd(b.near_finger.size()), fcl::Boxd(b.far_finger.size())},
+      between_box(b.between), between(b.between.size()) {
+  Eigen::AlignedBox3d all;
+  for (const GripperBox& box : boxes) all.extend(box.min).extend(box.max);
+  bound_centre = all.center();
+  bound_radius = 0.5 * all.sizes().norm();
+}
+
 bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
                   const Eigen::Isometry3d& T_world_other) {
+  // Broad phase: bounding spheres, where `other` has one (computeLocalAABB was called).
+  if (other.aabb_radius > 0 && (T_world_grasp * g.bound_centre - T_world_other * other.aabb_center).norm() >
+                                   g.bound_radius + other.aabb_radius) {
+    return false;
+  }
   for (int i = 0; i < 3; ++i) {
     if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
   }

@@ -42,14 +42,13 @@ ObjectModels object_models(const std::vector<SceneObject>& objects);
 
 /// The gripper (palm and both fingers) at one opening, and the space between its pads.
 struct GripperShapes {
-  explicit GripperShapes(const GripperGeometry& b)
-      : boxes{b.palm, b.near_finger, b.far_finger},
-        shapes{fcl::Boxd(b.palm.size()), fcl::Boxd(b.near_finger.size()), fcl::Boxd(b.far_finger.size())},
-        between_box(b.between), between(b.between.size()) {}
+  explicit GripperShapes(const GripperGeometry& b);
   GripperBox boxes[3];
   fcl::Boxd shapes[3];
   GripperBox between_box;
   fcl::Boxd between;
+  Eigen::Vector3d bound_centre;  ///< a sphere (grasp frame) around palm and fingers
+  double bound_radius = 0;
 };
 
 /// Whether the gripper at T_world_grasp overlaps `other` at its pose.

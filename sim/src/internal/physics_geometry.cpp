@@ -136,6 +136,7 @@ std::shared_ptr<FclMesh> fcl_mesh(const TriangleMesh& mesh) {
   model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
   model->addSubModel(vertices, triangles);
   model->endModel();
+  model->computeLocalAABB();  // aabb_center/aabb_radius: the broad phase of internal::gripper_hits
   return model;
 }
 
