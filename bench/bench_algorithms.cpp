@@ -9,6 +9,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/hinge.hpp"
+#include "graspd/datagen/scene_labels.hpp"
 #include "graspd/sim/clearance.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
@@ -253,6 +254,37 @@ void BM_HingeLabels(benchmark::State& state) {
   state.counters["positive_share"] = labelled ? static_cast<double>(positive) / static_cast<double>(labelled) : 0.0;
 }
 BENCHMARK(BM_HingeLabels)->Unit(benchmark::kMillisecond);
+
+// How far the geometric labels can be trusted: the labels of three 5-object tabletop scenes,
+// a tenth of them also tried in the Simbody trial (positives at their label orientation,
+// negatives at rotation 0).
+void BM_LabelPhysicsAgreement(benchmark::State& state) {
+  const graspd::GripperConfig gripper;
+  graspd::datagen::LabelConfig config;
+  config.physics_share = 0.1;
+  graspd::datagen::PhysicsAgreement total;
+  int grasps = 0, positives = 0;
+  for (auto _ : state) {
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto labels = graspd::datagen::label_scene(graspd::sim::make_tabletop_scene(5, seed), gripper, config, seed);
+      grasps += static_cast<int>(labels.grasps.size());
+      positives += labels.positives();
+      total.positives += labels.physics.positives;
+      total.positives_lifted += labels.physics.positives_lifted;
+      total.negatives += labels.physics.negatives;
+      total.negatives_lifted += labels.physics.negatives_lifted;
+      total.overruns += labels.physics.overruns;
+    }
+  }
+  state.counters["grasps"] = grasps;
+  state.counters["positive_share"] = grasps ? static_cast<double>(positives) / grasps : 0.0;
+  state.counters["tried"] = total.tried();
+  state.counters["positives_lifted"] = total.positives ? static_cast<double>(total.positives_lifted) / total.positives : 0.0;
+  state.counters["negatives_lifted"] = total.negatives ? static_cast<double>(total.negatives_lifted) / total.negatives : 0.0;
+  state.counters["agreement"] = total.agreement();
+  state.counters["overruns"] = total.overruns;
+}
+BENCHMARK(BM_LabelPhysicsAgreement)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -2,7 +2,8 @@
 # their checks against the scene, labels projected into rendered noisy images. DDS-free.
 add_library(graspd_datagen STATIC
   src/antipodal.cpp
-  src/hinge.cpp)
+  src/hinge.cpp
+  src/scene_labels.cpp)
 target_include_directories(graspd_datagen PUBLIC include)
 target_link_libraries(graspd_datagen PUBLIC graspd_core graspd_sim PRIVATE graspd_warnings)
 graspd_assert_no_dds(graspd_datagen)
