@@ -2,10 +2,13 @@
 
 #include "graspd/datagen/scene_labels.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
+#include "graspd/datagen/image_labels.hpp"
 #include "graspd/sim/clearance.hpp"
 
 namespace graspd::datagen {
@@ -72,6 +75,58 @@ TEST(SceneLabels, TheSameSeedGivesTheSameLabelsAndNoShareTriesNothing) {
   bad = cfg;
   bad.rotations = 0;
   EXPECT_THROW(label_scene(scene, kGripper, bad, 1), std::invalid_argument);
+}
+
+TEST(ImageLabels, TheBoxsVisibleContactsArePositivesTheTableNegativeAndInvalidDepthUnlabelled) {
+  const sim::TabletopScene scene = standing_box();
+  LabelConfig cfg;
+  cfg.antipodal.max_grasps = 60;
+  cfg.physics_share = 0;
+  const SceneLabels labels = label_scene(scene, kGripper, cfg, 5);
+  ASSERT_GT(labels.positives(), 0);
+  const PinholeCamera camera = sim::thesis_camera();
+  const Eigen::Vector3d box = scene.objects[0].T_world_object.translation().cast<double>();
+  const Eigen::Isometry3d T_wc = sim::camera_on_sphere(box, 0.6, 50 * 3.14159265358979323846 / 180, 0.3);
+  const sim::RayCastScene rays = scene.ray_cast_scene();
+  const sim::DepthImage rendered = rays.render(camera, T_wc);
+  cv::Mat1f input = rendered.depth.clone();
+  const cv::Rect blind(0, 0, 160, 120);
+  input(blind).setTo(std::numeric_limits<float>::quiet_NaN());
+  const ImageLabels out = project_labels(labels, scene.objects, rays, rendered, input, camera, T_wc, 12);
+  EXPECT_GT(out.visible, 0);
+  ASSERT_GT(out.positives, 0);
+  int table_negatives = 0, positives = 0, facing = 0;
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const auto label = static_cast<PixelLabel>(out.label(v, u));
+      if (blind.contains(cv::Point(u, v)) || rendered.mask(v, u) == 0) {
+        EXPECT_EQ(label, PixelLabel::Unlabelled);
+        continue;
+      }
+      if (rendered.mask(v, u) == 1) {
+        EXPECT_EQ(label, PixelLabel::Negative);
+        ++table_negatives;
+        continue;
+      }
+      if (label != PixelLabel::Positive) continue;
+      const cv::Vec4f q = out.orientation(v, u);
+      const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+      EXPECT_NEAR(std::hypot(std::hypot(q[0], q[1]), std::hypot(q[2], q[3])), 1, 1e-5);
+      EXPECT_GT(out.width(v, u), 0);
+      EXPECT_LE(out.width(v, u), kGripper.max_opening);
+      ++positives;
+      facing += R.col(2).z() > 0;  // approaching away from the camera, as it sees the contact
+      // x runs from the visible contact to the other one, which is no nearer the camera.
+      const Eigen::Vector3d contact = camera.deproject(u, v, rendered.depth(v, u));
+      EXPECT_GE((contact + out.width(v, u) * R.col(0)).norm(), contact.norm() - 0.01);
+    }
+  }
+  EXPECT_GT(table_negatives, 1000);
+  EXPECT_EQ(positives, out.positives);
+  // The orientation nearest the optical axis is chosen: most positives approach from the camera's side.
+  EXPECT_GT(facing, 0.8 * positives) << facing << " of " << positives;
+  EXPECT_THROW(project_labels(labels, scene.objects, rays, rendered, cv::Mat1f(10, 10, 0.5f), camera, T_wc, 12),
+               std::invalid_argument);
 }
 
 }  // namespace
