@@ -6,5 +6,5 @@ add_library(graspd_datagen STATIC
   src/image_labels.cpp
   src/scene_labels.cpp)
 target_include_directories(graspd_datagen PUBLIC include)
-target_link_libraries(graspd_datagen PUBLIC graspd_core graspd_sim opencv_core PRIVATE graspd_warnings)
+target_link_libraries(graspd_datagen PUBLIC graspd_core graspd_sim opencv_core PRIVATE opencv_imgproc graspd_warnings)
 graspd_assert_no_dds(graspd_datagen)

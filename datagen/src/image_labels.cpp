@@ -1,7 +1,11 @@
 #include "graspd/datagen/image_labels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 namespace graspd::datagen {
 
@@ -17,6 +21,7 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
   out.label = cv::Mat1b(size, static_cast<uint8_t>(PixelLabel::Unlabelled));
   out.orientation = cv::Mat4f(size, cv::Vec4f(0, 0, 0, 0));
   out.width = cv::Mat1f(size, 0.0f);
+  out.quality = cv::Mat1f(size, 0.0f);
   for (int v = 0; v < size.height; ++v) {
     for (int u = 0; u < size.width; ++u) {
       if (rendered.mask(v, u) == 1) out.label(v, u) = static_cast<uint8_t>(PixelLabel::Negative);
@@ -69,6 +74,7 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
     out.orientation(v, u) = cv::Vec4f(static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
                                       static_cast<float>(q.z()));
     out.width(v, u) = static_cast<float>(g.grasp.width);
+    out.quality(v, u) = static_cast<float>(g.grasp.quality);
   }
   // No loss where the network sees no usable depth.
   for (int v = 0; v < size.height; ++v) {
@@ -78,9 +84,52 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
         out.label(v, u) = static_cast<uint8_t>(PixelLabel::Unlabelled);
         out.orientation(v, u) = cv::Vec4f(0, 0, 0, 0);
         out.width(v, u) = 0;
+        out.quality(v, u) = 0;
       }
       out.positives += out.label(v, u) == static_cast<uint8_t>(PixelLabel::Positive);
     }
+  }
+  return out;
+}
+
+cv::Mat3b draw_labels(const cv::Mat1f& input_depth, const ImageLabels& labels, const PinholeCamera& camera,
+                      int glyphs) {
+  if (input_depth.size() != labels.label.size()) throw std::invalid_argument("draw_labels: depth and labels differ in size");
+  cv::Mat3b out(input_depth.size());
+  double lo = 0, hi = 0;
+  cv::Mat1b valid = (input_depth == input_depth);  // not NaN
+  cv::minMaxLoc(input_depth, &lo, &hi, nullptr, nullptr, valid);
+  const double span = std::max(hi - lo, 1e-6);
+  std::vector<cv::Point> positives;
+  for (int v = 0; v < out.rows; ++v) {
+    for (int u = 0; u < out.cols; ++u) {
+      const float d = input_depth(v, u);
+      const uint8_t grey = std::isfinite(d) ? cv::saturate_cast<uint8_t>(60 + 180 * (hi - d) / span) : 0;
+      cv::Vec3b c(grey, grey, grey);
+      const auto label = static_cast<PixelLabel>(labels.label(v, u));
+      if (label == PixelLabel::Negative) c = cv::Vec3b(c[0] / 2, c[1] / 2, cv::saturate_cast<uint8_t>(c[2] / 2 + 110));
+      if (label == PixelLabel::Positive) positives.emplace_back(u, v);
+      out(v, u) = c;
+    }
+  }
+  const std::size_t step = positives.empty() || glyphs <= 0 ? 1 : std::max<std::size_t>(1, positives.size() / glyphs);
+  for (std::size_t i = 0; glyphs > 0 && i < positives.size(); i += step) {
+    const cv::Point p = positives[i];
+    const cv::Vec4f q = labels.orientation(p);
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+    const Eigen::Vector3d contact = camera.deproject(p.x, p.y, input_depth(p));
+    if (!std::isfinite(contact.z())) continue;
+    const auto pixel = [&](const Eigen::Vector3d& x) {
+      const Eigen::Vector2d uv = camera.project(x);
+      return cv::Point(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+    };
+    cv::line(out, p, pixel(contact + labels.width(p) * R.col(0)), cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::line(out, p, pixel(contact - 0.03 * R.col(2)), cv::Scalar(255, 120, 0), 1, cv::LINE_AA);
+  }
+  // The dots last, over the glyphs.
+  for (const cv::Point& p : positives) {
+    const double q = std::clamp((labels.quality(p) - 0.5) / 0.5, 0.0, 1.0);
+    cv::circle(out, p, 2, cv::Scalar(0, 255, 255 * (1 - q)), cv::FILLED);  // BGR: yellow -> green
   }
   return out;
 }

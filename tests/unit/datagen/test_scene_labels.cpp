@@ -3,10 +3,13 @@
 #include "graspd/datagen/scene_labels.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "graspd/datagen/image_labels.hpp"
 #include "graspd/sim/clearance.hpp"
@@ -127,6 +130,28 @@ TEST(ImageLabels, TheBoxsVisibleContactsArePositivesTheTableNegativeAndInvalidDe
   EXPECT_GT(facing, 0.8 * positives) << facing << " of " << positives;
   EXPECT_THROW(project_labels(labels, scene.objects, rays, rendered, cv::Mat1f(10, 10, 0.5f), camera, T_wc, 12),
                std::invalid_argument);
+
+  // The picture: positives green to yellow by quality, negatives red, invalid depth black.
+  const cv::Mat3b picture = draw_labels(input, out, camera);
+  ASSERT_EQ(picture.size(), input.size());
+  if (const char* dir = std::getenv("GRASPD_TEST_PICTURES")) cv::imwrite(std::string(dir) + "/image_labels.png", picture);
+  EXPECT_EQ(picture(10, 10), cv::Vec3b(0, 0, 0));
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      if (static_cast<PixelLabel>(out.label(v, u)) == PixelLabel::Positive) {
+        EXPECT_EQ(picture(v, u)[1], 255);
+      }
+    }
+  }
+  int reddish = 0, negatives = 0;
+  for (int v = 0; v < camera.height; v += 7) {
+    for (int u = 0; u < camera.width; u += 7) {
+      if (static_cast<PixelLabel>(out.label(v, u)) != PixelLabel::Negative) continue;
+      ++negatives;
+      reddish += picture(v, u)[2] > picture(v, u)[1] + 50;
+    }
+  }
+  EXPECT_GT(reddish, 0.9 * negatives);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ struct ImageLabels {
   cv::Mat1b label;        ///< PixelLabel per pixel
   cv::Mat4f orientation;  ///< at positives: the grasp's quaternion (w, x, y, z), camera frame; 0 elsewhere
   cv::Mat1f width;        ///< m, at positives; 0 elsewhere
+  cv::Mat1f quality;      ///< the positive grasp's robust force closure; 0 elsewhere
   int visible = 0;        ///< labelled grasps whose contact passed the visibility test
   int positives = 0;      ///< positive pixels
 };
@@ -45,5 +46,12 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
                            const sim::RayCastScene& rays, const sim::DepthImage& rendered, const cv::Mat1f& input_depth,
                            const PinholeCamera& camera, const Eigen::Isometry3d& T_world_camera, int rotations,
                            const ImageLabelConfig& cfg = {});
+
+/// A picture of an image's labels for a person to look at: the input depth in grey (near is
+/// bright, invalid black), negatives tinted red, each positive a dot coloured by its quality
+/// (yellow 0.5 to green 1), and for up to `glyphs` positives spread over the image the closing
+/// line to the other contact (white) and the approach, 3 cm back from the contact (blue).
+cv::Mat3b draw_labels(const cv::Mat1f& input_depth, const ImageLabels& labels, const PinholeCamera& camera,
+                      int glyphs = 24);
 
 }  // namespace graspd::datagen
