@@ -9,6 +9,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/hinge.hpp"
+#include "graspd/datagen/image_labels.hpp"
 #include "graspd/datagen/scene_labels.hpp"
 #include "graspd/sim/clearance.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
@@ -285,6 +286,29 @@ void BM_LabelPhysicsAgreement(benchmark::State& state) {
   state.counters["overruns"] = total.overruns;
 }
 BENCHMARK(BM_LabelPhysicsAgreement)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One labelled image of a labelled 5-object scene (issue 10 target: >= 3 per second): the camera
+// on the thesis's sphere, the clean render, the sensor noise, the labels projected into it.
+void BM_LabelledImage(benchmark::State& state) {
+  static const graspd::sim::TabletopScene scene = graspd::sim::make_tabletop_scene(5, 1);
+  const graspd::GripperConfig gripper;
+  graspd::datagen::LabelConfig config;
+  config.physics_share = 0;
+  static const graspd::datagen::SceneLabels labels = graspd::datagen::label_scene(scene, gripper, config, 1);
+  const graspd::sim::RayCastScene rays = scene.ray_cast_scene();
+  const graspd::PinholeCamera camera = graspd::sim::thesis_camera();
+  uint64_t k = 0;
+  int positives = 0;
+  for (auto _ : state) {
+    const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 50 * M_PI / 180, 0.4 * static_cast<double>(k));
+    const auto clean = rays.render(camera, T);
+    const cv::Mat1f noisy = graspd::sim::add_depth_noise(clean.depth, camera.fx, {}, ++k);
+    positives += graspd::datagen::project_labels(labels, scene.objects, rays, clean, noisy, camera, T, config.rotations).positives;
+  }
+  state.counters["positive_pixels"] = static_cast<double>(positives) / static_cast<double>(state.iterations());
+  state.counters["images_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LabelledImage)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
