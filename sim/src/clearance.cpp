@@ -14,7 +14,7 @@ struct GraspClearance::Impl {
   Impl(std::vector<internal::StaticPart> parts_in, const std::vector<SceneObject>& objects, const GripperConfig& g)
       : parts(std::move(parts_in)), models(internal::object_models(objects)), gripper(g),
         shapes(GripperGeometry::approaching(g)) {
-    for (const auto& o : objects) names.push_back(o.shape + " " + std::to_string(o.id));
+    for (const auto& o : objects) names.push_back(internal::object_name(o));
   }
   std::vector<internal::StaticPart> parts;
   internal::ObjectModels models;
@@ -23,9 +23,8 @@ struct GraspClearance::Impl {
   internal::GripperShapes shapes;
 
   /// What the gripper at T touches first ("" for nothing), the object `except` left out.
-  std::string hit(const Eigen::Isometry3d& T, std::size_t except, bool objects) const {
+  std::string hit(const Eigen::Isometry3d& T, std::size_t except) const {
     if (const auto* part = internal::part_hit(shapes, T, parts)) return part->name;
-    if (!objects) return {};
     for (std::size_t i = 0; i < models.models.size(); ++i) {
       if (i != except && internal::gripper_hits(shapes, T, *models.models[i], models.T_world[i])) return names[i];
     }
@@ -53,7 +52,7 @@ GraspClearance::Verdict GraspClearance::check(std::size_t target, const Eigen::I
     Eigen::Isometry3d T = T_world_grasp;
     const double left = offset * (steps - k) / steps;
     T.translation() -= left * T_world_grasp.linear().col(2);
-    const std::string what = m.hit(T, kNone, true);
+    const std::string what = m.hit(T, kNone);
     if (what.empty()) continue;
     if (k == 0) return blocked("pre-grasp pose collides with " + what);
     if (k == steps) return blocked("the open gripper at the grasp collides with " + what);
@@ -71,7 +70,7 @@ GraspClearance::Verdict GraspClearance::check(std::size_t target, const Eigen::I
   }
   Eigen::Isometry3d T_lift = T_world_grasp;
   T_lift.translation().z() += m.gripper.lift_height;
-  if (const std::string what = m.hit(T_lift, target, true); !what.empty()) {
+  if (const std::string what = m.hit(T_lift, target); !what.empty()) {
     return blocked("retreat pose collides with " + what);
   }
   return {true, {}};

@@ -121,9 +121,7 @@ TrialWorld world_of(const DomesticScene& scene) {
   return w;
 }
 
-std::string object_name(const TrialWorld& scene, std::size_t i) {
-  return scene.objects[i].shape + " " + std::to_string(scene.objects[i].id);
-}
+std::string object_name(const TrialWorld& scene, std::size_t i) { return internal::object_name(scene.objects[i]); }
 
 std::string mm(double metres) {
   char buf[32];

@@ -107,8 +107,8 @@ bool FingerContact::apply_pair(const SimTK::State& s, std::size_t f, const Targe
       }
     }
     if (depth <= 0) continue;
+    if (!forces) return true;  // counting: one touching point decides
     touching = true;
-    if (!forces) continue;
     const SimTK::UnitVec3 n_G(X_GO.R() * out_O);
     const SimTK::Vec3 v_rel = finger.body.findStationVelocityInGround(s, pts.points[k]) -
                               t.body.findStationVelocityInGround(s, p_O);
@@ -127,8 +127,8 @@ bool FingerContact::apply_pair(const SimTK::State& s, std::size_t f, const Targe
     if ((room.array() <= 0).any()) continue;
     int axis = 0;
     const double depth = room.minCoeff(&axis);
+    if (!forces) return true;  // counting: one touching point decides
     touching = true;
-    if (!forces) continue;
     SimTK::Vec3 n_F(0);
     n_F[axis] = local[axis] >= 0 ? 1 : -1;
     const SimTK::UnitVec3 n_G(X_GF.R() * n_F);
@@ -149,8 +149,8 @@ bool FingerContact::apply_plane(const SimTK::State& s, std::size_t f, SimTK::Vec
   for (std::size_t k = 0; k < pts.points.size(); ++k) {
     const double depth = plane_z_ - (X_GF * pts.points[k])[2];
     if (depth <= 0) continue;
+    if (!forces) return true;  // counting: one touching point decides
     touching = true;
-    if (!forces) continue;
     const SimTK::Vec3 v = finger.body.findStationVelocityInGround(s, pts.points[k]);
     finger.body.applyForceToBodyPoint(s, pts.points[k], point_force(plane_material_, pts.areas[k], depth, SimTK::UnitVec3(SimTK::ZAxis), v),
                                       *forces);

@@ -26,6 +26,8 @@ std::vector<StaticPart> static_parts(const DomesticScene& scene) {
   return parts;
 }
 
+std::string object_name(const SceneObject& o) { return o.shape + " " + std::to_string(o.id); }
+
 ObjectModels object_models(const std::vector<SceneObject>& objects) {
   ObjectModels m;
   for (const auto& o : objects) {

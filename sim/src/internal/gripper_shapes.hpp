@@ -33,6 +33,9 @@ struct StaticPart {
 std::vector<StaticPart> static_parts(const TabletopScene& scene);
 std::vector<StaticPart> static_parts(const DomesticScene& scene);
 
+/// How the checks and the trial name an object for a person: "mug 3" (shape and instance id).
+std::string object_name(const SceneObject& o);
+
 /// FCL models of objects, in their order.
 struct ObjectModels {
   std::vector<std::shared_ptr<FclMesh>> models;
