@@ -299,8 +299,9 @@ TEST_F(Service, WorkersHoldNoDescriptorOfTheDaemons) {
 }
 
 /// A client that stops reading: `graspctl watch` (a reader of every result), SIGSTOPped once it
-/// has printed a result, so its DDS threads stop acknowledging. Its participant's lease (60 s in
-/// the test's Cyclone XML) keeps graspd from dropping it while the test runs.
+/// has printed a result, so its DDS threads stop acknowledging. Its participant's lease (300 s in
+/// the test's Cyclone XML) keeps graspd from dropping it while the test runs, however slowly frames
+/// are served (under ASan on a slow machine a frame takes 2 s).
 class StoppedClient {
  public:
   StoppedClient(uint32_t domain, const std::string& cyclone_xml, const std::string& out)
@@ -317,8 +318,9 @@ class StoppedClient {
   service::ChildProcess process_;
 };
 
-/// The tuned loopback XML with a 64 kB writer history limit (a stopped reader fills it after ~30
-/// results) and a 60 s lease; graspd (dds.config_file) and the stopped client both use it.
+/// The tuned loopback XML with a 16 kB writer history limit (a result of 10 grasps is ~2.1 kB, so a
+/// stopped reader fills it after ~8 results, and a KEEP_LAST history of 4 never does) and a 300 s
+/// lease; graspd (dds.config_file) and the stopped client both use it.
 std::string write_test_dds_config(const std::filesystem::path& dir, int result_history) {
   std::ifstream in(std::string(GRASPD_SOURCE_DIR) + "/deploy/cyclonedds.xml");
   std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -327,9 +329,9 @@ std::string write_test_dds_config(const std::filesystem::path& dir, int result_h
     if (at != std::string::npos) xml.replace(at, from.size(), to);
     return at != std::string::npos;
   };
-  EXPECT_TRUE(replace("<LeaseDuration>3s</LeaseDuration>", "<LeaseDuration>60s</LeaseDuration>"));
-  EXPECT_TRUE(replace("<WhcHigh>4MiB</WhcHigh>", "<WhcHigh>64kB</WhcHigh>"));
-  EXPECT_TRUE(replace("<WhcHighInit>4MiB</WhcHighInit>", "<WhcHighInit>64kB</WhcHighInit>"));
+  EXPECT_TRUE(replace("<LeaseDuration>3s</LeaseDuration>", "<LeaseDuration>300s</LeaseDuration>"));
+  EXPECT_TRUE(replace("<WhcHigh>4MiB</WhcHigh>", "<WhcHigh>16kB</WhcHigh>"));
+  EXPECT_TRUE(replace("<WhcHighInit>4MiB</WhcHighInit>", "<WhcHighInit>16kB</WhcHighInit>"));
   std::ofstream((dir / "cyclonedds.xml").string()) << xml;
   std::ofstream((dir / "graspd.yaml").string()) << "dds:\n  config_file: " << (dir / "cyclonedds.xml").string()
                                                  << "\nservice:\n  result_history: " << result_history << "\n";
