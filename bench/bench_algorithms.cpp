@@ -1,5 +1,8 @@
 // Micro-benchmarks of the algorithms on one 640x480 frame of the box scene (Google Benchmark).
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 
 #include <benchmark/benchmark.h>
 
@@ -8,6 +11,7 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
+#include "graspd/datagen/dataset.hpp"
 #include "graspd/datagen/hinge.hpp"
 #include "graspd/datagen/image_labels.hpp"
 #include "graspd/datagen/scene_labels.hpp"
@@ -309,6 +313,33 @@ void BM_LabelledImage(benchmark::State& state) {
   state.counters["images_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LabelledImage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Whole dataset scenes with the generator's defaults (graspd-datagen generate, one job): scene k
+// per iteration, written to a temporary folder; the counters are the per-scene costs and the
+// images per second of one core. `graspd-datagen generate` runs one job per core.
+void BM_DatasetScene(benchmark::State& state) {
+  const graspd::datagen::DatasetConfig config;
+  const auto dir = std::filesystem::temp_directory_path() / ("graspd-bench-dataset-" + std::to_string(getpid()));
+  int k = 0;
+  double scene_s = 0, grasps_s = 0, physics_s = 0, images_s = 0, images = 0;
+  for (auto _ : state) {
+    const auto s = graspd::datagen::generate_scene(config, nullptr, k++, dir.string());
+    scene_s += s->scene_s;
+    grasps_s += s->grasps_s;
+    physics_s += s->physics_s;
+    images_s += s->images_s;
+    images += s->images;
+  }
+  std::filesystem::remove_all(dir);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["scene_s"] = scene_s / n;
+  state.counters["grasps_s"] = grasps_s / n;
+  state.counters["physics_s"] = physics_s / n;
+  state.counters["images_s"] = images_s / n;
+  state.counters["per_image_ms"] = 1000 * images_s / images;
+  state.counters["images_per_s"] = benchmark::Counter(images, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DatasetScene)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
 }  // namespace
 

@@ -30,3 +30,15 @@ add_library(graspd_dds STATIC
 target_link_libraries(graspd_dds
   PUBLIC graspd_core graspd_idl
   PRIVATE graspd_warnings)
+
+# graspd::source_commit(): the commit, regenerated at every build (changed only when the commit is).
+set(GRASPD_SOURCE_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/gen/source_commit.cpp)
+add_custom_target(graspd_source_commit_cpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${GRASPD_SOURCE_DIR} -DOUT=${GRASPD_SOURCE_COMMIT_CPP}
+          -P ${GRASPD_SOURCE_DIR}/cmake/write_source_commit.cmake
+  BYPRODUCTS ${GRASPD_SOURCE_COMMIT_CPP}
+  COMMENT "source commit"
+  VERBATIM)
+add_library(graspd_source_commit STATIC ${GRASPD_SOURCE_COMMIT_CPP})
+add_dependencies(graspd_source_commit graspd_source_commit_cpp)
+target_include_directories(graspd_source_commit PUBLIC include)

@@ -44,7 +44,7 @@ target_link_libraries(test_sim PRIVATE ${Simbody_LIBRARIES})
 
 set(GRASPD_TEST_LIBS graspd_datagen)
 graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp unit/datagen/test_hinge.cpp
-                 unit/datagen/test_scene_labels.cpp)
+                 unit/datagen/test_scene_labels.cpp unit/datagen/test_dataset.cpp)
 target_link_libraries(test_datagen PRIVATE opencv_imgcodecs)
 
 set(GRASPD_TEST_LIBS graspd_bench)

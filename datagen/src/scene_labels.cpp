@@ -1,5 +1,7 @@
 #include "graspd/datagen/scene_labels.hpp"
 
+#include <chrono>
+#include <functional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -25,6 +27,15 @@ double PhysicsAgreement::agreement() const {
   return static_cast<double>(positives_lifted + negatives - negatives_lifted) / tried();
 }
 
+PhysicsAgreement& PhysicsAgreement::operator+=(const PhysicsAgreement& other) {
+  positives += other.positives;
+  positives_lifted += other.positives_lifted;
+  negatives += other.negatives;
+  negatives_lifted += other.negatives_lifted;
+  overruns += other.overruns;
+  return *this;
+}
+
 int SceneLabels::positives() const {
   int n = 0;
   for (const auto& g : grasps) n += g.positive();
@@ -34,23 +45,33 @@ int SceneLabels::positives() const {
 namespace {
 
 template <typename Scene>
-SceneLabels label(const Scene& scene, const GripperConfig& gripper, const LabelConfig& cfg, uint64_t seed) {
+SceneLabels label(const Scene& scene, const GripperConfig& gripper, const LabelConfig& cfg, uint64_t seed,
+                  const std::function<bool()>& stop) {
+  const auto stopped = [&] { return stop && stop(); };
   if (const auto errors = cfg.validate(); !errors.empty()) {
     throw std::invalid_argument("label_scene: " + errors.front());
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   const sim::GraspClearance clearance(scene, gripper);
   SceneLabels out;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (stopped()) return {};
     const Eigen::Isometry3d T = scene.objects[i].T_world_object.template cast<double>();
     // One stream per object: an object's grasps do not depend on the objects before it.
     for (const auto& g : sample_antipodal_grasps(scene.objects[i].mesh, gripper, cfg.antipodal, seed * 1000003 + i)) {
       out.grasps.push_back({i, g, label_hinges(clearance, i, g, T, cfg.rotations)});
     }
   }
+  out.grasps_s = since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::bernoulli_distribution sampled(cfg.physics_share);
   for (const auto& g : out.grasps) {
     if (!sampled(rng)) continue;
+    if (stopped()) return {};
     const Eigen::Isometry3d T = scene.objects[g.object].T_world_object.template cast<double>();
     const sim::TrialResult r = sim::run_grasp_trial(scene, g.pose(T, cfg.rotations), g.grasp.width, gripper, cfg.trial);
     if (r.outcome == sim::TrialOutcome::Overrun) {
@@ -66,18 +87,19 @@ SceneLabels label(const Scene& scene, const GripperConfig& gripper, const LabelC
       out.physics.negatives_lifted += lifted;
     }
   }
+  out.physics_s = since(t1);
   return out;
 }
 
 }  // namespace
 
 SceneLabels label_scene(const sim::TabletopScene& scene, const GripperConfig& gripper, const LabelConfig& cfg,
-                        uint64_t seed) {
-  return label(scene, gripper, cfg, seed);
+                        uint64_t seed, const std::function<bool()>& stop) {
+  return label(scene, gripper, cfg, seed, stop);
 }
 SceneLabels label_scene(const sim::DomesticScene& scene, const GripperConfig& gripper, const LabelConfig& cfg,
-                        uint64_t seed) {
-  return label(scene, gripper, cfg, seed);
+                        uint64_t seed, const std::function<bool()>& stop) {
+  return label(scene, gripper, cfg, seed, stop);
 }
 
 }  // namespace graspd::datagen

@@ -1,11 +1,11 @@
 # Multi-process tests: the real daemon and workers on a private DDS domain per test.
-add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp test_ros2.cpp)
+add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp test_ros2.cpp test_datagen.cpp)
 target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client graspd_bench graspd_sim GTest::gtest_main
                       opencv_imgcodecs opencv_imgproc graspd_warnings)
 target_compile_definitions(test_integration PRIVATE GRASPD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                            GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 add_dependencies(test_integration graspd graspd-perception graspd-inference graspd-planner graspctl graspd-testscene graspd-mockrobot
-                 graspd-bench)
+                 graspd-bench graspd-datagen)
 # Tests of the ROS 2 path and of the Fast DDS client are named ros2.<suite>.<test> and
 # fastdds.<suite>.<test>, so that `ctest -R 'ros2|fastdds'` selects them (ctest -R is case-sensitive).
 gtest_discover_tests(test_integration TEST_FILTER "Ros2*" TEST_PREFIX "ros2." DISCOVERY_TIMEOUT 60

@@ -7,6 +7,7 @@
 /// says how far the labels can be trusted.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -44,6 +45,7 @@ struct PhysicsAgreement {
   int overruns = 0;                         ///< trials over their budget: left out of the counts
 
   int tried() const { return positives + negatives; }
+  PhysicsAgreement& operator+=(const PhysicsAgreement& other);
   /// Share of tried grasps whose label the trial confirms (positive lifted, negative not).
   double agreement() const;
 };
@@ -51,14 +53,16 @@ struct PhysicsAgreement {
 struct SceneLabels {
   std::vector<LabelledGrasp> grasps;
   PhysicsAgreement physics;
+  double grasps_s = 0, physics_s = 0;  ///< s of wall time: sampling and hinge checks; the physics trials
   int positives() const;
 };
 
 /// Labels every object of the scene; deterministic per seed (the object's index is mixed in for
-/// its grasps). Throws std::invalid_argument on a bad config.
+/// its grasps). `stop`, when given, is asked before each object and each physics trial: true
+/// ends the labelling early with empty labels. Throws std::invalid_argument on a bad config.
 SceneLabels label_scene(const sim::TabletopScene& scene, const GripperConfig& gripper, const LabelConfig& cfg,
-                        uint64_t seed);
+                        uint64_t seed, const std::function<bool()>& stop = {});
 SceneLabels label_scene(const sim::DomesticScene& scene, const GripperConfig& gripper, const LabelConfig& cfg,
-                        uint64_t seed);
+                        uint64_t seed, const std::function<bool()>& stop = {});
 
 }  // namespace graspd::datagen
