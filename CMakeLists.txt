@@ -28,7 +28,7 @@ target_compile_options(graspd_warnings INTERFACE
 
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d dnn)
 find_package(octomap REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -37,6 +37,11 @@ find_package(nlohmann_json REQUIRED)
 find_package(tl-expected REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
+# ONNX's protobuf classes: the trainer writes GP-net+ models, the inference process reads their
+# metadata (it runs them with OpenCV DNN). libtorch only for the trainer (train/).
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
+find_package(Torch REQUIRED)
 
 # octomap ships variables, not targets: wrap them once.
 add_library(graspd_octomap INTERFACE)
@@ -82,6 +87,7 @@ add_subdirectory(service)
 add_subdirectory(client)
 add_subdirectory(sim)
 add_subdirectory(datagen)
+add_subdirectory(train)
 add_subdirectory(bench)
 
 if(GRASPD_BUILD_TESTS)

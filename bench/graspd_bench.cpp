@@ -267,7 +267,8 @@ int main(int argc, char** argv) {
   run->add_option("--objects", protocol.objects, "objects per tabletop scene (thesis: 1 and 5; domestic: Poisson of the support area)")->check(CLI::Range(1, 20));
   run->add_option("--scenes", protocol.scenes, "scenes")->check(CLI::PositiveNumber);
   run->add_option("--seed", protocol.seed, "scenes, cameras and noise are deterministic per seed");
-  run->add_option("--proposer", protocol.proposer, "analytic or random")->check(CLI::IsMember({"analytic", "random"}));
+  run->add_option("--proposer", protocol.proposer, "gpnet (GP-net+, the model of --config's inference.gpnet), analytic or random")
+      ->check(CLI::IsMember({"gpnet", "analytic", "random"}));
   run->add_option("--config", config_file, "graspd YAML configuration for perception, inference, planner")
       ->check(CLI::ExistingFile);
   run->add_option("--object-set", protocol.object_set,

@@ -11,6 +11,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GRASPD_SOURCE_D
 
 add_library(graspd_core STATIC
   src/config.cpp
+  src/fingerprint.cpp
   src/geometry.cpp
   src/grasp.cpp
   src/gripper.cpp

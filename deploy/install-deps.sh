@@ -22,6 +22,9 @@ packages=(
   # object meshes from files (OBJ/STL/PLY) and their masses from URDF; TinyXML (urdfdom's own XML
   # parser) for the pybullet <contact> friction urdfdom does not read
   libassimp-dev liburdfdom-dev libtinyxml-dev
+  # GP-net+: libtorch for graspd-train only (run under jemalloc), ONNX's protobuf classes to write
+  # and read the models (the inference process runs them with OpenCV DNN)
+  libtorch-dev libonnx-dev libprotobuf-dev libjemalloc2
 )
 
 missing=()

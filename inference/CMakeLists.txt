@@ -1,15 +1,24 @@
 # graspd_inference: the proposers and the inference stage, no DDS; graspd_inference_node: the
-# worker's DDS adapter around them.
+# worker's DDS adapter around them; graspd_gpnet_input: GP-net+'s input and output conventions,
+# shared with the trainer (train/), OpenCV core only.
+add_library(graspd_gpnet_input STATIC src/gpnet_input.cpp)
+target_include_directories(graspd_gpnet_input PUBLIC include)
+target_link_libraries(graspd_gpnet_input PUBLIC opencv_core PRIVATE graspd_warnings)
+graspd_assert_no_dds(graspd_gpnet_input)
+
 add_library(graspd_inference STATIC
   src/analytic_proposer.cpp
+  src/gpnet_proposer.cpp
   src/inference_stage.cpp
   src/nms.cpp
   src/proposer.cpp
   src/random_proposer.cpp)
 target_include_directories(graspd_inference PUBLIC include)
+# GP-net+ runs in OpenCV DNN; its model's metadata is read with ONNX's own protobuf classes.
 target_link_libraries(graspd_inference
-  PUBLIC graspd_core opencv_core
-  PRIVATE opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings)
+  PUBLIC graspd_core graspd_gpnet_input opencv_core
+  PRIVATE opencv_imgproc opencv_dnn onnx_proto OpenMP::OpenMP_CXX graspd_warnings)
+target_compile_definitions(graspd_inference PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 
 add_library(graspd_inference_node STATIC src/inference_node.cpp)
 target_link_libraries(graspd_inference_node PUBLIC graspd_inference graspd_dds PRIVATE graspd_warnings)

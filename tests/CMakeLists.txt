@@ -18,8 +18,10 @@ target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURC
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
 graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp
                  unit/perception/test_collision_map.cpp)
-set(GRASPD_TEST_LIBS graspd_inference)
-graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_analytic_proposer.cpp)
+# graspd-train's ONNX writer (no torch) makes the test models of the gpnet proposer.
+set(GRASPD_TEST_LIBS graspd_inference graspd_train_core)
+graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_analytic_proposer.cpp
+                 unit/inference/test_gpnet_proposer.cpp)
 set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
 graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp)
 set(GRASPD_TEST_LIBS graspd_service)
@@ -46,6 +48,14 @@ set(GRASPD_TEST_LIBS graspd_datagen)
 graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp unit/datagen/test_hinge.cpp
                  unit/datagen/test_scene_labels.cpp unit/datagen/test_dataset.cpp)
 target_link_libraries(test_datagen PRIVATE opencv_imgcodecs)
+
+# The trainer: libtorch, only here and in graspd-train.
+set(GRASPD_TEST_LIBS graspd_train_torch graspd_datagen opencv_dnn)
+add_executable(test_train unit/train/test_train.cpp)
+target_link_libraries(test_train PRIVATE graspd_testing GTest::gtest_main graspd_warnings ${GRASPD_TEST_LIBS})
+# libtorch trains 5x slower with glibc's malloc (NOTES.md): as graspd-train does, under jemalloc.
+gtest_discover_tests(test_train DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT
+                     "LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2;MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1")
 
 set(GRASPD_TEST_LIBS graspd_bench)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp)

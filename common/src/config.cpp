@@ -106,8 +106,9 @@ std::vector<std::string> PerceptionConfig::validate() const {
 
 std::vector<std::string> InferenceConfig::validate() const {
   std::vector<std::string> e;
-  require(e, proposer == "analytic" || proposer == "random",
-          "inference.proposer must be 'analytic' or 'random' (got '" + proposer + "')");
+  require(e, proposer == "gpnet" || proposer == "analytic" || proposer == "random",
+          "inference.proposer must be 'gpnet', 'analytic' or 'random' (got '" + proposer + "')");
+  require(e, gpnet.threshold >= 0 && gpnet.threshold <= 1, "inference.gpnet.threshold must be in [0, 1]");
   require(e, nms.min_distance_px >= 0, "inference.nms.min_distance_px must be >= 0");
   require(e, nms.threshold >= 0 && nms.threshold <= 1, "inference.nms.threshold must be in [0, 1]");
   require(e, nms.max_proposals >= 1, "inference.nms.max_proposals must be >= 1");
@@ -231,6 +232,10 @@ std::string Config::summary() const {
   s << "}, inference: {";
   f = true;
   emit(s, "proposer", inference.proposer, f);
+  if (inference.proposer == "gpnet") {
+    emit(s, "gpnet_model", inference.gpnet.model.empty() ? std::string("(shipped)") : inference.gpnet.model, f);
+    emit(s, "gpnet_threshold", inference.gpnet.threshold, f);
+  }
   emit(s, "nms_min_distance_px", inference.nms.min_distance_px, f);
   emit(s, "nms_threshold", inference.nms.threshold, f);
   emit(s, "max_proposals", inference.nms.max_proposals, f);
@@ -301,6 +306,7 @@ Config load_config(const std::string& path) {
             r.get("min_distance_px", i.nms.min_distance_px).get("threshold", i.nms.threshold)
                 .get("max_proposals", i.nms.max_proposals);
           })
+          .sub("gpnet", [&](SectionReader& r) { r.get("model", i.gpnet.model).get("threshold", i.gpnet.threshold); })
           .sub("analytic", [&](SectionReader& r) {
             auto& a = i.analytic;
             r.get("sample_stride_px", a.sample_stride_px).get("normal_radius_px", a.normal_radius_px)

@@ -61,8 +61,11 @@ struct InferenceNode::Impl {
   }
 
   void run() {
-    spdlog::info("inference ready: proposer '{}', {} threads", stage.proposer_name(), config.inference.threads);
-    link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name());
+    const std::string model = stage.proposer_model();
+    spdlog::info("inference ready: proposer '{}'{}, {} threads", stage.proposer_name(),
+                 model.empty() ? "" : ", model " + model, config.inference.threads);
+    // The heartbeat's detail: the proposer, a tab, its model (the daemon's status shows both).
+    link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name() + "\t" + model);
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each([&](const graspd_v1_PreparedFrame& f) {

@@ -22,5 +22,6 @@ std::vector<GraspProposal> InferenceStage::propose(const cv::Mat1f& depth, const
 }
 
 std::string InferenceStage::proposer_name() const { return proposer_->name(); }
+std::string InferenceStage::proposer_model() const { return proposer_->model(); }
 
 }  // namespace graspd::inference

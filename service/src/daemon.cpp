@@ -65,7 +65,7 @@ struct Daemon::Impl {
   uint64_t received = 0, answered_ok = 0, answered_error = 0;
   Clock::time_point last_status{};
   uint64_t status_counted = 0;  // received + answered at the last status
-  std::string proposer;
+  std::string proposer, model;  ///< as the inference worker's heartbeat reports them
   std::unique_ptr<Ros2FrontEnd> ros2;  // ros2.enabled
   // Failed DDS writes (DeliveryStatus): counted, logged at most every service.error_log_period_s.
   uint64_t write_errors = 0, results_undelivered = 0;
@@ -315,7 +315,12 @@ struct Daemon::Impl {
       w.errors = h.errors;
       w.p50 = h.latency_p50_ms;
       w.p99 = h.latency_p99_ms;
-      if (w.name == "inference") proposer = wire::to_string(h.detail);
+      if (w.name == "inference") {  // "proposer\tmodel"
+        const std::string detail = wire::to_string(h.detail);
+        const auto tab = detail.find('\t');
+        proposer = detail.substr(0, tab);
+        model = tab == std::string::npos ? "" : detail.substr(tab + 1);
+      }
       if (w.state == graspd_v1_WORKER_STARTING && h.connected) {
         w.state = graspd_v1_WORKER_RUNNING;
         spdlog::info("worker {} (pid {}) is running", w.name, h.pid);
@@ -338,7 +343,7 @@ struct Daemon::Impl {
       ws.push_back(s);
     }
     graspd_v1_ServiceStatus s{};
-    const std::string frame = "base", ver = version(), model;
+    const std::string frame = "base", ver = version();
     s.header = {now_stamp(), wire::lend(frame)};
     s.version = wire::lend(ver);
     s.uptime_s = Seconds(Clock::now() - start_time).count();

@@ -84,11 +84,18 @@ struct AnalyticConfig {
                                        ///< the best are evaluated again at every pixel)
 };
 
+/// GP-net+ (inference.proposer: gpnet).
+struct GpnetConfig {
+  std::string model;     ///< ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
+  double threshold = 0;  ///< quality a proposal needs; 0 = the model's own (chosen on validation data)
+};
+
 struct InferenceConfig {
-  std::string proposer = "analytic";  ///< "analytic" or "random" (GP-net+ arrives with a later issue)
+  std::string proposer = "analytic";  ///< "gpnet" (GP-net+), "analytic" or "random"
   uint64_t random_seed = 1;           ///< seed of the "random" proposer
   NmsConfig nms;
   AnalyticConfig analytic;
+  GpnetConfig gpnet;
   int threads = 2;
 
   std::vector<std::string> validate() const;

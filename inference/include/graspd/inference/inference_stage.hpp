@@ -31,6 +31,8 @@ class InferenceStage {
                                      const Eigen::Isometry3d& T_base_camera);
   /// The proposer's name, as the service status reports it.
   std::string proposer_name() const;
+  /// The proposer's model (file and fingerprint); "" for the analytic and random proposers.
+  std::string proposer_model() const;
 
  private:
   std::unique_ptr<Proposer> proposer_;

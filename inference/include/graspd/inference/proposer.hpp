@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The Proposer interface: one depth image in, grasp proposals (GP-net representation, camera
-/// frame) out. The analytic proposer implements it now; the GP-net+ network plugs in later.
+/// frame) out: GP-net+ (gpnet_proposer.hpp), the analytic baseline and the random floor.
 
 #include <memory>
 #include <string>
@@ -30,6 +30,8 @@ class Proposer {
   virtual std::vector<GraspProposal> propose(const DepthInput& input) = 0;
   /// The name reported in the service status ("analytic", ...).
   virtual std::string name() const = 0;
+  /// The model it runs, as the service status reports it (file and fingerprint); "" for none.
+  virtual std::string model() const { return ""; }
 };
 
 /// Builds the proposer the configuration names.

@@ -1,0 +1,145 @@
+#include "graspd/inference/gpnet_proposer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <onnx/onnx_pb.h>
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "graspd/common/fingerprint.hpp"
+#include "graspd/inference/nms.hpp"
+
+namespace graspd::inference {
+
+namespace {
+
+double metadata_number(const GpnetModelInfo& info, const std::string& key) {
+  const auto it = info.metadata.find(key);
+  if (it == info.metadata.end()) throw ConfigError("model '" + info.path + "' has no " + key + " in its metadata");
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    throw ConfigError("model '" + info.path + "': " + key + " is not a number ('" + it->second + "')");
+  }
+}
+
+}  // namespace
+
+GpnetModelInfo read_gpnet_model_info(const std::string& path) {
+  GpnetModelInfo info;
+  info.path = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("inference.gpnet.model: cannot read '" + path + "'");
+  onnx::ModelProto model;
+  if (!model.ParseFromIstream(&in) || !model.has_graph()) {
+    throw ConfigError("inference.gpnet.model: '" + path + "' is not an ONNX model (corrupt or another format)");
+  }
+  for (const auto& entry : model.metadata_props()) {
+    if (entry.key().rfind("graspd.", 0) == 0) info.metadata[entry.key()] = entry.value();
+  }
+  const auto kind = info.metadata.find("graspd.model");
+  if (kind == info.metadata.end() || kind->second != "gpnet") {
+    throw ConfigError("inference.gpnet.model: '" + path + "' is an ONNX model but not one of graspd-train's GP-net+ models");
+  }
+  if (const auto v = info.metadata.find("graspd.format_version"); v == info.metadata.end() || v->second != "1") {
+    throw ConfigError("inference.gpnet.model: '" + path + "' has a format version this build does not read");
+  }
+  info.input.min_depth = metadata_number(info, "graspd.min_depth");
+  info.input.max_depth = metadata_number(info, "graspd.max_depth");
+  info.max_opening = metadata_number(info, "graspd.max_opening");
+  if (info.metadata.count("graspd.threshold")) info.threshold = metadata_number(info, "graspd.threshold");
+  info.fingerprint = file_fingerprint(path).value_or("");
+  return info;
+}
+
+std::string gpnet_model_path(const InferenceConfig& inference) {
+  return inference.gpnet.model.empty() ? std::string(GRASPD_SOURCE_DIR) + "/models/gpnet.onnx" : inference.gpnet.model;
+}
+
+struct GpnetProposer::Net {
+  cv::dnn::Net dnn;
+};
+
+GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConfig& gripper)
+    : config_(inference), gripper_(gripper), info_(read_gpnet_model_info(gpnet_model_path(inference))),
+      net_(std::make_unique<Net>()) {
+  if (std::abs(info_.max_opening - gripper.max_opening) > 1e-6) {
+    throw ConfigError("inference.gpnet.model: '" + info_.path + "' was trained for a gripper opening of " +
+                      std::to_string(info_.max_opening) + " m, gripper.max_opening is " +
+                      std::to_string(gripper.max_opening) + " m: retrain it for this gripper (README)");
+  }
+  threshold_ = inference.gpnet.threshold > 0 ? inference.gpnet.threshold
+                                             : (info_.threshold > 0 ? info_.threshold : inference.nms.threshold);
+  try {
+    net_->dnn = cv::dnn::readNetFromONNX(info_.path);
+  } catch (const cv::Exception& e) {
+    throw ConfigError("inference.gpnet.model: OpenCV DNN cannot load '" + info_.path + "': " + e.what());
+  }
+  net_->dnn.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net_->dnn.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+}
+
+GpnetProposer::~GpnetProposer() = default;
+
+std::string GpnetProposer::model() const {
+  return std::filesystem::path(info_.path).filename().string() + " fnv1a64:" + info_.fingerprint;
+}
+
+std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
+  const cv::Mat1f& depth = in.depth;
+  // The network halves the image four times: pad to a multiple of 16 with "no reading".
+  const int m = kGpnetSizeMultiple;
+  const int rows = (depth.rows + m - 1) / m * m, cols = (depth.cols + m - 1) / m * m;
+  cv::Mat1f padded = depth;
+  if (rows != depth.rows || cols != depth.cols) {
+    cv::copyMakeBorder(depth, padded, 0, rows - depth.rows, 0, cols - depth.cols, cv::BORDER_CONSTANT,
+                       cv::Scalar(std::nan("")));
+  }
+  cv::Mat blob(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
+  prepare_gpnet_input(padded, info_.input, blob.ptr<float>());
+  net_->dnn.setInput(blob, "input");
+  std::vector<cv::Mat> out;
+  net_->dnn.forward(out, std::vector<cv::String>{"quality", "rotation", "width"});
+  const auto plane = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  const float* quality = out[0].ptr<float>();
+  const float* rotation = out[1].ptr<float>();
+  const float* width = out[2].ptr<float>();
+
+  // The quality where a contact may be: a reading in range, inside the target.
+  cv::Mat1f q(depth.rows, depth.cols, 0.0f);
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!gpnet_valid_depth(depth(v, u), info_.input)) continue;
+      if (!in.target.empty() && in.target(v, u) == 0) continue;
+      q(v, u) = quality[static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u)];
+    }
+  // Local maxima (3x3) above the threshold are the candidates; NMS keeps them apart.
+  cv::Mat1f dilated;
+  cv::dilate(q, dilated, cv::Mat());
+  std::vector<GraspProposal> candidates;
+  for (int v = 0; v < q.rows; ++v)
+    for (int u = 0; u < q.cols; ++u) {
+      const float c = q(v, u);
+      if (c < threshold_ || c < dilated(v, u)) continue;
+      const size_t at = static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u);
+      GraspProposal g;
+      g.u = u;
+      g.v = v;
+      g.confidence = c;
+      g.contact_camera = in.camera.deproject(u, v, depth(v, u));
+      Eigen::Quaterniond r(rotation[at], rotation[plane + at], rotation[2 * plane + at], rotation[3 * plane + at]);
+      if (r.norm() < 1e-6) continue;
+      g.T_camera_grasp.linear() = r.normalized().toRotationMatrix();
+      g.width = std::clamp(static_cast<double>(width[at]), 0.0, 1.0) * gripper_.max_opening;
+      g.T_camera_grasp.translation() = g.contact_camera + 0.5 * g.width * g.T_camera_grasp.linear().col(0);
+      candidates.push_back(g);
+    }
+  NmsConfig nms = config_.nms;
+  nms.threshold = threshold_;
+  return suppress_non_maxima(std::move(candidates), nms);
+}
+
+}  // namespace graspd::inference

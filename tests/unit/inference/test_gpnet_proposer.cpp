@@ -1,0 +1,126 @@
+// The GP-net+ proposer (inference/gpnet_proposer.hpp): model files are checked before use, and a
+// network's maps become grasps in graspd's convention. The models here are graspd-train's ONNX
+// writer with random weights: what matters is the file and the decoding, not what was learned.
+
+#include "graspd/inference/gpnet_proposer.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "graspd/testing/scenes.hpp"
+#include "graspd/testing/scratch_dir.hpp"
+#include "onnx_export.hpp"
+
+namespace graspd::inference {
+namespace {
+
+/// A GP-net+ model file with random weights and the metadata graspd-train writes.
+std::string random_model(const std::filesystem::path& dir, double max_opening, bool graspd_metadata = true) {
+  train::OnnxModel m;
+  m.ops = train::gpnet_ops();
+  std::mt19937_64 rng(4);
+  std::normal_distribution<float> n(0.0f, 0.3f);
+  for (const auto& op : m.ops) {
+    train::FoldedConv c;
+    if (op.kind == train::NetOp::Kind::Conv) {
+      c.weight.resize(static_cast<size_t>(op.out * (op.in / op.groups) * op.kernel * op.kernel));
+      for (float& w : c.weight) w = n(rng);
+      c.bias.resize(static_cast<size_t>(op.out));
+      for (float& b : c.bias) b = n(rng);
+    }
+    m.convs.push_back(c);
+  }
+  if (graspd_metadata) {
+    m.metadata = {{"graspd.model", "gpnet"},    {"graspd.format_version", "1"}, {"graspd.min_depth", "0.2"},
+                  {"graspd.max_depth", "1.5"},  {"graspd.max_opening", std::to_string(max_opening)},
+                  {"graspd.threshold", "0.4"}};
+  }
+  const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + ".onnx")).string();
+  EXPECT_TRUE(train::write_gpnet_onnx(path, m));
+  return path;
+}
+
+/// The ConfigError message GpnetProposer throws for this model file ("" when none).
+std::string refusal(const std::string& model, const GripperConfig& gripper = {}) {
+  InferenceConfig c;
+  c.proposer = "gpnet";
+  c.gpnet.model = model;
+  try {
+    make_proposer(c, gripper);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GpnetModel, MissingCorruptForeignAndMismatchedModelsAreRefusedWithAReason) {
+  const auto dir = testing::scratch_dir();
+  EXPECT_NE(refusal((dir / "none.onnx").string()).find("cannot read"), std::string::npos);
+  std::ofstream(dir / "garbage.onnx") << "this is not a protobuf \x01\x02\x03 at all";
+  EXPECT_NE(refusal((dir / "garbage.onnx").string()).find("not an ONNX model"), std::string::npos)
+      << refusal((dir / "garbage.onnx").string());
+  EXPECT_NE(refusal(random_model(dir, 0.08, false)).find("not one of graspd-train's"), std::string::npos);
+  const std::string wide = refusal(random_model(dir, 0.1));
+  EXPECT_NE(wide.find("gripper opening of 0.1"), std::string::npos) << wide;
+  EXPECT_EQ(refusal(random_model(dir, 0.08)), "");
+}
+
+TEST(GpnetModel, TheModelsMetadataIsReadAndTheStatusNamesTheFile) {
+  const auto path = random_model(testing::scratch_dir(), 0.08);
+  const GpnetModelInfo info = read_gpnet_model_info(path);
+  EXPECT_DOUBLE_EQ(info.input.min_depth, 0.2);
+  EXPECT_DOUBLE_EQ(info.input.max_depth, 1.5);
+  EXPECT_DOUBLE_EQ(info.threshold, 0.4);
+  EXPECT_EQ(info.fingerprint.size(), 16u);
+  InferenceConfig c;
+  c.gpnet.model = path;
+  const GpnetProposer p(c, {});
+  EXPECT_DOUBLE_EQ(p.threshold(), 0.4);  // the model's, the configuration leaving it at 0
+  EXPECT_EQ(p.model(), std::filesystem::path(path).filename().string() + " fnv1a64:" + info.fingerprint);
+  c.gpnet.threshold = 0.7;
+  EXPECT_DOUBLE_EQ(GpnetProposer(c, {}).threshold(), 0.7);
+}
+
+TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) {
+  InferenceConfig c;
+  c.gpnet.model = random_model(testing::scratch_dir(), 0.08);
+  c.gpnet.threshold = 0.05;
+  GpnetProposer p(c, {});
+  testing::Rendering r;
+  testing::make_request(testing::named_scene("box"), testing::View{}, &r);
+  DepthInput in{r.depth.clone(), testing::thesis_camera(), {}};
+  const auto grasps = p.propose(in);
+  ASSERT_FALSE(grasps.empty());
+  EXPECT_LE(static_cast<int>(grasps.size()), c.nms.max_proposals);
+  for (size_t i = 0; i < grasps.size(); ++i) {
+    const GraspProposal& g = grasps[i];
+    if (i > 0) {
+      EXPECT_LE(g.confidence, grasps[i - 1].confidence);
+    }
+    EXPECT_GE(g.confidence, 0.05);
+    const float z = in.depth(g.v, g.u);
+    ASSERT_TRUE(z >= 0.2f && z <= 1.5f) << z;
+    EXPECT_LT((g.contact_camera - in.camera.deproject(g.u, g.v, z)).norm(), 1e-9);
+    const Eigen::Matrix3d R = g.T_camera_grasp.linear();
+    EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0, 1e-9);
+    EXPECT_GE(g.width, 0);
+    EXPECT_LE(g.width, 0.08);
+    EXPECT_LT((g.T_camera_grasp.translation() - (g.contact_camera + 0.5 * g.width * R.col(0))).norm(), 1e-9);
+    for (size_t j = 0; j < i; ++j) {
+      EXPECT_GE(std::hypot(g.u - grasps[j].u, g.v - grasps[j].v), c.nms.min_distance_px);
+    }
+  }
+  // A target region: every contact inside it.
+  in.target = cv::Mat1b(in.depth.size(), uint8_t(0));
+  in.target(cv::Rect(200, 150, 200, 150)).setTo(1);
+  for (const auto& g : p.propose(in)) EXPECT_TRUE(cv::Rect(200, 150, 200, 150).contains({g.u, g.v}));
+  // Images whose size is not a multiple of 16 are padded, not refused.
+  DepthInput odd{r.depth(cv::Rect(0, 0, 630, 470)).clone(), testing::thesis_camera(), {}};
+  for (const auto& g : p.propose(odd)) EXPECT_TRUE(g.u < 630 && g.v < 470);
+}
+
+}  // namespace
+}  // namespace graspd::inference

@@ -1,0 +1,145 @@
+// GP-net+'s trainer (train/): it learns, and what it exports is what it trained.
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/dnn.hpp>
+#include <torch/torch.h>
+
+#include "gpnet_model.hpp"
+#include "graspd/datagen/dataset.hpp"
+#include "graspd/testing/scratch_dir.hpp"
+#include "onnx_export.hpp"
+#include "training_data.hpp"
+
+namespace graspd::train {
+namespace {
+
+/// A tiny dataset: two tabletop scenes of two images each.
+std::vector<datagen::ImageRecord> tiny_dataset() {
+  const auto dir = testing::scratch_dir();
+  datagen::DatasetConfig c;
+  c.seed = 5;
+  c.domestic_share = 0;
+  c.min_objects = c.max_objects = 3;
+  c.images_per_scene = 2;
+  c.labels.antipodal.max_grasps = 40;
+  c.labels.physics_share = 0;
+  std::vector<datagen::ImageRecord> images;
+  for (int scene = 0; scene < 2; ++scene) {
+    EXPECT_TRUE(datagen::generate_scene(c, nullptr, scene, dir.string()));
+    for (int i = 0; i < 2; ++i) images.push_back(*datagen::read_image(datagen::scene_dir(dir.string(), scene), i));
+  }
+  return images;
+}
+
+struct Tensors {
+  Batch raw;
+  torch::Tensor input;
+  GpnetTargets target;
+};
+Tensors tensors(Batch b) {
+  Tensors t{std::move(b), {}, {}};
+  const int64_t n = t.raw.n, r = t.raw.rows, c = t.raw.cols;
+  t.input = torch::from_blob(t.raw.input.data(), {n, 2, r, c});
+  t.target.label = torch::from_blob(t.raw.label.data(), {n, r, c});
+  t.target.rotation = torch::from_blob(t.raw.rotation.data(), {n, 4, r, c});
+  t.target.width = torch::from_blob(t.raw.width.data(), {n, r, c});
+  return t;
+}
+
+TEST(Training, AFewHundredStepsOnATinyDatasetDriveTheLossWellDown) {
+  torch::manual_seed(1);
+  torch::set_num_threads(2);
+  const auto images = tiny_dataset();
+  int positives = 0;
+  for (const auto& im : images) positives += static_cast<int>(im.positives.size());
+  ASSERT_GT(positives, 20);
+  Gpnet net;
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(3e-3));
+  std::mt19937_64 rng(3);
+  const inference::GpnetInputConfig input;
+  const LossConfig loss_config;
+  double first = 0, last = 0;
+  const int steps = 200, window = 20;
+  for (int step = 0; step < steps; ++step) {
+    Tensors b = tensors(make_batch(images, 96, 128, input, 0.08, &rng));
+    adam.zero_grad();
+    const LossParts l = gpnet_loss(split_head(net->forward(b.input)), b.target, loss_config);
+    l.total.backward();
+    adam.step();
+    if (step < window) first += l.total.item<double>() / window;
+    if (step >= steps - window) last += l.total.item<double>() / window;
+  }
+  EXPECT_LT(last, 0.5 * first) << "first " << first << ", last " << last;
+
+  // It learned the images: on a whole image, positives score higher than negatives.
+  torch::NoGradGuard no_grad;
+  net->eval();
+  Tensors whole = tensors(make_batch({images[0]}, 480, 640, input, 0.08, nullptr));
+  const torch::Tensor quality = torch::sigmoid(split_head(net->forward(whole.input)).quality_logit);
+  const torch::Tensor positive = whole.target.label == 2, negative = whole.target.label == 1;
+  const double at_positives = quality.masked_select(positive).mean().item<double>();
+  const double at_negatives = quality.masked_select(negative).mean().item<double>();
+  EXPECT_GT(at_positives, 2 * at_negatives) << at_positives << " vs " << at_negatives;
+}
+
+TEST(Training, TheLossLooksAtLabelledPixelsOnly) {
+  // One image, 2 x 2 pixels: one positive, one negative, two unlabelled.
+  GpnetTargets t;
+  t.label = torch::tensor({2.0f, 1.0f, 0.0f, 0.0f}).view({1, 2, 2});
+  t.rotation = torch::zeros({1, 4, 2, 2});
+  t.rotation.select(1, 0).fill_(1);  // identity
+  t.width = torch::full({1, 2, 2}, 0.5f);
+  torch::Tensor head = torch::zeros({1, kHeadChannels, 2, 2});
+  head.select(1, 1).fill_(1);  // identity quaternion everywhere
+  const LossParts base = gpnet_loss(split_head(head), t, {});
+  // Whatever the network says at unlabelled pixels changes nothing.
+  torch::Tensor other = head.clone();
+  other.index_put_({0, torch::indexing::Slice(), 1, torch::indexing::Slice()}, 7.0f);
+  EXPECT_NEAR(gpnet_loss(split_head(other), t, {}).total.item<double>(), base.total.item<double>(), 1e-6);
+  // The orientation and width count at the positive only; a sign-flipped quaternion is the same grasp.
+  EXPECT_NEAR(base.rotation.item<double>(), 0, 1e-6);
+  EXPECT_NEAR(base.width.item<double>(), 0, 1e-6);  // sigmoid(0) = 0.5
+  torch::Tensor flipped = head.clone();
+  flipped.select(1, 1).fill_(-1);
+  EXPECT_NEAR(gpnet_loss(split_head(flipped), t, {}).rotation.item<double>(), 0, 1e-6);
+  // Saying "good" at the positive lowers the quality loss.
+  torch::Tensor good = head.clone();
+  good.index_put_({0, 0, 0, 0}, 5.0f);
+  EXPECT_LT(gpnet_loss(split_head(good), t, {}).quality.item<double>(), base.quality.item<double>());
+}
+
+TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
+  torch::manual_seed(2);
+  Gpnet net;
+  // A few training-mode passes give the batch norms running statistics of their own.
+  for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
+  net->eval();
+  const std::string path = (testing::scratch_dir() / "net.onnx").string();
+  ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
+  for (const auto& [rows, cols] : {std::pair{480, 640}, std::pair{96, 128}}) {
+    const torch::Tensor input = torch::rand({1, 2, rows, cols});
+    torch::NoGradGuard no_grad;
+    const GpnetOutputs t = split_head(net->forward(input));
+    cv::dnn::Net dnn = cv::dnn::readNetFromONNX(path);
+    torch::Tensor in = input.contiguous();
+    dnn.setInput(cv::Mat(std::vector<int>{1, 2, rows, cols}, CV_32F, in.data_ptr<float>()).clone(), "input");
+    std::vector<cv::Mat> out;
+    dnn.forward(out, std::vector<cv::String>{"quality", "rotation", "width"});
+    const torch::Tensor expected[] = {torch::sigmoid(t.quality_logit).contiguous(), t.rotation.contiguous(),
+                                      t.width.contiguous()};
+    for (size_t k = 0; k < 3; ++k) {
+      ASSERT_EQ(out[k].total(), static_cast<size_t>(expected[k].numel())) << k;
+      const float* a = expected[k].data_ptr<float>();
+      const auto* b = out[k].ptr<float>();
+      double worst = 0;
+      for (int64_t i = 0; i < expected[k].numel(); ++i) worst = std::max(worst, double(std::abs(a[i] - b[i])));
+      EXPECT_LE(worst, 1e-4) << "output " << k << " at " << rows << "x" << cols;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace graspd::train

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// The libtorch side of GP-net+: the module built from gpnet_ops(), the GP-net loss on labelled
+/// pixels (thesis §4.2, eq. 4.1) and the validation metrics. Only graspd-train includes this.
+
+#include <torch/torch.h>
+
+#include "gpnet_net.hpp"
+#include "onnx_export.hpp"
+
+namespace graspd::train {
+
+class GpnetImpl : public torch::nn::Module {
+ public:
+  explicit GpnetImpl(const NetArch& arch = {});
+  /// input (N, 2, H, W), H and W multiples of 16 -> head (N, 6, H, W): quality logit, quaternion
+  /// (unnormalised), width logit.
+  torch::Tensor forward(const torch::Tensor& input);
+
+  const std::vector<NetOp>& ops() const { return ops_; }
+  /// Per op: its convolution and batch norm (empty holders for Up and Concat).
+  torch::nn::Conv2d conv(size_t op) const { return convs_[op]; }
+  torch::nn::BatchNorm2d batch_norm(size_t op) const { return norms_[op]; }
+
+ private:
+  std::vector<NetOp> ops_;
+  std::vector<torch::nn::Conv2d> convs_;
+  std::vector<torch::nn::BatchNorm2d> norms_;
+};
+TORCH_MODULE(Gpnet);
+
+/// What the head means: the three outputs as the exported network gives them.
+struct GpnetOutputs {
+  torch::Tensor quality_logit;  ///< (N, H, W)
+  torch::Tensor rotation;       ///< (N, 4, H, W), unit quaternions
+  torch::Tensor width;          ///< (N, H, W), share of max_opening in [0, 1]
+};
+GpnetOutputs split_head(const torch::Tensor& head);
+
+/// The targets of a batch (training_data.hpp), as tensors.
+struct GpnetTargets {
+  torch::Tensor label;     ///< (N, H, W) float: 0 unlabelled, 1 negative, 2 positive
+  torch::Tensor rotation;  ///< (N, 4, H, W)
+  torch::Tensor width;     ///< (N, H, W), share of max_opening
+};
+
+struct LossConfig {
+  double positive_weight = 100;  ///< a positive pixel's weight in the quality loss (GP-net+: 100 vs 1)
+  double rotation_weight = 0.1;  ///< lambda_r (thesis eq. 4.1)
+  double width_weight = 0.1;     ///< lambda_w (thesis eq. 4.1)
+};
+
+struct LossParts {
+  torch::Tensor total, quality, rotation, width;
+};
+
+/// Quality: binary cross-entropy at labelled pixels, positives weighted; rotation 1 - |q . q^| and
+/// width |nu - nu^| at positives, each a mean over its pixels.
+LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& target, const LossConfig& config);
+
+/// Validation metrics at labelled pixels.
+struct Metrics {
+  double positives = 0, negatives = 0;          ///< labelled pixels seen
+  double true_positives = 0, true_negatives = 0;  ///< quality >= 0.5 at positives, < 0.5 at negatives
+  double rotation_error_deg = 0;                ///< summed at positives: 2 acos |q . q^|
+  double width_error_m = 0;                     ///< summed at positives
+
+  void add(const GpnetOutputs& out, const GpnetTargets& target, double max_opening);
+  double balanced_accuracy() const;
+  double mean_rotation_error_deg() const { return positives ? rotation_error_deg / positives : 0; }
+  double mean_width_error_mm() const { return positives ? 1000 * width_error_m / positives : 0; }
+};
+
+/// The network with batch norm folded into its convolutions (running statistics), as the ONNX
+/// writer takes it.
+OnnxModel fold_for_export(Gpnet& net, const std::vector<std::pair<std::string, std::string>>& metadata);
+
+}  // namespace graspd::train

@@ -1,0 +1,70 @@
+#include "gpnet_net.hpp"
+
+#include "graspd/inference/gpnet_input.hpp"
+
+namespace graspd::train {
+
+std::vector<NetOp> gpnet_ops(const NetArch& a) {
+  std::vector<NetOp> ops;
+  const auto last = [&] { return static_cast<int>(ops.size()) - 1; };
+  const auto conv = [&](const std::string& name, int input, int in, int out, int kernel, int stride, int groups) {
+    NetOp op;
+    op.name = name;
+    op.input = input;
+    op.in = in;
+    op.out = out;
+    op.kernel = kernel;
+    op.stride = stride;
+    op.groups = groups;
+    ops.push_back(op);
+    return last();
+  };
+  // Depthwise 3x3 (stride s), then pointwise 1x1: each with batch norm and ReLU.
+  const auto separable = [&](const std::string& name, int input, int in, int out, int stride) {
+    conv(name + ".dw", input, in, in, 3, stride, in);
+    return conv(name + ".pw", last(), in, out, 1, 1, 1);
+  };
+  const auto up = [&](const std::string& name, int input, int channels, int scale) {
+    NetOp op;
+    op.kind = NetOp::Kind::Up;
+    op.name = name;
+    op.input = input;
+    op.in = op.out = channels;
+    op.scale = scale;
+    ops.push_back(op);
+    return last();
+  };
+  const auto concat = [&](const std::string& name, int input, int skip) {
+    NetOp op;
+    op.kind = NetOp::Kind::Concat;
+    op.name = name;
+    op.input = input;
+    op.skip = skip;
+    op.in = op.out = ops[static_cast<size_t>(input)].out + ops[static_cast<size_t>(skip)].out;
+    ops.push_back(op);
+    return last();
+  };
+
+  int x = conv("stem", -1, inference::kGpnetInputChannels, a.stem, 3, 2, 1);  // 1/2
+  x = separable("enc1a", x, a.stem, a.c1, 2);                                  // 1/4
+  const int skip4 = separable("enc1b", x, a.c1, a.c1, 1);
+  x = separable("enc2a", skip4, a.c1, a.c2, 2);                                // 1/8
+  const int skip8 = separable("enc2b", x, a.c2, a.c2, 1);
+  x = separable("enc3a", skip8, a.c2, a.c3, 2);                                // 1/16
+  x = separable("enc3b", x, a.c3, a.c3, 1);
+  x = separable("enc3c", x, a.c3, a.c3, 1);
+  x = up("up8", x, a.c3, 2);                                                   // 1/8
+  x = concat("cat8", x, skip8);
+  x = separable("dec8", x, a.c3 + a.c2, a.d1, 1);
+  x = up("up4", x, a.d1, 2);                                                   // 1/4
+  x = concat("cat4", x, skip4);
+  x = separable("dec4", x, a.d1 + a.c1, a.d2, 1);
+  x = separable("head", x, a.d2, a.d2, 1);
+  x = conv("out", x, a.d2, kHeadChannels, 1, 1, 1);
+  ops[static_cast<size_t>(x)].batch_norm = false;
+  ops[static_cast<size_t>(x)].relu = false;
+  up("full", x, kHeadChannels, 4);                                             // 1/1
+  return ops;
+}
+
+}  // namespace graspd::train

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// GP-net+'s network for two CPU cores, as a list of operations that both the libtorch module
+/// (gpnet_model.hpp) and the ONNX writer (onnx_export.hpp) are built from, so that what is trained
+/// is exactly what is exported. A depthwise-separable encoder-decoder: a stride-2 stem, stages at
+/// 1/4, 1/8 and 1/16 of the image, a bilinear decoder with skips at 1/8 and 1/4, a head at 1/4
+/// upsampled x4 to the full image (NOTES.md: this shape runs ~12 ms at 640x480 in OpenCV DNN).
+/// Input and output conventions: graspd/inference/gpnet_input.hpp.
+
+#include <string>
+#include <vector>
+
+namespace graspd::train {
+
+struct NetOp {
+  enum class Kind { Conv, Up, Concat };
+  Kind kind = Kind::Conv;
+  std::string name;
+  int input = -1;  ///< index of the op whose output this takes; -1 = the network input
+  int skip = -1;   ///< Concat: the second input (channels after `input`'s)
+  int in = 0, out = 0;  ///< channels
+  int kernel = 1, stride = 1, groups = 1;  ///< Conv: padding kernel / 2
+  bool batch_norm = true;  ///< Conv: followed by batch norm (folded at export); without it a bias
+  bool relu = true;        ///< Conv: followed by ReLU
+  int scale = 2;           ///< Up: bilinear upsampling factor (half-pixel centres)
+};
+
+/// Channel widths.
+struct NetArch {
+  int stem = 16, c1 = 24, c2 = 40, c3 = 80;  ///< encoder at 1/2, 1/4, 1/8, 1/16
+  int d1 = 48, d2 = 32;                      ///< decoder at 1/8, 1/4
+};
+
+/// The head's channels: quality logit, quaternion (w, x, y, z, unnormalised), width logit.
+inline constexpr int kHeadChannels = 6;
+/// The quaternion is divided by sqrt(|q|^2 + kRotationEpsilon).
+inline constexpr float kRotationEpsilon = 1e-6f;
+
+/// The operations in order; the last one's output is the head (kHeadChannels, full size).
+std::vector<NetOp> gpnet_ops(const NetArch& arch = {});
+
+}  // namespace graspd::train
