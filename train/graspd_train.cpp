@@ -248,8 +248,8 @@ double largest_difference(Gpnet& net, const std::string& onnx, const torch::Tens
 
 /// Writes the run's model as ONNX and checks it against libtorch on a validation image.
 int export_model(Gpnet& net, const json& run, const std::string& out, const TrainingSplit& split,
-                 const DataFacts& facts, int steps_done) {
-  const std::vector<std::pair<std::string, std::string>> metadata = {
+                 const DataFacts& facts, int steps_done, double threshold = 0) {
+  std::vector<std::pair<std::string, std::string>> metadata = {
       {"graspd.model", "gpnet"},
       {"graspd.format_version", "1"},
       {"graspd.input", "2 planes: (z - min_depth) / (max_depth - min_depth), valid; H and W multiples of 16"},
@@ -262,6 +262,7 @@ int export_model(Gpnet& net, const json& run, const std::string& out, const Trai
       {"graspd.training_steps", std::to_string(steps_done)},
       {"graspd.training", run.dump()},
       {"graspd.version", std::string(version()) + " " + source_commit()}};
+  if (threshold > 0) metadata.emplace_back("graspd.threshold", std::to_string(threshold));
   if (auto w = write_gpnet_onnx(out, fold_for_export(net, metadata)); !w) {
     spdlog::error("{}", w.error());
     return 1;
@@ -395,7 +396,7 @@ int run_training(const TrainSettings& s, const std::string& run_dir, int threads
   return export_model(net, settings, (dir / "model.onnx").string(), *split, facts, step);
 }
 
-int export_run(const std::string& run_dir, const std::string& out) {
+int export_run(const std::string& run_dir, const std::string& out, double threshold) {
   const fs::path dir(run_dir);
   if (!fs::exists(dir / "state.json")) {
     spdlog::error("{} has no checkpoint (state.json)", run_dir);
@@ -416,7 +417,7 @@ int export_run(const std::string& run_dir, const std::string& out) {
   Gpnet net(s.arch);
   torch::load(net, (dir / "checkpoint.pt").string());
   const int step = json::parse(std::ifstream(dir / "state.json")).at("step").get<int>();
-  return export_model(net, settings, out, *split, data_facts(s.data, split->manifest), step);
+  return export_model(net, settings, out, *split, data_facts(s.data, split->manifest), step, threshold);
 }
 
 }  // namespace
@@ -455,12 +456,17 @@ int main(int argc, char** argv) {
   std::string export_dir, export_out;
   ex->add_option("--run", export_dir, "run folder")->required();
   ex->add_option("--out", export_out, "ONNX file to write")->required();
+  double threshold = 0;
+  ex->add_option("--threshold", threshold,
+                 "the quality threshold the gpnet proposer uses with this model (chosen on validation scenes by "
+                 "the thesis's fitness; 0: none recorded, the configuration's inference.nms.threshold)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
 
   try {
     setup_logging("train", log_level);
     install_shutdown_handlers();
-    if (*ex) return export_run(export_dir, export_out);
+    if (*ex) return export_run(export_dir, export_out, threshold);
     s.crop_rows = crop[0];
     s.crop_cols = crop[1];
     if (s.crop_rows % inference::kGpnetSizeMultiple || s.crop_cols % inference::kGpnetSizeMultiple) {

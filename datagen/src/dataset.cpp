@@ -142,6 +142,14 @@ json SceneSummary::to_json() const {
           {"seconds", {{"scene", scene_s}, {"grasps", grasps_s}, {"physics", physics_s}, {"images", images_s}}}};
 }
 
+ScenePlan plan_scene(const DatasetConfig& config, int index) {
+  ScenePlan p;
+  p.seed = mix(config.seed, static_cast<uint64_t>(index));
+  std::mt19937_64 rng(mix(p.seed, 2));
+  p.domestic = std::bernoulli_distribution(config.domestic_share)(rng);
+  return p;
+}
+
 SceneSummary SceneSummary::from_json(const json& j) {
   SceneSummary s;
   s.index = j.at("index").get<int>();
@@ -173,8 +181,12 @@ std::optional<SceneSummary> generate_scene(const DatasetConfig& cfg, const sim::
     throw std::invalid_argument("dataset config: " + errors.front());
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const uint64_t seed = mix(cfg.seed, static_cast<uint64_t>(index));
-  std::mt19937_64 rng(seed);
+  const ScenePlan plan = plan_scene(cfg, index);
+  const uint64_t seed = plan.seed;
+  // The generator's own draws (object count, cameras) come from a stream of their own: the
+  // scene builders seed theirs with `seed`, and sharing it would tie their first draw (the
+  // furniture type) to the choice of a domestic scene.
+  std::mt19937_64 rng(mix(seed, 1));
   sim::PlacementOptions placement;
   placement.catalog = catalog;
 
@@ -186,7 +198,7 @@ std::optional<SceneSummary> generate_scene(const DatasetConfig& cfg, const sim::
   sim::RayCastScene rays;
   SceneLabels labels;
   std::function<Eigen::Isometry3d()> next_camera;
-  if (std::bernoulli_distribution(cfg.domestic_share)(rng)) {
+  if (plan.domestic) {
     domestic = sim::make_domestic_scene(seed, placement);
     out.scene_s = seconds_since(t0);
     out.kind = domestic.furniture.kind;

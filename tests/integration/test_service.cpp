@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "command_line.hpp"
 #include "daemon_fixture.hpp"
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/common/dds.hpp"
@@ -399,6 +400,39 @@ TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
     auto r = client().request(req, 10s);
     return r && r->ok;
   })) << "graspd did not serve again after the client resumed";
+}
+
+// GP-net+ with the model that ships in models/: a grasp on the box through the live service, and
+// the status names the proposer and the model.
+TEST_F(Service, GpnetProposesAGraspOnABoxWithTheShippedModelAndTheStatusNamesIt) {
+  const auto dir = testing::scratch_dir();
+  std::ofstream((dir / "gpnet.yaml").string()) << "inference:\n  proposer: gpnet\n";
+  start(140, {"--config", (dir / "gpnet.yaml").string()});
+  auto result = client().request(make_request(named_scene("box"), {}), 20s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  ASSERT_FALSE(result->grasps.empty());
+  EXPECT_TRUE(result->grasps.front().collision_free);
+  // Its contact is on the box (5 x 7 x 10 cm at the table centre), not on the table.
+  EXPECT_GT(result->grasps.front().contact_base.z(), 0.005);
+  EXPECT_LT(result->grasps.front().contact_base.head<2>().norm(), 0.07);
+  auto s = client().status(5s, true);
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_EQ(s->proposer, "gpnet");
+  EXPECT_EQ(s->model.rfind("gpnet.onnx fnv1a64:", 0), 0u) << s->model;
+}
+
+// A model file that is not one: graspd stops at start-up with the reason, before any worker runs.
+TEST(GpnetModelFile, ABrokenModelStopsGraspdAtStartWithTheReason) {
+  const auto dir = testing::scratch_dir();
+  std::ofstream((dir / "broken.onnx").string()) << "not a model";
+  std::ofstream((dir / "broken.yaml").string()) << "inference:\n  proposer: gpnet\n  gpnet:\n    model: "
+                                                 << (dir / "broken.onnx").string() << "\n";
+  const auto run = run_command("timeout 30 " + bin_dir() + "/graspd --domain 141 --config " +
+                               (dir / "broken.yaml").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is not an ONNX model"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("started"), std::string::npos) << "a worker was started:\n" << run.err;
 }
 
 TEST_F(Service, SigtermStopsGraspdAndLeavesNoWorkerRunning) {

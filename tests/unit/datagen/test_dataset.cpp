@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -75,6 +77,23 @@ TEST(Dataset, TheSameSeedGivesTheSameScenesAndAnotherSeedOthers) {
             file_text(fs::path(scene_dir((dir / "a").string(), 1)) / depth));
   EXPECT_NE(file_text(fs::path(scene_dir((dir / "a").string(), 0)) / depth),
             file_text(fs::path(scene_dir((dir / "c").string(), 0)) / depth));
+}
+
+// A defect of the first dataset: the choice of a domestic scene and the furniture type were the
+// same first draw of one stream, so domestic scenes were only tables and round tables.
+TEST(Dataset, DomesticScenesDrawEveryFurnitureTypeAndAboutTheirShareOfScenes) {
+  DatasetConfig c;
+  std::map<std::string, int> kinds;
+  int domestic = 0;
+  for (int i = 0; i < 200; ++i) {
+    const ScenePlan plan = plan_scene(c, i);
+    if (!plan.domestic) continue;
+    ++domestic;
+    std::mt19937_64 rng(plan.seed);  // as make_domestic_scene draws its furniture
+    ++kinds[sim::make_random_furniture(rng).kind];
+  }
+  EXPECT_NEAR(domestic, 100, 25);
+  for (const char* kind : {"table", "round_table", "shelf", "sideboard"}) EXPECT_GE(kinds[kind], 10) << kind;
 }
 
 TEST(Dataset, StoredImagesHoldTheLabelsTheGeneratorCounted) {

@@ -66,6 +66,14 @@ struct SceneSummary {
   static SceneSummary from_json(const nlohmann::json& j);
 };
 
+/// What scene `index` of a dataset is before it is made: its seed (the scene builders' and the
+/// labels') and whether it is domestic.
+struct ScenePlan {
+  uint64_t seed = 0;
+  bool domestic = false;
+};
+ScenePlan plan_scene(const DatasetConfig& config, int index);
+
 /// Makes scene `index` of the dataset and writes it into its folder under `dir` (scene.json last).
 /// `catalog` is the object set of config.object_set (nullptr: procedural). `stop`, when given, is
 /// asked between the steps (the labels, each image): true leaves the scene unfinished (no
