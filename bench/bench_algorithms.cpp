@@ -102,6 +102,19 @@ void BM_InferenceStage(benchmark::State& state) {
 }
 BENCHMARK(BM_InferenceStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// GP-net+ with the shipped model (models/gpnet.onnx) on the noisy 5-object tabletop frame: input,
+// OpenCV DNN forward (2 threads), decoding and NMS (issue 10: forward <= 20 ms at 640x480).
+void BM_GpnetInferenceStage(benchmark::State& state) {
+  auto config = frame().config;
+  config.inference.proposer = "gpnet";
+  graspd::inference::InferenceStage stage(config.inference, config.gripper);
+  const cv::Mat1f depth = noisy_tabletop_depth();
+  size_t n = 0;
+  for (auto _ : state) n = stage.propose(depth, graspd::sim::thesis_camera(), {}, Eigen::Isometry3d::Identity()).size();
+  state.counters["proposals"] = static_cast<double>(n);
+}
+BENCHMARK(BM_GpnetInferenceStage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_CollisionMap(benchmark::State& state) {
   const auto& f = frame();
   for (auto _ : state) {
