@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 if(GRASPD_BUILD_TESTS)
   add_executable(bench_algorithms bench_algorithms.cpp)
   target_link_libraries(bench_algorithms PRIVATE graspd_datagen graspd_inference graspd_perception graspd_planner graspd_sim graspd_testing
-                        benchmark::benchmark graspd_octomap graspd_warnings)
+                        benchmark::benchmark graspd_octomap opencv_dnn graspd_warnings)
 endif()
 
 # The protocols. graspd_bench: the in-process pipeline (the workers' stage code chained in one

@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/dnn.hpp>
 
 #include <octomap/OcTree.h>
 
@@ -17,6 +19,8 @@
 #include "graspd/datagen/scene_labels.hpp"
 #include "graspd/sim/clearance.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
+#include "graspd/inference/gpnet_input.hpp"
+#include "graspd/inference/gpnet_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/planner/grasp_checker.hpp"
@@ -75,7 +79,8 @@ void BM_AnalyticProposerMillimetres(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyticProposerMillimetres)->Unit(benchmark::kMillisecond);
 
-// The inference stage as graspd-inference runs it, default configuration: the clean box frame
+// The inference stage as graspd-inference runs it, default configuration (GP-net+ with the shipped
+// model: input, forward, decoding, NMS): the clean box frame
 // against a noisy 5-object tabletop frame (the thesis's sensor noise, as graspd-sim render and the
 // mock robot make it), in one run. The issue's target: noisy no slower than 1.5x clean.
 const cv::Mat1f& noisy_tabletop_depth() {
@@ -102,18 +107,40 @@ void BM_InferenceStage(benchmark::State& state) {
 }
 BENCHMARK(BM_InferenceStage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// GP-net+ with the shipped model (models/gpnet.onnx) on the noisy 5-object tabletop frame: input,
-// OpenCV DNN forward (2 threads), decoding and NMS (issue 10: forward <= 20 ms at 640x480).
-void BM_GpnetInferenceStage(benchmark::State& state) {
+// The analytic baseline's stage on the same noisy frame, for comparison with the default (GP-net+).
+void BM_AnalyticInferenceStage(benchmark::State& state) {
   auto config = frame().config;
-  config.inference.proposer = "gpnet";
+  config.inference.proposer = "analytic";
   graspd::inference::InferenceStage stage(config.inference, config.gripper);
   const cv::Mat1f depth = noisy_tabletop_depth();
   size_t n = 0;
   for (auto _ : state) n = stage.propose(depth, graspd::sim::thesis_camera(), {}, Eigen::Isometry3d::Identity()).size();
   state.counters["proposals"] = static_cast<double>(n);
+  state.SetLabel("noisy 5-object tabletop frame");
 }
-BENCHMARK(BM_GpnetInferenceStage)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AnalyticInferenceStage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The shipped GP-net+ network's forward pass alone (OpenCV DNN, inference.threads threads) on the
+// prepared noisy 640x480 frame: no input preparation, decoding or NMS (issue 10: <= 20 ms).
+void BM_GpnetForward(benchmark::State& state) {
+  const auto config = frame().config;
+  const auto info = graspd::inference::read_gpnet_model_info(graspd::inference::gpnet_model_path(config.inference));
+  cv::setNumThreads(config.inference.threads);
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(info.path);
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  const cv::Mat1f& depth = noisy_tabletop_depth();
+  cv::Mat blob(std::vector<int>{1, graspd::inference::kGpnetInputChannels, depth.rows, depth.cols}, CV_32F);
+  graspd::inference::prepare_gpnet_input(depth, info.input, blob.ptr<float>());
+  std::vector<cv::Mat> out;
+  for (auto _ : state) {
+    net.setInput(blob, "input");
+    net.forward(out, std::vector<cv::String>{"quality", "rotation", "width"});
+  }
+  state.SetLabel(std::to_string(depth.cols) + "x" + std::to_string(depth.rows) + ", " +
+                 std::to_string(config.inference.threads) + " threads");
+}
+BENCHMARK(BM_GpnetForward)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CollisionMap(benchmark::State& state) {
   const auto& f = frame();

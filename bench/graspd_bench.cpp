@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 #include <unistd.h>
 
@@ -177,17 +178,13 @@ struct SpawnedService {
   std::unique_ptr<graspd::service::ChildProcess> daemon, robot;
 };
 
-int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const graspd::bench::LiveOptions& live,
-                 bool spawn, const std::string& config_file, const std::string& json_out, const std::string& report_dir) {
-  const graspd::Config config = graspd::load_config(config_file);
+/// One proposer's run of the protocol: its report, with the overlays of a few attempts written into
+/// report_dir when that is set.
+graspd::bench::ProtocolReport run_one(const graspd::bench::ProtocolConfig& p, const graspd::Config& config,
+                                      bool in_process, const graspd::bench::LiveOptions& live, bool spawn,
+                                      const std::string& config_file, const std::string& report_dir) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> overlays;
-  for (const auto& made : {graspd::client::make_output_dir(report_dir), graspd::client::make_parent_dir(json_out)}) {
-    if (!made) {
-      std::cerr << "graspd-bench: " << made.error() << "\n";
-      return 2;
-    }
-  }
   const auto keep_overlay = [&](const graspd::bench::AttemptView& a) {
     if (report_dir.empty() || overlays.size() >= 4) return;
     const auto camera = graspd::client::camera_info(graspd::sim::thesis_camera(), a.T_world_camera);
@@ -200,28 +197,26 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
   };
   const auto progress = [&](int done, int total, const graspd::bench::ProtocolReport& r) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << fmt::format("\rscene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", done, total,
-                             r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
+    std::cerr << fmt::format("\r{}: scene {}/{}  attempts {}  GSR {:.1f}%  elapsed {:.0f} s  ETA {:.0f} s   ", p.proposer,
+                             done, total, r.attempts, 100 * r.gsr(), elapsed, elapsed / done * (total - done))
               << std::flush;
   };
   std::unique_ptr<SpawnedService> spawned;
   if (!in_process && spawn) spawned = std::make_unique<SpawnedService>(live.domain_id, config_file, p.proposer);
   graspd::bench::LiveOptions options = live;
   options.dds_xml = config.dds_xml();
-  const auto report = in_process ? graspd::bench::run_in_process(p, config, progress, keep_overlay)
-                                 : graspd::bench::run_live(p, options, progress, keep_overlay);
+  auto report = in_process ? graspd::bench::run_in_process(p, config, progress, keep_overlay)
+                           : graspd::bench::run_live(p, options, progress, keep_overlay);
   std::cerr << "\n";
-  if (report.interrupted) std::cerr << "interrupted: the figures cover the attempts made so far\n";
   if (!report_dir.empty()) {
     graspd::bench::write_markdown_report(report, report_dir, overlays);
     std::cout << "report written to " << report_dir << "/report.md\n";
   }
-  const auto j = report.to_json();
-  if (!json_out.empty()) {
-    std::ofstream out(json_out);
-    out << j.dump(2) << "\n";
-    if (!out) std::cerr << "graspd-bench: cannot write " << json_out << "\n";
-  }
+  return report;
+}
+
+void print_summary(const graspd::bench::ProtocolReport& report) {
+  const auto& p = report.config;
   std::cout << fmt::format("{} {} {} scenes ({}), proposer {}: GSR {:.1f}% ({}/{}), CR {:.1f}%, VCR {:.1f}%, fitness {:.3f}\n",
                            p.protocol, p.protocol == "domestic" ? std::string("") : fmt::format("n={}", p.objects),
                            p.scenes, report.backend, p.proposer, 100 * report.gsr(), report.successes, report.attempts,
@@ -233,7 +228,74 @@ int run_protocol(const graspd::bench::ProtocolConfig& p, bool in_process, const 
     }
   }
   for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
-  return report.interrupted ? 130 : 0;
+}
+
+/// The proposers side by side: one line each, the same scenes.
+void print_comparison(const std::vector<graspd::bench::ProtocolReport>& reports) {
+  std::cout << fmt::format("\nsame scenes (seed {}), one row per proposer:\n", reports.front().config.seed);
+  std::cout << fmt::format("  {:<10} {:>16} {:>7} {:>7} {:>8}", "proposer", "GSR", "CR", "VCR", "fitness");
+  std::set<std::string> kinds;
+  if (reports.front().config.protocol == "domestic")
+    for (const auto& r : reports)
+      for (const auto& [kind, t] : r.per_furniture) kinds.insert(kind);
+  for (const auto& kind : kinds) std::cout << fmt::format(" {:>16}", kind);
+  std::cout << "\n";
+  for (const auto& r : reports) {
+    std::cout << fmt::format("  {:<10} {:>16} {:>6.1f}% {:>6.1f}% {:>8.3f}", r.config.proposer,
+                             fmt::format("{:.1f}% ({}/{})", 100 * r.gsr(), r.successes, r.attempts), 100 * r.cr(),
+                             100 * r.vcr(), r.fitness());
+    for (const auto& kind : kinds) {
+      const auto t = r.per_furniture.find(kind);
+      std::cout << fmt::format(" {:>16}", t == r.per_furniture.end() ? std::string("-")
+                                                                      : fmt::format("{:.1f}% ({}/{})", 100 * t->second.gsr(),
+                                                                                    t->second.successes, t->second.attempts));
+    }
+    std::cout << "\n";
+  }
+}
+
+/// Runs the protocol once per proposer on the same scenes (same seed) and reports each, then, for
+/// several, a table of them side by side. --json: one report, or an object keyed by proposer;
+/// --report: one folder, or one sub-folder per proposer.
+int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> proposers, bool in_process,
+                 const graspd::bench::LiveOptions& live, bool spawn, const std::string& config_file,
+                 const std::string& json_out, const std::string& report_dir) {
+  const graspd::Config config = graspd::load_config(config_file);
+  if (proposers.empty()) proposers.push_back(config.inference.proposer);
+  const bool several = proposers.size() > 1;
+  for (const auto& made : {graspd::client::make_output_dir(report_dir), graspd::client::make_parent_dir(json_out)}) {
+    if (!made) {
+      std::cerr << "graspd-bench: " << made.error() << "\n";
+      return 2;
+    }
+  }
+  std::vector<graspd::bench::ProtocolReport> reports;
+  nlohmann::json j;
+  for (const auto& proposer : proposers) {
+    p.proposer = proposer;
+    std::string dir = report_dir;
+    if (several && !dir.empty()) {
+      dir += "/" + proposer;
+      if (const auto made = graspd::client::make_output_dir(dir); !made) {
+        std::cerr << "graspd-bench: " << made.error() << "\n";
+        return 2;
+      }
+    }
+    reports.push_back(run_one(p, config, in_process, live, spawn, config_file, dir));
+    print_summary(reports.back());
+    (several ? j[proposer] : j) = reports.back().to_json();
+    if (reports.back().interrupted) {
+      std::cerr << "interrupted: the figures cover the attempts made so far\n";
+      break;
+    }
+  }
+  if (!json_out.empty()) {
+    std::ofstream out(json_out);
+    out << j.dump(2) << "\n";
+    if (!out) std::cerr << "graspd-bench: cannot write " << json_out << "\n";
+  }
+  if (several) print_comparison(reports);
+  return reports.back().interrupted ? 130 : 0;
 }
 
 }  // namespace
@@ -267,7 +329,12 @@ int main(int argc, char** argv) {
   run->add_option("--objects", protocol.objects, "objects per tabletop scene (thesis: 1 and 5; domestic: Poisson of the support area)")->check(CLI::Range(1, 20));
   run->add_option("--scenes", protocol.scenes, "scenes")->check(CLI::PositiveNumber);
   run->add_option("--seed", protocol.seed, "scenes, cameras and noise are deterministic per seed");
-  run->add_option("--proposer", protocol.proposer, "gpnet (GP-net+, the model of --config's inference.gpnet), analytic or random")
+  std::vector<std::string> proposers;
+  run->add_option("--proposer", proposers,
+                  "gpnet (GP-net+, the model of --config's inference.gpnet), analytic or random; several "
+                  "(gpnet,analytic,random) run one after another on the same scenes and are compared (default: "
+                  "the configuration's inference.proposer)")
+      ->delimiter(',')
       ->check(CLI::IsMember({"gpnet", "analytic", "random"}));
   run->add_option("--config", config_file, "graspd YAML configuration for perception, inference, planner")
       ->check(CLI::ExistingFile);
@@ -299,7 +366,7 @@ int main(int argc, char** argv) {
   protocol.noise = !no_noise;
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json, over_ros2);
-    if (*run) return run_protocol(protocol, in_process, live, spawn, config_file, json_out, report_dir);
+    if (*run) return run_protocol(protocol, proposers, in_process, live, spawn, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

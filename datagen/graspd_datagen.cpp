@@ -34,20 +34,6 @@ using datagen::DatasetConfig;
 using datagen::SceneSummary;
 using nlohmann::json;
 
-std::string duration_text(double s) {
-  if (!std::isfinite(s)) return "?";
-  const long t = std::lround(s);
-  char text[32];
-  if (t >= 3600) {
-    std::snprintf(text, sizeof text, "%ldh%02ldm", t / 3600, t / 60 % 60);
-  } else if (t >= 60) {
-    std::snprintf(text, sizeof text, "%ldm%02lds", t / 60, t % 60);
-  } else {
-    std::snprintf(text, sizeof text, "%lds", t);
-  }
-  return text;
-}
-
 /// The sums over a dataset's finished scenes.
 struct Totals {
   int scenes = 0, tabletop = 0, objects = 0, images = 0;

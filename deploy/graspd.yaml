@@ -25,13 +25,16 @@ perception:
   max_image_dimension: 8192
   min_image_dimension: 8
 inference:
-  proposer: analytic           # analytic | random (the benchmark floor)
+  proposer: gpnet              # gpnet (GP-net+, models/gpnet.onnx) | analytic | random (the benchmark floor)
   random_seed: 1
-  threads: 2
+  threads: 2                   # analytic: OpenMP threads; gpnet: OpenCV DNN threads
   nms:                         # thesis §5.3
     min_distance_px: 4
     threshold: 0.29
-    max_proposals: 10
+    max_proposals: 20
+  gpnet:
+    model: ""                  # ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
+    threshold: 0               # quality a proposal needs; 0 = the model's own (chosen on validation data)
   analytic:
     sample_stride_px: 6
     smoothing_px: 5            # bilateral filter before normals: every real sensor's depth is noisy (0 = off)

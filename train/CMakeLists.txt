@@ -12,9 +12,9 @@ graspd_assert_no_dds(graspd_train_core)
 
 # torch's headers take ~30 s a file: two files include them.
 add_library(graspd_train_torch STATIC src/gpnet_model.cpp)
-target_link_libraries(graspd_train_torch PUBLIC graspd_train_core ${TORCH_LIBRARIES} PRIVATE graspd_warnings)
+target_link_libraries(graspd_train_torch PUBLIC graspd_train_core ${TORCH_LIBRARIES} PRIVATE opencv_dnn graspd_warnings)
 target_compile_options(graspd_train_torch PUBLIC ${TORCH_CXX_FLAGS})
 
 add_executable(graspd-train graspd_train.cpp)
-target_link_libraries(graspd-train PRIVATE graspd_train_torch graspd_core graspd_source_commit opencv_dnn
+target_link_libraries(graspd-train PRIVATE graspd_train_torch graspd_inference graspd_core graspd_source_commit
   opencv_imgproc opencv_imgcodecs graspd_warnings)

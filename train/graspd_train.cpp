@@ -13,13 +13,13 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
@@ -29,6 +29,7 @@
 #include "graspd/common/fingerprint.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/source_commit.hpp"
+#include "graspd/inference/gpnet_proposer.hpp"
 #include "onnx_export.hpp"
 #include "training_data.hpp"
 
@@ -96,25 +97,6 @@ DataFacts data_facts(const std::string& data, const datagen::Manifest& m) {
   return f;
 }
 
-torch::Tensor wrap(std::vector<float>& v, std::vector<int64_t> shape) {
-  return torch::from_blob(v.data(), shape, torch::kFloat);
-}
-
-struct TensorBatch {
-  Batch raw;  // owns the memory the tensors view
-  torch::Tensor input;
-  GpnetTargets target;
-};
-TensorBatch to_tensors(Batch b) {
-  TensorBatch t{std::move(b), {}, {}};
-  const int64_t n = t.raw.n, r = t.raw.rows, c = t.raw.cols;
-  t.input = wrap(t.raw.input, {n, 2, r, c});
-  t.target.label = wrap(t.raw.label, {n, r, c});
-  t.target.rotation = wrap(t.raw.rotation, {n, 4, r, c});
-  t.target.width = wrap(t.raw.width, {n, r, c});
-  return t;
-}
-
 std::vector<datagen::ImageRecord> load(const std::vector<ImageRef>& refs) {
   std::vector<datagen::ImageRecord> out;
   for (const ImageRef& r : refs) {
@@ -148,7 +130,7 @@ Validation validate(Gpnet& net, const TrainSettings& s, const TrainingSplit& spl
     // Spread over the validation scenes: the same images at every validation.
     const ImageRef& ref = split.validation[i * split.validation.size() / n];
     const auto images = load({ref});
-    TensorBatch b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, f.input, f.max_opening, nullptr));
+    BatchTensors b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, f.input, f.max_opening, nullptr));
     const GpnetOutputs out = split_head(net->forward(b.input));
     loss += gpnet_loss(out, b.target, s.loss).total.item<double>();
     metrics.add(out, b.target, f.max_opening);
@@ -218,34 +200,6 @@ void plot_curves(const std::string& csv, const std::string& png) {
   cv::imwrite(png, img);
 }
 
-/// Runs one input through libtorch and through OpenCV DNN on the written file: the largest
-/// absolute difference over the three outputs.
-double largest_difference(Gpnet& net, const std::string& onnx, const torch::Tensor& input) {
-  torch::NoGradGuard no_grad;
-  net->eval();
-  const GpnetOutputs t = split_head(net->forward(input));
-  const torch::Tensor quality = torch::sigmoid(t.quality_logit).unsqueeze(1).contiguous();
-  const torch::Tensor rotation = t.rotation.contiguous(), width = t.width.unsqueeze(1).contiguous();
-  cv::dnn::Net dnn = cv::dnn::readNetFromONNX(onnx);
-  const std::vector<int> shape{static_cast<int>(input.size(0)), 2, static_cast<int>(input.size(2)),
-                               static_cast<int>(input.size(3))};
-  torch::Tensor in = input.contiguous();
-  dnn.setInput(cv::Mat(shape, CV_32F, in.data_ptr<float>()).clone(), "input");
-  std::vector<cv::Mat> outs;
-  dnn.forward(outs, std::vector<cv::String>{"quality", "rotation", "width"});
-  double worst = 0;
-  const torch::Tensor* expected[] = {&quality, &rotation, &width};
-  for (size_t k = 0; k < 3; ++k) {
-    const torch::Tensor& e = *expected[k];
-    if (outs[k].total() != static_cast<size_t>(e.numel())) return INFINITY;
-    const float* a = e.data_ptr<float>();
-    const auto* b = outs[k].ptr<float>();
-    for (int64_t i = 0; i < e.numel(); ++i) worst = std::max(worst, static_cast<double>(std::abs(a[i] - b[i])));
-  }
-  net->train();
-  return worst;
-}
-
 /// Writes the run's model as ONNX and checks it against libtorch on a validation image.
 int export_model(Gpnet& net, const json& run, const std::string& out, const TrainingSplit& split,
                  const DataFacts& facts, int steps_done, double threshold = 0) {
@@ -269,9 +223,9 @@ int export_model(Gpnet& net, const json& run, const std::string& out, const Trai
   }
   const ImageRef& ref = split.validation.empty() ? split.train.front() : split.validation.front();
   const auto images = load({ref});
-  TensorBatch b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, facts.input,
+  BatchTensors b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, facts.input,
                                         facts.max_opening, nullptr));
-  const double diff = largest_difference(net, out, b.input);
+  const double diff = largest_onnx_difference(net, out, b.input);
   spdlog::info("wrote {} ({} kB); libtorch and OpenCV DNN agree to {:.2e} on scene {} image {}", out,
                fs::file_size(out) / 1024, diff, ref.scene, ref.image);
   if (!(diff <= 1e-4)) {
@@ -279,12 +233,6 @@ int export_model(Gpnet& net, const json& run, const std::string& out, const Trai
     return 1;
   }
   return 0;
-}
-
-std::string duration_text(double s) {
-  const long t = std::lround(s);
-  return t >= 3600 ? cv::format("%ldh%02ldm", t / 3600, t / 60 % 60)
-                   : t >= 60 ? cv::format("%ldm%02lds", t / 60, t % 60) : cv::format("%lds", t);
 }
 
 int run_training(const TrainSettings& s, const std::string& run_dir, int threads) {
@@ -339,7 +287,7 @@ int run_training(const TrainSettings& s, const std::string& run_dir, int threads
                                        std::cref(facts), step);
   net->train();
   while (step < s.steps && !shutdown_requested()) {
-    TensorBatch b = to_tensors(next.get());
+    BatchTensors b = to_tensors(next.get());
     if (step + 1 < s.steps) {
       next = std::async(std::launch::async, training_batch, std::cref(s), std::cref(*split), std::cref(facts), step + 1);
     }
@@ -420,6 +368,70 @@ int export_run(const std::string& run_dir, const std::string& out, double thresh
   return export_model(net, settings, out, *split, data_facts(s.data, split->manifest), step, threshold);
 }
 
+/// The held-out metrics of an exported model on a dataset it was not trained on, run as graspd runs
+/// it (OpenCV DNN on the ONNX file), over whole images: balanced accuracy of the quality map at
+/// labelled pixels (0.5), rotation and width errors at positives.
+int evaluate_model(const std::string& onnx, const std::string& data, int max_images, const std::string& json_out) {
+  auto split = split_dataset(data, 0);  // no validation split: every scene is held out from the model
+  if (!split) {
+    spdlog::error("{}", split.error());
+    return 1;
+  }
+  const auto info = inference::read_gpnet_model_info(onnx);
+  const DataFacts facts = data_facts(data, split->manifest);
+  if (std::abs(info.max_opening - facts.max_opening) > 1e-6) {
+    spdlog::error("{} is for a {:.3f} m opening, the dataset's gripper opens {:.3f} m", onnx, info.max_opening,
+                  facts.max_opening);
+    return 1;
+  }
+  OnnxGpnet net(onnx);
+  Metrics metrics;
+  const std::vector<ImageRef>& all = split->train;
+  const size_t n = max_images > 0 ? std::min(all.size(), static_cast<size_t>(max_images)) : all.size();
+  std::map<std::string, Metrics> per_kind;
+  for (size_t i = 0; i < n && !shutdown_requested(); ++i) {
+    const ImageRef& ref = all[i * all.size() / n];  // spread over the scenes
+    const auto images = load({ref});
+    BatchTensors b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, info.input,
+                                           info.max_opening, nullptr));
+    const OnnxGpnet::Outputs out = net.forward(b.input);
+    metrics.add(out.quality >= 0.5, out.rotation, out.width, b.target, info.max_opening);
+    const std::string kind = json::parse(std::ifstream(fs::path(ref.folder) / "scene.json")).value("kind", "?");
+    per_kind[kind].add(out.quality >= 0.5, out.rotation, out.width, b.target, info.max_opening);
+    if ((i + 1) % 50 == 0) spdlog::info("{}/{} images", i + 1, n);
+  }
+  const auto report = [](const Metrics& m) {
+    return json{{"balanced_accuracy", m.balanced_accuracy()},
+                {"true_positive_rate", m.positives ? m.true_positives / m.positives : 0.0},
+                {"true_negative_rate", m.negatives ? m.true_negatives / m.negatives : 0.0},
+                {"rotation_error_deg", m.mean_rotation_error_deg()},
+                {"width_error_mm", m.mean_width_error_mm()},
+                {"positive_pixels", m.positives},
+                {"negative_pixels", m.negatives}};
+  };
+  json j = report(metrics);
+  j["model"] = onnx;
+  j["model_fnv1a64"] = info.fingerprint;
+  j["data"] = fs::absolute(data).string();
+  j["data_manifest_fnv1a64"] = facts.fingerprint;
+  j["images"] = n;
+  for (const auto& [kind, m] : per_kind) j["per_kind"][kind] = report(m);
+  spdlog::info("{} on {} ({} images): balanced accuracy {:.3f} (positives {:.3f}, negatives {:.3f}), rotation "
+               "error {:.1f} deg, width error {:.1f} mm",
+               fs::path(onnx).filename().string(), data, n, metrics.balanced_accuracy(),
+               j["true_positive_rate"].get<double>(), j["true_negative_rate"].get<double>(),
+               metrics.mean_rotation_error_deg(), metrics.mean_width_error_mm());
+  for (const auto& [kind, m] : per_kind) {
+    spdlog::info("  {:<12} balanced accuracy {:.3f}, rotation error {:.1f} deg, width error {:.1f} mm ({} positive px)",
+                 kind, m.balanced_accuracy(), m.mean_rotation_error_deg(), m.mean_width_error_mm(), m.positives);
+  }
+  if (!json_out.empty()) {
+    std::ofstream(json_out) << j.dump(2) << "\n";
+    spdlog::info("wrote {}", json_out);
+  }
+  return shutdown_requested() ? 130 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -461,12 +473,21 @@ int main(int argc, char** argv) {
                  "the quality threshold the gpnet proposer uses with this model (chosen on validation scenes by "
                  "the thesis's fitness; 0: none recorded, the configuration's inference.nms.threshold)")
       ->check(CLI::Range(0.0, 1.0));
+  auto* ev = app.add_subcommand("evaluate", "a model's held-out metrics on a dataset (OpenCV DNN, as graspd runs it)");
+  std::string eval_model, eval_data, eval_json;
+  int eval_images = 0;
+  ev->add_option("--model", eval_model, "ONNX file (graspd-train export)")->required()->check(CLI::ExistingFile);
+  ev->add_option("--data", eval_data, "dataset folder it was not trained on (graspd-datagen generate)")->required();
+  ev->add_option("--images", eval_images, "at most this many whole images, spread over the scenes (default: all)")
+      ->check(CLI::NonNegativeNumber);
+  ev->add_option("--json", eval_json, "also write the metrics as JSON");
   CLI11_PARSE(app, argc, argv);
 
   try {
     setup_logging("train", log_level);
     install_shutdown_handlers();
     if (*ex) return export_run(export_dir, export_out, threshold);
+    if (*ev) return evaluate_model(eval_model, eval_data, eval_images, eval_json);
     s.crop_rows = crop[0];
     s.crop_cols = crop[1];
     if (s.crop_rows % inference::kGpnetSizeMultiple || s.crop_cols % inference::kGpnetSizeMultiple) {

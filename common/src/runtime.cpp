@@ -1,8 +1,10 @@
 #include "graspd/common/runtime.hpp"
 
+#include <cmath>
 #include <csignal>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -44,5 +46,13 @@ void install_shutdown_handlers() {
 
 bool shutdown_requested() { return g_signal.load() != 0; }
 int shutdown_signal() { return g_signal.load(); }
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  const long t = std::lround(seconds);
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, t / 60 % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
 
 }  // namespace graspd

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <onnx/onnx_pb.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -80,6 +81,8 @@ GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConf
   }
   net_->dnn.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_->dnn.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  // OpenCV's thread pool is the process's: graspd-inference runs this proposer only.
+  cv::setNumThreads(inference.threads);
 }
 
 GpnetProposer::~GpnetProposer() = default;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "command_line.hpp"
 #include "daemon_fixture.hpp"
 #include "graspd/common/sim_topics.hpp"
 #include "graspd/sim/episode.hpp"
@@ -55,10 +56,30 @@ TEST(ServiceBenchmark, TabletopFiveObjectsThroughTheServiceReportsEveryMetric) {
     EXPECT_GE(v, 0.0) << key;
     EXPECT_LE(v, 1.0) << key;
   }
-  EXPECT_GT(j.at("gsr").get<double>(), 0.0) << "the analytic proposer lifts something in ten objects";
+  EXPECT_GT(j.at("gsr").get<double>(), 0.0) << "the default proposer (GP-net+) lifts something in ten objects";
   EXPECT_GT(j.at("latency").at("proposer").at("p50_ms").get<double>(), 0.0) << "stage timings came from the service";
   EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/outcomes.png"));
+}
+
+// Several proposers in one run: each on the same scenes, the JSON keyed by proposer, a table of
+// them side by side at the end.
+TEST(InProcessBenchmark, SeveralProposersRunOnTheSameScenesAndAreComparedAtTheEnd) {
+  const std::string dir = temp_dir("graspd-bench-compare");
+  const auto run = run_command(bin_dir() + "/graspd-bench run --in-process --protocol tabletop --objects 1 --scenes 2 " +
+                               "--seed 3 --proposer gpnet,random --json " + dir + "/out.json --report " + dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = read_json(dir + "/out.json");
+  ASSERT_TRUE(j.contains("gpnet") && j.contains("random")) << j.dump();
+  EXPECT_EQ(j.at("gpnet").at("proposer"), "gpnet");
+  EXPECT_EQ(j.at("random").at("proposer"), "random");
+  EXPECT_EQ(j.at("gpnet").at("objects"), j.at("random").at("objects")) << "the same scenes";
+  EXPECT_TRUE(std::filesystem::exists(dir + "/gpnet/report.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/random/report.md"));
+  const auto table = run.out.find("same scenes (seed 3)");
+  ASSERT_NE(table, std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("gpnet", table), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("random", table), std::string::npos) << run.out;
 }
 
 /// A seed whose first two domestic scenes are a table (rectangular or round) and a shelf.

@@ -48,7 +48,7 @@ TEST_F(FastDdsClient, NativeFrameGetsTheSameGraspsAsGraspctl) {
   const json& have = got.at("grasps");
   ASSERT_GT(want.size(), 0u);
   ASSERT_EQ(have.size(), want.size());
-  // The analytic proposer on the same frame (no averaging: perception.average_frames 1) is deterministic.
+  // The proposer on the same frame (no averaging: perception.average_frames 1) is deterministic.
   for (size_t i = 0; i < want.size(); ++i) {
     const std::string g = "grasp " + std::to_string(i) + " ";
     for (const auto& [key, value] : want[i].items()) EXPECT_TRUE(have[i].contains(key)) << g << "missing " << key;

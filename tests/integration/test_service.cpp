@@ -94,8 +94,11 @@ TEST_F(Service, StandingCylinderClosesThroughItsAxis) {
   EXPECT_LT(std::abs(c.dot(n.normalized())), 0.015);
 }
 
-TEST_F(Service, BoxWiderThanTheGripperGetsNoGraspAndNorDoesTheTable) {
-  start(103);
+// With the analytic proposer (GP-net+'s limit on this box: tests/unit/bench/test_pipeline.cpp).
+TEST_F(Service, BoxWiderThanTheGripperGetsNoAnalyticGraspAndNorDoesTheTable) {
+  const auto dir = testing::scratch_dir();
+  std::ofstream((dir / "analytic.yaml").string()) << "inference:\n  proposer: analytic\n";
+  start(103, {"--config", (dir / "analytic.yaml").string()});
   auto result = client().request(make_request(named_scene("wide-box"), {}), 20s);
   ASSERT_TRUE(result) << result.error();
   ASSERT_TRUE(result->ok) << result->message;
@@ -402,12 +405,10 @@ TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
   })) << "graspd did not serve again after the client resumed";
 }
 
-// GP-net+ with the model that ships in models/: a grasp on the box through the live service, and
-// the status names the proposer and the model.
+// The default configuration is GP-net+ with the model that ships in models/: a grasp on the box
+// through the live service, and the status names the proposer and the model.
 TEST_F(Service, GpnetProposesAGraspOnABoxWithTheShippedModelAndTheStatusNamesIt) {
-  const auto dir = testing::scratch_dir();
-  std::ofstream((dir / "gpnet.yaml").string()) << "inference:\n  proposer: gpnet\n";
-  start(140, {"--config", (dir / "gpnet.yaml").string()});
+  start(140);
   auto result = client().request(make_request(named_scene("box"), {}), 20s);
   ASSERT_TRUE(result) << result.error();
   ASSERT_TRUE(result->ok) << result->message;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <opencv2/dnn.hpp>
 
 namespace graspd::train {
 
@@ -78,16 +81,20 @@ LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& t, const LossC
 }
 
 void Metrics::add(const GpnetOutputs& out, const GpnetTargets& t, double max_opening) {
+  add(out.quality_logit >= 0, out.rotation, out.width, t, max_opening);  // sigmoid >= 0.5
+}
+
+void Metrics::add(const torch::Tensor& yes, const torch::Tensor& rotation, const torch::Tensor& width,
+                  const GpnetTargets& t, double max_opening) {
   torch::NoGradGuard no_grad;
   const torch::Tensor positive = t.label == 2, negative = t.label == 1;
-  const torch::Tensor yes = out.quality_logit >= 0;  // sigmoid >= 0.5
   positives += static_cast<double>(positive.sum().item<int64_t>());
   negatives += static_cast<double>(negative.sum().item<int64_t>());
   true_positives += static_cast<double>((yes & positive).sum().item<int64_t>());
   true_negatives += static_cast<double>((~yes & negative).sum().item<int64_t>());
-  const torch::Tensor dot = (out.rotation * t.rotation).sum(1).abs().clamp_max(1);
+  const torch::Tensor dot = (rotation * t.rotation).sum(1).abs().clamp_max(1);
   rotation_error_deg += (2 * torch::acos(dot) * 180 / M_PI * positive).sum().item<double>();
-  width_error_m += ((out.width - t.width).abs() * positive).sum().item<double>() * max_opening;
+  width_error_m += ((width - t.width).abs() * positive).sum().item<double>() * max_opening;
 }
 
 double Metrics::balanced_accuracy() const {
@@ -119,6 +126,60 @@ OnnxModel fold_for_export(Gpnet& net, const std::vector<std::pair<std::string, s
     m.convs.push_back(std::move(c));
   }
   return m;
+}
+
+BatchTensors to_tensors(Batch batch) {
+  BatchTensors t{std::move(batch), {}, {}};
+  const int64_t n = t.raw.n, r = t.raw.rows, c = t.raw.cols;
+  const auto view = [](std::vector<float>& v, std::vector<int64_t> shape) {
+    return torch::from_blob(v.data(), shape, torch::kFloat);
+  };
+  t.input = view(t.raw.input, {n, 2, r, c});
+  t.target.label = view(t.raw.label, {n, r, c});
+  t.target.rotation = view(t.raw.rotation, {n, 4, r, c});
+  t.target.width = view(t.raw.width, {n, r, c});
+  return t;
+}
+
+struct OnnxGpnet::Net {
+  cv::dnn::Net dnn;
+};
+
+OnnxGpnet::OnnxGpnet(const std::string& onnx_path) : net_(std::make_unique<Net>()) {
+  net_->dnn = cv::dnn::readNetFromONNX(onnx_path);
+}
+OnnxGpnet::~OnnxGpnet() = default;
+
+OnnxGpnet::Outputs OnnxGpnet::forward(const torch::Tensor& input) {
+  const int64_t n = input.size(0), rows = input.size(2), cols = input.size(3);
+  torch::Tensor in = input.contiguous();
+  const std::vector<int> shape{static_cast<int>(n), 2, static_cast<int>(rows), static_cast<int>(cols)};
+  net_->dnn.setInput(cv::Mat(shape, CV_32F, in.data_ptr<float>()).clone(), "input");
+  std::vector<cv::Mat> outs;
+  net_->dnn.forward(outs, std::vector<cv::String>{"quality", "rotation", "width"});
+  const auto tensor = [](cv::Mat& m, std::vector<int64_t> sizes) {
+    int64_t count = 1;
+    for (int64_t d : sizes) count *= d;
+    if (static_cast<int64_t>(m.total()) != count) return torch::Tensor();
+    return torch::from_blob(m.ptr<float>(), sizes, torch::kFloat).clone();
+  };
+  return {tensor(outs[0], {n, rows, cols}), tensor(outs[1], {n, 4, rows, cols}), tensor(outs[2], {n, rows, cols})};
+}
+
+double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input) {
+  torch::NoGradGuard no_grad;
+  const bool training = net->is_training();
+  net->eval();
+  const GpnetOutputs t = split_head(net->forward(input));
+  net->train(training);
+  const OnnxGpnet::Outputs o = OnnxGpnet(onnx_path).forward(input);
+  double worst = 0;
+  for (const auto& [a, b] : {std::pair{torch::sigmoid(t.quality_logit), o.quality}, std::pair{t.rotation, o.rotation},
+                             std::pair{t.width, o.width}}) {
+    if (!b.defined()) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, (a - b).abs().max().item<double>());
+  }
+  return worst;
 }
 
 }  // namespace graspd::train

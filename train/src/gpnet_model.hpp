@@ -3,10 +3,14 @@
 /// The libtorch side of GP-net+: the module built from gpnet_ops(), the GP-net loss on labelled
 /// pixels (thesis §4.2, eq. 4.1) and the validation metrics. Only graspd-train includes this.
 
+#include <memory>
+#include <string>
+
 #include <torch/torch.h>
 
 #include "gpnet_net.hpp"
 #include "onnx_export.hpp"
+#include "training_data.hpp"
 
 namespace graspd::train {
 
@@ -44,6 +48,14 @@ struct GpnetTargets {
   torch::Tensor width;     ///< (N, H, W), share of max_opening
 };
 
+/// A batch (training_data.hpp) and tensors that view its memory: input (N, 2, H, W) and targets.
+struct BatchTensors {
+  Batch raw;  ///< owns the memory the tensors view
+  torch::Tensor input;
+  GpnetTargets target;
+};
+BatchTensors to_tensors(Batch batch);
+
 struct LossConfig {
   double positive_weight = 100;  ///< a positive pixel's weight in the quality loss (GP-net+: 100 vs 1)
   double rotation_weight = 0.1;  ///< lambda_r (thesis eq. 4.1)
@@ -66,6 +78,9 @@ struct Metrics {
   double width_error_m = 0;                     ///< summed at positives
 
   void add(const GpnetOutputs& out, const GpnetTargets& target, double max_opening);
+  /// The same from what the network called positive (bool (N, H, W)), its rotations and widths.
+  void add(const torch::Tensor& called_positive, const torch::Tensor& rotation, const torch::Tensor& width,
+           const GpnetTargets& target, double max_opening);
   double balanced_accuracy() const;
   double mean_rotation_error_deg() const { return positives ? rotation_error_deg / positives : 0; }
   double mean_width_error_mm() const { return positives ? 1000 * width_error_m / positives : 0; }
@@ -74,5 +89,28 @@ struct Metrics {
 /// The network with batch norm folded into its convolutions (running statistics), as the ONNX
 /// writer takes it.
 OnnxModel fold_for_export(Gpnet& net, const std::vector<std::pair<std::string, std::string>>& metadata);
+
+/// An exported model run as graspd's gpnet proposer runs it: OpenCV DNN on the ONNX file.
+class OnnxGpnet {
+ public:
+  /// @throws cv::Exception when the file is not a model OpenCV DNN can read
+  explicit OnnxGpnet(const std::string& onnx_path);
+  ~OnnxGpnet();
+  /// input (N, 2, H, W) -> quality (N, H, W) in [0, 1], rotation (N, 4, H, W), width (N, H, W),
+  /// tensors of their own.
+  struct Outputs {
+    torch::Tensor quality, rotation, width;
+  };
+  Outputs forward(const torch::Tensor& input);
+
+ private:
+  struct Net;
+  std::unique_ptr<Net> net_;
+};
+
+/// Runs one input (N, 2, H, W) through the module (eval mode) and through OpenCV DNN on the ONNX
+/// file: the largest absolute difference over the three outputs (infinity when their sizes differ).
+/// Leaves the module in the mode it was in.
+double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input);
 
 }  // namespace graspd::train

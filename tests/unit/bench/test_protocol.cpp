@@ -1,5 +1,5 @@
-// The tabletop protocol in-process on identical scenes: the analytic proposer grasps, the random
-// floor does not (issue "what must hold": GSR >= 40 % vs < 15 %).
+// The tabletop protocol in-process on identical scenes: GP-net+ (the shipped model) and the
+// analytic proposer grasp, the random floor does not (issue "what must hold": GSR >= 40 % vs < 15 %).
 #include <array>
 #include <filesystem>
 #include <fstream>
@@ -78,6 +78,17 @@ TEST(TabletopProtocol, AnalyticGraspsAndTheRandomFloorDoesNotOnTheSameScenes) {
   const auto j = analytic.to_json();
   for (const char* key : {"gsr", "cr", "vcr", "fitness", "attempts", "outcomes"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j.at("attempts").get<int>(), analytic.attempts);
+}
+
+// The default proposer, GP-net+ with the shipped model, on the same ten scenes: well above the
+// random floor (the 30-scene figures are in docs/benchmarks.md).
+TEST(TabletopProtocol, TheShippedGpnetModelGraspsOnTheSameScenes) {
+  const ProtocolReport gpnet = run("gpnet");
+  const ProtocolReport random = run("random");
+  EXPECT_EQ(gpnet.objects, random.objects);
+  EXPECT_GE(gpnet.gsr(), 0.25) << gpnet.to_json().dump();
+  EXPECT_GE(gpnet.successes, random.successes + 3);
+  EXPECT_EQ(gpnet.to_json().at("proposer"), "gpnet");
 }
 
 /// A closed box as OBJ text (size in metres).

@@ -44,8 +44,8 @@ TEST(LoadConfig, EmptyPathGivesValidDefaults) {
   EXPECT_DOUBLE_EQ(c.perception.max_depth, 1.5);
   EXPECT_DOUBLE_EQ(c.inference.nms.threshold, 0.29);
   EXPECT_DOUBLE_EQ(c.inference.nms.min_distance_px, 4);
-  EXPECT_EQ(c.inference.nms.max_proposals, 10);
-  EXPECT_EQ(c.inference.proposer, "analytic");
+  EXPECT_EQ(c.inference.nms.max_proposals, 20);
+  EXPECT_EQ(c.inference.proposer, "gpnet");
   EXPECT_TRUE(c.dds.config_file.empty());
 }
 
@@ -70,7 +70,7 @@ TEST(LoadConfig, FileOverridesDefaults) {
   // Untouched neighbours keep their defaults.
   EXPECT_DOUBLE_EQ(c.gripper.finger_length, 0.05);
   EXPECT_DOUBLE_EQ(c.inference.nms.min_distance_px, 4);
-  EXPECT_EQ(c.inference.nms.max_proposals, 10);
+  EXPECT_EQ(c.inference.nms.max_proposals, 20);
 }
 
 // An empty file is the defaults.

@@ -4,7 +4,6 @@
 #include <random>
 
 #include <gtest/gtest.h>
-#include <opencv2/dnn.hpp>
 #include <torch/torch.h>
 
 #include "gpnet_model.hpp"
@@ -34,21 +33,6 @@ std::vector<datagen::ImageRecord> tiny_dataset() {
   return images;
 }
 
-struct Tensors {
-  Batch raw;
-  torch::Tensor input;
-  GpnetTargets target;
-};
-Tensors tensors(Batch b) {
-  Tensors t{std::move(b), {}, {}};
-  const int64_t n = t.raw.n, r = t.raw.rows, c = t.raw.cols;
-  t.input = torch::from_blob(t.raw.input.data(), {n, 2, r, c});
-  t.target.label = torch::from_blob(t.raw.label.data(), {n, r, c});
-  t.target.rotation = torch::from_blob(t.raw.rotation.data(), {n, 4, r, c});
-  t.target.width = torch::from_blob(t.raw.width.data(), {n, r, c});
-  return t;
-}
-
 TEST(Training, AFewHundredStepsOnATinyDatasetDriveTheLossWellDown) {
   torch::manual_seed(1);
   torch::set_num_threads(2);
@@ -64,7 +48,7 @@ TEST(Training, AFewHundredStepsOnATinyDatasetDriveTheLossWellDown) {
   double first = 0, last = 0;
   const int steps = 200, window = 20;
   for (int step = 0; step < steps; ++step) {
-    Tensors b = tensors(make_batch(images, 96, 128, input, 0.08, &rng));
+    BatchTensors b = to_tensors(make_batch(images, 96, 128, input, 0.08, &rng));
     adam.zero_grad();
     const LossParts l = gpnet_loss(split_head(net->forward(b.input)), b.target, loss_config);
     l.total.backward();
@@ -77,7 +61,7 @@ TEST(Training, AFewHundredStepsOnATinyDatasetDriveTheLossWellDown) {
   // It learned the images: on a whole image, positives score higher than negatives.
   torch::NoGradGuard no_grad;
   net->eval();
-  Tensors whole = tensors(make_batch({images[0]}, 480, 640, input, 0.08, nullptr));
+  BatchTensors whole = to_tensors(make_batch({images[0]}, 480, 640, input, 0.08, nullptr));
   const torch::Tensor quality = torch::sigmoid(split_head(net->forward(whole.input)).quality_logit);
   const torch::Tensor positive = whole.target.label == 2, negative = whole.target.label == 1;
   const double at_positives = quality.masked_select(positive).mean().item<double>();
@@ -120,24 +104,7 @@ TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
   const std::string path = (testing::scratch_dir() / "net.onnx").string();
   ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
   for (const auto& [rows, cols] : {std::pair{480, 640}, std::pair{96, 128}}) {
-    const torch::Tensor input = torch::rand({1, 2, rows, cols});
-    torch::NoGradGuard no_grad;
-    const GpnetOutputs t = split_head(net->forward(input));
-    cv::dnn::Net dnn = cv::dnn::readNetFromONNX(path);
-    torch::Tensor in = input.contiguous();
-    dnn.setInput(cv::Mat(std::vector<int>{1, 2, rows, cols}, CV_32F, in.data_ptr<float>()).clone(), "input");
-    std::vector<cv::Mat> out;
-    dnn.forward(out, std::vector<cv::String>{"quality", "rotation", "width"});
-    const torch::Tensor expected[] = {torch::sigmoid(t.quality_logit).contiguous(), t.rotation.contiguous(),
-                                      t.width.contiguous()};
-    for (size_t k = 0; k < 3; ++k) {
-      ASSERT_EQ(out[k].total(), static_cast<size_t>(expected[k].numel())) << k;
-      const float* a = expected[k].data_ptr<float>();
-      const auto* b = out[k].ptr<float>();
-      double worst = 0;
-      for (int64_t i = 0; i < expected[k].numel(); ++i) worst = std::max(worst, double(std::abs(a[i] - b[i])));
-      EXPECT_LE(worst, 1e-4) << "output " << k << " at " << rows << "x" << cols;
-    }
+    EXPECT_LE(largest_onnx_difference(net, path, torch::rand({1, 2, rows, cols})), 1e-4) << rows << "x" << cols;
   }
 }
 

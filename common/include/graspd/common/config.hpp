@@ -59,7 +59,9 @@ struct PerceptionConfig {
 struct NmsConfig {
   double min_distance_px = 4;  ///< thesis §5.3
   double threshold = 0.29;     ///< acceptance threshold on the confidence (thesis §5.3)
-  int max_proposals = 10;
+  /// Proposals handed to the planner, best first. 20: GP-net+'s best few often collide in the
+  /// planner's map, and the 11th to 20th cleared 4 more objects of 30 (docs/benchmarks.md).
+  int max_proposals = 20;
 };
 
 /// The analytic antipodal proposer (inference/analytic_proposer.hpp).
@@ -91,12 +93,12 @@ struct GpnetConfig {
 };
 
 struct InferenceConfig {
-  std::string proposer = "analytic";  ///< "gpnet" (GP-net+), "analytic" or "random"
+  std::string proposer = "gpnet";  ///< "gpnet" (GP-net+, the shipped model), "analytic" or "random"
   uint64_t random_seed = 1;           ///< seed of the "random" proposer
   NmsConfig nms;
   AnalyticConfig analytic;
   GpnetConfig gpnet;
-  int threads = 2;
+  int threads = 2;  ///< the analytic proposer's OpenMP threads; OpenCV's (GP-net+'s forward) with gpnet
 
   std::vector<std::string> validate() const;
 };

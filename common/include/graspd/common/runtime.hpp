@@ -29,6 +29,9 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 /// Sets the process-wide logger: "[time] [name] [level] message" on stderr.
 void setup_logging(const std::string& process_name, const std::string& level);
 
+/// A duration for a person to read in a progress line: "42s", "3m07s", "1h05m"; "?" when not finite.
+std::string duration_text(double seconds);
+
 /// Installs SIGINT/SIGTERM handlers that set a flag (and ignores SIGPIPE).
 void install_shutdown_handlers();
 /// True once SIGINT or SIGTERM arrived.
