@@ -7,5 +7,5 @@ target_include_directories(graspd_service PUBLIC include)
 target_link_libraries(graspd_service PUBLIC graspd_dds PRIVATE graspd_ros2 graspd_warnings)
 
 add_executable(graspd main.cpp)
-# graspd_inference: the daemon checks a GP-net+ model before it starts the workers.
+# graspd_inference: the daemon builds the configured proposer once (a GP-net+ model is checked) before it starts the workers.
 target_link_libraries(graspd PRIVATE graspd_service graspd_inference graspd_warnings)

@@ -5,7 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/common/runtime.hpp"
-#include "graspd/inference/gpnet_proposer.hpp"
+#include "graspd/inference/proposer.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/service/daemon.hpp"
 
@@ -25,11 +25,13 @@ int main(int argc, char** argv) {
   try {
     const graspd::Config config = graspd::load_config(options.config_file);
     spdlog::info("graspd {} on domain {}, pid {}: {}", graspd::version(), options.domain_id, getpid(), config.summary());
-    if (config.inference.proposer == "gpnet") {
-      // A missing, corrupt or other-gripper model is a start-up error here, once, with its reason,
-      // not a worker that dies and is restarted forever.
-      const graspd::inference::GpnetProposer gpnet(config.inference, config.gripper);
-      spdlog::info("GP-net+ model {}", gpnet.model());
+    {
+      // The proposer the inference worker will build, built once here: a missing, corrupt or
+      // other-gripper model is a start-up error with its reason, not a worker that dies and is
+      // restarted forever.
+      const auto proposer = graspd::inference::make_proposer(config.inference, config.gripper);
+      const std::string model = proposer->model();
+      if (!model.empty()) spdlog::info("proposer '{}', model {}", proposer->name(), model);
     }
     graspd::dds::Participant participant(options.domain_id, config.dds_xml());
     graspd::service::WorkerLaunch launch{graspd::service::executable_dir(), options.config_file, options.domain_id,

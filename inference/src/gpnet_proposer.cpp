@@ -111,13 +111,16 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   const float* rotation = out[1].ptr<float>();
   const float* width = out[2].ptr<float>();
 
-  // The quality where a contact may be: a reading in range, inside the target.
+  // The quality where a contact may be: a reading in range (the input's validity plane), inside
+  // the target.
+  const float* valid = blob.ptr<float>() + plane;
   cv::Mat1f q(depth.rows, depth.cols, 0.0f);
   for (int v = 0; v < depth.rows; ++v)
     for (int u = 0; u < depth.cols; ++u) {
-      if (!gpnet_valid_depth(depth(v, u), info_.input)) continue;
+      const size_t at = static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u);
+      if (valid[at] == 0.0f) continue;
       if (!in.target.empty() && in.target(v, u) == 0) continue;
-      q(v, u) = quality[static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u)];
+      q(v, u) = quality[at];
     }
   // Local maxima (3x3) above the threshold are the candidates; NMS keeps them apart.
   cv::Mat1f dilated;
