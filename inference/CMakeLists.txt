@@ -3,7 +3,7 @@
 # shared with the trainer (train/), OpenCV core only.
 add_library(graspd_gpnet_input STATIC src/gpnet_input.cpp)
 target_include_directories(graspd_gpnet_input PUBLIC include)
-target_link_libraries(graspd_gpnet_input PUBLIC opencv_core PRIVATE graspd_warnings)
+target_link_libraries(graspd_gpnet_input PUBLIC opencv_core PRIVATE opencv_imgproc graspd_warnings)
 graspd_assert_no_dds(graspd_gpnet_input)
 
 add_library(graspd_inference STATIC

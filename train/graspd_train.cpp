@@ -53,6 +53,16 @@ void reexec_under_jemalloc(char** argv) {
   execv("/proc/self/exe", argv);  // returns only on failure: go on with glibc's malloc
 }
 
+json arch_to_json(const NetArch& a) {
+  return {{"stem", a.stem}, {"c1", a.c1},  {"c2", a.c2},
+          {"c3", a.c3},     {"d1", a.d1},  {"d2", a.d2}, {"head_block", a.head_block}};
+}
+/// Runs trained before head_block was a choice have the block.
+NetArch arch_from_json(const json& a) {
+  return {a.at("stem").get<int>(), a.at("c1").get<int>(), a.at("c2").get<int>(), a.at("c3").get<int>(),
+          a.at("d1").get<int>(),   a.at("d2").get<int>(), a.value("head_block", true)};
+}
+
 struct TrainSettings {
   std::string data;
   int steps = 3000, batch = 8, crop_rows = 240, crop_cols = 320;
@@ -76,8 +86,7 @@ struct TrainSettings {
             {"validation_images", validation_images},
             {"loss", {{"positive_weight", loss.positive_weight}, {"rotation_weight", loss.rotation_weight},
                       {"width_weight", loss.width_weight}}},
-            {"arch", {{"stem", arch.stem}, {"c1", arch.c1}, {"c2", arch.c2}, {"c3", arch.c3}, {"d1", arch.d1},
-                      {"d2", arch.d2}}}};
+            {"arch", arch_to_json(arch)}};
   }
 };
 
@@ -205,8 +214,10 @@ int export_model(Gpnet& net, const json& run, const std::string& out, const Trai
                  const DataFacts& facts, int steps_done, double threshold = 0) {
   std::vector<std::pair<std::string, std::string>> metadata = {
       {"graspd.model", "gpnet"},
-      {"graspd.format_version", "1"},
+      {"graspd.format_version", std::to_string(inference::kGpnetFormatVersion)},
       {"graspd.input", "2 planes: (z - min_depth) / (max_depth - min_depth), valid; H and W multiples of 16"},
+      {"graspd.output", "head (6, H / 4, W / 4): quality logit, quaternion w x y z, width logit; upsample x4 "
+                        "(bilinear, half-pixel), then sigmoid, normalise, sigmoid"},
       {"graspd.size_multiple", std::to_string(inference::kGpnetSizeMultiple)},
       {"graspd.min_depth", std::to_string(facts.input.min_depth)},
       {"graspd.max_depth", std::to_string(facts.input.max_depth)},
@@ -354,9 +365,7 @@ int export_run(const std::string& run_dir, const std::string& out, double thresh
   TrainSettings s;
   s.data = settings.at("data").get<std::string>();
   s.validation_every_scene = settings.at("validation_every_scene").get<int>();
-  const json a = settings.at("arch");
-  s.arch = {a.at("stem").get<int>(), a.at("c1").get<int>(), a.at("c2").get<int>(),
-            a.at("c3").get<int>(), a.at("d1").get<int>(), a.at("d2").get<int>()};
+  s.arch = arch_from_json(settings.at("arch"));
   auto split = split_dataset(s.data, s.validation_every_scene);
   if (!split) {
     spdlog::error("{}", split.error());
@@ -394,10 +403,15 @@ int evaluate_model(const std::string& onnx, const std::string& data, int max_ima
     const auto images = load({ref});
     BatchTensors b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, info.input,
                                            info.max_opening, nullptr));
-    const OnnxGpnet::Outputs out = net.forward(b.input);
-    metrics.add(out.quality >= 0.5, out.rotation, out.width, b.target, info.max_opening);
+    const torch::Tensor head = net.head(b.input);
+    if (!head.defined()) {
+      spdlog::error("{}: its output does not have the size of a format-{} head", onnx, inference::kGpnetFormatVersion);
+      return 1;
+    }
+    const GpnetOutputs out = split_head(upsample(head, inference::kGpnetOutputStride));
+    metrics.add(out, b.target, info.max_opening);
     const std::string kind = json::parse(std::ifstream(fs::path(ref.folder) / "scene.json")).value("kind", "?");
-    per_kind[kind].add(out.quality >= 0.5, out.rotation, out.width, b.target, info.max_opening);
+    per_kind[kind].add(out, b.target, info.max_opening);
     if ((i + 1) % 50 == 0) spdlog::info("{}/{} images", i + 1, n);
   }
   const auto report = [](const Metrics& m) {
@@ -461,6 +475,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   tr->add_option("--validation-images", s.validation_images, "whole validation images per validation")
       ->check(CLI::Range(1, 100000));
+  std::vector<int> widths{s.arch.stem, s.arch.c1, s.arch.c2, s.arch.c3, s.arch.d1, s.arch.d2};
+  tr->add_option("--widths", widths,
+                 "STEM C1 C2 C3 D1 D2: channels of the stem (1/2), the encoder at 1/4, 1/8, 1/16 and the decoder "
+                 "at 1/8, 1/4")
+      ->expected(6)
+      ->check(CLI::Range(1, 1024));
+  tr->add_flag("--head-block,!--no-head-block", s.arch.head_block,
+               "one more separable block at 1/4 before the output (costs ~5 ms of forward at 640x480)");
   tr->add_option("--positive-weight", s.loss.positive_weight, "a positive pixel's weight in the quality loss")
       ->check(CLI::PositiveNumber);
 
@@ -490,6 +512,12 @@ int main(int argc, char** argv) {
     if (*ev) return evaluate_model(eval_model, eval_data, eval_images, eval_json);
     s.crop_rows = crop[0];
     s.crop_cols = crop[1];
+    s.arch.stem = widths[0];
+    s.arch.c1 = widths[1];
+    s.arch.c2 = widths[2];
+    s.arch.c3 = widths[3];
+    s.arch.d1 = widths[4];
+    s.arch.d2 = widths[5];
     if (s.crop_rows % inference::kGpnetSizeMultiple || s.crop_cols % inference::kGpnetSizeMultiple) {
       spdlog::error("--crop {} {}: both must be multiples of {}", s.crop_rows, s.crop_cols,
                     inference::kGpnetSizeMultiple);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 
 #include <onnx/onnx_pb.h>
 #include <opencv2/core/utility.hpp>
@@ -45,8 +47,13 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path) {
   if (kind == info.metadata.end() || kind->second != "gpnet") {
     throw ConfigError("inference.gpnet.model: '" + path + "' is an ONNX model but not one of graspd-train's GP-net+ models");
   }
-  if (const auto v = info.metadata.find("graspd.format_version"); v == info.metadata.end() || v->second != "1") {
-    throw ConfigError("inference.gpnet.model: '" + path + "' has a format version this build does not read");
+  const std::string expected = std::to_string(kGpnetFormatVersion);
+  if (const auto v = info.metadata.find("graspd.format_version"); v == info.metadata.end() || v->second != expected) {
+    const std::string version = v == info.metadata.end() ? std::string("none") : v->second;
+    throw ConfigError("inference.gpnet.model: '" + path + "' has format version " + version + ", this build reads " +
+                      expected + (version == "1" ? " (version 1 ends at full size): re-export its run with "
+                                                   "'graspd-train export --run RUN --out FILE'"
+                                                 : ""));
   }
   info.input.min_depth = metadata_number(info, "graspd.min_depth");
   info.input.max_depth = metadata_number(info, "graspd.max_depth");
@@ -104,42 +111,46 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   cv::Mat blob(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
   prepare_gpnet_input(padded, info_.input, blob.ptr<float>());
   net_->dnn.setInput(blob, "input");
-  std::vector<cv::Mat> out;
-  net_->dnn.forward(out, std::vector<cv::String>{"quality", "rotation", "width"});
-  const auto plane = static_cast<size_t>(rows) * static_cast<size_t>(cols);
-  const float* quality = out[0].ptr<float>();
-  const float* rotation = out[1].ptr<float>();
-  const float* width = out[2].ptr<float>();
+  const cv::Mat out = net_->dnn.forward("head");
+  if (out.total() != static_cast<size_t>(kGpnetHeadChannels) * static_cast<size_t>(rows / kGpnetOutputStride) *
+                         static_cast<size_t>(cols / kGpnetOutputStride)) {
+    throw std::runtime_error("gpnet: the model's head has " + std::to_string(out.total()) + " values, not a " +
+                             std::to_string(kGpnetHeadChannels) + "-channel quarter of the frame");
+  }
+  const GpnetHead head(out.ptr<float>(), rows, cols);
 
-  // The quality where a contact may be: a reading in range (the input's validity plane), inside
-  // the target.
-  const float* valid = blob.ptr<float>() + plane;
-  cv::Mat1f q(depth.rows, depth.cols, 0.0f);
-  for (int v = 0; v < depth.rows; ++v)
+  // The quality (as a logit: the sigmoid keeps the order) where a contact may be: a reading in
+  // range (the input's validity plane), inside the target.
+  const float* valid = blob.ptr<float>() + static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  const float nowhere = -std::numeric_limits<float>::infinity();
+  cv::Mat1f q = head.quality_logits()(cv::Rect(0, 0, depth.cols, depth.rows)).clone();
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* valid_row = valid + static_cast<size_t>(v) * static_cast<size_t>(cols);
+    const uint8_t* target_row = in.target.empty() ? nullptr : in.target[v];
+    float* row = q[v];
     for (int u = 0; u < depth.cols; ++u) {
-      const size_t at = static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u);
-      if (valid[at] == 0.0f) continue;
-      if (!in.target.empty() && in.target(v, u) == 0) continue;
-      q(v, u) = quality[at];
+      if (valid_row[u] == 0.0f || (target_row && target_row[u] == 0)) row[u] = nowhere;
     }
+  }
   // Local maxima (3x3) above the threshold are the candidates; NMS keeps them apart.
+  const float threshold_logit = std::log(static_cast<float>(threshold_) / (1.0f - static_cast<float>(threshold_)));
   cv::Mat1f dilated;
   cv::dilate(q, dilated, cv::Mat());
   std::vector<GraspProposal> candidates;
   for (int v = 0; v < q.rows; ++v)
     for (int u = 0; u < q.cols; ++u) {
       const float c = q(v, u);
-      if (c < threshold_ || c < dilated(v, u)) continue;
-      const size_t at = static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u);
+      if (c < threshold_logit || c < dilated(v, u)) continue;
+      const GpnetHead::Pixel p = head.at(u, v);
+      const Eigen::Quaterniond r(p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]);
+      if (r.norm() < 0.5) continue;  // the network gave no orientation here
       GraspProposal g;
       g.u = u;
       g.v = v;
-      g.confidence = c;
+      g.confidence = p.quality;
       g.contact_camera = in.camera.deproject(u, v, depth(v, u));
-      Eigen::Quaterniond r(rotation[at], rotation[plane + at], rotation[2 * plane + at], rotation[3 * plane + at]);
-      if (r.norm() < 1e-6) continue;
       g.T_camera_grasp.linear() = r.normalized().toRotationMatrix();
-      g.width = std::clamp(static_cast<double>(width[at]), 0.0, 1.0) * gripper_.max_opening;
+      g.width = std::clamp(static_cast<double>(p.width), 0.0, 1.0) * gripper_.max_opening;
       g.T_camera_grasp.translation() = g.contact_camera + 0.5 * g.width * g.T_camera_grasp.linear().col(0);
       candidates.push_back(g);
     }

@@ -69,7 +69,7 @@ struct PerceptionNode::Impl {
     link.accepted(id);
     const HeaderCopy header(f.header);
 
-    auto prepared_frame = stage.prepare(view_of(f), wire::to_string(f.stream_id));
+    auto prepared_frame = stage.prepare_frame(view_of(f), wire::to_string(f.stream_id));
     if (!prepared_frame) {
       link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME, prepared_frame.error());
       link.record(ms_since(start), false);
@@ -78,15 +78,8 @@ struct PerceptionNode::Impl {
     const ValidFrame& valid = prepared_frame->frame;
     const cv::Mat1f& depth = valid.depth;
 
-    // The map goes first: once the prepared frame is out, downstream never waits on this worker.
-    const std::vector<uint8_t> bytes = serialize_octree(*prepared_frame->map);
-    graspd_v1_CollisionMap map{};
-    map.request_id = id;
-    map.resolution = config.perception.octomap_resolution;
-    wire::lend(map.octree, bytes);
-    maps.write(map);
-    const double map_ms = prepared_frame->map_ms;
-
+    // The frame goes first: inference works on it while this worker builds the map, which the
+    // planner needs only once the candidates are there (it joins the two by request id).
     graspd_v1_PreparedFrame out{};
     out.header = header.lend();
     out.request_id = id;
@@ -104,13 +97,21 @@ struct PerceptionNode::Impl {
     } else {
       out.target.kind = graspd_v1_TARGET_NONE;
     }
-    const std::string perception_stage = "perception", map_stage = "collision_map";
-    const double total_ms = ms_since(start);
-    std::vector<graspd_v1_StageTiming> timings{{wire::lend(perception_stage), total_ms - map_ms},
-                                               {wire::lend(map_stage), map_ms}};
+    const std::string perception_stage = "perception";
+    std::vector<graspd_v1_StageTiming> timings{{wire::lend(perception_stage), ms_since(start)}};
     wire::lend(out.timings, timings);
     prepared.write(out);
-    link.record(ms_since(start), true);
+
+    stage.build_map(*prepared_frame);
+    const std::vector<uint8_t> bytes = serialize_octree(*prepared_frame->map);
+    graspd_v1_CollisionMap map{};
+    map.request_id = id;
+    map.resolution = config.perception.octomap_resolution;
+    map.build_ms = prepared_frame->map_ms;
+    wire::lend(map.octree, bytes);
+    maps.write(map);
+    const double total_ms = ms_since(start);
+    link.record(total_ms, true);
     spdlog::debug("request {}: prepared {} valid pixels, map {} leaves ({} bytes) in {:.1f} ms", id,
                   prepared_frame->valid_pixels, prepared_frame->map->getNumLeafNodes(), bytes.size(), total_ms);
   }

@@ -24,6 +24,13 @@ PerceptionStage::PerceptionStage(const PerceptionConfig& config)
 
 tl::expected<PreparedFrame, std::string> PerceptionStage::prepare(const DepthFrameView& view,
                                                                   const std::string& stream_id) {
+  auto prepared = prepare_frame(view, stream_id);
+  if (prepared) build_map(*prepared);
+  return prepared;
+}
+
+tl::expected<PreparedFrame, std::string> PerceptionStage::prepare_frame(const DepthFrameView& view,
+                                                                        const std::string& stream_id) {
   const auto start = std::chrono::steady_clock::now();
   auto valid = validate_frame(view, config_);
   if (!valid) return tl::unexpected("invalid frame: " + valid.error());
@@ -36,13 +43,15 @@ tl::expected<PreparedFrame, std::string> PerceptionStage::prepare(const DepthFra
     return tl::unexpected(
         fmt::format("invalid frame: no depth reading within [{}, {}] m", config_.min_depth, config_.max_depth));
   }
-  const auto map_start = std::chrono::steady_clock::now();
+  out.prepare_ms = ms_between(start, std::chrono::steady_clock::now());
+  return out;
+}
+
+void PerceptionStage::build_map(PreparedFrame& out) const {
+  const auto start = std::chrono::steady_clock::now();
   out.map = build_collision_map(out.frame.depth, out.frame.camera, out.frame.T_base_camera, config_.octomap_resolution,
                                 config_.octomap_pixel_stride);
-  const auto end = std::chrono::steady_clock::now();
-  out.prepare_ms = ms_between(start, map_start);
-  out.map_ms = ms_between(map_start, end);
-  return out;
+  out.map_ms = ms_between(start, std::chrono::steady_clock::now());
 }
 
 }  // namespace graspd::perception

@@ -30,6 +30,7 @@ struct PendingMap {
   Clock::time_point arrived;
   std::unique_ptr<octomap::OcTree> tree;
   std::string error;  // set when the bytes were not a map
+  double build_ms = 0;  // perception's "collision_map" stage
 };
 
 }  // namespace
@@ -86,6 +87,8 @@ struct PlannerNode::Impl {
       names.push_back(name);
       timings.push_back({nullptr, ms});
     }
+    names.push_back("collision_map");  // built beside inference (perception_node.cpp)
+    timings.push_back({nullptr, m.build_ms});
     const double ms = ms_since(start);
     names.push_back("planner");
     timings.push_back({nullptr, ms});
@@ -134,6 +137,7 @@ struct PlannerNode::Impl {
       maps.take_each([&](const graspd_v1_CollisionMap& m) {
         PendingMap& entry = pending_maps[m.request_id];
         entry.arrived = Clock::now();
+        entry.build_ms = m.build_ms;
         entry.tree = read_collision_map(m.octree._buffer, m.octree._length, m.resolution);
         if (!entry.tree) entry.error = "the collision map could not be read";
         ready.push_back(m.request_id);

@@ -6,9 +6,18 @@
 
 #include <opencv2/dnn.hpp>
 
+#include "graspd/inference/gpnet_input.hpp"
+
 namespace graspd::train {
 
 namespace F = torch::nn::functional;
+
+torch::Tensor upsample(const torch::Tensor& x, int scale) {
+  return F::interpolate(x, F::InterpolateFuncOptions()
+                               .scale_factor(std::vector<double>{double(scale), double(scale)})
+                               .mode(torch::kBilinear)
+                               .align_corners(false));
+}
 
 GpnetImpl::GpnetImpl(const NetArch& arch) : ops_(gpnet_ops(arch)) {
   for (size_t i = 0; i < ops_.size(); ++i) {
@@ -27,10 +36,13 @@ GpnetImpl::GpnetImpl(const NetArch& arch) : ops_(gpnet_ops(arch)) {
   }
 }
 
-torch::Tensor GpnetImpl::forward(const torch::Tensor& input) {
+torch::Tensor GpnetImpl::forward(const torch::Tensor& input) { return run(input, ops_.size()); }
+torch::Tensor GpnetImpl::head(const torch::Tensor& input) { return run(input, ops_.size() - 1); }
+
+torch::Tensor GpnetImpl::run(const torch::Tensor& input, size_t count) {
   std::vector<torch::Tensor> out;
-  out.reserve(ops_.size());
-  for (size_t i = 0; i < ops_.size(); ++i) {
+  out.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
     const NetOp& op = ops_[i];
     const torch::Tensor& x = op.input < 0 ? input : out[static_cast<size_t>(op.input)];
     switch (op.kind) {
@@ -41,10 +53,7 @@ torch::Tensor GpnetImpl::forward(const torch::Tensor& input) {
         break;
       }
       case NetOp::Kind::Up:
-        out.push_back(F::interpolate(x, F::InterpolateFuncOptions()
-                                            .scale_factor(std::vector<double>{double(op.scale), double(op.scale)})
-                                            .mode(torch::kBilinear)
-                                            .align_corners(false)));
+        out.push_back(upsample(x, op.scale));
         break;
       case NetOp::Kind::Concat:
         out.push_back(torch::cat({x, out[static_cast<size_t>(op.skip)]}, 1));
@@ -58,7 +67,7 @@ GpnetOutputs split_head(const torch::Tensor& head) {
   GpnetOutputs o;
   o.quality_logit = head.select(1, 0);
   const torch::Tensor q = head.slice(1, 1, 5);
-  o.rotation = q / torch::sqrt((q * q).sum(1, true) + kRotationEpsilon);  // as exported (onnx_export.cpp)
+  o.rotation = q / torch::sqrt((q * q).sum(1, true) + inference::kGpnetRotationEpsilon);  // as graspd reads it (gpnet_input.hpp)
   o.width = torch::sigmoid(head.select(1, 5));
   return o;
 }
@@ -81,12 +90,10 @@ LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& t, const LossC
 }
 
 void Metrics::add(const GpnetOutputs& out, const GpnetTargets& t, double max_opening) {
-  add(out.quality_logit >= 0, out.rotation, out.width, t, max_opening);  // sigmoid >= 0.5
-}
-
-void Metrics::add(const torch::Tensor& yes, const torch::Tensor& rotation, const torch::Tensor& width,
-                  const GpnetTargets& t, double max_opening) {
   torch::NoGradGuard no_grad;
+  const torch::Tensor yes = out.quality_logit >= 0;  // sigmoid >= 0.5
+  const torch::Tensor& rotation = out.rotation;
+  const torch::Tensor& width = out.width;
   const torch::Tensor positive = t.label == 2, negative = t.label == 1;
   positives += static_cast<double>(positive.sum().item<int64_t>());
   negatives += static_cast<double>(negative.sum().item<int64_t>());
@@ -150,34 +157,36 @@ OnnxGpnet::OnnxGpnet(const std::string& onnx_path) : net_(std::make_unique<Net>(
 }
 OnnxGpnet::~OnnxGpnet() = default;
 
-OnnxGpnet::Outputs OnnxGpnet::forward(const torch::Tensor& input) {
+torch::Tensor OnnxGpnet::head(const torch::Tensor& input) {
   const int64_t n = input.size(0), rows = input.size(2), cols = input.size(3);
   torch::Tensor in = input.contiguous();
   const std::vector<int> shape{static_cast<int>(n), 2, static_cast<int>(rows), static_cast<int>(cols)};
   net_->dnn.setInput(cv::Mat(shape, CV_32F, in.data_ptr<float>()).clone(), "input");
-  std::vector<cv::Mat> outs;
-  net_->dnn.forward(outs, std::vector<cv::String>{"quality", "rotation", "width"});
-  const auto tensor = [](cv::Mat& m, std::vector<int64_t> sizes) {
-    int64_t count = 1;
-    for (int64_t d : sizes) count *= d;
-    if (static_cast<int64_t>(m.total()) != count) return torch::Tensor();
-    return torch::from_blob(m.ptr<float>(), sizes, torch::kFloat).clone();
-  };
-  return {tensor(outs[0], {n, rows, cols}), tensor(outs[1], {n, 4, rows, cols}), tensor(outs[2], {n, rows, cols})};
+  cv::Mat out = net_->dnn.forward("head");
+  const int64_t stride = inference::kGpnetOutputStride;
+  const std::vector<int64_t> sizes{n, inference::kGpnetHeadChannels, rows / stride, cols / stride};
+  if (static_cast<int64_t>(out.total()) != n * inference::kGpnetHeadChannels * (rows / stride) * (cols / stride)) {
+    return {};
+  }
+  return torch::from_blob(out.ptr<float>(), sizes, torch::kFloat).clone();
 }
 
 double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input) {
   torch::NoGradGuard no_grad;
   const bool training = net->is_training();
   net->eval();
-  const GpnetOutputs t = split_head(net->forward(input));
+  const torch::Tensor expected = net->head(input);
   net->train(training);
-  const OnnxGpnet::Outputs o = OnnxGpnet(onnx_path).forward(input);
+  const torch::Tensor got = OnnxGpnet(onnx_path).head(input);
+  if (!got.defined() || got.sizes() != expected.sizes()) return std::numeric_limits<double>::infinity();
+  // Compared as graspd reads them: a trained head's logits reach tens, where float rounding alone
+  // differs by 1e-4 without changing a confidence.
+  const auto read = [](const torch::Tensor& head) { return split_head(upsample(head, inference::kGpnetOutputStride)); };
+  const GpnetOutputs a = read(expected), b = read(got);
   double worst = 0;
-  for (const auto& [a, b] : {std::pair{torch::sigmoid(t.quality_logit), o.quality}, std::pair{t.rotation, o.rotation},
-                             std::pair{t.width, o.width}}) {
-    if (!b.defined()) return std::numeric_limits<double>::infinity();
-    worst = std::max(worst, (a - b).abs().max().item<double>());
+  for (const auto& [x, y] : {std::pair{torch::sigmoid(a.quality_logit), torch::sigmoid(b.quality_logit)},
+                             std::pair{a.rotation, b.rotation}, std::pair{a.width, b.width}}) {
+    worst = std::max(worst, (x - y).abs().max().item<double>());
   }
   return worst;
 }

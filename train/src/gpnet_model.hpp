@@ -20,6 +20,8 @@ class GpnetImpl : public torch::nn::Module {
   /// input (N, 2, H, W), H and W multiples of 16 -> head (N, 6, H, W): quality logit, quaternion
   /// (unnormalised), width logit.
   torch::Tensor forward(const torch::Tensor& input);
+  /// The same before the last op's upsampling, (N, 6, H / 4, W / 4): what the exported model gives.
+  torch::Tensor head(const torch::Tensor& input);
 
   const std::vector<NetOp>& ops() const { return ops_; }
   /// Per op: its convolution and batch norm (empty holders for Up and Concat).
@@ -27,11 +29,15 @@ class GpnetImpl : public torch::nn::Module {
   torch::nn::BatchNorm2d batch_norm(size_t op) const { return norms_[op]; }
 
  private:
+  torch::Tensor run(const torch::Tensor& input, size_t ops);
   std::vector<NetOp> ops_;
   std::vector<torch::nn::Conv2d> convs_;
   std::vector<torch::nn::BatchNorm2d> norms_;
 };
 TORCH_MODULE(Gpnet);
+
+/// Bilinear upsampling by `scale` with half-pixel centres (ONNX Resize's, cv::resize's).
+torch::Tensor upsample(const torch::Tensor& x, int scale);
 
 /// What the head means: the three outputs as the exported network gives them.
 struct GpnetOutputs {
@@ -78,9 +84,6 @@ struct Metrics {
   double width_error_m = 0;                     ///< summed at positives
 
   void add(const GpnetOutputs& out, const GpnetTargets& target, double max_opening);
-  /// The same from what the network called positive (bool (N, H, W)), its rotations and widths.
-  void add(const torch::Tensor& called_positive, const torch::Tensor& rotation, const torch::Tensor& width,
-           const GpnetTargets& target, double max_opening);
   double balanced_accuracy() const;
   double mean_rotation_error_deg() const { return positives ? rotation_error_deg / positives : 0; }
   double mean_width_error_mm() const { return positives ? 1000 * width_error_m / positives : 0; }
@@ -90,18 +93,15 @@ struct Metrics {
 /// writer takes it.
 OnnxModel fold_for_export(Gpnet& net, const std::vector<std::pair<std::string, std::string>>& metadata);
 
-/// An exported model run as graspd's gpnet proposer runs it: OpenCV DNN on the ONNX file.
+/// An exported model run in OpenCV DNN, as graspd's gpnet proposer runs it.
 class OnnxGpnet {
  public:
   /// @throws cv::Exception when the file is not a model OpenCV DNN can read
   explicit OnnxGpnet(const std::string& onnx_path);
   ~OnnxGpnet();
-  /// input (N, 2, H, W) -> quality (N, H, W) in [0, 1], rotation (N, 4, H, W), width (N, H, W),
-  /// tensors of their own.
-  struct Outputs {
-    torch::Tensor quality, rotation, width;
-  };
-  Outputs forward(const torch::Tensor& input);
+  /// input (N, 2, H, W) -> the head (N, 6, H / 4, W / 4) in a tensor of its own (undefined when
+  /// the model's output has another size).
+  torch::Tensor head(const torch::Tensor& input);
 
  private:
   struct Net;
@@ -109,7 +109,8 @@ class OnnxGpnet {
 };
 
 /// Runs one input (N, 2, H, W) through the module (eval mode) and through OpenCV DNN on the ONNX
-/// file: the largest absolute difference over the three outputs (infinity when their sizes differ).
+/// file: the largest absolute difference of quality, rotation and width as graspd reads the heads
+/// (infinity when their sizes differ).
 /// Leaves the module in the mode it was in.
 double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input);
 

@@ -59,11 +59,11 @@ std::vector<NetOp> gpnet_ops(const NetArch& a) {
   x = up("up4", x, a.d1, 2);                                                   // 1/4
   x = concat("cat4", x, skip4);
   x = separable("dec4", x, a.d1 + a.c1, a.d2, 1);
-  x = separable("head", x, a.d2, a.d2, 1);
-  x = conv("out", x, a.d2, kHeadChannels, 1, 1, 1);
+  if (a.head_block) x = separable("head", x, a.d2, a.d2, 1);
+  x = conv("out", x, a.d2, inference::kGpnetHeadChannels, 1, 1, 1);
   ops[static_cast<size_t>(x)].batch_norm = false;
   ops[static_cast<size_t>(x)].relu = false;
-  up("full", x, kHeadChannels, 4);                                             // 1/1
+  up("full", x, inference::kGpnetHeadChannels, inference::kGpnetOutputStride);  // 1/1, training only
   return ops;
 }
 

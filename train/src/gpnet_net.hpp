@@ -4,7 +4,8 @@
 /// (gpnet_model.hpp) and the ONNX writer (onnx_export.hpp) are built from, so that what is trained
 /// is exactly what is exported. A depthwise-separable encoder-decoder: a stride-2 stem, stages at
 /// 1/4, 1/8 and 1/16 of the image, a bilinear decoder with skips at 1/8 and 1/4, a head at 1/4
-/// upsampled x4 to the full image (NOTES.md: this shape runs ~12 ms at 640x480 in OpenCV DNN).
+/// upsampled x4 to the full image for the loss. The exported network ends at the head, before the
+/// upsampling (gpnet_input.hpp says why and how the runtime reads it).
 /// Input and output conventions: graspd/inference/gpnet_input.hpp.
 
 #include <string>
@@ -29,14 +30,11 @@ struct NetOp {
 struct NetArch {
   int stem = 16, c1 = 24, c2 = 40, c3 = 80;  ///< encoder at 1/2, 1/4, 1/8, 1/16
   int d1 = 48, d2 = 32;                      ///< decoder at 1/8, 1/4
+  bool head_block = true;  ///< one more separable block at 1/4 before the output convolution
 };
 
-/// The head's channels: quality logit, quaternion (w, x, y, z, unnormalised), width logit.
-inline constexpr int kHeadChannels = 6;
-/// The quaternion is divided by sqrt(|q|^2 + kRotationEpsilon).
-inline constexpr float kRotationEpsilon = 1e-6f;
-
-/// The operations in order; the last one's output is the head (kHeadChannels, full size).
+/// The operations in order: the last is the x4 upsampling of the head (inference::kGpnetHeadChannels
+/// at 1/4) to the full size.
 std::vector<NetOp> gpnet_ops(const NetArch& arch = {});
 
 }  // namespace graspd::train

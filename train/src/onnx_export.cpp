@@ -5,6 +5,8 @@
 
 #include <onnx/onnx_pb.h>
 
+#include "graspd/inference/gpnet_input.hpp"
+
 namespace graspd::train {
 
 namespace {
@@ -78,11 +80,18 @@ tl::expected<void, std::string> write_gpnet_onnx(const std::string& path, const 
   describe(g.add_input(), "input", 2);
   add_float_tensor(g, "empty_roi", {0}, {});
 
+  // Everything but the trailing upsampling, which only the training's loss needs.
+  const NetOp& last = m.ops.back();
+  if (last.kind != NetOp::Kind::Up || last.scale != inference::kGpnetOutputStride ||
+      last.out != inference::kGpnetHeadChannels || last.input != static_cast<int>(m.ops.size()) - 2) {
+    return tl::unexpected(std::string("model: the last op is not the head's upsampling"));
+  }
+  const size_t exported = m.ops.size() - 1;
   std::vector<std::string> names;  // each op's output
-  for (size_t i = 0; i < m.ops.size(); ++i) {
+  for (size_t i = 0; i < exported; ++i) {
     const NetOp& op = m.ops[i];
     const std::string x = op.input < 0 ? "input" : names[static_cast<size_t>(op.input)];
-    const std::string out = op.name;
+    const std::string out = i + 1 == exported ? std::string("head") : op.name;
     switch (op.kind) {
       case NetOp::Kind::Conv: {
         const FoldedConv& w = m.convs[i];
@@ -120,32 +129,7 @@ tl::expected<void, std::string> write_gpnet_onnx(const std::string& path, const 
     }
     names.push_back(out);
   }
-  if (m.ops.back().out != kHeadChannels) return tl::unexpected(std::string("model: the last op is not the head"));
-
-  // The head: quality and width through a sigmoid, the quaternion normalised.
-  onnx::NodeProto* split = add_node(g, "Split", "split", {names.back()}, {"quality_logit", "rotation_raw", "width_logit"});
-  add_int(split, "axis", 1);
-  add_ints(split, "split", {1, 4, 1});
-  add_node(g, "Sigmoid", "quality_sigmoid", {"quality_logit"}, {"quality"});
-  add_node(g, "Sigmoid", "width_sigmoid", {"width_logit"}, {"width"});
-  // q / sqrt(sum q^2 + eps) from operators OpenCV 4.6 imports well: its ReduceL2 over channels
-  // and broadcasting Div do not. A 1x1 convolution of ones sums the squares (its bias the
-  // epsilon), another spreads the norm back over four channels.
-  add_node(g, "Mul", "rotation_square", {"rotation_raw", "rotation_raw"}, {"rotation_square"});
-  add_float_tensor(g, "rotation_sum.weight", {1, 4, 1, 1}, {1, 1, 1, 1});
-  add_float_tensor(g, "rotation_sum.bias", {1}, {kRotationEpsilon});
-  onnx::NodeProto* sum = add_node(g, "Conv", "rotation_sum", {"rotation_square", "rotation_sum.weight", "rotation_sum.bias"},
-                                  {"rotation_sum"});
-  add_ints(sum, "kernel_shape", {1, 1});
-  add_node(g, "Sqrt", "rotation_norm", {"rotation_sum"}, {"rotation_norm"});
-  add_float_tensor(g, "rotation_spread.weight", {4, 1, 1, 1}, {1, 1, 1, 1});
-  onnx::NodeProto* spread = add_node(g, "Conv", "rotation_spread", {"rotation_norm", "rotation_spread.weight"},
-                                     {"rotation_denominator"});
-  add_ints(spread, "kernel_shape", {1, 1});
-  add_node(g, "Div", "rotation_unit", {"rotation_raw", "rotation_denominator"}, {"rotation"});
-  describe(g.add_output(), "quality", 1);
-  describe(g.add_output(), "rotation", 4);
-  describe(g.add_output(), "width", 1);
+  describe(g.add_output(), "head", inference::kGpnetHeadChannels);
 
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out || !model.SerializeToOstream(&out) || !out.flush()) return tl::unexpected("cannot write '" + path + "'");

@@ -18,7 +18,8 @@ namespace graspd::inference {
 namespace {
 
 /// A GP-net+ model file with random weights and the metadata graspd-train writes.
-std::string random_model(const std::filesystem::path& dir, double max_opening, bool graspd_metadata = true) {
+std::string random_model(const std::filesystem::path& dir, double max_opening, bool graspd_metadata = true,
+                         int format_version = kGpnetFormatVersion) {
   train::OnnxModel m;
   m.ops = train::gpnet_ops();
   std::mt19937_64 rng(4);
@@ -34,11 +35,12 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
     m.convs.push_back(c);
   }
   if (graspd_metadata) {
-    m.metadata = {{"graspd.model", "gpnet"},    {"graspd.format_version", "1"}, {"graspd.min_depth", "0.2"},
+    m.metadata = {{"graspd.model", "gpnet"},    {"graspd.format_version", std::to_string(format_version)}, {"graspd.min_depth", "0.2"},
                   {"graspd.max_depth", "1.5"},  {"graspd.max_opening", std::to_string(max_opening)},
                   {"graspd.threshold", "0.4"}};
   }
-  const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + ".onnx")).string();
+  const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") +
+                                  "_v" + std::to_string(format_version) + ".onnx")).string();
   EXPECT_TRUE(train::write_gpnet_onnx(path, m));
   return path;
 }
@@ -65,6 +67,10 @@ TEST(GpnetModel, MissingCorruptForeignAndMismatchedModelsAreRefusedWithAReason) 
   EXPECT_NE(refusal(random_model(dir, 0.08, false)).find("not one of graspd-train's"), std::string::npos);
   const std::string wide = refusal(random_model(dir, 0.1));
   EXPECT_NE(wide.find("gripper opening of 0.1"), std::string::npos) << wide;
+  // A model of the first format (full-size outputs) is refused with what to do about it.
+  const std::string old = refusal(random_model(dir, 0.08, true, 1));
+  EXPECT_NE(old.find("format version 1"), std::string::npos) << old;
+  EXPECT_NE(old.find("graspd-train export"), std::string::npos) << old;
   EXPECT_EQ(refusal(random_model(dir, 0.08)), "");
 }
 

@@ -8,6 +8,7 @@
 
 #include "gpnet_model.hpp"
 #include "graspd/datagen/dataset.hpp"
+#include "graspd/inference/gpnet_input.hpp"
 #include "graspd/testing/scratch_dir.hpp"
 #include "onnx_export.hpp"
 #include "training_data.hpp"
@@ -76,7 +77,7 @@ TEST(Training, TheLossLooksAtLabelledPixelsOnly) {
   t.rotation = torch::zeros({1, 4, 2, 2});
   t.rotation.select(1, 0).fill_(1);  // identity
   t.width = torch::full({1, 2, 2}, 0.5f);
-  torch::Tensor head = torch::zeros({1, kHeadChannels, 2, 2});
+  torch::Tensor head = torch::zeros({1, inference::kGpnetHeadChannels, 2, 2});
   head.select(1, 1).fill_(1);  // identity quaternion everywhere
   const LossParts base = gpnet_loss(split_head(head), t, {});
   // Whatever the network says at unlabelled pixels changes nothing.
@@ -106,6 +107,47 @@ TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
   for (const auto& [rows, cols] : {std::pair{480, 640}, std::pair{96, 128}}) {
     EXPECT_LE(largest_onnx_difference(net, path, torch::rand({1, 2, rows, cols})), 1e-4) << rows << "x" << cols;
   }
+}
+
+TEST(Export, GraspdReadsTheExportedHeadAsTheTrainerUpsamplesIt) {
+  torch::manual_seed(3);
+  NetArch arch;
+  arch.stem = 8;
+  arch.head_block = false;
+  Gpnet net(arch);
+  for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
+  net->eval();
+  const std::string path = (testing::scratch_dir() / "small.onnx").string();
+  ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
+  const int rows = 96, cols = 128;
+  const torch::Tensor input = torch::rand({1, 2, rows, cols});
+  torch::NoGradGuard no_grad;
+  const GpnetOutputs full = split_head(net->forward(input));  // what the loss sees, full size
+  torch::Tensor head = OnnxGpnet(path).head(input);
+  ASSERT_TRUE(head.defined());
+  ASSERT_EQ(head.size(2), rows / inference::kGpnetOutputStride);
+  head = head.contiguous();
+  const inference::GpnetHead view(head.data_ptr<float>(), rows, cols);
+
+  const cv::Mat1f logits = view.quality_logits();
+  ASSERT_EQ(logits.rows, rows);
+  ASSERT_EQ(logits.cols, cols);
+  const torch::Tensor expected = full.quality_logit[0].contiguous();
+  const cv::Mat1f want(rows, cols, expected.data_ptr<float>());
+  EXPECT_LE(cv::norm(logits, want, cv::NORM_INF), 1e-4);
+
+  float worst = 0;
+  for (int v = 0; v < rows; v += 3) {
+    for (int u = 0; u < cols; u += 5) {
+      const auto px = view.at(u, v);
+      worst = std::max(worst, std::abs(px.quality - torch::sigmoid(full.quality_logit[0][v][u]).item<float>()));
+      worst = std::max(worst, std::abs(px.width - full.width[0][v][u].item<float>()));
+      for (int i = 0; i < 4; ++i) {
+        worst = std::max(worst, std::abs(px.rotation[static_cast<size_t>(i)] - full.rotation[0][i][v][u].item<float>()));
+      }
+    }
+  }
+  EXPECT_LE(worst, 1e-4);
 }
 
 }  // namespace

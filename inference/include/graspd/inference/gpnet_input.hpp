@@ -8,13 +8,21 @@
 ///   0  depth scaled to [0, 1] over the depth range, (z - min_depth) / (max_depth - min_depth),
 ///      0 where there is no reading or it is out of range;
 ///   1  1 where the depth is a reading in range, 0 elsewhere.
-/// Output (what the network's three outputs mean), per pixel, full size:
-///   quality   sigmoid, the confidence that this pixel is the visible contact of a good grasp;
-///   rotation  the grasp frame in the camera frame as a quaternion w, x, y, z (normalised by the
-///             network; normalise again after reading it);
-///   width     sigmoid, the opening as a share of the gripper's max_opening.
+/// Output: one blob "head" at a quarter of the input size, six channels (GpnetHead). What it says
+/// about a pixel of the image is the head upsampled to the full size (bilinear, half-pixel centres,
+/// as the trainer upsamples it before its loss), read through:
+///   quality   sigmoid of channel 0, the confidence that this pixel is the visible contact of a
+///             good grasp;
+///   rotation  channels 1-4 normalised, the grasp frame in the camera frame as a quaternion w, x, y, z;
+///   width     sigmoid of channel 5, the opening as a share of the gripper's max_opening.
+/// The network stops at a quarter of the size because upsampling and squashing every channel of
+/// every pixel took 20 of its 45 ms at 640x480 (docs/benchmarks.md); a proposer needs the quality
+/// of every pixel but the rotation and width of a few.
 
+#include <array>
 #include <vector>
+
+#include <cmath>
 
 #include <opencv2/core.hpp>
 
@@ -23,6 +31,14 @@ namespace graspd::inference {
 inline constexpr int kGpnetInputChannels = 2;
 /// The network halves the image four times: sizes must be multiples of this.
 inline constexpr int kGpnetSizeMultiple = 16;
+/// The head is at 1/kGpnetOutputStride of the input size.
+inline constexpr int kGpnetOutputStride = 4;
+/// Quality logit, quaternion (w, x, y, z, unnormalised), width logit.
+inline constexpr int kGpnetHeadChannels = 6;
+/// The quaternion is divided by sqrt(|q|^2 + kGpnetRotationEpsilon).
+inline constexpr float kGpnetRotationEpsilon = 1e-6f;
+/// graspd.format_version of the models this build writes and reads (1: full-size outputs).
+inline constexpr int kGpnetFormatVersion = 2;
 
 struct GpnetInputConfig {
   double min_depth = 0.2;  ///< m (thesis: 0.2)
@@ -38,5 +54,29 @@ inline bool gpnet_valid_depth(float z, const GpnetInputConfig& c) {
 void prepare_gpnet_input(const cv::Mat1f& depth, const GpnetInputConfig& config, float* out);
 /// The same into a new buffer.
 std::vector<float> prepare_gpnet_input(const cv::Mat1f& depth, const GpnetInputConfig& config);
+
+inline float gpnet_sigmoid(float logit) { return 1.0f / (1.0f + std::exp(-logit)); }
+
+/// A view of the network's head for an input of rows x cols pixels: kGpnetHeadChannels planes of
+/// (rows / kGpnetOutputStride) x (cols / kGpnetOutputStride), channel first, row-major.
+class GpnetHead {
+ public:
+  GpnetHead(const float* data, int input_rows, int input_cols);
+
+  /// Channel 0 upsampled to the input size: the quality logit of every pixel.
+  cv::Mat1f quality_logits() const;
+
+  struct Pixel {
+    float quality;                  ///< sigmoid
+    std::array<float, 4> rotation;  ///< unit quaternion w, x, y, z (zero if the network gave ~0)
+    float width;                    ///< sigmoid, share of max_opening
+  };
+  /// Everything the head says about input pixel (u, v), as the upsampled head would.
+  Pixel at(int u, int v) const;
+
+ private:
+  const float* data_;
+  int rows_, cols_;  ///< of the head
+};
 
 }  // namespace graspd::inference

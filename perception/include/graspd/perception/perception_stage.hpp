@@ -44,6 +44,12 @@ class PerceptionStage {
   /// (a frame with no reading left is invalid) and builds its collision map.
   tl::expected<PreparedFrame, std::string> prepare(const DepthFrameView& frame, const std::string& stream_id);
 
+  /// prepare() in two steps, so that inference can start on the frame while the map is built:
+  /// everything but the map (`map` stays null) ...
+  tl::expected<PreparedFrame, std::string> prepare_frame(const DepthFrameView& frame, const std::string& stream_id);
+  /// ... then the map (sets `map` and `map_ms`).
+  void build_map(PreparedFrame& prepared) const;
+
  private:
   PerceptionConfig config_;
   FrameAverager averager_;
