@@ -1,6 +1,7 @@
 // graspd-bench: benchmarks against a live graspd over DDS.
 //   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
 //   run      the thesis's grasping protocols through graspd and graspd-mockrobot --serve (or in-process).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -262,6 +263,12 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
                  const std::string& json_out, const std::string& report_dir) {
   const graspd::Config config = graspd::load_config(config_file);
   if (proposers.empty()) proposers.push_back(config.inference.proposer);
+  for (auto it = proposers.begin(); it != proposers.end(); ++it) {
+    if (std::find(proposers.begin(), it, *it) != it) {
+      std::cerr << "graspd-bench: --proposer names '" << *it << "' twice (each proposer runs once on the scenes)\n";
+      return 2;
+    }
+  }
   const bool several = proposers.size() > 1;
   for (const auto& made : {graspd::client::make_output_dir(report_dir), graspd::client::make_parent_dir(json_out)}) {
     if (!made) {

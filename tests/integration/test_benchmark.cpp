@@ -80,6 +80,12 @@ TEST(InProcessBenchmark, SeveralProposersRunOnTheSameScenesAndAreComparedAtTheEn
   ASSERT_NE(table, std::string::npos) << run.out;
   EXPECT_NE(run.out.find("gpnet", table), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("random", table), std::string::npos) << run.out;
+
+  // A proposer named twice is a usage error that says so, before any scene runs.
+  const auto twice = run_command(bin_dir() + "/graspd-bench run --in-process --protocol tabletop --scenes 1 " +
+                                 "--proposer random,analytic,random");
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("'random' twice"), std::string::npos) << twice.err;
 }
 
 /// A seed whose first two domestic scenes are a table (rectangular or round) and a shelf.
