@@ -14,6 +14,8 @@ std::unique_ptr<octomap::OcTree> build_collision_map(const cv::Mat1f& depth, con
   octomap::KeySet occupied;
   const Eigen::Matrix3f R = T_base_camera.linear().cast<float>();
   const Eigen::Vector3f t = T_base_camera.translation().cast<float>();
+  octomap::OcTreeKey previous;
+  bool have_previous = false;
   for (int v = 0; v < depth.rows; v += stride) {
     const float* row = depth.ptr<float>(v);
     for (int u = 0; u < depth.cols; u += stride) {
@@ -23,7 +25,13 @@ std::unique_ptr<octomap::OcTree> build_collision_map(const cv::Mat1f& depth, con
                                      static_cast<float>((v - camera.cy) / camera.fy) * z, z);
       const Eigen::Vector3f p = R * p_camera + t;
       octomap::OcTreeKey key;
-      if (tree->coordToKeyChecked(p.x(), p.y(), p.z(), key)) occupied.insert(key);
+      if (!tree->coordToKeyChecked(p.x(), p.y(), p.z(), key)) continue;
+      // Neighbouring pixels mostly fall in one voxel (1 cm is ~8 pixels at 0.6 m): skip the
+      // repeats before the hash set sees them.
+      if (have_previous && key == previous) continue;
+      occupied.insert(key);
+      previous = key;
+      have_previous = true;
     }
   }
   for (const auto& key : occupied) tree->updateNode(key, true, true);
