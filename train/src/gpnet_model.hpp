@@ -39,7 +39,7 @@ TORCH_MODULE(Gpnet);
 /// Bilinear upsampling by `scale` with half-pixel centres (ONNX Resize's, cv::resize's).
 torch::Tensor upsample(const torch::Tensor& x, int scale);
 
-/// What the head means: the three outputs as the exported network gives them.
+/// What the head means, at full size: quality, rotation and width as graspd reads them (gpnet_input.hpp).
 struct GpnetOutputs {
   torch::Tensor quality_logit;  ///< (N, H, W)
   torch::Tensor rotation;       ///< (N, 4, H, W), unit quaternions
