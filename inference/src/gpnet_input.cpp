@@ -55,7 +55,9 @@ GpnetHead::Pixel GpnetHead::at(int u, int v) const {
   const size_t plane = static_cast<size_t>(rows_) * static_cast<size_t>(cols_);
   const auto sample = [&](int channel) {
     const float* p = data_ + static_cast<size_t>(channel) * plane;
-    const auto px = [&](int r, int c) { return p[static_cast<size_t>(r) * static_cast<size_t>(cols_) + static_cast<size_t>(c)]; };
+    const auto px = [&](int r, int c) {
+      return p[static_cast<size_t>(r) * static_cast<size_t>(cols_) + static_cast<size_t>(c)];
+    };
     const float top = px(v0, u0) + tu * (px(v0, u1) - px(v0, u0));
     const float bottom = px(v1, u0) + tu * (px(v1, u1) - px(v1, u0));
     return top + tv * (bottom - top);

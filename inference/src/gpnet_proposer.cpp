@@ -45,15 +45,17 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path) {
   }
   const auto kind = info.metadata.find("graspd.model");
   if (kind == info.metadata.end() || kind->second != "gpnet") {
-    throw ConfigError("inference.gpnet.model: '" + path + "' is an ONNX model but not one of graspd-train's GP-net+ models");
+    throw ConfigError("inference.gpnet.model: '" + path +
+                      "' is an ONNX model but not one of graspd-train's GP-net+ models");
   }
   const std::string expected = std::to_string(kGpnetFormatVersion);
   if (const auto v = info.metadata.find("graspd.format_version"); v == info.metadata.end() || v->second != expected) {
     const std::string version = v == info.metadata.end() ? std::string("none") : v->second;
     throw ConfigError("inference.gpnet.model: '" + path + "' has format version " + version + ", this build reads " +
-                      expected + (version == "1" ? " (version 1 ends at full size): re-export its run with "
-                                                   "'graspd-train export --run RUN --out FILE'"
-                                                 : ""));
+                      expected +
+                      (version == "1" ? " (version 1 ends at full size): re-export its run with "
+                                        "'graspd-train export --run RUN --out FILE'"
+                                      : ""));
   }
   info.input.min_depth = metadata_number(info, "graspd.min_depth");
   info.input.max_depth = metadata_number(info, "graspd.max_depth");
@@ -72,7 +74,9 @@ struct GpnetProposer::Net {
 };
 
 GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConfig& gripper)
-    : config_(inference), gripper_(gripper), info_(read_gpnet_model_info(gpnet_model_path(inference))),
+    : config_(inference),
+      gripper_(gripper),
+      info_(read_gpnet_model_info(gpnet_model_path(inference))),
       net_(std::make_unique<Net>()) {
   if (std::abs(info_.max_opening - gripper.max_opening) > 1e-6) {
     throw ConfigError("inference.gpnet.model: '" + info_.path + "' was trained for a gripper opening of " +

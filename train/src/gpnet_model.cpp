@@ -28,10 +28,10 @@ GpnetImpl::GpnetImpl(const NetArch& arch) : ops_(gpnet_ops(arch)) {
     std::string name = op.name;  // libtorch's module names have no dots
     std::replace(name.begin(), name.end(), '.', '_');
     convs_[i] = register_module(name + "_conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(op.in, op.out, op.kernel)
-                                                                        .stride(op.stride)
-                                                                        .padding(op.kernel / 2)
-                                                                        .groups(op.groups)
-                                                                        .bias(!op.batch_norm)));
+                                                                      .stride(op.stride)
+                                                                      .padding(op.kernel / 2)
+                                                                      .groups(op.groups)
+                                                                      .bias(!op.batch_norm)));
     if (op.batch_norm) norms_[i] = register_module(name + "_bn", torch::nn::BatchNorm2d(op.out));
   }
 }
@@ -67,15 +67,16 @@ GpnetOutputs split_head(const torch::Tensor& head) {
   GpnetOutputs o;
   o.quality_logit = head.select(1, 0);
   const torch::Tensor q = head.slice(1, 1, 5);
-  o.rotation = q / torch::sqrt((q * q).sum(1, true) + inference::kGpnetRotationEpsilon);  // as graspd reads it (gpnet_input.hpp)
+  o.rotation =
+      q / torch::sqrt((q * q).sum(1, true) + inference::kGpnetRotationEpsilon);  // as graspd reads it (gpnet_input.hpp)
   o.width = torch::sigmoid(head.select(1, 5));
   return o;
 }
 
 LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& t, const LossConfig& c) {
   const torch::Tensor positive = t.label == 2, labelled = t.label > 0;
-  const torch::Tensor weight = torch::where(positive, torch::full_like(t.label, c.positive_weight),
-                                            labelled.to(torch::kFloat));
+  const torch::Tensor weight =
+      torch::where(positive, torch::full_like(t.label, c.positive_weight), labelled.to(torch::kFloat));
   const torch::Tensor target = positive.to(torch::kFloat);
   LossParts l;
   const torch::Tensor bce = F::binary_cross_entropy_with_logits(

@@ -35,12 +35,16 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
     m.convs.push_back(c);
   }
   if (graspd_metadata) {
-    m.metadata = {{"graspd.model", "gpnet"},    {"graspd.format_version", std::to_string(format_version)}, {"graspd.min_depth", "0.2"},
-                  {"graspd.max_depth", "1.5"},  {"graspd.max_opening", std::to_string(max_opening)},
+    m.metadata = {{"graspd.model", "gpnet"},
+                  {"graspd.format_version", std::to_string(format_version)},
+                  {"graspd.min_depth", "0.2"},
+                  {"graspd.max_depth", "1.5"},
+                  {"graspd.max_opening", std::to_string(max_opening)},
                   {"graspd.threshold", "0.4"}};
   }
-  const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") +
-                                  "_v" + std::to_string(format_version) + ".onnx")).string();
+  const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + "_v" +
+                                   std::to_string(format_version) + ".onnx"))
+                               .string();
   EXPECT_TRUE(train::write_gpnet_onnx(path, m));
   return path;
 }

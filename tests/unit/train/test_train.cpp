@@ -143,7 +143,8 @@ TEST(Export, GraspdReadsTheExportedHeadAsTheTrainerUpsamplesIt) {
       worst = std::max(worst, std::abs(px.quality - torch::sigmoid(full.quality_logit[0][v][u]).item<float>()));
       worst = std::max(worst, std::abs(px.width - full.width[0][v][u].item<float>()));
       for (int i = 0; i < 4; ++i) {
-        worst = std::max(worst, std::abs(px.rotation[static_cast<size_t>(i)] - full.rotation[0][i][v][u].item<float>()));
+        worst =
+            std::max(worst, std::abs(px.rotation[static_cast<size_t>(i)] - full.rotation[0][i][v][u].item<float>()));
       }
     }
   }
