@@ -55,12 +55,14 @@ using internal::to_simtk_rotation;
 constexpr double kFingerMass = 0.05;  // kg per finger
 constexpr double kPalmMass = 0.5;     // kg (its motion is prescribed; the mass only loads the fingers' sliders)
 // Finger controller. Before closing: PD on the open position. While closing: a speed controller
-// whose demand (gain x closing speed) is far above the force cap, so a blocked finger presses with
-// exactly the cap.
+// whose demand at rest (gain x closing speed) is the force cap, so a blocked finger presses with
+// exactly the cap and a finger that closes freely is held at the closing speed. A higher gain (it
+// was 4 x cap / speed) only made the force saturate and unsaturate at every touch, and the
+// integrator rebuild its Jacobian each time (docs/benchmarks.md).
 constexpr double kOpenStiffness = 2000;  // N/m
 constexpr double kOpenDamping = 20;      // N s/m (about critical for kFingerMass)
 constexpr double kCloseFraction = 0.75;  // unobstructed fingers close fully after this share of close_time
-constexpr double kSpeedGainTimesCap = 4; // speed-controller gain = 4 x cap / closing speed
+constexpr double kSpeedGainTimesCap = 1; // speed-controller gain = cap / closing speed
 // End stops of the finger sliders (fully open, fully closed).
 constexpr double kStopStiffness = 1e5;  // N/m
 constexpr double kStopDissipation = 1;  // s/m
@@ -83,6 +85,9 @@ constexpr double kMinCloseTime = 0.1;  // s
 // open gripper touches an object (or before the grasp pose when it touches none on the way): the
 // objects settle on their supports for at least ~0.15 s before the fingers reach anything.
 constexpr double kApproachLeadIn = 0.02;
+// Highest order of CPodes' BDF method. Orders 1 and 2 are A-stable; the higher ones are not, and
+// on the contacts' lightly damped stiff modes they failed and shrank steps (docs/benchmarks.md).
+constexpr int kMaxBdfOrder = 2;
 
 // ---------------------------------------------------------------------------------------------
 // FCL pre-checks: the open gripper of the one model and the scene as internal/gripper_shapes.hpp
@@ -295,6 +300,7 @@ TrialWorld reachable_part(const TrialWorld& world, const Eigen::Isometry3d& T_wo
 struct SimOutcome {
   double final_width = 0;
   bool closed_fully = false;     ///< the fingers closed fully at the end of the close phase
+  bool dropped = false;          ///< the fingers closed fully during the lift; the simulation ended there
   int lifted = -1;               ///< index into scene.objects of the lifted object, -1 none
   int lifted_count = 0;
   double best_rise = -std::numeric_limits<double>::infinity();
@@ -485,6 +491,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
   integrator.setAccuracy(cfg.integrator_accuracy);
   integrator.setMaximumStepSize(cfg.max_step);
+  integrator.setOrderLimit(kMaxBdfOrder);
   integrator.setInternalStepLimit(std::max(1, cfg.max_steps / kStepLimitShare));  // read at initialize()
   TimeStepper stepper(system, integrator);
   // Return on ReachedStepLimit too: without this TimeStepper::stepTo() ignores the step limit and
@@ -579,7 +586,15 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     out.sim_time = integrator.getTime();
     return out;
   }
-  if (!advance(t_end)) return overran();
+  // Lift and hold. Fingers that close fully on the way have lost the object: the trial is decided
+  // (a gripper reports "closed, nothing held" and the arm stops), so it ends there.
+  while (integrator.getTime() < t_end) {
+    if (!advance(std::min(t_end, integrator.getTime() + kBudgetCheckInterval))) return overran();
+    if (width(integrator.getState()) <= g.min_closed_width) {
+      out.dropped = true;
+      break;
+    }
+  }
   end_phase(2);
   State final_state = integrator.getState();
   system.realize(final_state, Stage::Position);
@@ -712,9 +727,9 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   if (sim.closed_fully) {
     return finish(TrialOutcome::FailedToGrasp, "fingers closed fully, width " + mm(sim.final_width) + proposed);
   }
-  if (sim.final_width <= gripper.min_closed_width) {
-    return finish(TrialOutcome::FailedToGrasp,
-                  "fingers closed fully during the lift, width " + mm(sim.final_width) + proposed);
+  if (sim.dropped || sim.final_width <= gripper.min_closed_width) {
+    std::snprintf(text, sizeof text, "fingers closed fully during the lift at t = %.2f s, width ", sim.sim_time);
+    return finish(TrialOutcome::FailedToGrasp, text + mm(sim.final_width) + proposed);
   }
   if (sim.lifted < 0) {
     return finish(TrialOutcome::FailedToGrasp,

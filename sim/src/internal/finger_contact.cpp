@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "internal/physics_geometry.hpp"
@@ -58,6 +59,7 @@ FingerContact::FingerContact(std::vector<Finger> fingers, std::vector<Object> ob
     }
     targets_.push_back(std::move(t));
   }
+  geometry_.resize(fingers_.size() * targets_.size());
 }
 
 SimTK::Vec3 FingerContact::point_force(const PointContactMaterial& m, double area, double depth,
@@ -75,27 +77,34 @@ SimTK::Vec3 FingerContact::point_force(const PointContactMaterial& m, double are
   return force;
 }
 
-bool FingerContact::apply_pair(const SimTK::State& s, std::size_t f, const Target& t,
-                               SimTK::Vector_<SimTK::SpatialVec>* forces) const {
+const FingerContact::PairGeometry& FingerContact::pair_geometry(const SimTK::State& s, std::size_t f,
+                                                                 std::size_t t) const {
   const Finger& finger = fingers_[f];
-  const SimTK::Transform X_GF = finger.body.getBodyTransform(s);
-  const SimTK::Transform X_GO = t.body.getBodyTransform(s);
-  const SimTK::Transform X_OF = ~X_GO * X_GF;
+  const Target& target = targets_[t];
+  const SimTK::Transform X_OF = ~target.body.getBodyTransform(s) * finger.body.getBodyTransform(s);
+  PairGeometry& g = geometry_[f * targets_.size() + t];
+  const auto same = [](const SimTK::Transform& a, const SimTK::Transform& b) {
+    return std::memcmp(&a.R(), &b.R(), sizeof(SimTK::Mat33)) == 0 &&
+           std::memcmp(&a.p(), &b.p(), sizeof(SimTK::Vec3)) == 0;
+  };
+  if (g.valid && same(g.X_OF, X_OF)) return g;
+  g.valid = true;
+  g.X_OF = X_OF;
+  g.points.clear();
+  g.vertices.clear();
   // Broad phase: the finger box's bounding sphere against the object's bounding box.
   const SimTK::Vec3 c_O = X_OF * to_simtk(finger.centre);
   const double radius = 0.5 * finger.size.norm();
-  const Eigen::Vector3d c(c_O[0], c_O[1], c_O[2]);
-  if (t.bounds.exteriorDistance(c) > radius) return false;
+  if (target.bounds.exteriorDistance(Eigen::Vector3d(c_O[0], c_O[1], c_O[2])) > radius) return g;
 
-  bool touching = false;
   // Finger points inside the object: pushed out towards the nearest surface point.
   const SurfacePoints& pts = finger_points_[f];
   for (std::size_t k = 0; k < pts.points.size(); ++k) {
     const SimTK::Vec3 p_O = X_OF * pts.points[k];
-    if (!t.bounds.contains(Eigen::Vector3d(p_O[0], p_O[1], p_O[2]))) continue;
+    if (!target.bounds.contains(Eigen::Vector3d(p_O[0], p_O[1], p_O[2]))) continue;
     double depth = 0;
-    SimTK::Vec3 out_O;
-    for (const auto& part : t.parts) {
+    SimTK::Vec3 out_O(0);
+    for (const auto& part : target.parts) {
       bool inside = false;
       SimTK::UnitVec3 normal;
       const SimTK::Vec3 q = part.findNearestPoint(p_O, inside, normal);
@@ -106,38 +115,54 @@ bool FingerContact::apply_pair(const SimTK::State& s, std::size_t f, const Targe
         out_O = d > 1e-12 ? (q - p_O) / d : SimTK::Vec3(normal);
       }
     }
-    if (depth <= 0) continue;
-    if (!forces) return true;  // counting: one touching point decides
-    touching = true;
-    const SimTK::UnitVec3 n_G(X_GO.R() * out_O);
-    const SimTK::Vec3 v_rel = finger.body.findStationVelocityInGround(s, pts.points[k]) -
-                              t.body.findStationVelocityInGround(s, p_O);
-    const SimTK::Vec3 F = point_force(t.material, pts.areas[k], depth, n_G, v_rel);
-    finger.body.applyForceToBodyPoint(s, pts.points[k], F, *forces);
-    t.body.applyForceToBodyPoint(s, p_O, -F, *forces);
+    if (depth > 0) g.points.push_back({k, p_O, out_O, depth});
   }
   // Object vertices inside the finger box (corners and edges between the finger's points):
   // pushed out through the nearest box face.
   const SimTK::Transform X_FO = ~X_OF;
   const Eigen::Vector3d half = 0.5 * finger.size;
-  for (const SimTK::Vec3& v_O : t.vertices) {
-    const SimTK::Vec3 v_F = X_FO * v_O;
+  for (std::size_t i = 0; i < target.vertices.size(); ++i) {
+    const SimTK::Vec3 v_F = X_FO * target.vertices[i];
     const Eigen::Vector3d local = Eigen::Vector3d(v_F[0], v_F[1], v_F[2]) - finger.centre;
     const Eigen::Vector3d room = half - local.cwiseAbs();
     if ((room.array() <= 0).any()) continue;
     int axis = 0;
     const double depth = room.minCoeff(&axis);
-    if (!forces) return true;  // counting: one touching point decides
-    touching = true;
     SimTK::Vec3 n_F(0);
     n_F[axis] = local[axis] >= 0 ? 1 : -1;
-    const SimTK::UnitVec3 n_G(X_GF.R() * n_F);
-    const SimTK::Vec3 v_rel = t.body.findStationVelocityInGround(s, v_O) - finger.body.findStationVelocityInGround(s, v_F);
-    const SimTK::Vec3 F = point_force(t.material, t.vertex_area, depth, n_G, v_rel);
-    t.body.applyForceToBodyPoint(s, v_O, F, *forces);
-    finger.body.applyForceToBodyPoint(s, v_F, -F, *forces);
+    g.vertices.push_back({i, v_F, n_F, depth});
   }
-  return touching;
+  return g;
+}
+
+bool FingerContact::apply_pair(const SimTK::State& s, std::size_t f, std::size_t t,
+                               SimTK::Vector_<SimTK::SpatialVec>* forces) const {
+  const PairGeometry& g = pair_geometry(s, f, t);
+  const bool touching = !g.points.empty() || !g.vertices.empty();
+  if (!forces || !touching) return touching;
+  const Finger& finger = fingers_[f];
+  const Target& target = targets_[t];
+  const SimTK::Rotation& R_GO = target.body.getBodyTransform(s).R();
+  const SimTK::Rotation& R_GF = finger.body.getBodyTransform(s).R();
+  const SurfacePoints& pts = finger_points_[f];
+  for (const PointHit& h : g.points) {
+    const SimTK::UnitVec3 n_G(R_GO * h.out_O);
+    const SimTK::Vec3 v_rel = finger.body.findStationVelocityInGround(s, pts.points[h.point]) -
+                              target.body.findStationVelocityInGround(s, h.p_O);
+    const SimTK::Vec3 F = point_force(target.material, pts.areas[h.point], h.depth, n_G, v_rel);
+    finger.body.applyForceToBodyPoint(s, pts.points[h.point], F, *forces);
+    target.body.applyForceToBodyPoint(s, h.p_O, -F, *forces);
+  }
+  for (const VertexHit& h : g.vertices) {
+    const SimTK::Vec3& v_O = target.vertices[h.vertex];
+    const SimTK::UnitVec3 n_G(R_GF * h.n_F);
+    const SimTK::Vec3 v_rel =
+        target.body.findStationVelocityInGround(s, v_O) - finger.body.findStationVelocityInGround(s, h.v_F);
+    const SimTK::Vec3 F = point_force(target.material, target.vertex_area, h.depth, n_G, v_rel);
+    target.body.applyForceToBodyPoint(s, v_O, F, *forces);
+    finger.body.applyForceToBodyPoint(s, h.v_F, -F, *forces);
+  }
+  return true;
 }
 
 bool FingerContact::apply_plane(const SimTK::State& s, std::size_t f, SimTK::Vector_<SimTK::SpatialVec>* forces) const {
@@ -161,7 +186,7 @@ bool FingerContact::apply_plane(const SimTK::State& s, std::size_t f, SimTK::Vec
 void FingerContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                               SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
   for (std::size_t f = 0; f < fingers_.size(); ++f) {
-    for (const Target& t : targets_) apply_pair(s, f, t, &body_forces);
+    for (std::size_t t = 0; t < targets_.size(); ++t) apply_pair(s, f, t, &body_forces);
     apply_plane(s, f, &body_forces);
   }
 }
@@ -169,7 +194,7 @@ void FingerContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spati
 int FingerContact::count_touching_pairs(const SimTK::State& s) const {
   int n = 0;
   for (std::size_t f = 0; f < fingers_.size(); ++f) {
-    for (const Target& t : targets_) n += apply_pair(s, f, t, nullptr);
+    for (std::size_t t = 0; t < targets_.size(); ++t) n += apply_pair(s, f, t, nullptr);
     n += apply_plane(s, f, nullptr);
   }
   return n;

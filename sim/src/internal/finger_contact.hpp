@@ -80,8 +80,33 @@ class FingerContact : public SimTK::Force::Custom::Implementation {
     PointContactMaterial material;
     double vertex_area;          ///< m^2 each vertex stands for against a finger face
   };
+  /// Where finger `f` and a target overlap at one relative pose: the geometric half of a pair's
+  /// contact, which depends on positions only.
+  struct PointHit {
+    std::size_t point;  ///< index into the finger's points
+    SimTK::Vec3 p_O;    ///< the point in the object frame
+    SimTK::Vec3 out_O;  ///< unit direction that pushes it out of the object, object frame
+    double depth;
+  };
+  struct VertexHit {
+    std::size_t vertex;  ///< index into Target::vertices
+    SimTK::Vec3 v_F;     ///< the vertex in the finger frame
+    SimTK::Vec3 n_F;     ///< outward normal of the nearest finger box face, finger frame
+    double depth;
+  };
+  struct PairGeometry {
+    bool valid = false;
+    SimTK::Transform X_OF;  ///< the finger in the object frame these hits were found at
+    std::vector<PointHit> points;
+    std::vector<VertexHit> vertices;
+  };
+  /// The overlap of finger `f` and target `t` at the pose of `s`. Kept per pair and reused while
+  /// the pair's relative pose is bitwise the same: the integrator's finite-difference Jacobian
+  /// perturbs one state at a time, and the columns of velocities and of other bodies' positions
+  /// leave it unchanged (the nearest-point queries are most of this force's cost).
+  const PairGeometry& pair_geometry(const SimTK::State& s, std::size_t f, std::size_t t) const;
   /// Adds the forces of finger `f` against target `t`; true when any point touches.
-  bool apply_pair(const SimTK::State& s, std::size_t f, const Target& t, SimTK::Vector_<SimTK::SpatialVec>* forces) const;
+  bool apply_pair(const SimTK::State& s, std::size_t f, std::size_t t, SimTK::Vector_<SimTK::SpatialVec>* forces) const;
   bool apply_plane(const SimTK::State& s, std::size_t f, SimTK::Vector_<SimTK::SpatialVec>* forces) const;
   /// The force on the body that owns the penetrating point, which moves at `v_rel` relative to
   /// the other body there; `n` is the direction that pushes it out.
@@ -91,6 +116,7 @@ class FingerContact : public SimTK::Force::Custom::Implementation {
   std::vector<Finger> fingers_;
   std::vector<SurfacePoints> finger_points_;  ///< per finger, in its body frame
   std::vector<Target> targets_;
+  mutable std::vector<PairGeometry> geometry_;  ///< per (finger, target): f * targets_.size() + t
   PointContactMaterial plane_material_;
   double plane_z_;
 };

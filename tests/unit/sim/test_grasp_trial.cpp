@@ -147,6 +147,25 @@ TEST(GraspTrial, CentredTopDownGraspLiftsTheBox) {
   std::printf("centred grasp: %s, %s, %.3f s\n", to_string(r.outcome), r.detail.c_str(), r.wall_time_s);
 }
 
+// A box too slippery to hold slides out of the grip as the gripper rises: once the fingers have
+// closed fully the outcome is decided, and the simulation ends there instead of lifting and
+// holding nothing to the end.
+TEST(GraspTrial, FingersClosingFullyDuringTheLiftEndTheTrial) {
+  const TabletopScene held = one_box_scene();
+  TabletopScene slippery = held;
+  slippery.objects.front().friction = 0.05;  // 2 x 0.05 x 5 N of grip against 2 N of weight
+  const GripperConfig gripper;
+  const TrialResult lifted = run_grasp_trial(held, top_down_grasp(held), 0.05, gripper, TrialConfig{});
+  ASSERT_EQ(lifted.outcome, TrialOutcome::Success) << lifted.detail;
+  const TrialResult r = run_grasp_trial(slippery, top_down_grasp(slippery), 0.05, gripper, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::FailedToGrasp) << r.detail;
+  EXPECT_NE(r.detail.find("closed fully during the lift"), std::string::npos) << r.detail;
+  EXPECT_LE(r.final_width, gripper.min_closed_width) << r.detail;
+  // The fingers pass the box top 2.5 cm into the 7 cm lift; the held box goes on to the end of
+  // the lift and the 0.3 s hold.
+  EXPECT_LT(r.sim_time_s, lifted.sim_time_s - 0.2) << r.detail;
+}
+
 TEST(GraspTrial, GraspBesideTheBoxClosesOnNothing) {
   const TabletopScene scene = one_box_scene();
   const GripperConfig gripper;
