@@ -89,7 +89,7 @@ class InProcessBackend final : public Backend {
 
   Execution execute(const GraspProposal& g) override {
     const sim::TrialResult r = episode_->execute(gripper_, g.T_base_grasp, g.width);
-    return {sim::to_string(r.outcome), r.object_id, r.wall_time_s, r.detail};
+    return {sim::to_string(r.outcome), r.object_id, r.wall_time_s, r.detail, r.force_evaluations};
   }
 
   int visible_objects() override { return static_cast<int>(episode_->ever_visible().size()); }
@@ -148,6 +148,7 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
         a.object_id = e.object_id;
         a.trial_s = e.trial_s;
         a.detail = e.detail;
+        a.force_evaluations = e.force_evaluations;
         const bool success = e.outcome == "success";
         if (success) {
           --left;
@@ -193,12 +194,13 @@ ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
 }
 
 nlohmann::json ProtocolReport::to_json() const {
-  std::vector<double> proposer_ms, planner_ms, trial_s;
+  std::vector<double> proposer_ms, planner_ms, trial_s, trial_evaluations;
   double proposals = 0;
   for (const auto& a : log) {
     proposer_ms.push_back(a.proposer_ms);
     planner_ms.push_back(a.planner_ms);
     if (a.trial_s > 0) trial_s.push_back(a.trial_s);
+    if (a.trial_s > 0 && a.force_evaluations >= 0) trial_evaluations.push_back(a.force_evaluations);
     proposals += a.proposals;
   }
   nlohmann::json shapes = nlohmann::json::object();
@@ -213,6 +215,11 @@ nlohmann::json ProtocolReport::to_json() const {
                        {"cr", t.cr()},           {"vcr", t.vcr()},           {"fitness", t.fitness()}};
   }
   const auto overruns = outcomes.find(sim::to_string(sim::TrialOutcome::Overrun));
+  nlohmann::json trial = stats(trial_s, 1000.0);
+  if (!trial_evaluations.empty()) {  // the trials' cost in force evaluations, where the backend knows it
+    trial["force_evaluations_p50"] = quantile(trial_evaluations, 0.5);
+    trial["force_evaluations_p99"] = quantile(trial_evaluations, 0.99);
+  }
   return {{"protocol", config.protocol},
           {"backend", backend},
           {"interrupted", interrupted},
@@ -239,7 +246,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"latency", {{"proposer", stats(proposer_ms, 1.0)}, {"planner", stats(planner_ms, 1.0)},
-                       {"trial", stats(trial_s, 1000.0)}}}};
+                       {"trial", trial}}}};
 }
 
 void write_markdown_report(const ProtocolReport& r, const std::string& dir, const std::vector<std::string>& overlays) {
@@ -293,6 +300,11 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
                     j["latency"]["proposer"]["p50_ms"].get<double>(), j["latency"]["proposer"]["p99_ms"].get<double>(),
                     j["latency"]["planner"]["p50_ms"].get<double>(), j["latency"]["trial"]["p50_ms"].get<double>(),
                     j["latency"]["trial"]["p99_ms"].get<double>());
+  if (j["latency"]["trial"].contains("force_evaluations_p50")) {
+    md << fmt::format("Grasp trial cost, independent of the machine's speed: force evaluations p50 {:.0f}, p99 {:.0f}.\n",
+                      j["latency"]["trial"]["force_evaluations_p50"].get<double>(),
+                      j["latency"]["trial"]["force_evaluations_p99"].get<double>());
+  }
   std::vector<const Attempt*> slowest;
   for (const auto& a : r.log) {
     if (a.trial_s > 0) slowest.push_back(&a);

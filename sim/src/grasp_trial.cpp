@@ -696,6 +696,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   }
   result.final_width = sim.final_width;
   result.integrator_steps = sim.steps[0] + sim.steps[1] + sim.steps[2];
+  result.force_evaluations = sim.realizations;
   result.sim_time_s = sim.sim_time;
   result.sim_start_s = sim.sim_start;
 

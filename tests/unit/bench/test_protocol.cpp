@@ -60,6 +60,9 @@ TEST(ProtocolReport, TrialOverrunsAreCountedApart) {
   EXPECT_NE(text.find("Trial overruns"), std::string::npos) << text;
   EXPECT_NE(text.find("| trial overrun | 2 |"), std::string::npos) << text;
   EXPECT_NE(text.find("simulation budget exceeded in the lift"), std::string::npos) << text;  // slowest trials
+  // This backend does not say what its trials cost: no force-evaluation figures are made up.
+  EXPECT_FALSE(j["latency"]["trial"].contains("force_evaluations_p50")) << j.dump();
+  EXPECT_EQ(text.find("force evaluations"), std::string::npos) << text;
   std::filesystem::remove_all(dir);
 }
 
@@ -78,6 +81,12 @@ TEST(TabletopProtocol, AnalyticGraspsAndTheRandomFloorDoesNotOnTheSameScenes) {
   const auto j = analytic.to_json();
   for (const char* key : {"gsr", "cr", "vcr", "fitness", "attempts", "outcomes"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j.at("attempts").get<int>(), analytic.attempts);
+  // In-process the trials' cost is known: 0 for a trial the pre-checks decide, thousands for one
+  // simulated to the end.
+  ASSERT_TRUE(j["latency"]["trial"].contains("force_evaluations_p50")) << j.dump();
+  EXPECT_GT(j["latency"]["trial"]["force_evaluations_p99"].get<double>(), 1000) << j.dump();
+  EXPECT_GE(j["latency"]["trial"]["force_evaluations_p99"].get<double>(),
+            j["latency"]["trial"]["force_evaluations_p50"].get<double>());
 }
 
 // The default proposer, GP-net+ with the shipped model, on the same ten scenes: well above the

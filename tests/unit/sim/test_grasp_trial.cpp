@@ -128,6 +128,10 @@ TEST(GraspTrial, DefaultBudgetDecidesTheBoxTrial) {
   EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
   EXPECT_GT(r.integrator_steps, 0) << r.detail;
   EXPECT_LT(r.integrator_steps, TrialConfig{}.max_steps) << r.detail;
+  // Every step evaluates the forces at least once; the detail reports the same count.
+  EXPECT_GT(r.force_evaluations, r.integrator_steps) << r.detail;
+  EXPECT_LT(r.force_evaluations, TrialConfig{}.max_realizations) << r.detail;
+  EXPECT_NE(r.detail.find(std::to_string(r.force_evaluations) + " realizations"), std::string::npos) << r.detail;
   // Approach 0.5 s, close until the fingers stall (at least 0.1 s, at most 0.5 s), lift 0.5 s,
   // hold 0.3 s: the fingers stop on the box well before close_time is over.
   EXPECT_GT(r.sim_time_s, 1.4) << r.detail;
@@ -184,6 +188,7 @@ TEST(GraspTrial, ApproachFromBelowThroughTheTableCollides) {
   const TrialResult r = run_grasp_trial(scene, T, 0.05, GripperConfig{}, TrialConfig{});
   EXPECT_EQ(r.outcome, TrialOutcome::ApproachCollides) << r.detail;
   EXPECT_EQ(r.object_id, -1);
+  EXPECT_EQ(r.force_evaluations, 0) << r.detail;  // decided by the pre-checks: nothing simulated
 }
 
 TEST(GraspTrial, ApproachSweepThroughTheTableCollides) {

@@ -45,6 +45,7 @@ struct Attempt {
   int proposals = 0;    ///< grasps proposed, before the planner
   double proposer_ms = 0, planner_ms = 0, trial_s = 0;
   std::string detail;   ///< the trial's explanation of its outcome (empty without a trial)
+  int force_evaluations = -1;  ///< the trial's simulation cost (sim::TrialResult); -1 where unknown
 };
 
 /// Counts of one group of scenes (all of them, or one furniture type).
@@ -108,6 +109,9 @@ class Backend {
     int object_id = -1;   ///< the lifted object
     double trial_s = 0;
     std::string detail;
+    /// The simulation's force evaluations (sim::TrialResult::force_evaluations); -1 where the
+    /// backend does not know them (the live backend: the mock robot does not send them).
+    int force_evaluations = -1;
   };
   /// Executes a grasp in the current scene; a lifted object leaves it.
   virtual Execution execute(const GraspProposal& grasp) = 0;

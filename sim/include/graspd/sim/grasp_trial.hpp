@@ -88,6 +88,9 @@ struct TrialResult {
   double final_width = 0;    ///< m, finger opening at the end of the simulation (0 when not simulated)
   double wall_time_s = 0;    ///< s, wall-clock time of the whole trial, pre-checks included
   int integrator_steps = 0;  ///< integrator steps the simulation took (0 when not simulated)
+  /// Force evaluations (system realizations) of the simulation, 0 when not simulated: the
+  /// integrator's unit of work, and a trial's cost that does not depend on the machine's speed.
+  int force_evaluations = 0;
   double sim_time_s = 0;     ///< s, simulated time reached (0 when not simulated)
   /// s, simulated time at which physics started: the approach is simulated only from shortly
   /// before the open gripper first touches an object (FCL sweep); before that nothing moves.
