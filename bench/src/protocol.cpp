@@ -301,7 +301,8 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
                     j["latency"]["planner"]["p50_ms"].get<double>(), j["latency"]["trial"]["p50_ms"].get<double>(),
                     j["latency"]["trial"]["p99_ms"].get<double>());
   if (j["latency"]["trial"].contains("force_evaluations_p50")) {
-    md << fmt::format("Grasp trial cost, independent of the machine's speed: force evaluations p50 {:.0f}, p99 {:.0f}.\n",
+    md << fmt::format("Grasp trial cost, independent of the machine's speed: force evaluations p50 {:.0f}, "
+                      "p99 {:.0f}.\n",
                       j["latency"]["trial"]["force_evaluations_p50"].get<double>(),
                       j["latency"]["trial"]["force_evaluations_p99"].get<double>());
   }
