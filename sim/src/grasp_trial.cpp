@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -503,22 +504,27 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const auto sim_start = Clock::now();
   auto phase_start = sim_start;
   int phase = 0;
-  // Integrates to time t; false (out.overrun set) when the budget runs out first.
-  const auto advance = [&](double t) {
+  // Integrates to time t in chunks of kBudgetCheckInterval, checking the budget after every
+  // stepTo() and, when `stop` is given, asking it after every chunk whether the phase is over.
+  enum class Advanced { To, Stopped, Overrun };  // Overrun: out.overrun is set
+  const auto advance = [&](double t, const std::function<bool()>& stop = {}) {
     while (integrator.getTime() < t) {
-      if (stepper.stepTo(std::min(t, integrator.getTime() + kBudgetCheckInterval)) == Integrator::EndOfSimulation)
-        break;
-      const int steps = integrator.getNumStepsTaken();
-      const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
-      if (steps >= cfg.max_steps || integrator.getNumRealizations() >= cfg.max_realizations ||
-          (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
-        out.overrun = true;
-        out.overrun_phase = phase;
-        out.sim_time = integrator.getTime();
-        return false;
+      const double chunk = std::min(t, integrator.getTime() + kBudgetCheckInterval);
+      while (integrator.getTime() < chunk) {
+        if (stepper.stepTo(chunk) == Integrator::EndOfSimulation) return Advanced::To;
+        const int steps = integrator.getNumStepsTaken();
+        const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
+        if (steps >= cfg.max_steps || integrator.getNumRealizations() >= cfg.max_realizations ||
+            (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
+          out.overrun = true;
+          out.overrun_phase = phase;
+          out.sim_time = integrator.getTime();
+          return Advanced::Overrun;
+        }
       }
+      if (stop && stop()) return Advanced::Stopped;
     }
-    return true;
+    return Advanced::To;
   };
   int steps_before = 0;
   const auto end_phase = [&](int done) {
@@ -548,7 +554,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
   for (int k = 1; k <= approach_reports; ++k) {
     if (t_approach * k / approach_reports <= t_start) continue;
-    if (!advance(t_approach * k / approach_reports)) return overran();
+    if (advance(t_approach * k / approach_reports) == Advanced::Overrun) return overran();
     out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
     if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
       end_phase(0);
@@ -563,19 +569,21 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   // Close until the fingers have stalled (on the object, or fully closed at their stop) or
   // close_time has passed; the lift starts then, as a gripper that reports "grasped" would let it.
   int still = 0;
-  while (integrator.getTime() < t_lift) {
-    if (!advance(std::min(t_lift, integrator.getTime() + kBudgetCheckInterval))) return overran();
+  const auto stalled = [&] {
     const State& s = integrator.getState();
-    const bool stalled = integrator.getTime() >= t_close + kMinCloseTime &&
-                         std::abs(near_finger.getOneU(s, 0)) < kStallSpeed &&
-                         std::abs(far_finger.getOneU(s, 0)) < kStallSpeed;
-    still = stalled ? still + 1 : 0;
-    if (still < kStallChecks || integrator.getTime() >= t_lift) continue;
+    const bool slow = integrator.getTime() >= t_close + kMinCloseTime &&
+                      std::abs(near_finger.getOneU(s, 0)) < kStallSpeed &&
+                      std::abs(far_finger.getOneU(s, 0)) < kStallSpeed;
+    still = slow ? still + 1 : 0;
+    return still >= kStallChecks && integrator.getTime() < t_lift;
+  };
+  const Advanced closed = advance(t_lift, stalled);
+  if (closed == Advanced::Overrun) return overran();
+  if (closed == Advanced::Stopped) {
     // Move the lift to now. The integrator may have stepped past the reported time: start the
     // lift after the furthest time it has evaluated, so the path it has seen stays the same.
     path->segments[1].t0 = std::max(integrator.getTime(), integrator.getAdvancedTime());
     t_lift = path->segments[1].t0;
-    break;
   }
   const double t_end = t_lift + lift_duration + cfg.hold_time;
   end_phase(1);
@@ -588,13 +596,9 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   }
   // Lift and hold. Fingers that close fully on the way have lost the object: the trial is decided
   // (a gripper reports "closed, nothing held" and the arm stops), so it ends there.
-  while (integrator.getTime() < t_end) {
-    if (!advance(std::min(t_end, integrator.getTime() + kBudgetCheckInterval))) return overran();
-    if (width(integrator.getState()) <= g.min_closed_width) {
-      out.dropped = true;
-      break;
-    }
-  }
+  const Advanced lift = advance(t_end, [&] { return width(integrator.getState()) <= g.min_closed_width; });
+  if (lift == Advanced::Overrun) return overran();
+  out.dropped = lift == Advanced::Stopped;
   end_phase(2);
   State final_state = integrator.getState();
   system.realize(final_state, Stage::Position);
