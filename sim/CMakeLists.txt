@@ -15,6 +15,7 @@ add_library(graspd_sim STATIC
   src/furniture.cpp
   src/grasp_trial.cpp
   src/internal/finger_contact.cpp
+  src/internal/free_state_integrator.cpp
   src/internal/gripper_shapes.cpp
   src/internal/physics_geometry.cpp
   src/mesh.cpp
@@ -29,6 +30,15 @@ target_link_libraries(graspd_sim
           assimp::assimp urdfdom::urdfdom_model)
 # Simbody's headers warn under -Wall -Wextra -Wpedantic -Wshadow: include them as system headers.
 target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+# Debian builds Simbody without NDEBUG, and its State internals change layout with NDEBUG
+# (StateImpl.h: CacheEntryInfo's debug-only members). An inline Simbody function compiled with
+# NDEBUG in one of our sources and exported from an executable replaces the library's own copy
+# at load time (one definition per symbol), and the library then walks its cache entries with the
+# wrong size: realizeTopology() crashed. Sources that include Simbody's headers compile as the
+# library was compiled. (tests/CMakeLists.txt does the same for the tests that include them.)
+set_source_files_properties(src/grasp_trial.cpp src/settle.cpp src/internal/finger_contact.cpp
+                            src/internal/free_state_integrator.cpp src/internal/physics_geometry.cpp
+                            PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 
 add_executable(graspd-sim graspd_sim.cpp)
 target_link_libraries(graspd-sim PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)

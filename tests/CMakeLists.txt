@@ -37,12 +37,17 @@ graspd_unit_test(test_client unit/client/test_files.cpp)
 set(GRASPD_TEST_LIBS graspd_sim)
 graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_settle.cpp
                  unit/sim/test_scenes.cpp unit/sim/test_mesh.cpp unit/sim/test_mesh_io.cpp unit/sim/test_objects.cpp
-                 unit/sim/test_shape_trials.cpp unit/sim/test_finger_contact.cpp)
-# test_finger_contact.cpp checks graspd_sim's private finger contact force on a Simbody system of its own.
+                 unit/sim/test_shape_trials.cpp unit/sim/test_finger_contact.cpp
+                 unit/sim/test_free_state_integrator.cpp)
+# test_finger_contact.cpp and test_free_state_integrator.cpp check graspd_sim's private finger contact force
+# and trial integrator on Simbody systems of their own.
 find_package(Simbody REQUIRED)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
 target_include_directories(test_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE ${Simbody_LIBRARIES})
+# Compiled without NDEBUG as Debian's Simbody is (why: sim/CMakeLists.txt).
+set_source_files_properties(unit/sim/test_finger_contact.cpp unit/sim/test_free_state_integrator.cpp
+                            PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 
 set(GRASPD_TEST_LIBS graspd_datagen)
 graspd_unit_test(test_datagen unit/datagen/test_antipodal.cpp unit/datagen/test_hinge.cpp
