@@ -16,6 +16,7 @@
 
 #include "graspd/common/gripper.hpp"
 #include "internal/finger_contact.hpp"
+#include "internal/free_state_integrator.hpp"
 #include "internal/gripper_shapes.hpp"
 #include "internal/physics_geometry.hpp"
 
@@ -73,9 +74,8 @@ constexpr double kApproachReport = 0.01;  // s, interval at which the approach f
 // The trial checks its budget (TrialConfig::max_steps, max_wall_time_s) after every this much
 // simulated time (report times interpolate; they do not restart the integrator).
 constexpr double kBudgetCheckInterval = 0.01;  // s
-// Per stepTo() call, the integrator's step limit is this share of max_steps, so that a budget is
-// not overshot by more within one check interval. (CPodes prints an "mxstep" error each time the
-// limit is hit, so it must not be hit by a trial that is within its budget.)
+// Per step_to() call, the integrator's step limit is this share of max_steps, so that a budget is
+// not overshot by more within one check interval.
 constexpr int kStepLimitShare = 10;
 // The close phase ends early once both fingers have moved slower than kStallSpeed (relative to
 // the palm) at kStallChecks budget checks in a row, and at least kMinCloseTime after closing began.
@@ -489,36 +489,32 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   std::vector<double> z0(objects.size());
   for (std::size_t i = 0; i < objects.size(); ++i) z0[i] = objects[i].getBodyOriginLocation(state)[2];
 
-  CPodesIntegrator integrator(system, CPodes::BDF, CPodes::Newton);
-  integrator.setAccuracy(cfg.integrator_accuracy);
-  integrator.setMaximumStepSize(cfg.max_step);
-  integrator.setOrderLimit(kMaxBdfOrder);
-  integrator.setInternalStepLimit(std::max(1, cfg.max_steps / kStepLimitShare));  // read at initialize()
-  TimeStepper stepper(system, integrator);
-  // Return on ReachedStepLimit too: without this TimeStepper::stepTo() ignores the step limit and
-  // runs on for as many steps as the phase takes (minutes on a stiff contact).
-  stepper.setReportAllSignificantStates(true);
-  stepper.initialize(state);
+  internal::FreeStateIntegrator::Options integration;
+  integration.accuracy = cfg.integrator_accuracy;
+  integration.max_step = cfg.max_step;
+  integration.max_order = kMaxBdfOrder;
+  integration.step_limit = std::max(1, cfg.max_steps / kStepLimitShare);
+  internal::FreeStateIntegrator integrator(system, state, integration);
 
   using Clock = std::chrono::steady_clock;
   const auto sim_start = Clock::now();
   auto phase_start = sim_start;
   int phase = 0;
   // Integrates to time t in chunks of kBudgetCheckInterval, checking the budget after every
-  // stepTo() and, when `stop` is given, asking it after every chunk whether the phase is over.
+  // step_to() and, when `stop` is given, asking it after every chunk whether the phase is over.
   enum class Advanced { To, Stopped, Overrun };  // Overrun: out.overrun is set
   const auto advance = [&](double t, const std::function<bool()>& stop = {}) {
-    while (integrator.getTime() < t) {
-      const double chunk = std::min(t, integrator.getTime() + kBudgetCheckInterval);
-      while (integrator.getTime() < chunk) {
-        if (stepper.stepTo(chunk) == Integrator::EndOfSimulation) return Advanced::To;
-        const int steps = integrator.getNumStepsTaken();
+    while (integrator.time() < t) {
+      const double chunk = std::min(t, integrator.time() + kBudgetCheckInterval);
+      while (integrator.time() < chunk) {
+        integrator.step_to(chunk);
+        const int steps = integrator.steps();
         const double wall = std::chrono::duration<double>(Clock::now() - sim_start).count();
-        if (steps >= cfg.max_steps || integrator.getNumRealizations() >= cfg.max_realizations ||
+        if (steps >= cfg.max_steps || integrator.evaluations() >= cfg.max_realizations ||
             (cfg.max_wall_time_s > 0 && wall >= cfg.max_wall_time_s)) {
           out.overrun = true;
           out.overrun_phase = phase;
-          out.sim_time = integrator.getTime();
+          out.sim_time = integrator.time();
           return Advanced::Overrun;
         }
       }
@@ -528,19 +524,19 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   };
   int steps_before = 0;
   const auto end_phase = [&](int done) {
-    State s = integrator.getState();
+    State s = integrator.state();
     system.realize(s, Stage::Dynamics);
     out.contacts[done] = world.contact.getNumContactForces(s) + finger_contact->count_touching_pairs(s);
-    out.steps[done] = integrator.getNumStepsTaken() - steps_before;
-    steps_before = integrator.getNumStepsTaken();
-    out.realizations = integrator.getNumRealizations();
+    out.steps[done] = integrator.steps() - steps_before;
+    steps_before = integrator.steps();
+    out.realizations = integrator.evaluations();
     out.wall_s[done] = std::chrono::duration<double>(Clock::now() - phase_start).count();
     phase_start = Clock::now();
   };
   const auto width = [&](const State& s) { return far_finger.getOneQ(s, 0) - near_finger.getOneQ(s, 0); };
   const auto overran = [&]() {
     end_phase(phase);
-    out.final_width = width(integrator.getState());
+    out.final_width = width(integrator.state());
     return out;
   };
   // Approach, watching how hard the prescribed motion has to push (the arm's force).
@@ -555,12 +551,12 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   for (int k = 1; k <= approach_reports; ++k) {
     if (t_approach * k / approach_reports <= t_start) continue;
     if (advance(t_approach * k / approach_reports) == Advanced::Overrun) return overran();
-    out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.getState()));
+    out.max_approach_force = std::max(out.max_approach_force, motion_force(integrator.state()));
     if (out.max_approach_force > cfg.approach_force_limit) {  // the arm would have stopped here
       end_phase(0);
       out.jammed = true;
-      out.final_width = width(integrator.getState());
-      out.sim_time = integrator.getTime();
+      out.final_width = width(integrator.state());
+      out.sim_time = integrator.time();
       return out;
     }
   }
@@ -570,40 +566,40 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   // close_time has passed; the lift starts then, as a gripper that reports "grasped" would let it.
   int still = 0;
   const auto stalled = [&] {
-    const State& s = integrator.getState();
-    const bool slow = integrator.getTime() >= t_close + kMinCloseTime &&
+    const State& s = integrator.state();
+    const bool slow = integrator.time() >= t_close + kMinCloseTime &&
                       std::abs(near_finger.getOneU(s, 0)) < kStallSpeed &&
                       std::abs(far_finger.getOneU(s, 0)) < kStallSpeed;
     still = slow ? still + 1 : 0;
-    return still >= kStallChecks && integrator.getTime() < t_lift;
+    return still >= kStallChecks && integrator.time() < t_lift;
   };
   const Advanced closed = advance(t_lift, stalled);
   if (closed == Advanced::Overrun) return overran();
   if (closed == Advanced::Stopped) {
     // Move the lift to now. The integrator may have stepped past the reported time: start the
     // lift after the furthest time it has evaluated, so the path it has seen stays the same.
-    path->segments[1].t0 = std::max(integrator.getTime(), integrator.getAdvancedTime());
+    path->segments[1].t0 = std::max(integrator.time(), integrator.advanced_time());
     t_lift = path->segments[1].t0;
   }
   const double t_end = t_lift + lift_duration + cfg.hold_time;
   end_phase(1);
   phase = 2;
-  if (width(integrator.getState()) <= g.min_closed_width) {
+  if (width(integrator.state()) <= g.min_closed_width) {
     out.closed_fully = true;
-    out.final_width = width(integrator.getState());
-    out.sim_time = integrator.getTime();
+    out.final_width = width(integrator.state());
+    out.sim_time = integrator.time();
     return out;
   }
   // Lift and hold. Fingers that close fully on the way have lost the object: the trial is decided
   // (a gripper reports "closed, nothing held" and the arm stops), so it ends there.
-  const Advanced lift = advance(t_end, [&] { return width(integrator.getState()) <= g.min_closed_width; });
+  const Advanced lift = advance(t_end, [&] { return width(integrator.state()) <= g.min_closed_width; });
   if (lift == Advanced::Overrun) return overran();
   out.dropped = lift == Advanced::Stopped;
   end_phase(2);
-  State final_state = integrator.getState();
+  State final_state = integrator.state();
   system.realize(final_state, Stage::Position);
   out.final_width = width(final_state);
-  out.sim_time = integrator.getTime();
+  out.sim_time = integrator.time();
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const Transform X = objects[i].getBodyTransform(final_state);
     const double rise = X.p()[2] - z0[i];

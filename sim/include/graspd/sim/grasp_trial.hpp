@@ -51,9 +51,11 @@ struct TrialConfig {
   /// which made a trial 4-7x slower (docs/benchmarks.md). 7.5 mm and 1.5 cm cost the same within
   /// the noise with the same outcomes in BM_GraspTrialFiveObjects; 5 mm costs 1.5x.
   double finger_contact_spacing = 0.01;
-  /// CPodes (BDF, Newton) relative accuracy. 5e-2: the same outcomes as 1e-2 on the protocol's
-  /// 5-object scenes (seed 9) with a third fewer integrator steps.
-  double integrator_accuracy = 5e-2;
+  /// CPodes (BDF, Newton) relative accuracy; the absolute one is a tenth of it. 1e-2 since
+  /// Newton's convergence test is CPodes' default (internal/free_state_integrator.hpp): at 5e-2
+  /// with it, fingers went through a mug's wall and a bowl's rim (ShapeTrials), which the tighter
+  /// test had held at 5e-2. Costs less than 5e-2 with the tighter test did (docs/benchmarks.md).
+  double integrator_accuracy = 1e-2;
   double max_step = 0.005;            ///< s, largest integrator step
   /// m/s, stick-slip transition velocity of the friction model. 1e-2: with 3e-3 the held
   /// object's stick-slip made CPodes rebuild its Jacobian at almost every step of the lift
