@@ -38,17 +38,15 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
     if (evaluate(work_.getTime(), y_, ydot_) != CPodes::Success) {
       throw std::runtime_error("FreeStateIntegrator: the initial state cannot be evaluated");
     }
-    const double abs_tol = 0.1 * options.accuracy;  // as SimTK::CPodesIntegrator
-    check(cpodes_.init(*this, work_.getTime(), y_, ydot_, CPodes::ScalarScalar, options.accuracy,
-                       const_cast<double*>(&abs_tol)),
-          "init");
+    double abs_tol = 0.1 * options.accuracy;  // as SimTK::CPodesIntegrator; init() takes it as void*
+    check(cpodes_.init(*this, work_.getTime(), y_, ydot_, CPodes::ScalarScalar, options.accuracy, &abs_tol), "init");
     check(cpodes_.lapackDense(y_.size()), "lapackDense");
     check(cpodes_.setErrHandlerFn(), "setErrHandlerFn");  // messages go to errorHandler() below
     check(cpodes_.setMaxOrd(options.max_order), "setMaxOrd");
     check(cpodes_.setMaxStep(options.max_step), "setMaxStep");
     check(cpodes_.setMaxNumSteps(options.step_limit), "setMaxNumSteps");
     check(cpodes_.setNonlinConvCoef(kNewtonConvergenceCoefficient), "setNonlinConvCoef");
-    set_current(work_.getTime(), y_);
+    scatter_y(work_.getTime(), y_, current_);
   }
 
   bool step_to(double t) {
@@ -58,14 +56,12 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
       throw std::runtime_error("CPodes failed at t = " + std::to_string(reached) + " s (" + flag_name(cpodes_, flag) +
                                "): " + last_message_);
     }
-    set_current(reached, y_);
+    scatter_y(reached, y_, current_);
     return flag != CPodes::TooMuchWork;
   }
 
   // CPodesSystem
-  int explicitODE(double t, const SimTK::Vector& y, SimTK::Vector& ydot) const override {
-    return const_cast<Impl*>(this)->evaluate(t, y, ydot);
-  }
+  int explicitODE(double t, const SimTK::Vector& y, SimTK::Vector& ydot) const override { return evaluate(t, y, ydot); }
   void errorHandler(int, const char* module, const char* function, char* message) const override {
     last_message_ = std::string(module) + "::" + function + ": " + message;
   }
@@ -73,12 +69,12 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
   const SimTK::State& state() const { return current_; }
   double advanced_time() const {
     double t = current_.getTime();
-    const_cast<CPodes&>(cpodes_).getCurrentTime(&t);
+    cpodes_.getCurrentTime(&t);
     return std::max(t, current_.getTime());
   }
   int steps() const {
     int n = 0;
-    const_cast<CPodes&>(cpodes_).getNumSteps(&n);
+    cpodes_.getNumSteps(&n);
     return n;
   }
   int evaluations() const { return evaluations_; }
@@ -98,10 +94,16 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
   /// `s` at time t with the free states from y and the prescribed ones from their Motions.
   void scatter_y(double t, const SimTK::Vector& y, SimTK::State& s) const {
     s.updTime() = t;
+    // One upd*() each: every call invalidates the stages that depend on what it returns.
+    SimTK::Vector& q = s.updQ();
+    SimTK::Vector& u = s.updU();
     int k = 0;
-    for (const SimTK::QIndex i : free_q_) s.updQ()[i] = y[k++];
-    for (const SimTK::UIndex i : free_u_) s.updU()[i] = y[k++];
-    for (int i = 0; i < nz_; ++i) s.updZ()[i] = y[k++];
+    for (const SimTK::QIndex i : free_q_) q[i] = y[k++];
+    for (const SimTK::UIndex i : free_u_) u[i] = y[k++];
+    if (nz_ > 0) {
+      SimTK::Vector& z = s.updZ();
+      for (int i = 0; i < nz_; ++i) z[i] = y[k++];
+    }
     system_.realize(s, SimTK::Stage::Time);
     system_.prescribeQ(s);
     system_.realize(s, SimTK::Stage::Position);
@@ -109,7 +111,7 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
     system_.realize(s, SimTK::Stage::Velocity);
   }
 
-  int evaluate(double t, const SimTK::Vector& y, SimTK::Vector& ydot) {
+  int evaluate(double t, const SimTK::Vector& y, SimTK::Vector& ydot) const {
     try {
       scatter_y(t, y, work_);
       system_.realize(work_, SimTK::Stage::Acceleration);
@@ -125,17 +127,15 @@ class FreeStateIntegrator::Impl : public SimTK::CPodesSystem {
     return CPodes::Success;
   }
 
-  void set_current(double t, const SimTK::Vector& y) { scatter_y(t, y, current_); }
-
   const SimTK::MultibodySystem& system_;
   const SimTK::SimbodyMatterSubsystem& matter_;
-  CPodes cpodes_;
-  SimTK::State work_;     ///< evaluated at CPodes' trial states
+  mutable CPodes cpodes_;     ///< its getters are not const
+  mutable SimTK::State work_;  ///< evaluated at CPodes' trial states (from the const explicitODE())
   SimTK::State current_;  ///< at the last time step_to() reached
   SimTK::Array_<SimTK::QIndex> free_q_;
   SimTK::Array_<SimTK::UIndex> free_u_;
   int nz_ = 0;
-  int evaluations_ = 0;
+  mutable int evaluations_ = 0;
   SimTK::Vector y_, ydot_;
   mutable std::string last_message_;
 };
