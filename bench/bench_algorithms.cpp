@@ -121,7 +121,7 @@ void BM_AnalyticInferenceStage(benchmark::State& state) {
 BENCHMARK(BM_AnalyticInferenceStage)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The shipped GP-net+ network's forward pass alone (OpenCV DNN, inference.threads threads) on the
-// prepared noisy 640x480 frame, up to its quarter-size head: no input preparation, upsampling,
+// prepared noisy 640x480 frame, up to its head (1/8 or 1/4 of the frame): no input preparation, upsampling,
 // decoding or NMS (issue 10: <= 20 ms).
 void BM_GpnetForward(benchmark::State& state) {
   const auto config = frame().config;

@@ -19,7 +19,7 @@ set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
 graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp
                  unit/perception/test_collision_map.cpp)
 # graspd-train's ONNX writer (no torch) makes the test models of the gpnet proposer.
-set(GRASPD_TEST_LIBS graspd_inference graspd_train_core)
+set(GRASPD_TEST_LIBS graspd_inference graspd_train_core onnx_proto)
 graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_analytic_proposer.cpp
                  unit/inference/test_gpnet_proposer.cpp)
 set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)

@@ -54,13 +54,15 @@ void reexec_under_jemalloc(char** argv) {
 }
 
 json arch_to_json(const NetArch& a) {
-  return {{"stem", a.stem}, {"c1", a.c1},  {"c2", a.c2},
-          {"c3", a.c3},     {"d1", a.d1},  {"d2", a.d2}, {"head_block", a.head_block}};
+  return {{"stem", a.stem}, {"c1", a.c1}, {"c2", a.c2}, {"c3", a.c3}, {"d1", a.d1},
+          {"d2", a.d2},     {"head_block", a.head_block}, {"input_pool", a.input_pool}, {"d0", a.d0}};
 }
-/// Runs trained before head_block was a choice have the block.
+/// Runs trained before head_block, input_pool and d0 were choices have the block, no pooling and
+/// no decoder level at the stem.
 NetArch arch_from_json(const json& a) {
-  return {a.at("stem").get<int>(), a.at("c1").get<int>(), a.at("c2").get<int>(), a.at("c3").get<int>(),
-          a.at("d1").get<int>(),   a.at("d2").get<int>(), a.value("head_block", true)};
+  return {a.at("stem").get<int>(), a.at("c1").get<int>(),         a.at("c2").get<int>(),
+          a.at("c3").get<int>(),   a.at("d1").get<int>(),         a.at("d2").get<int>(),
+          a.value("head_block", true), a.value("input_pool", 1), a.value("d0", 0)};
 }
 
 struct TrainSettings {
@@ -212,13 +214,17 @@ void plot_curves(const std::string& csv, const std::string& png) {
 /// Writes the run's model as ONNX and checks it against libtorch on a validation image.
 int export_model(Gpnet& net, const json& run, const std::string& out, const TrainingSplit& split,
                  const DataFacts& facts, int steps_done, double threshold = 0) {
+  const std::string stride = std::to_string(net->output_stride());
+  const std::string multiple = std::to_string(inference::gpnet_size_multiple(net->output_stride()));
   std::vector<std::pair<std::string, std::string>> metadata = {
       {"graspd.model", "gpnet"},
       {"graspd.format_version", std::to_string(inference::kGpnetFormatVersion)},
-      {"graspd.input", "2 planes: (z - min_depth) / (max_depth - min_depth), valid; H and W multiples of 16"},
-      {"graspd.output", "head (6, H / 4, W / 4): quality logit, quaternion w x y z, width logit; upsample x4 "
-                        "(bilinear, half-pixel), then sigmoid, normalise, sigmoid"},
-      {"graspd.size_multiple", std::to_string(inference::kGpnetSizeMultiple)},
+      {"graspd.input", "2 planes: (z - min_depth) / (max_depth - min_depth), valid; H and W multiples of " + multiple},
+      {"graspd.output", "head (6, H / " + stride + ", W / " + stride +
+                            "): quality logit, quaternion w x y z, width logit; upsample x" + stride +
+                            " (bilinear, half-pixel), then sigmoid, normalise, sigmoid"},
+      {"graspd.output_stride", stride},
+      {"graspd.size_multiple", multiple},
       {"graspd.min_depth", std::to_string(facts.input.min_depth)},
       {"graspd.max_depth", std::to_string(facts.input.max_depth)},
       {"graspd.max_opening", std::to_string(facts.max_opening)},
@@ -236,9 +242,11 @@ int export_model(Gpnet& net, const json& run, const std::string& out, const Trai
   const auto images = load({ref});
   BatchTensors b = to_tensors(make_batch(images, images[0].depth.rows, images[0].depth.cols, facts.input,
                                         facts.max_opening, nullptr));
-  const double diff = largest_onnx_difference(net, out, b.input);
-  spdlog::info("wrote {} ({} kB); libtorch and OpenCV DNN agree to {:.2e} on scene {} image {}", out,
-               fs::file_size(out) / 1024, diff, ref.scene, ref.image);
+  std::array<double, 3> parts{};
+  const double diff = largest_onnx_difference(net, out, b.input, &parts);
+  spdlog::info("wrote {} ({} kB); libtorch and OpenCV DNN agree to {:.2e} on scene {} image {} (quality {:.1e}, "
+               "rotation {:.1e}, width {:.1e})",
+               out, fs::file_size(out) / 1024, diff, ref.scene, ref.image, parts[0], parts[1], parts[2]);
   if (!(diff <= 1e-4)) {
     spdlog::error("OpenCV DNN's outputs differ from libtorch's by {:.2e} (> 1e-4): {} is not usable", diff, out);
     return 1;
@@ -393,7 +401,7 @@ int evaluate_model(const std::string& onnx, const std::string& data, int max_ima
                   facts.max_opening);
     return 1;
   }
-  OnnxGpnet net(onnx);
+  OnnxGpnet net(onnx, info.output_stride);
   Metrics metrics;
   const std::vector<ImageRef>& all = split->train;
   const size_t n = max_images > 0 ? std::min(all.size(), static_cast<size_t>(max_images)) : all.size();
@@ -408,7 +416,7 @@ int evaluate_model(const std::string& onnx, const std::string& data, int max_ima
       spdlog::error("{}: its output does not have the size of a format-{} head", onnx, inference::kGpnetFormatVersion);
       return 1;
     }
-    const GpnetOutputs out = split_head(upsample(head, inference::kGpnetOutputStride));
+    const GpnetOutputs out = split_head(upsample(head, info.output_stride));
     metrics.add(out, b.target, info.max_opening);
     const std::string kind = json::parse(std::ifstream(fs::path(ref.folder) / "scene.json")).value("kind", "?");
     per_kind[kind].add(out, b.target, info.max_opening);
@@ -467,7 +475,8 @@ int main(int argc, char** argv) {
   tr->add_option("--steps", s.steps, "training steps in all (a finished run can be continued to more)")
       ->check(CLI::Range(1, 10000000));
   tr->add_option("--batch", s.batch, "crops per step")->check(CLI::Range(1, 256));
-  tr->add_option("--crop", crop, "ROWS COLS of the random crops (multiples of 16)")->expected(2);
+  tr->add_option("--crop", crop, "ROWS COLS of the random crops (multiples of 16, of 32 with --input-pool 2)")
+      ->expected(2);
   tr->add_option("--learning-rate", s.learning_rate, "Adam's learning rate at the start (cosine decay to 5 % of it)")->check(CLI::PositiveNumber);
   tr->add_option("--seed", s.seed, "initial weights, images and crops are deterministic per seed");
   tr->add_option("--threads", threads, "libtorch threads (default: one per core)")->check(CLI::Range(1, 64));
@@ -478,11 +487,19 @@ int main(int argc, char** argv) {
   std::vector<int> widths{s.arch.stem, s.arch.c1, s.arch.c2, s.arch.c3, s.arch.d1, s.arch.d2};
   tr->add_option("--widths", widths,
                  "STEM C1 C2 C3 D1 D2: channels of the stem (1/2), the encoder at 1/4, 1/8, 1/16 and the decoder "
-                 "at 1/8, 1/4")
+                 "at 1/8, 1/4 of the (pooled) input")
       ->expected(6)
       ->check(CLI::Range(1, 1024));
   tr->add_flag("--head-block,!--no-head-block", s.arch.head_block,
-               "one more separable block at 1/4 before the output (costs ~5 ms of forward at 640x480)");
+               "one more separable block at the last decoder level before the output");
+  tr->add_option("--input-pool", s.arch.input_pool,
+                 "average the input over N x N pixels before the stem: 1 (the shipped model) runs the network on "
+                 "every pixel, 2 its encoder on a quarter of them (crops: multiples of 32)")
+      ->check(CLI::IsMember({1, 2}));
+  tr->add_option("--stem-decoder", s.arch.d0,
+                 "channels of one more decoder level at the stem's resolution, the stem its skip (0: none); "
+                 "with --input-pool 2 it keeps the head at 1/4 of the image")
+      ->check(CLI::Range(0, 1024));
   tr->add_option("--positive-weight", s.loss.positive_weight, "a positive pixel's weight in the quality loss")
       ->check(CLI::PositiveNumber);
 
@@ -518,9 +535,10 @@ int main(int argc, char** argv) {
     s.arch.c3 = widths[3];
     s.arch.d1 = widths[4];
     s.arch.d2 = widths[5];
-    if (s.crop_rows % inference::kGpnetSizeMultiple || s.crop_cols % inference::kGpnetSizeMultiple) {
-      spdlog::error("--crop {} {}: both must be multiples of {}", s.crop_rows, s.crop_cols,
-                    inference::kGpnetSizeMultiple);
+    const int multiple = inference::gpnet_size_multiple(gpnet_output_stride(s.arch));
+    if (s.crop_rows % multiple || s.crop_cols % multiple) {
+      spdlog::error("--crop {} {}: both must be multiples of {} (with --input-pool {})", s.crop_rows, s.crop_cols,
+                    multiple, s.arch.input_pool);
       return 1;
     }
     return run_training(s, run_dir, threads);

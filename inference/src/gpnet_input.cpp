@@ -28,22 +28,26 @@ std::vector<float> prepare_gpnet_input(const cv::Mat1f& depth, const GpnetInputC
   return out;
 }
 
-GpnetHead::GpnetHead(const float* data, int input_rows, int input_cols)
-    : data_(data), rows_(input_rows / kGpnetOutputStride), cols_(input_cols / kGpnetOutputStride) {}
+GpnetHead::GpnetHead(const float* data, int input_rows, int input_cols, int stride)
+    : data_(data), stride_(stride), rows_(input_rows / stride), cols_(input_cols / stride) {}
 
 cv::Mat1f GpnetHead::quality_logits() const {
+  cv::Mat1f full;
+  quality_logits(full);
+  return full;
+}
+
+void GpnetHead::quality_logits(cv::Mat1f& out) const {
   // cv::resize's bilinear upsampling samples at (x + 0.5) / s - 0.5, clamped to the border: ONNX
   // Resize's and libtorch's half-pixel mode.
   const cv::Mat1f plane(rows_, cols_, const_cast<float*>(data_));
-  cv::Mat1f full;
-  cv::resize(plane, full, cv::Size(cols_ * kGpnetOutputStride, rows_ * kGpnetOutputStride), 0, 0, cv::INTER_LINEAR);
-  return full;
+  cv::resize(plane, out, cv::Size(cols_ * stride_, rows_ * stride_), 0, 0, cv::INTER_LINEAR);
 }
 
 GpnetHead::Pixel GpnetHead::at(int u, int v) const {
   // The bilinear weights of the upsampled pixel (u, v), as quality_logits() computes them.
-  const auto source = [](int x, int size, int& x0, int& x1, float& t) {
-    const float s = std::max(0.0f, (static_cast<float>(x) + 0.5f) / kGpnetOutputStride - 0.5f);
+  const auto source = [this](int x, int size, int& x0, int& x1, float& t) {
+    const float s = std::max(0.0f, (static_cast<float>(x) + 0.5f) / static_cast<float>(stride_) - 0.5f);
     x0 = std::min(static_cast<int>(s), size - 1);
     x1 = std::min(x0 + 1, size - 1);
     t = s - static_cast<float>(x0);

@@ -48,14 +48,22 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path) {
     throw ConfigError("inference.gpnet.model: '" + path +
                       "' is an ONNX model but not one of graspd-train's GP-net+ models");
   }
-  const std::string expected = std::to_string(kGpnetFormatVersion);
-  if (const auto v = info.metadata.find("graspd.format_version"); v == info.metadata.end() || v->second != expected) {
-    const std::string version = v == info.metadata.end() ? std::string("none") : v->second;
-    throw ConfigError("inference.gpnet.model: '" + path + "' has format version " + version + ", this build reads " +
-                      expected +
+  const auto v = info.metadata.find("graspd.format_version");
+  const std::string version = v == info.metadata.end() ? std::string("none") : v->second;
+  if (version != "2" && version != std::to_string(kGpnetFormatVersion)) {
+    throw ConfigError("inference.gpnet.model: '" + path + "' has format version " + version +
+                      ", this build reads 2 and " + std::to_string(kGpnetFormatVersion) +
                       (version == "1" ? " (version 1 ends at full size): re-export its run with "
                                         "'graspd-train export --run RUN --out FILE'"
                                       : ""));
+  }
+  if (version != "2") {  // format 2 models have their head at 1/4
+    const double stride = metadata_number(info, "graspd.output_stride");
+    if (stride != 4 && stride != 8) {
+      throw ConfigError("inference.gpnet.model: '" + path + "' has its head at 1/" +
+                        info.metadata["graspd.output_stride"] + " of the input; this build reads 1/4 and 1/8");
+    }
+    info.output_stride = static_cast<int>(stride);
   }
   info.input.min_depth = metadata_number(info, "graspd.min_depth");
   info.input.max_depth = metadata_number(info, "graspd.max_depth");
@@ -71,6 +79,10 @@ std::string gpnet_model_path(const InferenceConfig& inference) {
 
 struct GpnetProposer::Net {
   cv::dnn::Net dnn;
+  // Kept from frame to frame: fresh megabyte buffers cost page faults on every frame.
+  cv::Mat1f padded;
+  cv::Mat blob;
+  cv::Mat1f quality, dilated;
 };
 
 GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConfig& gripper)
@@ -104,41 +116,48 @@ std::string GpnetProposer::model() const {
 
 std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   const cv::Mat1f& depth = in.depth;
-  // The network halves the image four times: pad to a multiple of 16 with "no reading".
-  const int m = kGpnetSizeMultiple;
+  // The network halves the image four times (after its input pooling): pad with "no reading".
+  const int stride = info_.output_stride;
+  const int m = gpnet_size_multiple(stride);
   const int rows = (depth.rows + m - 1) / m * m, cols = (depth.cols + m - 1) / m * m;
-  cv::Mat1f padded = depth;
+  const cv::Mat1f* frame = &depth;
   if (rows != depth.rows || cols != depth.cols) {
-    cv::copyMakeBorder(depth, padded, 0, rows - depth.rows, 0, cols - depth.cols, cv::BORDER_CONSTANT,
+    cv::copyMakeBorder(depth, net_->padded, 0, rows - depth.rows, 0, cols - depth.cols, cv::BORDER_CONSTANT,
                        cv::Scalar(std::nan("")));
+    frame = &net_->padded;
   }
-  cv::Mat blob(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
-  prepare_gpnet_input(padded, info_.input, blob.ptr<float>());
+  cv::Mat& blob = net_->blob;
+  blob.create(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
+  prepare_gpnet_input(*frame, info_.input, blob.ptr<float>());
   net_->dnn.setInput(blob, "input");
   const cv::Mat out = net_->dnn.forward("head");
-  if (out.total() != static_cast<size_t>(kGpnetHeadChannels) * static_cast<size_t>(rows / kGpnetOutputStride) *
-                         static_cast<size_t>(cols / kGpnetOutputStride)) {
-    throw std::runtime_error("gpnet: the model's head has " + std::to_string(out.total()) + " values, not a " +
-                             std::to_string(kGpnetHeadChannels) + "-channel quarter of the frame");
+  if (out.total() != static_cast<size_t>(kGpnetHeadChannels) * static_cast<size_t>(rows / stride) *
+                         static_cast<size_t>(cols / stride)) {
+    throw std::runtime_error("gpnet: the model's head has " + std::to_string(out.total()) + " values, not " +
+                             std::to_string(kGpnetHeadChannels) + " channels at 1/" + std::to_string(stride) +
+                             " of the frame");
   }
-  const GpnetHead head(out.ptr<float>(), rows, cols);
+  const GpnetHead head(out.ptr<float>(), rows, cols, stride);
 
   // The quality (as a logit: the sigmoid keeps the order) where a contact may be: a reading in
   // range (the input's validity plane), inside the target.
   const float* valid = blob.ptr<float>() + static_cast<size_t>(rows) * static_cast<size_t>(cols);
   const float nowhere = -std::numeric_limits<float>::infinity();
-  cv::Mat1f q = head.quality_logits()(cv::Rect(0, 0, depth.cols, depth.rows)).clone();
-  for (int v = 0; v < depth.rows; ++v) {
+  // The padding has no readings: it is "nowhere" too, so the 3x3 maxima below (which see past
+  // the frame's edge into it) are the frame's own.
+  head.quality_logits(net_->quality);
+  for (int v = 0; v < rows; ++v) {
     const float* valid_row = valid + static_cast<size_t>(v) * static_cast<size_t>(cols);
-    const uint8_t* target_row = in.target.empty() ? nullptr : in.target[v];
-    float* row = q[v];
-    for (int u = 0; u < depth.cols; ++u) {
-      if (valid_row[u] == 0.0f || (target_row && target_row[u] == 0)) row[u] = nowhere;
+    const uint8_t* target_row = in.target.empty() || v >= depth.rows ? nullptr : in.target[v];
+    float* row = net_->quality[v];
+    for (int u = 0; u < cols; ++u) {
+      if (valid_row[u] == 0.0f || (target_row && u < depth.cols && target_row[u] == 0)) row[u] = nowhere;
     }
   }
+  const cv::Mat1f q = net_->quality(cv::Rect(0, 0, depth.cols, depth.rows));
   // Local maxima (3x3) above the threshold are the candidates; NMS keeps them apart.
   const float threshold_logit = std::log(static_cast<float>(threshold_) / (1.0f - static_cast<float>(threshold_)));
-  cv::Mat1f dilated;
+  cv::Mat1f& dilated = net_->dilated;
   cv::dilate(q, dilated, cv::Mat());
   std::vector<GraspProposal> candidates;
   for (int v = 0; v < q.rows; ++v)

@@ -58,6 +58,9 @@ torch::Tensor GpnetImpl::run(const torch::Tensor& input, size_t count) {
       case NetOp::Kind::Concat:
         out.push_back(torch::cat({x, out[static_cast<size_t>(op.skip)]}, 1));
         break;
+      case NetOp::Kind::Pool:
+        out.push_back(F::avg_pool2d(x, F::AvgPool2dFuncOptions(op.scale).stride(op.scale)));
+        break;
     }
   }
   return out.back();
@@ -153,7 +156,8 @@ struct OnnxGpnet::Net {
   cv::dnn::Net dnn;
 };
 
-OnnxGpnet::OnnxGpnet(const std::string& onnx_path) : net_(std::make_unique<Net>()) {
+OnnxGpnet::OnnxGpnet(const std::string& onnx_path, int output_stride)
+    : net_(std::make_unique<Net>()), stride_(output_stride) {
   net_->dnn = cv::dnn::readNetFromONNX(onnx_path);
 }
 OnnxGpnet::~OnnxGpnet() = default;
@@ -164,7 +168,7 @@ torch::Tensor OnnxGpnet::head(const torch::Tensor& input) {
   const std::vector<int> shape{static_cast<int>(n), 2, static_cast<int>(rows), static_cast<int>(cols)};
   net_->dnn.setInput(cv::Mat(shape, CV_32F, in.data_ptr<float>()).clone(), "input");
   cv::Mat out = net_->dnn.forward("head");
-  const int64_t stride = inference::kGpnetOutputStride;
+  const int64_t stride = stride_;
   const std::vector<int64_t> sizes{n, inference::kGpnetHeadChannels, rows / stride, cols / stride};
   if (static_cast<int64_t>(out.total()) != n * inference::kGpnetHeadChannels * (rows / stride) * (cols / stride)) {
     return {};
@@ -172,22 +176,31 @@ torch::Tensor OnnxGpnet::head(const torch::Tensor& input) {
   return torch::from_blob(out.ptr<float>(), sizes, torch::kFloat).clone();
 }
 
-double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input) {
+double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input,
+                               std::array<double, 3>* per_output) {
   torch::NoGradGuard no_grad;
   const bool training = net->is_training();
   net->eval();
   const torch::Tensor expected = net->head(input);
   net->train(training);
-  const torch::Tensor got = OnnxGpnet(onnx_path).head(input);
+  const int stride = net->output_stride();
+  const torch::Tensor got = OnnxGpnet(onnx_path, stride).head(input);
   if (!got.defined() || got.sizes() != expected.sizes()) return std::numeric_limits<double>::infinity();
   // Compared as graspd reads them: a trained head's logits reach tens, where float rounding alone
-  // differs by 1e-4 without changing a confidence.
-  const auto read = [](const torch::Tensor& head) { return split_head(upsample(head, inference::kGpnetOutputStride)); };
+  // differs by 1e-4 without changing a confidence. The quaternion before its normalisation: that
+  // divides a difference by |q|, which the network leaves small where it sees no grasp (1.9e-4
+  // there on a trained model whose raw channels agree to 1e-5).
+  const auto read = [stride](const torch::Tensor& head) { return split_head(upsample(head, stride)); };
   const GpnetOutputs a = read(expected), b = read(got);
+  const auto quaternion = [stride](const torch::Tensor& head) { return upsample(head, stride).slice(1, 1, 5); };
   double worst = 0;
+  size_t k = 0;
   for (const auto& [x, y] : {std::pair{torch::sigmoid(a.quality_logit), torch::sigmoid(b.quality_logit)},
-                             std::pair{a.rotation, b.rotation}, std::pair{a.width, b.width}}) {
-    worst = std::max(worst, (x - y).abs().max().item<double>());
+                             std::pair{quaternion(expected), quaternion(got)}, std::pair{a.width, b.width}}) {
+    const double d = (x - y).abs().max().item<double>();
+    if (per_output) (*per_output)[k] = d;
+    ++k;
+    worst = std::max(worst, d);
   }
   return worst;
 }

@@ -3,6 +3,7 @@
 /// The libtorch side of GP-net+: the module built from gpnet_ops(), the GP-net loss on labelled
 /// pixels (thesis §4.2, eq. 4.1) and the validation metrics. Only graspd-train includes this.
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -17,14 +18,17 @@ namespace graspd::train {
 class GpnetImpl : public torch::nn::Module {
  public:
   explicit GpnetImpl(const NetArch& arch = {});
-  /// input (N, 2, H, W), H and W multiples of 16 -> head (N, 6, H, W): quality logit, quaternion
-  /// (unnormalised), width logit.
+  /// input (N, 2, H, W), H and W multiples of inference::gpnet_size_multiple(output_stride()) ->
+  /// (N, 6, H, W): quality logit, quaternion (unnormalised), width logit.
   torch::Tensor forward(const torch::Tensor& input);
-  /// The same before the last op's upsampling, (N, 6, H / 4, W / 4): what the exported model gives.
+  /// The same before the last op's upsampling, (N, 6, H / s, W / s) with s = output_stride(): what
+  /// the exported model gives.
   torch::Tensor head(const torch::Tensor& input);
+  /// The head is at 1/output_stride() of the input.
+  int output_stride() const { return ops_.back().scale; }
 
   const std::vector<NetOp>& ops() const { return ops_; }
-  /// Per op: its convolution and batch norm (empty holders for Up and Concat).
+  /// Per op: its convolution and batch norm (empty holders for Up, Concat and Pool).
   torch::nn::Conv2d conv(size_t op) const { return convs_[op]; }
   torch::nn::BatchNorm2d batch_norm(size_t op) const { return norms_[op]; }
 
@@ -96,22 +100,26 @@ OnnxModel fold_for_export(Gpnet& net, const std::vector<std::pair<std::string, s
 /// An exported model run in OpenCV DNN, as graspd's gpnet proposer runs it.
 class OnnxGpnet {
  public:
+  /// The head of the model at `onnx_path` is at 1/output_stride of its input.
   /// @throws cv::Exception when the file is not a model OpenCV DNN can read
-  explicit OnnxGpnet(const std::string& onnx_path);
+  OnnxGpnet(const std::string& onnx_path, int output_stride);
   ~OnnxGpnet();
-  /// input (N, 2, H, W) -> the head (N, 6, H / 4, W / 4) in a tensor of its own (undefined when
+  /// input (N, 2, H, W) -> the head (N, 6, H / s, W / s) in a tensor of its own (undefined when
   /// the model's output has another size).
   torch::Tensor head(const torch::Tensor& input);
 
  private:
   struct Net;
   std::unique_ptr<Net> net_;
+  int stride_;
 };
 
 /// Runs one input (N, 2, H, W) through the module (eval mode) and through OpenCV DNN on the ONNX
-/// file: the largest absolute difference of quality, rotation and width as graspd reads the heads
-/// (infinity when their sizes differ).
-/// Leaves the module in the mode it was in.
-double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input);
+/// file: the largest absolute difference of quality and width as graspd reads the heads, and of the
+/// quaternion before its normalisation (infinity when their sizes differ).
+/// Leaves the module in the mode it was in. per_output, when given, receives the three maxima
+/// (quality, rotation, width).
+double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input,
+                               std::array<double, 3>* per_output = nullptr);
 
 }  // namespace graspd::train

@@ -4,6 +4,10 @@
 
 namespace graspd::train {
 
+int gpnet_output_stride(const NetArch& a) {
+  return inference::kGpnetOutputStride * a.input_pool / (a.d0 > 0 ? 2 : 1);
+}
+
 std::vector<NetOp> gpnet_ops(const NetArch& a) {
   std::vector<NetOp> ops;
   const auto last = [&] { return static_cast<int>(ops.size()) - 1; };
@@ -45,7 +49,19 @@ std::vector<NetOp> gpnet_ops(const NetArch& a) {
     return last();
   };
 
-  int x = conv("stem", -1, inference::kGpnetInputChannels, a.stem, 3, 2, 1);  // 1/2
+  int x = -1;  // the network's input
+  if (a.input_pool > 1) {
+    NetOp op;
+    op.kind = NetOp::Kind::Pool;
+    op.name = "pool";
+    op.in = op.out = inference::kGpnetInputChannels;
+    op.scale = a.input_pool;
+    ops.push_back(op);
+    x = last();
+  }
+  // Sizes below are of the pooled input.
+  const int stem = conv("stem", x, inference::kGpnetInputChannels, a.stem, 3, 2, 1);  // 1/2
+  x = stem;
   x = separable("enc1a", x, a.stem, a.c1, 2);                                  // 1/4
   const int skip4 = separable("enc1b", x, a.c1, a.c1, 1);
   x = separable("enc2a", skip4, a.c1, a.c2, 2);                                // 1/8
@@ -59,11 +75,18 @@ std::vector<NetOp> gpnet_ops(const NetArch& a) {
   x = up("up4", x, a.d1, 2);                                                   // 1/4
   x = concat("cat4", x, skip4);
   x = separable("dec4", x, a.d1 + a.c1, a.d2, 1);
-  if (a.head_block) x = separable("head", x, a.d2, a.d2, 1);
-  x = conv("out", x, a.d2, inference::kGpnetHeadChannels, 1, 1, 1);
+  int channels = a.d2;
+  if (a.d0 > 0) {  // one more decoder level, at the stem's 1/2
+    x = up("up2", x, a.d2, 2);
+    x = concat("cat2", x, stem);
+    x = separable("dec2", x, a.d2 + a.stem, a.d0, 1);
+    channels = a.d0;
+  }
+  if (a.head_block) x = separable("head", x, channels, channels, 1);
+  x = conv("out", x, channels, inference::kGpnetHeadChannels, 1, 1, 1);
   ops[static_cast<size_t>(x)].batch_norm = false;
   ops[static_cast<size_t>(x)].relu = false;
-  up("full", x, inference::kGpnetHeadChannels, inference::kGpnetOutputStride);  // 1/1, training only
+  up("full", x, inference::kGpnetHeadChannels, gpnet_output_stride(a));  // 1/1, training only
   return ops;
 }
 

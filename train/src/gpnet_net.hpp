@@ -4,7 +4,9 @@
 /// (gpnet_model.hpp) and the ONNX writer (onnx_export.hpp) are built from, so that what is trained
 /// is exactly what is exported. A depthwise-separable encoder-decoder: a stride-2 stem, stages at
 /// 1/4, 1/8 and 1/16 of the image, a bilinear decoder with skips at 1/8 and 1/4, a head at 1/4
-/// upsampled x4 to the full image for the loss. The exported network ends at the head, before the
+/// upsampled x4 to the full image for the loss. With input pooling p (NetArch::input_pool) the
+/// network first averages the input over p x p pixels and every stage is p times coarser: the head
+/// at 1/(4p), upsampled x4p. The exported network ends at the head, before the
 /// upsampling (gpnet_input.hpp says why and how the runtime reads it).
 /// Input and output conventions: graspd/inference/gpnet_input.hpp.
 
@@ -14,7 +16,7 @@
 namespace graspd::train {
 
 struct NetOp {
-  enum class Kind { Conv, Up, Concat };
+  enum class Kind { Conv, Up, Concat, Pool };
   Kind kind = Kind::Conv;
   std::string name;
   int input = -1;  ///< index of the op whose output this takes; -1 = the network input
@@ -23,18 +25,30 @@ struct NetOp {
   int kernel = 1, stride = 1, groups = 1;  ///< Conv: padding kernel / 2
   bool batch_norm = true;  ///< Conv: followed by batch norm (folded at export); without it a bias
   bool relu = true;        ///< Conv: followed by ReLU
-  int scale = 2;           ///< Up: bilinear upsampling factor (half-pixel centres)
+  int scale = 2;           ///< Up: bilinear upsampling factor (half-pixel centres); Pool: the average's
+                           ///< kernel and stride
 };
 
 /// Channel widths.
 struct NetArch {
-  int stem = 16, c1 = 24, c2 = 40, c3 = 80;  ///< encoder at 1/2, 1/4, 1/8, 1/16
-  int d1 = 48, d2 = 32;                      ///< decoder at 1/8, 1/4
-  bool head_block = true;  ///< one more separable block at 1/4 before the output convolution
+  int stem = 16, c1 = 24, c2 = 40, c3 = 80;  ///< encoder at 1/2, 1/4, 1/8, 1/16 of the (pooled) input
+  int d1 = 48, d2 = 32;                      ///< decoder at 1/8, 1/4 of the (pooled) input
+  bool head_block = true;  ///< one more separable block at the last decoder level before the output
+  /// Average the input over input_pool x input_pool pixels first (1: none, the shipped model). 2
+  /// runs the encoder on a quarter of the pixels: with d0 16 the forward takes 10 against 28 ms at
+  /// 640x480, but that network grasped less (docs/benchmarks.md, "GP-net+ on a quarter of the pixels").
+  int input_pool = 1;
+  /// Channels of one more decoder level at the stem's resolution, with the stem as its skip (0:
+  /// none). With input_pool 2 it brings the head back to 1/4 of the image; without it the head is
+  /// at 1/8 and the proposer finds a quarter as many peaks.
+  int d0 = 0;
 };
 
-/// The operations in order: the last is the x4 upsampling of the head (inference::kGpnetHeadChannels
-/// at 1/4) to the full size.
+/// The head's stride: the head is at 1/gpnet_output_stride of the input.
+int gpnet_output_stride(const NetArch& arch);
+
+/// The operations in order: the last is the upsampling of the head (inference::kGpnetHeadChannels
+/// at 1/gpnet_output_stride()) to the full size.
 std::vector<NetOp> gpnet_ops(const NetArch& arch = {});
 
 }  // namespace graspd::train

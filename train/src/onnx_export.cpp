@@ -82,8 +82,8 @@ tl::expected<void, std::string> write_gpnet_onnx(const std::string& path, const 
 
   // Everything but the trailing upsampling, which only the training's loss needs.
   const NetOp& last = m.ops.back();
-  if (last.kind != NetOp::Kind::Up || last.scale != inference::kGpnetOutputStride ||
-      last.out != inference::kGpnetHeadChannels || last.input != static_cast<int>(m.ops.size()) - 2) {
+  if (last.kind != NetOp::Kind::Up || last.out != inference::kGpnetHeadChannels ||
+      last.input != static_cast<int>(m.ops.size()) - 2) {
     return tl::unexpected(std::string("model: the last op is not the head's upsampling"));
   }
   const size_t exported = m.ops.size() - 1;
@@ -124,6 +124,12 @@ tl::expected<void, std::string> write_gpnet_onnx(const std::string& path, const 
       case NetOp::Kind::Concat: {
         onnx::NodeProto* n = add_node(g, "Concat", op.name, {x, names[static_cast<size_t>(op.skip)]}, {out});
         add_int(n, "axis", 1);
+        break;
+      }
+      case NetOp::Kind::Pool: {
+        onnx::NodeProto* n = add_node(g, "AveragePool", op.name, {x}, {out});
+        add_ints(n, "kernel_shape", {op.scale, op.scale});
+        add_ints(n, "strides", {op.scale, op.scale});
         break;
       }
     }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
 
 #include "graspd/testing/scenes.hpp"
 #include "graspd/testing/scratch_dir.hpp"
@@ -17,11 +18,20 @@
 namespace graspd::inference {
 namespace {
 
-/// A GP-net+ model file with random weights and the metadata graspd-train writes.
+/// A GP-net+ model file with random weights and the metadata graspd-train writes: format 3 with its
+/// input pooled and a decoder level at the stem (the head at 1/4; without that level, stem_decoder
+/// 0, at 1/8), or format 2 (the shipped network's ops: no pooling, the head at 1/4).
 std::string random_model(const std::filesystem::path& dir, double max_opening, bool graspd_metadata = true,
-                         int format_version = kGpnetFormatVersion) {
+                         int format_version = kGpnetFormatVersion, int stem_decoder = 16) {
   train::OnnxModel m;
-  m.ops = train::gpnet_ops();
+  train::NetArch arch;
+  arch.input_pool = 2;
+  arch.d0 = stem_decoder;
+  if (format_version < 3) {
+    arch.input_pool = 1;
+    arch.d0 = 0;
+  }
+  m.ops = train::gpnet_ops(arch);
   std::mt19937_64 rng(4);
   std::normal_distribution<float> n(0.0f, 0.3f);
   for (const auto& op : m.ops) {
@@ -41,9 +51,10 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
                   {"graspd.max_depth", "1.5"},
                   {"graspd.max_opening", std::to_string(max_opening)},
                   {"graspd.threshold", "0.4"}};
+    if (format_version >= 3) m.metadata.emplace_back("graspd.output_stride", std::to_string(m.ops.back().scale));
   }
   const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + "_v" +
-                                   std::to_string(format_version) + ".onnx"))
+                                   std::to_string(format_version) + "_d" + std::to_string(arch.d0) + ".onnx"))
                                .string();
   EXPECT_TRUE(train::write_gpnet_onnx(path, m));
   return path;
@@ -94,11 +105,14 @@ TEST(GpnetModel, TheModelsMetadataIsReadAndTheStatusNamesTheFile) {
   EXPECT_DOUBLE_EQ(GpnetProposer(c, {}).threshold(), 0.7);
 }
 
-TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) {
+/// The proposer's grasps on the box scene from a random model of this format, its head at
+/// 1/stride of the frame.
+void expect_maps_become_grasps(int format_version, int stem_decoder, int stride) {
   InferenceConfig c;
-  c.gpnet.model = random_model(testing::scratch_dir(), 0.08);
+  c.gpnet.model = random_model(testing::scratch_dir(), 0.08, true, format_version, stem_decoder);
   c.gpnet.threshold = 0.05;
   GpnetProposer p(c, {});
+  EXPECT_EQ(p.info().output_stride, stride);
   testing::Rendering r;
   testing::make_request(testing::named_scene("box"), testing::View{}, &r);
   DepthInput in{r.depth.clone(), testing::thesis_camera(), {}};
@@ -127,9 +141,46 @@ TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) {
   in.target = cv::Mat1b(in.depth.size(), uint8_t(0));
   in.target(cv::Rect(200, 150, 200, 150)).setTo(1);
   for (const auto& g : p.propose(in)) EXPECT_TRUE(cv::Rect(200, 150, 200, 150).contains({g.u, g.v}));
-  // Images whose size is not a multiple of 16 are padded, not refused.
+  // Images whose size is not a multiple of the network's (16, or 32 with input pooling) are padded,
+  // not refused.
   DepthInput odd{r.depth(cv::Rect(0, 0, 630, 470)).clone(), testing::thesis_camera(), {}};
   for (const auto& g : p.propose(odd)) EXPECT_TRUE(g.u < 630 && g.v < 470);
+}
+
+TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) { expect_maps_become_grasps(3, 16, 4); }
+
+TEST(GpnetProposer, AHeadAtAnEighthOfTheFrameIsReadAtItsStride) { expect_maps_become_grasps(3, 0, 8); }
+
+TEST(GpnetProposer, AFormatTwoModelIsReadWithItsHeadAtAQuarterOfTheFrame) { expect_maps_become_grasps(2, 0, 4); }
+
+TEST(GpnetModel, AFormatThreeModelWithoutOrWithAnUnknownStrideIsRefused) {
+  const auto dir = testing::scratch_dir();
+  const std::string path = random_model(dir, 0.08);
+  onnx::ModelProto model;
+  {
+    std::ifstream in(path, std::ios::binary);
+    ASSERT_TRUE(model.ParseFromIstream(&in));
+  }
+  const auto rewrite = [&](const std::string& stride, const std::string& to) {
+    onnx::ModelProto m = model;
+    auto* props = m.mutable_metadata_props();
+    for (int i = props->size() - 1; i >= 0; --i) {
+      if (props->Get(i).key() == "graspd.output_stride") props->DeleteSubrange(i, 1);
+    }
+    if (!stride.empty()) {
+      auto* e = m.add_metadata_props();
+      e->set_key("graspd.output_stride");
+      e->set_value(stride);
+    }
+    std::ofstream out(to, std::ios::binary | std::ios::trunc);
+    EXPECT_TRUE(m.SerializeToOstream(&out));
+    return to;
+  };
+  const std::string none = refusal(rewrite("", (dir / "no_stride.onnx").string()));
+  EXPECT_NE(none.find("no graspd.output_stride"), std::string::npos) << none;
+  const std::string odd = refusal(rewrite("16", (dir / "stride16.onnx").string()));
+  EXPECT_NE(odd.find("1/16"), std::string::npos) << odd;
+  EXPECT_EQ(refusal(rewrite("8", (dir / "stride8.onnx").string())), "");
 }
 
 }  // namespace

@@ -98,36 +98,48 @@ TEST(Training, TheLossLooksAtLabelledPixelsOnly) {
 
 TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
   torch::manual_seed(2);
-  Gpnet net;
-  // A few training-mode passes give the batch norms running statistics of their own.
-  for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
-  net->eval();
-  const std::string path = (testing::scratch_dir() / "net.onnx").string();
-  ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
-  for (const auto& [rows, cols] : {std::pair{480, 640}, std::pair{96, 128}}) {
-    EXPECT_LE(largest_onnx_difference(net, path, torch::rand({1, 2, rows, cols})), 1e-4) << rows << "x" << cols;
+  NetArch pooled;  // input pooling and a decoder level at the stem: every kind of op, the head at 1/4
+  pooled.input_pool = 2;
+  pooled.d0 = 16;
+  for (const NetArch& arch : {NetArch{}, pooled}) {
+    SCOPED_TRACE(arch.input_pool == 1 ? "the default network" : "input pooling, a decoder level at the stem");
+    Gpnet net(arch);
+    ASSERT_EQ(net->output_stride(), 4);
+    // A few training-mode passes give the batch norms running statistics of their own.
+    for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
+    net->eval();
+    const std::string path = (testing::scratch_dir() / "net.onnx").string();
+    ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
+    for (const auto& [rows, cols] : {std::pair{480, 640}, std::pair{96, 128}}) {
+      EXPECT_LE(largest_onnx_difference(net, path, torch::rand({1, 2, rows, cols})), 1e-4) << rows << "x" << cols;
+    }
   }
 }
 
-TEST(Export, GraspdReadsTheExportedHeadAsTheTrainerUpsamplesIt) {
+/// The runtime's reading of an exported head (GpnetHead: the quality upsampled, rotation and width
+/// at pixels) against the trainer's full-size outputs.
+void expect_graspd_reads_the_head_as_the_trainer(int input_pool, int stem_decoder = 0) {
   torch::manual_seed(3);
   NetArch arch;
   arch.stem = 8;
   arch.head_block = false;
+  arch.input_pool = input_pool;
+  arch.d0 = stem_decoder;
   Gpnet net(arch);
   for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
   net->eval();
   const std::string path = (testing::scratch_dir() / "small.onnx").string();
   ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
-  const int rows = 96, cols = 128;
+  const int rows = 96, cols = 128, stride = 4 * input_pool / (stem_decoder > 0 ? 2 : 1);
+  ASSERT_EQ(net->output_stride(), stride);
   const torch::Tensor input = torch::rand({1, 2, rows, cols});
   torch::NoGradGuard no_grad;
   const GpnetOutputs full = split_head(net->forward(input));  // what the loss sees, full size
-  torch::Tensor head = OnnxGpnet(path).head(input);
+  torch::Tensor head = OnnxGpnet(path, stride).head(input);
   ASSERT_TRUE(head.defined());
-  ASSERT_EQ(head.size(2), rows / inference::kGpnetOutputStride);
+  ASSERT_EQ(head.size(2), rows / stride);
   head = head.contiguous();
-  const inference::GpnetHead view(head.data_ptr<float>(), rows, cols);
+  const inference::GpnetHead view(head.data_ptr<float>(), rows, cols, stride);
 
   const cv::Mat1f logits = view.quality_logits();
   ASSERT_EQ(logits.rows, rows);
@@ -149,6 +161,22 @@ TEST(Export, GraspdReadsTheExportedHeadAsTheTrainerUpsamplesIt) {
     }
   }
   EXPECT_LE(worst, 1e-4);
+}
+
+TEST(Export, GraspdReadsTheExportedHeadAsTheTrainerUpsamplesIt) {
+  SCOPED_TRACE("no input pooling: the head at 1/4");
+  expect_graspd_reads_the_head_as_the_trainer(1);
+}
+
+TEST(Export, GraspdReadsAPooledNetworksHeadAsTheTrainerUpsamplesIt) {
+  {
+    SCOPED_TRACE("2x2 input pooling: the head at 1/8");
+    expect_graspd_reads_the_head_as_the_trainer(2);
+  }
+  {
+    SCOPED_TRACE("2x2 input pooling and a decoder level at the stem: the head at 1/4");
+    expect_graspd_reads_the_head_as_the_trainer(2, 8);
+  }
 }
 
 }  // namespace

@@ -8,16 +8,17 @@
 ///   0  depth scaled to [0, 1] over the depth range, (z - min_depth) / (max_depth - min_depth),
 ///      0 where there is no reading or it is out of range;
 ///   1  1 where the depth is a reading in range, 0 elsewhere.
-/// Output: one blob "head" at a quarter of the input size, six channels (GpnetHead). What it says
-/// about a pixel of the image is the head upsampled to the full size (bilinear, half-pixel centres,
-/// as the trainer upsamples it before its loss), read through:
+/// Output: one blob "head" at 1/stride of the input size, six channels (GpnetHead); the stride is
+/// the model's (metadata graspd.output_stride: 4, or 8 for a network that first averages the input
+/// over 2x2 pixels). What it says about a pixel of the image is the head upsampled to the full size
+/// (bilinear, half-pixel centres, as the trainer upsamples it before its loss), read through:
 ///   quality   sigmoid of channel 0, the confidence that this pixel is the visible contact of a
 ///             good grasp;
 ///   rotation  channels 1-4 normalised, the grasp frame in the camera frame as a quaternion w, x, y, z;
 ///   width     sigmoid of channel 5, the opening as a share of the gripper's max_opening.
-/// The network stops at a quarter of the size because upsampling and squashing every channel of
-/// every pixel took 20 of its 45 ms at 640x480 (docs/benchmarks.md); a proposer needs the quality
-/// of every pixel but the rotation and width of a few.
+/// The network stops at its head because upsampling and squashing every channel of every pixel
+/// took 20 of its 45 ms at 640x480 (docs/benchmarks.md); a proposer needs the quality of every
+/// pixel but the rotation and width of a few.
 
 #include <array>
 #include <vector>
@@ -29,16 +30,23 @@
 namespace graspd::inference {
 
 inline constexpr int kGpnetInputChannels = 2;
-/// The network halves the image four times: sizes must be multiples of this.
+/// The network halves the image four times: sizes must be multiples of this (times the input
+/// pooling: gpnet_size_multiple()).
 inline constexpr int kGpnetSizeMultiple = 16;
-/// The head is at 1/kGpnetOutputStride of the input size.
+/// The head of a network without input pooling is at 1/kGpnetOutputStride of the input size;
+/// pooling the input 2x2 makes it 1/8.
 inline constexpr int kGpnetOutputStride = 4;
+/// What image sizes a head at 1/output_stride needs to be a multiple of.
+inline constexpr int gpnet_size_multiple(int output_stride) {
+  return kGpnetSizeMultiple * output_stride / kGpnetOutputStride;
+}
 /// Quality logit, quaternion (w, x, y, z, unnormalised), width logit.
 inline constexpr int kGpnetHeadChannels = 6;
 /// The quaternion is divided by sqrt(|q|^2 + kGpnetRotationEpsilon).
 inline constexpr float kGpnetRotationEpsilon = 1e-6f;
-/// graspd.format_version of the models this build writes and reads (1: full-size outputs).
-inline constexpr int kGpnetFormatVersion = 2;
+/// graspd.format_version of the models this build writes (1: full-size outputs, 2: the head at
+/// 1/4, 3: the head's stride in graspd.output_stride). It reads 2 and 3.
+inline constexpr int kGpnetFormatVersion = 3;
 
 struct GpnetInputConfig {
   double min_depth = 0.2;  ///< m (thesis: 0.2)
@@ -58,13 +66,15 @@ std::vector<float> prepare_gpnet_input(const cv::Mat1f& depth, const GpnetInputC
 inline float gpnet_sigmoid(float logit) { return 1.0f / (1.0f + std::exp(-logit)); }
 
 /// A view of the network's head for an input of rows x cols pixels: kGpnetHeadChannels planes of
-/// (rows / kGpnetOutputStride) x (cols / kGpnetOutputStride), channel first, row-major.
+/// (rows / stride) x (cols / stride), channel first, row-major.
 class GpnetHead {
  public:
-  GpnetHead(const float* data, int input_rows, int input_cols);
+  GpnetHead(const float* data, int input_rows, int input_cols, int stride = kGpnetOutputStride);
 
   /// Channel 0 upsampled to the input size: the quality logit of every pixel.
   cv::Mat1f quality_logits() const;
+  /// The same into `out` (reallocated only when its size differs).
+  void quality_logits(cv::Mat1f& out) const;
 
   struct Pixel {
     float quality;                  ///< sigmoid
@@ -76,6 +86,7 @@ class GpnetHead {
 
  private:
   const float* data_;
+  int stride_;
   int rows_, cols_;  ///< of the head
 };
 
