@@ -215,7 +215,7 @@ void plot_curves(const std::string& csv, const std::string& png) {
 int export_model(Gpnet& net, const json& run, const std::string& out, const TrainingSplit& split,
                  const DataFacts& facts, int steps_done, double threshold = 0) {
   const std::string stride = std::to_string(net->output_stride());
-  const std::string multiple = std::to_string(inference::gpnet_size_multiple(net->output_stride()));
+  const std::string multiple = std::to_string(gpnet_size_multiple(arch_from_json(run.at("arch"))));
   std::vector<std::pair<std::string, std::string>> metadata = {
       {"graspd.model", "gpnet"},
       {"graspd.format_version", std::to_string(inference::kGpnetFormatVersion)},
@@ -535,7 +535,7 @@ int main(int argc, char** argv) {
     s.arch.c3 = widths[3];
     s.arch.d1 = widths[4];
     s.arch.d2 = widths[5];
-    const int multiple = inference::gpnet_size_multiple(gpnet_output_stride(s.arch));
+    const int multiple = gpnet_size_multiple(s.arch);
     if (s.crop_rows % multiple || s.crop_cols % multiple) {
       spdlog::error("--crop {} {}: both must be multiples of {} (with --input-pool {})", s.crop_rows, s.crop_cols,
                     multiple, s.arch.input_pool);

@@ -57,13 +57,19 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path) {
                                         "'graspd-train export --run RUN --out FILE'"
                                       : ""));
   }
-  if (version != "2") {  // format 2 models have their head at 1/4
+  if (version != "2") {  // format 2 models have their head at 1/4 and take multiples of 16
     const double stride = metadata_number(info, "graspd.output_stride");
     if (stride != 4 && stride != 8) {
       throw ConfigError("inference.gpnet.model: '" + path + "' has its head at 1/" +
                         info.metadata["graspd.output_stride"] + " of the input; this build reads 1/4 and 1/8");
     }
+    const double multiple = metadata_number(info, "graspd.size_multiple");
+    if (multiple != 16 && multiple != 32) {
+      throw ConfigError("inference.gpnet.model: '" + path + "' takes image sides in multiples of " +
+                        info.metadata["graspd.size_multiple"] + "; this build pads to multiples of 16 and 32");
+    }
     info.output_stride = static_cast<int>(stride);
+    info.size_multiple = static_cast<int>(multiple);
   }
   info.input.min_depth = metadata_number(info, "graspd.min_depth");
   info.input.max_depth = metadata_number(info, "graspd.max_depth");
@@ -118,7 +124,7 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   const cv::Mat1f& depth = in.depth;
   // The network halves the image four times (after its input pooling): pad with "no reading".
   const int stride = info_.output_stride;
-  const int m = gpnet_size_multiple(stride);
+  const int m = info_.size_multiple;
   const int rows = (depth.rows + m - 1) / m * m, cols = (depth.cols + m - 1) / m * m;
   const cv::Mat1f* frame = &depth;
   if (rows != depth.rows || cols != depth.cols) {

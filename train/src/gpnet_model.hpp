@@ -18,7 +18,7 @@ namespace graspd::train {
 class GpnetImpl : public torch::nn::Module {
  public:
   explicit GpnetImpl(const NetArch& arch = {});
-  /// input (N, 2, H, W), H and W multiples of inference::gpnet_size_multiple(output_stride()) ->
+  /// input (N, 2, H, W), H and W multiples of gpnet_size_multiple(arch) ->
   /// (N, 6, H, W): quality logit, quaternion (unnormalised), width logit.
   torch::Tensor forward(const torch::Tensor& input);
   /// The same before the last op's upsampling, (N, 6, H / s, W / s) with s = output_stride(): what

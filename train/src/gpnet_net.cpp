@@ -8,6 +8,8 @@ int gpnet_output_stride(const NetArch& a) {
   return inference::kGpnetOutputStride * a.input_pool / (a.d0 > 0 ? 2 : 1);
 }
 
+int gpnet_size_multiple(const NetArch& a) { return inference::kGpnetSizeMultiple * a.input_pool; }
+
 std::vector<NetOp> gpnet_ops(const NetArch& a) {
   std::vector<NetOp> ops;
   const auto last = [&] { return static_cast<int>(ops.size()) - 1; };

@@ -46,6 +46,8 @@ struct NetArch {
 
 /// The head's stride: the head is at 1/gpnet_output_stride of the input.
 int gpnet_output_stride(const NetArch& arch);
+/// The input's sides must be multiples of this: the network pools and then halves four times.
+int gpnet_size_multiple(const NetArch& arch);
 
 /// The operations in order: the last is the upsampling of the head (inference::kGpnetHeadChannels
 /// at 1/gpnet_output_stride()) to the full size.

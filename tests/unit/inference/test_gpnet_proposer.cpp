@@ -51,7 +51,10 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
                   {"graspd.max_depth", "1.5"},
                   {"graspd.max_opening", std::to_string(max_opening)},
                   {"graspd.threshold", "0.4"}};
-    if (format_version >= 3) m.metadata.emplace_back("graspd.output_stride", std::to_string(m.ops.back().scale));
+    if (format_version >= 3) {
+      m.metadata.emplace_back("graspd.output_stride", std::to_string(m.ops.back().scale));
+      m.metadata.emplace_back("graspd.size_multiple", std::to_string(train::gpnet_size_multiple(arch)));
+    }
   }
   const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + "_v" +
                                    std::to_string(format_version) + "_d" + std::to_string(arch.d0) + ".onnx"))
@@ -142,9 +145,11 @@ void expect_maps_become_grasps(int format_version, int stem_decoder, int stride)
   in.target(cv::Rect(200, 150, 200, 150)).setTo(1);
   for (const auto& g : p.propose(in)) EXPECT_TRUE(cv::Rect(200, 150, 200, 150).contains({g.u, g.v}));
   // Images whose size is not a multiple of the network's (16, or 32 with input pooling) are padded,
-  // not refused.
-  DepthInput odd{r.depth(cv::Rect(0, 0, 630, 470)).clone(), testing::thesis_camera(), {}};
-  for (const auto& g : p.propose(odd)) EXPECT_TRUE(g.u < 630 && g.v < 470);
+  // not refused; 464 rows are a multiple of 16 but not of 32.
+  for (const cv::Size size : {cv::Size(630, 470), cv::Size(640, 464)}) {
+    DepthInput odd{r.depth(cv::Rect(cv::Point(0, 0), size)).clone(), testing::thesis_camera(), {}};
+    for (const auto& g : p.propose(odd)) EXPECT_TRUE(g.u < size.width && g.v < size.height);
+  }
 }
 
 TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) { expect_maps_become_grasps(3, 16, 4); }
@@ -153,7 +158,7 @@ TEST(GpnetProposer, AHeadAtAnEighthOfTheFrameIsReadAtItsStride) { expect_maps_be
 
 TEST(GpnetProposer, AFormatTwoModelIsReadWithItsHeadAtAQuarterOfTheFrame) { expect_maps_become_grasps(2, 0, 4); }
 
-TEST(GpnetModel, AFormatThreeModelWithoutOrWithAnUnknownStrideIsRefused) {
+TEST(GpnetModel, AFormatThreeModelWithoutOrWithAnUnknownStrideOrSizeMultipleIsRefused) {
   const auto dir = testing::scratch_dir();
   const std::string path = random_model(dir, 0.08);
   onnx::ModelProto model;
@@ -161,26 +166,31 @@ TEST(GpnetModel, AFormatThreeModelWithoutOrWithAnUnknownStrideIsRefused) {
     std::ifstream in(path, std::ios::binary);
     ASSERT_TRUE(model.ParseFromIstream(&in));
   }
-  const auto rewrite = [&](const std::string& stride, const std::string& to) {
+  // The model with its entry `key` set to `value` ("": removed), written to `to`.
+  const auto rewrite = [&](const std::string& key, const std::string& value, const std::string& to) {
     onnx::ModelProto m = model;
     auto* props = m.mutable_metadata_props();
     for (int i = props->size() - 1; i >= 0; --i) {
-      if (props->Get(i).key() == "graspd.output_stride") props->DeleteSubrange(i, 1);
+      if (props->Get(i).key() == key) props->DeleteSubrange(i, 1);
     }
-    if (!stride.empty()) {
+    if (!value.empty()) {
       auto* e = m.add_metadata_props();
-      e->set_key("graspd.output_stride");
-      e->set_value(stride);
+      e->set_key(key);
+      e->set_value(value);
     }
     std::ofstream out(to, std::ios::binary | std::ios::trunc);
     EXPECT_TRUE(m.SerializeToOstream(&out));
     return to;
   };
-  const std::string none = refusal(rewrite("", (dir / "no_stride.onnx").string()));
+  const std::string none = refusal(rewrite("graspd.output_stride", "", (dir / "no_stride.onnx").string()));
   EXPECT_NE(none.find("no graspd.output_stride"), std::string::npos) << none;
-  const std::string odd = refusal(rewrite("16", (dir / "stride16.onnx").string()));
+  const std::string odd = refusal(rewrite("graspd.output_stride", "16", (dir / "stride16.onnx").string()));
   EXPECT_NE(odd.find("1/16"), std::string::npos) << odd;
-  EXPECT_EQ(refusal(rewrite("8", (dir / "stride8.onnx").string())), "");
+  EXPECT_EQ(refusal(rewrite("graspd.output_stride", "8", (dir / "stride8.onnx").string())), "");
+  const std::string sizes = refusal(rewrite("graspd.size_multiple", "", (dir / "no_multiple.onnx").string()));
+  EXPECT_NE(sizes.find("no graspd.size_multiple"), std::string::npos) << sizes;
+  const std::string odd_sizes = refusal(rewrite("graspd.size_multiple", "24", (dir / "multiple24.onnx").string()));
+  EXPECT_NE(odd_sizes.find("multiples of 24"), std::string::npos) << odd_sizes;
 }
 
 }  // namespace

@@ -30,16 +30,12 @@
 namespace graspd::inference {
 
 inline constexpr int kGpnetInputChannels = 2;
-/// The network halves the image four times: sizes must be multiples of this (times the input
-/// pooling: gpnet_size_multiple()).
+/// The network halves the image four times: sizes must be multiples of this (times its input
+/// pooling: a model's graspd.size_multiple says).
 inline constexpr int kGpnetSizeMultiple = 16;
 /// The head of a network without input pooling is at 1/kGpnetOutputStride of the input size;
 /// pooling the input 2x2 makes it 1/8.
 inline constexpr int kGpnetOutputStride = 4;
-/// What image sizes a head at 1/output_stride needs to be a multiple of.
-inline constexpr int gpnet_size_multiple(int output_stride) {
-  return kGpnetSizeMultiple * output_stride / kGpnetOutputStride;
-}
 /// Quality logit, quaternion (w, x, y, z, unnormalised), width logit.
 inline constexpr int kGpnetHeadChannels = 6;
 /// The quaternion is divided by sqrt(|q|^2 + kGpnetRotationEpsilon).

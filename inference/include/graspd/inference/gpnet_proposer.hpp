@@ -24,6 +24,7 @@ struct GpnetModelInfo {
   double max_opening = 0;         ///< m, the gripper opening its widths are shares of
   double threshold = 0;           ///< the quality threshold chosen on validation data; 0 = none recorded
   int output_stride = kGpnetOutputStride;  ///< the head is at 1/output_stride of the input (4 or 8)
+  int size_multiple = kGpnetSizeMultiple;  ///< the input's sides must be multiples of this (16 or 32)
   std::map<std::string, std::string> metadata;  ///< every graspd.* entry
 };
 
