@@ -215,7 +215,7 @@ void plot_curves(const std::string& csv, const std::string& png) {
 int export_model(Gpnet& net, const json& run, const std::string& out, const TrainingSplit& split,
                  const DataFacts& facts, int steps_done, double threshold = 0) {
   const std::string stride = std::to_string(net->output_stride());
-  const std::string multiple = std::to_string(gpnet_size_multiple(arch_from_json(run.at("arch"))));
+  const std::string multiple = std::to_string(net->size_multiple());
   std::vector<std::pair<std::string, std::string>> metadata = {
       {"graspd.model", "gpnet"},
       {"graspd.format_version", std::to_string(inference::kGpnetFormatVersion)},

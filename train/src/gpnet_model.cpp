@@ -19,7 +19,7 @@ torch::Tensor upsample(const torch::Tensor& x, int scale) {
                                .align_corners(false));
 }
 
-GpnetImpl::GpnetImpl(const NetArch& arch) : ops_(gpnet_ops(arch)) {
+GpnetImpl::GpnetImpl(const NetArch& arch) : arch_(arch), ops_(gpnet_ops(arch)) {
   for (size_t i = 0; i < ops_.size(); ++i) {
     const NetOp& op = ops_[i];
     convs_.emplace_back(nullptr);
@@ -189,7 +189,7 @@ double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const t
   // Compared as graspd reads them: a trained head's logits reach tens, where float rounding alone
   // differs by 1e-4 without changing a confidence. The quaternion before its normalisation: that
   // divides a difference by |q|, which the network leaves small where it sees no grasp (1.9e-4
-  // there on a trained model whose raw channels agree to 1e-5).
+  // there on a trained model whose raw channels agree to 2.7e-5).
   const auto read = [stride](const torch::Tensor& head) { return split_head(upsample(head, stride)); };
   const GpnetOutputs a = read(expected), b = read(got);
   const auto quaternion = [stride](const torch::Tensor& head) { return upsample(head, stride).slice(1, 1, 5); };

@@ -18,14 +18,17 @@ namespace graspd::train {
 class GpnetImpl : public torch::nn::Module {
  public:
   explicit GpnetImpl(const NetArch& arch = {});
-  /// input (N, 2, H, W), H and W multiples of gpnet_size_multiple(arch) ->
+  /// input (N, 2, H, W), H and W multiples of size_multiple() ->
   /// (N, 6, H, W): quality logit, quaternion (unnormalised), width logit.
   torch::Tensor forward(const torch::Tensor& input);
   /// The same before the last op's upsampling, (N, 6, H / s, W / s) with s = output_stride(): what
   /// the exported model gives.
   torch::Tensor head(const torch::Tensor& input);
+  const NetArch& arch() const { return arch_; }
   /// The head is at 1/output_stride() of the input.
-  int output_stride() const { return ops_.back().scale; }
+  int output_stride() const { return gpnet_output_stride(arch_); }
+  /// The input's sides must be multiples of size_multiple().
+  int size_multiple() const { return gpnet_size_multiple(arch_); }
 
   const std::vector<NetOp>& ops() const { return ops_; }
   /// Per op: its convolution and batch norm (empty holders for Up, Concat and Pool).
@@ -34,6 +37,7 @@ class GpnetImpl : public torch::nn::Module {
 
  private:
   torch::Tensor run(const torch::Tensor& input, size_t ops);
+  NetArch arch_;
   std::vector<NetOp> ops_;
   std::vector<torch::nn::Conv2d> convs_;
   std::vector<torch::nn::BatchNorm2d> norms_;

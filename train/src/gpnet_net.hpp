@@ -6,7 +6,8 @@
 /// 1/4, 1/8 and 1/16 of the image, a bilinear decoder with skips at 1/8 and 1/4, a head at 1/4
 /// upsampled x4 to the full image for the loss. With input pooling p (NetArch::input_pool) the
 /// network first averages the input over p x p pixels and every stage is p times coarser: the head
-/// at 1/(4p), upsampled x4p. The exported network ends at the head, before the
+/// at 1/(4p), upsampled x4p, or at 1/(2p) with a decoder level at the stem (NetArch::d0). The
+/// exported network ends at the head, before the
 /// upsampling (gpnet_input.hpp says why and how the runtime reads it).
 /// Input and output conventions: graspd/inference/gpnet_input.hpp.
 

@@ -10,7 +10,7 @@
 ///   1  1 where the depth is a reading in range, 0 elsewhere.
 /// Output: one blob "head" at 1/stride of the input size, six channels (GpnetHead); the stride is
 /// the model's (metadata graspd.output_stride: 4, or 8 for a network that first averages the input
-/// over 2x2 pixels). What it says about a pixel of the image is the head upsampled to the full size
+/// over 2x2 pixels and has no decoder level at its stem). What it says about a pixel of the image is the head upsampled to the full size
 /// (bilinear, half-pixel centres, as the trainer upsamples it before its loss), read through:
 ///   quality   sigmoid of channel 0, the confidence that this pixel is the visible contact of a
 ///             good grasp;
@@ -34,7 +34,7 @@ inline constexpr int kGpnetInputChannels = 2;
 /// pooling: a model's graspd.size_multiple says).
 inline constexpr int kGpnetSizeMultiple = 16;
 /// The head of a network without input pooling is at 1/kGpnetOutputStride of the input size;
-/// pooling the input 2x2 makes it 1/8.
+/// pooling the input 2x2 makes it 1/8, unless a decoder level at the stem brings it back to 1/4.
 inline constexpr int kGpnetOutputStride = 4;
 /// Quality logit, quaternion (w, x, y, z, unnormalised), width logit.
 inline constexpr int kGpnetHeadChannels = 6;
