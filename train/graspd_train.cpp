@@ -55,14 +55,16 @@ void reexec_under_jemalloc(char** argv) {
 
 json arch_to_json(const NetArch& a) {
   return {{"stem", a.stem}, {"c1", a.c1}, {"c2", a.c2}, {"c3", a.c3}, {"d1", a.d1},
-          {"d2", a.d2},     {"head_block", a.head_block}, {"input_pool", a.input_pool}, {"d0", a.d0}};
+          {"d2", a.d2},     {"head_block", a.head_block}, {"input_pool", a.input_pool}, {"d0", a.d0},
+          {"input_conv", a.input_conv}};
 }
-/// Runs trained before head_block, input_pool and d0 were choices have the block, no pooling and
-/// no decoder level at the stem.
+/// Runs trained before head_block, input_pool, d0 and input_conv were choices have the block, no
+/// pooling, no decoder level at the stem and no input convolution.
 NetArch arch_from_json(const json& a) {
   return {a.at("stem").get<int>(), a.at("c1").get<int>(),         a.at("c2").get<int>(),
           a.at("c3").get<int>(),   a.at("d1").get<int>(),         a.at("d2").get<int>(),
-          a.value("head_block", true), a.value("input_pool", 1), a.value("d0", 0)};
+          a.value("head_block", true), a.value("input_pool", 1), a.value("d0", 0),
+          a.value("input_conv", 0)};
 }
 
 struct TrainSettings {
@@ -475,7 +477,8 @@ int main(int argc, char** argv) {
   tr->add_option("--steps", s.steps, "training steps in all (a finished run can be continued to more)")
       ->check(CLI::Range(1, 10000000));
   tr->add_option("--batch", s.batch, "crops per step")->check(CLI::Range(1, 256));
-  tr->add_option("--crop", crop, "ROWS COLS of the random crops (multiples of 16, of 32 with --input-pool 2)")
+  tr->add_option("--crop", crop,
+                 "ROWS COLS of the random crops (multiples of 16, of 32 with --input-pool 2 or --input-conv)")
       ->expected(2);
   tr->add_option("--learning-rate", s.learning_rate, "Adam's learning rate at the start (cosine decay to 5 % of it)")->check(CLI::PositiveNumber);
   tr->add_option("--seed", s.seed, "initial weights, images and crops are deterministic per seed");
@@ -496,6 +499,10 @@ int main(int argc, char** argv) {
                  "average the input over N x N pixels before the stem: 1 (the shipped model) runs the network on "
                  "every pixel, 2 its encoder on a quarter of them (crops: multiples of 32)")
       ->check(CLI::IsMember({1, 2}));
+  tr->add_option("--input-conv", s.arch.input_conv,
+                 "channels of a learned 3x3 stride-2 convolution of the full-resolution input before the stem, "
+                 "instead of --input-pool 2's average (0: none; crops: multiples of 32)")
+      ->check(CLI::Range(0, 1024));
   tr->add_option("--stem-decoder", s.arch.d0,
                  "channels of one more decoder level at the stem's resolution, the stem its skip (0: none); "
                  "with --input-pool 2 it keeps the head at 1/4 of the image")
@@ -535,10 +542,14 @@ int main(int argc, char** argv) {
     s.arch.c3 = widths[3];
     s.arch.d1 = widths[4];
     s.arch.d2 = widths[5];
+    if (s.arch.input_conv > 0 && s.arch.input_pool > 1) {
+      spdlog::error("--input-conv and --input-pool {} do not combine: each halves the input once", s.arch.input_pool);
+      return 1;
+    }
     const int multiple = gpnet_size_multiple(s.arch);
     if (s.crop_rows % multiple || s.crop_cols % multiple) {
-      spdlog::error("--crop {} {}: both must be multiples of {} (with --input-pool {})", s.crop_rows, s.crop_cols,
-                    multiple, s.arch.input_pool);
+      spdlog::error("--crop {} {}: both must be multiples of {} with this network", s.crop_rows, s.crop_cols,
+                    multiple);
       return 1;
     }
     return run_training(s, run_dir, threads);

@@ -4,11 +4,13 @@
 
 namespace graspd::train {
 
+int gpnet_input_reduction(const NetArch& a) { return a.input_pool * (a.input_conv > 0 ? 2 : 1); }
+
 int gpnet_output_stride(const NetArch& a) {
-  return inference::kGpnetOutputStride * a.input_pool / (a.d0 > 0 ? 2 : 1);
+  return inference::kGpnetOutputStride * gpnet_input_reduction(a) / (a.d0 > 0 ? 2 : 1);
 }
 
-int gpnet_size_multiple(const NetArch& a) { return inference::kGpnetSizeMultiple * a.input_pool; }
+int gpnet_size_multiple(const NetArch& a) { return inference::kGpnetSizeMultiple * gpnet_input_reduction(a); }
 
 std::vector<NetOp> gpnet_ops(const NetArch& a) {
   std::vector<NetOp> ops;
@@ -61,8 +63,13 @@ std::vector<NetOp> gpnet_ops(const NetArch& a) {
     ops.push_back(op);
     x = last();
   }
-  // Sizes below are of the pooled input.
-  const int stem = conv("stem", x, inference::kGpnetInputChannels, a.stem, 3, 2, 1);  // 1/2
+  int channels = inference::kGpnetInputChannels;
+  if (a.input_conv > 0) {
+    x = conv("input_conv", x, channels, a.input_conv, 3, 2, 1);
+    channels = a.input_conv;
+  }
+  // Sizes below are of the reduced input.
+  const int stem = conv("stem", x, channels, a.stem, 3, 2, 1);  // 1/2
   x = stem;
   x = separable("enc1a", x, a.stem, a.c1, 2);                                  // 1/4
   const int skip4 = separable("enc1b", x, a.c1, a.c1, 1);
@@ -77,7 +84,7 @@ std::vector<NetOp> gpnet_ops(const NetArch& a) {
   x = up("up4", x, a.d1, 2);                                                   // 1/4
   x = concat("cat4", x, skip4);
   x = separable("dec4", x, a.d1 + a.c1, a.d2, 1);
-  int channels = a.d2;
+  channels = a.d2;
   if (a.d0 > 0) {  // one more decoder level, at the stem's 1/2
     x = up("up2", x, a.d2, 2);
     x = concat("cat2", x, stem);

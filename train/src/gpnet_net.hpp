@@ -8,7 +8,8 @@
 /// network first averages the input over p x p pixels and every stage is p times coarser: the head
 /// at 1/(4p), upsampled x4p, or at 1/(2p) with a decoder level at the stem (NetArch::d0). The
 /// exported network ends at the head, before the
-/// upsampling (gpnet_input.hpp says why and how the runtime reads it).
+/// upsampling (gpnet_input.hpp says why and how the runtime reads it). A learned stride-2 input
+/// convolution (NetArch::input_conv) in place of the pooling makes the network coarser the same way.
 /// Input and output conventions: graspd/inference/gpnet_input.hpp.
 
 #include <string>
@@ -43,11 +44,19 @@ struct NetArch {
   /// none). With input_pool 2 it brings the head back to 1/4 of the image; without it the head is
   /// at 1/8 and the proposer finds a quarter as many peaks.
   int d0 = 0;
+  /// Channels of a learned 3x3 stride-2 convolution on the full-resolution input before the stem (0:
+  /// none). Like input_pool 2 it runs the encoder on a quarter of the pixels, but on features learned
+  /// from every pixel rather than on averages; the two do not combine. With 4 channels, d0 16 and
+  /// wider deep stages it grasped more than the shipped model on tables and less on furniture
+  /// (docs/benchmarks.md, "A learned input convolution").
+  int input_conv = 0;
 };
 
 /// The head's stride: the head is at 1/gpnet_output_stride of the input.
 int gpnet_output_stride(const NetArch& arch);
-/// The input's sides must be multiples of this: the network pools and then halves four times.
+/// By how much the input is reduced before the stem: input_pool, or 2 with an input convolution.
+int gpnet_input_reduction(const NetArch& arch);
+/// The input's sides must be multiples of this: the network reduces the input and then halves four times.
 int gpnet_size_multiple(const NetArch& arch);
 
 /// The operations in order: the last is the upsampling of the head (inference::kGpnetHeadChannels

@@ -101,8 +101,13 @@ TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
   NetArch pooled;  // input pooling and a decoder level at the stem: every kind of op, the head at 1/4
   pooled.input_pool = 2;
   pooled.d0 = 16;
-  for (const NetArch& arch : {NetArch{}, pooled}) {
-    SCOPED_TRACE(arch.input_pool == 1 ? "the default network" : "input pooling, a decoder level at the stem");
+  NetArch learned;  // a learned input convolution in place of the pooling
+  learned.input_conv = 4;
+  learned.d0 = 16;
+  for (const NetArch& arch : {NetArch{}, pooled, learned}) {
+    SCOPED_TRACE(arch.input_conv > 0   ? "an input convolution, a decoder level at the stem"
+                 : arch.input_pool > 1 ? "input pooling, a decoder level at the stem"
+                                       : "the default network");
     Gpnet net(arch);
     ASSERT_EQ(net->output_stride(), 4);
     // A few training-mode passes give the batch norms running statistics of their own.
@@ -118,19 +123,20 @@ TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
 
 /// The runtime's reading of an exported head (GpnetHead: the quality upsampled, rotation and width
 /// at pixels) against the trainer's full-size outputs.
-void expect_graspd_reads_the_head_as_the_trainer(int input_pool, int stem_decoder = 0) {
+void expect_graspd_reads_the_head_as_the_trainer(int input_pool, int stem_decoder = 0, int input_conv = 0) {
   torch::manual_seed(3);
   NetArch arch;
   arch.stem = 8;
   arch.head_block = false;
   arch.input_pool = input_pool;
   arch.d0 = stem_decoder;
+  arch.input_conv = input_conv;
   Gpnet net(arch);
   for (int i = 0; i < 3; ++i) net->forward(torch::rand({2, 2, 64, 96}));
   net->eval();
   const std::string path = (testing::scratch_dir() / "small.onnx").string();
   ASSERT_TRUE(write_gpnet_onnx(path, fold_for_export(net, {{"graspd.model", "gpnet"}})));
-  const int rows = 96, cols = 128, stride = 4 * input_pool / (stem_decoder > 0 ? 2 : 1);
+  const int rows = 96, cols = 128, stride = 4 * input_pool * (input_conv > 0 ? 2 : 1) / (stem_decoder > 0 ? 2 : 1);
   ASSERT_EQ(net->output_stride(), stride);
   const torch::Tensor input = torch::rand({1, 2, rows, cols});
   torch::NoGradGuard no_grad;
@@ -176,6 +182,10 @@ TEST(Export, GraspdReadsAPooledNetworksHeadAsTheTrainerUpsamplesIt) {
   {
     SCOPED_TRACE("2x2 input pooling and a decoder level at the stem: the head at 1/4");
     expect_graspd_reads_the_head_as_the_trainer(2, 8);
+  }
+  {
+    SCOPED_TRACE("a learned stride-2 input convolution and a decoder level at the stem: the head at 1/4");
+    expect_graspd_reads_the_head_as_the_trainer(1, 8, 4);
   }
 }
 
