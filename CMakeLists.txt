@@ -79,6 +79,7 @@ set(GRASPD_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(kinematics)
 add_subdirectory(perception)
 add_subdirectory(inference)
 add_subdirectory(planner)

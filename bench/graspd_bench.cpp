@@ -1,6 +1,7 @@
 // graspd-bench: benchmarks against a live graspd over DDS.
 //   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
 //   run      the thesis's grasping protocols through graspd and graspd-mockrobot --serve (or in-process).
+//   ik       inverse kinematics of a robot description on random reachable poses (TRAC-IK's benchmark).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "graspd/bench/ik_benchmark.hpp"
 #include "graspd/bench/live.hpp"
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
@@ -25,6 +27,7 @@
 #include "graspd/client/ros2_camera.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/kinematics/robot.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/sim/tabletop.hpp"
 
@@ -305,6 +308,31 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
   return reports.back().interrupted ? 130 : 0;
 }
 
+int ik_benchmark(const graspd::bench::IkBenchmarkOptions& options, const std::string& json_out) {
+  const nlohmann::json r = graspd::bench::run_ik_benchmark(options);
+  const auto& t = r["time_ms"];
+  std::cout << fmt::format("IK, {} ({}, {} joints), {} random reachable poses, {:.1f} ms budget, tolerance {:g} m and "
+                           "rad, each solved from the middle of the joint ranges\n",
+                           r["robot"].get<std::string>(), r["chain"].get<std::string>(), r["dof"].get<int>(),
+                           r["poses"].get<int>(), r["time_budget_ms"].get<double>(), r["tolerance"].get<double>())
+            << fmt::format("  solved {} ({:.2f} %), no solution {}, out of reach {}; attempts per pose {:.2f}\n",
+                           r["solved"].get<int>(), 100.0 * r["success_rate"].get<double>(), r["no_solution"].get<int>(),
+                           r["out_of_reach"].get<int>(), r["attempts_mean"].get<double>())
+            << fmt::format("  time per solve: mean {:.3f} ms, p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n",
+                           t["mean"].get<double>(), t["p50"].get<double>(), t["p99"].get<double>(),
+                           t["max"].get<double>())
+            << "  machine: " << machine_description() << "\n";
+  if (!json_out.empty()) {
+    std::ofstream out(json_out);
+    out << r.dump(2) << "\n";
+    if (!out) {
+      std::cerr << "graspd-bench: cannot write " << json_out << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -368,11 +396,30 @@ int main(int argc, char** argv) {
   run->add_option("--json", json_out, "write the report as JSON (keys gsr, cr, vcr, fitness, attempts)");
   std::string report_dir;
   run->add_option("--report", report_dir, "write a Markdown report with figures into this folder");
+  auto* ik = app.add_subcommand("ik", "inverse kinematics on random reachable poses: success rate and time per solve");
+  graspd::bench::IkBenchmarkOptions ik_options;
+  ik_options.robot = graspd::kinematics::default_robot_path();
+  std::string ik_json;
+  ik->add_option("--robot", ik_options.robot, "robot description YAML (default: the shipped TIAGo-like robot)")
+      ->check(CLI::ExistingFile);
+  ik->add_option("--base-link", ik_options.base_link,
+                 "solve for the chain from this link instead of the planning group's base (torso_lift_link: the "
+                 "arm alone)");
+  ik->add_option("--poses", ik_options.poses, "random reachable poses")->check(CLI::PositiveNumber);
+  double budget_ms = 5;
+  ik->add_option("--budget-ms", budget_ms, "time for one solve, restarts included (TRAC-IK: 5 ms)")
+      ->check(CLI::PositiveNumber);
+  ik->add_option("--tolerance", ik_options.tolerance, "position (m) and orientation (rad) tolerance")
+      ->check(CLI::PositiveNumber);
+  ik->add_option("--seed", ik_options.seed, "the poses and the restarts are deterministic per seed");
+  ik->add_option("--json", ik_json, "also write the report as JSON");
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
+  ik_options.time_budget_s = budget_ms / 1e3;
   protocol.noise = !no_noise;
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json, over_ros2);
+    if (*ik) return ik_benchmark(ik_options, ik_json);
     if (*run) return run_protocol(protocol, proposers, in_process, live, spawn, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";

@@ -15,6 +15,8 @@ graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_conf
                  unit/common/test_latency.cpp
                  unit/common/test_worker_link.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
+set(GRASPD_TEST_LIBS graspd_kinematics)
+graspd_unit_test(test_kinematics unit/kinematics/test_kinematics.cpp)
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
 graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp
                  unit/perception/test_collision_map.cpp)
@@ -62,8 +64,8 @@ target_link_libraries(test_train PRIVATE graspd_testing GTest::gtest_main graspd
 gtest_discover_tests(test_train DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT
                      "LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2;MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1")
 
-set(GRASPD_TEST_LIBS graspd_bench)
-graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp)
+set(GRASPD_TEST_LIBS graspd_bench graspd_kinematics)
+graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp unit/bench/test_ik_benchmark.cpp)
 
 # One pipeline, no DDS in the algorithms (DESIGN.md): the libraries are checked at configure time
 # (graspd_assert_no_dds); this checks the linked result — the algorithm tests and the in-process

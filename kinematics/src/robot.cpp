@@ -1,0 +1,83 @@
+#include "graspd/kinematics/robot.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace graspd::kinematics {
+namespace fs = std::filesystem;
+
+namespace {
+
+Eigen::Isometry3d pose_from_yaml(const YAML::Node& node) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (!node) return T;
+  const auto xyz = node["xyz"].as<std::vector<double>>(std::vector<double>{0, 0, 0});
+  const auto rpy = node["rpy"].as<std::vector<double>>(std::vector<double>{0, 0, 0});
+  if (xyz.size() != 3 || rpy.size() != 3) throw YAML::Exception(node.Mark(), "xyz and rpy take three numbers each");
+  // URDF's convention: roll about x, then pitch about y, then yaw about z, all about fixed axes.
+  T.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  return T;
+}
+
+}  // namespace
+
+std::string default_robot_path() { return std::string(GRASPD_SOURCE_DIR) + "/models/robots/tiago_like.yaml"; }
+
+tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_path) {
+  const auto fail = [&](const std::string& why) { return tl::make_unexpected(yaml_path + ": " + why); };
+  if (!fs::exists(yaml_path)) return tl::make_unexpected(yaml_path + ": no such file");
+  try {
+    const YAML::Node root = YAML::LoadFile(yaml_path);
+    if (!root["urdf"]) return fail("no 'urdf' key (the robot's URDF file)");
+    const YAML::Node group = root["planning_group"];
+    if (!group || !group["base_link"] || !group["tip_link"]) {
+      return fail("'planning_group' needs 'base_link' and 'tip_link'");
+    }
+    fs::path urdf = root["urdf"].as<std::string>();
+    if (urdf.is_relative()) urdf = fs::path(yaml_path).parent_path() / urdf;
+    const Eigen::Isometry3d T_tip_tcp = pose_from_yaml(group["tcp"]);
+    auto chain = KinematicChain::from_urdf_file(urdf.string(), group["base_link"].as<std::string>(),
+                                                group["tip_link"].as<std::string>(), T_tip_tcp);
+    if (!chain) return fail(chain.error());
+    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd()};
+    robot.home = robot.chain.middle();
+    if (const YAML::Node home = root["home"]) {
+      std::map<std::string, double> given = home.as<std::map<std::string, double>>();
+      const auto names = robot.chain.joint_names();
+      for (size_t i = 0; i < names.size(); ++i) {
+        const auto it = given.find(names[i]);
+        if (it == given.end()) return fail("'home' has no position for " + names[i]);
+        robot.home[static_cast<Eigen::Index>(i)] = it->second;
+        given.erase(it);
+      }
+      if (!given.empty()) return fail("'home' names " + given.begin()->first + ", which is not in the planning group");
+      if (!robot.chain.within_limits(robot.home)) return fail("'home' leaves the joint limits of the URDF");
+    }
+    return robot;
+  } catch (const YAML::Exception& e) {
+    return fail(e.what());
+  }
+}
+
+tl::expected<RobotDescription, std::string> with_base_link(const RobotDescription& robot,
+                                                           const std::string& base_link) {
+  auto chain = KinematicChain::from_urdf_file(robot.urdf_path, base_link, robot.chain.tip_link(), robot.T_tip_tcp);
+  if (!chain) return tl::make_unexpected(chain.error());
+  RobotDescription out{robot.yaml_path, robot.urdf_path, std::move(*chain), robot.T_tip_tcp, Eigen::VectorXd()};
+  out.home = out.chain.middle();
+  const auto names = robot.chain.joint_names();
+  for (int i = 0; i < out.chain.dof(); ++i) {
+    const auto it = std::find(names.begin(), names.end(), out.chain.joints()[static_cast<size_t>(i)].name);
+    if (it != names.end()) out.home[i] = robot.home[static_cast<Eigen::Index>(it - names.begin())];
+  }
+  return out;
+}
+
+}  // namespace graspd::kinematics

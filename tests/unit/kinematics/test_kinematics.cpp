@@ -1,0 +1,180 @@
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "graspd/kinematics/ik.hpp"
+#include "graspd/kinematics/robot.hpp"
+#include "graspd/testing/scratch_dir.hpp"
+
+namespace graspd::kinematics {
+namespace {
+
+const std::string kRobot = default_robot_path();
+
+/// Two links of 0.4 and 0.3 m turning about z, then a slider along the last link's x; the first
+/// joint turns 0..0.5 rad only.
+const char* kPlanarArm = R"(<?xml version="1.0"?>
+<robot name="planar">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="0" upper="0.5" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="j3" type="prismatic"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" velocity="0.1" effort="10"/></joint>
+  <joint name="fixed_tip" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="0.05 0 0"/></joint>
+</robot>)";
+
+KinematicChain planar_arm() {
+  auto chain = KinematicChain::from_urdf_string(kPlanarArm, "base", "tip", Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(chain) << chain.error();
+  return *chain;
+}
+
+Eigen::VectorXd vec(std::initializer_list<double> v) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) q[i++] = x;
+  return q;
+}
+
+TEST(KinematicChain, ForwardKinematicsOfAPlanarArmIsItsGeometry) {
+  const KinematicChain chain = planar_arm();
+  ASSERT_EQ(chain.dof(), 3);
+  EXPECT_EQ(chain.joint_names(), (std::vector<std::string>{"j1", "j2", "j3"}));
+  EXPECT_TRUE(chain.forward(vec({0, 0, 0})).translation().isApprox(Eigen::Vector3d(0.75, 0, 0.1)));
+  // The elbow at 90 degrees: the second link and the tip point along y.
+  EXPECT_TRUE(chain.forward(vec({0, M_PI / 2, 0.1})).translation().isApprox(Eigen::Vector3d(0.4, 0.45, 0.1)));
+  const Eigen::Isometry3d T = chain.forward(vec({0.5, 0, 0}));
+  EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0.75 * std::cos(0.5), 0.75 * std::sin(0.5), 0.1)));
+  EXPECT_NEAR(Eigen::AngleAxisd(T.linear()).angle(), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(chain.joints()[2].upper, 0.1);
+  EXPECT_TRUE(std::isinf(chain.joints()[1].upper));
+  // 0.4 + 0.3 + 0.05 of offsets and 0.1 of slider: the reach bound from the first joint.
+  EXPECT_NEAR(chain.reach(), 0.85, 1e-12);
+}
+
+TEST(KinematicChain, JacobianIsTheDerivativeOfForwardKinematics) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  IkSolver sampler(robot->chain);
+  for (int n = 0; n < 20; ++n) {
+    const Eigen::VectorXd q = sampler.random_configuration();
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+    const Eigen::Isometry3d T = robot->chain.forward(q, J);
+    EXPECT_TRUE(T.isApprox(robot->chain.forward(q), 1e-12));
+    for (int i = 0; i < robot->chain.dof(); ++i) {
+      const double h = 1e-6;
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(q.size());
+      dq[i] = h;
+      const Eigen::Matrix<double, 6, 1> numeric = pose_error(robot->chain.forward(q + dq), T) / h;
+      EXPECT_LE((numeric - J.col(i)).norm(), 1e-5) << "joint " << i;
+    }
+  }
+}
+
+TEST(Robot, TheShippedRobotIsTiagoLike) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  const KinematicChain& chain = robot->chain;
+  ASSERT_EQ(chain.dof(), 8);  // the torso lift and seven arm joints
+  EXPECT_EQ(chain.joints()[0].name, "torso_lift_joint");
+  EXPECT_EQ(chain.joints()[0].type, Joint::Type::Prismatic);
+  EXPECT_DOUBLE_EQ(chain.joints()[0].upper, 0.35);
+  EXPECT_NEAR(chain.joints()[1].upper, 157.5 * M_PI / 180, 1e-6);  // arm_1
+  EXPECT_NEAR(chain.joints()[3].lower, -202.5 * M_PI / 180, 1e-6);  // arm_3
+  EXPECT_NEAR(chain.joints()[6].upper, 81.0 * M_PI / 180, 1e-6);    // arm_6
+  EXPECT_TRUE(chain.within_limits(robot->home));
+  // The grasp frame (z the approach) at home: the tucked arm holds the gripper in front of the torso.
+  const Eigen::Isometry3d T = chain.forward(robot->home);
+  EXPECT_GT(T.translation().z(), 0.5);
+  EXPECT_LT(T.translation().head<2>().norm(), 0.6);
+  // The arm reaches about 0.8 m from the shoulder; the bound adds the torso's travel and offsets.
+  EXPECT_GT(chain.reach(), 0.8);
+  EXPECT_LT(chain.reach(), 2.0);
+}
+
+TEST(Ik, RoundTripsRandomConfigurationsOfTheShippedRobot) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  IkOptions options;
+  options.time_budget_s = 0.05;  // generous: the benchmark measures the 5 ms budget, the test the solver
+  IkSolver ik(robot->chain, options, 7);
+  IkSolver sampler(robot->chain, options, 8);
+  int solved = 0;
+  const int n = 200;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Isometry3d target = robot->chain.forward(sampler.random_configuration());
+    const IkResult r = ik.solve(target, robot->chain.middle());
+    if (!r.solved()) {
+      ADD_FAILURE() << "pose " << k << ": " << r.reason;
+      continue;
+    }
+    ++solved;
+    EXPECT_TRUE(robot->chain.within_limits(r.q));
+    const Eigen::Matrix<double, 6, 1> e = pose_error(target, robot->chain.forward(r.q));
+    EXPECT_LE(e.head<3>().norm(), options.position_tolerance);
+    EXPECT_LE(e.tail<3>().norm(), options.orientation_tolerance);
+  }
+  EXPECT_GE(solved, n - 2);
+}
+
+TEST(Ik, APoseOutOfReachIsReportedNotApproximated) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  IkSolver ik(robot->chain);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(3.0, 0.0, 0.8);
+  const IkResult r = ik.solve(far, robot->home);
+  EXPECT_EQ(r.status, IkResult::Status::OutOfReach);
+  EXPECT_NE(r.reason.find("reaches"), std::string::npos) << r.reason;
+  EXPECT_GT(r.position_error, 1.0);
+
+  // Within the reach radius but past a joint limit: the planar arm's shoulder turns 0..0.5 rad
+  // only, so the point at 2 rad is no joint positions' TCP; the best try is reported, not taken.
+  IkSolver planar(planar_arm());
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.translation() = Eigen::Vector3d(0.7 * std::cos(2.0), 0.7 * std::sin(2.0), 0.1);
+  behind.linear() = Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const IkResult p = planar.solve(behind, planar.chain().middle());
+  EXPECT_EQ(p.status, IkResult::Status::NoSolution);
+  EXPECT_FALSE(p.solved());
+  EXPECT_GT(p.position_error, 0.01);
+  EXPECT_GT(p.attempts, 1);
+  EXPECT_NE(p.reason.find("no joint positions"), std::string::npos) << p.reason;
+  EXPECT_TRUE(planar.chain().within_limits(p.q));
+}
+
+TEST(Robot, BadDescriptionsAreRefusedWithTheReason) {
+  const auto dir = testing::scratch_dir();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  write("planar.urdf", kPlanarArm);
+  const auto expect_refused = [&](const std::string& yaml, const std::string& words) {
+    const auto robot = load_robot(write("robot.yaml", yaml));
+    ASSERT_FALSE(robot) << yaml;
+    EXPECT_NE(robot.error().find(words), std::string::npos) << robot.error();
+  };
+  EXPECT_NE(load_robot((dir / "none.yaml").string()).error().find("no such file"), std::string::npos);
+  expect_refused("planning_group: {base_link: base, tip_link: tip}\n", "'urdf'");
+  expect_refused("urdf: missing.urdf\nplanning_group: {base_link: base, tip_link: tip}\n", "missing.urdf");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: hand}\n", "no link 'hand'");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: tip, tip_link: base}\n", "is not below");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip}\nhome: {j1: 0.1, j2: 0}\n",
+                 "no position for j3");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip}\n"
+                 "home: {j1: 0.1, j2: 0, j3: 0, j9: 1}\n",
+                 "j9");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip}\nhome: {j1: 1.0, j2: 0, j3: 0}\n",
+                 "limits");
+  const auto ok = load_robot(write("robot.yaml", "urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip, "
+                                                  "tcp: {xyz: [0.1, 0, 0]}}\n"));
+  ASSERT_TRUE(ok) << ok.error();
+  EXPECT_TRUE(ok->chain.forward(vec({0, 0, 0})).translation().isApprox(Eigen::Vector3d(0.85, 0, 0.1)));
+}
+
+}  // namespace
+}  // namespace graspd::kinematics
