@@ -1,10 +1,14 @@
 # graspd_kinematics: robot descriptions (URDF through urdfdom, the YAML beside it), forward
 # kinematics and IK of a serial chain. No DDS: the planner and the simulation both use it.
 find_package(urdfdom REQUIRED)
-add_library(graspd_kinematics STATIC src/chain.cpp src/ik.cpp src/robot.cpp)
+find_package(fcl REQUIRED)
+add_library(graspd_kinematics STATIC src/chain.cpp src/ik.cpp src/robot.cpp src/robot_geometry.cpp)
 target_include_directories(graspd_kinematics PUBLIC include)
 target_link_libraries(graspd_kinematics
   PUBLIC Eigen3::Eigen tl::expected
-  PRIVATE urdfdom::urdfdom_model yaml-cpp spdlog::spdlog graspd_warnings)
+  PRIVATE graspd_core urdfdom::urdfdom_model yaml-cpp spdlog::spdlog fcl graspd_warnings)
 target_compile_definitions(graspd_kinematics PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 graspd_assert_no_dds(graspd_kinematics)
+
+add_executable(graspd-robot main.cpp)
+target_link_libraries(graspd-robot PRIVATE graspd_kinematics graspd_core graspd_warnings)

@@ -15,7 +15,7 @@ graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_conf
                  unit/common/test_latency.cpp
                  unit/common/test_worker_link.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
-set(GRASPD_TEST_LIBS graspd_kinematics)
+set(GRASPD_TEST_LIBS graspd_kinematics graspd_core)
 graspd_unit_test(test_kinematics unit/kinematics/test_kinematics.cpp)
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
 graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/perception/test_averager.cpp

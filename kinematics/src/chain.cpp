@@ -198,4 +198,15 @@ Eigen::VectorXd KinematicChain::middle() const {
   return q;
 }
 
+Eigen::VectorXd random_configuration(const KinematicChain& chain, std::mt19937_64& rng) {
+  Eigen::VectorXd q(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Joint& j = chain.joints()[static_cast<size_t>(i)];
+    const bool bounded = std::isfinite(j.lower) && std::isfinite(j.upper);
+    std::uniform_real_distribution<double> d(bounded ? j.lower : -M_PI, bounded ? j.upper : M_PI);
+    q[i] = d(rng);
+  }
+  return q;
+}
+
 }  // namespace graspd::kinematics

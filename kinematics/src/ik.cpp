@@ -47,16 +47,7 @@ Eigen::VectorXd IkSolver::limited_step(const Eigen::Matrix<double, 6, Eigen::Dyn
 IkSolver::IkSolver(KinematicChain chain, IkOptions options, uint64_t seed)
     : chain_(std::move(chain)), options_(options), rng_(seed) {}
 
-Eigen::VectorXd IkSolver::random_configuration() {
-  Eigen::VectorXd q(chain_.dof());
-  for (int i = 0; i < chain_.dof(); ++i) {
-    const Joint& j = chain_.joints()[static_cast<size_t>(i)];
-    const bool bounded = std::isfinite(j.lower) && std::isfinite(j.upper);
-    std::uniform_real_distribution<double> d(bounded ? j.lower : -M_PI, bounded ? j.upper : M_PI);
-    q[i] = d(rng_);
-  }
-  return q;
-}
+Eigen::VectorXd IkSolver::random_configuration() { return kinematics::random_configuration(chain_, rng_); }
 
 IkResult IkSolver::solve(const Eigen::Isometry3d& T_base_target, const Eigen::VectorXd& seed) {
   using Clock = std::chrono::steady_clock;

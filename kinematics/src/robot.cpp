@@ -46,7 +46,11 @@ tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_p
     auto chain = KinematicChain::from_urdf_file(urdf.string(), group["base_link"].as<std::string>(),
                                                 group["tip_link"].as<std::string>(), T_tip_tcp);
     if (!chain) return fail(chain.error());
-    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd()};
+    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd(), ""};
+    fs::path acm = root["allowed_collisions"] ? fs::path(root["allowed_collisions"].as<std::string>())
+                                              : fs::path(yaml_path).filename().replace_extension(".acm.yaml");
+    if (acm.is_relative()) acm = fs::path(yaml_path).parent_path() / acm;
+    robot.allowed_collisions_path = acm.string();
     robot.home = robot.chain.middle();
     if (const YAML::Node home = root["home"]) {
       std::map<std::string, double> given = home.as<std::map<std::string, double>>();
@@ -70,7 +74,8 @@ tl::expected<RobotDescription, std::string> with_base_link(const RobotDescriptio
                                                            const std::string& base_link) {
   auto chain = KinematicChain::from_urdf_file(robot.urdf_path, base_link, robot.chain.tip_link(), robot.T_tip_tcp);
   if (!chain) return tl::make_unexpected(chain.error());
-  RobotDescription out{robot.yaml_path, robot.urdf_path, std::move(*chain), robot.T_tip_tcp, Eigen::VectorXd()};
+  RobotDescription out{robot.yaml_path, robot.urdf_path,        std::move(*chain),
+                       robot.T_tip_tcp, Eigen::VectorXd(), robot.allowed_collisions_path};
   out.home = out.chain.middle();
   const auto names = robot.chain.joint_names();
   for (int i = 0; i < out.chain.dof(); ++i) {

@@ -15,8 +15,8 @@
     <collision><origin xyz="0 0 0.27" rpy="0 0 0"/><geometry><box size="0.23 0.31 0.55"/></geometry></collision>
   </link>
   <link name="torso_lift_link">
-    <inertial><origin xyz="0 0 -0.09"/><mass value="7.0"/><inertia ixx="0.086333" ixy="0" ixz="0" iyy="0.082425" iyz="0" izz="0.13096"/></inertial>
-    <collision><origin xyz="0 0 -0.09" rpy="0 0 0"/><geometry><box size="0.33 0.34 0.18"/></geometry></collision>
+    <inertial><origin xyz="-0.03 0 -0.09"/><mass value="7.0"/><inertia ixx="0.0714" ixy="0" ixz="0" iyy="0.047133" iyz="0" izz="0.080733"/></inertial>
+    <collision><origin xyz="-0.03 0 -0.09" rpy="0 0 0"/><geometry><box size="0.22 0.3 0.18"/></geometry></collision>
   </link>
   <link name="arm_1_link">
     <inertial><origin xyz="0 0 0"/><mass value="1.6"/><inertia ixx="0.0025433" ixy="0" ixz="0" iyy="0.0025433" iyz="0" izz="0.00242"/></inertial>

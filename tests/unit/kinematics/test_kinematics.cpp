@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include "graspd/common/fingerprint.hpp"
 #include "graspd/kinematics/ik.hpp"
 #include "graspd/kinematics/robot.hpp"
+#include "graspd/kinematics/robot_geometry.hpp"
 #include "graspd/testing/scratch_dir.hpp"
 
 namespace graspd::kinematics {
@@ -86,7 +88,7 @@ TEST(Robot, TheShippedRobotIsTiagoLike) {
   EXPECT_NEAR(chain.joints()[3].lower, -202.5 * M_PI / 180, 1e-6);  // arm_3
   EXPECT_NEAR(chain.joints()[6].upper, 81.0 * M_PI / 180, 1e-6);    // arm_6
   EXPECT_TRUE(chain.within_limits(robot->home));
-  // The grasp frame (z the approach) at home: the tucked arm holds the gripper in front of the torso.
+  // The grasp frame at home: the tucked arm holds the gripper beside the torso, above the base.
   const Eigen::Isometry3d T = chain.forward(robot->home);
   EXPECT_GT(T.translation().z(), 0.5);
   EXPECT_LT(T.translation().head<2>().norm(), 0.6);
@@ -174,6 +176,99 @@ TEST(Robot, BadDescriptionsAreRefusedWithTheReason) {
                                                   "tcp: {xyz: [0.1, 0, 0]}}\n"));
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_TRUE(ok->chain.forward(vec({0, 0, 0})).translation().isApprox(Eigen::Vector3d(0.85, 0, 0.1)));
+}
+
+TEST(RobotGeometry, TheShippedRobotsAllowedCollisionsAreStableAndCached) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  const auto geometry = RobotGeometry::load(*robot);
+  ASSERT_TRUE(geometry) << geometry.error();
+  EXPECT_EQ(geometry->links().size(), 13u);
+  const AllowedCollisions first = geometry->compute_allowed_collisions(10000, 1);
+  const AllowedCollisions second = geometry->compute_allowed_collisions(10000, 2);
+  for (const auto& [pair, reason] : first.pairs) {
+    const auto it = second.pairs.find(pair);
+    EXPECT_TRUE(it != second.pairs.end() && it->second == reason) << pair.first << " " << pair.second;
+  }
+  EXPECT_EQ(first.pairs.size(), second.pairs.size());
+  // Neighbours through a link without shapes (the flange) are adjacent; the arm can hit the torso.
+  EXPECT_EQ(first.pairs.at({"arm_7_link", "gripper_link"}), AllowedReason::Adjacent);
+  EXPECT_EQ(first.pairs.at({"base_link", "torso_fixed_link"}), AllowedReason::Adjacent);
+  EXPECT_FALSE(first.allowed("gripper_link", "torso_fixed_link"));
+  EXPECT_FALSE(first.allowed("arm_5_link", "base_link"));
+  for (const auto& [pair, reason] : first.pairs) EXPECT_NE(reason, AllowedReason::Default) << pair.first;
+
+  // The matrix in the repository is the one of today's URDF, and what the cache reader returns.
+  std::ifstream committed(robot->allowed_collisions_path);
+  const std::string text((std::istreambuf_iterator<char>(committed)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(file_fingerprint(robot->urdf_path).value_or("?")), std::string::npos)
+      << "run graspd-robot to refresh " << robot->allowed_collisions_path;
+  const std::string copy = (testing::scratch_dir() / "committed.acm.yaml").string();
+  std::ofstream(copy) << text;  // read a copy: a stale cache is rewritten, never in the source tree
+  const auto cached = cached_allowed_collisions(*geometry, *robot, copy, 20);
+  ASSERT_TRUE(cached) << cached.error();
+  EXPECT_EQ(cached->samples, 10000);
+  EXPECT_EQ(cached->pairs, first.pairs);
+
+  // A missing cache is computed and written; one of another URDF is computed again.
+  const std::string scratch = (testing::scratch_dir() / "robot.acm.yaml").string();
+  const auto made = cached_allowed_collisions(*geometry, *robot, scratch, 500);
+  ASSERT_TRUE(made);
+  EXPECT_EQ(made->samples, 500);
+  const auto read = cached_allowed_collisions(*geometry, *robot, scratch, 20);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->samples, 500);  // read, not sampled again
+  EXPECT_EQ(read->pairs, made->pairs);
+  std::ofstream(scratch) << "urdf_fingerprint: \"0000000000000000\"\nsamples: 3\npairs: []\n";
+  EXPECT_EQ(cached_allowed_collisions(*geometry, *robot, scratch, 20)->samples, 20);
+  std::ofstream(scratch) << "urdf_fingerprint: [unclosed\n";
+  EXPECT_FALSE(cached_allowed_collisions(*geometry, *robot, scratch, 20));
+}
+
+TEST(RobotGeometry, SelfCollisionIsFoundWhereLinksTouchAndNotAtHome) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  const auto geometry = RobotGeometry::load(*robot);
+  ASSERT_TRUE(geometry) << geometry.error();
+  const AllowedCollisions allowed = geometry->compute_allowed_collisions(2000, 1);
+  EXPECT_FALSE(geometry->self_collision(robot->home, allowed));
+  std::mt19937_64 rng(5);
+  int colliding = 0, free = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::VectorXd q = random_configuration(robot->chain, rng);
+    const auto hit = geometry->self_collision(q, allowed);
+    if (!hit) {
+      ++free;
+      continue;
+    }
+    ++colliding;
+    const auto& links = geometry->links();
+    const auto a = static_cast<size_t>(std::find(links.begin(), links.end(), hit->first) - links.begin());
+    const auto b = static_cast<size_t>(std::find(links.begin(), links.end(), hit->second) - links.begin());
+    EXPECT_TRUE(geometry->links_collide(a, b, geometry->link_poses(q)));
+    EXPECT_FALSE(allowed.allowed(hit->first, hit->second));
+  }
+  EXPECT_GT(colliding, 0);  // uniform samples often put the arm into the torso
+  EXPECT_GT(free, 0);
+  // The link poses are the chain's: the gripper link sits where FK puts the tip.
+  const auto& links = geometry->links();
+  const auto gripper = static_cast<size_t>(std::find(links.begin(), links.end(), "gripper_link") - links.begin());
+  const Eigen::VectorXd q = random_configuration(robot->chain, rng);
+  EXPECT_TRUE((geometry->link_poses(q)[gripper] * robot->T_tip_tcp).isApprox(robot->chain.forward(q), 1e-9));
+}
+
+TEST(RobotGeometry, MeshCollisionShapesAreRefusedWithTheReason) {
+  const auto dir = testing::scratch_dir();
+  std::ofstream(dir / "mesh.urdf") << R"(<robot name="m"><link name="base"/>
+    <link name="l1"><collision><geometry><mesh filename="arm.stl"/></geometry></collision></link>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>)";
+  std::ofstream(dir / "mesh.yaml") << "urdf: mesh.urdf\nplanning_group: {base_link: base, tip_link: l1}\n";
+  const auto robot = load_robot((dir / "mesh.yaml").string());
+  ASSERT_TRUE(robot) << robot.error();
+  const auto geometry = RobotGeometry::load(*robot);
+  ASSERT_FALSE(geometry);
+  EXPECT_NE(geometry.error().find("mesh"), std::string::npos) << geometry.error();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 /// tip (with a TCP offset) in its base link's frame. The planner and the simulation share it
 /// (DESIGN.md "Arms"); it has no DDS and no URDF types in its interface.
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -77,5 +78,8 @@ class KinematicChain {
   Eigen::Isometry3d T_last_tcp_ = Eigen::Isometry3d::Identity();  ///< the TCP in the last joint's frame
   double reach_ = 0;
 };
+
+/// Joint positions drawn uniformly within the chain's limits (a continuous joint: -pi..pi).
+Eigen::VectorXd random_configuration(const KinematicChain& chain, std::mt19937_64& rng);
 
 }  // namespace graspd::kinematics

@@ -16,6 +16,9 @@ struct RobotDescription {
   KinematicChain chain;   ///< the planning group
   Eigen::Isometry3d T_tip_tcp = Eigen::Isometry3d::Identity();  ///< the TCP in the tip link's frame
   Eigen::VectorXd home;   ///< the home posture of the chain's joints (chain order)
+  /// The allowed-collision cache (YAML key allowed_collisions; default: NAME.acm.yaml beside the
+  /// description NAME.yaml).
+  std::string allowed_collisions_path;
 };
 
 /// The shipped robot's description: models/robots/tiago_like.yaml of the source tree.
