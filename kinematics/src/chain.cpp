@@ -8,17 +8,12 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "urdf_pose.hpp"
+
 namespace graspd::kinematics {
 namespace {
 
-Eigen::Isometry3d to_eigen(const urdf::Pose& pose) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return T;
-}
+using internal::to_eigen;
 
 /// The motion of one joint at position q, in the joint's frame.
 Eigen::Isometry3d motion(const Joint& j, double q) {

@@ -13,6 +13,8 @@
 #include <spdlog/spdlog.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include "urdf_pose.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include "graspd/common/fingerprint.hpp"
@@ -22,14 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Eigen::Isometry3d to_eigen(const urdf::Pose& pose) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return T;
-}
+using internal::to_eigen;
 
 /// m. MoveIt's setup assistant calls a pair "never" when no sample has it touching, and a pair that
 /// touches rarely then flips between runs; with the shapes grown by 5 cm for that test the shipped
@@ -217,6 +212,7 @@ tl::expected<RobotGeometry, std::string> RobotGeometry::load(const RobotDescript
   return RobotGeometry(std::move(impl));
 }
 
+const KinematicChain& RobotGeometry::chain() const { return impl_->chain; }
 const std::vector<std::string>& RobotGeometry::links() const { return impl_->names; }
 const std::vector<LinkShape>& RobotGeometry::shapes(size_t link) const { return impl_->shapes[link]; }
 std::vector<Eigen::Isometry3d> RobotGeometry::link_poses(const Eigen::VectorXd& q) const { return impl_->poses(q); }
