@@ -1,12 +1,14 @@
 # graspd_planner: the collision checks and the planner stage, no DDS; graspd_planner_node: the
 # worker's DDS adapter around them.
+find_package(fcl REQUIRED)
 add_library(graspd_planner STATIC
+  src/arm_collision.cpp
   src/grasp_checker.cpp
   src/planner_stage.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
-  PUBLIC graspd_core graspd_octomap
-  PRIVATE graspd_warnings)
+  PUBLIC graspd_core graspd_kinematics graspd_octomap
+  PRIVATE fcl graspd_warnings)
 
 add_library(graspd_planner_node STATIC src/planner_node.cpp)
 target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_dds PRIVATE graspd_warnings)

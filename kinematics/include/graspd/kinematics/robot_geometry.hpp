@@ -54,6 +54,8 @@ class RobotGeometry {
   RobotGeometry(RobotGeometry&&) noexcept;
   RobotGeometry& operator=(RobotGeometry&&) noexcept;
 
+  /// The planning group these link poses are for.
+  const KinematicChain& chain() const;
   /// The links that have collision shapes, in the URDF's order.
   const std::vector<std::string>& links() const;
   const std::vector<LinkShape>& shapes(size_t link) const;
