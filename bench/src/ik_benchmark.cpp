@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -20,7 +21,7 @@ nlohmann::json run_ik_benchmark(const IkBenchmarkOptions& o) {
   ik_options.position_tolerance = o.tolerance;
   ik_options.orientation_tolerance = o.tolerance;
   kinematics::IkSolver ik(chain, ik_options, o.seed);
-  kinematics::IkSolver sampler(chain, ik_options, o.seed + 1);  // the poses do not depend on the solver's draws
+  std::mt19937_64 sampler(o.seed + 1);  // the poses do not depend on the solver's draws
   const Eigen::VectorXd seed = chain.middle();
 
   std::vector<double> ms;
@@ -28,7 +29,7 @@ nlohmann::json run_ik_benchmark(const IkBenchmarkOptions& o) {
   int solved = 0, out_of_reach = 0, no_solution = 0;
   long attempts = 0;
   for (int k = 0; k < o.poses; ++k) {
-    const Eigen::Isometry3d target = chain.forward(sampler.random_configuration());
+    const Eigen::Isometry3d target = chain.forward(kinematics::random_configuration(chain, sampler));
     const auto start = std::chrono::steady_clock::now();
     const kinematics::IkResult r = ik.solve(target, seed);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());

@@ -15,15 +15,8 @@ namespace {
 
 using internal::to_eigen;
 
-/// The motion of one joint at position q, in the joint's frame.
 Eigen::Isometry3d motion(const Joint& j, double q) {
-  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-  if (j.type == Joint::Type::Prismatic) {
-    M.translation() = q * j.axis;
-  } else {
-    M.linear() = Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
-  }
-  return M;
+  return internal::joint_motion(j.type == Joint::Type::Prismatic, j.axis, q);
 }
 
 struct ChainParts {

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using internal::joint_motion;
 using internal::to_eigen;
 
 /// m. MoveIt's setup assistant calls a pair "never" when no sample has it touching, and a pair that
@@ -47,6 +48,16 @@ const char* to_string(AllowedReason reason) {
     case AllowedReason::Never: return "never";
   }
   return "?";
+}
+
+std::shared_ptr<fcl::CollisionGeometry<double>> fcl_geometry(const LinkShape& s, double margin) {
+  switch (s.kind) {
+    case LinkShape::Kind::Box: return std::make_shared<fcl::Boxd>(s.size + Eigen::Vector3d::Constant(2 * margin));
+    case LinkShape::Kind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(s.size.x() + margin, s.size.y() + 2 * margin);
+    case LinkShape::Kind::Sphere: break;
+  }
+  return std::make_shared<fcl::Sphered>(s.size.x() + margin);
 }
 
 bool AllowedCollisions::allowed(const std::string& a, const std::string& b) const {
@@ -82,13 +93,11 @@ struct RobotGeometry::Impl {
     std::vector<Eigen::Isometry3d> T_root(all_links.size(), Eigen::Isometry3d::Identity());
     for (const TreeJoint& j : tree) {
       const double v = j.group_index >= 0 ? q[j.group_index] : j.held;
-      Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-      if (j.type == urdf::Joint::PRISMATIC) {
-        M.translation() = v * j.axis;
-      } else if (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS) {
-        M.linear() = Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-      }
-      T_root[static_cast<size_t>(j.child)] = T_root[static_cast<size_t>(j.parent)] * j.T_parent_joint * M;
+      const bool moves = j.type == urdf::Joint::PRISMATIC || j.type == urdf::Joint::REVOLUTE ||
+                         j.type == urdf::Joint::CONTINUOUS;
+      T_root[static_cast<size_t>(j.child)] = T_root[static_cast<size_t>(j.parent)] * j.T_parent_joint *
+                                             (moves ? joint_motion(j.type == urdf::Joint::PRISMATIC, j.axis, v)
+                                                    : Eigen::Isometry3d::Identity());
     }
     const Eigen::Isometry3d T_base_root = T_root[static_cast<size_t>(base)].inverse();
     std::vector<Eigen::Isometry3d> out;
@@ -166,30 +175,26 @@ tl::expected<RobotGeometry, std::string> RobotGeometry::load(const RobotDescript
           const auto& b = static_cast<const urdf::Box&>(*c->geometry);
           s.kind = LinkShape::Kind::Box;
           s.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
-          geometry.push_back(std::make_shared<fcl::Boxd>(s.size));
-          padded.push_back(std::make_shared<fcl::Boxd>(s.size + Eigen::Vector3d::Constant(2 * kNeverMargin)));
           break;
         }
         case urdf::Geometry::CYLINDER: {
           const auto& y = static_cast<const urdf::Cylinder&>(*c->geometry);
           s.kind = LinkShape::Kind::Cylinder;
           s.size = Eigen::Vector3d(y.radius, y.length, 0);
-          geometry.push_back(std::make_shared<fcl::Cylinderd>(y.radius, y.length));
-          padded.push_back(std::make_shared<fcl::Cylinderd>(y.radius + kNeverMargin, y.length + 2 * kNeverMargin));
           break;
         }
         case urdf::Geometry::SPHERE: {
           const auto& p = static_cast<const urdf::Sphere&>(*c->geometry);
           s.kind = LinkShape::Kind::Sphere;
           s.size = Eigen::Vector3d(p.radius, 0, 0);
-          geometry.push_back(std::make_shared<fcl::Sphered>(p.radius));
-          padded.push_back(std::make_shared<fcl::Sphered>(p.radius + kNeverMargin));
           break;
         }
         default:
           return fail("link '" + order[i]->name + "' has a mesh collision shape: graspd's robot model takes " +
                       "boxes, cylinders and spheres");
       }
+      geometry.push_back(fcl_geometry(s));
+      padded.push_back(fcl_geometry(s, kNeverMargin));
       link_shapes.push_back(s);
     }
     if (link_shapes.empty()) continue;
@@ -223,7 +228,11 @@ bool RobotGeometry::links_collide(size_t a, size_t b, const std::vector<Eigen::I
 
 std::optional<std::pair<std::string, std::string>> RobotGeometry::self_collision(
     const Eigen::VectorXd& q, const AllowedCollisions& allowed) const {
-  const auto T = impl_->poses(q);
+  return self_collision(impl_->poses(q), allowed);
+}
+
+std::optional<std::pair<std::string, std::string>> RobotGeometry::self_collision(
+    const std::vector<Eigen::Isometry3d>& T, const AllowedCollisions& allowed) const {
   const auto& names = impl_->names;
   for (size_t a = 0; a < names.size(); ++a) {
     for (size_t b = a + 1; b < names.size(); ++b) {

@@ -3,9 +3,6 @@
 #include <cmath>
 
 #include <fcl/geometry/octree/octree.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <octomap/OcTree.h>
 
@@ -35,20 +32,9 @@ ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
                                      const kinematics::AllowedCollisions& allowed, const octomap::OcTree& map,
                                      double margin, const std::vector<Box>& ignore)
     : impl_(std::make_unique<Impl>(robot, allowed)) {
-  using kinematics::LinkShape;
   for (size_t i = 0; i < robot.links().size(); ++i) {
     std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link;
-    for (const LinkShape& s : robot.shapes(i)) {
-      switch (s.kind) {
-        case LinkShape::Kind::Box:
-          link.push_back(std::make_shared<fcl::Boxd>(s.size + Eigen::Vector3d::Constant(2 * margin)));
-          break;
-        case LinkShape::Kind::Cylinder:
-          link.push_back(std::make_shared<fcl::Cylinderd>(s.size.x() + margin, s.size.y() + 2 * margin));
-          break;
-        case LinkShape::Kind::Sphere: link.push_back(std::make_shared<fcl::Sphered>(s.size.x() + margin)); break;
-      }
-    }
+    for (const kinematics::LinkShape& s : robot.shapes(i)) link.push_back(kinematics::fcl_geometry(s, margin));
     impl_->shapes.push_back(std::move(link));
   }
 
@@ -92,9 +78,9 @@ size_t ArmCollisionWorld::voxels() const { return impl_->voxels; }
 
 std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::collision(const Eigen::VectorXd& q) const {
   const kinematics::RobotGeometry& robot = impl_->robot;
-  if (const auto self = robot.self_collision(q, impl_->allowed)) return Contact{self->first, self->second};
-  if (!impl_->octree) return std::nullopt;
   const std::vector<Eigen::Isometry3d> poses = robot.link_poses(q);
+  if (const auto self = robot.self_collision(poses, impl_->allowed)) return Contact{self->first, self->second};
+  if (!impl_->octree) return std::nullopt;
   fcl::CollisionRequestd request;
   for (size_t i = 0; i < poses.size(); ++i) {
     const auto& shapes = robot.shapes(i);

@@ -60,9 +60,9 @@ TEST(KinematicChain, ForwardKinematicsOfAPlanarArmIsItsGeometry) {
 TEST(KinematicChain, JacobianIsTheDerivativeOfForwardKinematics) {
   const auto robot = load_robot(kRobot);
   ASSERT_TRUE(robot) << robot.error();
-  IkSolver sampler(robot->chain);
+  std::mt19937_64 sampler(1);
   for (int n = 0; n < 20; ++n) {
-    const Eigen::VectorXd q = sampler.random_configuration();
+    const Eigen::VectorXd q = random_configuration(robot->chain, sampler);
     Eigen::Matrix<double, 6, Eigen::Dynamic> J;
     const Eigen::Isometry3d T = robot->chain.forward(q, J);
     EXPECT_TRUE(T.isApprox(robot->chain.forward(q), 1e-12));
@@ -103,11 +103,11 @@ TEST(Ik, RoundTripsRandomConfigurationsOfTheShippedRobot) {
   IkOptions options;
   options.time_budget_s = 0.05;  // generous: the benchmark measures the 5 ms budget, the test the solver
   IkSolver ik(robot->chain, options, 7);
-  IkSolver sampler(robot->chain, options, 8);
+  std::mt19937_64 sampler(8);
   int solved = 0;
   const int n = 200;
   for (int k = 0; k < n; ++k) {
-    const Eigen::Isometry3d target = robot->chain.forward(sampler.random_configuration());
+    const Eigen::Isometry3d target = robot->chain.forward(random_configuration(robot->chain, sampler));
     const IkResult r = ik.solve(target, robot->chain.middle());
     if (!r.solved()) {
       ADD_FAILURE() << "pose " << k << ": " << r.reason;

@@ -18,6 +18,11 @@
 
 #include "graspd/kinematics/robot.hpp"
 
+namespace fcl {
+template <typename S>
+class CollisionGeometry;
+}
+
 namespace graspd::kinematics {
 
 /// One collision shape of a link.
@@ -27,6 +32,9 @@ struct LinkShape {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< m: box sides; cylinder radius, length; sphere radius
   Eigen::Isometry3d T_link_shape = Eigen::Isometry3d::Identity();  ///< a cylinder's axis is its z
 };
+
+/// The shape as FCL geometry, grown by margin (m) on every side.
+std::shared_ptr<fcl::CollisionGeometry<double>> fcl_geometry(const LinkShape& shape, double margin = 0);
 
 /// Why a pair of links is not checked against each other.
 enum class AllowedReason {
@@ -66,6 +74,9 @@ class RobotGeometry {
   bool links_collide(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& poses) const;
   /// The first pair of links that touch at q and are not allowed to, if any.
   std::optional<std::pair<std::string, std::string>> self_collision(const Eigen::VectorXd& q,
+                                                                    const AllowedCollisions& allowed) const;
+  /// The same at link poses from link_poses().
+  std::optional<std::pair<std::string, std::string>> self_collision(const std::vector<Eigen::Isometry3d>& poses,
                                                                     const AllowedCollisions& allowed) const;
 
   /// Samples configurations uniformly within the joint limits (MoveIt's setup assistant: adjacent
