@@ -297,12 +297,16 @@ tl::expected<AllowedCollisions, std::string> cached_allowed_collisions(const Rob
         for (const auto& p : root["pairs"]) {
           const auto v = p.as<std::vector<std::string>>();
           if (v.size() != 3) return tl::make_unexpected(cache_path + ": a pair is [link, link, reason]");
-          AllowedReason reason = AllowedReason::Never;
+          std::optional<AllowedReason> reason;
           for (AllowedReason r : {AllowedReason::Adjacent, AllowedReason::Default, AllowedReason::Always,
                                   AllowedReason::Never}) {
             if (v[2] == to_string(r)) reason = r;
           }
-          cached.pairs[ordered(v[0], v[1])] = reason;
+          if (!reason) {
+            return tl::make_unexpected(cache_path + ": '" + v[2] +
+                                       "' is not a reason (adjacent, default, always or never)");
+          }
+          cached.pairs[ordered(v[0], v[1])] = *reason;
         }
         return cached;
       }

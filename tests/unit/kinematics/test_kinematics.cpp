@@ -223,6 +223,13 @@ TEST(RobotGeometry, TheShippedRobotsAllowedCollisionsAreStableAndCached) {
   EXPECT_EQ(cached_allowed_collisions(*geometry, *robot, scratch, 20)->samples, 20);
   std::ofstream(scratch) << "urdf_fingerprint: [unclosed\n";
   EXPECT_FALSE(cached_allowed_collisions(*geometry, *robot, scratch, 20));
+  // A reason the reader does not know is an error, not a pair silently left unchecked.
+  std::string bad = text;  // the committed cache, valid for this URDF and method
+  bad.replace(bad.find(", adjacent]"), 11, ", sometimes]");
+  std::ofstream(scratch) << bad;
+  const auto unknown = cached_allowed_collisions(*geometry, *robot, scratch, 20);
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().find("sometimes"), std::string::npos) << unknown.error();
 }
 
 TEST(RobotGeometry, SelfCollisionIsFoundWhereLinksTouchAndNotAtHome) {
