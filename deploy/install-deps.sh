@@ -12,6 +12,8 @@ packages=(
   libfastrtps-dev fastddsgen default-jre-headless
   # numerics, images, 3-D maps, planning, collision
   libeigen3-dev libopencv-dev liboctomap-dev libompl-dev libfcl-dev
+  # nearest occupied voxels for the arm's collision checks (header-only k-d tree)
+  libnanoflann-dev
   libboost-filesystem-dev libboost-system-dev
   # plumbing: logging, CLI, config, JSON, expected<T,E>
   libspdlog-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libexpected-dev

@@ -2,7 +2,7 @@
 # kinematics and IK of a serial chain. No DDS: the planner and the simulation both use it.
 find_package(urdfdom REQUIRED)
 find_package(fcl REQUIRED)
-add_library(graspd_kinematics STATIC src/chain.cpp src/ik.cpp src/robot.cpp src/robot_geometry.cpp)
+add_library(graspd_kinematics STATIC src/chain.cpp src/ik.cpp src/robot.cpp src/robot_geometry.cpp src/trajectory.cpp)
 target_include_directories(graspd_kinematics PUBLIC include)
 target_link_libraries(graspd_kinematics
   PUBLIC Eigen3::Eigen tl::expected

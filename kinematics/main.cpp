@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   for (const auto& [pair, reason] : allowed->pairs) ++by_reason[graspd::kinematics::to_string(reason)];
   const size_t n = geometry->links().size();
   std::cout << fmt::format("  {} links with collision shapes, {} pairs: {} not checked ({} adjacent, {} touching at "
-                           "home, {} always touching, {} never within 5 cm in {} samples), {} checked\n",
+                           "home, {} always touching, {} never within 15 cm in {} samples), {} checked\n",
                            n, n * (n - 1) / 2, allowed->pairs.size(), by_reason["adjacent"], by_reason["default"],
                            by_reason["always"], by_reason["never"], allowed->samples,
                            n * (n - 1) / 2 - allowed->pairs.size())

@@ -1,14 +1,28 @@
 # graspd_planner: the collision checks and the planner stage, no DDS; graspd_planner_node: the
 # worker's DDS adapter around them.
 find_package(fcl REQUIRED)
+# OMPL's config names Boost libraries by path that Debian may not install (NOTES.md): link libompl alone.
+find_package(ompl REQUIRED)
+set(GRASPD_OMPL_LIBRARY "")
+foreach(lib ${OMPL_LIBRARIES})
+  if(lib MATCHES "libompl\\.so")
+    set(GRASPD_OMPL_LIBRARY ${lib})
+  endif()
+endforeach()
+if(NOT GRASPD_OMPL_LIBRARY)
+  message(FATAL_ERROR "OMPL_LIBRARIES (${OMPL_LIBRARIES}) names no libompl.so")
+endif()
+find_package(nanoflann REQUIRED)
 add_library(graspd_planner STATIC
   src/arm_collision.cpp
+  src/arm_planner.cpp
   src/grasp_checker.cpp
   src/planner_stage.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
   PUBLIC graspd_core graspd_kinematics graspd_octomap
-  PRIVATE fcl graspd_warnings)
+  PRIVATE fcl ${GRASPD_OMPL_LIBRARY} nanoflann::nanoflann spdlog::spdlog graspd_warnings)
+target_include_directories(graspd_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})  # not its /usr/include
 
 add_library(graspd_planner_node STATIC src/planner_node.cpp)
 target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_dds PRIVATE graspd_warnings)

@@ -26,6 +26,9 @@ Eigen::Isometry3d pose_from_yaml(const YAML::Node& node) {
   return T;
 }
 
+/// rad/s^2 (m/s^2): when the description gives none.
+constexpr double kDefaultAcceleration = 1.0;
+
 }  // namespace
 
 std::string default_robot_path() { return std::string(GRASPD_SOURCE_DIR) + "/models/robots/tiago_like.yaml"; }
@@ -46,15 +49,15 @@ tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_p
     auto chain = KinematicChain::from_urdf_file(urdf.string(), group["base_link"].as<std::string>(),
                                                 group["tip_link"].as<std::string>(), T_tip_tcp);
     if (!chain) return fail(chain.error());
-    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd(), ""};
+    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd(), {}, ""};
     fs::path acm = root["allowed_collisions"] ? fs::path(root["allowed_collisions"].as<std::string>())
                                               : fs::path(yaml_path).filename().replace_extension(".acm.yaml");
     if (acm.is_relative()) acm = fs::path(yaml_path).parent_path() / acm;
     robot.allowed_collisions_path = acm.string();
     robot.home = robot.chain.middle();
+    const auto names = robot.chain.joint_names();
     if (const YAML::Node home = root["home"]) {
       std::map<std::string, double> given = home.as<std::map<std::string, double>>();
-      const auto names = robot.chain.joint_names();
       for (size_t i = 0; i < names.size(); ++i) {
         const auto it = given.find(names[i]);
         if (it == given.end()) return fail("'home' has no position for " + names[i]);
@@ -63,6 +66,24 @@ tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_p
       }
       if (!given.empty()) return fail("'home' names " + given.begin()->first + ", which is not in the planning group");
       if (!robot.chain.within_limits(robot.home)) return fail("'home' leaves the joint limits of the URDF");
+    }
+    robot.max_acceleration = Eigen::VectorXd::Constant(robot.chain.dof(), kDefaultAcceleration);
+    if (const YAML::Node a = root["max_acceleration"]) {
+      if (a.IsScalar()) {
+        robot.max_acceleration.setConstant(a.as<double>());
+      } else {
+        std::map<std::string, double> given = a.as<std::map<std::string, double>>();
+        if (given.count("default")) robot.max_acceleration.setConstant(given["default"]);
+        given.erase("default");
+        for (size_t i = 0; i < names.size(); ++i) {
+          if (given.count(names[i])) robot.max_acceleration[static_cast<Eigen::Index>(i)] = given[names[i]];
+          given.erase(names[i]);
+        }
+        if (!given.empty()) {
+          return fail("'max_acceleration' names " + given.begin()->first + ", which is not in the planning group");
+        }
+      }
+      if ((robot.max_acceleration.array() <= 0).any()) return fail("'max_acceleration' must be positive");
     }
     return robot;
   } catch (const YAML::Exception& e) {
@@ -74,13 +95,16 @@ tl::expected<RobotDescription, std::string> with_base_link(const RobotDescriptio
                                                            const std::string& base_link) {
   auto chain = KinematicChain::from_urdf_file(robot.urdf_path, base_link, robot.chain.tip_link(), robot.T_tip_tcp);
   if (!chain) return tl::make_unexpected(chain.error());
-  RobotDescription out{robot.yaml_path, robot.urdf_path,        std::move(*chain),
-                       robot.T_tip_tcp, Eigen::VectorXd(), robot.allowed_collisions_path};
+  RobotDescription out{robot.yaml_path,  robot.urdf_path,   std::move(*chain),           robot.T_tip_tcp,
+                       Eigen::VectorXd(), Eigen::VectorXd(), robot.allowed_collisions_path};
   out.home = out.chain.middle();
+  out.max_acceleration = Eigen::VectorXd::Constant(out.chain.dof(), kDefaultAcceleration);
   const auto names = robot.chain.joint_names();
   for (int i = 0; i < out.chain.dof(); ++i) {
     const auto it = std::find(names.begin(), names.end(), out.chain.joints()[static_cast<size_t>(i)].name);
-    if (it != names.end()) out.home[i] = robot.home[static_cast<Eigen::Index>(it - names.begin())];
+    if (it == names.end()) continue;
+    out.home[i] = robot.home[static_cast<Eigen::Index>(it - names.begin())];
+    out.max_acceleration[i] = robot.max_acceleration[static_cast<Eigen::Index>(it - names.begin())];
   }
   return out;
 }

@@ -28,11 +28,13 @@ using internal::joint_motion;
 using internal::to_eigen;
 
 /// m. MoveIt's setup assistant calls a pair "never" when no sample has it touching, and a pair that
-/// touches rarely then flips between runs; with the shapes grown by 5 cm for that test the shipped
-/// robot's matrix is the same for seeds 1 to 8 (2 cm: one pair flipped between seeds 1 and 2).
-constexpr double kNeverMargin = 0.05;
+/// touches rarely then flips between runs. Here a pair is "never" when, with both grown by this
+/// much, no sample has them touching: they never come within 15 cm of each other. 5 cm each (10 cm)
+/// flipped the fingers against the upper arm between seeds 1 and 2; with 7.5 cm the shipped robot's
+/// matrix is the same for both.
+constexpr double kNeverMargin = 0.075;
 /// Recorded in the cache: a cache made by another method is computed again.
-constexpr const char* kMethod = "adjacent, default, always >= 95 %, never within 0.05 m";
+constexpr const char* kMethod = "adjacent, default, always >= 95 %, never within 0.15 m";
 
 std::pair<std::string, std::string> ordered(const std::string& a, const std::string& b) {
   return a < b ? std::pair{a, b} : std::pair{b, a};
@@ -60,6 +62,52 @@ std::shared_ptr<fcl::CollisionGeometry<double>> fcl_geometry(const LinkShape& s,
   return std::make_shared<fcl::Sphered>(s.size.x() + margin);
 }
 
+std::vector<Sphere> covering_spheres(const LinkShape& s, double margin) {
+  std::vector<Sphere> out;
+  switch (s.kind) {
+    case LinkShape::Kind::Sphere:
+      out.push_back({s.T_link_shape.translation(), s.size.x() + margin});
+      break;
+    case LinkShape::Kind::Box: {
+      const Eigen::Vector3d grown = s.size + Eigen::Vector3d::Constant(2 * margin);
+      const double piece = std::max(grown.minCoeff(), 0.25 * grown.maxCoeff());
+      Eigen::Vector3i n;
+      for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(grown[a] / piece - 1e-9)));
+      const Eigen::Vector3d step = grown.cwiseQuotient(n.cast<double>());
+      const double radius = 0.5 * step.norm();
+      for (int i = 0; i < n.x(); ++i) {
+        for (int j = 0; j < n.y(); ++j) {
+          for (int k = 0; k < n.z(); ++k) {
+            const Eigen::Vector3d local = -0.5 * grown + step.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+            out.push_back({s.T_link_shape * local, radius});
+          }
+        }
+      }
+      break;
+    }
+    case LinkShape::Kind::Cylinder: {
+      const double r = s.size.x() + margin, length = s.size.y() + 2 * margin;
+      const int n = std::max(1, static_cast<int>(std::ceil(length / r - 1e-9)));
+      const double step = length / n;
+      const double radius = std::hypot(r, 0.5 * step);
+      for (int i = 0; i < n; ++i) {
+        out.push_back({s.T_link_shape * Eigen::Vector3d(0, 0, -0.5 * length + (i + 0.5) * step), radius});
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+double bounding_radius(const LinkShape& s, double margin) {
+  switch (s.kind) {
+    case LinkShape::Kind::Box: return 0.5 * (s.size + Eigen::Vector3d::Constant(2 * margin)).norm();
+    case LinkShape::Kind::Cylinder: return std::hypot(s.size.x() + margin, 0.5 * s.size.y() + margin);
+    case LinkShape::Kind::Sphere: break;
+  }
+  return s.size.x() + margin;
+}
+
 bool AllowedCollisions::allowed(const std::string& a, const std::string& b) const {
   return pairs.count(ordered(a, b)) > 0;
 }
@@ -84,6 +132,10 @@ struct RobotGeometry::Impl {
   /// The same grown by kNeverMargin on every side: a pair is "never" only when it stays that far apart.
   std::vector<std::vector<std::shared_ptr<fcl::CollisionGeometryd>>> padded_shapes;
   std::vector<int> shaped_parent;       ///< the nearest ancestor with shapes (index into names), or -1
+  /// [shaped link][group joint]: the length of the path from the joint's axis (its origin) to the
+  /// link's origin through the joints between, prismatic travel included; -1: the joint does not
+  /// move the link.
+  std::vector<std::vector<double>> lever;
   KinematicChain chain;
   Eigen::VectorXd home;
 
@@ -214,7 +266,39 @@ tl::expected<RobotGeometry, std::string> RobotGeometry::load(const RobotDescript
     while (p >= 0 && shaped_index[static_cast<size_t>(p)] < 0) p = parent_of[static_cast<size_t>(p)];
     impl->shaped_parent.push_back(p >= 0 ? shaped_index[static_cast<size_t>(p)] : -1);
   }
+  // Walk from every link up to the root; a group joint on the way moves it, by the path between.
+  std::vector<int> joint_of(order.size(), -1);  // the tree joint whose child a link is
+  for (size_t k = 0; k < impl->tree.size(); ++k) joint_of[static_cast<size_t>(impl->tree[k].child)] = static_cast<int>(k);
+  const auto& group = robot.chain.joints();
+  for (int i : impl->shaped) {
+    std::vector<double> lever(group.size(), -1);
+    double length = 0;
+    for (int link = i; link != impl->base && joint_of[static_cast<size_t>(link)] >= 0;) {
+      const Impl::TreeJoint& j = impl->tree[static_cast<size_t>(joint_of[static_cast<size_t>(link)])];
+      double travel = 0;
+      if (j.type == urdf::Joint::PRISMATIC) {
+        travel = j.group_index >= 0 ? std::max(std::abs(group[static_cast<size_t>(j.group_index)].lower),
+                                               std::abs(group[static_cast<size_t>(j.group_index)].upper))
+                                    : std::abs(j.held);
+      }
+      if (j.group_index >= 0) lever[static_cast<size_t>(j.group_index)] = length;
+      length += j.T_parent_joint.translation().norm() + travel;
+      link = j.parent;
+    }
+    impl->lever.push_back(std::move(lever));
+  }
   return RobotGeometry(std::move(impl));
+}
+
+double RobotGeometry::speed_bound(size_t link, int joint, double margin) const {
+  const double lever = impl_->lever[link][static_cast<size_t>(joint)];
+  if (lever < 0) return 0;
+  if (impl_->chain.joints()[static_cast<size_t>(joint)].type == Joint::Type::Prismatic) return 1;
+  double extent = 0;
+  for (const LinkShape& s : impl_->shapes[link]) {
+    extent = std::max(extent, s.T_link_shape.translation().norm() + bounding_radius(s, margin));
+  }
+  return lever + extent;
 }
 
 const KinematicChain& RobotGeometry::chain() const { return impl_->chain; }

@@ -55,6 +55,17 @@
     <inertial><origin xyz="0 0 0.015"/><mass value="0.6"/><inertia ixx="0.00017" ixy="0" ixz="0" iyy="0.000545" iyz="0" izz="0.000625"/></inertial>
     <collision><origin xyz="0 0 0.015" rpy="0 0 0"/><geometry><box size="0.1 0.05 0.03"/></geometry></collision>
   </link>
+  <!-- The fingers of DESIGN.md's gripper (deploy/graspd.yaml gripper: 0.08 m opening, fingers 0.05 long,
+       0.01 thick, 0.02 wide, their tips 0.01 m past the TCP): each on a prismatic joint that closes it
+       towards the other, 0 = fully open (the planner holds them there: the arm moves with the gripper open). -->
+  <link name="gripper_left_finger_link">
+    <inertial><origin xyz="0 0 0"/><mass value="0.05"/><inertia ixx="1.2e-05" ixy="0" ixz="0" iyy="1.1e-05" iyz="0" izz="2.1e-06"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.05"/></geometry></collision>
+  </link>
+  <link name="gripper_right_finger_link">
+    <inertial><origin xyz="0 0 0"/><mass value="0.05"/><inertia ixx="1.2e-05" ixy="0" ixz="0" iyy="1.1e-05" iyz="0" izz="2.1e-06"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.05"/></geometry></collision>
+  </link>
   <link name="head_1_link">
     <inertial><origin xyz="0 0 0.05"/><mass value="0.6"/><inertia ixx="0.000875" ixy="0" ixz="0" iyy="0.000875" iyz="0" izz="0.00075"/></inertial>
     <collision><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><cylinder radius="0.05" length="0.1"/></geometry></collision>
@@ -128,6 +139,18 @@
   <joint name="gripper_joint" type="fixed">
     <parent link="arm_tool_link"/><child link="gripper_link"/>
     <origin xyz="0 0 0" rpy="0 1.5708 0"/>
+  </joint>
+  <joint name="gripper_left_finger_joint" type="prismatic">
+    <parent link="gripper_link"/><child link="gripper_left_finger_link"/>
+    <origin xyz="-0.045 0 0.055" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.04" velocity="0.05" effort="16.0"/>
+  </joint>
+  <joint name="gripper_right_finger_joint" type="prismatic">
+    <parent link="gripper_link"/><child link="gripper_right_finger_link"/>
+    <origin xyz="0.045 0 0.055" rpy="0 0 0"/>
+    <axis xyz="-1 0 0"/>
+    <limit lower="0" upper="0.04" velocity="0.05" effort="16.0"/>
   </joint>
   <joint name="head_1_joint" type="revolute">
     <parent link="torso_lift_link"/><child link="head_1_link"/>

@@ -18,3 +18,8 @@ home:
   arm_5_joint: -1.57
   arm_6_joint: 1.37
   arm_7_joint: 0.0
+# rad/s^2 (m/s^2 for the torso lift) for the time parameterisation: a URDF has no acceleration limits;
+# ours, gentle for an arm on a mobile base
+max_acceleration:
+  default: 1.0
+  torso_lift_joint: 0.1

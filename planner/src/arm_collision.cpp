@@ -1,50 +1,202 @@
 #include "graspd/planner/arm_collision.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
-#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
+#include <nanoflann.hpp>
 #include <octomap/OcTree.h>
 
 namespace graspd::planner {
 
-struct ArmCollisionWorld::Impl {
-  const kinematics::RobotGeometry& robot;
-  const kinematics::AllowedCollisions& allowed;
-  std::vector<std::vector<std::shared_ptr<fcl::CollisionGeometryd>>> shapes;  // per link, grown
-  std::shared_ptr<octomap::OcTree> cropped;
-  std::shared_ptr<fcl::OcTreed> octree;
-  size_t voxels = 0;
-
-  Impl(const kinematics::RobotGeometry& r, const kinematics::AllowedCollisions& a) : robot(r), allowed(a) {}
-};
-
 namespace {
 
-bool inside(const ArmCollisionWorld::Box& box, const Eigen::Vector3d& p_base) {
-  const Eigen::Vector3d p = box.T_base_box.inverse() * p_base;
-  return (p.cwiseAbs().array() <= 0.5 * box.size.array()).all();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+/// Nearest voxels looked at for one sphere when some voxels are ignored: past them, the clearance
+/// is bounded by the farthest of them.
+constexpr size_t kIgnoredNeighbours = 16;
+
+/// The voxel centres as nanoflann reads a point cloud.
+struct VoxelCloud {
+  std::vector<Eigen::Vector3d> centres;
+  size_t kdtree_get_point_count() const { return centres.size(); }
+  double kdtree_get_pt(size_t i, size_t axis) const { return centres[i][static_cast<Eigen::Index>(axis)]; }
+  template <class Bbox>
+  bool kdtree_get_bbox(Bbox&) const {
+    return false;
+  }
+};
+using VoxelTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VoxelCloud>, VoxelCloud, 3>;
+
+struct Link {
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;  ///< grown by the margin
+  std::vector<kinematics::Sphere> spheres;                       ///< hold them
+  std::vector<double> speed;  ///< per group joint: kinematics::RobotGeometry::speed_bound
+};
+
+bool ignored(const std::vector<ArmCollisionWorld::Box>& ignore, const Eigen::Vector3d& p) {
+  return std::any_of(ignore.begin(), ignore.end(), [&](const ArmCollisionWorld::Box& b) { return b.contains(p); });
 }
 
 }  // namespace
 
+bool ArmCollisionWorld::Box::contains(const Eigen::Vector3d& p_base) const {
+  const Eigen::Vector3d p = T_base_box.inverse() * p_base;
+  return (p.cwiseAbs().array() <= 0.5 * size.array()).all();
+}
+
+struct ArmCollisionWorld::Impl {
+  const kinematics::RobotGeometry& robot;
+  const kinematics::AllowedCollisions& allowed;
+  double margin = 0, resolution = 0;
+  std::vector<Link> links;
+  std::vector<std::pair<size_t, size_t>> checked;  ///< self-collision pairs, a < b
+  VoxelCloud cloud;
+  std::unique_ptr<VoxelTree> tree;
+  std::shared_ptr<fcl::Boxd> voxel;
+  double voxel_half_diagonal = 0;
+
+  Impl(const kinematics::RobotGeometry& r, const kinematics::AllowedCollisions& a) : robot(r), allowed(a) {}
+
+  /// One configuration's check. With clearances, link_clear[i] is a lower bound on link i's distance
+  /// to every voxel that is not ignored and pair_clear[k] on checked pair k's distance (both <= 0
+  /// where the spheres touch but the shapes do not).
+  struct Probe {
+    std::vector<double> link_clear, pair_clear;
+  };
+  std::optional<Contact> check(const Eigen::VectorXd& q, const std::vector<Box>& ignore, Probe* probe) const;
+
+  /// A lower bound on the distance from a sphere's surface to the nearest voxel not ignored.
+  double clearance(const Eigen::Vector3d& centre, double radius, const std::vector<Box>& ignore) const;
+  bool touches_map(size_t link, const Eigen::Isometry3d& T_base_link, const std::vector<Eigen::Vector3d>& centres,
+                   const std::vector<double>& clear, const std::vector<Box>& ignore) const;
+};
+
+double ArmCollisionWorld::Impl::clearance(const Eigen::Vector3d& c, double radius,
+                                          const std::vector<Box>& ignore) const {
+  if (!tree) return kInfinity;
+  const size_t k = ignore.empty() ? 1 : std::min(kIgnoredNeighbours, cloud.centres.size());
+  uint32_t index[kIgnoredNeighbours];
+  double squared[kIgnoredNeighbours];
+  const size_t found = tree->knnSearch(c.data(), k, index, squared);
+  for (size_t i = 0; i < found; ++i) {
+    if (!ignored(ignore, cloud.centres[index[i]])) return std::sqrt(squared[i]) - radius - voxel_half_diagonal;
+  }
+  // Every voxel looked at is ignored: none that is not is nearer than the farthest of them.
+  if (found == cloud.centres.size()) return kInfinity;
+  return std::sqrt(squared[found - 1]) - radius - voxel_half_diagonal;
+}
+
+bool ArmCollisionWorld::Impl::touches_map(size_t i, const Eigen::Isometry3d& T_base_link,
+                                          const std::vector<Eigen::Vector3d>& centres,
+                                          const std::vector<double>& clear, const std::vector<Box>& ignore) const {
+  // The voxels near the spheres that touch one; each against every shape of the link.
+  std::vector<uint32_t> near;
+  std::vector<std::pair<uint32_t, double>> hits;
+  const nanoflann::SearchParams unsorted(32, 0, false);
+  for (size_t s = 0; s < centres.size(); ++s) {
+    if (clear[s] > 0) continue;
+    const double r = links[i].spheres[s].radius + voxel_half_diagonal;
+    tree->radiusSearch(centres[s].data(), r * r, hits, unsorted);
+    for (const auto& [index, squared] : hits) near.push_back(index);
+  }
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  const auto& shapes = robot.shapes(i);
+  fcl::CollisionRequestd request;
+  for (uint32_t v : near) {
+    const Eigen::Vector3d& p = cloud.centres[v];
+    if (ignored(ignore, p)) continue;
+    const Eigen::Isometry3d T_voxel{Eigen::Translation3d(p)};
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      fcl::CollisionResultd result;
+      fcl::collide(links[i].shapes[k].get(), T_base_link * shapes[k].T_link_shape, voxel.get(), T_voxel, request,
+                   result);
+      if (result.isCollision()) return true;
+    }
+  }
+  return false;
+}
+
+std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const Eigen::VectorXd& q,
+                                                                        const std::vector<Box>& ignore,
+                                                                        Probe* probe) const {
+  const std::vector<Eigen::Isometry3d> poses = robot.link_poses(q);
+  const auto& names = robot.links();
+  std::vector<std::vector<Eigen::Vector3d>> centres(links.size());
+  for (size_t i = 0; i < links.size(); ++i) {
+    for (const auto& s : links[i].spheres) centres[i].push_back(poses[i] * s.centre);
+  }
+  if (probe) {
+    probe->link_clear.assign(links.size(), kInfinity);
+    probe->pair_clear.assign(checked.size(), kInfinity);
+  }
+
+  // Self-collision first, pairs in the order RobotGeometry::self_collision takes them.
+  for (size_t k = 0; k < checked.size(); ++k) {
+    const auto [a, b] = checked[k];
+    double clear = kInfinity;
+    for (size_t i = 0; i < centres[a].size(); ++i) {
+      for (size_t j = 0; j < centres[b].size(); ++j) {
+        clear = std::min(clear, (centres[a][i] - centres[b][j]).norm() - links[a].spheres[i].radius -
+                                    links[b].spheres[j].radius);
+      }
+    }
+    clear += 2 * margin;  // the spheres hold the shapes grown by the margin; self-collision is ungrown
+    if (clear <= 0 && robot.links_collide(a, b, poses)) {
+      return names[a] < names[b] ? Contact{names[a], names[b]} : Contact{names[b], names[a]};
+    }
+    if (probe) probe->pair_clear[k] = clear;
+  }
+
+  for (size_t i = 0; i < links.size(); ++i) {
+    std::vector<double> clear(centres[i].size());
+    bool touching = false;
+    for (size_t s = 0; s < centres[i].size(); ++s) {
+      clear[s] = clearance(centres[i][s], links[i].spheres[s].radius, ignore);
+      touching = touching || clear[s] <= 0;
+      if (probe) probe->link_clear[i] = std::min(probe->link_clear[i], clear[s]);
+    }
+    if (touching && touches_map(i, poses[i], centres[i], clear, ignore)) return Contact{names[i], "the map"};
+  }
+  return std::nullopt;
+}
+
 ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
                                      const kinematics::AllowedCollisions& allowed, const octomap::OcTree& map,
-                                     double margin, const std::vector<Box>& ignore)
+                                     double margin, double motion_resolution)
     : impl_(std::make_unique<Impl>(robot, allowed)) {
-  for (size_t i = 0; i < robot.links().size(); ++i) {
-    std::vector<std::shared_ptr<fcl::CollisionGeometryd>> link;
-    for (const kinematics::LinkShape& s : robot.shapes(i)) link.push_back(kinematics::fcl_geometry(s, margin));
-    impl_->shapes.push_back(std::move(link));
+  impl_->margin = margin;
+  impl_->resolution = motion_resolution;
+  const auto& names = robot.links();
+  const int dof = robot.chain().dof();
+  for (size_t i = 0; i < names.size(); ++i) {
+    Link link;
+    for (const kinematics::LinkShape& s : robot.shapes(i)) {
+      link.shapes.push_back(kinematics::fcl_geometry(s, margin));
+      for (const auto& sphere : kinematics::covering_spheres(s, margin)) link.spheres.push_back(sphere);
+    }
+    for (int j = 0; j < dof; ++j) link.speed.push_back(robot.speed_bound(i, j, margin));
+    impl_->links.push_back(std::move(link));
+  }
+  for (size_t a = 0; a < names.size(); ++a) {
+    for (size_t b = a + 1; b < names.size(); ++b) {
+      if (!allowed.allowed(names[a], names[b])) impl_->checked.emplace_back(a, b);
+    }
   }
 
   // The occupied voxels within reach, each at the map's finest resolution (a pruned leaf is split
-  // back into them), set to the clamping maximum so that FCL reads them as occupied.
+  // back into them).
   const kinematics::KinematicChain& chain = robot.chain();
   const Eigen::Vector3d root = chain.root();
-  const double reach = chain.reach() + margin + map.getResolution();
   const double resolution = map.getResolution();
-  impl_->cropped = std::make_shared<octomap::OcTree>(resolution);
+  double extent = 0;  // of the tip's shapes past the flange: the reach is the TCP's
+  for (const auto& link : impl_->links) {
+    for (const auto& s : link.spheres) extent = std::max(extent, s.centre.norm() + s.radius);
+  }
+  const double reach = chain.reach() + extent + resolution;
   for (auto it = map.begin_leafs(), end = map.end_leafs(); it != end; ++it) {
     if (!map.isNodeOccupied(*it)) continue;
     const double size = it.getSize();
@@ -55,43 +207,63 @@ ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
       for (int b = 0; b < n; ++b) {
         for (int c = 0; c < n; ++c) {
           const Eigen::Vector3d p = corner + resolution * Eigen::Vector3d(a, b, c);
-          if ((p - root).norm() > reach) continue;
-          bool ignored = false;
-          for (const Box& box : ignore) ignored = ignored || inside(box, p);
-          if (ignored) continue;
-          impl_->cropped->setNodeValue(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                        static_cast<float>(p.z())),
-                                       impl_->cropped->getClampingThresMaxLog());
-          ++impl_->voxels;
+          if ((p - root).norm() <= reach) impl_->cloud.centres.push_back(p);
         }
       }
     }
   }
-  if (impl_->voxels > 0) impl_->octree = std::make_shared<fcl::OcTreed>(impl_->cropped);
+  impl_->voxel = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
+  impl_->voxel_half_diagonal = 0.5 * std::sqrt(3.0) * resolution;
+  if (!impl_->cloud.centres.empty()) {
+    impl_->tree = std::make_unique<VoxelTree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  }
 }
 
 ArmCollisionWorld::~ArmCollisionWorld() = default;
 ArmCollisionWorld::ArmCollisionWorld(ArmCollisionWorld&&) noexcept = default;
 ArmCollisionWorld& ArmCollisionWorld::operator=(ArmCollisionWorld&&) noexcept = default;
 
-size_t ArmCollisionWorld::voxels() const { return impl_->voxels; }
+size_t ArmCollisionWorld::voxels() const { return impl_->cloud.centres.size(); }
+double ArmCollisionWorld::margin() const { return impl_->margin; }
+double ArmCollisionWorld::voxel_size() const { return impl_->voxel->side.x(); }
+double ArmCollisionWorld::motion_resolution() const { return impl_->resolution; }
+const kinematics::KinematicChain& ArmCollisionWorld::chain() const { return impl_->robot.chain(); }
+const kinematics::RobotGeometry& ArmCollisionWorld::robot() const { return impl_->robot; }
 
-std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::collision(const Eigen::VectorXd& q) const {
-  const kinematics::RobotGeometry& robot = impl_->robot;
-  const std::vector<Eigen::Isometry3d> poses = robot.link_poses(q);
-  if (const auto self = robot.self_collision(poses, impl_->allowed)) return Contact{self->first, self->second};
-  if (!impl_->octree) return std::nullopt;
-  fcl::CollisionRequestd request;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const auto& shapes = robot.shapes(i);
-    for (size_t k = 0; k < shapes.size(); ++k) {
-      fcl::CollisionResultd result;
-      fcl::collide(impl_->shapes[i][k].get(), poses[i] * shapes[k].T_link_shape, impl_->octree.get(),
-                   Eigen::Isometry3d::Identity(), request, result);
-      if (result.isCollision()) return Contact{robot.links()[i], "the map"};
-    }
+std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::collision(const Eigen::VectorXd& q,
+                                                                      const std::vector<Box>& ignore) const {
+  return impl_->check(q, ignore, nullptr);
+}
+
+std::optional<ArmCollisionWorld::MotionContact> ArmCollisionWorld::motion_collision(const Eigen::VectorXd& a,
+                                                                                   const Eigen::VectorXd& b,
+                                                                                   const std::vector<Box>& ignore,
+                                                                                   int* checks) const {
+  const Impl& w = *impl_;
+  const Eigen::VectorXd dq = b - a;
+  // How far any point of each link moves over the whole motion, at most.
+  std::vector<double> travel(w.links.size(), 0);
+  for (size_t i = 0; i < w.links.size(); ++i) {
+    for (Eigen::Index j = 0; j < dq.size(); ++j) travel[i] += w.links[i].speed[static_cast<size_t>(j)] * std::abs(dq[j]);
   }
-  return std::nullopt;
+  Impl::Probe probe;
+  double t = 0;
+  for (int n = 1;; ++n) {
+    if (checks) *checks = n;
+    if (auto contact = w.check(a + t * dq, ignore, &probe)) return MotionContact{*contact, t};
+    if (t >= 1) return std::nullopt;
+    // The longest step on which nothing can reach what it is clear of (a link touching only by
+    // its spheres steps by the resolution).
+    double step = 1 - t;
+    for (size_t i = 0; i < w.links.size(); ++i) {
+      if (travel[i] > 0) step = std::min(step, std::max(probe.link_clear[i], w.resolution) / travel[i]);
+    }
+    for (size_t k = 0; k < w.checked.size(); ++k) {
+      const double both = travel[w.checked[k].first] + travel[w.checked[k].second];
+      if (both > 0) step = std::min(step, std::max(probe.pair_clear[k], w.resolution) / both);
+    }
+    t = std::min(1.0, t + step);
+  }
 }
 
 }  // namespace graspd::planner

@@ -7,6 +7,7 @@
 #include "graspd/kinematics/ik.hpp"
 #include "graspd/kinematics/robot.hpp"
 #include "graspd/kinematics/robot_geometry.hpp"
+#include "graspd/kinematics/trajectory.hpp"
 #include "graspd/testing/scratch_dir.hpp"
 
 namespace graspd::kinematics {
@@ -183,14 +184,16 @@ TEST(RobotGeometry, TheShippedRobotsAllowedCollisionsAreStableAndCached) {
   ASSERT_TRUE(robot) << robot.error();
   const auto geometry = RobotGeometry::load(*robot);
   ASSERT_TRUE(geometry) << geometry.error();
-  EXPECT_EQ(geometry->links().size(), 13u);
+  EXPECT_EQ(geometry->links().size(), 15u);  // the fingers included
   const AllowedCollisions first = geometry->compute_allowed_collisions(10000, 1);
   const AllowedCollisions second = geometry->compute_allowed_collisions(10000, 2);
   for (const auto& [pair, reason] : first.pairs) {
     const auto it = second.pairs.find(pair);
     EXPECT_TRUE(it != second.pairs.end() && it->second == reason) << pair.first << " " << pair.second;
   }
-  EXPECT_EQ(first.pairs.size(), second.pairs.size());
+  for (const auto& [pair, reason] : second.pairs) {
+    EXPECT_TRUE(first.pairs.count(pair)) << pair.first << " " << pair.second << " only with seed 2 (" << to_string(reason) << ")";
+  }
   // Neighbours through a link without shapes (the flange) are adjacent; the arm can hit the torso.
   EXPECT_EQ(first.pairs.at({"arm_7_link", "gripper_link"}), AllowedReason::Adjacent);
   EXPECT_EQ(first.pairs.at({"base_link", "torso_fixed_link"}), AllowedReason::Adjacent);
@@ -276,6 +279,135 @@ TEST(RobotGeometry, MeshCollisionShapesAreRefusedWithTheReason) {
   const auto geometry = RobotGeometry::load(*robot);
   ASSERT_FALSE(geometry);
   EXPECT_NE(geometry.error().find("mesh"), std::string::npos) << geometry.error();
+}
+
+/// Points spread over a shape grown by margin (its corners, edges and inside), in its link's frame.
+std::vector<Eigen::Vector3d> points_of(const LinkShape& s, double margin, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < 400; ++k) {
+    Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    if (k < 8) p = Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);  // the corners
+    switch (s.kind) {
+      case LinkShape::Kind::Box: p = p.cwiseProduct(0.5 * s.size + Eigen::Vector3d::Constant(margin)); break;
+      case LinkShape::Kind::Cylinder: {
+        const double r = s.size.x() + margin;
+        Eigen::Vector2d xy = p.head<2>();
+        if (xy.norm() > 1) xy.normalize();
+        p = Eigen::Vector3d(r * xy.x(), r * xy.y(), p.z() * (0.5 * s.size.y() + margin));
+        break;
+      }
+      case LinkShape::Kind::Sphere: p = (s.size.x() + margin) * (p.norm() > 1 ? p.normalized() : p); break;
+    }
+    out.push_back(s.T_link_shape * p);
+  }
+  return out;
+}
+
+TEST(RobotGeometry, CoveringSpheresHoldEveryShapeOfTheShippedRobot) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  const auto geometry = RobotGeometry::load(*robot);
+  ASSERT_TRUE(geometry) << geometry.error();
+  std::mt19937_64 rng(5);
+  int shapes = 0;
+  for (size_t i = 0; i < geometry->links().size(); ++i) {
+    for (const LinkShape& s : geometry->shapes(i)) {
+      ++shapes;
+      const auto spheres = covering_spheres(s, 0.01);
+      ASSERT_FALSE(spheres.empty());
+      EXPECT_LE(spheres.size(), 64u) << geometry->links()[i];
+      for (const Eigen::Vector3d& p : points_of(s, 0.01, rng)) {
+        const bool held = std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& b) {
+          return (p - b.centre).norm() <= b.radius + 1e-9;
+        });
+        ASSERT_TRUE(held) << geometry->links()[i] << ": " << p.transpose() << " is in no sphere";
+        EXPECT_LE((p - s.T_link_shape.translation()).norm(), bounding_radius(s, 0.01) + 1e-9);
+      }
+    }
+  }
+  EXPECT_GE(shapes, 17);  // the fingers are shapes too
+}
+
+TEST(RobotGeometry, NoPointMovesFartherThanTheSpeedBoundsAllow) {
+  const auto robot = load_robot(kRobot);
+  ASSERT_TRUE(robot) << robot.error();
+  const auto geometry = RobotGeometry::load(*robot);
+  ASSERT_TRUE(geometry) << geometry.error();
+  const int dof = robot->chain.dof();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> small(-0.05, 0.05);
+  double tightest = 0;  // the largest displacement seen over its bound
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::VectorXd q = random_configuration(robot->chain, rng);
+    Eigen::VectorXd dq(dof);
+    for (int j = 0; j < dof; ++j) dq[j] = small(rng);
+    const Eigen::VectorXd q2 = robot->chain.clamped(q + dq);
+    const auto before = geometry->link_poses(q), after = geometry->link_poses(q2);
+    for (size_t i = 0; i < geometry->links().size(); ++i) {
+      double bound = 0;
+      for (int j = 0; j < dof; ++j) bound += geometry->speed_bound(i, j) * std::abs(q2[j] - q[j]);
+      for (const LinkShape& s : geometry->shapes(i)) {
+        for (const Eigen::Vector3d& p : points_of(s, 0, rng)) {
+          const double moved = (after[i] * p - before[i] * p).norm();
+          ASSERT_LE(moved, bound + 1e-12) << geometry->links()[i] << " at trial " << trial;
+          if (bound > 0) tightest = std::max(tightest, moved / bound);
+        }
+      }
+    }
+  }
+  EXPECT_GT(tightest, 0.3) << "the bounds hold but are far looser than they need be";
+  // The base does not move with the arm; the head moves with the torso lift only.
+  const auto& links = geometry->links();
+  const auto index = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(links.begin(), links.end(), name) - links.begin());
+  };
+  for (int j = 0; j < dof; ++j) EXPECT_EQ(geometry->speed_bound(index("base_link"), j), 0);
+  EXPECT_EQ(geometry->speed_bound(index("head_2_link"), 0), 1);
+  for (int j = 1; j < dof; ++j) EXPECT_EQ(geometry->speed_bound(index("head_2_link"), j), 0);
+}
+
+TEST(Trajectory, TimedPathsKeepToTheWaypointsAndTheLimits) {
+  const KinematicChain chain = planar_arm();
+  const Eigen::VectorXd a_max = vec({2.0, 1.0, 0.5});
+  const std::vector<Eigen::VectorXd> path{vec({0, 0, 0}), vec({0.5, 1.0, 0.0}), vec({0.5, 1.0, 0.1}),
+                                          vec({0.2, -0.5, 0.05})};
+  for (Timing timing : {Timing::StopAtWaypoints, Timing::Continuous}) {
+    const JointTrajectory t = time_parameterise(chain, a_max, path, timing, 0.02);
+    ASSERT_GE(t.points.size(), path.size());
+    EXPECT_EQ(t.joint_names, chain.joint_names());
+    EXPECT_TRUE(t.points.front().position.isApprox(path.front()));
+    EXPECT_TRUE(t.points.back().position.isApprox(path.back()));
+    EXPECT_EQ(t.points.front().velocity.norm(), 0);
+    EXPECT_EQ(t.points.back().velocity.norm(), 0);
+    for (const Eigen::VectorXd& w : path) {  // every waypoint is passed through
+      bool passed = false;
+      for (const auto& p : t.points) passed = passed || (p.position - w).norm() < 1e-9;
+      EXPECT_TRUE(passed) << w.transpose();
+    }
+    for (size_t k = 0; k + 1 < t.points.size(); ++k) {
+      const auto& p = t.points[k];
+      const auto& n = t.points[k + 1];
+      ASSERT_GT(n.time, p.time);
+      for (int j = 0; j < chain.dof(); ++j) {
+        const double v_max = chain.joints()[static_cast<size_t>(j)].max_velocity;
+        const double limit = v_max > 0 ? v_max : 1.0;
+        EXPECT_LE(std::abs(p.velocity[j]), limit + 1e-9) << "joint " << j;
+        // Between two points the motion is on one straight segment: the mean velocity between them
+        // cannot exceed the limit either.
+        EXPECT_LE(std::abs(n.position[j] - p.position[j]) / (n.time - p.time), limit + 1e-6);
+        if (timing == Timing::StopAtWaypoints) {
+          EXPECT_LE(std::abs(n.velocity[j] - p.velocity[j]) / (n.time - p.time), a_max[j] + 1e-6) << "joint " << j;
+        }
+      }
+    }
+    EXPECT_TRUE(t.position_at(-1).isApprox(path.front()));
+    EXPECT_TRUE(t.position_at(1e9).isApprox(path.back()));
+  }
+  // One waypoint: a trajectory that stays there.
+  const JointTrajectory still = time_parameterise(chain, a_max, {vec({0.1, 0.2, 0.0})}, Timing::Continuous);
+  ASSERT_EQ(still.points.size(), 1u);
+  EXPECT_EQ(still.duration(), 0);
 }
 
 }  // namespace

@@ -3,35 +3,10 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
-#include "graspd/kinematics/robot_geometry.hpp"
-#include "graspd/planner/arm_collision.hpp"
+#include "arm_world.hpp"
 
 namespace graspd::planner {
 namespace {
-
-struct ShippedRobot {
-  kinematics::RobotDescription robot;
-  kinematics::RobotGeometry geometry;
-  kinematics::AllowedCollisions allowed;
-};
-
-ShippedRobot shipped() {
-  auto robot = kinematics::load_robot(kinematics::default_robot_path());
-  EXPECT_TRUE(robot) << robot.error();
-  auto geometry = kinematics::RobotGeometry::load(*robot);
-  EXPECT_TRUE(geometry) << geometry.error();
-  auto allowed = geometry->compute_allowed_collisions(2000, 1);
-  return {std::move(*robot), std::move(*geometry), std::move(allowed)};
-}
-
-/// Marks the 1 cm voxels of an axis-aligned block occupied.
-void fill(octomap::OcTree& map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  for (double x = lo.x(); x <= hi.x(); x += 0.01) {
-    for (double y = lo.y(); y <= hi.y(); y += 0.01) {
-      for (double z = lo.z(); z <= hi.z(); z += 0.01) map.updateNode(x, y, z, true);
-    }
-  }
-}
 
 TEST(ArmCollisionWorld, TheGripperInsideVoxelsCollidesUnlessTheyAreTheObject) {
   const ShippedRobot r = shipped();
@@ -56,12 +31,80 @@ TEST(ArmCollisionWorld, TheGripperInsideVoxelsCollidesUnlessTheyAreTheObject) {
   EXPECT_EQ(hit->other, "the map");
   EXPECT_FALSE(world.collision(r.robot.home)) << "the tucked arm is nowhere near the block";
 
-  // The same block as the object between the fingers: ignored.
+  // The same voxel as the object between the fingers: ignored.
   ArmCollisionWorld::Box object;
   object.T_base_box = Eigen::Isometry3d(Eigen::Translation3d(c));
   object.size = Eigen::Vector3d::Constant(0.04);
-  const ArmCollisionWorld holding(r.geometry, r.allowed, map, 0.002, {object});
-  EXPECT_FALSE(holding.collision(q));
+  EXPECT_FALSE(world.collision(q, {object}));
+  EXPECT_FALSE(world.motion_collision(r.robot.home, q, {object}));
+  const auto on_the_way = world.motion_collision(r.robot.home, q);
+  ASSERT_TRUE(on_the_way);
+  EXPECT_GT(on_the_way->at, 0);
+  EXPECT_LE(on_the_way->at, 1);
+}
+
+/// Configurations with the gripper somewhere over the table, many of them touching something.
+std::vector<Eigen::VectorXd> reaching(const ShippedRobot& r, int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::VectorXd> out;
+  while (static_cast<int>(out.size()) < n) {
+    const Eigen::VectorXd q = kinematics::random_configuration(r.robot.chain, rng);
+    const Eigen::Vector3d tcp = r.robot.chain.forward(q).translation();
+    if (tcp.x() > 0.35 && tcp.x() < 1.0 && std::abs(tcp.y()) < 0.5 && tcp.z() > 0.6 && tcp.z() < 1.3) out.push_back(q);
+  }
+  return out;
+}
+
+TEST(ArmCollisionWorld, AgreesWithEveryShapeAgainstEveryVoxel) {
+  const ShippedRobot r = shipped();
+  const octomap::OcTree map = clutter();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  const Reference reference(r, map, 0.002);
+  int colliding = 0;
+  for (const Eigen::VectorXd& q : reaching(r, 400, 11)) {
+    const bool expected = reference.collides(q);
+    ASSERT_EQ(world.collision(q).has_value(), expected) << q.transpose();
+    colliding += expected;
+  }
+  // Both outcomes are exercised, many times.
+  EXPECT_GT(colliding, 40);
+  EXPECT_LT(colliding, 360);
+}
+
+TEST(ArmCollisionWorld, AFreeMotionTouchesNothingWhenCheckedAtAFinerStep) {
+  const ShippedRobot r = shipped();
+  const octomap::OcTree map = clutter();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  const Reference reference(r, map, 0.0);  // the voxels themselves, ungrown links
+  const Reference grown(r, map, 0.002);    // what the world checks
+  std::vector<Eigen::VectorXd> qs;         // free configurations over the table
+  for (const Eigen::VectorXd& q : reaching(r, 400, 12)) {
+    if (!world.collision(q)) qs.push_back(q);
+  }
+  ASSERT_GT(qs.size(), 40u);
+  int free = 0, blocked = 0;
+  for (size_t k = 0; k + 1 < qs.size() && k < 40; k += 2) {
+    const Eigen::VectorXd& a = qs[k];
+    const Eigen::VectorXd b = a + 0.4 * (qs[k + 1] - a);  // long enough to pass obstacles, short enough to miss some
+    int checks = 0;
+    const auto hit = world.motion_collision(a, b, {}, &checks);
+    if (hit) {
+      ++blocked;
+      EXPECT_TRUE(grown.collides(a + hit->at * (b - a))) << "a contact the reference does not see";
+      continue;
+    }
+    ++free;
+    // At most 2 mm between reference checks for any point of the robot (the world steps 4 mm near
+    // obstacles, farther where they are far).
+    const int steps = reference_steps(r, a, b);
+    EXPECT_LT(checks, steps) << "the clearance steps are no longer than the reference's";
+    for (int s = 0; s <= steps; ++s) {
+      ASSERT_FALSE(reference.collides(a + (static_cast<double>(s) / steps) * (b - a)))
+          << "the motion passes through something at " << static_cast<double>(s) / steps;
+    }
+  }
+  EXPECT_GT(free, 5);
+  EXPECT_GT(blocked, 5);
 }
 
 TEST(ArmCollisionWorld, ReportsSelfCollisionWithTheLinksThatTouch) {

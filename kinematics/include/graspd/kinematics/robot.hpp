@@ -16,6 +16,9 @@ struct RobotDescription {
   KinematicChain chain;   ///< the planning group
   Eigen::Isometry3d T_tip_tcp = Eigen::Isometry3d::Identity();  ///< the TCP in the tip link's frame
   Eigen::VectorXd home;   ///< the home posture of the chain's joints (chain order)
+  /// rad/s^2 or m/s^2 per joint (chain order): YAML key max_acceleration, one number for every
+  /// joint or a map of joint names with an optional 'default' (a URDF has no acceleration limits).
+  Eigen::VectorXd max_acceleration;
   /// The allowed-collision cache (YAML key allowed_collisions; default: NAME.acm.yaml beside the
   /// description NAME.yaml).
   std::string allowed_collisions_path;

@@ -36,12 +36,25 @@ struct LinkShape {
 /// The shape as FCL geometry, grown by margin (m) on every side.
 std::shared_ptr<fcl::CollisionGeometry<double>> fcl_geometry(const LinkShape& shape, double margin = 0);
 
+/// A sphere in a link's frame.
+struct Sphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+/// Spheres whose union holds the shape grown by margin on every side (a cheap bound on its
+/// clearance: what no sphere touches, the shape does not touch): a box is cut along each side into
+/// pieces about as long as its shortest side (at least a quarter of its longest), a cylinder along
+/// its axis into pieces as long as its radius, one sphere around each piece.
+std::vector<Sphere> covering_spheres(const LinkShape& shape, double margin = 0);
+/// The radius of the smallest sphere about the shape's own origin that holds it grown by margin.
+double bounding_radius(const LinkShape& shape, double margin = 0);
+
 /// Why a pair of links is not checked against each other.
 enum class AllowedReason {
   Adjacent,  ///< joined by a joint (links without shapes between them skipped)
   Default,   ///< in contact at the home posture (they are built touching)
   Always,    ///< in contact in (nearly) every sampled configuration
-  Never,     ///< within 5 cm of each other in no sampled configuration: cannot touch
+  Never,     ///< within 15 cm of each other in no sampled configuration: cannot touch
 };
 const char* to_string(AllowedReason reason);
 
@@ -70,6 +83,13 @@ class RobotGeometry {
   /// Every such link's pose in the planning group's base frame at q (the group's joints).
   std::vector<Eigen::Isometry3d> link_poses(const Eigen::VectorXd& q) const;
 
+  /// An upper bound on the speed of any point of link's shapes grown by margin, per unit speed of
+  /// the planning group's joint `joint` (m/s per rad/s, or 1 for a prismatic joint); 0 when that
+  /// joint does not move the link. Over a straight joint-space motion by dq, no point of the link
+  /// moves farther than the sum over the joints of speed_bound * |dq_j|: the planner's motion
+  /// checks step by that (a link with clearance c stays clear while it moves less than c).
+  double speed_bound(size_t link, int joint, double margin = 0) const;
+
   /// Whether links a and b (indices into links()) touch at the poses given.
   bool links_collide(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& poses) const;
   /// The first pair of links that touch at q and are not allowed to, if any.
@@ -81,7 +101,7 @@ class RobotGeometry {
 
   /// Samples configurations uniformly within the joint limits (MoveIt's setup assistant: adjacent
   /// links, pairs touching at home, pairs touching in >= 95 % of the samples, pairs that come within
-  /// 5 cm in none).
+  /// 15 cm in none).
   AllowedCollisions compute_allowed_collisions(int samples, uint64_t seed) const;
 
  private:

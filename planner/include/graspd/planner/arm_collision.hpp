@@ -1,14 +1,22 @@
 #pragma once
 /// @file
 /// The robot arm's collision world (issue 11): the robot's links (their URDF shapes, grown by a
-/// margin) against the frame's OctoMap through FCL's octree, and against each other through the
-/// allowed-collision matrix. FCL 0.7's octree distances are wrong for boxes, so this asks
-/// collision only, and its broad phase takes the whole tree's extent, so the tree is cropped to the
-/// arm's reach first (NOTES.md). The fast gripper check (grasp_checker.hpp) stays the prefilter.
+/// margin) against the occupied voxels of the frame's OctoMap within the arm's reach, and against
+/// each other through the allowed-collision matrix.
+///
+/// Every check first bounds each link's clearance with spheres that hold its shapes
+/// (kinematics::covering_spheres) and the nearest occupied voxel (a k-d tree of the voxel centres);
+/// only a link whose spheres touch a voxel is tested exactly, its FCL shapes against the boxes of the
+/// voxels near it. The voxels are boxes here rather than FCL's octree: an octree is built once for
+/// one set of obstacles, and the object between the fingers is an obstacle on the way to the
+/// pre-grasp pose but not on the approach (FCL 0.7's octree distances are wrong too, NOTES.md).
+/// The clearances also size the steps of a motion check: a link with clearance c cannot touch
+/// anything while no point of it moves farther than c.
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -22,29 +30,50 @@ namespace graspd::planner {
 
 class ArmCollisionWorld {
  public:
-  /// `map` is the frame's OctoMap in the planning group's base frame (graspd's base frame); its
-  /// occupied voxels farther than the arm's reach from the chain's root are left out, and so are
-  /// those whose centres lie in one of `ignore`'s boxes (at the grasp: what lies between the fingers
-  /// is the object, not an obstacle). The geometry and the matrix must outlive the world.
+  /// A box in the base frame whose voxels are not obstacles (at the grasp: the object).
   struct Box {
     Eigen::Isometry3d T_base_box = Eigen::Isometry3d::Identity();
     Eigen::Vector3d size = Eigen::Vector3d::Zero();
+    bool contains(const Eigen::Vector3d& p_base) const;
   };
+
+  /// `map` is the frame's OctoMap in the planning group's base frame (graspd's base frame); occupied
+  /// voxels farther than the arm's reach from the chain's root are left out. `motion_resolution`
+  /// (m): on a motion, no point of the robot moves farther than this between two checks where the
+  /// clearance does not allow a longer step; keep it below the voxel size (NOTES.md: coarser steps
+  /// pass through thin obstacles). The geometry and the matrix must outlive the world; the world is
+  /// read-only after construction and may be queried from several threads.
   ArmCollisionWorld(const kinematics::RobotGeometry& robot, const kinematics::AllowedCollisions& allowed,
-                    const octomap::OcTree& map, double margin, const std::vector<Box>& ignore = {});
+                    const octomap::OcTree& map, double margin, double motion_resolution = 0.004);
   ~ArmCollisionWorld();
   ArmCollisionWorld(ArmCollisionWorld&&) noexcept;
   ArmCollisionWorld& operator=(ArmCollisionWorld&&) noexcept;
 
-  /// What touches at q (the planning group's joints): a link and another link, or a link and "the
-  /// map"; nullopt when nothing does.
+  /// What touches at q (the planning group's joints): two links (names in alphabetical order), or
+  /// a link and "the map"; nullopt when nothing does. Voxels whose centres lie in an `ignore` box
+  /// are not obstacles.
   struct Contact {
     std::string link, other;
   };
-  std::optional<Contact> collision(const Eigen::VectorXd& q) const;
+  std::optional<Contact> collision(const Eigen::VectorXd& q, const std::vector<Box>& ignore = {}) const;
 
-  /// Occupied voxels kept (within reach, outside the ignored boxes).
+  /// The first contact on the straight joint-space motion from a to b (both ends included), and
+  /// where on it (0 at a, 1 at b); nullopt when the motion is free. `checks`, when given, counts the
+  /// configurations checked.
+  struct MotionContact {
+    Contact contact;
+    double at = 0;
+  };
+  std::optional<MotionContact> motion_collision(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                                const std::vector<Box>& ignore = {}, int* checks = nullptr) const;
+
+  /// Occupied voxels kept (within reach).
   size_t voxels() const;
+  double margin() const;
+  double voxel_size() const;  ///< m, the map's resolution
+  double motion_resolution() const;
+  const kinematics::KinematicChain& chain() const;
+  const kinematics::RobotGeometry& robot() const;
 
  private:
   struct Impl;

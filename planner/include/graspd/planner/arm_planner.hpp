@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The arm's motion for one grasp (issue 11): from the current joint state to the pre-grasp pose
+/// through joint space (OMPL), then the approach and the lift as straight Cartesian lines of the
+/// grasp frame through IK (graspd/common/gripper.hpp grasp_motion: the executed motion), every
+/// motion checked against the ArmCollisionWorld, and each part timed within the joints' velocity
+/// and acceleration limits. OMPL stays inside the implementation.
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "graspd/common/config.hpp"
+#include "graspd/common/grasp.hpp"
+#include "graspd/kinematics/robot.hpp"
+#include "graspd/kinematics/trajectory.hpp"
+#include "graspd/planner/arm_collision.hpp"
+
+namespace graspd::planner {
+
+struct ArmPlannerOptions {
+  double time_budget_s = 0.5;      ///< for one grasp, IK and joint-space planning together
+  double cartesian_step = 0.005;   ///< m between the IK waypoints of the approach and the lift
+  /// rad (m) any joint may move between two waypoints of a Cartesian line: more is the arm
+  /// flipping to another posture, not following the line.
+  double max_joint_jump = 0.15;
+  int grasp_ik_attempts = 6;       ///< IK solutions at the grasp tried before giving up
+  double simplify_time_s = 0.05;   ///< at most, of the budget, to shorten a planned path
+  std::string planner = "RRTConnect";  ///< OMPL geometric planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
+  double sample_period = 0.05;     ///< s between trajectory points at most
+  uint64_t seed = 1;               ///< of the IK restarts
+};
+
+enum class ArmPlanStatus {
+  Planned,
+  StartInvalid,     ///< the start posture leaves the joint limits or touches something
+  OutOfReach,       ///< the grasp is farther from the arm's root than it can stretch
+  NoIk,             ///< no joint positions put the gripper at the grasp pose
+  GraspCollides,    ///< every posture at the grasp touches something
+  ApproachBlocked,  ///< the straight approach from the pre-grasp pose is blocked or leaves the arm's reach
+  LiftBlocked,      ///< the lift is
+  NoPath,           ///< no collision-free path to the pre-grasp posture within the time budget
+};
+/// A readable name ("planned", "out of reach", ...).
+const char* to_string(ArmPlanStatus status);
+
+struct ArmPlan {
+  ArmPlanStatus status = ArmPlanStatus::NoPath;
+  std::string reason;  ///< for a person, when not planned
+  /// Planned: from the start to the pre-grasp posture, from there to the grasp (the gripper then
+  /// closes), and the lift; each timed from its own start, at rest at both ends.
+  kinematics::JointTrajectory to_pregrasp, approach, lift;
+  double planning_time_s = 0;
+  bool planned() const { return status == ArmPlanStatus::Planned; }
+};
+
+/// Plans grasps for one robot; not thread-safe (its IK restarts and OMPL draw random numbers): one
+/// planner per thread, the world shared.
+class ArmPlanner {
+ public:
+  ArmPlanner(const kinematics::RobotDescription& robot, const GripperConfig& gripper, ArmPlannerOptions options = {});
+  ~ArmPlanner();
+  ArmPlanner(ArmPlanner&&) noexcept;
+  ArmPlanner& operator=(ArmPlanner&&) noexcept;
+
+  /// The plan of a base-frame grasp from `start` (the planning group's joints) in `world`, whose
+  /// robot must be this planner's. What lies between the open fingers at the grasp is the object:
+  /// an obstacle on the way to the pre-grasp pose, not on the approach and the lift.
+  ArmPlan plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp);
+
+  /// The region the object occupies at a grasp (the gripper's `held` region, grown by half a
+  /// voxel's diagonal as the gripper check grows it): not an obstacle for the approach and the lift.
+  ArmCollisionWorld::Box object_region(const GraspProposal& grasp, double voxel_size) const;
+
+  const ArmPlannerOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspd::planner

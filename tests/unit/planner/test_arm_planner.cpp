@@ -1,0 +1,146 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "arm_world.hpp"
+#include "graspd/planner/arm_planner.hpp"
+
+namespace graspd::planner {
+namespace {
+
+/// A table 0.45-1.0 m in front of the robot, its top at 0.71 m, a 6 x 6 x 9 cm box on it.
+octomap::OcTree table_with_box() {
+  octomap::OcTree map(0.01);
+  fill(map, Eigen::Vector3d(0.45, -0.45, 0.70), Eigen::Vector3d(1.0, 0.45, 0.71));
+  fill(map, Eigen::Vector3d(0.60, -0.025, 0.72), Eigen::Vector3d(0.65, 0.025, 0.80));
+  return map;
+}
+
+/// The box taken from above, the fingers closing along y.
+GraspProposal top_grasp(const Eigen::Vector3d& tcp = Eigen::Vector3d(0.625, 0.0, 0.78)) {
+  GraspProposal g;
+  g.T_base_grasp.linear().col(0) = Eigen::Vector3d::UnitY();   // closing
+  g.T_base_grasp.linear().col(1) = Eigen::Vector3d::UnitX();
+  g.T_base_grasp.linear().col(2) = -Eigen::Vector3d::UnitZ();  // approach: down
+  g.T_base_grasp.translation() = tcp;
+  g.width = 0.06;
+  return g;
+}
+
+ArmPlannerOptions generous() {
+  ArmPlannerOptions o;
+  o.time_budget_s = 3.0;  // the test asks whether a plan exists, not how fast (bench/ measures that)
+  return o;
+}
+
+/// Checks a trajectory with the reference at every 2 mm any point of the robot moves.
+void expect_touches_nothing(const ShippedRobot& r, const Reference& reference, const kinematics::JointTrajectory& t,
+                            const std::vector<ArmCollisionWorld::Box>& ignore, const char* part) {
+  ASSERT_FALSE(t.points.empty()) << part;
+  for (size_t k = 0; k + 1 < t.points.size(); ++k) {
+    const Eigen::VectorXd& a = t.points[k].position;
+    const Eigen::VectorXd& b = t.points[k + 1].position;
+    const int steps = reference_steps(r, a, b);
+    for (int s = 0; s <= steps; ++s) {
+      const Eigen::VectorXd q = a + (static_cast<double>(s) / steps) * (b - a);
+      ASSERT_FALSE(reference.collides(q, ignore)) << part << " touches something at point " << k << " + " << s << "/"
+                                                  << steps;
+      ASSERT_TRUE(r.robot.chain.within_limits(q, 1e-9)) << part;
+    }
+  }
+}
+
+TEST(ArmPlanner, ABoxOnATableGetsATrajectoryThatTouchesNothing) {
+  const ShippedRobot r = shipped();
+  const octomap::OcTree map = table_with_box();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  const GripperConfig gripper;
+  ArmPlanner planner(r.robot, gripper, generous());
+  const GraspProposal grasp = top_grasp();
+  const ArmPlan plan = planner.plan(world, r.robot.home, grasp);
+  ASSERT_TRUE(plan.planned()) << to_string(plan.status) << ": " << plan.reason;
+  EXPECT_TRUE(plan.reason.empty());
+  EXPECT_GT(plan.planning_time_s, 0);
+
+  // One motion, continuous from the start posture through the grasp to the lifted pose.
+  const auto& chain = r.robot.chain;
+  EXPECT_TRUE(plan.to_pregrasp.points.front().position.isApprox(r.robot.home));
+  EXPECT_TRUE(plan.to_pregrasp.points.back().position.isApprox(plan.approach.points.front().position));
+  EXPECT_TRUE(plan.approach.points.back().position.isApprox(plan.lift.points.front().position));
+  EXPECT_EQ(plan.to_pregrasp.joint_names, chain.joint_names());
+  // The approach ends at the grasp, starts at the pre-grasp pose 10 cm back along the approach; the
+  // lift ends 7 cm above the grasp.
+  const auto near = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.translation() - b.translation()).norm() < 1e-4 && a.linear().isApprox(b.linear(), 1e-4);
+  };
+  EXPECT_TRUE(near(chain.forward(plan.approach.points.back().position), grasp.T_base_grasp));
+  Eigen::Isometry3d pregrasp = grasp.T_base_grasp;
+  pregrasp.translation() -= gripper.pregrasp_offset * grasp.T_base_grasp.linear().col(2);
+  EXPECT_TRUE(near(chain.forward(plan.approach.points.front().position), pregrasp));
+  Eigen::Isometry3d lifted = grasp.T_base_grasp;
+  lifted.translation().z() += gripper.lift_height;
+  EXPECT_TRUE(near(chain.forward(plan.lift.points.back().position), lifted));
+  // Along the approach the gripper stays on the straight line.
+  for (const auto& p : plan.approach.points) {
+    const Eigen::Vector3d tcp = chain.forward(p.position).translation();
+    EXPECT_LT(std::hypot(tcp.x() - grasp.T_base_grasp.translation().x(), tcp.y() - grasp.T_base_grasp.translation().y()),
+              1e-3);
+  }
+  // Velocities within the URDF's limits.
+  for (const auto* t : {&plan.to_pregrasp, &plan.approach, &plan.lift}) {
+    for (const auto& p : t->points) {
+      for (int j = 0; j < chain.dof(); ++j) {
+        EXPECT_LE(std::abs(p.velocity[j]), chain.joints()[static_cast<size_t>(j)].max_velocity + 1e-9);
+      }
+    }
+  }
+
+  // Checked independently, at a finer step than the planner's (4 mm) against every voxel: the object
+  // is an obstacle on the way to the pre-grasp pose, not between the fingers.
+  const Reference reference(r, map, 0.0);
+  const std::vector<ArmCollisionWorld::Box> object{planner.object_region(grasp, 0.01)};
+  expect_touches_nothing(r, reference, plan.to_pregrasp, {}, "the way to the pre-grasp pose");
+  expect_touches_nothing(r, reference, plan.approach, object, "the approach");
+  expect_touches_nothing(r, reference, plan.lift, object, "the lift");
+}
+
+TEST(ArmPlanner, ABoxBehindAWallGetsNoPlanAndSaysWhy) {
+  const ShippedRobot r = shipped();
+  octomap::OcTree map = table_with_box();
+  fill(map, Eigen::Vector3d(0.35, -0.8, 0.0), Eigen::Vector3d(0.36, 0.8, 1.6));  // floor to 1.6 m, 0.35 m ahead
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  ArmPlanner planner(r.robot, GripperConfig{}, generous());
+  const ArmPlan plan = planner.plan(world, r.robot.home, top_grasp());
+  EXPECT_FALSE(plan.planned());
+  EXPECT_NE(plan.status, ArmPlanStatus::OutOfReach) << "the box is within reach; the wall is in the way";
+  EXPECT_NE(plan.reason.find("the map"), std::string::npos) << to_string(plan.status) << ": " << plan.reason;
+  EXPECT_TRUE(plan.to_pregrasp.points.empty());
+}
+
+TEST(ArmPlanner, OutOfReachAndABadStartAreReportedAsSuch) {
+  const ShippedRobot r = shipped();
+  octomap::OcTree map = table_with_box();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  ArmPlanner planner(r.robot, GripperConfig{}, generous());
+
+  const ArmPlan far = planner.plan(world, r.robot.home, top_grasp(Eigen::Vector3d(2.2, 0.0, 0.8)));
+  EXPECT_EQ(far.status, ArmPlanStatus::OutOfReach) << far.reason;
+  EXPECT_FALSE(far.reason.empty());
+
+  Eigen::VectorXd outside = r.robot.home;
+  outside[0] = -0.1;  // the torso lift below its travel
+  const ArmPlan bad = planner.plan(world, outside, top_grasp());
+  EXPECT_EQ(bad.status, ArmPlanStatus::StartInvalid) << bad.reason;
+
+  // A start posture inside an obstacle.
+  const Eigen::Vector3d tcp = r.robot.chain.forward(r.robot.home).translation();
+  fill(map, tcp - Eigen::Vector3d::Constant(0.02), tcp + Eigen::Vector3d::Constant(0.02));
+  const ArmCollisionWorld blocked(r.geometry, r.allowed, map, 0.002);
+  const ArmPlan stuck = planner.plan(blocked, r.robot.home, top_grasp());
+  EXPECT_EQ(stuck.status, ArmPlanStatus::StartInvalid) << stuck.reason;
+  EXPECT_NE(stuck.reason.find("the map"), std::string::npos) << stuck.reason;
+}
+
+}  // namespace
+}  // namespace graspd::planner
