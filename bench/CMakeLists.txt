@@ -8,11 +8,11 @@ endif()
 # The protocols. graspd_bench: the in-process pipeline (the workers' stage code chained in one
 # process) on the simulation, and the report; it builds without DDS. graspd_bench_live: the same
 # protocols through graspd and graspd-mockrobot --serve over DDS.
-add_library(graspd_bench STATIC src/pipeline.cpp src/protocol.cpp src/ik_benchmark.cpp)
+add_library(graspd_bench STATIC src/pipeline.cpp src/protocol.cpp src/ik_benchmark.cpp src/arm_benchmark.cpp)
 target_include_directories(graspd_bench PUBLIC include)
 target_link_libraries(graspd_bench
-  PUBLIC graspd_core graspd_client_files nlohmann_json::nlohmann_json tl::expected
-  PRIVATE graspd_inference graspd_perception graspd_planner graspd_sim graspd_kinematics graspd_octomap opencv_imgproc
+  PUBLIC graspd_core graspd_client_files graspd_planner nlohmann_json::nlohmann_json tl::expected
+  PRIVATE graspd_inference graspd_perception graspd_sim graspd_kinematics graspd_octomap opencv_imgproc
           opencv_imgcodecs graspd_warnings)
 graspd_assert_no_dds(graspd_bench)
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "graspd/bench/arm_benchmark.hpp"
 #include "graspd/bench/ik_benchmark.hpp"
 #include "graspd/bench/live.hpp"
 #include "graspd/bench/protocol.hpp"
@@ -308,6 +309,18 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
   return reports.back().interrupted ? 130 : 0;
 }
 
+/// Writes a benchmark's JSON report where --json asked for it (nowhere when empty); 1 when it cannot.
+int write_report(const nlohmann::json& r, const std::string& json_out) {
+  if (json_out.empty()) return 0;
+  std::ofstream out(json_out);
+  out << r.dump(2) << "\n";
+  if (!out) {
+    std::cerr << "graspd-bench: cannot write " << json_out << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 int ik_benchmark(const graspd::bench::IkBenchmarkOptions& options, const std::string& json_out) {
   const nlohmann::json r = graspd::bench::run_ik_benchmark(options);
   const auto& t = r["time_ms"];
@@ -322,15 +335,60 @@ int ik_benchmark(const graspd::bench::IkBenchmarkOptions& options, const std::st
                            t["mean"].get<double>(), t["p50"].get<double>(), t["p99"].get<double>(),
                            t["max"].get<double>())
             << "  machine: " << machine_description() << "\n";
-  if (!json_out.empty()) {
-    std::ofstream out(json_out);
-    out << r.dump(2) << "\n";
-    if (!out) {
-      std::cerr << "graspd-bench: cannot write " << json_out << "\n";
-      return 1;
+  return write_report(r, json_out);
+}
+
+int arm_benchmark(const graspd::bench::ArmBenchmarkOptions& options, const std::string& config_file,
+                  const std::string& proposer, const std::string& planner, const std::string& json_out) {
+  graspd::Config config = graspd::load_config(config_file);
+  if (!proposer.empty()) config.inference.proposer = proposer;
+  if (!planner.empty()) config.planner.arm.planner = planner;
+  const nlohmann::json r = graspd::bench::run_arm_benchmark(options, config);
+  const auto line = [](const nlohmann::json& t) {
+    return fmt::format("p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms (n = {})", t["p50"].get<double>(),
+                       t["p99"].get<double>(), t["max"].get<double>(), t["count"].get<size_t>());
+  };
+  std::cout << fmt::format("arm planning, {} protocol, {} scenes (seed {}), one noisy frame each, proposer {}, top {} "
+                           "grasps in {:.2f} s ({:.2f} s each at most), {}, {} threads\n",
+                           r["protocol"].get<std::string>(), r["scenes"].get<int>(), r["seed"].get<uint64_t>(),
+                           r["proposer"].get<std::string>(), r["top_k"].get<int>(), r["time_budget_s"].get<double>(),
+                           r["grasp_time_budget_s"].get<double>(), r["planner"].get<std::string>(),
+                           r["threads"].get<int>());
+  const auto group = [&](const std::string& name, const nlohmann::json& g) {
+    std::cout << fmt::format("  {}: {} frames, {} grasps planned, {} reachable ({:.1f} %), frames with a reachable "
+                             "grasp {}\n",
+                             name, g["frames"].get<int>(), g["planned"].get<int>(), g["reachable"].get<int>(),
+                             100.0 * g["reachable_share"].get<double>(), g["frames_with_reachable"].get<int>());
+    std::string statuses;
+    for (const auto& [status, n] : g["statuses"].items()) {
+      statuses += fmt::format("{}{} {}", statuses.empty() ? "" : ", ", status, n.get<int>());
+    }
+    std::cout << "    outcomes: " << statuses << "\n"
+              << "    planning per grasp: " << line(g["planning_ms"]) << "\n"
+              << "    per reachable grasp: " << line(g["planning_ms_reachable"]) << "\n"
+              << "      IK and straight lines " << line(g["lines_ms"]) << "\n"
+              << "      to the pre-grasp pose " << line(g["transit_ms"]) << " (OMPL for " << g["used_ompl"].get<int>()
+              << "), simplifying " << line(g["simplify_ms"]) << "\n"
+              << "    planner stage per frame: " << line(g["planner_stage_ms"]) << "; its collision world "
+              << line(g["arm_world_ms"]) << "\n"
+              << "    pipeline per frame (perception, inference, planner): " << line(g["pipeline_ms"]) << "\n";
+  };
+  group("all", r);
+  if (r.contains("per_kind") && r["per_kind"].size() > 1) {
+    for (const auto& [kind, g] : r["per_kind"].items()) group(kind, g);
+  }
+  if (r.contains("planners")) {
+    std::cout << fmt::format("  OMPL's benchmarking on {} queries the straight motion could not take, {} runs of at "
+                             "most {:.2f} s per planner and query, no simplification:\n",
+                             r["compared_queries"].get<int>(), r["compare_runs"].get<int>(),
+                             r["compare_time_s"].get<double>());
+    for (const auto& [name, p] : r["planners"].items()) {
+      std::cout << fmt::format("    {:<11} solved {:>4} of {:>4} ({:5.1f} %), time {}\n", name, p["solved"].get<int>(),
+                               p["runs"].get<int>(), 100.0 * p["solved_share"].get<double>(), line(p["time_ms"]));
     }
   }
-  return 0;
+  std::cout << "  machine: " << machine_description() << "\n";
+  return write_report(r, json_out);
 }
 
 }  // namespace
@@ -413,6 +471,26 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   ik->add_option("--seed", ik_options.seed, "the poses and the restarts are deterministic per seed");
   ik->add_option("--json", ik_json, "also write the report as JSON");
+  auto* arm = app.add_subcommand("arm", "plan the arm's motion for the best grasps of benchmark scenes: reachability, "
+                                       "planning time per grasp, the planner stage's time per frame");
+  graspd::bench::ArmBenchmarkOptions arm_options;
+  std::string arm_json, arm_config, arm_proposer, arm_planner;
+  arm->add_option("--protocol", arm_options.protocol, "tabletop or domestic")
+      ->check(CLI::IsMember({"tabletop", "domestic"}));
+  arm->add_option("--scenes", arm_options.scenes, "scenes, one frame each")->check(CLI::PositiveNumber);
+  arm->add_option("--objects", arm_options.objects, "tabletop: objects per scene")->check(CLI::PositiveNumber);
+  arm->add_option("--seed", arm_options.seed, "the scenes are the protocol's of this seed");
+  arm->add_option("--config", arm_config, "graspd YAML configuration (planner.arm is switched on)")
+      ->check(CLI::ExistingFile);
+  arm->add_option("--proposer", arm_proposer, "replaces inference.proposer (gpnet, analytic, random)");
+  arm->add_option("--planner", arm_planner, "replaces planner.arm.planner (RRTConnect, RRT, BiTRRT, KPIECE1, ...)");
+  arm->add_option("--compare-planners", arm_options.compare_planners,
+                  "also run OMPL's benchmarking of these planners on every query the straight motion could not take "
+                  "(RRTConnect RRT BiTRRT KPIECE1 LBKPIECE1 PRM)");
+  arm->add_option("--compare-runs", arm_options.compare_runs, "runs per planner and query")->check(CLI::PositiveNumber);
+  arm->add_option("--compare-time", arm_options.compare_time_s, "s per run")->check(CLI::PositiveNumber);
+  arm->add_option("--ompl-log", arm_options.ompl_log, "write OMPL's benchmark log (of the last query) here");
+  arm->add_option("--json", arm_json, "also write the report as JSON");
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
   ik_options.time_budget_s = budget_ms / 1e3;
@@ -420,6 +498,7 @@ int main(int argc, char** argv) {
   try {
     if (*lat) return latency(domain, depth, camera, frames, warmup, as_json, over_ros2);
     if (*ik) return ik_benchmark(ik_options, ik_json);
+    if (*arm) return arm_benchmark(arm_options, arm_config, arm_proposer, arm_planner, arm_json);
     if (*run) return run_protocol(protocol, proposers, in_process, live, spawn, config_file, json_out, report_dir);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";

@@ -56,6 +56,16 @@ planner:
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false
+  arm:                         # the arm's motion for the best grasps (issue 11; work in progress)
+    enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
+    robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml
+    top_k: 5                   # collision-free grasps planned per frame, best first
+    time_budget_s: 0.5         # for all of a frame's plans together
+    grasp_time_budget_s: 0.25  # at most for one grasp
+    threads: 2
+    planner: RRTConnect        # OMPL: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
+    motion_resolution: 0.004   # m a point of the robot moves between checks near obstacles (below the voxel)
+    cartesian_step: 0.005      # m between the IK waypoints of the approach and the lift
 service:
   request_timeout_s: 10.0
   heartbeat_period_s: 0.25

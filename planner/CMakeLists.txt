@@ -16,6 +16,8 @@ find_package(nanoflann REQUIRED)
 add_library(graspd_planner STATIC
   src/arm_collision.cpp
   src/arm_planner.cpp
+  src/ompl_comparison.cpp
+  src/ompl_setup.cpp
   src/grasp_checker.cpp
   src/planner_stage.cpp)
 target_include_directories(graspd_planner PUBLIC include)

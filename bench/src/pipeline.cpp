@@ -74,6 +74,10 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const client::DepthRe
   a.planner_ms = ms_since(t_planner);
   a.grasps = std::move(plan.grasps);
   a.clear = plan.clear;
+  a.arm = std::move(plan.arm);
+  a.reachable = plan.reachable;
+  a.arm_world_ms = plan.arm_world_ms;
+  a.map = std::move(prepared->map);
   for (const auto& [check, n] : plan.rejected) a.rejected[planner::to_string(check)] += n;
   a.depth = frame.depth;
   return a;

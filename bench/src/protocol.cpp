@@ -20,8 +20,6 @@
 #include "graspd/sim/tabletop.hpp"
 
 namespace graspd::bench {
-namespace {
-
 
 sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   sim::EpisodeConfig c;
@@ -34,6 +32,8 @@ sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   c.catalog = sim::load_object_set(p.object_set, sim::parse_object_scaling(p.object_scaling));
   return c;
 }
+
+namespace {
 
 /// The service's pipeline (bench::Pipeline: the workers' stage code, chained in one process) on
 /// sim::Episode scenes, each frame packed as graspd-mockrobot sends it (16UC1 millimetres).

@@ -137,6 +137,21 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, sweep_step > 0, "planner.sweep_step must be > 0");
   require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
           "planner.max_upward_approach_deg must be in [-90, 90]");
+  for (auto& m : arm.validate()) e.push_back(std::move(m));
+  return e;
+}
+
+std::vector<std::string> ArmPlanningConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, top_k >= 1, "planner.arm.top_k must be >= 1");
+  require(e, time_budget_s > 0, "planner.arm.time_budget_s must be > 0");
+  require(e, grasp_time_budget_s > 0, "planner.arm.grasp_time_budget_s must be > 0");
+  require(e, threads >= 1 && threads <= 64, "planner.arm.threads must be in [1, 64]");
+  static const std::set<std::string> planners{"RRTConnect", "RRT", "BiTRRT", "KPIECE1", "LBKPIECE1", "PRM"};
+  require(e, planners.count(planner) > 0,
+          "planner.arm.planner must be one of RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM");
+  require(e, motion_resolution > 0 && motion_resolution <= 0.05, "planner.arm.motion_resolution must be in (0, 0.05] m");
+  require(e, cartesian_step > 0 && cartesian_step <= 0.05, "planner.arm.cartesian_step must be in (0, 0.05] m");
   return e;
 }
 
@@ -244,6 +259,13 @@ std::string Config::summary() const {
   f = true;
   emit(s, "collision_margin", planner.collision_margin, f);
   emit(s, "max_upward_approach_deg", planner.max_upward_approach_deg, f);
+  emit(s, "arm", planner.arm.enabled ? "true" : "false", f);
+  if (planner.arm.enabled) {
+    emit(s, "arm_robot", planner.arm.robot.empty() ? std::string("(shipped)") : planner.arm.robot, f);
+    emit(s, "arm_top_k", planner.arm.top_k, f);
+    emit(s, "arm_time_budget_s", planner.arm.time_budget_s, f);
+    emit(s, "arm_planner", planner.arm.planner, f);
+  }
   s << "}, service: {";
   f = true;
   emit(s, "request_timeout_s", service.request_timeout_s, f);
@@ -326,7 +348,16 @@ Config load_config(const std::string& path) {
       SectionReader(root, "planner")
           .get("collision_margin", pl.collision_margin).get("sweep_step", pl.sweep_step)
           .get("max_upward_approach_deg", pl.max_upward_approach_deg)
-          .get("publish_colliding", pl.publish_colliding).finish();
+          .get("publish_colliding", pl.publish_colliding)
+          .sub("arm",
+               [&](SectionReader& a) {
+                 auto& arm = pl.arm;
+                 a.get("enabled", arm.enabled).get("robot", arm.robot).get("top_k", arm.top_k)
+                     .get("time_budget_s", arm.time_budget_s).get("grasp_time_budget_s", arm.grasp_time_budget_s)
+                     .get("threads", arm.threads).get("planner", arm.planner)
+                     .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step);
+               })
+          .finish();
       auto& s = c.service;
       SectionReader(root, "service")
           .get("request_timeout_s", s.request_timeout_s).get("heartbeat_period_s", s.heartbeat_period_s)

@@ -105,7 +105,7 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& T_base_target, const Eigen::Ve
       result.status = IkResult::Status::Solved;
       return result;
     }
-  } while (Clock::now() < deadline);
+  } while (Clock::now() < deadline && (options_.max_attempts <= 0 || result.attempts < options_.max_attempts));
   result.status = IkResult::Status::NoSolution;
   result.reason = fmt::format("no joint positions within the limits reach it in {:.1f} ms ({} attempts; the best is "
                               "{:.1f} mm and {:.2f} deg off)",

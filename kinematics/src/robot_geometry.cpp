@@ -4,12 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <spdlog/spdlog.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
@@ -308,6 +310,22 @@ std::vector<Eigen::Isometry3d> RobotGeometry::link_poses(const Eigen::VectorXd& 
 
 bool RobotGeometry::links_collide(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& poses) const {
   return impl_->collide(a, b, poses);
+}
+
+double RobotGeometry::links_distance(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& T) const {
+  const auto& shapes = impl_->shapes;
+  const auto& geometry = impl_->fcl_shapes;
+  double nearest = std::numeric_limits<double>::infinity();
+  fcl::DistanceRequestd request;
+  for (size_t i = 0; i < shapes[a].size(); ++i) {
+    for (size_t k = 0; k < shapes[b].size(); ++k) {
+      fcl::DistanceResultd result;
+      fcl::distance(geometry[a][i].get(), T[a] * shapes[a][i].T_link_shape, geometry[b][k].get(),
+                    T[b] * shapes[b][k].T_link_shape, request, result);
+      nearest = std::min(nearest, std::max(0.0, result.min_distance));
+    }
+  }
+  return nearest;
 }
 
 std::optional<std::pair<std::string, std::string>> RobotGeometry::self_collision(

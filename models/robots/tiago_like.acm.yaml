@@ -1,6 +1,6 @@
 # The allowed-collision matrix of tiago_like.urdf, computed by sampling (graspd kinematics::RobotGeometry::compute_allowed_collisions)
 # and cached here (graspd-robot prints it); it is computed again when the URDF or the method changes.
-urdf_fingerprint: "6200cd4dabe555f9"
+urdf_fingerprint: "f0deb79f19453e13"
 method: "adjacent, default, always >= 95 %, never within 0.15 m"
 samples: 10000
 pairs:
@@ -22,5 +22,7 @@ pairs:
   - [gripper_left_finger_link, gripper_link, adjacent]
   - [gripper_link, gripper_right_finger_link, adjacent]
   - [head_1_link, head_2_link, adjacent]
+  - [head_1_link, torso_fixed_link, never]
   - [head_1_link, torso_lift_link, adjacent]
+  - [head_2_link, torso_fixed_link, never]
   - [torso_fixed_link, torso_lift_link, adjacent]

@@ -10,9 +10,11 @@
     <inertial><origin xyz="0 0 0.04"/><mass value="28.0"/><inertia ixx="0.69323" ixy="0" ixz="0" iyy="0.69323" iyz="0" izz="1.0206"/></inertial>
     <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="0.27" length="0.28"/></geometry></collision>
   </link>
+  <!-- The fixed column ends below the shoulder at the lowest lift (the arm_1 link reaches down to 0.396 m
+       in this frame there): with the top at 0.55 m the arm's shoulder stood in it whenever the torso went down. -->
   <link name="torso_fixed_link">
     <inertial><origin xyz="0 0 0.27"/><mass value="15.0"/><inertia ixx="0.49825" ixy="0" ixz="0" iyy="0.44425" iyz="0" izz="0.18625"/></inertial>
-    <collision><origin xyz="0 0 0.27" rpy="0 0 0"/><geometry><box size="0.23 0.31 0.55"/></geometry></collision>
+    <collision><origin xyz="0 0 0.1925" rpy="0 0 0"/><geometry><box size="0.23 0.31 0.385"/></geometry></collision>
   </link>
   <link name="torso_lift_link">
     <inertial><origin xyz="-0.03 0 -0.09"/><mass value="7.0"/><inertia ixx="0.0714" ixy="0" ixz="0" iyy="0.047133" iyz="0" izz="0.080733"/></inertial>

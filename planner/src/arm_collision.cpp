@@ -17,6 +17,12 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Nearest voxels looked at for one sphere when some voxels are ignored: past them, the clearance
 /// is bounded by the farthest of them.
 constexpr size_t kIgnoredNeighbours = 16;
+/// m. Two links whose spheres come closer than this are measured exactly (FCL's GJK distance) for a
+/// motion's step: the spheres of a big box (the torso) bulge centimetres beyond it, and the tucked
+/// arm rests centimetres from the torso.
+constexpr double kMeasureBelow = 0.05;
+/// m taken off a measured distance: GJK's answer is approximate.
+constexpr double kDistanceSlack = 0.001;
 
 /// The voxel centres as nanoflann reads a point cloud.
 struct VoxelCloud {
@@ -53,6 +59,9 @@ struct ArmCollisionWorld::Impl {
   double margin = 0, resolution = 0;
   std::vector<Link> links;
   std::vector<std::pair<size_t, size_t>> checked;  ///< self-collision pairs, a < b
+  /// Per checked pair and group joint: how fast the joint moves one link of the pair against the
+  /// other (a joint that moves both moves them together: 0).
+  std::vector<std::vector<double>> relative_speed;
   VoxelCloud cloud;
   std::unique_ptr<VoxelTree> tree;
   std::shared_ptr<fcl::Boxd> voxel;
@@ -148,6 +157,7 @@ std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const E
     if (clear <= 0 && robot.links_collide(a, b, poses)) {
       return names[a] < names[b] ? Contact{names[a], names[b]} : Contact{names[b], names[a]};
     }
+    if (probe && clear < kMeasureBelow) clear = std::max(clear, robot.links_distance(a, b, poses) - kDistanceSlack);
     if (probe) probe->pair_clear[k] = clear;
   }
 
@@ -183,7 +193,14 @@ ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
   }
   for (size_t a = 0; a < names.size(); ++a) {
     for (size_t b = a + 1; b < names.size(); ++b) {
-      if (!allowed.allowed(names[a], names[b])) impl_->checked.emplace_back(a, b);
+      if (allowed.allowed(names[a], names[b])) continue;
+      impl_->checked.emplace_back(a, b);
+      std::vector<double> relative(static_cast<size_t>(dof), 0);
+      for (size_t j = 0; j < relative.size(); ++j) {
+        const double sa = impl_->links[a].speed[j], sb = impl_->links[b].speed[j];
+        if ((sa > 0) != (sb > 0)) relative[j] = std::max(sa, sb);
+      }
+      impl_->relative_speed.push_back(std::move(relative));
     }
   }
 
@@ -246,6 +263,10 @@ std::optional<ArmCollisionWorld::MotionContact> ArmCollisionWorld::motion_collis
   for (size_t i = 0; i < w.links.size(); ++i) {
     for (Eigen::Index j = 0; j < dq.size(); ++j) travel[i] += w.links[i].speed[static_cast<size_t>(j)] * std::abs(dq[j]);
   }
+  std::vector<double> pair_travel(w.checked.size(), 0);  // of one link of a pair against the other
+  for (size_t k = 0; k < w.checked.size(); ++k) {
+    for (Eigen::Index j = 0; j < dq.size(); ++j) pair_travel[k] += w.relative_speed[k][static_cast<size_t>(j)] * std::abs(dq[j]);
+  }
   Impl::Probe probe;
   double t = 0;
   for (int n = 1;; ++n) {
@@ -259,8 +280,7 @@ std::optional<ArmCollisionWorld::MotionContact> ArmCollisionWorld::motion_collis
       if (travel[i] > 0) step = std::min(step, std::max(probe.link_clear[i], w.resolution) / travel[i]);
     }
     for (size_t k = 0; k < w.checked.size(); ++k) {
-      const double both = travel[w.checked[k].first] + travel[w.checked[k].second];
-      if (both > 0) step = std::min(step, std::max(probe.pair_clear[k], w.resolution) / both);
+      if (pair_travel[k] > 0) step = std::min(step, std::max(probe.pair_clear[k], w.resolution) / pair_travel[k]);
     }
     t = std::min(1.0, t + step);
   }

@@ -4,19 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 
 #include <fmt/format.h>
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/kpiece/KPIECE1.h>
-#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
-#include <ompl/geometric/planners/prm/PRM.h>
-#include <ompl/geometric/planners/rrt/BiTRRT.h>
-#include <ompl/geometric/planners/rrt/RRT.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/util/Console.h>
-#include <spdlog/spdlog.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include "ompl_setup.hpp"
 
 #include "graspd/common/gripper.hpp"
 #include "graspd/kinematics/ik.hpp"
@@ -29,81 +22,7 @@ namespace og = ompl::geometric;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// OMPL's messages in graspd's log (its own handler prints to stdout), its informational chatter
-/// (a line per solve) at debug.
-class SpdlogOutput : public ompl::msg::OutputHandler {
- public:
-  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
-    switch (level) {
-      case ompl::msg::LOG_ERROR: spdlog::error("OMPL: {}", text); break;
-      case ompl::msg::LOG_WARN: spdlog::warn("OMPL: {}", text); break;
-      default: spdlog::debug("OMPL: {}", text); break;
-    }
-  }
-};
-
-void route_ompl_messages() {
-  static SpdlogOutput handler;
-  static std::once_flag once;
-  std::call_once(once, [] {
-    ompl::msg::useOutputHandler(&handler);
-    ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
-  });
-}
-
-Eigen::VectorXd to_eigen(const ob::State* s, int dof) {
-  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-  Eigen::VectorXd q(dof);
-  for (int i = 0; i < dof; ++i) q[i] = v->values[i];
-  return q;
-}
-
-/// OMPL's motion checks through the world's clearance-stepped ones (OMPL's own discrete checks at
-/// a fixed resolution miss thin obstacles or cost thousands of checks per motion).
-class WorldMotionValidator : public ob::MotionValidator {
- public:
-  WorldMotionValidator(const ob::SpaceInformationPtr& si, const ArmCollisionWorld& world)
-      : ob::MotionValidator(si), world_(world), dof_(world.chain().dof()) {}
-
-  bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    if (!si_->satisfiesBounds(b)) {
-      ++invalid_;
-      return false;
-    }
-    const bool free = !world_.motion_collision(to_eigen(a, dof_), to_eigen(b, dof_));
-    ++(free ? valid_ : invalid_);
-    return free;
-  }
-
-  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
-    const Eigen::VectorXd qa = to_eigen(a, dof_), qb = to_eigen(b, dof_);
-    const auto hit = world_.motion_collision(qa, qb);
-    if (!hit) {
-      ++valid_;
-      return true;
-    }
-    ++invalid_;
-    // The last configuration before the contact, a resolution's worth of the motion back.
-    const double back = std::max(0.0, hit->at - 0.01);
-    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, back, last_valid.first);
-    last_valid.second = back;
-    return false;
-  }
-
- private:
-  const ArmCollisionWorld& world_;
-  int dof_;
-};
-
-ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
-  if (name == "RRT") return std::make_shared<og::RRT>(si);
-  if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);
-  if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
-  if (name == "LBKPIECE1") return std::make_shared<og::LBKPIECE1>(si);
-  if (name == "PRM") return std::make_shared<og::PRM>(si);
-  return std::make_shared<og::RRTConnect>(si);
-}
+using internal::to_eigen;
 
 std::string describe(const ArmCollisionWorld::Contact& c) { return c.link + " touches " + c.other; }
 
@@ -127,10 +46,18 @@ struct ArmPlanner::Impl {
   kinematics::RobotDescription robot;
   GripperConfig gripper;
   ArmPlannerOptions options;
-  kinematics::IkSolver ik;
+  kinematics::IkSolver ik;    ///< at the grasp: restarts find other postures
+  kinematics::IkSolver step;  ///< along a line: from the previous waypoint's posture only
+
+  static kinematics::IkOptions stepping() {
+    kinematics::IkOptions o;
+    o.max_attempts = 1;
+    o.iterations_per_attempt = 50;
+    return o;
+  }
 
   Impl(const kinematics::RobotDescription& r, const GripperConfig& g, const ArmPlannerOptions& o)
-      : robot(r), gripper(g), options(o), ik(r.chain, {}, o.seed) {}
+      : robot(r), gripper(g), options(o), ik(r.chain, {}, o.seed), step(r.chain, stepping(), o.seed) {}
 
   /// The joint positions along Cartesian poses from q0 (each IK seeded by the one before), every
   /// step checked; empty with the reason when the line is lost or blocked.
@@ -139,7 +66,7 @@ struct ArmPlanner::Impl {
                                     const std::vector<ArmCollisionWorld::Box>& ignore, std::string& why) {
     std::vector<Eigen::VectorXd> out{q0};
     for (const Eigen::Isometry3d& pose : poses) {
-      const kinematics::IkResult r = ik.solve(pose, out.back());
+      const kinematics::IkResult r = step.solve(pose, out.back());
       if (!r.solved()) {
         why = "IK loses the straight line: " + r.reason;
         return {};
@@ -160,38 +87,27 @@ struct ArmPlanner::Impl {
 
   /// A joint-space path from start to goal: the straight motion when it is free, else OMPL's.
   std::vector<Eigen::VectorXd> transit(const ArmCollisionWorld& world, const Eigen::VectorXd& start,
-                                       const Eigen::VectorXd& goal, Clock::time_point deadline) {
+                                       const Eigen::VectorXd& goal, Clock::time_point deadline, ArmPlan& plan) {
     if (!world.motion_collision(start, goal)) return {start, goal};
+    plan.used_ompl = true;
     const int dof = world.chain().dof();
-    auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
-    ob::RealVectorBounds bounds(static_cast<unsigned>(dof));
-    for (int j = 0; j < dof; ++j) {
-      const kinematics::Joint& joint = world.chain().joints()[static_cast<size_t>(j)];
-      const bool continuous = joint.type == kinematics::Joint::Type::Continuous;
-      bounds.setLow(static_cast<unsigned>(j), continuous ? -M_PI : joint.lower);
-      bounds.setHigh(static_cast<unsigned>(j), continuous ? M_PI : joint.upper);
-    }
-    space->setBounds(bounds);
-    og::SimpleSetup setup(space);
+    const std::unique_ptr<og::SimpleSetup> joint_space = internal::joint_space_setup(world, start, goal, options.planner);
+    og::SimpleSetup& setup = *joint_space;
     const ob::SpaceInformationPtr si = setup.getSpaceInformation();
-    setup.setStateValidityChecker([&world, dof](const ob::State* s) { return !world.collision(to_eigen(s, dof)); });
-    si->setMotionValidator(std::make_shared<WorldMotionValidator>(si, world));
-    setup.setPlanner(make_planner(options.planner, si));
-    ob::ScopedState<> from(space), to(space);
-    for (int j = 0; j < dof; ++j) {
-      from[static_cast<unsigned>(j)] = start[j];
-      to[static_cast<unsigned>(j)] = goal[j];
-    }
-    setup.setStartAndGoalStates(from, to);
     setup.setup();
     const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
     if (left <= 0) return {};
     const ob::PlannerStatus solved = setup.solve(left);
     if (solved != ob::PlannerStatus::EXACT_SOLUTION) return {};
     const double simplify = std::min(options.simplify_time_s, std::chrono::duration<double>(deadline - Clock::now()).count());
-    if (simplify > 0) setup.simplifySolution(simplify);
+    const auto t_simplify = Clock::now();
+    og::PathGeometric& solution = setup.getSolutionPath();
+    // Not SimpleSetup::simplifySolution: it runs every pass at least once whatever the time (260 ms
+    // on a shelf); a path simplified only partly is as valid.
+    if (simplify > 0) og::PathSimplifier(si).simplify(solution, simplify, false);
+    plan.simplify_s = std::chrono::duration<double>(Clock::now() - t_simplify).count();
     std::vector<Eigen::VectorXd> path;
-    for (const ob::State* s : setup.getSolutionPath().getStates()) path.push_back(to_eigen(s, dof));
+    for (const ob::State* s : solution.getStates()) path.push_back(to_eigen(s, dof));
     return path;
   }
 };
@@ -199,7 +115,12 @@ struct ArmPlanner::Impl {
 ArmPlanner::ArmPlanner(const kinematics::RobotDescription& robot, const GripperConfig& gripper,
                        ArmPlannerOptions options)
     : impl_(std::make_unique<Impl>(robot, gripper, options)) {
-  route_ompl_messages();
+  internal::route_ompl_messages();
+  const auto& known = internal::planner_names();
+  if (std::find(known.begin(), known.end(), options.planner) == known.end()) {
+    throw std::invalid_argument("'" + options.planner + "' is not an OMPL planner graspd knows (RRTConnect, RRT, BiTRRT, "
+                                "KPIECE1, LBKPIECE1, PRM)");
+  }
 }
 ArmPlanner::~ArmPlanner() = default;
 ArmPlanner::ArmPlanner(ArmPlanner&&) noexcept = default;
@@ -216,10 +137,11 @@ ArmCollisionWorld::Box ArmPlanner::object_region(const GraspProposal& grasp, dou
   return box;
 }
 
-ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp) {
+ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,
+                         double time_budget_s) {
   const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(impl_->options.time_budget_s));
+  const double budget = time_budget_s > 0 ? time_budget_s : impl_->options.time_budget_s;
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   ArmPlan plan;
   const auto fail = [&](ArmPlanStatus status, std::string reason) {
@@ -279,13 +201,17 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
     }
     break;
   }
+  plan.lines_s = elapsed();
   if (approach.empty()) return fail(failed, why);
   std::reverse(approach.begin(), approach.end());  // pre-grasp first
+  plan.start = start;
+  plan.pregrasp = approach.front();
 
-  const std::vector<Eigen::VectorXd> path = impl_->transit(world, start, approach.front(), deadline);
+  const std::vector<Eigen::VectorXd> path = impl_->transit(world, start, approach.front(), deadline, plan);
+  plan.transit_s = elapsed() - plan.lines_s;
   if (path.empty()) {
     return fail(ArmPlanStatus::NoPath, fmt::format("{} found no collision-free path to the pre-grasp posture in {:.2f} s",
-                                                   impl_->options.planner, impl_->options.time_budget_s));
+                                                   impl_->options.planner, budget));
   }
   const auto& a_max = impl_->robot.max_acceleration;
   const double period = impl_->options.sample_period;

@@ -191,4 +191,28 @@ Eigen::Isometry3d robot_camera_pose(const Furniture& f, const SupportSurface& ta
                            " (distance range, walls) in " + std::to_string(kSamples) + " samples");
 }
 
+Eigen::Isometry3d robot_base_pose(const Furniture& f, const Eigen::Isometry3d& T_world_camera, double radius,
+                                  double clearance) {
+  const Eigen::Vector3d view = T_world_camera.linear().col(2);  // the optical axis
+  Eigen::Vector2d ahead(view.x(), view.y());
+  ahead = ahead.norm() > 1e-6 ? ahead.normalized() : Eigen::Vector2d::UnitX();
+  const std::vector<Eigen::Vector2d> outline = footprint_outline(f);
+  Eigen::Vector2d at = T_world_camera.translation().head<2>();
+  const auto clear = [&](const Eigen::Vector2d& p) {
+    if (distance_to_outline(outline, p) < radius + clearance) return false;
+    for (const auto& wall : f.walls) {
+      if (wall.distance({p.x(), p.y(), 0}) < radius + clearance) return false;
+    }
+    return true;
+  };
+  // Back out of the furniture (1 cm at a time, up to 3 m), or up to it as a mobile robot drives up
+  // to what it grasps from.
+  for (int step = 0; step < 300 && !clear(at); ++step) at -= 0.01 * ahead;
+  for (int step = 0; step < 300 && clear(at + 0.01 * ahead); ++step) at += 0.01 * ahead;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(std::atan2(ahead.y(), ahead.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(at.x(), at.y(), 0);
+  return T;
+}
+
 }  // namespace graspd::sim

@@ -196,4 +196,14 @@ PinholeCamera thesis_camera() {
   return c;
 }
 
+Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, double radius, double clearance) {
+  double near_edge = scene.workspace_centre.x();
+  for (const Eigen::Vector3f& v : scene.table.vertices) {
+    near_edge = std::min(near_edge, static_cast<double>((scene.T_world_table * v).x()));
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(near_edge - radius - clearance, scene.workspace_centre.y(), 0);
+  return T;
+}
+
 }  // namespace graspd::sim

@@ -131,6 +131,20 @@ TEST(LoadConfig, UnknownProposerIsInvalid) {
   EXPECT_TRUE(mentions(m, "nope")) << m;
 }
 
+TEST(LoadConfig, ArmPlanningIsReadAndChecked) {
+  const Config c = load_config(write_yaml("planner:\n  arm:\n    enabled: true\n    top_k: 3\n    planner: BiTRRT\n"));
+  EXPECT_TRUE(c.planner.arm.enabled);
+  EXPECT_EQ(c.planner.arm.top_k, 3);
+  EXPECT_EQ(c.planner.arm.planner, "BiTRRT");
+  EXPECT_DOUBLE_EQ(c.planner.arm.time_budget_s, 0.5);  // untouched: the default
+  EXPECT_FALSE(load_config(write_yaml("")).planner.arm.enabled) << "off unless asked for";
+  const std::string m = load_error("planner:\n  arm:\n    top_k: 0\n    planner: AStar\n    motion_resolution: 0.1\n");
+  EXPECT_TRUE(mentions(m, "planner.arm.top_k")) << m;
+  EXPECT_TRUE(mentions(m, "planner.arm.planner")) << m;
+  EXPECT_TRUE(mentions(m, "planner.arm.motion_resolution")) << m;
+  EXPECT_TRUE(mentions(load_error("planner:\n  arm:\n    topk: 5\n"), "planner.arm.topk"));
+}
+
 // Every problem is reported at once, one line each.
 TEST(LoadConfig, ReportsEveryInvalidValue) {
   const std::string m = load_error("inference:\n  nms:\n    threshold: 1.5\ngripper:\n  close_force: 0\n");

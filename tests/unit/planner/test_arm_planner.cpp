@@ -5,6 +5,7 @@
 
 #include "arm_world.hpp"
 #include "graspd/planner/arm_planner.hpp"
+#include "graspd/planner/planner_stage.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -140,6 +141,41 @@ TEST(ArmPlanner, OutOfReachAndABadStartAreReportedAsSuch) {
   const ArmPlan stuck = planner.plan(blocked, r.robot.home, top_grasp());
   EXPECT_EQ(stuck.status, ArmPlanStatus::StartInvalid) << stuck.reason;
   EXPECT_NE(stuck.reason.find("the map"), std::string::npos) << stuck.reason;
+}
+
+TEST(PlannerStage, RanksTheGraspsTheArmReachesFirstAndSaysWhyNotForTheOthers) {
+  const octomap::OcTree map = table_with_box();
+  PlannerConfig config;
+  config.arm.enabled = true;
+  config.arm.time_budget_s = 5;  // the test asks what is reachable, not how fast
+  config.arm.grasp_time_budget_s = 2;
+  const PlannerStage stage(GripperConfig{}, config);
+  ASSERT_NE(stage.robot(), nullptr);
+  // The proposer's best is out of the arm's reach (nothing is there: the gripper alone is clear).
+  std::vector<GraspProposal> candidates{top_grasp(Eigen::Vector3d(2.2, 0.0, 0.8)), top_grasp()};
+  candidates[0].confidence = 0.9;
+  candidates[1].confidence = 0.8;
+  const Plan plan = stage.plan(map, candidates);
+  ASSERT_EQ(plan.grasps.size(), 2u);
+  ASSERT_EQ(plan.arm.size(), 2u);
+  EXPECT_EQ(plan.clear, 2u);
+  EXPECT_EQ(plan.reachable, 1u);
+  EXPECT_DOUBLE_EQ(plan.grasps[0].confidence, 0.8) << "the reachable one first";
+  ASSERT_TRUE(plan.arm[0] && plan.arm[0]->planned()) << (plan.arm[0] ? plan.arm[0]->reason : "not planned");
+  ASSERT_TRUE(plan.arm[1]);
+  EXPECT_EQ(plan.arm[1]->status, ArmPlanStatus::OutOfReach);
+  // Off, nothing is planned and the order is the proposer's.
+  const Plan free = PlannerStage(GripperConfig{}, PlannerConfig{}).plan(map, candidates);
+  EXPECT_TRUE(free.arm.empty());
+  EXPECT_DOUBLE_EQ(free.grasps[0].confidence, 0.9);
+  // A robot description that is not there is a start-up error naming it.
+  config.arm.robot = "/nonexistent/robot.yaml";
+  try {
+    PlannerStage broken(GripperConfig{}, config);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.yaml"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

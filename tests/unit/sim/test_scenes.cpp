@@ -210,6 +210,40 @@ TEST(Domestic, RobotCamerasKeepTheThesisRangesAndClearOfWalls) {
   EXPECT_GT(samples, 400);
 }
 
+TEST(Domestic, TheRobotStandsUpToTheFurnitureOnTheCamerasLineOfSight) {
+  PlacementOptions no_objects;
+  no_objects.settle = false;
+  std::mt19937_64 rng(4);
+  const double radius = 0.27, clearance = 0.05;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Furniture f = make_domestic_scene(seed, no_objects).furniture;
+    const auto outline = footprint_outline(f);
+    const Eigen::Isometry3d camera = robot_camera_pose(f, f.supports[0], rng);
+    const Eigen::Isometry3d base = robot_base_pose(f, camera, radius, clearance);
+    const Eigen::Vector2d at = base.translation().head<2>();
+    EXPECT_EQ(base.translation().z(), 0);
+    EXPECT_NEAR(base.linear().col(2).z(), 1, 1e-12) << "upright";
+    // Facing along the camera's horizontal line of sight, standing on it.
+    const Eigen::Vector2d view = camera.linear().col(2).head<2>().normalized();
+    EXPECT_NEAR(base.linear().col(0).head<2>().dot(view), 1, 1e-9) << f.kind;
+    const Eigen::Vector2d off = at - camera.translation().head<2>();
+    EXPECT_NEAR(off.x() * view.y() - off.y() * view.x(), 0, 1e-9) << f.kind;
+    // Clear of the footprint and the walls, and no more than a 1 cm step farther than it need be.
+    const double d = distance_to_outline(outline, at);
+    EXPECT_GE(d, radius + clearance - 1e-9) << f.kind;
+    EXPECT_LT(distance_to_outline(outline, at + 0.011 * view), radius + clearance) << f.kind << ": could come closer";
+    for (const auto& wall : f.walls) EXPECT_GE(wall.distance({at.x(), at.y(), 0}), radius + clearance) << f.kind;
+  }
+  // At a table: in front of its near edge, facing the workspace.
+  const TabletopScene table = make_tabletop_scene(1, 3);
+  const Eigen::Isometry3d base = robot_base_pose(table, radius, clearance);
+  EXPECT_TRUE(base.linear().isIdentity(1e-12));
+  double near_edge = 1e9;
+  for (const auto& v : table.table.vertices) near_edge = std::min(near_edge, double((table.T_world_table * v).x()));
+  EXPECT_NEAR(base.translation().x(), near_edge - radius - clearance, 1e-9);
+  EXPECT_LT(base.translation().x(), table.workspace_centre.x());
+}
+
 TEST(Furniture, OutlineIsTheConvexFootprintAndDistancesAreEuclidean) {
   Furniture f;
   f.parts.push_back(make_box({2, 1, 1}));  // x in [-1, 1], y in [-0.5, 0.5]

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,11 @@
 #include "graspd/client/client.hpp"  // the request and camera types only (graspd_client_files)
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/planner/arm_planner.hpp"
 
+namespace octomap {
+class OcTree;
+}
 namespace graspd::perception {
 class PerceptionStage;
 }
@@ -37,6 +42,11 @@ struct PipelineAnswer {
   std::map<std::string, int> rejected;   ///< planner rejections by reason ("approach collides", ...)
   cv::Mat1f depth;                       ///< the depth inference saw (metres, averaged, clipped)
   double perception_ms = 0, collision_map_ms = 0, inference_ms = 0, planner_ms = 0;
+  /// With planner.arm.enabled, one per grasp (planner::Plan::arm): the arm's motion or nullopt.
+  std::vector<std::optional<planner::ArmPlan>> arm;
+  size_t reachable = 0;     ///< the first `reachable` grasps have a planned arm motion
+  double arm_world_ms = 0;  ///< part of planner_ms
+  std::shared_ptr<const octomap::OcTree> map;  ///< the frame's collision map (base frame)
 };
 
 class Pipeline {

@@ -17,6 +17,10 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
 
+namespace graspd::sim {
+struct EpisodeConfig;
+}
+
 namespace graspd::bench {
 
 struct ProtocolConfig {
@@ -35,6 +39,9 @@ struct ProtocolConfig {
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;
 };
+
+/// The simulation's episode settings of a protocol (the object set loaded once).
+sim::EpisodeConfig episode_config(const ProtocolConfig& p);
 
 /// One grasp attempt.
 struct Attempt {

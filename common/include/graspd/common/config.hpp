@@ -103,11 +103,27 @@ struct InferenceConfig {
   std::vector<std::string> validate() const;
 };
 
+/// The arm's motion planning (issue 11): which robot, how many grasps a frame, how long.
+struct ArmPlanningConfig {
+  bool enabled = false;         ///< plan the arm's motion for the best grasps (off: the free gripper only)
+  std::string robot;            ///< robot description YAML; empty: the shipped models/robots/tiago_like.yaml
+  int top_k = 5;                ///< collision-free grasps planned per frame, best first
+  double time_budget_s = 0.5;   ///< for all of a frame's plans together
+  double grasp_time_budget_s = 0.25;  ///< at most for one grasp
+  int threads = 2;              ///< grasps planned at once
+  std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
+  double motion_resolution = 0.004;    ///< m a robot point moves between motion checks near obstacles
+  double cartesian_step = 0.005;       ///< m between IK waypoints of the approach and the lift
+
+  std::vector<std::string> validate() const;
+};
+
 struct PlannerConfig {
   double collision_margin = 0.002;      ///< m, added around the gripper model (2 mm: a 5 mm margin rejected most grasps on lying objects)
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)
+  ArmPlanningConfig arm;
 
   std::vector<std::string> validate() const;
 };

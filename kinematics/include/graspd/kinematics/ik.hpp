@@ -17,6 +17,9 @@ struct IkOptions {
   double orientation_tolerance = 1e-5;  ///< rad, the angle between the TCP's and the target's frames
   double time_budget_s = 0.005;         ///< wall time for one solve, restarts included (TRAC-IK: 5 ms)
   int iterations_per_attempt = 15;     ///< damped steps before a restart from a random configuration
+  /// Attempts at most, the seed's included (0: as many as the budget allows). 1: no restarts, a
+  /// solution near the seed or none (following a line, a restart would jump to another posture).
+  int max_attempts = 0;
 };
 
 struct IkResult {

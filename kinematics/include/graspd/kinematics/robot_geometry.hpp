@@ -92,6 +92,9 @@ class RobotGeometry {
 
   /// Whether links a and b (indices into links()) touch at the poses given.
   bool links_collide(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& poses) const;
+  /// The distance between links a and b at the poses given (FCL's GJK between their shapes); 0 when
+  /// they touch.
+  double links_distance(size_t a, size_t b, const std::vector<Eigen::Isometry3d>& poses) const;
   /// The first pair of links that touch at q and are not allowed to, if any.
   std::optional<std::pair<std::string, std::string>> self_collision(const Eigen::VectorXd& q,
                                                                     const AllowedCollisions& allowed) const;

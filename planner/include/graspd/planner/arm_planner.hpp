@@ -26,7 +26,7 @@ struct ArmPlannerOptions {
   /// flipping to another posture, not following the line.
   double max_joint_jump = 0.15;
   int grasp_ik_attempts = 6;       ///< IK solutions at the grasp tried before giving up
-  double simplify_time_s = 0.05;   ///< at most, of the budget, to shorten a planned path
+  double simplify_time_s = 0.02;   ///< of the budget, to shorten a planned path (a pass under way finishes)
   std::string planner = "RRTConnect";  ///< OMPL geometric planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
   double sample_period = 0.05;     ///< s between trajectory points at most
   uint64_t seed = 1;               ///< of the IK restarts
@@ -52,6 +52,13 @@ struct ArmPlan {
   /// closes), and the lift; each timed from its own start, at rest at both ends.
   kinematics::JointTrajectory to_pregrasp, approach, lift;
   double planning_time_s = 0;
+  /// Where the time went: IK at the grasp and the straight lines (every posture tried), the path to
+  /// the pre-grasp posture (with OMPL when the straight motion was blocked) and its simplification.
+  double lines_s = 0, transit_s = 0, simplify_s = 0;
+  bool used_ompl = false;
+  /// The joint-space query to the pre-grasp posture, once a posture at the grasp was found (planned
+  /// or no path): the start and the pre-grasp posture.
+  Eigen::VectorXd start, pregrasp;
   bool planned() const { return status == ArmPlanStatus::Planned; }
 };
 
@@ -66,8 +73,10 @@ class ArmPlanner {
 
   /// The plan of a base-frame grasp from `start` (the planning group's joints) in `world`, whose
   /// robot must be this planner's. What lies between the open fingers at the grasp is the object:
-  /// an obstacle on the way to the pre-grasp pose, not on the approach and the lift.
-  ArmPlan plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp);
+  /// an obstacle on the way to the pre-grasp pose, not on the approach and the lift. time_budget_s
+  /// > 0 replaces the options' budget for this grasp.
+  ArmPlan plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,
+               double time_budget_s = 0);
 
   /// The region the object occupies at a grasp (the gripper's `held` region, grown by half a
   /// voxel's diagonal as the gripper check grows it): not an obstacle for the approach and the lift.

@@ -5,10 +5,13 @@
 /// it.
 
 #include <map>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/planner/arm_planner.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {
@@ -20,18 +23,35 @@ struct Plan {
   std::vector<GraspProposal> grasps;
   size_t clear = 0;                    ///< the first `clear` grasps are collision-free
   std::map<GraspCheck, int> rejected;  ///< why the others were rejected
+  /// With planner.arm.enabled, one per grasp: its arm motion, or nullopt where it was not planned
+  /// (below the top planner.arm.top_k, past the frame's budget, or colliding). The collision-free
+  /// grasps are ranked reachable first, then those not planned, then those the arm cannot reach.
+  std::vector<std::optional<ArmPlan>> arm;
+  size_t reachable = 0;  ///< the first `reachable` grasps have a planned arm motion
+  double arm_world_ms = 0;  ///< building the arm's collision world for the frame
 };
 
 class PlannerStage {
  public:
+  /// @throws ConfigError when planner.arm is on and its robot description, URDF or allowed-collision
+  /// cache cannot be read
   PlannerStage(const GripperConfig& gripper, const PlannerConfig& planner);
+  ~PlannerStage();
 
-  /// Checks every candidate (base-frame poses set) against the map and ranks them.
-  Plan plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates) const;
+  /// Checks every candidate (base-frame poses set) against the map and ranks them; with arm
+  /// planning, plans the best from `start` (the planning group's joints; null: the home posture).
+  Plan plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
+            const Eigen::VectorXd* start = nullptr) const;
+
+  /// The robot the arm is planned for; null when planner.arm is off.
+  const kinematics::RobotDescription* robot() const;
 
  private:
+  struct Arm;
   GraspChecker checker_;
+  GripperConfig gripper_;
   PlannerConfig config_;
+  std::unique_ptr<Arm> arm_;
 };
 
 }  // namespace graspd::planner
