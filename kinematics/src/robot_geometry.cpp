@@ -134,6 +134,7 @@ struct RobotGeometry::Impl {
   /// The same grown by kNeverMargin on every side: a pair is "never" only when it stays that far apart.
   std::vector<std::vector<std::shared_ptr<fcl::CollisionGeometryd>>> padded_shapes;
   std::vector<int> shaped_parent;       ///< the nearest ancestor with shapes (index into names), or -1
+  std::vector<bool> on_tool;            ///< per shaped link: the chain's tip link or below it
   /// [shaped link][group joint]: the length of the path from the joint's axis (its origin) to the
   /// link's origin through the joints between, prismatic travel included; -1: the joint does not
   /// move the link.
@@ -267,6 +268,9 @@ tl::expected<RobotGeometry, std::string> RobotGeometry::load(const RobotDescript
     int p = parent_of[static_cast<size_t>(i)];
     while (p >= 0 && shaped_index[static_cast<size_t>(p)] < 0) p = parent_of[static_cast<size_t>(p)];
     impl->shaped_parent.push_back(p >= 0 ? shaped_index[static_cast<size_t>(p)] : -1);
+    int up = i;
+    while (up >= 0 && order[static_cast<size_t>(up)]->name != robot.chain.tip_link()) up = parent_of[static_cast<size_t>(up)];
+    impl->on_tool.push_back(up >= 0);
   }
   // Walk from every link up to the root; a group joint on the way moves it, by the path between.
   std::vector<int> joint_of(order.size(), -1);  // the tree joint whose child a link is
@@ -291,6 +295,8 @@ tl::expected<RobotGeometry, std::string> RobotGeometry::load(const RobotDescript
   }
   return RobotGeometry(std::move(impl));
 }
+
+bool RobotGeometry::on_tool(size_t link) const { return impl_->on_tool[link]; }
 
 double RobotGeometry::speed_bound(size_t link, int joint, double margin) const {
   const double lever = impl_->lever[link][static_cast<size_t>(joint)];

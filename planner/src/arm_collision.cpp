@@ -75,7 +75,7 @@ struct ArmCollisionWorld::Impl {
   struct Probe {
     std::vector<double> link_clear, pair_clear;
   };
-  std::optional<Contact> check(const Eigen::VectorXd& q, const std::vector<Box>& ignore, Probe* probe) const;
+  std::optional<Contact> check(const Eigen::VectorXd& q, const Skip& skip, Probe* probe) const;
 
   /// A lower bound on the distance from a sphere's surface to the nearest voxel not ignored.
   double clearance(const Eigen::Vector3d& centre, double radius, const std::vector<Box>& ignore) const;
@@ -129,9 +129,9 @@ bool ArmCollisionWorld::Impl::touches_map(size_t i, const Eigen::Isometry3d& T_b
   return false;
 }
 
-std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const Eigen::VectorXd& q,
-                                                                        const std::vector<Box>& ignore,
+std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const Eigen::VectorXd& q, const Skip& skip,
                                                                         Probe* probe) const {
+  const std::vector<Box>& ignore = skip.ignore;
   const std::vector<Eigen::Isometry3d> poses = robot.link_poses(q);
   const auto& names = robot.links();
   std::vector<std::vector<Eigen::Vector3d>> centres(links.size());
@@ -162,6 +162,7 @@ std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const E
   }
 
   for (size_t i = 0; i < links.size(); ++i) {
+    if (skip.tool_checked && robot.on_tool(i)) continue;  // clearance infinite: the gripper check's
     std::vector<double> clear(centres[i].size());
     bool touching = false;
     for (size_t s = 0; s < centres[i].size(); ++s) {
@@ -247,14 +248,13 @@ double ArmCollisionWorld::motion_resolution() const { return impl_->resolution; 
 const kinematics::KinematicChain& ArmCollisionWorld::chain() const { return impl_->robot.chain(); }
 const kinematics::RobotGeometry& ArmCollisionWorld::robot() const { return impl_->robot; }
 
-std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::collision(const Eigen::VectorXd& q,
-                                                                      const std::vector<Box>& ignore) const {
-  return impl_->check(q, ignore, nullptr);
+std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::collision(const Eigen::VectorXd& q, const Skip& skip) const {
+  return impl_->check(q, skip, nullptr);
 }
 
 std::optional<ArmCollisionWorld::MotionContact> ArmCollisionWorld::motion_collision(const Eigen::VectorXd& a,
                                                                                    const Eigen::VectorXd& b,
-                                                                                   const std::vector<Box>& ignore,
+                                                                                   const Skip& skip,
                                                                                    int* checks) const {
   const Impl& w = *impl_;
   const Eigen::VectorXd dq = b - a;
@@ -271,7 +271,7 @@ std::optional<ArmCollisionWorld::MotionContact> ArmCollisionWorld::motion_collis
   double t = 0;
   for (int n = 1;; ++n) {
     if (checks) *checks = n;
-    if (auto contact = w.check(a + t * dq, ignore, &probe)) return MotionContact{*contact, t};
+    if (auto contact = w.check(a + t * dq, skip, &probe)) return MotionContact{*contact, t};
     if (t >= 1) return std::nullopt;
     // The longest step on which nothing can reach what it is clear of (a link touching only by
     // its spheres steps by the resolution).

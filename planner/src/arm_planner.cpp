@@ -62,11 +62,14 @@ struct ArmPlanner::Impl {
   /// The joint positions along Cartesian poses from q0 (each IK seeded by the one before), every
   /// step checked; empty with the reason when the line is lost or blocked.
   std::vector<Eigen::VectorXd> line(const ArmCollisionWorld& world, const Eigen::VectorXd& q0,
-                                    const std::vector<Eigen::Isometry3d>& poses,
-                                    const std::vector<ArmCollisionWorld::Box>& ignore, std::string& why) {
+                                    const std::vector<Eigen::Isometry3d>& poses, const ArmCollisionWorld::Skip& skip,
+                                    std::string& why) {
     std::vector<Eigen::VectorXd> out{q0};
     for (const Eigen::Isometry3d& pose : poses) {
-      const kinematics::IkResult r = step.solve(pose, out.back());
+      kinematics::IkResult r = step.solve(pose, out.back());
+      // Stuck at a joint limit: restarts may find a posture near the last one (a far one is refused
+      // below as a flip).
+      if (!r.solved()) r = ik.solve(pose, out.back());
       if (!r.solved()) {
         why = "IK loses the straight line: " + r.reason;
         return {};
@@ -76,7 +79,7 @@ struct ArmPlanner::Impl {
         why = fmt::format("the arm would flip on the straight line (a joint moves {:.2f} between waypoints)", jump);
         return {};
       }
-      if (const auto hit = world.motion_collision(out.back(), r.q, ignore)) {
+      if (const auto hit = world.motion_collision(out.back(), r.q, skip)) {
         why = describe(hit->contact);
         return {};
       }
@@ -159,7 +162,9 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
   }
 
   const GraspMotion motion = grasp_motion(impl_->gripper, grasp.T_base_grasp, impl_->options.cartesian_step);
-  const std::vector<ArmCollisionWorld::Box> object{object_region(grasp, world.voxel_size())};
+  // On the approach and the lift the object is no obstacle, and the gripper check has checked the
+  // gripper's own links against the map (with its model of the object between the fingers).
+  const ArmCollisionWorld::Skip around_object{{object_region(grasp, world.voxel_size())}, true};
   const std::vector<Eigen::Isometry3d> back_out(motion.approach.rbegin(), motion.approach.rend());
 
   // A posture at the grasp from which both straight lines can be followed: the first IK from the
@@ -172,13 +177,13 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
     const kinematics::IkResult at = impl_->ik.solve(grasp.T_base_grasp, seed);
     if (at.status == kinematics::IkResult::Status::OutOfReach) return fail(ArmPlanStatus::OutOfReach, at.reason);
     if (!at.solved()) continue;
-    if (const auto hit = world.collision(at.q, object)) {
+    if (const auto hit = world.collision(at.q, around_object)) {
       failed = std::max(failed, ArmPlanStatus::GraspCollides);
       if (failed == ArmPlanStatus::GraspCollides) why = "at the grasp " + describe(*hit);
       continue;
     }
     std::string reason;
-    approach = impl_->line(world, at.q, back_out, object, reason);
+    approach = impl_->line(world, at.q, back_out, around_object, reason);
     if (approach.empty()) {
       failed = std::max(failed, ArmPlanStatus::ApproachBlocked);
       if (failed == ArmPlanStatus::ApproachBlocked) why = "on the approach " + reason;
@@ -192,7 +197,7 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
       if (failed == ArmPlanStatus::ApproachBlocked) why = "at the pre-grasp pose " + describe(*hit);
       continue;
     }
-    lift = impl_->line(world, at.q, motion.lift, object, reason);
+    lift = impl_->line(world, at.q, motion.lift, around_object, reason);
     if (lift.empty()) {
       approach.clear();
       failed = std::max(failed, ArmPlanStatus::LiftBlocked);

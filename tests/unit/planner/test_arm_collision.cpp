@@ -35,8 +35,11 @@ TEST(ArmCollisionWorld, TheGripperInsideVoxelsCollidesUnlessTheyAreTheObject) {
   ArmCollisionWorld::Box object;
   object.T_base_box = Eigen::Isometry3d(Eigen::Translation3d(c));
   object.size = Eigen::Vector3d::Constant(0.04);
-  EXPECT_FALSE(world.collision(q, {object}));
-  EXPECT_FALSE(world.motion_collision(r.robot.home, q, {object}));
+  EXPECT_FALSE(world.collision(q, {{object}}));
+  EXPECT_FALSE(world.motion_collision(r.robot.home, q, {{object}}));
+  // Where the gripper check has checked the gripper, its links are not checked against the map.
+  EXPECT_FALSE(world.collision(q, {{}, true}));
+  EXPECT_TRUE(world.collision(q, {{}, false}));
   const auto on_the_way = world.motion_collision(r.robot.home, q);
   ASSERT_TRUE(on_the_way);
   EXPECT_GT(on_the_way->at, 0);

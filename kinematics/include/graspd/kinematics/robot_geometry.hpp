@@ -83,6 +83,10 @@ class RobotGeometry {
   /// Every such link's pose in the planning group's base frame at q (the group's joints).
   std::vector<Eigen::Isometry3d> link_poses(const Eigen::VectorXd& q) const;
 
+  /// Whether the link is the planning group's tip link or hangs below it (the gripper: palm and
+  /// fingers).
+  bool on_tool(size_t link) const;
+
   /// An upper bound on the speed of any point of link's shapes grown by margin, per unit speed of
   /// the planning group's joint `joint` (m/s per rad/s, or 1 for a prismatic joint); 0 when that
   /// joint does not move the link. Over a straight joint-space motion by dq, no point of the link

@@ -49,13 +49,23 @@ class ArmCollisionWorld {
   ArmCollisionWorld(ArmCollisionWorld&&) noexcept;
   ArmCollisionWorld& operator=(ArmCollisionWorld&&) noexcept;
 
+  /// What a check leaves out: voxels whose centres lie in an `ignore` box are not obstacles; with
+  /// `tool_checked`, the tool's links (kinematics::RobotGeometry::on_tool: the gripper) are not
+  /// checked against the map, because the gripper check (grasp_checker.hpp) has checked them there,
+  /// with its own model and around the object, on the approach and the lift. Self-collision is
+  /// always checked.
+  struct Skip {
+    std::vector<Box> ignore;
+    bool tool_checked = false;
+  };
+
   /// What touches at q (the planning group's joints): two links (names in alphabetical order), or
-  /// a link and "the map"; nullopt when nothing does. Voxels whose centres lie in an `ignore` box
-  /// are not obstacles.
+  /// a link and "the map"; nullopt when nothing does.
   struct Contact {
     std::string link, other;
   };
-  std::optional<Contact> collision(const Eigen::VectorXd& q, const std::vector<Box>& ignore = {}) const;
+  std::optional<Contact> collision(const Eigen::VectorXd& q, const Skip& skip) const;
+  std::optional<Contact> collision(const Eigen::VectorXd& q) const { return collision(q, Skip()); }
 
   /// The first contact on the straight joint-space motion from a to b (both ends included), and
   /// where on it (0 at a, 1 at b); nullopt when the motion is free. `checks`, when given, counts the
@@ -64,8 +74,11 @@ class ArmCollisionWorld {
     Contact contact;
     double at = 0;
   };
-  std::optional<MotionContact> motion_collision(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                                                const std::vector<Box>& ignore = {}, int* checks = nullptr) const;
+  std::optional<MotionContact> motion_collision(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Skip& skip,
+                                                int* checks = nullptr) const;
+  std::optional<MotionContact> motion_collision(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return motion_collision(a, b, Skip());
+  }
 
   /// Occupied voxels kept (within reach).
   size_t voxels() const;

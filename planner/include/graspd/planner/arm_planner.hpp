@@ -72,8 +72,10 @@ class ArmPlanner {
   ArmPlanner& operator=(ArmPlanner&&) noexcept;
 
   /// The plan of a base-frame grasp from `start` (the planning group's joints) in `world`, whose
-  /// robot must be this planner's. What lies between the open fingers at the grasp is the object:
-  /// an obstacle on the way to the pre-grasp pose, not on the approach and the lift. time_budget_s
+  /// robot must be this planner's, and which has passed the gripper check (GraspChecker): on the
+  /// approach and the lift the gripper's own links are not checked against the map again. What lies
+  /// between the open fingers at the grasp is the object: an obstacle on the way to the pre-grasp
+  /// pose, not on the approach and the lift. time_budget_s
   /// > 0 replaces the options' budget for this grasp.
   ArmPlan plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,
                double time_budget_s = 0);
