@@ -39,6 +39,20 @@ void print_result(const graspd::client::Result& r) {
       std::cout << fmt::format("{:>3} {:>6.3f} {:>6.1f}mm  [{:>7.3f} {:>7.3f} {:>7.3f}]  [{:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f}]  ({:>3},{:>3})\n",
                                i++, g.confidence, g.width * 1000, p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), g.u, g.v);
     }
+    if (r.arm) {
+      std::cout << fmt::format("arm ({}): {} grasps planned\n", r.arm->robot, r.arm->plans.size());
+      for (const auto& p : r.arm->plans) {
+        if (p.reachable()) {
+          std::cout << fmt::format("{:>3} reachable: {:.2f} s to the pre-grasp pose, {:.2f} s approach, {:.2f} s lift "
+                                   "({:.1f} ms to plan)\n",
+                                   p.grasp + 1, p.to_pregrasp.points.empty() ? 0.0 : p.to_pregrasp.points.back().time,
+                                   p.approach.points.empty() ? 0.0 : p.approach.points.back().time,
+                                   p.lift.points.empty() ? 0.0 : p.lift.points.back().time, p.planning_ms);
+        } else {
+          std::cout << fmt::format("{:>3} {}: {}\n", p.grasp + 1, p.status, p.reason);
+        }
+      }
+    }
   }
   std::string t;
   for (const auto& [stage, ms] : r.timings_ms) t += fmt::format(" {} {:.1f} ms,", stage, ms);

@@ -26,7 +26,7 @@ target_link_libraries(graspd_planner
   PRIVATE fcl ${GRASPD_OMPL_LIBRARY} nanoflann::nanoflann spdlog::spdlog graspd_warnings)
 target_include_directories(graspd_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})  # not its /usr/include
 
-add_library(graspd_planner_node STATIC src/planner_node.cpp)
+add_library(graspd_planner_node STATIC src/planner_node.cpp src/arm_plan_wire.cpp)
 target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_dds PRIVATE graspd_warnings)
 
 add_executable(graspd-planner main.cpp)

@@ -1,5 +1,6 @@
 #include "graspd/client/client.hpp"
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <thread>
@@ -79,6 +80,53 @@ DeliveryInfo to_delivery(const graspd_v1_DeliveryStatus& s) {
 
 std::string builtin_xml() { return Config{}.dds_xml(); }
 
+const char* arm_status_name(graspd_v1_ArmPlanStatus s) {
+  switch (s) {
+    case graspd_v1_ARM_PLANNED: return "planned";
+    case graspd_v1_ARM_START_INVALID: return "start_invalid";
+    case graspd_v1_ARM_OUT_OF_REACH: return "out_of_reach";
+    case graspd_v1_ARM_NO_IK: return "no_ik";
+    case graspd_v1_ARM_GRASP_COLLIDES: return "grasp_collides";
+    case graspd_v1_ARM_APPROACH_BLOCKED: return "approach_blocked";
+    case graspd_v1_ARM_LIFT_BLOCKED: return "lift_blocked";
+    case graspd_v1_ARM_NO_PATH: return "no_path";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> to_strings(const dds_sequence_string& seq) {
+  std::vector<std::string> out;
+  for (uint32_t i = 0; i < seq._length; ++i) out.push_back(wire::to_string(seq._buffer[i]));
+  return out;
+}
+
+TrajectoryInfo to_trajectory(const graspd_v1_JointTrajectory& t) {
+  TrajectoryInfo out;
+  out.joint_names = to_strings(t.joint_names);
+  for (uint32_t i = 0; i < t.points._length; ++i) {
+    const auto& p = t.points._buffer[i];
+    out.points.push_back({p.time_from_start, wire::to_vector<double>(p.positions), wire::to_vector<double>(p.velocities)});
+  }
+  return out;
+}
+
+ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a) {
+  ArmPlans out;
+  out.robot = wire::to_string(a.robot);
+  out.joint_names = to_strings(a.joint_names);
+  out.start = wire::to_vector<double>(a.start);
+  for (uint32_t i = 0; i < a.plans._length; ++i) {
+    const auto& p = a.plans._buffer[i];
+    out.plans.push_back({p.grasp_index, arm_status_name(p.status), wire::to_string(p.reason), p.planning_ms,
+                         to_trajectory(p.to_pregrasp), to_trajectory(p.approach), to_trajectory(p.lift)});
+  }
+  return out;
+}
+
+bool has_arm_planning(const Result& r) {
+  return std::any_of(r.timings_ms.begin(), r.timings_ms.end(), [](const auto& t) { return t.first == "arm_planning"; });
+}
+
 }  // namespace
 
 struct Client::Impl {
@@ -88,16 +136,20 @@ struct Client::Impl {
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
+  dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Reader<graspd_v1_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
+  dds::Reader<graspd_v1_ArmPlanResult> arm_plans;
   dds::WaitSet waitset;
   std::optional<StatusInfo> last_status;
   std::optional<Ros2Info> last_ros2;
   std::optional<DeliveryInfo> last_delivery;
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
+  static constexpr size_t kArmPlansKept = 256;
+  std::map<uint64_t, ArmPlans> arm_unclaimed;  // arm plans of this client's requests, until their result is claimed
   uint64_t id_prefix;
   uint32_t next_id = 1;
 
@@ -108,13 +160,16 @@ struct Client::Impl {
         status_topic(participant, topics::kServiceStatus),
         ros2_topic(participant, topics::kRos2Status),
         delivery_topic(participant, topics::kDeliveryStatus),
+        arm_topic(participant, topics::kArmPlans),
         frames(participant, frame_topic, dds::Qos::Reliable),
         results(participant, result_topic, dds::Qos::Reliable),
         statuses(participant, status_topic, dds::Qos::Latest),
         ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
         delivery_statuses(participant, delivery_topic, dds::Qos::Latest),
+        arm_plans(participant, arm_topic, dds::Qos::Reliable),
         waitset(participant) {
     waitset.attach(results);
+    waitset.attach(arm_plans);
     waitset.attach(statuses);
     std::random_device rd;
     id_prefix = (static_cast<uint64_t>(rd()) & 0x7fffffffu) << 32;
@@ -125,6 +180,23 @@ struct Client::Impl {
     ros2_statuses.take_each([&](const graspd_v1_Ros2Status& s) { last_ros2 = to_ros2(s); });
     delivery_statuses.take_each([&](const graspd_v1_DeliveryStatus& s) { last_delivery = to_delivery(s); });
     statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
+    arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) {
+      if ((a.request_id & 0xffffffff00000000ull) == id_prefix) arm_unclaimed[a.request_id] = to_arm_plans(a);
+    });
+    while (arm_unclaimed.size() > kArmPlansKept) arm_unclaimed.erase(arm_unclaimed.begin());  // never claimed
+  }
+
+  /// The result with its arm plans, when it says there are some: they were written before it, so
+  /// they are here or about to be (at most `wait`).
+  Result with_arm_plans(Result r, Clock::time_point until) {
+    if (!has_arm_planning(r)) return r;
+    while (!arm_unclaimed.count(r.request_id) && Clock::now() < until) pump(std::chrono::milliseconds(10));
+    pump(std::chrono::milliseconds(0));
+    if (auto it = arm_unclaimed.find(r.request_id); it != arm_unclaimed.end()) {
+      r.arm = std::move(it->second);
+      arm_unclaimed.erase(it);
+    }
+    return r;
   }
 };
 
@@ -221,7 +293,7 @@ tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::
     if (auto it = impl_->unclaimed.find(request_id); it != impl_->unclaimed.end()) {
       Result r = std::move(it->second);
       impl_->unclaimed.erase(it);
-      return r;
+      return impl_->with_arm_plans(std::move(r), std::max(deadline, Clock::now() + std::chrono::milliseconds(500)));
     }
     impl_->results.take_each([&](const graspd_v1_GraspResult& r) {
       if ((r.request_id & 0xffffffff00000000ull) == impl_->id_prefix) impl_->unclaimed[r.request_id] = to_result(r);

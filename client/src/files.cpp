@@ -108,6 +108,14 @@ json quat_wxyz(const Eigen::Matrix3d& R) {
 }
 }  // namespace
 
+const ArmPlanInfo* arm_plan_of(const Result& r, uint32_t grasp) {
+  if (!r.arm) return nullptr;
+  for (const auto& p : r.arm->plans) {
+    if (p.grasp == grasp) return &p;
+  }
+  return nullptr;
+}
+
 json result_to_json(const Result& r) {
   json grasps = json::array();
   for (const auto& g : r.grasps) {
@@ -124,8 +132,32 @@ json result_to_json(const Result& r) {
   }
   json timing = json::object();
   for (const auto& [stage, ms] : r.timings_ms) timing[stage] = ms;
-  return {{"status", r.ok ? "ok" : "error"}, {"error", r.message}, {"error_code", r.status},
-          {"request_id", r.request_id}, {"grasps", grasps}, {"timing_ms", timing}};
+  json out{{"status", r.ok ? "ok" : "error"}, {"error", r.message}, {"error_code", r.status},
+           {"request_id", r.request_id}, {"grasps", grasps}, {"timing_ms", timing}};
+  if (r.arm) {
+    const auto trajectory = [](const TrajectoryInfo& t) {
+      json points = json::array();
+      for (const auto& p : t.points) {
+        points.push_back({{"time", p.time}, {"positions", p.positions}, {"velocities", p.velocities}});
+      }
+      return json{{"joint_names", t.joint_names}, {"points", points}};
+    };
+    json plans = json::array();
+    for (const auto& p : r.arm->plans) {
+      json plan{{"grasp", p.grasp}, {"status", p.status}, {"reachable", p.reachable()}, {"planning_ms", p.planning_ms}};
+      if (p.reachable()) {
+        plan["to_pregrasp"] = trajectory(p.to_pregrasp);
+        plan["approach"] = trajectory(p.approach);
+        plan["lift"] = trajectory(p.lift);
+      } else {
+        plan["reason"] = p.reason;
+      }
+      plans.push_back(std::move(plan));
+    }
+    out["arm"] = {{"robot", r.arm->robot}, {"joint_names", r.arm->joint_names}, {"start", r.arm->start},
+                  {"plans", plans}};
+  }
+  return out;
 }
 
 json status_to_json(const StatusInfo& s) {
@@ -203,7 +235,12 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     const Eigen::Vector3d tcp = T.translation();
     const double half = 0.5 * g.width;
     const double finger = 0.02;
-    const cv::Scalar colour = i == 0 ? cv::Scalar(60, 255, 60) : cv::Scalar(255, 255, 255);
+    const ArmPlanInfo* plan = arm_plan_of(result, static_cast<uint32_t>(i));
+    const bool unreachable = plan && !plan->reachable();
+    // Unreachable for the arm: red, and crossed out below.
+    const cv::Scalar colour = unreachable ? cv::Scalar(60, 60, 255)
+                              : i == 0    ? cv::Scalar(60, 255, 60)
+                                          : cv::Scalar(255, 255, 255);
     const int thick = i == 0 ? 2 : 1;
     const Eigen::Vector3d a = tcp - half * x, b = tcp + half * x;
     cv::line(out, px(a), px(b), colour, thick, cv::LINE_AA);  // closing line
@@ -216,8 +253,19 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     cv::circle(out, cv::Point(g.u, g.v), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // visible contact
     cv::putText(out, std::to_string(i + 1), px(tcp - 2.5 * finger * zax) + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX,
                 0.4, colour, 1, cv::LINE_AA);
+    if (unreachable) {
+      const cv::Point c = px(tcp);
+      cv::line(out, c + cv::Point(-6, -6), c + cv::Point(6, 6), colour, 2, cv::LINE_AA);
+      cv::line(out, c + cv::Point(-6, 6), c + cv::Point(6, -6), colour, 2, cv::LINE_AA);
+    }
   }
-  const std::string caption = result.ok ? std::to_string(n) + " grasps (best: green)" : "error: " + result.message;
+  std::string caption = result.ok ? std::to_string(n) + " grasps (best: green)" : "error: " + result.message;
+  if (result.ok && result.arm) {
+    int reachable = 0;
+    for (const auto& p : result.arm->plans) reachable += p.reachable();
+    caption += "; arm reaches " + std::to_string(reachable) + " of " + std::to_string(result.arm->plans.size()) +
+               " planned (not: red x)";
+  }
   cv::putText(out, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return out;
 }

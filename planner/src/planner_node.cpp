@@ -1,5 +1,6 @@
 #include "graspd/planner/planner_node.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include <octomap/OcTree.h>
@@ -10,6 +11,7 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
+#include "graspd/planner/arm_plan_wire.hpp"
 #include "graspd/planner/planner_stage.hpp"
 
 namespace graspd::planner {
@@ -43,6 +45,8 @@ struct PlannerNode::Impl {
   dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
   dds::Reader<graspd_v1_CollisionMap> maps;
   dds::Reader<graspd_v1_GraspCandidates> candidates;
+  dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
+  dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
   dds::WaitSet waitset;
   std::map<uint64_t, PendingMap> pending_maps;
   std::map<uint64_t, PendingCandidates> pending_candidates;
@@ -56,6 +60,8 @@ struct PlannerNode::Impl {
         candidates_topic(p, topics::kCandidates),
         maps(p, map_topic, dds::Qos::Reliable),
         candidates(p, candidates_topic, dds::Qos::Reliable),
+        arm_topic(p, topics::kWorkerArmPlans),
+        arm_plans(p, arm_topic, dds::Qos::Reliable),
         waitset(p) {
     waitset.attach(maps);
     waitset.attach(candidates);
@@ -90,6 +96,14 @@ struct PlannerNode::Impl {
     names.push_back("collision_map");  // built beside inference (perception_node.cpp)
     timings.push_back({nullptr, m.build_ms});
     const double ms = ms_since(start);
+    if (const kinematics::RobotDescription* robot = stage.robot()) {
+      // The plans first: the daemon forwards them as they come, and a client that sees
+      // "arm_planning" in the result's timings waits for them.
+      const ArmPlanSample plans(id, header, robot->yaml_path, robot->chain.joint_names(), answer.arm_start, answer.arm);
+      arm_plans.write(plans.sample());
+      names.push_back("arm_planning");
+      timings.push_back({nullptr, answer.arm_ms});
+    }
     names.push_back("planner");
     timings.push_back({nullptr, ms});
     for (size_t i = 0; i < timings.size(); ++i) timings[i].stage = wire::lend(names[i]);
@@ -99,6 +113,11 @@ struct PlannerNode::Impl {
     std::string why;
     for (const auto& [check, n] : answer.rejected) why += fmt::format(", {} {}", n, to_string(check));
     spdlog::debug("request {}: {} grasps clear{} ({:.1f} ms)", id, answer.clear, why, ms);
+    if (stage.robot()) {
+      spdlog::debug("request {}: the arm reaches {} of the {} planned ({:.1f} ms)", id, answer.reachable,
+                    std::count_if(answer.arm.begin(), answer.arm.end(), [](const auto& a) { return a.has_value(); }),
+                    answer.arm_ms);
+    }
   }
 
   void join(uint64_t id) {
@@ -128,8 +147,8 @@ struct PlannerNode::Impl {
   }
 
   void run() {
-    spdlog::info("planner ready: gripper opening {} m, collision margin {} m", config.gripper.max_opening,
-                 config.planner.collision_margin);
+    spdlog::info("planner ready: gripper opening {} m, collision margin {} m, arm planning {}", config.gripper.max_opening,
+                 config.planner.collision_margin, stage.robot() ? "on" : "off");
     link.start_heartbeats([] { return true; });
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));

@@ -115,6 +115,8 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
     }
     out.grasps = std::move(ranked);
     out.arm.resize(out.grasps.size() + colliding.size());
+    out.arm_start = from;
+    out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   }
   out.grasps.insert(out.grasps.end(), colliding.begin(), colliding.end());
   return out;

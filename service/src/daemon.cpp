@@ -49,6 +49,8 @@ struct Daemon::Impl {
   dds::Topic<graspd_v1_GraspResult> worker_result_topic;
   dds::Topic<graspd_v1_StageEvent> event_topic;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
+  dds::Topic<graspd_v1_ArmPlanResult> public_arm_topic;
+  dds::Topic<graspd_v1_ArmPlanResult> worker_arm_topic;
   dds::Reader<graspd_v1_DepthFrame> requests;
   dds::Writer<graspd_v1_GraspResult> results;
   dds::Writer<graspd_v1_ServiceStatus> status;
@@ -57,6 +59,8 @@ struct Daemon::Impl {
   dds::Reader<graspd_v1_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
   dds::Reader<graspd_v1_Heartbeat> heartbeats;
+  dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
+  dds::Reader<graspd_v1_ArmPlanResult> worker_arm_plans;
   dds::WaitSet waitset;
 
   std::array<WorkerSlot, 3> workers;
@@ -83,6 +87,8 @@ struct Daemon::Impl {
         worker_result_topic(p, topics::kWorkerResult),
         event_topic(p, topics::kStageEvent),
         heartbeat_topic(p, topics::kHeartbeat),
+        public_arm_topic(p, topics::kArmPlans),
+        worker_arm_topic(p, topics::kWorkerArmPlans),
         requests(p, public_frame_topic, dds::Qos::Reliable),
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
@@ -91,9 +97,12 @@ struct Daemon::Impl {
         worker_results(p, worker_result_topic, dds::Qos::Reliable),
         events(p, event_topic, dds::Qos::Reliable),
         heartbeats(p, heartbeat_topic, dds::Qos::Heartbeat),
+        arm_plans(p, public_arm_topic, dds::Qos::Reliable, c.service.result_history),
+        worker_arm_plans(p, worker_arm_topic, dds::Qos::Reliable),
         waitset(p) {
     waitset.attach(requests);
     waitset.attach(worker_results);
+    waitset.attach(worker_arm_plans);
     waitset.attach(events);
     workers[0].name = "perception";
     workers[1].name = "inference";
@@ -170,6 +179,14 @@ struct Daemon::Impl {
   void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
     latency.add(std::chrono::duration<double, std::milli>(Clock::now() - req.received).count());
     publish_error(req.id, req.stamp_sec, req.stamp_nanosec, code, message);
+  }
+
+  /// Forwards the arm plans of a request still in flight on the native topic (the ROS 2 front end
+  /// does not publish them yet).
+  void on_arm_plans(const graspd_v1_ArmPlanResult& a) {
+    if (!tracker.contains(a.request_id) || (ros2 && ros2->owns(a.request_id))) return;
+    guarded_write([&] { return "the arm plans of " + request_name(a.request_id) + " on " + topics::kArmPlans; },
+                  [&] { arm_plans.write(a); });
   }
 
   void on_worker_result(const graspd_v1_GraspResult& r) {
@@ -376,6 +393,8 @@ struct Daemon::Impl {
       waitset.wait(std::chrono::milliseconds(20));
       heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
       events.take_each([&](const graspd_v1_StageEvent& e) { tracker.advance(e.request_id, stage_of(wire::to_string(e.worker))); });
+      // A request's arm plans before its result (the planner writes them first).
+      worker_arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) { on_arm_plans(a); });
       worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
       requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
       if (ros2) {

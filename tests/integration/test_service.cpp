@@ -55,6 +55,8 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   std::set<std::string> stages;
   for (const auto& [stage, ms] : result->timings_ms) stages.insert(stage);
   for (const char* s : {"perception", "inference", "planner", "service_total"}) EXPECT_TRUE(stages.count(s)) << s;
+  EXPECT_FALSE(result->arm) << "arm planning is off by default";
+  EXPECT_FALSE(stages.count("arm_planning"));
 }
 
 // One pipeline: graspd's three workers over DDS answer a frame exactly as the in-process pipeline
@@ -421,6 +423,58 @@ TEST_F(Service, GpnetProposesAGraspOnABoxWithTheShippedModelAndTheStatusNamesIt)
   ASSERT_TRUE(s) << s.error();
   EXPECT_EQ(s->proposer, "gpnet");
   EXPECT_EQ(s->model.rfind("gpnet.onnx fnv1a64:", 0), 0u) << s->model;
+}
+
+// With planner.arm.enabled the robot's arm is planned for the best grasps: the plans come with the
+// result (graspd/v1/arm_plans), the grasps the arm reaches first, each with its three timed
+// trajectories; the others say why not.
+TEST_F(Service, TheArmsPlansComeWithTheGraspsReachableOnesFirst) {
+  const auto config = testing::scratch_dir() / "arm.yaml";
+  // Budgets that ask what is reachable, not how fast (bench/ measures that).
+  std::ofstream(config) << "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
+  start(151, {"--config", config.string()});
+  // The robot stands 0.65 m before the box (the table's edge is at 0.6 m), the table top 0.72 m
+  // above its floor; its head camera looks at the box from its side of the table.
+  client::DepthRequest request = make_request(named_scene("box"), {0.6, 0.87, M_PI});
+  const Eigen::Isometry3d T_base_world(Eigen::Translation3d(0.65, 0.0, 0.72));
+  request.camera.T_base_camera = T_base_world * request.camera.T_base_camera;
+  auto result = client().request(request, 30s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  ASSERT_FALSE(result->grasps.empty());
+  ASSERT_TRUE(result->arm) << "no arm plans with the result";
+  const client::ArmPlans& arm = *result->arm;
+  EXPECT_NE(arm.robot.find("tiago_like.yaml"), std::string::npos) << arm.robot;
+  ASSERT_EQ(arm.joint_names.size(), 8u);
+  EXPECT_EQ(arm.joint_names.front(), "torso_lift_joint");
+  EXPECT_EQ(arm.start.size(), 8u);
+  ASSERT_FALSE(arm.plans.empty());
+  ASSERT_TRUE(arm.plans.front().reachable()) << arm.plans.front().status << ": " << arm.plans.front().reason;
+  EXPECT_EQ(arm.plans.front().grasp, 0u) << "the reachable grasps are ranked first";
+  bool seen_unreachable = false;
+  for (const auto& plan : arm.plans) {
+    ASSERT_LT(plan.grasp, result->grasps.size());
+    if (!plan.reachable()) {
+      seen_unreachable = true;
+      EXPECT_FALSE(plan.reason.empty()) << plan.status;
+      continue;
+    }
+    EXPECT_FALSE(seen_unreachable) << "a reachable grasp after an unreachable one";
+    for (const auto* t : {&plan.to_pregrasp, &plan.approach, &plan.lift}) {
+      ASSERT_GE(t->points.size(), 2u);
+      EXPECT_EQ(t->joint_names, arm.joint_names);
+      EXPECT_EQ(t->points.front().time, 0.0);
+      EXPECT_GT(t->points.back().time, 0.0);
+      for (double v : t->points.back().velocities) EXPECT_EQ(v, 0.0) << "at rest at the end";
+      for (const auto& p : t->points) ASSERT_EQ(p.positions.size(), 8u);
+    }
+    EXPECT_EQ(plan.to_pregrasp.points.front().positions, arm.start);
+    EXPECT_EQ(plan.to_pregrasp.points.back().positions, plan.approach.points.front().positions);
+    EXPECT_EQ(plan.approach.points.back().positions, plan.lift.points.front().positions);
+  }
+  std::set<std::string> stages;
+  for (const auto& [stage, ms] : result->timings_ms) stages.insert(stage);
+  EXPECT_TRUE(stages.count("arm_planning"));
 }
 
 // A model file that is not one: graspd stops at start-up with the reason, before any worker runs.

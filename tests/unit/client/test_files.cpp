@@ -276,6 +276,50 @@ TEST(ResultJson, OneGraspHasDesignKeys) {
   EXPECT_DOUBLE_EQ(t.at("inference").get<double>(), 20.0);
 }
 
+// With arm plans: each planned grasp's status; a reachable one's three trajectories, an
+// unreachable one's reason; no "arm" key without them.
+TEST(ResultJson, ArmPlansShowEachGraspsPlan) {
+  Result r = one_grasp_result();
+  EXPECT_FALSE(result_to_json(r).contains("arm"));
+  EXPECT_EQ(arm_plan_of(r, 0), nullptr);
+  ArmPlans arm;
+  arm.robot = "tiago_like.yaml";
+  arm.joint_names = {"a", "b"};
+  arm.start = {0.1, 0.2};
+  ArmPlanInfo reachable;
+  reachable.status = "planned";
+  reachable.planning_ms = 12.5;
+  reachable.to_pregrasp = {{"a", "b"}, {{0.0, {0.1, 0.2}, {0, 0}}, {1.5, {0.3, 0.4}, {0, 0}}}};
+  reachable.approach = reachable.lift = reachable.to_pregrasp;
+  ArmPlanInfo blocked;
+  blocked.grasp = 1;
+  blocked.status = "grasp_collides";
+  blocked.reason = "at the grasp arm_4_link touches the map";
+  arm.plans = {reachable, blocked};
+  r.arm = arm;
+  const json j = result_to_json(r);
+  ASSERT_TRUE(j.contains("arm"));
+  EXPECT_EQ(j["arm"]["robot"], "tiago_like.yaml");
+  EXPECT_EQ(j["arm"]["joint_names"], json({"a", "b"}));
+  ASSERT_EQ(j["arm"]["plans"].size(), 2u);
+  const json& first = j["arm"]["plans"][0];
+  EXPECT_EQ(first["grasp"], 0);
+  EXPECT_EQ(first["reachable"], true);
+  EXPECT_DOUBLE_EQ(first["planning_ms"].get<double>(), 12.5);
+  ASSERT_EQ(first["to_pregrasp"]["points"].size(), 2u);
+  EXPECT_DOUBLE_EQ(first["to_pregrasp"]["points"][1]["time"].get<double>(), 1.5);
+  expect_array(first["lift"]["points"][1]["positions"], {0.3, 0.4}, "positions");
+  EXPECT_FALSE(first.contains("reason"));
+  const json& second = j["arm"]["plans"][1];
+  EXPECT_EQ(second["reachable"], false);
+  EXPECT_EQ(second["status"], "grasp_collides");
+  EXPECT_EQ(second["reason"], "at the grasp arm_4_link touches the map");
+  EXPECT_FALSE(second.contains("to_pregrasp"));
+  ASSERT_NE(arm_plan_of(r, 1), nullptr);
+  EXPECT_EQ(arm_plan_of(r, 1)->status, "grasp_collides");
+  EXPECT_EQ(arm_plan_of(r, 2), nullptr);
+}
+
 TEST(ResultJson, ErrorResult) {
   Result r;
   r.request_id = 7;

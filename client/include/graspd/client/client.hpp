@@ -45,6 +45,34 @@ struct DepthRequest {
 };
 
 /// The answer to one request.
+/// A joint trajectory of an arm plan (trajectory_msgs/JointTrajectory's content).
+struct TrajectoryInfo {
+  struct Point {
+    double time = 0;  ///< s from the trajectory's start
+    std::vector<double> positions, velocities;
+  };
+  std::vector<std::string> joint_names;
+  std::vector<Point> points;
+};
+
+/// The arm's motion for one grasp of a result (graspd/v1/arm_plans, planner.arm.enabled).
+struct ArmPlanInfo {
+  uint32_t grasp = 0;  ///< index into Result::grasps
+  std::string status;  ///< "planned", "start_invalid", "out_of_reach", "no_ik", "grasp_collides",
+                       ///< "approach_blocked", "lift_blocked", "no_path"
+  std::string reason;  ///< why not, for a person
+  double planning_ms = 0;
+  TrajectoryInfo to_pregrasp, approach, lift;  ///< planned: the three parts, each from rest to rest
+  bool reachable() const { return status == "planned"; }
+};
+
+struct ArmPlans {
+  std::string robot;                     ///< the robot description planned for
+  std::vector<std::string> joint_names;  ///< of the planning group
+  std::vector<double> start;             ///< the posture planned from
+  std::vector<ArmPlanInfo> plans;        ///< one per grasp planned
+};
+
 struct Result {
   uint64_t request_id = 0;
   bool ok = false;
@@ -52,6 +80,8 @@ struct Result {
   std::string message;  ///< what went wrong (empty when ok)
   std::vector<GraspProposal> grasps;  ///< best first
   std::vector<std::pair<std::string, double>> timings_ms;
+  /// With the service's arm planning on: the arm's plans for the best grasps.
+  std::optional<ArmPlans> arm;
 };
 
 struct WorkerInfo {

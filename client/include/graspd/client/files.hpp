@@ -34,6 +34,8 @@ nlohmann::json camera_to_json(const CameraInfo& camera);
 
 /// The result JSON of DESIGN.md (quaternions [w, x, y, z]).
 nlohmann::json result_to_json(const Result& result);
+/// The arm plan of grasp `grasp` of a result, or null (no arm planning, or that grasp not planned).
+const ArmPlanInfo* arm_plan_of(const Result& result, uint32_t grasp);
 /// The status as JSON.
 nlohmann::json status_to_json(const StatusInfo& status);
 

@@ -24,6 +24,7 @@ struct TopicTraits;
 
 GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
 GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
+GRASPD_WIRE_TYPE(graspd_v1_ArmPlanResult)
 GRASPD_WIRE_TYPE(graspd_v1_ServiceStatus)
 GRASPD_WIRE_TYPE(graspd_v1_Ros2Status)
 GRASPD_WIRE_TYPE(graspd_v1_DeliveryStatus)

@@ -29,6 +29,8 @@ struct Plan {
   std::vector<std::optional<ArmPlan>> arm;
   size_t reachable = 0;  ///< the first `reachable` grasps have a planned arm motion
   double arm_world_ms = 0;  ///< building the arm's collision world for the frame
+  double arm_ms = 0;        ///< the arm's planning for the frame, its world included
+  Eigen::VectorXd arm_start;  ///< the posture the arm was planned from
 };
 
 class PlannerStage {
