@@ -1,6 +1,8 @@
 // graspctl: the command-line client of graspd (request, status, watch).
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
   box_opt->excludes(mask_opt);
   request->add_option("--stream-id", stream_id, "frames of one stream may be averaged by the service");
   request->add_flag("--json", as_json, "print one JSON object");
+  std::string joint_state_text;
+  request->add_option("--joint-state", joint_state_text,
+                      "NAME=POSITION,...: publish the robot's joint state first (the arm is planned from it)");
   request->add_option("--overlay", overlay_file, "write the grasps drawn on the colourised depth (PNG)");
 
   auto* status = app.add_subcommand(
@@ -125,6 +130,22 @@ int main(int argc, char** argv) {
         if (req.target_mask.empty()) return fail("cannot read target mask '" + mask_file + "'");
       }
       Client client(domain);
+      if (!joint_state_text.empty()) {
+        std::vector<std::string> names;
+        std::vector<double> positions;
+        std::stringstream items(joint_state_text);
+        for (std::string item; std::getline(items, item, ',');) {
+          const auto eq = item.find('=');
+          char* end = nullptr;
+          const double v = eq == std::string::npos ? 0 : std::strtod(item.c_str() + eq + 1, &end);
+          if (eq == std::string::npos || eq == 0 || end == item.c_str() + eq + 1 || *end != '\0') {
+            return fail("--joint-state takes NAME=POSITION,... (got '" + item + "')");
+          }
+          names.push_back(item.substr(0, eq));
+          positions.push_back(v);
+        }
+        client.send_joint_state(names, positions);
+      }
       auto result = client.request(req, std::chrono::duration<double>(timeout));
       if (!result) return fail(result.error());
       if (as_json) {

@@ -66,6 +66,7 @@ planner:
     planner: RRTConnect        # OMPL: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
     motion_resolution: 0.004   # m a point of the robot moves between checks near obstacles (below the voxel)
     cartesian_step: 0.005      # m between the IK waypoints of the approach and the lift
+    joint_state_max_age_s: 1.0 # plan from the newest graspd/v1/joint_state this fresh, else from home
 service:
   request_timeout_s: 10.0
   heartbeat_period_s: 0.25
@@ -84,6 +85,7 @@ ros2:                          # the ROS 2 front end (docs/ros2.md); topic names
   camera_info_topic: /camera/depth/camera_info # sensor_msgs/CameraInfo of the same stamp
   poses_topic: /graspd/grasp_poses             # geometry_msgs/PoseArray out (base frame, best first)
   grasps_topic: /graspd/grasps                 # graspd_msgs/GraspArray out (ros2/graspd_msgs)
+  joint_states_topic: /joint_states            # sensor_msgs/JointState in: the arm is planned from it (planner.arm)
   base_frame: base_link        # TF frame the grasps are reported in
   camera_frame: ""             # TF frame of the depth optical frame; empty = the image's frame_id
   T_base_camera: []            # 16 values, row-major: a fixed camera, TF not read

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "graspd/common/config.hpp"
@@ -137,7 +138,9 @@ struct Client::Impl {
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
+  dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
+  dds::Writer<graspd_v1_JointState> joint_states;
   dds::Reader<graspd_v1_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
@@ -161,7 +164,9 @@ struct Client::Impl {
         ros2_topic(participant, topics::kRos2Status),
         delivery_topic(participant, topics::kDeliveryStatus),
         arm_topic(participant, topics::kArmPlans),
+        joint_topic(participant, topics::kJointState),
         frames(participant, frame_topic, dds::Qos::Reliable),
+        joint_states(participant, joint_topic, dds::Qos::Reliable),
         results(participant, result_topic, dds::Qos::Reliable),
         statuses(participant, status_topic, dds::Qos::Latest),
         ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
@@ -285,6 +290,23 @@ uint64_t Client::send(const DepthRequest& req, uint64_t id) {
   }
   impl_->frames.write(f);
   return id;
+}
+
+void Client::send_joint_state(const std::vector<std::string>& names, const std::vector<double>& positions) {
+  if (names.size() != positions.size()) {
+    throw std::invalid_argument("a joint state needs one position per name (" + std::to_string(names.size()) +
+                                " names, " + std::to_string(positions.size()) + " positions)");
+  }
+  std::vector<char*> name_pointers;
+  for (const auto& n : names) name_pointers.push_back(wire::lend(n));
+  graspd_v1_JointState j{};
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
+  const std::string frame = "base";
+  j.header = {{static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)}, wire::lend(frame)};
+  wire::lend(j.name, name_pointers);
+  wire::lend(j.position, positions);
+  impl_->joint_states.write(j);
 }
 
 tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::chrono::duration<double> timeout) {

@@ -152,6 +152,7 @@ std::vector<std::string> ArmPlanningConfig::validate() const {
           "planner.arm.planner must be one of RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM");
   require(e, motion_resolution > 0 && motion_resolution <= 0.05, "planner.arm.motion_resolution must be in (0, 0.05] m");
   require(e, cartesian_step > 0 && cartesian_step <= 0.05, "planner.arm.cartesian_step must be in (0, 0.05] m");
+  require(e, joint_state_max_age_s > 0, "planner.arm.joint_state_max_age_s must be > 0");
   return e;
 }
 
@@ -186,7 +187,8 @@ std::vector<std::string> Ros2Config::validate() const {
   for (const auto& [key, name] : {std::pair<const char*, const std::string&>{"image_topic", image_topic},
                                   {"camera_info_topic", camera_info_topic},
                                   {"poses_topic", poses_topic},
-                                  {"grasps_topic", grasps_topic}}) {
+                                  {"grasps_topic", grasps_topic},
+                                  {"joint_states_topic", joint_states_topic}}) {
     require(e, valid_ros_name(name),
             std::string("ros2.") + key + " must be a ROS 2 topic name such as /camera/depth/image_rect_raw (got '" +
                 name + "')");
@@ -355,7 +357,8 @@ Config load_config(const std::string& path) {
                  a.get("enabled", arm.enabled).get("robot", arm.robot).get("top_k", arm.top_k)
                      .get("time_budget_s", arm.time_budget_s).get("grasp_time_budget_s", arm.grasp_time_budget_s)
                      .get("threads", arm.threads).get("planner", arm.planner)
-                     .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step);
+                     .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step)
+                     .get("joint_state_max_age_s", arm.joint_state_max_age_s);
                })
           .finish();
       auto& s = c.service;
@@ -369,7 +372,7 @@ Config load_config(const std::string& path) {
           .get("startup_timeout_s", s.startup_timeout_s).get("error_log_period_s", s.error_log_period_s).finish();
       auto& r = c.ros2;
       SectionReader(root, "ros2")
-          .get("enabled", r.enabled).get("image_topic", r.image_topic)
+          .get("enabled", r.enabled).get("image_topic", r.image_topic).get("joint_states_topic", r.joint_states_topic)
           .get("camera_info_topic", r.camera_info_topic).get("poses_topic", r.poses_topic)
           .get("grasps_topic", r.grasps_topic).get("base_frame", r.base_frame)
           .get("camera_frame", r.camera_frame).get("T_base_camera", r.T_base_camera)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include <octomap/OcTree.h>
 #include <spdlog/spdlog.h>
@@ -47,6 +48,12 @@ struct PlannerNode::Impl {
   dds::Reader<graspd_v1_GraspCandidates> candidates;
   dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
   dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
+  dds::Topic<graspd_v1_JointState> joint_topic;
+  dds::Reader<graspd_v1_JointState> joint_states;
+  /// The newest joint state and when it arrived.
+  std::vector<std::string> joint_names;
+  std::vector<double> joint_positions;
+  Clock::time_point joints_arrived{};
   dds::WaitSet waitset;
   std::map<uint64_t, PendingMap> pending_maps;
   std::map<uint64_t, PendingCandidates> pending_candidates;
@@ -62,9 +69,12 @@ struct PlannerNode::Impl {
         candidates(p, candidates_topic, dds::Qos::Reliable),
         arm_topic(p, topics::kWorkerArmPlans),
         arm_plans(p, arm_topic, dds::Qos::Reliable),
+        joint_topic(p, topics::kWorkerJointState),
+        joint_states(p, joint_topic, dds::Qos::Latest),
         waitset(p) {
     waitset.attach(maps);
     waitset.attach(candidates);
+    waitset.attach(joint_states);
   }
 
   void plan(uint64_t id, PendingCandidates& c, PendingMap& m) {
@@ -75,7 +85,8 @@ struct PlannerNode::Impl {
       link.record(ms_since(start), false);
       return;
     }
-    const Plan answer = stage.plan(*m.tree, std::move(c.grasps));
+    const std::optional<Eigen::VectorXd> from = start_posture();
+    const Plan answer = stage.plan(*m.tree, std::move(c.grasps), from ? &*from : nullptr);
     std::vector<graspd_v1_Grasp> ranked;
     ranked.reserve(answer.grasps.size());
     for (const auto& g : answer.grasps) ranked.push_back(to_wire(g));
@@ -120,6 +131,39 @@ struct PlannerNode::Impl {
     }
   }
 
+  /// The newest joint state's positions of the planning group, when it names them all and is fresh
+  /// (planner.arm.joint_state_max_age_s); otherwise nothing: the home posture.
+  void take_joint_states() {
+    joint_states.take_each([&](const graspd_v1_JointState& j) {
+      joint_names.clear();
+      for (uint32_t i = 0; i < j.name._length; ++i) joint_names.push_back(wire::to_string(j.name._buffer[i]));
+      joint_positions = wire::to_vector<double>(j.position);
+      joints_arrived = Clock::now();
+    });
+  }
+
+  std::optional<Eigen::VectorXd> start_posture() {
+    const kinematics::RobotDescription* robot = stage.robot();
+    take_joint_states();
+    if (!robot || joint_names.empty()) return std::nullopt;
+    const double age = std::chrono::duration<double>(Clock::now() - joints_arrived).count();
+    if (age > config.planner.arm.joint_state_max_age_s) {
+      spdlog::debug("the newest joint state is {:.1f} s old: planning from the home posture", age);
+      return std::nullopt;
+    }
+    const auto group = robot->chain.joint_names();
+    Eigen::VectorXd q(static_cast<Eigen::Index>(group.size()));
+    for (size_t k = 0; k < group.size(); ++k) {
+      const auto it = std::find(joint_names.begin(), joint_names.end(), group[k]);
+      if (it == joint_names.end() || static_cast<size_t>(it - joint_names.begin()) >= joint_positions.size()) {
+        spdlog::warn("the newest joint state names no {}: planning from the home posture", group[k]);
+        return std::nullopt;
+      }
+      q[static_cast<Eigen::Index>(k)] = joint_positions[static_cast<size_t>(it - joint_names.begin())];
+    }
+    return q;
+  }
+
   void join(uint64_t id) {
     auto c = pending_candidates.find(id);
     auto m = pending_maps.find(id);
@@ -152,6 +196,7 @@ struct PlannerNode::Impl {
     link.start_heartbeats([] { return true; });
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
+      take_joint_states();  // as they come: their age is counted from their arrival
       std::vector<uint64_t> ready;
       maps.take_each([&](const graspd_v1_CollisionMap& m) {
         PendingMap& entry = pending_maps[m.request_id];

@@ -12,6 +12,7 @@
 #include "graspd/common/worker.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/service/request_tracker.hpp"
+#include "graspd/ros2/names.hpp"
 #include "ros2_front_end.hpp"
 
 namespace graspd::service {
@@ -51,6 +52,8 @@ struct Daemon::Impl {
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
   dds::Topic<graspd_v1_ArmPlanResult> public_arm_topic;
   dds::Topic<graspd_v1_ArmPlanResult> worker_arm_topic;
+  dds::Topic<graspd_v1_JointState> public_joint_topic;
+  dds::Topic<graspd_v1_JointState> worker_joint_topic;
   dds::Reader<graspd_v1_DepthFrame> requests;
   dds::Writer<graspd_v1_GraspResult> results;
   dds::Writer<graspd_v1_ServiceStatus> status;
@@ -61,6 +64,11 @@ struct Daemon::Impl {
   dds::Reader<graspd_v1_Heartbeat> heartbeats;
   dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
   dds::Reader<graspd_v1_ArmPlanResult> worker_arm_plans;
+  dds::Reader<graspd_v1_JointState> joint_states;
+  dds::Writer<graspd_v1_JointState> to_planner_joints;
+  /// With ros2.enabled: sensor_msgs/JointState on rt/<ros2.joint_states_topic>, as the native ones.
+  std::unique_ptr<dds::Topic<sensor_msgs_msg_dds__JointState_>> ros_joint_topic;
+  std::unique_ptr<dds::Reader<sensor_msgs_msg_dds__JointState_>> ros_joint_states;
   dds::WaitSet waitset;
 
   std::array<WorkerSlot, 3> workers;
@@ -75,6 +83,7 @@ struct Daemon::Impl {
   uint64_t write_errors = 0, results_undelivered = 0;
   std::string last_write_error;
   LogLimiter error_log;
+  LogLimiter joint_log;  // malformed joint states
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -89,6 +98,8 @@ struct Daemon::Impl {
         heartbeat_topic(p, topics::kHeartbeat),
         public_arm_topic(p, topics::kArmPlans),
         worker_arm_topic(p, topics::kWorkerArmPlans),
+        public_joint_topic(p, topics::kJointState),
+        worker_joint_topic(p, topics::kWorkerJointState),
         requests(p, public_frame_topic, dds::Qos::Reliable),
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
@@ -99,10 +110,19 @@ struct Daemon::Impl {
         heartbeats(p, heartbeat_topic, dds::Qos::Heartbeat),
         arm_plans(p, public_arm_topic, dds::Qos::Reliable, c.service.result_history),
         worker_arm_plans(p, worker_arm_topic, dds::Qos::Reliable),
+        joint_states(p, public_joint_topic, dds::Qos::RosDefault),
+        to_planner_joints(p, worker_joint_topic, dds::Qos::Latest),
         waitset(p) {
     waitset.attach(requests);
     waitset.attach(worker_results);
     waitset.attach(worker_arm_plans);
+    waitset.attach(joint_states);
+    if (c.ros2.enabled) {
+      ros_joint_topic = std::make_unique<dds::Topic<sensor_msgs_msg_dds__JointState_>>(
+          p, ros2::dds_topic(c.ros2.joint_states_topic));
+      ros_joint_states =
+          std::make_unique<dds::Reader<sensor_msgs_msg_dds__JointState_>>(p, *ros_joint_topic, dds::Qos::RosDefault);
+    }
     waitset.attach(events);
     workers[0].name = "perception";
     workers[1].name = "inference";
@@ -187,6 +207,22 @@ struct Daemon::Impl {
     if (!tracker.contains(a.request_id) || (ros2 && ros2->owns(a.request_id))) return;
     guarded_write([&] { return "the arm plans of " + request_name(a.request_id) + " on " + topics::kArmPlans; },
                   [&] { arm_plans.write(a); });
+  }
+
+  /// A client's joint state goes to the planner (which keeps the newest); one whose names and
+  /// positions do not pair up is refused with a warning.
+  void on_joint_state(const graspd_v1_JointState& j) {
+    if (j.name._length != j.position._length) {
+      uint64_t held_back = 0;
+      if (joint_log.allow(Clock::now(), std::chrono::duration<double>(config.service.error_log_period_s), held_back)) {
+        spdlog::warn("a joint state on {} with {} names and {} positions was not used: they must pair up ({} more "
+                     "since the last warning)",
+                     topics::kJointState, j.name._length, j.position._length, held_back);
+      }
+      return;
+    }
+    guarded_write([&] { return std::string("a joint state on ") + topics::kWorkerJointState; },
+                  [&] { to_planner_joints.write(j); });
   }
 
   void on_worker_result(const graspd_v1_GraspResult& r) {
@@ -395,6 +431,17 @@ struct Daemon::Impl {
       events.take_each([&](const graspd_v1_StageEvent& e) { tracker.advance(e.request_id, stage_of(wire::to_string(e.worker))); });
       // A request's arm plans before its result (the planner writes them first).
       worker_arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) { on_arm_plans(a); });
+      joint_states.take_each([&](const graspd_v1_JointState& j) { on_joint_state(j); });
+      if (ros_joint_states) {
+        ros_joint_states->take_each([&](const sensor_msgs_msg_dds__JointState_& j) {
+          graspd_v1_JointState native{};
+          native.header.stamp = {j.header.stamp.sec, j.header.stamp.nanosec};
+          native.header.frame_id = j.header.frame_id;
+          native.name = j.name;
+          native.position = j.position;
+          on_joint_state(native);
+        });
+      }
       worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
       requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
       if (ros2) {

@@ -2,6 +2,7 @@
 // TF on rt/ topics in, geometry_msgs PoseArray and graspd_msgs GraspArray out. The camera
 // (client::Ros2Camera) writes the ROS 2 wire types of idl/ros2.idl with a real Cyclone
 // participant, the way rmw_cyclonedds would.
+#include <cmath>
 #include <fstream>
 #include <limits>
 
@@ -9,6 +10,8 @@
 
 #include "daemon_fixture.hpp"
 #include "graspd/client/ros2_camera.hpp"
+#include "graspd/common/config.hpp"
+#include "graspd/common/dds.hpp"
 #include "graspd/common/wire.hpp"
 #include "graspd/testing/scenes.hpp"
 
@@ -186,6 +189,33 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
   auto native = client().request(req, std::chrono::seconds(30));
   ASSERT_TRUE(native) << native.error();
   EXPECT_TRUE(native->ok) << native->message;
+}
+
+// A ROS 2 robot's sensor_msgs/JointState on rt/joint_states (as joint_state_broadcaster
+// publishes it, reliable) is what the arm is planned from.
+TEST_F(Ros2FrontEnd, TheArmIsPlannedFromRtJointStates) {
+  start(160, {"--config", ros2_config("planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n"
+                                      "    grasp_time_budget_s: 2\n")});
+  dds::Participant robot(160, Config{}.dds_xml());
+  dds::Topic<sensor_msgs_msg_dds__JointState_> topic(robot, "rt/joint_states");
+  dds::Writer<sensor_msgs_msg_dds__JointState_> writer(robot, topic, dds::Qos::RosDefault);
+  const std::vector<std::string> names{"torso_lift_joint", "arm_1_joint", "arm_2_joint", "arm_3_joint",
+                                       "arm_4_joint",      "arm_5_joint", "arm_6_joint", "arm_7_joint"};
+  const std::vector<double> positions{0.25, 0.20, -1.34, -0.20, 1.94, -1.57, 1.37, 0.1};
+  std::vector<char*> name_pointers;
+  for (const auto& n : names) name_pointers.push_back(wire::lend(n));
+  const std::string frame;
+  sensor_msgs_msg_dds__JointState_ j{};
+  j.header.frame_id = wire::lend(frame);
+  wire::lend(j.name, name_pointers);
+  wire::lend(j.position, positions);
+  client::DepthRequest request = testing::make_request(testing::named_scene("box"), {0.6, 0.87, M_PI});
+  request.camera.T_base_camera = Eigen::Isometry3d(Eigen::Translation3d(0.65, 0.0, 0.72)) * request.camera.T_base_camera;
+  ASSERT_TRUE(eventually([&] {
+    writer.write(j);  // again until graspd's reader has matched and the state arrived
+    auto r = client().request(request, std::chrono::seconds(30));
+    return r && r->ok && r->arm && r->arm->start == positions;
+  })) << "the arm was not planned from rt/joint_states";
 }
 
 TEST_F(Ros2FrontEnd, IsOffByDefault) {

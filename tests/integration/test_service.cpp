@@ -475,6 +475,29 @@ TEST_F(Service, TheArmsPlansComeWithTheGraspsReachableOnesFirst) {
   std::set<std::string> stages;
   for (const auto& [stage, ms] : result->timings_ms) stages.insert(stage);
   EXPECT_TRUE(stages.count("arm_planning"));
+
+  // Planned from the robot's joint state when it sends one naming every joint of the group (in any
+  // order, with others besides); from home when one is missing.
+  std::vector<std::string> names(arm.joint_names.rbegin(), arm.joint_names.rend());
+  std::vector<double> positions(arm.start.rbegin(), arm.start.rend());
+  names.push_back("head_1_joint");
+  positions.push_back(0.2);
+  positions[names.size() - 2] = 0.30;  // the torso lift (first of the group), raised
+  client().send_joint_state(names, positions);
+  std::vector<double> expected = arm.start;
+  expected[0] = 0.30;
+  ASSERT_TRUE(eventually([&] {
+    auto r = client().request(request, 30s);
+    return r && r->ok && r->arm && r->arm->start == expected;
+  })) << "the arm was not planned from the joint state sent";
+  names.erase(names.begin());  // arm_7_joint missing
+  positions.erase(positions.begin());
+  client().send_joint_state(names, positions);
+  ASSERT_TRUE(eventually([&] {
+    auto r = client().request(request, 30s);
+    return r && r->ok && r->arm && r->arm->start == arm.start;
+  })) << "an incomplete joint state was used";
+  EXPECT_THROW(client().send_joint_state({"a", "b"}, {0.1}), std::invalid_argument);
 }
 
 // A model file that is not one: graspd stops at start-up with the reason, before any worker runs.

@@ -138,7 +138,9 @@ TEST(LoadConfig, ArmPlanningIsReadAndChecked) {
   EXPECT_EQ(c.planner.arm.planner, "BiTRRT");
   EXPECT_DOUBLE_EQ(c.planner.arm.time_budget_s, 0.5);  // untouched: the default
   EXPECT_FALSE(load_config(write_yaml("")).planner.arm.enabled) << "off unless asked for";
-  const std::string m = load_error("planner:\n  arm:\n    top_k: 0\n    planner: AStar\n    motion_resolution: 0.1\n");
+  const std::string m = load_error(
+      "planner:\n  arm:\n    top_k: 0\n    planner: AStar\n    motion_resolution: 0.1\n    joint_state_max_age_s: 0\n");
+  EXPECT_TRUE(mentions(m, "planner.arm.joint_state_max_age_s")) << m;
   EXPECT_TRUE(mentions(m, "planner.arm.top_k")) << m;
   EXPECT_TRUE(mentions(m, "planner.arm.planner")) << m;
   EXPECT_TRUE(mentions(m, "planner.arm.motion_resolution")) << m;

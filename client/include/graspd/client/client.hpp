@@ -134,6 +134,11 @@ class Client {
 
   /// Waits until a daemon reports ready and both our endpoints are matched with it.
   tl::expected<StatusInfo, std::string> wait_ready(std::chrono::duration<double> timeout);
+  /// Publishes the robot's joint positions (graspd/v1/joint_state): with the service's arm planning
+  /// on, the arm is planned from the newest one when it names every joint of its planning group
+  /// and is fresh (planner.arm.joint_state_max_age_s), else from the home posture.
+  /// @throws std::invalid_argument when names and positions differ in number
+  void send_joint_state(const std::vector<std::string>& names, const std::vector<double>& positions);
   /// Sends a frame without waiting; returns its request id.
   uint64_t send(const DepthRequest& request);
   /// Sends a frame under a request id of another client's (reserve_request_id) and returns it:

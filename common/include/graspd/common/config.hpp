@@ -114,6 +114,9 @@ struct ArmPlanningConfig {
   std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
   double motion_resolution = 0.004;    ///< m a robot point moves between motion checks near obstacles
   double cartesian_step = 0.005;       ///< m between IK waypoints of the approach and the lift
+  /// s: a joint state (graspd/v1/joint_state) older than this when a frame is planned is not used:
+  /// the arm is planned from the home posture.
+  double joint_state_max_age_s = 1.0;
 
   std::vector<std::string> validate() const;
 };
@@ -157,6 +160,7 @@ struct Ros2Config {
   std::string camera_info_topic = "/camera/depth/camera_info";   ///< sensor_msgs/CameraInfo
   std::string poses_topic = "/graspd/grasp_poses";               ///< geometry_msgs/PoseArray out
   std::string grasps_topic = "/graspd/grasps";                   ///< graspd_msgs/GraspArray out
+  std::string joint_states_topic = "/joint_states";              ///< sensor_msgs/JointState in (arm planning)
   std::string base_frame = "base_link";                          ///< TF frame the grasps are reported in
   std::string camera_frame;                 ///< TF frame of the optical frame; empty = the image's frame_id
   std::vector<double> T_base_camera;        ///< 16 values, row-major: a fixed camera pose, TF not used

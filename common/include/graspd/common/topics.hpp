@@ -8,6 +8,7 @@ namespace graspd::topics {
 inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
 inline constexpr const char* kArmPlans = "graspd/v1/arm_plans";  ///< with planner.arm.enabled
+inline constexpr const char* kJointState = "graspd/v1/joint_state";
 inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
 inline constexpr const char* kRos2Status = "graspd/v1/ros2_status";
 inline constexpr const char* kDeliveryStatus = "graspd/v1/delivery_status";
@@ -25,6 +26,7 @@ inline constexpr const char* kCollisionMap = "graspd/v1/internal/collision_map";
 inline constexpr const char* kCandidates = "graspd/v1/internal/candidates";
 inline constexpr const char* kWorkerResult = "graspd/v1/internal/worker_result";
 inline constexpr const char* kWorkerArmPlans = "graspd/v1/internal/arm_plans";
+inline constexpr const char* kWorkerJointState = "graspd/v1/internal/joint_state";
 inline constexpr const char* kStageEvent = "graspd/v1/internal/stage_event";
 inline constexpr const char* kHeartbeat = "graspd/v1/internal/heartbeat";
 
