@@ -1,6 +1,8 @@
 #include "graspd/service/daemon.hpp"
 
+#include <algorithm>
 #include <array>
+#include <deque>
 #include <csignal>
 
 #include <spdlog/spdlog.h>
@@ -84,6 +86,7 @@ struct Daemon::Impl {
   std::string last_write_error;
   LogLimiter error_log;
   LogLimiter joint_log;  // malformed joint states
+  std::deque<uint64_t> recently_answered;  // whose arm plans may still arrive
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -204,7 +207,11 @@ struct Daemon::Impl {
   /// Forwards the arm plans of a request still in flight on the native topic (the ROS 2 front end
   /// does not publish them yet).
   void on_arm_plans(const graspd_v1_ArmPlanResult& a) {
-    if (!tracker.contains(a.request_id) || (ros2 && ros2->owns(a.request_id))) return;
+    // Written before the result, but two topics keep no order between them: a result answered a
+    // moment ago may still get its plans.
+    const bool answered = std::find(recently_answered.begin(), recently_answered.end(), a.request_id) !=
+                          recently_answered.end();
+    if ((!tracker.contains(a.request_id) && !answered) || (ros2 && ros2->owns(a.request_id))) return;
     guarded_write([&] { return "the arm plans of " + request_name(a.request_id) + " on " + topics::kArmPlans; },
                   [&] { arm_plans.write(a); });
   }
@@ -227,6 +234,10 @@ struct Daemon::Impl {
 
   void on_worker_result(const graspd_v1_GraspResult& r) {
     auto req = tracker.complete(r.request_id);
+    if (req) {
+      recently_answered.push_back(r.request_id);
+      if (recently_answered.size() > 64) recently_answered.pop_front();
+    }
     if (!req) {
       spdlog::debug("{}: late answer from a worker dropped (already answered)", request_name(r.request_id));
       return;
