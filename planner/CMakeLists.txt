@@ -16,6 +16,7 @@ find_package(nanoflann REQUIRED)
 add_library(graspd_planner STATIC
   src/arm_collision.cpp
   src/arm_planner.cpp
+  src/arm_robot.cpp
   src/ompl_comparison.cpp
   src/ompl_setup.cpp
   src/grasp_checker.cpp

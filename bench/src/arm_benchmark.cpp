@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <map>
-#include <stdexcept>
+#include <optional>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -10,8 +10,8 @@
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/files.hpp"
-#include "graspd/kinematics/robot_geometry.hpp"
 #include "graspd/common/latency.hpp"
+#include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/ompl_comparison.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/furniture.hpp"
@@ -74,16 +74,9 @@ nlohmann::json run_arm_benchmark(const ArmBenchmarkOptions& o, Config config) {
   std::map<std::string, Group> kinds;
   std::map<std::string, planner::PlannerRuns> compared;
   int queries = 0;
-  const auto robot = [&] {  // the planner stage's robot, for the comparison's collision world
-    auto r = kinematics::load_robot(config.planner.arm.robot.empty() ? kinematics::default_robot_path()
-                                                                      : config.planner.arm.robot);
-    if (!r) throw std::runtime_error(r.error());
-    return *r;
-  }();
-  auto geometry = kinematics::RobotGeometry::load(robot);
-  if (!geometry) throw std::runtime_error(geometry.error());
-  auto allowed = kinematics::cached_allowed_collisions(*geometry, robot, robot.allowed_collisions_path);
-  if (!allowed) throw std::runtime_error(allowed.error());
+  // The planner stage's robot again, for the comparison's own collision worlds.
+  const std::optional<planner::ArmRobot> robot =
+      o.compare_planners.empty() ? std::nullopt : std::optional(planner::load_arm_robot(config.planner.arm.robot));
   for (int scene = 0; scene < o.scenes; ++scene) {
     sim::Episode episode(episodes, o.seed, scene);
     const sim::Episode::Frame frame = episode.next_frame();
@@ -122,9 +115,9 @@ nlohmann::json run_arm_benchmark(const ArmBenchmarkOptions& o, Config config) {
         }
       }
     }
-    if (!o.compare_planners.empty() && answer->map) {
-      const planner::ArmCollisionWorld world(*geometry, *allowed, *answer->map, config.planner.collision_margin,
-                                             config.planner.arm.motion_resolution);
+    if (robot && answer->map) {
+      const planner::ArmCollisionWorld world(robot->geometry, robot->allowed, *answer->map,
+                                             config.planner.collision_margin, config.planner.arm.motion_resolution);
       for (const auto& plan : answer->arm) {
         if (!plan || plan->pregrasp.size() == 0 || (plan->planned() && !plan->used_ompl)) continue;
         ++queries;

@@ -192,7 +192,7 @@ struct Client::Impl {
   }
 
   /// The result with its arm plans, when it says there are some: they were written before it, so
-  /// they are here or about to be (at most `wait`).
+  /// they are here or about to be (waited for until `until`).
   Result with_arm_plans(Result r, Clock::time_point until) {
     if (!has_arm_planning(r)) return r;
     while (!arm_unclaimed.count(r.request_id) && Clock::now() < until) pump(std::chrono::milliseconds(10));

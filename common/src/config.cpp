@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -141,15 +142,25 @@ std::vector<std::string> PlannerConfig::validate() const {
   return e;
 }
 
+const std::vector<std::string>& ArmPlanningConfig::planners() {
+  static const std::vector<std::string> names{"RRTConnect", "RRT", "BiTRRT", "KPIECE1", "LBKPIECE1", "PRM"};
+  return names;
+}
+
+std::string ArmPlanningConfig::planner_list() {
+  std::string out;
+  for (const auto& name : planners()) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
 std::vector<std::string> ArmPlanningConfig::validate() const {
   std::vector<std::string> e;
   require(e, top_k >= 1, "planner.arm.top_k must be >= 1");
   require(e, time_budget_s > 0, "planner.arm.time_budget_s must be > 0");
   require(e, grasp_time_budget_s > 0, "planner.arm.grasp_time_budget_s must be > 0");
   require(e, threads >= 1 && threads <= 64, "planner.arm.threads must be in [1, 64]");
-  static const std::set<std::string> planners{"RRTConnect", "RRT", "BiTRRT", "KPIECE1", "LBKPIECE1", "PRM"};
-  require(e, planners.count(planner) > 0,
-          "planner.arm.planner must be one of RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM");
+  require(e, std::find(planners().begin(), planners().end(), planner) != planners().end(),
+          "planner.arm.planner must be one of " + planner_list());
   require(e, motion_resolution > 0 && motion_resolution <= 0.05, "planner.arm.motion_resolution must be in (0, 0.05] m");
   require(e, cartesian_step > 0 && cartesian_step <= 0.05, "planner.arm.cartesian_step must be in (0, 0.05] m");
   require(e, joint_state_max_age_s > 0, "planner.arm.joint_state_max_age_s must be > 0");

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -119,10 +118,10 @@ ArmPlanner::ArmPlanner(const kinematics::RobotDescription& robot, const GripperC
                        ArmPlannerOptions options)
     : impl_(std::make_unique<Impl>(robot, gripper, options)) {
   internal::route_ompl_messages();
-  const auto& known = internal::planner_names();
+  const auto& known = ArmPlanningConfig::planners();
   if (std::find(known.begin(), known.end(), options.planner) == known.end()) {
-    throw std::invalid_argument("'" + options.planner + "' is not an OMPL planner graspd knows (RRTConnect, RRT, BiTRRT, "
-                                "KPIECE1, LBKPIECE1, PRM)");
+    throw std::invalid_argument("'" + options.planner + "' is not an OMPL planner graspd knows (" +
+                                ArmPlanningConfig::planner_list() + ")");
   }
 }
 ArmPlanner::~ArmPlanner() = default;

@@ -86,11 +86,6 @@ class WorldMotionValidator : public ob::MotionValidator {
   int dof_;
 };
 
-const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"RRTConnect", "RRT", "BiTRRT", "KPIECE1", "LBKPIECE1", "PRM"};
-  return names;
-}
-
 ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "RRT") return std::make_shared<og::RRT>(si);
   if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);

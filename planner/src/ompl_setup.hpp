@@ -6,7 +6,6 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include <Eigen/Core>
 #include <ompl/base/MotionValidator.h>
@@ -22,11 +21,7 @@ void route_ompl_messages();
 
 Eigen::VectorXd to_eigen(const ompl::base::State* s, int dof);
 
-/// The planners make_planner knows.
-const std::vector<std::string>& planner_names();
-
-/// One of OMPL's geometric planners by name (RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM);
-/// null for another name.
+/// One of OMPL's geometric planners by name (ArmPlanningConfig::planners()); null for another name.
 ompl::base::PlannerPtr make_planner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
 
 /// The planning group's joint space within its limits (a continuous joint: -pi..pi), states

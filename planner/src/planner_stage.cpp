@@ -7,7 +7,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "graspd/kinematics/robot_geometry.hpp"
 
 namespace graspd::planner {
 
@@ -15,26 +14,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 }
 
-/// The robot, loaded once: its description, link geometry and allowed collisions.
-struct PlannerStage::Arm {
-  kinematics::RobotDescription robot;
-  kinematics::RobotGeometry geometry;
-  kinematics::AllowedCollisions allowed;
-};
 
 PlannerStage::PlannerStage(const GripperConfig& gripper, const PlannerConfig& planner)
     : checker_(gripper, planner), gripper_(gripper), config_(planner) {
   if (!planner.arm.enabled) return;
   if (const auto errors = planner.arm.validate(); !errors.empty()) throw ConfigError(errors.front());
-  const std::string path = planner.arm.robot.empty() ? kinematics::default_robot_path() : planner.arm.robot;
-  auto robot = kinematics::load_robot(path);
-  if (!robot) throw ConfigError("planner.arm.robot: " + robot.error());
-  auto geometry = kinematics::RobotGeometry::load(*robot);
-  if (!geometry) throw ConfigError("planner.arm.robot: " + geometry.error());
-  auto allowed = kinematics::cached_allowed_collisions(*geometry, *robot, robot->allowed_collisions_path);
-  if (!allowed) throw ConfigError("planner.arm.robot: " + allowed.error());
-  arm_ = std::make_unique<Arm>(Arm{std::move(*robot), std::move(*geometry), std::move(*allowed)});
-  spdlog::info("arm planning: {} ({} -> {}, {} joints), top {} grasps in {:.2f} s, {}", path,
+  arm_ = std::make_unique<ArmRobot>(load_arm_robot(planner.arm.robot));
+  spdlog::info("arm planning: {} ({} -> {}, {} joints), top {} grasps in {:.2f} s, {}", arm_->robot.yaml_path,
                arm_->robot.chain.base_link(), arm_->robot.chain.tip_link(), arm_->robot.chain.dof(),
                planner.arm.top_k, planner.arm.time_budget_s, planner.arm.planner);
 }

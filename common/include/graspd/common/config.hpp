@@ -119,6 +119,10 @@ struct ArmPlanningConfig {
   double joint_state_max_age_s = 1.0;
 
   std::vector<std::string> validate() const;
+  /// The OMPL planners graspd can run, by name.
+  static const std::vector<std::string>& planners();
+  /// The same as a list for messages: "RRTConnect, RRT, ...".
+  static std::string planner_list();
 };
 
 struct PlannerConfig {

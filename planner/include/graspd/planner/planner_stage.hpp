@@ -12,6 +12,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/planner/arm_planner.hpp"
+#include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {
@@ -49,11 +50,10 @@ class PlannerStage {
   const kinematics::RobotDescription* robot() const;
 
  private:
-  struct Arm;
   GraspChecker checker_;
   GripperConfig gripper_;
   PlannerConfig config_;
-  std::unique_ptr<Arm> arm_;
+  std::unique_ptr<ArmRobot> arm_;  ///< planner.arm.enabled
 };
 
 }  // namespace graspd::planner
