@@ -233,6 +233,11 @@ void print_summary(const graspd::bench::ProtocolReport& report) {
     }
   }
   for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
+  if (p.executor == "arm") {
+    const auto arm = report.to_json()["arm"];
+    std::cout << fmt::format("  arm: {} of {} planned grasps reachable ({:.1f}%)\n", arm["reachable"].get<int>(),
+                             arm["planned"].get<int>(), 100 * arm["reachable_share"].get<double>());
+  }
 }
 
 /// The proposers side by side: one line each, the same scenes.
@@ -266,6 +271,11 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
                  const graspd::bench::LiveOptions& live, bool spawn, const std::string& config_file,
                  const std::string& json_out, const std::string& report_dir) {
   const graspd::Config config = graspd::load_config(config_file);
+  if (p.executor == "arm" && !in_process) {
+    std::cerr << "graspd-bench: --executor arm runs with --in-process (graspd-mockrobot --serve executes with the "
+                 "free gripper)\n";
+    return 2;
+  }
   if (proposers.empty()) proposers.push_back(config.inference.proposer);
   for (auto it = proposers.begin(); it != proposers.end(); ++it) {
     if (std::find(proposers.begin(), it, *it) != it) {
@@ -444,6 +454,10 @@ int main(int argc, char** argv) {
                   "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)")
       ->check(CLI::PositiveNumber);
   run->add_flag("--in-process", in_process, "call the libraries directly instead of the live service");
+  run->add_option("--executor", protocol.executor,
+                  "gripper: the thesis's free-flying gripper; arm: the robot (planner.arm.robot) stands at the "
+                  "table or furniture, sees with its head camera and follows the planned trajectory (--in-process)")
+      ->check(CLI::IsMember({"gripper", "arm"}));
   graspd::bench::LiveOptions live;
   bool spawn = false;
   run->add_option("--domain", live.domain_id, "DDS domain of graspd and graspd-mockrobot --serve")->check(CLI::Range(0, 232));

@@ -8,6 +8,7 @@ find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 add_library(graspd_sim STATIC
+  src/arm_executor.cpp
   src/clearance.cpp
   src/depth_camera.cpp
   src/depth_noise.cpp
@@ -25,7 +26,7 @@ add_library(graspd_sim STATIC
   src/tabletop.cpp)
 target_include_directories(graspd_sim PUBLIC include PRIVATE src)
 target_link_libraries(graspd_sim
-  PUBLIC graspd_core opencv_core
+  PUBLIC graspd_core graspd_kinematics opencv_core
   PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings ${Simbody_LIBRARIES} fcl
           assimp::assimp urdfdom::urdfdom_model)
 # Simbody's headers warn under -Wall -Wextra -Wpedantic -Wshadow: include them as system headers.
@@ -36,7 +37,7 @@ target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 # at load time (one definition per symbol), and the library then walks its cache entries with the
 # wrong size: realizeTopology() crashed. Sources that include Simbody's headers compile as the
 # library was compiled. (tests/CMakeLists.txt does the same for the tests that include them.)
-set_source_files_properties(src/grasp_trial.cpp src/settle.cpp src/internal/finger_contact.cpp
+set_source_files_properties(src/arm_executor.cpp src/grasp_trial.cpp src/settle.cpp src/internal/finger_contact.cpp
                             src/internal/free_state_integrator.cpp src/internal/physics_geometry.cpp
                             PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 

@@ -31,6 +31,9 @@ graspd_v1_sim_ExecutionOutcome to_wire(TrialOutcome o) {
     case TrialOutcome::GraspedFurniture: return graspd_v1_sim_OUTCOME_GRASPED_FURNITURE;
     case TrialOutcome::RetreatCollides: return graspd_v1_sim_OUTCOME_RETREAT_COLLIDES;
     case TrialOutcome::Overrun: return graspd_v1_sim_OUTCOME_TRIAL_OVERRUN;
+    // The mock world's gripper flies free: it has no arm to be out of reach or to collide.
+    case TrialOutcome::Unreachable:
+    case TrialOutcome::ArmCollides: return graspd_v1_sim_OUTCOME_ERROR;
   }
   return graspd_v1_sim_OUTCOME_ERROR;
 }
@@ -163,7 +166,7 @@ class World {
     try {
       if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
       if (!std::isfinite(e.width)) throw std::invalid_argument("width is not finite");
-      const TrialResult r = episode_->execute(gripper_, pose_from_wire(e.pose_base), e.width);
+      const TrialResult r = episode_->execute(gripper_, {pose_from_wire(e.pose_base), e.width});
       out.outcome = to_wire(r.outcome);
       out.object_id = r.object_id;
       out.trial_time_s = r.wall_time_s;

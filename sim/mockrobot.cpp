@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
           std::map<int, std::string> shape_of;
           for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
-          const auto trial = episode.execute(gripper, g.T_base_grasp, g.width);
+          const auto trial = episode.execute(gripper, {g.T_base_grasp, g.width});
           outcome = graspd::sim::to_string(trial.outcome);
           if (trial.outcome == graspd::sim::TrialOutcome::Success) {
             ++successes;

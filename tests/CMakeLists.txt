@@ -65,9 +65,9 @@ target_link_libraries(test_train PRIVATE graspd_testing GTest::gtest_main graspd
 gtest_discover_tests(test_train DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT
                      "LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2;MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1")
 
-set(GRASPD_TEST_LIBS graspd_bench graspd_kinematics)
+set(GRASPD_TEST_LIBS graspd_bench graspd_kinematics graspd_sim)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp unit/bench/test_ik_benchmark.cpp
-                 unit/bench/test_arm_benchmark.cpp)
+                 unit/bench/test_arm_benchmark.cpp unit/bench/test_arm_execution.cpp)
 
 # One pipeline, no DDS in the algorithms (DESIGN.md): the libraries are checked at configure time
 # (graspd_assert_no_dds); this checks the linked result — the algorithm tests and the in-process

@@ -15,6 +15,8 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/client/files.hpp"
+#include "graspd/kinematics/robot.hpp"
+#include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -42,12 +44,25 @@ class InProcessBackend final : public Backend {
   InProcessBackend(const ProtocolConfig& p, Config config)
       : protocol_(p), config_(with_proposer(std::move(config), p)), pipeline_(config_) {
     episode_config_ = episode_config(p);  // loads the object set once
+    if (p.executor == "arm") arm_ = arm_executor(config_);
   }
 
   static Config with_proposer(Config c, const ProtocolConfig& p) {
     c.inference.proposer = p.proposer;
     c.inference.random_seed = p.seed;
+    if (p.executor == "arm") c.planner.arm.enabled = true;
     return c;
+  }
+
+  /// The arm of the robot the planner plans for.
+  static std::optional<sim::ArmExecutor> arm_executor(const Config& c) {
+    const std::string path = c.planner.arm.robot.empty() ? kinematics::default_robot_path() : c.planner.arm.robot;
+    auto robot = kinematics::load_robot(path);
+    if (!robot) throw ConfigError("--executor arm: " + robot.error());
+    if (robot->camera_frame.empty()) throw ConfigError("--executor arm: " + path + " names no camera_frame");
+    auto arm = sim::ArmExecutor::create(*robot, c.gripper);
+    if (!arm) throw ConfigError("--executor arm: " + arm.error());
+    return std::move(*arm);
   }
 
   Scene load_scene(int index) override {
@@ -59,16 +74,29 @@ class InProcessBackend final : public Backend {
   }
 
   Observation observe() override {
-    const auto frame = episode_->next_frame();
+    sim::Episode::Frame frame;
+    if (arm_) {
+      // The robot stands at the table (always the same place) or in front of the furniture where
+      // the protocol's camera would have been, its head turned to the workspace or the support.
+      const sim::Episode::View view = episode_->next_view();
+      T_world_base_ = episode_config_.protocol == sim::Protocol::Tabletop
+                          ? sim::robot_base_pose(episode_->tabletop(), protocol_.base_radius)
+                          : sim::robot_base_pose(episode_->domestic().furniture, view.T_world_camera,
+                                                 protocol_.base_radius);
+      frame = episode_->render(arm_->camera_pose(T_world_base_, view.target));
+    } else {
+      frame = episode_->next_frame();
+    }
     client::DepthRequest request;
     request.depth = client::depth_to_millimetres(frame.image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), frame.T_world_camera);
+    request.camera = client::camera_info(sim::thesis_camera(), T_world_base_.inverse() * frame.T_world_camera);
     Observation o;
     o.T_world_camera = frame.T_world_camera;
     o.mask = frame.image.mask;
     auto answer = pipeline_.answer(request);
     if (!answer) {
       o.failure = "service error: invalid_frame";
+      o.failure_detail = answer.error();
       request.depth.convertTo(o.depth, CV_32F, 0.001);
       episode_->record_failure();
       return o;
@@ -79,16 +107,39 @@ class InProcessBackend final : public Backend {
     o.proposer_ms = answer->inference_ms;
     o.planner_ms = answer->planner_ms;
     o.rejections = answer->rejected;
-    if (answer->clear > 0) o.chosen = 0;
+    // Grasps in the world frame (the base's where the free gripper runs) for the overlays and
+    // the trial.
+    for (auto& g : o.grasps) {
+      g.T_base_grasp = T_world_base_ * g.T_base_grasp;
+      g.contact_base = T_world_base_ * g.contact_base;
+    }
+    if (arm_) {
+      // Reachable grasps come first: the best of them is executed along its planned motion.
+      for (const auto& plan : answer->arm) o.arm_planned += plan.has_value();
+      o.arm_reachable = static_cast<int>(answer->reachable);
+      if (answer->reachable > 0) {
+        const planner::ArmPlan& plan = *answer->arm.front();
+        motion_ = {T_world_base_, plan.to_pregrasp, plan.approach, plan.lift};
+        o.chosen = 0;
+      }
+    } else if (answer->clear > 0) {
+      o.chosen = 0;
+    }
     if (o.chosen < 0) {
-      o.failure = answer->proposals == 0 ? "no proposal" : "no plan";
+      o.failure = answer->proposals == 0 ? "no proposal" : answer->clear == 0 ? "no plan" : "unreachable";
+      const auto planned = std::find_if(answer->arm.begin(), answer->arm.end(), [](const auto& a) { return a; });
+      if (arm_ && planned != answer->arm.end()) {
+        o.failure_detail = "best planned grasp: " + std::string(planner::to_string((*planned)->status)) + ": " +
+                           (*planned)->reason;
+      }
       episode_->record_failure();
     }
     return o;
   }
 
   Execution execute(const GraspProposal& g) override {
-    const sim::TrialResult r = episode_->execute(gripper_, g.T_base_grasp, g.width);
+    const sim::TrialResult r = arm_ ? episode_->execute(*arm_, {g.T_base_grasp, g.width, &motion_})
+                                    : episode_->execute(gripper_, {g.T_base_grasp, g.width});
     return {sim::to_string(r.outcome), r.object_id, r.wall_time_s, r.detail, r.force_evaluations};
   }
 
@@ -99,6 +150,9 @@ class InProcessBackend final : public Backend {
   Config config_;
   Pipeline pipeline_;
   sim::FreeFlyingGripper gripper_{config_.gripper};
+  std::optional<sim::ArmExecutor> arm_;             ///< executor "arm"
+  Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< the service's base frame
+  sim::ArmMotion motion_;                           ///< of the grasp chosen last
   sim::EpisodeConfig episode_config_;
   std::unique_ptr<sim::Episode> episode_;
 };
@@ -111,6 +165,9 @@ int ProtocolConfig::failure_limit() const {
 
 std::unique_ptr<Backend> make_in_process_backend(const ProtocolConfig& protocol, Config config) {
   sim::parse_protocol(protocol.protocol);  // throws for an unknown protocol before any work
+  if (protocol.executor != "gripper" && protocol.executor != "arm") {
+    throw ConfigError("unknown executor '" + protocol.executor + "' (gripper or arm)");
+  }
   return std::make_unique<InProcessBackend>(protocol, std::move(config));
 }
 
@@ -135,8 +192,11 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
       a.proposals = o.proposals;
       a.proposer_ms = o.proposer_ms;
       a.planner_ms = o.planner_ms;
+      a.arm_planned = o.arm_planned;
+      a.arm_reachable = o.arm_reachable;
       if (o.chosen < 0) {
         a.outcome = o.failure;
+        a.detail = o.failure_detail;
         ++failures;
       } else {
         const GraspProposal& g = o.grasps[static_cast<std::size_t>(o.chosen)];
@@ -196,12 +256,19 @@ ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
 nlohmann::json ProtocolReport::to_json() const {
   std::vector<double> proposer_ms, planner_ms, trial_s, trial_evaluations;
   double proposals = 0;
+  int arm_planned = 0, arm_reachable = 0;
   for (const auto& a : log) {
+    arm_planned += a.arm_planned;
+    arm_reachable += a.arm_reachable;
     proposer_ms.push_back(a.proposer_ms);
     planner_ms.push_back(a.planner_ms);
     if (a.trial_s > 0) trial_s.push_back(a.trial_s);
     if (a.trial_s > 0 && a.force_evaluations >= 0) trial_evaluations.push_back(a.force_evaluations);
     proposals += a.proposals;
+  }
+  nlohmann::json attempts_log = nlohmann::json::array();
+  for (const auto& a : log) {
+    attempts_log.push_back({{"scene", a.scene}, {"kind", a.kind}, {"outcome", a.outcome}, {"detail", a.detail}});
   }
   nlohmann::json shapes = nlohmann::json::object();
   for (const auto& [shape, counts] : per_shape) shapes[shape] = {{"attempts", counts.first}, {"successes", counts.second}};
@@ -222,6 +289,10 @@ nlohmann::json ProtocolReport::to_json() const {
   }
   return {{"protocol", config.protocol},
           {"backend", backend},
+          {"executor", config.executor},
+          {"arm", {{"planned", arm_planned},
+                   {"reachable", arm_reachable},
+                   {"reachable_share", arm_planned ? double(arm_reachable) / arm_planned : 0.0}}},
           {"interrupted", interrupted},
           {"proposer", config.proposer},
           {"objects_per_scene", config.objects},
@@ -245,6 +316,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"planner_rejections", rejections},
           {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
+          {"log", attempts_log},
           {"latency", {{"proposer", stats(proposer_ms, 1.0)}, {"planner", stats(planner_ms, 1.0)},
                        {"trial", trial}}}};
 }
@@ -270,7 +342,8 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
   std::ofstream md(dir + "/report.md");
   const std::string objects =
       r.config.protocol == "domestic" ? "objects Poisson(support area / 0.16 m²)" : fmt::format("n = {}", r.config.objects);
-  md << fmt::format("# graspd benchmark: {} {}, proposer {}\n\n", r.config.protocol, objects, r.config.proposer);
+  md << fmt::format("# graspd benchmark: {} {}, proposer {}{}\n\n", r.config.protocol, objects, r.config.proposer,
+                    r.config.executor == "arm" ? ", executed by the arm" : "");
   md << fmt::format("{} scenes, seed {}, sensor noise {}, next scene after {} consecutive failures, run {}.\n\n",
                     r.config.scenes, r.config.seed, r.config.noise ? "on" : "off", r.config.failure_limit(),
                     r.backend == "service" ? "through graspd and graspd-mockrobot over DDS" : "in-process");
@@ -286,6 +359,12 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
   }
   md << "\n";
   const auto j = r.to_json();
+  if (r.config.executor == "arm") {
+    md << fmt::format("Executed by the robot's arm along its planned trajectories; of the {} grasps whose arm motion "
+                      "was planned, {} were reachable ({}).\n\n",
+                      j["arm"]["planned"].get<int>(), j["arm"]["reachable"].get<int>(),
+                      pct(j["arm"]["reachable_share"].get<double>()));
+  }
   md << "## Outcomes of the attempts\n\n![outcomes](outcomes.png)\n\n| outcome | attempts |\n|---|---:|\n";
   for (const auto& [outcome, n] : r.outcomes) md << fmt::format("| {} | {} |\n", outcome, n);
   md << fmt::format("\nTrial overruns (the simulation ran out of its step budget; counted as failed attempts, not as a "
@@ -317,6 +396,14 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
     for (const Attempt* a : slowest) {
       md << fmt::format("| {} | {} | {:.2f} | {} |\n", a->scene, a->outcome, a->trial_s, a->detail);
     }
+  }
+  std::map<std::string, const Attempt*> example;
+  for (const auto& a : r.log) {
+    if (a.outcome != "success" && !a.detail.empty()) example.emplace(a.outcome, &a);
+  }
+  if (!example.empty()) {
+    md << "\n## An example of each failure\n\n| outcome | scene | detail |\n|---|---:|---|\n";
+    for (const auto& [outcome, a] : example) md << fmt::format("| {} | {} | {} |\n", outcome, a->scene, a->detail);
   }
   if (!overlays.empty()) {
     md << "\n## First attempts (proposals on the depth the proposer saw; best in green)\n\n";

@@ -49,11 +49,17 @@ tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_p
     auto chain = KinematicChain::from_urdf_file(urdf.string(), group["base_link"].as<std::string>(),
                                                 group["tip_link"].as<std::string>(), T_tip_tcp);
     if (!chain) return fail(chain.error());
-    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd(), {}, ""};
+    RobotDescription robot{yaml_path, urdf.string(), std::move(*chain), T_tip_tcp, Eigen::VectorXd(), {}, "", ""};
     fs::path acm = root["allowed_collisions"] ? fs::path(root["allowed_collisions"].as<std::string>())
                                               : fs::path(yaml_path).filename().replace_extension(".acm.yaml");
     if (acm.is_relative()) acm = fs::path(yaml_path).parent_path() / acm;
     robot.allowed_collisions_path = acm.string();
+    if (const YAML::Node camera = root["camera_frame"]) {
+      robot.camera_frame = camera.as<std::string>();
+      const auto head = KinematicChain::from_urdf_file(urdf.string(), robot.chain.base_link(), robot.camera_frame,
+                                                       Eigen::Isometry3d::Identity());
+      if (!head) return fail("'camera_frame': " + head.error());
+    }
     robot.home = robot.chain.middle();
     const auto names = robot.chain.joint_names();
     if (const YAML::Node home = root["home"]) {
@@ -96,7 +102,7 @@ tl::expected<RobotDescription, std::string> with_base_link(const RobotDescriptio
   auto chain = KinematicChain::from_urdf_file(robot.urdf_path, base_link, robot.chain.tip_link(), robot.T_tip_tcp);
   if (!chain) return tl::make_unexpected(chain.error());
   RobotDescription out{robot.yaml_path,  robot.urdf_path,   std::move(*chain),           robot.T_tip_tcp,
-                       Eigen::VectorXd(), Eigen::VectorXd(), robot.allowed_collisions_path};
+                       Eigen::VectorXd(), Eigen::VectorXd(), robot.allowed_collisions_path, robot.camera_frame};
   out.home = out.chain.middle();
   out.max_acceleration = Eigen::VectorXd::Constant(out.chain.dof(), kDefaultAcceleration);
   const auto names = robot.chain.joint_names();

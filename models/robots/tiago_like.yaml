@@ -8,6 +8,9 @@ planning_group:
   # between the fingers, 3 cm of palm and 4 cm of finger (the tips reach 1 cm past it) in front of
   # the wrist flange
   tcp: {xyz: [0.0, 0.0, 0.07], rpy: [0.0, 0.0, 0.0]}
+# the head camera's optical frame (z forward, x right, y down): the simulated robot renders from it,
+# its head turned towards what it looks at
+camera_frame: head_camera_optical_frame
 # the posture the arm starts from when no joint state arrives (TIAGo's "home": the arm tucked)
 home:
   torso_lift_joint: 0.15

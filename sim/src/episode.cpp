@@ -62,19 +62,26 @@ const std::vector<SceneObject>& Episode::objects() const {
 
 bool Episode::done() const { return objects().empty() || failures_ >= config_.max_consecutive_failures; }
 
-Episode::Frame Episode::next_frame() {
-  const PinholeCamera camera = thesis_camera();
-  Frame f;
+Episode::View Episode::next_view() {
   if (config_.protocol == Protocol::Domestic) {
     // The robot looks at a support that still holds objects, chosen uniformly.
     std::vector<std::size_t> occupied(domestic_.support_of.begin(), domestic_.support_of.end());
     const std::size_t k = occupied[std::uniform_int_distribution<std::size_t>(0, occupied.size() - 1)(rng_)];
-    f.T_world_camera = robot_camera_pose(domestic_.furniture, domestic_.furniture.supports[k], rng_);
-  } else {
-    const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng_);  // thesis: uniform
-    f.T_world_camera = camera_on_sphere(tabletop_.workspace_centre, config_.camera_distance,
-                                        config_.camera_phi_deg * M_PI / 180, theta);
+    const SupportSurface& support = domestic_.furniture.supports[k];
+    return {robot_camera_pose(domestic_.furniture, support, rng_), support.centre};
   }
+  const double theta = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng_);  // thesis: uniform
+  return {camera_on_sphere(tabletop_.workspace_centre, config_.camera_distance, config_.camera_phi_deg * M_PI / 180,
+                           theta),
+          tabletop_.workspace_centre};
+}
+
+Episode::Frame Episode::next_frame() { return render(next_view().T_world_camera); }
+
+Episode::Frame Episode::render(const Eigen::Isometry3d& T_world_camera) {
+  const PinholeCamera camera = thesis_camera();
+  Frame f;
+  f.T_world_camera = T_world_camera;
   f.image = ray_cast_.render(camera, f.T_world_camera);
   if (config_.noise) f.image.depth = add_depth_noise(f.image.depth, camera.fx, {}, rng_());
   for (int v = 0; v < f.image.mask.rows; ++v)
@@ -83,9 +90,9 @@ Episode::Frame Episode::next_frame() {
   return f;
 }
 
-TrialResult Episode::execute(const GraspExecutor& executor, const Eigen::Isometry3d& T_world_grasp, double width) {
-  const TrialResult r = config_.protocol == Protocol::Domestic ? executor.execute(domestic_, T_world_grasp, width)
-                                                               : executor.execute(tabletop_, T_world_grasp, width);
+TrialResult Episode::execute(const GraspExecutor& executor, const GraspCommand& command) {
+  const TrialResult r = config_.protocol == Protocol::Domestic ? executor.execute(domestic_, command)
+                                                               : executor.execute(tabletop_, command);
   if (r.outcome != TrialOutcome::Success) {
     ++failures_;
     return r;

@@ -19,6 +19,7 @@
 #include "internal/free_state_integrator.hpp"
 #include "internal/gripper_shapes.hpp"
 #include "internal/physics_geometry.hpp"
+#include "internal/trial.hpp"
 
 namespace graspd::sim {
 
@@ -30,6 +31,8 @@ const char* to_string(TrialOutcome outcome) {
     case TrialOutcome::GraspedFurniture: return "grasped furniture";
     case TrialOutcome::RetreatCollides: return "retreat collides";
     case TrialOutcome::Overrun: return "trial overrun";
+    case TrialOutcome::Unreachable: return "unreachable";
+    case TrialOutcome::ArmCollides: return "arm collides";
   }
   return "unknown";
 }
@@ -52,6 +55,7 @@ using internal::collide;
 using internal::contact_mesh;
 using internal::to_simtk;
 using internal::to_simtk_rotation;
+using internal::TrialWorld;
 
 // Physical constants of the simulated gripper that are not geometry (GripperConfig holds that).
 constexpr double kFingerMass = 0.05;  // kg per finger
@@ -94,40 +98,7 @@ constexpr int kMaxBdfOrder = 2;
 // FCL pre-checks: the open gripper of the one model and the scene as internal/gripper_shapes.hpp
 // builds them (the data generator's clearance checks use the same).
 
-/// The scene as a trial sees it: objects standing on horizontal supports, and static parts
-/// (the table, or the furniture's boards, walls and legs) for the geometric checks.
-struct TrialWorld {
-  std::vector<SceneObject> objects;
-  std::vector<int> support_of;    ///< per object, index into support_z
-  std::vector<double> support_z;  ///< heights of the support surfaces
-  using Part = internal::StaticPart;
-  std::vector<Part> parts;
-  /// Tabletop: the table top is a half-space every body touches, the gripper included. Otherwise
-  /// each support is a half-space only its own objects touch; the gripper meets furniture in the
-  /// geometric checks (a shelf board above an object is not a half-space anyone may be under).
-  bool table_plane = false;
-};
-
-TrialWorld world_of(const TabletopScene& scene) {
-  TrialWorld w;
-  w.objects = scene.objects;
-  w.support_of.assign(scene.objects.size(), 0);
-  w.support_z = {scene.table_height};
-  w.parts = internal::static_parts(scene);
-  w.table_plane = true;
-  return w;
-}
-
-TrialWorld world_of(const DomesticScene& scene) {
-  TrialWorld w;
-  w.objects = scene.objects;
-  for (const std::size_t k : scene.support_of) w.support_of.push_back(static_cast<int>(k));
-  for (const auto& s : scene.furniture.supports) w.support_z.push_back(s.centre.z());
-  w.parts = internal::static_parts(scene);
-  return w;
-}
-
-std::string object_name(const TrialWorld& scene, std::size_t i) { return internal::object_name(scene.objects[i]); }
+std::string name_of(const TrialWorld& scene, std::size_t i) { return internal::object_name(scene.objects[i]); }
 
 std::string mm(double metres) {
   char buf[32];
@@ -249,6 +220,44 @@ class FingerController : public SimTK::Force::Custom::Implementation {
   Params p_;
 };
 
+/// The free gripper's drive: the palm on a prescribed Translation whose F frame carries the grasp
+/// rotation, along the approach and straight up at TrialConfig's speeds (minimum-jerk timing).
+class LineDrive final : public internal::PalmDrive {
+ public:
+  LineDrive(const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g, const TrialConfig& cfg)
+      : R_GF_(to_simtk_rotation(T_world_grasp.linear())), offset_(g.pregrasp_offset) {
+    const Eigen::Vector3d p_grasp = T_world_grasp.translation();
+    const Eigen::Vector3d p_pre = p_grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
+    const Eigen::Vector3d p_lift = p_grasp + g.lift_height * Eigen::Vector3d::UnitZ();
+    const double t_approach = g.pregrasp_offset / cfg.approach_speed;
+    path_->segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
+    path_->segments.push_back(
+        {to_simtk(p_grasp), to_simtk(p_lift), t_approach + cfg.close_time, g.lift_height / cfg.lift_speed});
+  }
+  double approach_time(double travelled) const override {
+    return path_->time_at(0, std::clamp(travelled / offset_, 0.0, 1.0));
+  }
+  double approach_duration() const override { return path_->segments[0].duration; }
+  double lift_duration() const override { return path_->segments[1].duration; }
+  void set_lift_start(double t) override { path_->segments[1].t0 = t; }
+  SimTK::MobilizedBody mount(SimTK::SimbodyMatterSubsystem& matter, const SimTK::Body::Rigid& palm) override {
+    palm_ = SimTK::MobilizedBody::Translation(matter.Ground(), SimTK::Transform(R_GF_), palm, SimTK::Transform());
+    SimTK::Motion::Custom(palm_, new PalmMotion(path_, R_GF_));
+    return palm_;
+  }
+  double push_force(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s) const override {
+    SimTK::Vector mobility;
+    matter.findMotionForces(s, mobility);
+    return palm_.getMyPartU(s, mobility).norm();
+  }
+
+ private:
+  SimTK::Rotation R_GF_;
+  double offset_;
+  std::shared_ptr<PalmPath> path_ = std::make_shared<PalmPath>();
+  SimTK::MobilizedBody::Translation palm_;
+};
+
 /// The world with only the objects within reach of the gripper anywhere on its way from the
 /// pre-grasp pose through the grasp to the lifted pose (object and gripper as bounding spheres).
 /// Objects the open fingers can touch on their way in stay free bodies; the rest (`fixed`) only
@@ -323,9 +332,9 @@ struct SimOutcome {
 /// `approach_start` (m from the pre-grasp pose along the approach) is where the simulation starts:
 /// the gripper is already moving there as it would be on the whole approach, and nothing it meets
 /// before that point (the FCL sweep in run_trial says) is simulated.
-SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed,
-                    const Eigen::Isometry3d& T_world_grasp, const GripperConfig& g, const GripperGeometry& boxes,
-                    const TrialConfig& cfg, double approach_start) {
+SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fixed, const GripperConfig& g,
+                    const GripperGeometry& boxes, const TrialConfig& cfg, double approach_start,
+                    internal::PalmDrive& drive) {
   using namespace SimTK;
   internal::ContactWorld world(cfg.transition_velocity);
   MultibodySystem& system = world.system;
@@ -417,19 +426,13 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     touchable.push_back({weld, &o.mesh, std::move(parts), point_material(&o)});
   }
 
-  // Gripper: palm on a prescribed Translation whose F frame carries the grasp rotation.
-  const Rotation R_GF = to_simtk_rotation(T_world_grasp.linear());
-  const Eigen::Vector3d p_grasp = T_world_grasp.translation();
-  const Eigen::Vector3d p_pre = p_grasp - g.pregrasp_offset * T_world_grasp.linear().col(2);
-  const Eigen::Vector3d p_lift = p_grasp + g.lift_height * Eigen::Vector3d::UnitZ();
-  const double t_approach = g.pregrasp_offset / cfg.approach_speed;
+  // Gripper: the palm carried by the drive, from the pre-grasp pose at t = 0.
+  const double t_approach = drive.approach_duration();
   const double t_close = t_approach;
   double t_lift = t_close + cfg.close_time;
-  const double lift_duration = g.lift_height / cfg.lift_speed;
-  auto path = std::make_shared<PalmPath>();
-  path->segments.push_back({to_simtk(p_pre), to_simtk(p_grasp), 0.0, t_approach});
-  path->segments.push_back({to_simtk(p_grasp), to_simtk(p_lift), t_lift, lift_duration});
-  const double t_start = path->time_at(0, std::clamp(approach_start / g.pregrasp_offset, 0.0, 1.0));
+  drive.set_lift_start(t_lift);
+  const double lift_duration = drive.lift_duration();
+  const double t_start = drive.approach_time(std::clamp(approach_start, 0.0, g.pregrasp_offset));
 
   // The palm only ever meets an object in a jam: Simbody's mesh contact. The fingers' contact is
   // internal::FingerContact below.
@@ -442,8 +445,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
     join_other_supports(surface, -1);
     palm_body.addContactSurface(Transform(to_simtk(boxes.palm.centre())), surface);
   }
-  MobilizedBody::Translation palm(matter.Ground(), Transform(R_GF), palm_body, Transform());
-  Motion::Custom(palm, new PalmMotion(path, R_GF));
+  MobilizedBody palm = drive.mount(matter, palm_body);
 
   // Fingers: sliders along the palm's x axis, q = x of the finger's inner (pad) face; the finger's
   // box is centred at finger_centre(side) in its body frame.
@@ -543,9 +545,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   const auto motion_force = [&](const State& s) {
     State a = s;
     system.realize(a, Stage::Acceleration);
-    Vector mobility;
-    matter.findMotionForces(a, mobility);
-    return palm.getMyPartU(a, mobility).norm();
+    return drive.push_force(matter, a);
   };
   const int approach_reports = std::max(1, static_cast<int>(std::ceil(t_approach / kApproachReport)));
   for (int k = 1; k <= approach_reports; ++k) {
@@ -578,8 +578,8 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   if (closed == Advanced::Stopped) {
     // Move the lift to now. The integrator may have stepped past the reported time: start the
     // lift after the furthest time it has evaluated, so the path it has seen stays the same.
-    path->segments[1].t0 = std::max(integrator.time(), integrator.advanced_time());
-    t_lift = path->segments[1].t0;
+    t_lift = std::max(integrator.time(), integrator.advanced_time());
+    drive.set_lift_start(t_lift);
   }
   const double t_end = t_lift + lift_duration + cfg.hold_time;
   end_phase(1);
@@ -619,8 +619,31 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
   return out;
 }
 
+}  // namespace
+
+namespace internal {
+
+TrialWorld world_of(const TabletopScene& scene) {
+  TrialWorld w;
+  w.objects = scene.objects;
+  w.support_of.assign(scene.objects.size(), 0);
+  w.support_z = {scene.table_height};
+  w.parts = static_parts(scene);
+  w.table_plane = true;
+  return w;
+}
+
+TrialWorld world_of(const DomesticScene& scene) {
+  TrialWorld w;
+  w.objects = scene.objects;
+  for (const std::size_t k : scene.support_of) w.support_of.push_back(static_cast<int>(k));
+  for (const auto& s : scene.furniture.supports) w.support_z.push_back(s.centre.z());
+  w.parts = static_parts(scene);
+  return w;
+}
+
 TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_grasp, double width,
-                      const GripperConfig& gripper, const TrialConfig& config) {
+                      const GripperConfig& gripper, const TrialConfig& config, PalmDrive* drive) {
   const auto start = std::chrono::steady_clock::now();
   if (!config.validate()) throw std::invalid_argument("run_grasp_trial: invalid TrialConfig");
   if (const auto errors = gripper.validate(); !errors.empty()) {
@@ -646,7 +669,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
     if (internal::gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
-      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + object_name(scene, i));
+      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + name_of(scene, i));
     }
   }
   // The sweep also finds where the open gripper first touches an object: physics starts shortly
@@ -680,7 +703,7 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
     if (internal::between_hits(shapes, T_world_grasp, *cs.models[i], cs.T_world[i])) continue;  // being grasped
     if (internal::gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i])) {
-      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + object_name(scene, i));
+      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + name_of(scene, i));
     }
   }
 
@@ -690,7 +713,8 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   const TrialWorld near = reachable_part(scene, T_world_grasp, gripper, open, config.free_object_margin, fixed);
   SimOutcome sim;
   try {
-    sim = simulate(near, fixed, T_world_grasp, gripper, open, config, approach_start);
+    LineDrive line(T_world_grasp, gripper, config);
+    sim = simulate(near, fixed, gripper, open, config, approach_start, drive ? *drive : line);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("run_grasp_trial: simulation failed: ") + e.what());
   }
@@ -740,22 +764,22 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
                             " above the table, width " + mm(sim.final_width) + proposed);
   }
   result.object_id = near.objects[static_cast<std::size_t>(sim.lifted)].id;
-  std::string detail = "lifted " + object_name(near, static_cast<std::size_t>(sim.lifted)) + " by " +
+  std::string detail = "lifted " + name_of(near, static_cast<std::size_t>(sim.lifted)) + " by " +
                        mm(sim.best_rise) + ", width " + mm(sim.final_width) + proposed;
   if (sim.lifted_count > 1) detail += "; " + std::to_string(sim.lifted_count) + " objects lifted";
   return finish(TrialOutcome::Success, detail);
 }
 
-}  // namespace
+}  // namespace internal
 
 TrialResult run_grasp_trial(const TabletopScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
                             const GripperConfig& gripper, const TrialConfig& config) {
-  return run_trial(world_of(scene), T_world_grasp, width, gripper, config);
+  return internal::run_trial(internal::world_of(scene), T_world_grasp, width, gripper, config, nullptr);
 }
 
 TrialResult run_grasp_trial(const DomesticScene& scene, const Eigen::Isometry3d& T_world_grasp, double width,
                             const GripperConfig& gripper, const TrialConfig& config) {
-  return run_trial(world_of(scene), T_world_grasp, width, gripper, config);
+  return internal::run_trial(internal::world_of(scene), T_world_grasp, width, gripper, config, nullptr);
 }
 
 }  // namespace graspd::sim

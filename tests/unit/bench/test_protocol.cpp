@@ -100,6 +100,33 @@ TEST(TabletopProtocol, TheShippedGpnetModelGraspsOnTheSameScenes) {
   EXPECT_EQ(gpnet.to_json().at("proposer"), "gpnet");
 }
 
+// The arm executes (issue 11): the robot at the table, its head camera, the planned trajectories.
+// Every executed grasp was reachable; grasps it could not reach are failures of their own.
+TEST(TabletopProtocol, TheArmExecutesReachableGraspsOnTheSameScenes) {
+  ProtocolConfig p;
+  p.scenes = 10;
+  p.proposer = "gpnet";
+  p.executor = "arm";
+  Config c;
+  c.planner.arm.time_budget_s = 5;  // for a loaded test machine: the figures are docs/benchmarks.md's
+  c.planner.arm.grasp_time_budget_s = 2.5;
+  const ProtocolReport arm = run_in_process(p, c);
+  const nlohmann::json j = arm.to_json();
+  EXPECT_EQ(j.at("executor"), "arm");
+  EXPECT_GT(j.at("arm").at("planned").get<int>(), 0);
+  EXPECT_GT(j.at("arm").at("reachable").get<int>(), 0);
+  EXPECT_GE(arm.successes, 3) << j.dump();
+  for (const auto& a : arm.log) {
+    if (a.outcome == "success") {
+      EXPECT_GT(a.arm_reachable, 0);
+    } else if (a.outcome == "unreachable") {
+      EXPECT_EQ(a.arm_reachable, 0);
+    }
+  }
+  p.executor = "hand";
+  EXPECT_THROW(run_in_process(p, c), ConfigError);
+}
+
 /// A closed box as OBJ text (size in metres).
 std::string box_obj(double x, double y, double z) {
   std::string obj;

@@ -96,6 +96,7 @@ TEST(Robot, TheShippedRobotIsTiagoLike) {
   // The arm reaches about 0.8 m from the shoulder; the bound adds the torso's travel and offsets.
   EXPECT_GT(chain.reach(), 0.8);
   EXPECT_LT(chain.reach(), 2.0);
+  EXPECT_EQ(robot->camera_frame, "head_camera_optical_frame");
 }
 
 TEST(Ik, RoundTripsRandomConfigurationsOfTheShippedRobot) {
@@ -173,6 +174,8 @@ TEST(Robot, BadDescriptionsAreRefusedWithTheReason) {
                  "j9");
   expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip}\nhome: {j1: 1.0, j2: 0, j3: 0}\n",
                  "limits");
+  expect_refused("urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip}\ncamera_frame: eye\n",
+                 "'camera_frame'");
   const auto ok = load_robot(write("robot.yaml", "urdf: planar.urdf\nplanning_group: {base_link: base, tip_link: tip, "
                                                   "tcp: {xyz: [0.1, 0, 0]}}\n"));
   ASSERT_TRUE(ok) << ok.error();

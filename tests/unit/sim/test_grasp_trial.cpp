@@ -5,26 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "box_scene.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 
 namespace graspd::sim {
 namespace {
 
-constexpr float kBoxSide = 0.05f, kBoxHeight = 0.10f;
-
-/// The table of make_tabletop_scene with one box standing upright at the workspace centre.
-TabletopScene one_box_scene() {
-  TabletopScene scene = make_tabletop_scene(0, 1);
-  SceneObject box;
-  box.shape = "box";
-  box.mesh = make_box({kBoxSide, kBoxSide, kBoxHeight});
-  box.T_world_object.translation() = Eigen::Vector3f(static_cast<float>(scene.workspace_centre.x()),
-                                                     static_cast<float>(scene.workspace_centre.y()),
-                                                     static_cast<float>(scene.table_height) + 0.5f * kBoxHeight);
-  box.id = 2;
-  scene.objects.push_back(box);
-  return scene;
-}
+using testing::kBoxHeight;
+using testing::kBoxSide;
+using testing::one_box_scene;
 
 Eigen::Vector3d box_centre(const TabletopScene& scene) {
   return scene.objects.front().T_world_object.translation().cast<double>();
@@ -53,6 +42,8 @@ TEST(GraspTrial, OutcomeNamesMatchTheThesis) {
   EXPECT_STREQ(to_string(TrialOutcome::GraspedFurniture), "grasped furniture");
   EXPECT_STREQ(to_string(TrialOutcome::RetreatCollides), "retreat collides");
   EXPECT_STREQ(to_string(TrialOutcome::Overrun), "trial overrun");
+  EXPECT_STREQ(to_string(TrialOutcome::Unreachable), "unreachable");
+  EXPECT_STREQ(to_string(TrialOutcome::ArmCollides), "arm collides");
 }
 
 TEST(GraspTrial, ConfigValidation) {

@@ -35,6 +35,12 @@ struct ProtocolConfig {
   double camera_phi_deg = 60;         ///< tabletop: polar angle from the vertical
   std::string object_set;             ///< folder of meshes the objects come from; empty: procedural
   std::string object_scaling = "none";  ///< for object_set: none, gripper_fit or width_range
+  /// What executes the grasps: "gripper", the thesis's free-flying gripper, or "arm", the robot of
+  /// planner.arm.robot (arm planning switched on) standing at the table or the furniture
+  /// (sim::robot_base_pose), its head camera looking at the workspace or the support, following the
+  /// planned trajectory of the best reachable grasp (sim::ArmExecutor). In-process only.
+  std::string executor = "gripper";
+  double base_radius = 0.27;  ///< m, the robot's base kept clear of the furniture (executor "arm")
 
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;
@@ -53,6 +59,7 @@ struct Attempt {
   double proposer_ms = 0, planner_ms = 0, trial_s = 0;
   std::string detail;   ///< the trial's explanation of its outcome (empty without a trial)
   int force_evaluations = -1;  ///< the trial's simulation cost (sim::TrialResult); -1 where unknown
+  int arm_planned = 0, arm_reachable = 0;  ///< executor "arm": grasps whose arm motion was planned, and reachable
 };
 
 /// Counts of one group of scenes (all of them, or one furniture type).
@@ -74,7 +81,8 @@ struct ProtocolReport : Tally {
   std::map<std::string, Tally> per_furniture;           ///< furniture type -> its scenes' counts
   std::map<std::string, int> rejections;                ///< planner check -> grasps it rejected (in-process)
 
-  /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles.
+  /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles,
+  /// and log (every attempt's scene, kind, outcome and detail).
   nlohmann::json to_json() const;
 };
 
@@ -104,10 +112,12 @@ class Backend {
     Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
     std::vector<GraspProposal> grasps;  ///< best first
     int chosen = -1;                    ///< index of the grasp to execute; -1 none
-    std::string failure;                ///< without a grasp: "no proposal" or "no plan"
+    std::string failure;                ///< without a grasp: "no proposal", "no plan" or "unreachable"
+    std::string failure_detail;         ///< why, where the backend knows (the best grasp's arm plan)
     std::map<std::string, int> rejections;  ///< the planner's reasons for rejected grasps (in-process only)
     int proposals = 0;
     double proposer_ms = 0, planner_ms = 0;
+    int arm_planned = 0, arm_reachable = 0;  ///< with an arm: grasps planned, and those reachable
   };
   /// A new camera view of the current scene and the planner's answer to it.
   virtual Observation observe() = 0;

@@ -22,6 +22,9 @@ struct RobotDescription {
   /// The allowed-collision cache (YAML key allowed_collisions; default: NAME.acm.yaml beside the
   /// description NAME.yaml).
   std::string allowed_collisions_path;
+  /// The robot's camera (YAML key camera_frame, optional): a link below the planning group's base
+  /// link, its frame the optical frame (z forward, x right, y down); empty: none named.
+  std::string camera_frame;
 };
 
 /// The shipped robot's description: models/robots/tiago_like.yaml of the source tree.

@@ -54,14 +54,26 @@ class Episode {
 
   /// Cleared, or too many failures in a row.
   bool done() const;
-  /// A new camera pose and its rendered (and, if configured, noisy) frame.
+  /// A new camera pose and its rendered (and, if configured, noisy) frame: render(next_view()).
   struct Frame {
     Eigen::Isometry3d T_world_camera;
     DepthImage image;
   };
   Frame next_frame();
+  /// Where the protocol's next camera stands and what it looks at: tabletop, a pose on the sphere
+  /// around the workspace centre; domestic, a robot's camera in front of a support that still holds
+  /// objects (chosen uniformly), looking at a point near it. `target` is the workspace centre or
+  /// that support's centre (where a robot's own camera would look).
+  struct View {
+    Eigen::Isometry3d T_world_camera;
+    Eigen::Vector3d target;
+  };
+  View next_view();
+  /// The frame a camera at T_world_camera sees (noisy if configured); the objects it shows count
+  /// as seen.
+  Frame render(const Eigen::Isometry3d& T_world_camera);
   /// Executes a grasp with `executor`; a lifted object leaves the scene.
-  TrialResult execute(const GraspExecutor& executor, const Eigen::Isometry3d& T_world_grasp, double width);
+  TrialResult execute(const GraspExecutor& executor, const GraspCommand& command);
   /// An attempt that never reached physics (no proposal, no plan) counts as a failure.
   void record_failure() { ++failures_; }
 

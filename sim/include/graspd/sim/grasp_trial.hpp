@@ -26,10 +26,13 @@ enum class TrialOutcome {
   RetreatCollides,   ///< the lifted, open gripper hits the table or an object it did not grasp
   Overrun,           ///< not a grasp outcome: the simulation ran out of its budget
                      ///< (TrialConfig::max_steps, max_wall_time_s) before the trial was decided
+  // An arm's (arm_executor.hpp):
+  Unreachable,       ///< no arm motion to the grasp: none was planned, or it does not lead there
+  ArmCollides,       ///< a link of the arm hits furniture, the table or an object on the way
 };
 
 /// "success", "approach collides", "failed to grasp", "grasped furniture", "retreat collides",
-/// "trial overrun".
+/// "trial overrun", "unreachable", "arm collides".
 const char* to_string(TrialOutcome outcome);
 
 /// Simulation parameters of a grasp trial. The gripper geometry and the execution distances

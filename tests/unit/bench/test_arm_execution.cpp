@@ -1,0 +1,131 @@
+// The arm executing what the planner planned (issue 11): a box on a table in front of the robot,
+// seen by the robot's head camera; the service's pipeline (bench/pipeline.hpp) with arm planning
+// proposes and plans; the Simbody arm (sim/arm_executor.hpp) follows the plan in physics.
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../sim/box_scene.hpp"
+#include "graspd/bench/pipeline.hpp"
+#include "graspd/client/files.hpp"
+#include "graspd/kinematics/robot_geometry.hpp"
+#include "graspd/sim/arm_executor.hpp"
+#include "graspd/sim/depth_camera.hpp"
+
+namespace graspd::bench {
+namespace {
+
+using sim::testing::one_box_scene;
+
+kinematics::RobotDescription shipped_robot() {
+  auto robot = kinematics::load_robot(kinematics::default_robot_path());
+  if (!robot) throw std::runtime_error(robot.error());
+  return *robot;
+}
+
+/// The scene, the robot standing at the table, what its head camera saw and what graspd answered.
+struct Planned {
+  sim::TabletopScene scene = one_box_scene();
+  sim::ArmExecutor executor = *sim::ArmExecutor::create(shipped_robot(), GripperConfig{});
+  Eigen::Isometry3d T_world_base = sim::robot_base_pose(scene, 0.27);
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  std::optional<PipelineAnswer> answer;
+
+  Planned() {
+    T_world_camera = executor.camera_pose(T_world_base, scene.objects.front().T_world_object.translation().cast<double>());
+    const sim::DepthImage image = scene.ray_cast_scene().render(sim::thesis_camera(), T_world_camera);
+    client::DepthRequest request;
+    request.depth = client::depth_to_millimetres(image.depth);
+    request.camera = client::camera_info(sim::thesis_camera(), T_world_base.inverse() * T_world_camera);
+    Config config;
+    config.planner.arm.enabled = true;
+    // Budgets for a loaded test machine: the figures are graspd-bench arm's.
+    config.planner.arm.time_budget_s = 10;
+    config.planner.arm.grasp_time_budget_s = 5;
+    Pipeline pipeline(config);
+    auto a = pipeline.answer(request);
+    if (!a) throw std::runtime_error(a.error());
+    answer = std::move(*a);
+  }
+
+  /// The first (best reachable) grasp's command with its planned motion.
+  sim::ArmMotion motion() const {
+    const planner::ArmPlan& plan = *answer->arm.front();
+    return {T_world_base, plan.to_pregrasp, plan.approach, plan.lift};
+  }
+  sim::GraspCommand command(const sim::ArmMotion* arm) const {
+    const GraspProposal& g = answer->grasps.front();
+    return {T_world_base * g.T_base_grasp, g.width, arm};
+  }
+};
+
+const Planned& planned() {
+  static const Planned p;
+  return p;
+}
+
+TEST(ArmExecution, TheHeadCameraLooksAtItsTarget) {
+  const Planned& p = planned();
+  const Eigen::Vector3d target = p.scene.objects.front().T_world_object.translation().cast<double>();
+  const Eigen::Vector3d to_target = (target - p.T_world_camera.translation()).normalized();
+  EXPECT_GT(p.T_world_camera.linear().col(2).dot(to_target), std::cos(M_PI / 180));
+  EXPECT_GT(p.T_world_camera.translation().z(), p.scene.table_height + 0.2);  // the head, above the table
+}
+
+TEST(ArmExecution, ExecutingThePlannedTrajectoryLiftsTheBox) {
+  const Planned& p = planned();
+  ASSERT_GT(p.answer->reachable, 0u) << p.answer->grasps.size() << " grasps, none reachable";
+  const sim::ArmMotion motion = p.motion();
+  const sim::TrialResult r = p.executor.execute(p.scene, p.command(&motion));
+  EXPECT_EQ(r.outcome, sim::TrialOutcome::Success) << r.detail;
+  EXPECT_EQ(r.object_id, 2) << r.detail;
+}
+
+TEST(ArmExecution, AGraspWithoutAMotionIsUnreachable) {
+  const Planned& p = planned();
+  ASSERT_FALSE(p.answer->grasps.empty());
+  const sim::TrialResult r = p.executor.execute(p.scene, p.command(nullptr));
+  EXPECT_EQ(r.outcome, sim::TrialOutcome::Unreachable) << r.detail;
+}
+
+// The robot standing 10 cm away from where it was planned: the motion no longer leads to the grasp.
+TEST(ArmExecution, AMotionThatMissesTheGraspIsUnreachable) {
+  const Planned& p = planned();
+  ASSERT_GT(p.answer->reachable, 0u);
+  sim::ArmMotion motion = p.motion();
+  motion.T_world_base.translation().x() -= 0.1;
+  const sim::TrialResult r = p.executor.execute(p.scene, p.command(&motion));
+  EXPECT_EQ(r.outcome, sim::TrialOutcome::Unreachable) << r.detail;
+  EXPECT_NE(r.detail.find("mm and"), std::string::npos) << r.detail;
+}
+
+// An object the camera never saw, where the forearm passes halfway to the pre-grasp posture: the
+// planner could not avoid it, the executed motion runs into it.
+TEST(ArmExecution, AnUnseenObjectOnTheWayIsHitByTheArm) {
+  const Planned& p = planned();
+  ASSERT_GT(p.answer->reachable, 0u);
+  const sim::ArmMotion motion = p.motion();
+  const auto geometry = kinematics::RobotGeometry::load(shipped_robot());
+  ASSERT_TRUE(geometry) << geometry.error();
+  const auto& links = geometry->links();
+  const size_t forearm = static_cast<size_t>(std::find(links.begin(), links.end(), "arm_4_link") - links.begin());
+  ASSERT_LT(forearm, links.size());
+  const Eigen::VectorXd q = motion.to_pregrasp.position_at(0.5 * motion.to_pregrasp.duration());
+  const Eigen::Vector3d at =
+      motion.T_world_base * (geometry->link_poses(q)[forearm] * geometry->shapes(forearm).front().T_link_shape).translation();
+  sim::TabletopScene scene = p.scene;
+  sim::SceneObject block;
+  block.shape = "block";
+  block.mesh = sim::make_box({0.04f, 0.04f, 0.04f});
+  block.T_world_object.translation() = at.cast<float>();
+  block.id = 3;
+  scene.objects.push_back(block);
+  const sim::TrialResult r = p.executor.execute(scene, p.command(&motion));
+  EXPECT_EQ(r.outcome, sim::TrialOutcome::ArmCollides) << r.detail;
+  EXPECT_NE(r.detail.find("hits block 3 on the way to the pre-grasp pose"), std::string::npos) << r.detail;
+}
+
+}  // namespace
+}  // namespace graspd::bench
