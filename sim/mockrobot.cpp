@@ -1,8 +1,11 @@
 // graspd-mockrobot: a simulated robot that closes the loop through graspd. It holds a generated
 // scene, renders its depth camera (with the thesis's sensor noise), sends each frame to graspd
 // over DDS, executes the best grasp it gets back in Simbody physics, reports the outcome, and
-// repeats until the scene is cleared or it gives up. With --serve it is the simulated world of a
-// benchmark instead (mock_world.hpp): scenes, frames and grasps on request over DDS.
+// repeats until the scene is cleared or it gives up. With --executor arm it is the robot of
+// planner.arm.robot: it stands at the table or the furniture, sees with its head camera, sends its
+// joint state, and its arm follows the trajectory graspd planned for the best reachable grasp.
+// With --serve it is the simulated world of a benchmark instead (mock_world.hpp): scenes, frames
+// and grasps on request over DDS.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -17,8 +20,40 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/kinematics/robot.hpp"
+#include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "mock_world.hpp"
+
+namespace {
+
+graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::TrajectoryInfo& t) {
+  graspd::kinematics::JointTrajectory out;
+  out.joint_names = t.joint_names;
+  for (const auto& p : t.points) {
+    graspd::kinematics::TrajectoryPoint point;
+    point.time = p.time;
+    point.position = Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
+    point.velocity =
+        Eigen::Map<const Eigen::VectorXd>(p.velocities.data(), static_cast<Eigen::Index>(p.velocities.size()));
+    out.points.push_back(std::move(point));
+  }
+  return out;
+}
+
+/// The arm of the robot graspd plans for (planner.arm.robot of the same configuration).
+graspd::sim::ArmExecutor arm_of(const graspd::Config& config) {
+  const std::string path =
+      config.planner.arm.robot.empty() ? graspd::kinematics::default_robot_path() : config.planner.arm.robot;
+  auto robot = graspd::kinematics::load_robot(path);
+  if (!robot) throw graspd::ConfigError(robot.error());
+  if (robot->camera_frame.empty()) throw graspd::ConfigError(path + " names no camera_frame: the robot has no camera");
+  auto arm = graspd::sim::ArmExecutor::create(*robot, config.gripper);
+  if (!arm) throw graspd::ConfigError(path + ": " + arm.error());
+  return std::move(*arm);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
@@ -32,7 +67,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   bool no_noise = false;
   double timeout = 30;
-  std::string overlay_dir;
+  std::string overlay_dir, executor = "gripper";
   app.add_option("--objects", objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
   app.add_option("--scenes", scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "scenes, cameras and noise are deterministic per seed");
@@ -50,12 +85,22 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "seconds to wait for graspd and for each result");
   app.add_option("--overlay-dir", overlay_dir, "write each frame's grasps as an overlay PNG here");
   app.add_flag("--no-noise", no_noise, "exact depth instead of the structured-light noise model");
+  app.add_option("--executor", executor,
+                 "gripper: the thesis's free-flying gripper, its camera on the protocol's sphere; arm: the robot of "
+                 "planner.arm.robot at the table or furniture, its head camera, its arm following the trajectory "
+                 "graspd plans (start graspd with planner.arm.enabled: true)")
+      ->check(CLI::IsMember({"gripper", "arm"}));
   CLI11_PARSE(app, argc, argv);
   graspd::setup_logging("mockrobot", options.log_level);
   graspd::install_shutdown_handlers();
   try {
     const graspd::Config config = graspd::load_config(options.config_file);
+    if (serve && executor == "arm") {
+      throw graspd::ConfigError("--serve executes with the free gripper (--executor arm runs the loop itself)");
+    }
     if (serve) return graspd::sim::serve_world(options.domain_id, config, timeout);
+    const std::optional<graspd::sim::ArmExecutor> arm =
+        executor == "arm" ? std::optional(arm_of(config)) : std::nullopt;
     graspd::client::Client client(options.domain_id, config.dds_xml());
     auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
     if (!ready) throw std::runtime_error(ready.error());
@@ -79,19 +124,52 @@ int main(int argc, char** argv) {
       std::cout << fmt::format("scene {} (seed {}, {}): {} objects:{}\n", k + 1, episode.scene_seed(), episode.kind(),
                                episode.initial_objects(), shapes);
       while (!episode.done() && !graspd::shutdown_requested()) {
-        const auto frame = episode.next_frame();
+        // The free gripper's world is graspd's base frame; a robot's base is where it stands.
+        graspd::sim::RobotStance stance;
+        if (arm) {
+          stance = graspd::sim::robot_stance(*arm, episode, episode.next_view());
+          const auto names = arm->robot().chain.joint_names();
+          const Eigen::VectorXd& home = arm->robot().home;  // the arm returns home after every attempt
+          client.send_joint_state(names, std::vector<double>(home.data(), home.data() + home.size()));
+        }
+        const auto frame = arm ? episode.render(stance.T_world_camera) : episode.next_frame();
         graspd::client::DepthRequest req;
         req.depth = graspd::client::depth_to_millimetres(frame.image.depth);
-        req.camera = graspd::client::camera_info(camera, frame.T_world_camera);
+        req.camera = graspd::client::camera_info(camera, stance.T_world_base.inverse() * frame.T_world_camera);
         auto result = client.request(req, std::chrono::duration<double>(timeout));
         if (!result) throw std::runtime_error(result.error());
+        if (arm && result->ok && !result->arm) {
+          throw graspd::ConfigError("graspd planned no arm motion: start it with planner.arm.enabled: true");
+        }
         ++attempts;
         std::string outcome;
-        // The best collision-free grasp (with planner.publish_colliding the rejected ones follow it).
-        const auto best = std::find_if(result->grasps.begin(), result->grasps.end(),
-                                       [](const graspd::GraspProposal& g) { return g.collision_free; });
+        // The best collision-free grasp (with planner.publish_colliding the rejected ones follow it);
+        // with an arm, the best reachable one (reachable grasps come first).
+        auto best = std::find_if(result->grasps.begin(), result->grasps.end(),
+                                 [](const graspd::GraspProposal& g) { return g.collision_free; });
+        std::optional<graspd::sim::ArmMotion> motion;
+        if (arm && result->ok) {
+          const auto& plans = result->arm->plans;
+          const auto plan = std::find_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
+          best = result->grasps.end();
+          if (plan != plans.end() && plan->grasp < result->grasps.size()) {
+            best = result->grasps.begin() + plan->grasp;
+            motion = graspd::sim::ArmMotion{stance.T_world_base, to_trajectory(plan->to_pregrasp),
+                                            to_trajectory(plan->approach), to_trajectory(plan->lift)};
+          }
+          std::cout << fmt::format("  attempt {}: {} of {} grasps planned are reachable\n", attempts,
+                                   std::count_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); }),
+                                   plans.size());
+        }
         if (!result->ok || best == result->grasps.end()) {
-          outcome = !result->ok ? "error: " + result->message : result->grasps.empty() ? "no proposal" : "no plan";
+          outcome = !result->ok                ? "error: " + result->message
+                    : result->grasps.empty()   ? "no proposal"
+                    : arm && result->arm && !result->arm->plans.empty() ? "unreachable"
+                                                                         : "no plan";
+          if (outcome == "unreachable") {
+            const auto& first = result->arm->plans.front();
+            outcome += " (best planned grasp: " + first.status + ": " + first.reason + ")";
+          }
           episode.record_failure();
         } else {
           const auto& g = *best;
@@ -100,11 +178,15 @@ int main(int argc, char** argv) {
                                    attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
           std::map<int, std::string> shape_of;
           for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
-          const auto trial = episode.execute(gripper, {g.T_base_grasp, g.width});
+          const graspd::sim::GraspCommand command{stance.T_world_base * g.T_base_grasp, g.width,
+                                                  motion ? &*motion : nullptr};
+          const auto trial = arm ? episode.execute(*arm, command) : episode.execute(gripper, command);
           outcome = graspd::sim::to_string(trial.outcome);
           if (trial.outcome == graspd::sim::TrialOutcome::Success) {
             ++successes;
             outcome += fmt::format(" (object {} {} lifted)", trial.object_id, shape_of[trial.object_id]);
+          } else if (arm) {
+            outcome += ": " + trial.detail;
           }
         }
         if (!overlay_dir.empty()) {

@@ -78,12 +78,9 @@ class InProcessBackend final : public Backend {
     if (arm_) {
       // The robot stands at the table (always the same place) or in front of the furniture where
       // the protocol's camera would have been, its head turned to the workspace or the support.
-      const sim::Episode::View view = episode_->next_view();
-      T_world_base_ = episode_config_.protocol == sim::Protocol::Tabletop
-                          ? sim::robot_base_pose(episode_->tabletop(), protocol_.base_radius)
-                          : sim::robot_base_pose(episode_->domestic().furniture, view.T_world_camera,
-                                                 protocol_.base_radius);
-      frame = episode_->render(arm_->camera_pose(T_world_base_, view.target));
+      const sim::RobotStance stance = sim::robot_stance(*arm_, *episode_, episode_->next_view(), protocol_.base_radius);
+      T_world_base_ = stance.T_world_base;
+      frame = episode_->render(stance.T_world_camera);
     } else {
       frame = episode_->next_frame();
     }

@@ -18,6 +18,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "graspd/kinematics/robot_geometry.hpp"
+#include "graspd/sim/furniture.hpp"
 #include "internal/gripper_shapes.hpp"
 #include "internal/physics_geometry.hpp"
 #include "internal/trial.hpp"
@@ -471,6 +472,16 @@ Eigen::Isometry3d ArmExecutor::camera_pose(const Eigen::Isometry3d& T_world_base
     q = head.clamped(q);
   }
   return T_world_base * head.forward(q);
+}
+
+RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
+                         double base_radius) {
+  RobotStance s;
+  s.T_world_base = episode.kind() == "tabletop"
+                       ? robot_base_pose(episode.tabletop(), view.T_world_camera, base_radius)
+                       : robot_base_pose(episode.domestic().furniture, view.T_world_camera, base_radius);
+  s.T_world_camera = arm.camera_pose(s.T_world_base, view.target);
+  return s;
 }
 
 }  // namespace graspd::sim

@@ -206,4 +206,20 @@ Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, double radius, dou
   return T;
 }
 
+Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, const Eigen::Isometry3d& T_world_camera, double radius,
+                                  double clearance) {
+  Eigen::AlignedBox2d top;
+  for (const Eigen::Vector3f& v : scene.table.vertices) top.extend((scene.T_world_table * v).cast<double>().head<2>());
+  const Eigen::Vector2d centre = scene.workspace_centre.head<2>();
+  Eigen::Vector2d ahead = centre - T_world_camera.translation().head<2>();
+  ahead = ahead.norm() > 1e-6 ? ahead.normalized() : Eigen::Vector2d::UnitX();
+  // Back out from the centre, 1 cm at a time, until the base clears the table top.
+  Eigen::Vector2d at = centre;
+  for (int step = 0; step < 1000 && top.exteriorDistance(at) < radius + clearance; ++step) at -= 0.01 * ahead;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(std::atan2(ahead.y(), ahead.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(at.x(), at.y(), 0);
+  return T;
+}
+
 }  // namespace graspd::sim

@@ -67,6 +67,28 @@ TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
   EXPECT_GE(status->results_ok, 1u);
 }
 
+// The mock robot with an arm (issue 11): it stands at the table, sends its joint state and its head
+// camera's frames, and its Simbody arm follows the trajectories graspd planned for it.
+TEST_F(ClosedLoop, MockRobotsArmFollowsThePlannedTrajectoriesAndClearsTheScene) {
+  const auto config = testing::scratch_dir() / "arm.yaml";
+  std::ofstream(config) << "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
+  start(161, {"--config", config.string()});
+  const CommandRun r = run_command(bin_dir() + "/graspd-mockrobot --domain 161 --objects 1 --scenes 1 --seed 1 "
+                                               "--executor arm --config " + config.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("grasps planned are reachable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 of 1 objects cleared"), std::string::npos) << r.out;
+}
+
+// Without arm plans from graspd the robot cannot move its arm, and says so.
+TEST_F(ClosedLoop, MockRobotsArmNeedsGraspdToPlanIt) {
+  start(162);
+  const CommandRun off = run_command(bin_dir() + "/graspd-mockrobot --domain 162 --objects 1 --scenes 1 --seed 1 "
+                                                 "--executor arm");
+  EXPECT_NE(off.exit_code, 0);
+  EXPECT_NE((off.out + off.err).find("planner.arm.enabled"), std::string::npos) << off.out << off.err;
+}
+
 // graspctl status exits 0 when graspd is ready, 1 when it answers but is not, and --wait waits
 // for readiness: scripts start graspd and wait with it.
 TEST_F(Graspctl, StatusExitCodeSaysWhetherGraspdIsReadyAndWaitWaitsForIt) {

@@ -37,8 +37,9 @@ struct ProtocolConfig {
   std::string object_scaling = "none";  ///< for object_set: none, gripper_fit or width_range
   /// What executes the grasps: "gripper", the thesis's free-flying gripper, or "arm", the robot of
   /// planner.arm.robot (arm planning switched on) standing at the table or the furniture
-  /// (sim::robot_base_pose), its head camera looking at the workspace or the support, following the
-  /// planned trajectory of the best reachable grasp (sim::ArmExecutor). In-process only.
+  /// where the protocol's camera would have been (sim::robot_stance), its head camera looking at the
+  /// workspace or the support, following the planned trajectory of the best reachable grasp
+  /// (sim::ArmExecutor). In-process only.
   std::string executor = "gripper";
   double base_radius = 0.27;  ///< m, the robot's base kept clear of the furniture (executor "arm")
 

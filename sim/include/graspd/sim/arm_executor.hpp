@@ -19,6 +19,7 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/kinematics/robot.hpp"
+#include "graspd/sim/episode.hpp"
 #include "graspd/sim/executor.hpp"
 
 namespace graspd::sim {
@@ -53,5 +54,17 @@ class ArmExecutor final : public GraspExecutor {
   explicit ArmExecutor(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// Where a mobile robot stands to look at an episode's view, and where its camera then is.
+struct RobotStance {
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();    ///< its base frame (graspd's)
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  ///< its head camera
+};
+
+/// At the table or in front of the furniture, on the side the protocol's camera looked from and
+/// facing the way it looked (robot_base_pose), the head turned to the view's target: every attempt
+/// sees the scene from a new place, as the thesis's protocols do. `base_radius` (m) is kept clear.
+RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
+                         double base_radius = 0.27);
 
 }  // namespace graspd::sim

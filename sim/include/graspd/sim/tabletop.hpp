@@ -78,6 +78,11 @@ struct TabletopScene {
 /// the floor in front of the table's near edge (towards -x), facing the workspace, a base of
 /// `radius` keeping `clearance` from the edge.
 Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, double radius, double clearance = 0.05);
+/// The same on the side of the table a camera looks from: on the floor where the horizontal line
+/// from the camera to the workspace centre leaves the table, the base `clearance` off its edge,
+/// facing the workspace centre (the thesis's camera around the workspace, carried by a robot).
+Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, const Eigen::Isometry3d& T_world_camera, double radius,
+                                  double clearance = 0.05);
 
 /// A random procedural object that fits the 8 cm gripper in at least one direction:
 /// ObjectCatalog::procedural().draw(rng) (objects.hpp).
