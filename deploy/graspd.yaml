@@ -86,6 +86,7 @@ ros2:                          # the ROS 2 front end (docs/ros2.md); topic names
   poses_topic: /graspd/grasp_poses             # geometry_msgs/PoseArray out (base frame, best first)
   grasps_topic: /graspd/grasps                 # graspd_msgs/GraspArray out (ros2/graspd_msgs)
   joint_states_topic: /joint_states            # sensor_msgs/JointState in: the arm is planned from it (planner.arm)
+  arm_plans_topic: /graspd/arm_plans           # graspd_msgs/ArmPlanArray out: the arm's trajectories (planner.arm)
   base_frame: base_link        # TF frame the grasps are reported in
   camera_frame: ""             # TF frame of the depth optical frame; empty = the image's frame_id
   T_base_camera: []            # 16 values, row-major: a fixed camera, TF not read

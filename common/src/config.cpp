@@ -199,7 +199,8 @@ std::vector<std::string> Ros2Config::validate() const {
                                   {"camera_info_topic", camera_info_topic},
                                   {"poses_topic", poses_topic},
                                   {"grasps_topic", grasps_topic},
-                                  {"joint_states_topic", joint_states_topic}}) {
+                                  {"joint_states_topic", joint_states_topic},
+                                  {"arm_plans_topic", arm_plans_topic}}) {
     require(e, valid_ros_name(name),
             std::string("ros2.") + key + " must be a ROS 2 topic name such as /camera/depth/image_rect_raw (got '" +
                 name + "')");
@@ -385,7 +386,8 @@ Config load_config(const std::string& path) {
       SectionReader(root, "ros2")
           .get("enabled", r.enabled).get("image_topic", r.image_topic).get("joint_states_topic", r.joint_states_topic)
           .get("camera_info_topic", r.camera_info_topic).get("poses_topic", r.poses_topic)
-          .get("grasps_topic", r.grasps_topic).get("base_frame", r.base_frame)
+          .get("grasps_topic", r.grasps_topic).get("arm_plans_topic", r.arm_plans_topic)
+          .get("base_frame", r.base_frame)
           .get("camera_frame", r.camera_frame).get("T_base_camera", r.T_base_camera)
           .get("pair_tolerance_s", r.pair_tolerance_s).get("tf_tolerance_s", r.tf_tolerance_s)
           .get("tf_cache_s", r.tf_cache_s).get("wait_s", r.wait_s)

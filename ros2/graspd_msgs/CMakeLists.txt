@@ -7,11 +7,14 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(trajectory_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Grasp.msg"
   "msg/GraspArray.msg"
-  DEPENDENCIES geometry_msgs std_msgs)
+  "msg/ArmPlan.msg"
+  "msg/ArmPlanArray.msg"
+  DEPENDENCIES geometry_msgs std_msgs trajectory_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)
 ament_package()

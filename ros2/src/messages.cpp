@@ -213,6 +213,113 @@ GraspArrayMessage to_grasp_array(const graspd_v1_GraspResult& result, const std:
   return m;
 }
 
+namespace {
+
+uint8_t arm_plan_status(graspd_v1_ArmPlanStatus s) {
+  switch (s) {
+    case graspd_v1_ARM_PLANNED: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_PLANNED;
+    case graspd_v1_ARM_START_INVALID: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_START_INVALID;
+    case graspd_v1_ARM_OUT_OF_REACH: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_OUT_OF_REACH;
+    case graspd_v1_ARM_NO_IK: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_NO_IK;
+    case graspd_v1_ARM_GRASP_COLLIDES: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_GRASP_COLLIDES;
+    case graspd_v1_ARM_APPROACH_BLOCKED: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_APPROACH_BLOCKED;
+    case graspd_v1_ARM_LIFT_BLOCKED: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_LIFT_BLOCKED;
+    case graspd_v1_ARM_NO_PATH: return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_NO_PATH;
+  }
+  return graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_NO_PATH;
+}
+
+std::vector<std::string> strings(const dds_sequence_string& seq) {
+  std::vector<std::string> out;
+  for (uint32_t i = 0; i < seq._length; ++i) out.emplace_back(seq._buffer[i] ? seq._buffer[i] : "");
+  return out;
+}
+
+ArmPlanArrayMessage::Trajectory trajectory(const graspd_v1_JointTrajectory& t) {
+  ArmPlanArrayMessage::Trajectory out;
+  out.joint_names = strings(t.joint_names);
+  for (uint32_t i = 0; i < t.points._length; ++i) {
+    const auto& p = t.points._buffer[i];
+    out.times_s.push_back(p.time_from_start);
+    out.positions.push_back(wire::to_vector<double>(p.positions));
+    out.velocities.push_back(wire::to_vector<double>(p.velocities));
+  }
+  return out;
+}
+
+}  // namespace
+
+graspd_msgs_msg_dds__ArmPlanArray_ ArmPlanArrayMessage::sample() const {
+  names_.clear();
+  points_.clear();
+  plans_.clear();
+  const auto lend_names = [&](const std::vector<std::string>& names) {
+    auto& ptrs = names_.emplace_back();
+    for (const auto& n : names) ptrs.push_back(wire::lend(n));
+    dds_sequence_string seq{};
+    wire::lend(seq, ptrs);
+    return seq;
+  };
+  // Every buffer is filled before any is lent: vectors of vectors keep their elements' memory
+  // when they grow, but not the element vectors' own addresses.
+  names_.reserve(1 + 3 * plans.size());
+  points_.reserve(3 * plans.size());
+  const auto lend_trajectory = [&](const Trajectory& t) {
+    trajectory_msgs_msg_dds__JointTrajectory_ out{};
+    out.header.stamp = {stamp.sec, stamp.nanosec};
+    out.header.frame_id = wire::lend(frame_id);
+    out.joint_names = lend_names(t.joint_names);
+    auto& points = points_.emplace_back();
+    for (size_t i = 0; i < t.times_s.size(); ++i) {
+      trajectory_msgs_msg_dds__JointTrajectoryPoint_ p{};
+      wire::lend(p.positions, t.positions[i]);
+      wire::lend(p.velocities, t.velocities[i]);
+      const double whole = std::floor(t.times_s[i]);
+      const auto nanosec = static_cast<uint32_t>(std::lround((t.times_s[i] - whole) * 1e9));
+      using Duration = builtin_interfaces_msg_dds__Duration_;
+      p.time_from_start = nanosec >= 1000000000u ? Duration{static_cast<int32_t>(whole) + 1, 0}
+                                                 : Duration{static_cast<int32_t>(whole), nanosec};
+      points.push_back(p);
+    }
+    wire::lend(out.points, points);
+    return out;
+  };
+  for (const Plan& plan : plans) {
+    graspd_msgs_msg_dds__ArmPlan_ p{};
+    p.grasp_index = plan.grasp_index;
+    p.status = plan.status;
+    p.reason = wire::lend(plan.reason);
+    p.to_pregrasp = lend_trajectory(plan.to_pregrasp);
+    p.approach = lend_trajectory(plan.approach);
+    p.lift = lend_trajectory(plan.lift);
+    p.planning_ms = plan.planning_ms;
+    plans_.push_back(p);
+  }
+  graspd_msgs_msg_dds__ArmPlanArray_ a{};
+  a.header.stamp = {stamp.sec, stamp.nanosec};
+  a.header.frame_id = wire::lend(frame_id);
+  a.robot = wire::lend(robot);
+  a.joint_names = lend_names(joint_names);
+  wire::lend(a.start, start);
+  wire::lend(a.plans, plans_);
+  return a;
+}
+
+ArmPlanArrayMessage to_arm_plan_array(const graspd_v1_ArmPlanResult& r, const std::string& base_frame) {
+  ArmPlanArrayMessage m;
+  m.frame_id = base_frame;
+  m.stamp = {r.header.stamp.sec, r.header.stamp.nanosec};
+  m.robot = wire::to_string(r.robot);
+  m.joint_names = strings(r.joint_names);
+  m.start = wire::to_vector<double>(r.start);
+  for (uint32_t i = 0; i < r.plans._length; ++i) {
+    const auto& p = r.plans._buffer[i];
+    m.plans.push_back({p.grasp_index, arm_plan_status(p.status), wire::to_string(p.reason), trajectory(p.to_pregrasp),
+                       trajectory(p.approach), trajectory(p.lift), p.planning_ms});
+  }
+  return m;
+}
+
 GraspArrayMessage rejection(const Stamp& stamp, const std::string& base_frame, const InputError& error) {
   GraspArrayMessage m;
   m.frame_id = base_frame;

@@ -211,7 +211,11 @@ struct Daemon::Impl {
     // moment ago may still get its plans.
     const bool answered = std::find(recently_answered.begin(), recently_answered.end(), a.request_id) !=
                           recently_answered.end();
-    if ((!tracker.contains(a.request_id) && !answered) || (ros2 && ros2->owns(a.request_id))) return;
+    if (!tracker.contains(a.request_id) && !answered) return;
+    if (a.request_id & Ros2FrontEnd::kRequestIdBit) {  // a ROS 2 image's: on its rt/ topic only
+      if (ros2) ros2->publish_arm_plans(a);
+      return;
+    }
     guarded_write([&] { return "the arm plans of " + request_name(a.request_id) + " on " + topics::kArmPlans; },
                   [&] { arm_plans.write(a); });
   }

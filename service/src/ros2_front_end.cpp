@@ -21,18 +21,20 @@ using ros2::InputProblem;
 struct Ros2FrontEnd::Impl {
   const Ros2Config& config;
   WriteGuard guard;
-  const std::string image_topic, info_topic, poses_topic, grasps_topic;
+  const std::string image_topic, info_topic, poses_topic, grasps_topic, arm_plans_topic;
   dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
   dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
   dds::Topic<tf2_msgs_msg_dds__TFMessage_> tf_t, tf_static_t;
   dds::Topic<geometry_msgs_msg_dds__PoseArray_> poses_t;
   dds::Topic<graspd_msgs_msg_dds__GraspArray_> grasps_t;
+  dds::Topic<graspd_msgs_msg_dds__ArmPlanArray_> arm_plans_t;
   dds::Topic<graspd_v1_Ros2Status> status_t;
   dds::Reader<sensor_msgs_msg_dds__Image_> images;
   dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos;
   std::unique_ptr<dds::Reader<tf2_msgs_msg_dds__TFMessage_>> tf, tf_static;  // none with a fixed pose
   dds::Writer<geometry_msgs_msg_dds__PoseArray_> poses;
   dds::Writer<graspd_msgs_msg_dds__GraspArray_> grasps;
+  dds::Writer<graspd_msgs_msg_dds__ArmPlanArray_> arm_plans;
   dds::Writer<graspd_v1_Ros2Status> status;
 
   FrameAssembler assembler;
@@ -56,17 +58,20 @@ struct Ros2FrontEnd::Impl {
         info_topic(ros2::dds_topic(c.camera_info_topic)),
         poses_topic(ros2::dds_topic(c.poses_topic)),
         grasps_topic(ros2::dds_topic(c.grasps_topic)),
+        arm_plans_topic(ros2::dds_topic(c.arm_plans_topic)),
         image_t(p, image_topic),
         info_t(p, info_topic),
         tf_t(p, topics::kRosTf),
         tf_static_t(p, topics::kRosTfStatic),
         poses_t(p, poses_topic),
         grasps_t(p, grasps_topic),
+        arm_plans_t(p, arm_plans_topic),
         status_t(p, topics::kRos2Status),
         images(p, image_t, dds::Qos::SensorData),
         infos(p, info_t, dds::Qos::SensorData),
         poses(p, poses_t, dds::Qos::RosDefault),
         grasps(p, grasps_t, dds::Qos::RosDefault),
+        arm_plans(p, arm_plans_t, dds::Qos::RosDefault),
         status(p, status_t, dds::Qos::Latest),
         assembler(c) {
     waitset.attach(images);
@@ -77,13 +82,14 @@ struct Ros2FrontEnd::Impl {
       waitset.attach(*tf);
       waitset.attach(*tf_static);
     }
-    spdlog::info("ROS 2 front end: depth images on {} with {}, camera pose {}; grasps on {} and {} in frame '{}'",
+    spdlog::info("ROS 2 front end: depth images on {} with {}, camera pose {}; grasps on {} and {} in frame '{}' "
+                 "(arm plans on {})",
                  image_topic, info_topic,
                  c.T_base_camera.empty()
                      ? "from TF (rt/tf, rt/tf_static) for frame '" +
                            (c.camera_frame.empty() ? std::string("<image frame_id>") : c.camera_frame) + "'"
                      : std::string("fixed (ros2.T_base_camera)"),
-                 poses_topic, grasps_topic, c.base_frame);
+                 poses_topic, grasps_topic, c.base_frame, arm_plans_topic);
   }
 
   void reject(const ros2::Stamp& stamp, const ros2::InputError& error, Clock::time_point now) {
@@ -168,6 +174,11 @@ struct Ros2FrontEnd::Impl {
     return ok;
   }
 
+  bool publish_arm_plans(const graspd_v1_ArmPlanResult& a) {
+    const auto msg = ros2::to_arm_plan_array(a, config.base_frame);
+    return guard(arm_plans_topic, [&] { arm_plans.write(msg.sample()); });
+  }
+
   void publish_status() {
     graspd_v1_Ros2Status s{};
     const std::string transform_source = config.T_base_camera.empty() ? "tf" : "static";
@@ -206,5 +217,6 @@ Ros2FrontEnd::Poll Ros2FrontEnd::poll(Clock::time_point now,
 bool Ros2FrontEnd::owns(uint64_t request_id) const { return impl_->in_flight.count(request_id) > 0; }
 bool Ros2FrontEnd::publish(const graspd_v1_GraspResult& result) { return impl_->publish(result); }
 void Ros2FrontEnd::publish_status() { impl_->publish_status(); }
+bool Ros2FrontEnd::publish_arm_plans(const graspd_v1_ArmPlanResult& plans) { return impl_->publish_arm_plans(plans); }
 
 }  // namespace graspd::service

@@ -2,7 +2,8 @@
 /// @file
 /// The daemon's ROS 2 front end (ros2.enabled): reads a ROS 2 camera's depth image and
 /// camera_info, and TF, on rt/ topics; hands each image it can serve to the pipeline as a
-/// DepthFrame; publishes each answer as geometry_msgs/PoseArray and graspd_msgs/GraspArray.
+/// DepthFrame; publishes each answer as geometry_msgs/PoseArray and graspd_msgs/GraspArray (and,
+/// with arm planning, its plans as graspd_msgs/ArmPlanArray).
 /// Images it cannot serve are answered with a GraspArray error, counted and logged (rate-limited).
 
 #include <chrono>
@@ -46,6 +47,10 @@ class Ros2FrontEnd {
   /// Publishes the answer to one of its requests (owns(result.request_id)); false when a write
   /// failed.
   bool publish(const graspd_v1_GraspResult& result);
+
+  /// Publishes the arm plans of one of its requests (request id with kRequestIdBit) as a
+  /// graspd_msgs/ArmPlanArray on rt/<ros2.arm_plans_topic>; false when the write failed.
+  bool publish_arm_plans(const graspd_v1_ArmPlanResult& plans);
 
   /// Publishes the Ros2Status.
   void publish_status();

@@ -191,11 +191,22 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
   EXPECT_TRUE(native->ok) << native->message;
 }
 
+// Arm planning on, with budgets for a loaded test machine.
+const char* const kArmPlanning =
+    "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
+
+/// The test box on a table 0.65 m in front of the robot, seen from its head.
+client::DepthRequest box_before_the_robot() {
+  client::DepthRequest request = testing::make_request(testing::named_scene("box"), {0.6, 0.87, M_PI});
+  request.camera.T_base_camera =
+      Eigen::Isometry3d(Eigen::Translation3d(0.65, 0.0, 0.72)) * request.camera.T_base_camera;
+  return request;
+}
+
 // A ROS 2 robot's sensor_msgs/JointState on rt/joint_states (as joint_state_broadcaster
 // publishes it, reliable) is what the arm is planned from.
 TEST_F(Ros2FrontEnd, TheArmIsPlannedFromRtJointStates) {
-  start(160, {"--config", ros2_config("planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n"
-                                      "    grasp_time_budget_s: 2\n")});
+  start(160, {"--config", ros2_config(kArmPlanning)});
   dds::Participant robot(160, Config{}.dds_xml());
   dds::Topic<sensor_msgs_msg_dds__JointState_> topic(robot, "rt/joint_states");
   dds::Writer<sensor_msgs_msg_dds__JointState_> writer(robot, topic, dds::Qos::RosDefault);
@@ -209,13 +220,55 @@ TEST_F(Ros2FrontEnd, TheArmIsPlannedFromRtJointStates) {
   j.header.frame_id = wire::lend(frame);
   wire::lend(j.name, name_pointers);
   wire::lend(j.position, positions);
-  client::DepthRequest request = testing::make_request(testing::named_scene("box"), {0.6, 0.87, M_PI});
-  request.camera.T_base_camera = Eigen::Isometry3d(Eigen::Translation3d(0.65, 0.0, 0.72)) * request.camera.T_base_camera;
+  const client::DepthRequest request = box_before_the_robot();
   ASSERT_TRUE(eventually([&] {
     writer.write(j);  // again until graspd's reader has matched and the state arrived
     auto r = client().request(request, std::chrono::seconds(30));
     return r && r->ok && r->arm && r->arm->start == positions;
   })) << "the arm was not planned from rt/joint_states";
+}
+
+// A ROS 2 image's arm plans go to rt/graspd/arm_plans as graspd_msgs/ArmPlanArray: per grasp of
+// its GraspArray whether the arm reaches it and the trajectory_msgs/JointTrajectory to follow.
+TEST_F(Ros2FrontEnd, ARos2ImageGetsItsArmPlansAsJointTrajectories) {
+  start(163, {"--config", ros2_config(kArmPlanning)});
+  dds::Participant robot(163, Config{}.dds_xml());
+  dds::Topic<graspd_msgs_msg_dds__ArmPlanArray_> topic(robot, "rt/graspd/arm_plans");
+  dds::Reader<graspd_msgs_msg_dds__ArmPlanArray_> plans(robot, topic, dds::Qos::RosDefault);
+  const client::DepthRequest request = box_before_the_robot();
+  client::Ros2Camera camera(163);
+  ASSERT_TRUE(camera.wait_connected(std::chrono::seconds(20))) << "graspd did not match the ROS 2 topics";
+  camera.broadcast(request.camera.T_base_camera, /*is_static=*/true);
+  client::Ros2Camera::Shot shot{request.depth, request.camera, {1700000100, 500000000}};
+  const auto answer = shoot(camera, shot, std::chrono::seconds(30));
+  ASSERT_TRUE(answer.ok()) << answer.message;
+  // Written before the GraspArray, but on another topic: wait for it a moment.
+  bool found = false;
+  size_t planned = 0, with_trajectory = 0;
+  ASSERT_TRUE(eventually([&] {
+    plans.take_each([&](const graspd_msgs_msg_dds__ArmPlanArray_& a) {
+      if (a.header.stamp.sec != shot.stamp.sec || a.header.stamp.nanosec != shot.stamp.nanosec) return;
+      found = true;
+      EXPECT_EQ(std::string(a.header.frame_id), kBase);
+      EXPECT_EQ(a.joint_names._length, 8u);
+      for (uint32_t i = 0; i < a.plans._length; ++i) {
+        const auto& p = a.plans._buffer[i];
+        EXPECT_LT(p.grasp_index, answer.poses.size());
+        if (p.status != graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_PLANNED) continue;
+        ++planned;
+        const auto& approach = p.approach;
+        EXPECT_EQ(approach.joint_names._length, 8u);
+        if (approach.points._length < 2) continue;
+        const auto& last = approach.points._buffer[approach.points._length - 1];
+        EXPECT_EQ(last.positions._length, 8u);
+        EXPECT_GT(last.time_from_start.sec + 1e-9 * last.time_from_start.nanosec, 0.0);
+        ++with_trajectory;
+      }
+    });
+    return found;
+  })) << "no ArmPlanArray for the image on rt/graspd/arm_plans";
+  EXPECT_GT(planned, 0u);
+  EXPECT_EQ(with_trajectory, planned);
 }
 
 TEST_F(Ros2FrontEnd, IsOffByDefault) {

@@ -139,6 +139,69 @@ TEST(Ros2Results, PoseArrayAndGraspArrayCarryTheResultBestFirst) {
   EXPECT_EQ(to_grasp_array(r, "base_link").status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_WORKER_FAILED);
 }
 
+// Arm plans become a graspd_msgs/ArmPlanArray: status constants, the trajectories as
+// trajectory_msgs/JointTrajectory with time_from_start split into seconds and nanoseconds, and a
+// sample whose memory survives the message being moved.
+TEST(Ros2Messages, ArmPlansBecomeJointTrajectories) {
+  const std::vector<std::string> names{"j1", "j2"};
+  std::vector<char*> name_ptrs;
+  for (const auto& n : names) name_ptrs.push_back(wire::lend(n));
+  const std::vector<double> q0{0.0, 0.5}, q1{0.25, 1.0}, v0{0.0, 0.0}, v1{0.1, 0.2};
+  graspd_v1_TrajectoryPoint points[2]{};
+  points[0].time_from_start = 0;
+  wire::lend(points[0].positions, q0);
+  wire::lend(points[0].velocities, v0);
+  points[1].time_from_start = 1.25;
+  wire::lend(points[1].positions, q1);
+  wire::lend(points[1].velocities, v1);
+  graspd_v1_ArmPlan plan[2]{};
+  plan[0].grasp_index = 3;
+  plan[0].status = graspd_v1_ARM_PLANNED;
+  for (auto* t : {&plan[0].to_pregrasp, &plan[0].approach, &plan[0].lift}) {
+    wire::lend(t->joint_names, name_ptrs);
+    wire::lend(t->points, points, 2);
+  }
+  const std::string why = "no IK solution at the grasp pose", robot = "tiago_like.yaml";
+  plan[1].grasp_index = 0;
+  plan[1].status = graspd_v1_ARM_NO_IK;
+  plan[1].reason = wire::lend(why);
+  graspd_v1_ArmPlanResult r{};
+  r.header.stamp = {7, 8};
+  r.robot = wire::lend(robot);
+  wire::lend(r.joint_names, name_ptrs);
+  wire::lend(r.start, q0);
+  wire::lend(r.plans, plan, 2);
+
+  std::vector<ArmPlanArrayMessage> kept;
+  kept.push_back(to_arm_plan_array(r, "base_link"));
+  kept.emplace_back();  // moves the first message
+  const auto a = kept.front().sample();
+  EXPECT_STREQ(a.header.frame_id, "base_link");
+  EXPECT_EQ(a.header.stamp.nanosec, 8u);
+  EXPECT_STREQ(a.robot, "tiago_like.yaml");
+  ASSERT_EQ(a.joint_names._length, 2u);
+  EXPECT_STREQ(a.joint_names._buffer[1], "j2");
+  ASSERT_EQ(a.plans._length, 2u);
+  const auto& planned = a.plans._buffer[0];
+  EXPECT_EQ(planned.grasp_index, 3u);
+  EXPECT_EQ(planned.status, graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_PLANNED);
+  for (const auto* t : {&planned.to_pregrasp, &planned.approach, &planned.lift}) {
+    EXPECT_STREQ(t->header.frame_id, "base_link");
+    ASSERT_EQ(t->joint_names._length, 2u);
+    EXPECT_STREQ(t->joint_names._buffer[0], "j1");
+    ASSERT_EQ(t->points._length, 2u);
+    EXPECT_EQ(t->points._buffer[1].time_from_start.sec, 1);
+    EXPECT_EQ(t->points._buffer[1].time_from_start.nanosec, 250000000u);
+    ASSERT_EQ(t->points._buffer[1].positions._length, 2u);
+    EXPECT_DOUBLE_EQ(t->points._buffer[1].positions._buffer[1], 1.0);
+    EXPECT_DOUBLE_EQ(t->points._buffer[1].velocities._buffer[0], 0.1);
+    EXPECT_EQ(t->points._buffer[1].accelerations._length, 0u);
+  }
+  EXPECT_EQ(a.plans._buffer[1].status, graspd_msgs_msg_dds__ArmPlan_Constants_STATUS_NO_IK);
+  EXPECT_STREQ(a.plans._buffer[1].reason, "no IK solution at the grasp pose");
+  EXPECT_EQ(a.plans._buffer[1].approach.points._length, 0u);
+}
+
 class Assembler : public ::testing::Test {
  protected:
   Assembler() {

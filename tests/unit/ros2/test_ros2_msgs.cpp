@@ -132,6 +132,6 @@ TEST_P(Ros2Messages, MsgFileMatchesTheIdlFieldForField) {
   EXPECT_EQ(msg_constants, idl_constants(idl_block(graspd_msgs, "module " + name + "_Constants {")));
 }
 
-INSTANTIATE_TEST_SUITE_P(GraspdMsgs, Ros2Messages, ::testing::Values("Grasp", "GraspArray"));
+INSTANTIATE_TEST_SUITE_P(GraspdMsgs, Ros2Messages, ::testing::Values("Grasp", "GraspArray", "ArmPlan", "ArmPlanArray"));
 
 }  // namespace

@@ -165,6 +165,7 @@ struct Ros2Config {
   std::string poses_topic = "/graspd/grasp_poses";               ///< geometry_msgs/PoseArray out
   std::string grasps_topic = "/graspd/grasps";                   ///< graspd_msgs/GraspArray out
   std::string joint_states_topic = "/joint_states";              ///< sensor_msgs/JointState in (arm planning)
+  std::string arm_plans_topic = "/graspd/arm_plans";             ///< graspd_msgs/ArmPlanArray out (arm planning)
   std::string base_frame = "base_link";                          ///< TF frame the grasps are reported in
   std::string camera_frame;                 ///< TF frame of the optical frame; empty = the image's frame_id
   std::vector<double> T_base_camera;        ///< 16 values, row-major: a fixed camera pose, TF not used

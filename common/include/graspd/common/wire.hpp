@@ -44,6 +44,7 @@ GRASPD_WIRE_TYPE(sensor_msgs_msg_dds__JointState_)
 GRASPD_WIRE_TYPE(tf2_msgs_msg_dds__TFMessage_)
 GRASPD_WIRE_TYPE(geometry_msgs_msg_dds__PoseArray_)
 GRASPD_WIRE_TYPE(graspd_msgs_msg_dds__GraspArray_)
+GRASPD_WIRE_TYPE(graspd_msgs_msg_dds__ArmPlanArray_)
 #undef GRASPD_WIRE_TYPE
 
 /// Lends a std::string to a sample field; the string must outlive the write (write copies).

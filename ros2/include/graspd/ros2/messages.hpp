@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Between ROS 2 messages and graspd's own: a depth image with its camera_info becomes a
-/// DepthFrame, a GraspResult becomes a geometry_msgs/PoseArray and a graspd_msgs/GraspArray.
+/// DepthFrame, a GraspResult becomes a geometry_msgs/PoseArray and a graspd_msgs/GraspArray, its
+/// arm plans a graspd_msgs/ArmPlanArray.
 /// Each "Message" struct owns the memory its generated sample points at (sample() lends it).
 
 #include <cstdint>
@@ -101,6 +102,36 @@ struct GraspArrayMessage {
   graspd_msgs_msg_dds__GraspArray_ sample() const;
 };
 
+/// A graspd_msgs/ArmPlanArray with its own memory: each plan's three trajectories as
+/// trajectory_msgs/JointTrajectory (positions and velocities; time_from_start).
+struct ArmPlanArrayMessage {
+  struct Trajectory {
+    std::vector<std::string> joint_names;
+    std::vector<double> times_s;                    ///< per point, s from the trajectory's start
+    std::vector<std::vector<double>> positions, velocities;  ///< per point
+  };
+  struct Plan {
+    uint32_t grasp_index = 0;
+    uint8_t status = 0;  ///< graspd_msgs ArmPlan STATUS_*
+    std::string reason;
+    Trajectory to_pregrasp, approach, lift;
+    double planning_ms = 0;
+  };
+  std::string frame_id, robot;
+  Stamp stamp;
+  std::vector<std::string> joint_names;
+  std::vector<double> start;
+  std::vector<Plan> plans;
+  /// The sample lends this message's memory and buffers it fills here: valid until the next call
+  /// of sample() and while the message lives.
+  graspd_msgs_msg_dds__ArmPlanArray_ sample() const;
+
+ private:
+  mutable std::vector<std::vector<char*>> names_;
+  mutable std::vector<std::vector<trajectory_msgs_msg_dds__JointTrajectoryPoint_>> points_;
+  mutable std::vector<graspd_msgs_msg_dds__ArmPlan_> plans_;
+};
+
 /// The GraspArray status of a result status.
 uint8_t grasp_array_status(graspd_v1_ResultStatus status);
 
@@ -108,6 +139,8 @@ uint8_t grasp_array_status(graspd_v1_ResultStatus status);
 PoseArrayMessage to_pose_array(const graspd_v1_GraspResult& result, const std::string& base_frame);
 /// The whole result as a GraspArray (status, message and every grasp).
 GraspArrayMessage to_grasp_array(const graspd_v1_GraspResult& result, const std::string& base_frame);
+/// A result's arm plans as an ArmPlanArray; the header as the GraspArray's of the same image.
+ArmPlanArrayMessage to_arm_plan_array(const graspd_v1_ArmPlanResult& plans, const std::string& base_frame);
 /// The answer to an image graspd could not use.
 GraspArrayMessage rejection(const Stamp& stamp, const std::string& base_frame, const InputError& error);
 
