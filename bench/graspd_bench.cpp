@@ -458,6 +458,9 @@ int main(int argc, char** argv) {
                   "gripper: the thesis's free-flying gripper; arm: the robot (planner.arm.robot) stands at the "
                   "table or furniture, sees with its head camera and follows the planned trajectory (--in-process)")
       ->check(CLI::IsMember({"gripper", "arm"}));
+  run->add_option("--base-clearance", protocol.base_clearance,
+                  "--executor arm: m the robot's base keeps from the table or the furniture")
+      ->check(CLI::NonNegativeNumber);
   graspd::bench::LiveOptions live;
   bool spawn = false;
   run->add_option("--domain", live.domain_id, "DDS domain of graspd and graspd-mockrobot --serve")->check(CLI::Range(0, 232));

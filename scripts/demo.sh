@@ -4,6 +4,7 @@
 # which renders its camera on a generated tabletop scene, sends each frame to graspd over DDS,
 # executes the best grasp in physics and prints grasps and outcomes until the scene is cleared or
 # it gives up. Overlays of every frame go to build/demo/. Then it prints the service status.
+# GRASPD_DEMO_EXECUTOR=arm: graspd plans the robot's arm and the mock robot's arm executes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,18 +17,25 @@ out=${GRASPD_DEMO_OUT:-build/demo}
 domain=${GRASPD_DOMAIN:-42}
 objects=${GRASPD_DEMO_OBJECTS:-5}
 seed=${GRASPD_DEMO_SEED:-1}
+executor=${GRASPD_DEMO_EXECUTOR:-gripper}
 mkdir -p "$out"
+config=()
+if [ "$executor" = arm ]; then
+  printf 'planner:\n  arm:\n    enabled: true\n' >"$out/arm.yaml"
+  config=(--config "$out/arm.yaml")
+fi
 
 # The simulated camera has the thesis's sensor noise; graspd's defaults are for noisy depth.
-"$bin/graspd" --domain "$domain" 2>"$out/graspd.log" &
+"$bin/graspd" --domain "$domain" "${config[@]}" 2>"$out/graspd.log" &
 daemon=$!
 trap 'kill -TERM $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
 echo "== graspd started (pid $daemon, domain $domain, log $out/graspd.log)"
 "$bin/graspctl" status --domain "$domain" --wait 60 >/dev/null || { echo "graspd did not get ready: see $out/graspd.log"; exit 1; }
 echo "== graspd is ready"
 
-echo "== graspd-mockrobot: tabletop scene, $objects objects, seed $seed"
-"$bin/graspd-mockrobot" --domain "$domain" --objects "$objects" --seed "$seed" --overlay-dir "$out"
+echo "== graspd-mockrobot: tabletop scene, $objects objects, seed $seed, executed by the $executor"
+"$bin/graspd-mockrobot" --domain "$domain" --objects "$objects" --seed "$seed" --overlay-dir "$out" \
+  --executor "$executor" "${config[@]}"
 echo "== overlays in $out/"
 
 echo

@@ -78,7 +78,8 @@ class InProcessBackend final : public Backend {
     if (arm_) {
       // The robot stands at the table (always the same place) or in front of the furniture where
       // the protocol's camera would have been, its head turned to the workspace or the support.
-      const sim::RobotStance stance = sim::robot_stance(*arm_, *episode_, episode_->next_view(), protocol_.base_radius);
+      const sim::RobotStance stance = sim::robot_stance(*arm_, *episode_, episode_->next_view(), protocol_.base_radius,
+                                                        protocol_.base_clearance);
       T_world_base_ = stance.T_world_base;
       frame = episode_->render(stance.T_world_camera);
     } else {

@@ -333,7 +333,11 @@ std::string ArmExecutor::Impl::arm_collision(const internal::TrialWorld& world, 
         for (const Obstacle& o : obstacles) {
           if (lifting && o.held) continue;
           if (o.bounds.exteriorDistance(T.translation()) > shape.radius) continue;
-          if (internal::collide(*shape.geometry, T, *o.geometry, o.T_world)) return links[l] + " hits " + o.name;
+          if (!internal::collide(*shape.geometry, T, *o.geometry, o.T_world)) continue;
+          char at[96];
+          std::snprintf(at, sizeof at, " (the link's shape centred at %.3f %.3f %.3f in the world)", T.translation().x(),
+                        T.translation().y(), T.translation().z());
+          return links[l] + " hits " + o.name + at;
         }
       }
     }
@@ -475,11 +479,11 @@ Eigen::Isometry3d ArmExecutor::camera_pose(const Eigen::Isometry3d& T_world_base
 }
 
 RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
-                         double base_radius) {
+                         double base_radius, double clearance) {
   RobotStance s;
   s.T_world_base = episode.kind() == "tabletop"
-                       ? robot_base_pose(episode.tabletop(), view.T_world_camera, base_radius)
-                       : robot_base_pose(episode.domestic().furniture, view.T_world_camera, base_radius);
+                       ? robot_base_pose(episode.tabletop(), view.T_world_camera, base_radius, clearance)
+                       : robot_base_pose(episode.domestic().furniture, view.T_world_camera, base_radius, clearance);
   s.T_world_camera = arm.camera_pose(s.T_world_base, view.target);
   return s;
 }

@@ -124,7 +124,8 @@ TEST(ArmExecution, AnUnseenObjectOnTheWayIsHitByTheArm) {
   scene.objects.push_back(block);
   const sim::TrialResult r = p.executor.execute(scene, p.command(&motion));
   EXPECT_EQ(r.outcome, sim::TrialOutcome::ArmCollides) << r.detail;
-  EXPECT_NE(r.detail.find("hits block 3 on the way to the pre-grasp pose"), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("arm_4_link hits block 3"), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("on the way to the pre-grasp pose"), std::string::npos) << r.detail;
 }
 
 }  // namespace

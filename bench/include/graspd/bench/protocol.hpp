@@ -41,7 +41,8 @@ struct ProtocolConfig {
   /// workspace or the support, following the planned trajectory of the best reachable grasp
   /// (sim::ArmExecutor). In-process only.
   std::string executor = "gripper";
-  double base_radius = 0.27;  ///< m, the robot's base kept clear of the furniture (executor "arm")
+  double base_radius = 0.27;     ///< m, the robot's base (executor "arm")
+  double base_clearance = 0.05;  ///< m it keeps from the table or the furniture (executor "arm")
 
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;

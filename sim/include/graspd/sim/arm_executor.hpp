@@ -63,8 +63,9 @@ struct RobotStance {
 
 /// At the table or in front of the furniture, on the side the protocol's camera looked from and
 /// facing the way it looked (robot_base_pose), the head turned to the view's target: every attempt
-/// sees the scene from a new place, as the thesis's protocols do. `base_radius` (m) is kept clear.
+/// sees the scene from a new place, as the thesis's protocols do. The base (`base_radius`, m) keeps
+/// `clearance` (m) from the table or the furniture and its walls.
 RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
-                         double base_radius = 0.27);
+                         double base_radius = 0.27, double clearance = 0.05);
 
 }  // namespace graspd::sim
