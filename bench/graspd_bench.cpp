@@ -161,9 +161,10 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
 /// They run the user's configuration with the proposer of the run (a copy in a temporary file)
 /// and log warnings only, so that the progress line stays readable.
 struct SpawnedService {
-  SpawnedService(uint32_t domain, const std::string& config_file, const std::string& proposer) {
+  SpawnedService(uint32_t domain, const std::string& config_file, const std::string& proposer, bool arm) {
     YAML::Node yaml = config_file.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(config_file);
     yaml["inference"]["proposer"] = proposer;
+    if (arm) yaml["planner"]["arm"]["enabled"] = true;
     config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
     std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
     const std::string dir = graspd::service::executable_dir();
@@ -207,7 +208,9 @@ graspd::bench::ProtocolReport run_one(const graspd::bench::ProtocolConfig& p, co
               << std::flush;
   };
   std::unique_ptr<SpawnedService> spawned;
-  if (!in_process && spawn) spawned = std::make_unique<SpawnedService>(live.domain_id, config_file, p.proposer);
+  if (!in_process && spawn) {
+    spawned = std::make_unique<SpawnedService>(live.domain_id, config_file, p.proposer, p.executor == "arm");
+  }
   graspd::bench::LiveOptions options = live;
   options.dds_xml = config.dds_xml();
   auto report = in_process ? graspd::bench::run_in_process(p, config, progress, keep_overlay)
@@ -271,11 +274,6 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
                  const graspd::bench::LiveOptions& live, bool spawn, const std::string& config_file,
                  const std::string& json_out, const std::string& report_dir) {
   const graspd::Config config = graspd::load_config(config_file);
-  if (p.executor == "arm" && !in_process) {
-    std::cerr << "graspd-bench: --executor arm runs with --in-process (graspd-mockrobot --serve executes with the "
-                 "free gripper)\n";
-    return 2;
-  }
   if (proposers.empty()) proposers.push_back(config.inference.proposer);
   for (auto it = proposers.begin(); it != proposers.end(); ++it) {
     if (std::find(proposers.begin(), it, *it) != it) {
@@ -456,7 +454,8 @@ int main(int argc, char** argv) {
   run->add_flag("--in-process", in_process, "call the libraries directly instead of the live service");
   run->add_option("--executor", protocol.executor,
                   "gripper: the thesis's free-flying gripper; arm: the robot (planner.arm.robot) stands at the "
-                  "table or furniture, sees with its head camera and follows the planned trajectory (--in-process)")
+                  "table or furniture, sees with its head camera and follows the planned trajectory (graspd must "
+                  "plan the arm: planner.arm.enabled, which --spawn sets)")
       ->check(CLI::IsMember({"gripper", "arm"}));
   run->add_option("--base-clearance", protocol.base_clearance,
                   "--executor arm: m the robot's base keeps from the table or the furniture")

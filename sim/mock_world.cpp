@@ -18,6 +18,7 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/sim_topics.hpp"
 #include "graspd/common/wire.hpp"
+#include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 
 namespace graspd::sim {
@@ -31,11 +32,26 @@ graspd_v1_sim_ExecutionOutcome to_wire(TrialOutcome o) {
     case TrialOutcome::GraspedFurniture: return graspd_v1_sim_OUTCOME_GRASPED_FURNITURE;
     case TrialOutcome::RetreatCollides: return graspd_v1_sim_OUTCOME_RETREAT_COLLIDES;
     case TrialOutcome::Overrun: return graspd_v1_sim_OUTCOME_TRIAL_OVERRUN;
-    // The mock world's gripper flies free: it has no arm to be out of reach or to collide.
-    case TrialOutcome::Unreachable:
-    case TrialOutcome::ArmCollides: return graspd_v1_sim_OUTCOME_ERROR;
+    case TrialOutcome::Unreachable: return graspd_v1_sim_OUTCOME_UNREACHABLE;
+    case TrialOutcome::ArmCollides: return graspd_v1_sim_OUTCOME_ARM_COLLIDES;
   }
   return graspd_v1_sim_OUTCOME_ERROR;
+}
+
+kinematics::JointTrajectory trajectory_from_wire(const graspd_v1_JointTrajectory& t) {
+  kinematics::JointTrajectory out;
+  for (uint32_t i = 0; i < t.joint_names._length; ++i) {
+    out.joint_names.emplace_back(t.joint_names._buffer[i] ? t.joint_names._buffer[i] : "");
+  }
+  for (uint32_t i = 0; i < t.points._length; ++i) {
+    const auto& p = t.points._buffer[i];
+    kinematics::TrajectoryPoint point;
+    point.time = p.time_from_start;
+    point.position = Eigen::Map<const Eigen::VectorXd>(p.positions._buffer, p.positions._length);
+    point.velocity = Eigen::Map<const Eigen::VectorXd>(p.velocities._buffer, p.velocities._length);
+    out.points.push_back(std::move(point));
+  }
+  return out;
 }
 
 /// The reply to a command, in C++ memory until it is written.
@@ -112,6 +128,8 @@ class World {
       catalog_scaling_ = scaling;
     }
     ec.catalog = catalog_;
+    if (c.arm && !arm_) arm_ = arm_executor(config_);  // a bad robot description: the command fails
+    with_arm_ = c.arm;
     episode_ = std::make_unique<Episode>(ec, c.seed, static_cast<int>(c.scene_index));
     spdlog::info("scene {} of seed {} ({}, {}): {} objects", c.scene_index, c.seed, to_string(ec.protocol),
                  episode_->kind(), episode_->initial_objects());
@@ -119,14 +137,23 @@ class World {
 
   void capture(uint64_t request_id, StateReply& reply) {
     if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
-    const auto frame = episode_->next_frame();
+    // The free gripper's world is graspd's base frame; the arm's robot stands where it looks from.
+    T_world_base_ = Eigen::Isometry3d::Identity();
+    Episode::Frame frame;
+    if (with_arm_) {
+      const RobotStance stance = robot_stance(*arm_, *episode_, episode_->next_view());
+      T_world_base_ = stance.T_world_base;
+      frame = episode_->render(stance.T_world_camera);
+    } else {
+      frame = episode_->next_frame();
+    }
     const PinholeCamera camera = thesis_camera();
     client::DepthRequest req;
     req.depth = client::depth_to_millimetres(frame.image.depth);
-    req.camera = client::camera_info(camera, frame.T_world_camera);
+    req.camera = client::camera_info(camera, T_world_base_.inverse() * frame.T_world_camera);
     graspd_.send(req, request_id);
     reply.request_id = request_id;
-    reply.T_base_camera = frame.T_world_camera;
+    reply.T_base_camera = req.camera.T_base_camera;
     reply.depth_mm = req.depth;
     reply.mask = frame.image.mask;
     spdlog::debug("frame {} sent to graspd", request_id);
@@ -166,7 +193,16 @@ class World {
     try {
       if (!episode_) throw std::logic_error("no scene loaded: send COMMAND_LOAD_SCENE first");
       if (!std::isfinite(e.width)) throw std::invalid_argument("width is not finite");
-      const TrialResult r = episode_->execute(gripper_, {pose_from_wire(e.pose_base), e.width});
+      const Eigen::Isometry3d T_world_grasp = T_world_base_ * pose_from_wire(e.pose_base);
+      TrialResult r;
+      if (with_arm_) {
+        const ArmMotion motion{T_world_base_, trajectory_from_wire(e.to_pregrasp), trajectory_from_wire(e.approach),
+                               trajectory_from_wire(e.lift)};
+        const bool planned = !motion.approach.points.empty();
+        r = episode_->execute(*arm_, {T_world_grasp, e.width, planned ? &motion : nullptr});
+      } else {
+        r = episode_->execute(gripper_, {T_world_grasp, e.width});
+      }
       out.outcome = to_wire(r.outcome);
       out.object_id = r.object_id;
       out.trial_time_s = r.wall_time_s;
@@ -185,6 +221,9 @@ class World {
 
   Config config_;
   FreeFlyingGripper gripper_{config_.gripper};
+  std::optional<ArmExecutor> arm_;  ///< built by the first scene an arm executes
+  bool with_arm_ = false;
+  Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< where the robot stood for the last frame
   dds::Participant participant_;
   dds::SimTopics topics_;
   dds::Reader<graspd_v1_sim_SceneCommand> commands_;

@@ -20,7 +20,6 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/kinematics/robot.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "mock_world.hpp"
@@ -39,18 +38,6 @@ graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::Trajecto
     out.points.push_back(std::move(point));
   }
   return out;
-}
-
-/// The arm of the robot graspd plans for (planner.arm.robot of the same configuration).
-graspd::sim::ArmExecutor arm_of(const graspd::Config& config) {
-  const std::string path =
-      config.planner.arm.robot.empty() ? graspd::kinematics::default_robot_path() : config.planner.arm.robot;
-  auto robot = graspd::kinematics::load_robot(path);
-  if (!robot) throw graspd::ConfigError(robot.error());
-  if (robot->camera_frame.empty()) throw graspd::ConfigError(path + " names no camera_frame: the robot has no camera");
-  auto arm = graspd::sim::ArmExecutor::create(*robot, config.gripper);
-  if (!arm) throw graspd::ConfigError(path + ": " + arm.error());
-  return std::move(*arm);
 }
 
 }  // namespace
@@ -100,7 +87,7 @@ int main(int argc, char** argv) {
     }
     if (serve) return graspd::sim::serve_world(options.domain_id, config, timeout);
     const std::optional<graspd::sim::ArmExecutor> arm =
-        executor == "arm" ? std::optional(arm_of(config)) : std::nullopt;
+        executor == "arm" ? std::optional(graspd::sim::arm_executor(config)) : std::nullopt;
     graspd::client::Client client(options.domain_id, config.dds_xml());
     auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
     if (!ready) throw std::runtime_error(ready.error());

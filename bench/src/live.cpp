@@ -1,6 +1,7 @@
 #include "graspd/bench/live.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -11,6 +12,7 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/sim_topics.hpp"
+#include "graspd/common/wire.hpp"
 
 namespace graspd::bench {
 namespace {
@@ -26,9 +28,36 @@ const char* outcome_name(graspd_v1_sim_ExecutionOutcome o) {
     case graspd_v1_sim_OUTCOME_RETREAT_COLLIDES: return "retreat collides";
     case graspd_v1_sim_OUTCOME_ERROR: return "execution error";
     case graspd_v1_sim_OUTCOME_TRIAL_OVERRUN: return "trial overrun";
+    case graspd_v1_sim_OUTCOME_UNREACHABLE: return "unreachable";
+    case graspd_v1_sim_OUTCOME_ARM_COLLIDES: return "arm collides";
   }
   return "execution error";
 }
+
+/// A trajectory of the client's result as an ExecuteGrasp carries it (lending its memory).
+struct WireTrajectory {
+  explicit WireTrajectory(const client::TrajectoryInfo& t) : info(t) {
+    for (const auto& n : info.joint_names) names.push_back(wire::lend(n));
+    for (const auto& p : info.points) {
+      graspd_v1_TrajectoryPoint w{};
+      w.time_from_start = p.time;
+      wire::lend(w.positions, p.positions);
+      wire::lend(w.velocities, p.velocities);
+      points.push_back(w);
+    }
+  }
+  WireTrajectory(const WireTrajectory&) = delete;
+  WireTrajectory& operator=(const WireTrajectory&) = delete;
+  graspd_v1_JointTrajectory sample() const {
+    graspd_v1_JointTrajectory t{};
+    wire::lend(t.joint_names, names);
+    wire::lend(t.points, points);
+    return t;
+  }
+  const client::TrajectoryInfo info;  ///< a copy: the sample lends its memory
+  std::vector<char*> names;
+  std::vector<graspd_v1_TrajectoryPoint> points;
+};
 
 /// What the benchmark keeps of a SceneState.
 struct State {
@@ -84,6 +113,7 @@ class LiveBackend final : public Backend {
     c.noise = protocol_.noise;
     c.object_set = wire::lend(protocol_.object_set);
     c.object_scaling = wire::lend(protocol_.object_scaling);
+    c.arm = protocol_.executor == "arm";
     state_ = command(c);
     return {state_.kind, state_.shapes};
   }
@@ -113,8 +143,31 @@ class LiveBackend final : public Backend {
     }
     o.grasps = result->grasps;
     o.proposals = static_cast<int>(o.grasps.size());
-    for (std::size_t i = 0; i < o.grasps.size() && o.chosen < 0; ++i) {
-      if (o.grasps[i].collision_free) o.chosen = static_cast<int>(i);
+    plan_.reset();
+    if (protocol_.executor == "arm") {
+      if (!result->arm) {
+        throw std::runtime_error("graspd planned no arm motion: start it with planner.arm.enabled: true (or let "
+                                 "graspd-bench --spawn it)");
+      }
+      const auto& plans = result->arm->plans;
+      o.arm_planned = static_cast<int>(plans.size());
+      for (const auto& p : plans) {
+        if (!p.reachable()) continue;
+        ++o.arm_reachable;
+        if (o.chosen < 0 && p.grasp < o.grasps.size()) {
+          o.chosen = static_cast<int>(p.grasp);
+          plan_ = p;
+        }
+      }
+      if (o.chosen < 0 && !plans.empty()) {
+        o.failure = "unreachable";
+        o.failure_detail = "best planned grasp: " + plans.front().status + ": " + plans.front().reason;
+        return o;
+      }
+    } else {
+      for (std::size_t i = 0; i < o.grasps.size() && o.chosen < 0; ++i) {
+        if (o.grasps[i].collision_free) o.chosen = static_cast<int>(i);
+      }
     }
     // Without planner.publish_colliding the service drops rejected grasps, so "no proposal"
     // then also covers proposals the planner rejected.
@@ -127,6 +180,12 @@ class LiveBackend final : public Backend {
     e.request_id = last_request_;
     e.pose_base = pose_to_wire(g.T_base_grasp);
     e.width = g.width;
+    const client::TrajectoryInfo none;
+    const WireTrajectory to_pregrasp(plan_ ? plan_->to_pregrasp : none), approach(plan_ ? plan_->approach : none),
+        lift(plan_ ? plan_->lift : none);
+    e.to_pregrasp = to_pregrasp.sample();
+    e.approach = approach.sample();
+    e.lift = lift.sample();
     executes_.write(e);
     const auto deadline = Clock::now() + std::chrono::duration<double>(options_.timeout_s);
     std::optional<Execution> out;
@@ -196,6 +255,7 @@ class LiveBackend final : public Backend {
   client::Client graspd_;
   uint32_t next_command_ = 0;
   uint64_t last_request_ = 0;
+  std::optional<client::ArmPlanInfo> plan_;  ///< executor "arm": of the grasp chosen last
   State state_;
 };
 

@@ -15,7 +15,6 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/client/files.hpp"
-#include "graspd/kinematics/robot.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
@@ -44,7 +43,7 @@ class InProcessBackend final : public Backend {
   InProcessBackend(const ProtocolConfig& p, Config config)
       : protocol_(p), config_(with_proposer(std::move(config), p)), pipeline_(config_) {
     episode_config_ = episode_config(p);  // loads the object set once
-    if (p.executor == "arm") arm_ = arm_executor(config_);
+    if (p.executor == "arm") arm_ = sim::arm_executor(config_);
   }
 
   static Config with_proposer(Config c, const ProtocolConfig& p) {
@@ -52,17 +51,6 @@ class InProcessBackend final : public Backend {
     c.inference.random_seed = p.seed;
     if (p.executor == "arm") c.planner.arm.enabled = true;
     return c;
-  }
-
-  /// The arm of the robot the planner plans for.
-  static std::optional<sim::ArmExecutor> arm_executor(const Config& c) {
-    const std::string path = c.planner.arm.robot.empty() ? kinematics::default_robot_path() : c.planner.arm.robot;
-    auto robot = kinematics::load_robot(path);
-    if (!robot) throw ConfigError("--executor arm: " + robot.error());
-    if (robot->camera_frame.empty()) throw ConfigError("--executor arm: " + path + " names no camera_frame");
-    auto arm = sim::ArmExecutor::create(*robot, c.gripper);
-    if (!arm) throw ConfigError("--executor arm: " + arm.error());
-    return std::move(*arm);
   }
 
   Scene load_scene(int index) override {

@@ -478,6 +478,17 @@ Eigen::Isometry3d ArmExecutor::camera_pose(const Eigen::Isometry3d& T_world_base
   return T_world_base * head.forward(q);
 }
 
+ArmExecutor arm_executor(const Config& config) {
+  const std::string path =
+      config.planner.arm.robot.empty() ? kinematics::default_robot_path() : config.planner.arm.robot;
+  auto robot = kinematics::load_robot(path);
+  if (!robot) throw ConfigError(robot.error());
+  if (robot->camera_frame.empty()) throw ConfigError(path + " names no camera_frame: the robot has no camera");
+  auto arm = ArmExecutor::create(*robot, config.gripper);
+  if (!arm) throw ConfigError(path + ": " + arm.error());
+  return std::move(*arm);
+}
+
 RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
                          double base_radius, double clearance) {
   RobotStance s;

@@ -64,6 +64,28 @@ TEST(ServiceBenchmark, TabletopFiveObjectsThroughTheServiceReportsEveryMetric) {
 
 // Several proposers in one run: each on the same scenes, the JSON keyed by proposer, a table of
 // them side by side at the end.
+// The robot's arm through the service (issue 11): graspd plans it (--spawn switches
+// planner.arm.enabled on), graspd-mockrobot --serve renders the robot's head camera and its Simbody
+// arm follows the plan graspd-bench sends with the grasp.
+TEST(ServiceBenchmark, TheArmExecutesThePlansGraspdSends) {
+  const std::string dir = temp_dir("graspd-bench-arm");
+  std::ofstream(dir + "/arm.yaml") << "planner:\n  arm:\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
+  const int rc = run_quietly(bin_dir() + "/graspd-bench run --protocol tabletop --objects 1 --scenes 3 --seed 1 " +
+                             "--executor arm --spawn --domain 164 --config " + dir + "/arm.yaml --json " + dir +
+                             "/out.json");
+  ASSERT_EQ(rc, 0);
+  const auto j = read_json(dir + "/out.json");
+  EXPECT_EQ(j.at("backend"), "service");
+  EXPECT_EQ(j.at("executor"), "arm");
+  EXPECT_GT(j.at("arm").at("planned").get<int>(), 0);
+  EXPECT_GT(j.at("arm").at("reachable").get<int>(), 0);
+  EXPECT_GT(j.at("successes").get<int>(), 0) << j.dump();
+  const std::set<std::string> known{"success",      "approach collides", "failed to grasp", "grasped furniture",
+                                    "retreat collides", "trial overrun", "unreachable",     "arm collides",
+                                    "no plan",      "no proposal"};
+  for (const auto& [outcome, n] : j.at("outcomes").items()) EXPECT_TRUE(known.count(outcome)) << outcome;
+}
+
 TEST(InProcessBenchmark, SeveralProposersRunOnTheSameScenesAndAreComparedAtTheEnd) {
   const std::string dir = temp_dir("graspd-bench-compare");
   const auto run = run_command(bin_dir() + "/graspd-bench run --in-process --protocol tabletop --objects 1 --scenes 2 " +

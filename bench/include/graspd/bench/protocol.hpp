@@ -39,7 +39,7 @@ struct ProtocolConfig {
   /// planner.arm.robot (arm planning switched on) standing at the table or the furniture
   /// where the protocol's camera would have been (sim::robot_stance), its head camera looking at the
   /// workspace or the support, following the planned trajectory of the best reachable grasp
-  /// (sim::ArmExecutor). In-process only.
+  /// (sim::ArmExecutor). Through the service graspd must plan the arm (planner.arm.enabled).
   std::string executor = "gripper";
   double base_radius = 0.27;     ///< m, the robot's base (executor "arm")
   double base_clearance = 0.05;  ///< m it keeps from the table or the furniture (executor "arm")

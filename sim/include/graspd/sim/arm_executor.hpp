@@ -55,6 +55,11 @@ class ArmExecutor final : public GraspExecutor {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The executor of the robot graspd plans for (`config.planner.arm.robot`; the shipped robot when
+/// empty) with the configured gripper. Throws ConfigError with the reason when the description
+/// cannot be loaded or names no camera_frame.
+ArmExecutor arm_executor(const Config& config);
+
 /// Where a mobile robot stands to look at an episode's view, and where its camera then is.
 struct RobotStance {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();    ///< its base frame (graspd's)
