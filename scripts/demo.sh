@@ -20,9 +20,13 @@ seed=${GRASPD_DEMO_SEED:-1}
 executor=${GRASPD_DEMO_EXECUTOR:-gripper}
 mkdir -p "$out"
 config=()
+retries=()
 if [ "$executor" = arm ]; then
   printf 'planner:\n  arm:\n    enabled: true\n' >"$out/arm.yaml"
   config=(--config "$out/arm.yaml")
+  # The robot walks to a new side of the table after each failure (half its grasps are out of the
+  # arm's reach from where it stands): it gives up after 5 in a row, not the thesis's 2.
+  retries=(--max-failures 5)
 fi
 
 # The simulated camera has the thesis's sensor noise; graspd's defaults are for noisy depth.
@@ -35,7 +39,7 @@ echo "== graspd is ready"
 
 echo "== graspd-mockrobot: tabletop scene, $objects objects, seed $seed, executed by the $executor"
 "$bin/graspd-mockrobot" --domain "$domain" --objects "$objects" --seed "$seed" --overlay-dir "$out" \
-  --executor "$executor" "${config[@]}"
+  --executor "$executor" "${config[@]}" "${retries[@]}"
 echo "== overlays in $out/"
 
 echo
