@@ -32,7 +32,8 @@ graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::Trajecto
   for (const auto& p : t.points) {
     graspd::kinematics::TrajectoryPoint point;
     point.time = p.time;
-    point.position = Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
+    point.position =
+        Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
     point.velocity =
         Eigen::Map<const Eigen::VectorXd>(p.velocities.data(), static_cast<Eigen::Index>(p.velocities.size()));
     out.points.push_back(std::move(point));
@@ -144,8 +145,9 @@ int main(int argc, char** argv) {
             motion = graspd::sim::ArmMotion{stance.T_world_base, to_trajectory(plan->to_pregrasp),
                                             to_trajectory(plan->approach), to_trajectory(plan->lift)};
           }
-          std::cout << fmt::format("  attempt {}: {} of {} grasps planned are reachable\n", attempts,
-                                   std::count_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); }),
+          const auto reachable =
+              std::count_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
+          std::cout << fmt::format("  attempt {}: {} of {} grasps planned are reachable\n", attempts, reachable,
                                    plans.size());
         }
         if (!result->ok || best == result->grasps.end()) {

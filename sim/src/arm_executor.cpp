@@ -335,8 +335,8 @@ std::string ArmExecutor::Impl::arm_collision(const internal::TrialWorld& world, 
           if (o.bounds.exteriorDistance(T.translation()) > shape.radius) continue;
           if (!internal::collide(*shape.geometry, T, *o.geometry, o.T_world)) continue;
           char at[96];
-          std::snprintf(at, sizeof at, " (the link's shape centred at %.3f %.3f %.3f in the world)", T.translation().x(),
-                        T.translation().y(), T.translation().z());
+          std::snprintf(at, sizeof at, " (the link's shape centred at %.3f %.3f %.3f in the world)",
+                        T.translation().x(), T.translation().y(), T.translation().z());
           return links[l] + " hits " + o.name + at;
         }
       }

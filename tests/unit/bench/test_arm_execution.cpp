@@ -34,7 +34,8 @@ struct Planned {
   std::optional<PipelineAnswer> answer;
 
   Planned() {
-    T_world_camera = executor.camera_pose(T_world_base, scene.objects.front().T_world_object.translation().cast<double>());
+    const Eigen::Vector3d box = scene.objects.front().T_world_object.translation().cast<double>();
+    T_world_camera = executor.camera_pose(T_world_base, box);
     const sim::DepthImage image = scene.ray_cast_scene().render(sim::thesis_camera(), T_world_camera);
     client::DepthRequest request;
     request.depth = client::depth_to_millimetres(image.depth);
@@ -113,8 +114,9 @@ TEST(ArmExecution, AnUnseenObjectOnTheWayIsHitByTheArm) {
   const size_t forearm = static_cast<size_t>(std::find(links.begin(), links.end(), "arm_4_link") - links.begin());
   ASSERT_LT(forearm, links.size());
   const Eigen::VectorXd q = motion.to_pregrasp.position_at(0.5 * motion.to_pregrasp.duration());
-  const Eigen::Vector3d at =
-      motion.T_world_base * (geometry->link_poses(q)[forearm] * geometry->shapes(forearm).front().T_link_shape).translation();
+  const Eigen::Isometry3d T_base_shape =
+      geometry->link_poses(q)[forearm] * geometry->shapes(forearm).front().T_link_shape;
+  const Eigen::Vector3d at = motion.T_world_base * T_base_shape.translation();
   sim::TabletopScene scene = p.scene;
   sim::SceneObject block;
   block.shape = "block";
