@@ -56,7 +56,7 @@ planner:
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false
-  arm:                         # the arm's motion for the best grasps (issue 11; work in progress)
+  arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
     enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
     robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml
     top_k: 5                   # collision-free grasps planned per frame, best first
