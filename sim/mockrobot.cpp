@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   try {
     const graspd::Config config = graspd::load_config(options.config_file);
     if (serve && executor == "arm") {
-      throw graspd::ConfigError("--serve executes with the free gripper (--executor arm runs the loop itself)");
+      throw graspd::ConfigError("with --serve the benchmark chooses the executor (graspd-bench run --executor arm)");
     }
     if (serve) return graspd::sim::serve_world(options.domain_id, config, timeout);
     const std::optional<graspd::sim::ArmExecutor> arm =
