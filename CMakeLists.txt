@@ -13,11 +13,23 @@ endif()
 option(GRASPD_WERROR "Treat warnings in graspd's own code as errors" ON)
 option(GRASPD_SANITIZE "Build with AddressSanitizer + LeakSanitizer" OFF)
 option(GRASPD_BUILD_TESTS "Build the test suite" ON)
+option(GRASPD_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; the fuzz preset, scripts/fuzz.sh)" OFF)
 option(GRASPD_FASTDDS_CLIENT "Build graspd-fastdds-client, a client on Fast DDS that shares only the IDL" ON)
 
 if(GRASPD_SANITIZE)
   add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address)
+endif()
+
+# Fuzzing: every library the harnesses reach is instrumented for libFuzzer's coverage and built
+# with ASan and UBSan (any undefined behaviour aborts); the harnesses link libFuzzer's main.
+if(GRASPD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRASPD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Warning flags apply to graspd's targets only (never to generated or third-party code).
@@ -90,6 +102,8 @@ add_subdirectory(sim)
 add_subdirectory(datagen)
 add_subdirectory(train)
 add_subdirectory(bench)
+
+add_subdirectory(fuzz)
 
 if(GRASPD_BUILD_TESTS)
   enable_testing()

@@ -17,8 +17,8 @@ packages=(
   libboost-filesystem-dev libboost-system-dev
   # plumbing: logging, CLI, config, JSON, expected<T,E>
   libspdlog-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libexpected-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang's libFuzzer, ASan and UBSan runtimes for the fuzz preset (scripts/fuzz.sh)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-dev libomp-dev
   # simulation: ray casting for the depth camera, physics grasp trials (FCL is listed above)
   libembree-dev libsimbody-dev
   # object meshes from files (OBJ/STL/PLY) and their masses from URDF; TinyXML (urdfdom's own XML

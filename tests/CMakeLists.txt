@@ -36,6 +36,9 @@ target_compile_definitions(test_ros2 PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_
 set(GRASPD_TEST_PREFIX "")
 set(GRASPD_TEST_LIBS graspd_client)
 graspd_unit_test(test_client unit/client/test_files.cpp)
+set(GRASPD_TEST_LIBS graspd_fuzz_harnesses)
+graspd_unit_test(test_fuzz_inputs unit/fuzz/test_fuzz_inputs.cpp)
+target_compile_definitions(test_fuzz_inputs PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 
 set(GRASPD_TEST_LIBS graspd_sim)
 graspd_unit_test(test_sim unit/sim/test_sim.cpp unit/sim/test_grasp_trial.cpp unit/sim/test_settle.cpp

@@ -6,12 +6,12 @@
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/perception/collision_map.hpp"
+#include "graspd/perception/frame_view.hpp"
 #include "graspd/perception/perception_stage.hpp"
 
 #include <octomap/OcTree.h>
 
 namespace graspd::perception {
-namespace {
 
 DepthFrameView view_of(const graspd_v1_DepthFrame& f) {
   DepthFrameView v;
@@ -34,8 +34,6 @@ DepthFrameView view_of(const graspd_v1_DepthFrame& f) {
   v.target_mask_size = f.target.mask._length;
   return v;
 }
-
-}  // namespace
 
 struct PerceptionNode::Impl {
   const Config& config;

@@ -171,6 +171,7 @@ class ArmDrive final : public internal::PalmDrive {
 
   SimTK::MobilizedBody mount(SimTK::SimbodyMatterSubsystem& matter, const SimTK::Body::Rigid& palm) override {
     using namespace SimTK;
+    namespace Eigen = ::Eigen;  // not SimTK::Eigen (clang finds both)
     MobilizedBody parent = matter.Ground();
     Transform X_parent_joint = to_simtk(T_world_base_);
     const auto& joints = chain_.joints();

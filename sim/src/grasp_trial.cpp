@@ -336,6 +336,7 @@ SimOutcome simulate(const TrialWorld& scene, const std::vector<SceneObject>& fix
                     const GripperGeometry& boxes, const TrialConfig& cfg, double approach_start,
                     internal::PalmDrive& drive) {
   using namespace SimTK;
+  namespace Eigen = ::Eigen;  // not SimTK::Eigen (clang finds both)
   internal::ContactWorld world(cfg.transition_velocity);
   MultibodySystem& system = world.system;
   SimbodyMatterSubsystem& matter = world.matter;

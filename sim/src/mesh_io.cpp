@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -162,7 +163,21 @@ std::vector<Eigen::Vector3i> triangulate_polygon(const std::vector<Eigen::Vector
   return out;
 }
 
+/// What assimp 5.2 cannot be given: a PLY file (assimp knows one by its first bytes, whatever
+/// its name) whose header never ends makes its PLY reader loop forever (found by fuzzing,
+/// docs/reliability.md). A PLY header ends with an "end_header" line within its first 64 KiB.
+void check_before_assimp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos) {
+    throw load_error(path, "a PLY file whose header has no end_header line in its first 64 KiB");
+  }
+}
+
 TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
+  check_before_assimp(path);
   Assimp::Importer importer;
   // Polygons as the file has them: assimp's Triangulate fans a quad from its first corner, which
   // gives a zero-area triangle where that corner's neighbours lie on a straight edge, and its

@@ -137,6 +137,7 @@ struct Motion {
 Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& support,
                 const std::vector<SceneObject>& obstacles, const SettleConfig& cfg) {
   using namespace SimTK;
+  namespace Eigen = ::Eigen;  // not SimTK::Eigen (clang finds both)
   using internal::to_simtk;
   internal::ContactWorld world(cfg.transition_velocity);
   MultibodySystem& system = world.system;
@@ -176,9 +177,10 @@ Motion simulate(const std::vector<SceneObject>& objects, const SupportSurface& s
   // Obstacles out of reach stay out of the physics (an object sliding that far is rejected by the
   // intersection test anyway).
   for (const auto& o : obstacles) {
-    const auto [centre, radius] = bounding_sphere(o);
-    const bool near = std::any_of(reach.begin(), reach.end(),
-                                  [&](const auto& r) { return (r.first - centre).norm() < r.second + radius; });
+    const auto sphere = bounding_sphere(o);  // (a lambda may not capture a structured binding in C++17)
+    const bool near = std::any_of(reach.begin(), reach.end(), [&](const auto& r) {
+      return (r.first - sphere.first).norm() < r.second + sphere.second;
+    });
     if (!near) continue;
     Body::Rigid body(MassProperties(1, Vec3(0), UnitInertia(1)));
     for (const auto& geometry : internal::contact_meshes(o.mesh, cfg.contact_max_edge)) {

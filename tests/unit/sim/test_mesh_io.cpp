@@ -198,6 +198,13 @@ TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {
   expect_error((dir / "broken.ply").string(), "");
   write_text(dir / "broken.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0\n");
   expect_error((dir / "broken.stl").string(), "");
+  // A PLY header that never ends made assimp read forever (fuzzing found it): refused before assimp,
+  // whatever the file is called.
+  const std::string unended = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty \n0 0 0\n";
+  write_text(dir / "unended.ply", unended);
+  expect_error((dir / "unended.ply").string(), "no end_header line");
+  write_text(dir / "unended.obj", unended);
+  expect_error((dir / "unended.obj").string(), "no end_header line");
   write_text(dir / "box.obj", box_obj());
   MeshLoadOptions small;
   small.max_triangles = 10;

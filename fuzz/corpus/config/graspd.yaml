@@ -1,0 +1,98 @@
+# graspd configuration: every key with its default. Pass with --config deploy/graspd.yaml.
+# Units are SI (metres, radians unless a key says _deg, seconds, newtons).
+dds:
+  config_file: ""              # Cyclone XML; empty = deploy/cyclonedds.xml (built in)
+gripper:                       # PAL-like parallel jaw (DESIGN.md)
+  max_opening: 0.08
+  pregrasp_opening: 0          # opening it approaches and closes from; 0 = max_opening (fully open)
+  finger_length: 0.05
+  finger_thickness: 0.01
+  finger_width: 0.02
+  fingertip_offset: 0.01       # fingertips reach this far past the TCP along the approach
+  palm_depth: 0.03
+  palm_width: 0.05
+  pregrasp_offset: 0.10        # thesis simulations
+  lift_height: 0.07
+  close_force: 5.0
+  min_closed_width: 0.004
+perception:
+  min_depth: 0.2               # thesis §4.2
+  max_depth: 1.5
+  average_frames: 1            # 10 on the thesis's real robot (§5.4)
+  average_max_age_s: 2.0
+  octomap_resolution: 0.01     # m; an obstacle within about one voxel of the object is taken for it
+  octomap_pixel_stride: 2
+  max_image_dimension: 8192
+  min_image_dimension: 8
+inference:
+  proposer: gpnet              # gpnet (GP-net+, models/gpnet.onnx) | analytic | random (the benchmark floor)
+  random_seed: 1
+  threads: 2                   # analytic: OpenMP threads; gpnet: OpenCV DNN threads
+  nms:                         # thesis §5.3
+    min_distance_px: 4
+    threshold: 0.29
+    max_proposals: 20
+  gpnet:
+    model: ""                  # ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
+    threshold: 0               # quality a proposal needs; 0 = the model's own (chosen on validation data)
+  analytic:
+    sample_stride_px: 6
+    smoothing_px: 5            # bilateral filter before normals: every real sensor's depth is noisy (0 = off)
+    smoothing_depth_sigma: 0.01
+    normal_radius_px: 3
+    max_depth_jump: 0.01
+    concavity_tolerance: 0.1
+    friction_coefficient: 0.5
+    hinge_rotations: 12        # thesis §4.3
+    max_approach_angle_deg: 80
+    min_width: 0.01
+    width_margin: 0.005
+    width_band: 0.015
+    contact_tolerance: 0.003
+    min_support_points: 6
+    neighbourhood_stride_px: 4  # coarse pass; the best are evaluated again at every pixel
+planner:
+  collision_margin: 0.002
+  sweep_step: 0.01
+  max_upward_approach_deg: 10
+  publish_colliding: false
+  arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
+    enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
+    robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml
+    top_k: 5                   # collision-free grasps planned per frame, best first
+    time_budget_s: 0.5         # for all of a frame's plans together
+    grasp_time_budget_s: 0.25  # at most for one grasp
+    threads: 2
+    planner: RRTConnect        # OMPL: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
+    motion_resolution: 0.004   # m a point of the robot moves between checks near obstacles (below the voxel)
+    cartesian_step: 0.005      # m between the IK waypoints of the approach and the lift
+    joint_state_max_age_s: 1.0 # plan from the newest graspd/v1/joint_state this fresh, else from home
+service:
+  request_timeout_s: 10.0
+  heartbeat_period_s: 0.25
+  heartbeat_timeout_s: 3.0
+  restart_backoff_initial_s: 0.2
+  restart_backoff_max_s: 5.0
+  stable_after_s: 10.0
+  status_period_s: 1.0
+  max_in_flight: 64
+  result_history: 256          # results kept for a client that stopped reading (0 = keep all: it blocks writes)
+  startup_timeout_s: 20.0      # a started worker's first heartbeat may take this long
+  error_log_period_s: 5.0      # a failed DDS write is logged at most this often (all are counted)
+ros2:                          # the ROS 2 front end (docs/ros2.md); topic names are ROS 2 names
+  enabled: false               # true: read a ROS 2 depth camera on rt/ topics, answer as ROS 2 messages
+  image_topic: /camera/depth/image_rect_raw    # sensor_msgs/Image, 16UC1 (mm) or 32FC1 (m)
+  camera_info_topic: /camera/depth/camera_info # sensor_msgs/CameraInfo of the same stamp
+  poses_topic: /graspd/grasp_poses             # geometry_msgs/PoseArray out (base frame, best first)
+  grasps_topic: /graspd/grasps                 # graspd_msgs/GraspArray out (ros2/graspd_msgs)
+  joint_states_topic: /joint_states            # sensor_msgs/JointState in: the arm is planned from it (planner.arm)
+  arm_plans_topic: /graspd/arm_plans           # graspd_msgs/ArmPlanArray out: the arm's trajectories (planner.arm)
+  base_frame: base_link        # TF frame the grasps are reported in
+  camera_frame: ""             # TF frame of the depth optical frame; empty = the image's frame_id
+  T_base_camera: []            # 16 values, row-major: a fixed camera, TF not read
+  pair_tolerance_s: 0.005      # image and camera_info stamps at most this far apart
+  tf_tolerance_s: 0.1          # a dynamic transform at most this far from the image stamp
+  tf_cache_s: 10.0
+  wait_s: 0.5                  # an image waits this long for its camera_info and transform
+  max_in_flight: 1             # images in the pipeline at once; a newer one replaces one waiting
+  log_period_s: 5.0            # the same input problem is logged at most this often
