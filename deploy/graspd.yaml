@@ -75,7 +75,8 @@ service:
   restart_backoff_max_s: 5.0
   stable_after_s: 10.0
   status_period_s: 1.0
-  max_in_flight: 64
+  max_in_flight: 64            # requests held at once (waiting + in the pipeline); more are refused "unavailable"
+  pipeline_depth: 2            # of those, handed to the workers; the rest wait, one per stream (newest wins)
   result_history: 256          # results kept for a client that stopped reading (0 = keep all: it blocks writes)
   startup_timeout_s: 20.0      # a started worker's first heartbeat may take this long
   error_log_period_s: 5.0      # a failed DDS write is logged at most this often (all are counted)

@@ -28,7 +28,8 @@ set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
 graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp unit/planner/test_arm_collision.cpp
   unit/planner/test_arm_planner.cpp)
 set(GRASPD_TEST_LIBS graspd_service)
-graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service/test_child_process.cpp)
+graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service/test_child_process.cpp
+                 unit/service/test_frame_queue.cpp)
 set(GRASPD_TEST_LIBS graspd_ros2)
 set(GRASPD_TEST_PREFIX "ros2.")  # `ctest -R ros2` selects every test of the ROS 2 path
 graspd_unit_test(test_ros2 unit/ros2/test_transform_buffer.cpp unit/ros2/test_frames.cpp unit/ros2/test_ros2_msgs.cpp)

@@ -177,6 +177,8 @@ std::vector<std::string> ServiceConfig::validate() const {
   require(e, stable_after_s > 0, "service.stable_after_s must be > 0");
   require(e, status_period_s > 0, "service.status_period_s must be > 0");
   require(e, max_in_flight >= 1, "service.max_in_flight must be >= 1");
+  require(e, pipeline_depth >= 1 && pipeline_depth <= max_in_flight,
+          "service.pipeline_depth must be >= 1 and <= service.max_in_flight");
   require(e, result_history >= 0, "service.result_history must be >= 0 (0 = keep all)");
   require(e, startup_timeout_s >= heartbeat_timeout_s, "service.startup_timeout_s must be >= heartbeat_timeout_s");
   require(e, error_log_period_s >= 0, "service.error_log_period_s must be >= 0");
@@ -285,6 +287,7 @@ std::string Config::summary() const {
   emit(s, "request_timeout_s", service.request_timeout_s, f);
   emit(s, "heartbeat_timeout_s", service.heartbeat_timeout_s, f);
   emit(s, "max_in_flight", service.max_in_flight, f);
+  emit(s, "pipeline_depth", service.pipeline_depth, f);
   emit(s, "result_history", service.result_history, f);
   s << "}, ros2: {";
   f = true;
@@ -380,7 +383,8 @@ Config load_config(const std::string& path) {
           .get("restart_backoff_initial_s", s.restart_backoff_initial_s)
           .get("restart_backoff_max_s", s.restart_backoff_max_s)
           .get("stable_after_s", s.stable_after_s).get("status_period_s", s.status_period_s)
-          .get("max_in_flight", s.max_in_flight).get("result_history", s.result_history)
+          .get("max_in_flight", s.max_in_flight).get("pipeline_depth", s.pipeline_depth)
+          .get("result_history", s.result_history)
           .get("startup_timeout_s", s.startup_timeout_s).get("error_log_period_s", s.error_log_period_s).finish();
       auto& r = c.ros2;
       SectionReader(root, "ros2")

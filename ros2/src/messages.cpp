@@ -173,6 +173,7 @@ uint8_t grasp_array_status(graspd_v1_ResultStatus status) {
     case graspd_v1_STATUS_WORKER_FAILED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_WORKER_FAILED;
     case graspd_v1_STATUS_TIMEOUT: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_TIMEOUT;
     case graspd_v1_STATUS_INTERNAL_ERROR: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INTERNAL_ERROR;
+    case graspd_v1_STATUS_SKIPPED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_SKIPPED;
   }
   return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INTERNAL_ERROR;
 }

@@ -13,8 +13,10 @@
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/service/child_process.hpp"
+#include "graspd/service/frame_queue.hpp"
 #include "graspd/service/request_tracker.hpp"
 #include "graspd/ros2/names.hpp"
+#include "held_frame.hpp"
 #include "ros2_front_end.hpp"
 
 namespace graspd::service {
@@ -74,9 +76,10 @@ struct Daemon::Impl {
   dds::WaitSet waitset;
 
   std::array<WorkerSlot, 3> workers;
-  RequestTracker tracker;
+  RequestTracker tracker;                 // handed to the workers (at most service.pipeline_depth)
+  FrameQueue<HeldFrame> waiting;          // held back until the pipeline has room
   LatencyWindow latency;
-  uint64_t received = 0, answered_ok = 0, answered_error = 0;
+  uint64_t received = 0, answered_ok = 0, answered_error = 0, skipped = 0;
   Clock::time_point last_status{};
   uint64_t status_counted = 0;  // received + answered at the last status
   std::string proposer, model;  ///< as the inference worker's heartbeat reports them
@@ -204,6 +207,11 @@ struct Daemon::Impl {
     publish_error(req.id, req.stamp_sec, req.stamp_nanosec, code, message);
   }
 
+  void answer(const FrameQueue<HeldFrame>::Entry& e, graspd_v1_ResultStatus code, const std::string& message) {
+    const auto f = e.frame.sample();
+    publish_error(e.id, f.header.stamp.sec, f.header.stamp.nanosec, code, message);
+  }
+
   /// Forwards the arm plans of a request still in flight on the native topic (the ROS 2 front end
   /// does not publish them yet).
   void on_arm_plans(const graspd_v1_ArmPlanResult& a) {
@@ -286,6 +294,12 @@ struct Daemon::Impl {
     on_request(f);
   }
 
+  /// Requests graspd holds: handed to the workers or waiting for room (service.max_in_flight).
+  size_t held() const { return tracker.in_flight() + waiting.size(); }
+
+  /// A request joins the line (docs/service.md "Overload"): refused when graspd is not ready or
+  /// holds service.max_in_flight requests; a newer frame of a stream with one waiting replaces that
+  /// one, which is answered "skipped" (never refused: it holds nothing more).
   void on_request(const graspd_v1_DepthFrame& f) {
     ++received;
     const uint64_t id = f.request_id;
@@ -295,24 +309,51 @@ struct Daemon::Impl {
                     "graspd is not ready: " + why);
       return;
     }
-    if (tracker.in_flight() >= static_cast<size_t>(config.service.max_in_flight)) {
-      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
-                    "graspd is overloaded: " + std::to_string(tracker.in_flight()) + " requests in flight");
-      return;
-    }
-    if (!tracker.add(id, Clock::now(), Seconds(config.service.request_timeout_s), f.header.stamp.sec,
-                     f.header.stamp.nanosec)) {
+    if (tracker.contains(id) || waiting.contains(id)) {
       publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_INVALID_FRAME,
                     "request id " + std::to_string(id) + " is already in flight");
       return;
     }
-    if (!guarded_write([&] { return request_name(id) + " to perception"; }, [&] { to_perception.write(f); })) {
-      if (auto req = tracker.complete(id)) {
-        answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
-      }
+    const std::string stream = wire::to_string(f.stream_id);
+    if (!waiting.waiting(stream) && held() >= static_cast<size_t>(config.service.max_in_flight)) {
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
+                    fmt::format("graspd is overloaded: it holds {} requests (service.max_in_flight), {} of them "
+                                "waiting for the pipeline; send fewer frames or give them a stream_id (a newer frame "
+                                "of a stream replaces the one waiting)",
+                                held(), waiting.size()));
       return;
     }
-    spdlog::debug("{}: {}x{} {} frame forwarded", request_name(id), f.width, f.height, wire::to_string(f.encoding));
+    const auto now = Clock::now();
+    auto replaced = waiting.push({id, stream, now,
+                                  now + std::chrono::duration_cast<Clock::duration>(
+                                            Seconds(config.service.request_timeout_s)),
+                                  HeldFrame(f)});
+    if (replaced) {
+      ++skipped;
+      answer(*replaced, graspd_v1_STATUS_SKIPPED,
+             fmt::format("replaced by {}, a newer frame of stream '{}', before graspd could serve it",
+                         request_name(id), stream));
+    }
+    dispatch();
+  }
+
+  /// Hands waiting requests to perception while the pipeline has room (service.pipeline_depth),
+  /// oldest turn first.
+  void dispatch() {
+    while (tracker.in_flight() < static_cast<size_t>(config.service.pipeline_depth) && !waiting.empty() &&
+           not_ready_reason().empty()) {
+      auto e = waiting.pop();
+      const auto f = e->frame.sample();
+      tracker.add(e->id, e->received, e->deadline, f.header.stamp.sec, f.header.stamp.nanosec);
+      if (!guarded_write([&] { return request_name(e->id) + " to perception"; }, [&] { to_perception.write(f); })) {
+        if (auto req = tracker.complete(e->id)) {
+          answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
+        }
+        continue;
+      }
+      spdlog::debug("{}: {}x{} {} frame forwarded", request_name(e->id), f.width, f.height,
+                    wire::to_string(f.encoding));
+    }
   }
 
   // ---- supervision ----
@@ -420,7 +461,7 @@ struct Daemon::Impl {
     s.requests_received = received;
     s.results_ok = answered_ok;
     s.results_error = answered_error;
-    s.in_flight = static_cast<uint32_t>(tracker.in_flight());
+    s.in_flight = static_cast<uint32_t>(held());
     s.latency_p50_ms = latency.percentile(0.5);
     s.latency_p99_ms = latency.percentile(0.99);
     s.proposer = wire::lend(proposer);
@@ -473,6 +514,13 @@ struct Daemon::Impl {
         answer(req, graspd_v1_STATUS_TIMEOUT,
                fmt::format("no result within {} s (service.request_timeout_s)", config.service.request_timeout_s));
       }
+      for (const auto& e : waiting.expire(Clock::now())) {
+        answer(e, graspd_v1_STATUS_TIMEOUT,
+               fmt::format("no result within {} s (service.request_timeout_s): it waited for the pipeline all that "
+                           "time",
+                           config.service.request_timeout_s));
+      }
+      dispatch();  // results freed room, or graspd is ready again
       const bool ready = not_ready_reason().empty();
       if (ready != was_ready) {
         spdlog::info(ready ? "graspd is ready on domain {}" : "graspd is not ready on domain {}: {}", launch.domain_id,
@@ -498,6 +546,7 @@ struct Daemon::Impl {
       w.state = graspd_v1_WORKER_STOPPED;
     }
     for (const auto& req : tracker.drain()) answer(req, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
+    for (const auto& e : waiting.drain()) answer(e, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
     publish_status();
   }
 };

@@ -11,11 +11,16 @@ Stage stage_of(const std::string& worker) {
 
 bool RequestTracker::add(uint64_t id, Clock::time_point now, std::chrono::duration<double> timeout,
                          int32_t stamp_sec, uint32_t stamp_nanosec) {
+  return add(id, now, now + std::chrono::duration_cast<Clock::duration>(timeout), stamp_sec, stamp_nanosec);
+}
+
+bool RequestTracker::add(uint64_t id, Clock::time_point received, Clock::time_point deadline, int32_t stamp_sec,
+                         uint32_t stamp_nanosec) {
   if (requests_.count(id)) return false;
   Request r;
   r.id = id;
-  r.received = now;
-  r.deadline = now + std::chrono::duration_cast<Clock::duration>(timeout);
+  r.received = received;
+  r.deadline = deadline;
   r.stamp_sec = stamp_sec;
   r.stamp_nanosec = stamp_nanosec;
   requests_.emplace(id, r);

@@ -76,7 +76,8 @@ struct ArmPlans {
 struct Result {
   uint64_t request_id = 0;
   bool ok = false;
-  std::string status;   ///< "ok", "invalid_frame", "unavailable", "worker_failed", "timeout", "internal_error"
+  /// "ok", "invalid_frame", "unavailable", "worker_failed", "timeout", "internal_error", "skipped"
+  std::string status;
   std::string message;  ///< what went wrong (empty when ok)
   std::vector<GraspProposal> grasps;  ///< best first
   std::vector<std::pair<std::string, double>> timings_ms;

@@ -144,7 +144,12 @@ struct ServiceConfig {
   double restart_backoff_max_s = 5.0;
   double stable_after_s = 10.0;          ///< running this long resets the back-off
   double status_period_s = 1.0;
-  int max_in_flight = 64;                ///< more concurrent requests are answered "unavailable"
+  /// Requests graspd holds at once, waiting or in the pipeline; a new one beyond is refused
+  /// "unavailable" (a newer frame of a stream with one waiting replaces it instead: "skipped").
+  int max_in_flight = 64;
+  /// Requests handed to the workers and not yet answered; the others wait in the daemon, at most
+  /// one per stream (docs/service.md "Overload").
+  int pipeline_depth = 2;
   /// Results kept for a client that has not acknowledged them (graspd/v1/grasp_result writer,
   /// KEEP_LAST): a client that stops reading loses its oldest results instead of blocking the
   /// answers to everyone else. 0 = KEEP_ALL: a stopped client blocks each write for 1 s, then the

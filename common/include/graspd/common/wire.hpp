@@ -83,6 +83,7 @@ inline const char* result_status_name(graspd_v1_ResultStatus s) {
     case graspd_v1_STATUS_WORKER_FAILED: return "worker_failed";
     case graspd_v1_STATUS_TIMEOUT: return "timeout";
     case graspd_v1_STATUS_INTERNAL_ERROR: return "internal_error";
+    case graspd_v1_STATUS_SKIPPED: return "skipped";
   }
   return "unknown";
 }

@@ -34,6 +34,9 @@ class RequestTracker {
   /// Starts tracking; false when the id is already in flight.
   bool add(uint64_t id, Clock::time_point now, std::chrono::duration<double> timeout, int32_t stamp_sec = 0,
            uint32_t stamp_nanosec = 0);
+  /// The same with the deadline given (a request that waited in the daemon keeps its own).
+  bool add(uint64_t id, Clock::time_point received, Clock::time_point deadline, int32_t stamp_sec = 0,
+           uint32_t stamp_nanosec = 0);
   /// A worker reported that it took the request (stages only move forward).
   void advance(uint64_t id, Stage stage);
   /// Stops tracking and returns the request, or nothing if it was not in flight (a late or
