@@ -21,6 +21,13 @@ target_link_libraries(graspd_bench_live
   PUBLIC graspd_bench
   PRIVATE graspd_client graspd_sim graspd_warnings)
 
-add_executable(graspd-bench graspd_bench.cpp)
-target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_bench_live graspd_client graspd_service graspd_sim graspd_kinematics
+# Load on a live graspd: streaming clients, and the overload and chaos runs built on them.
+add_library(graspd_bench_load STATIC src/load.cpp src/chaos.cpp src/soak.cpp)
+target_include_directories(graspd_bench_load PUBLIC include)
+target_link_libraries(graspd_bench_load
+  PUBLIC graspd_client nlohmann_json::nlohmann_json
+  PRIVATE graspd_sim opencv_imgproc opencv_imgcodecs graspd_warnings)
+
+add_executable(graspd-bench graspd_bench.cpp stress.cpp)
+target_link_libraries(graspd-bench PRIVATE graspd_bench graspd_bench_live graspd_bench_load graspd_client graspd_service graspd_sim graspd_kinematics
                       opencv_imgcodecs yaml-cpp graspd_warnings)

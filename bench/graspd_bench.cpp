@@ -2,6 +2,8 @@
 //   latency  sends K frames one after another and reports end-to-end and per-stage p50/p99.
 //   run      the thesis's grasping protocols through graspd and graspd-mockrobot --serve (or in-process).
 //   ik       inverse kinematics of a robot description on random reachable poses (TRAC-IK's benchmark).
+//   arm      the arm's motion planning for the best grasps of benchmark scenes.
+//   overload, chaos, soak   graspd under too much load, under faults, and for a long time (stress.cpp).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,7 @@
 #include "graspd/bench/arm_benchmark.hpp"
 #include "graspd/bench/ik_benchmark.hpp"
 #include "graspd/bench/live.hpp"
+#include "graspd/bench/load.hpp"
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
@@ -31,22 +34,13 @@
 #include "graspd/kinematics/robot.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/sim/tabletop.hpp"
+#include "stress.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
 namespace {
 
-std::string machine_description() {
-  std::ifstream cpu("/proc/cpuinfo");
-  std::string line, model = "unknown CPU";
-  while (std::getline(cpu, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      model = line.substr(line.find(':') + 2);
-      break;
-    }
-  }
-  return fmt::format("{}, {} cores", model, std::thread::hardware_concurrency());
-}
+using graspd::bench::machine_description;
 
 /// One timed frame: end-to-end milliseconds, grasps and the service's stage timings; nullopt when
 /// the answer was an error.
@@ -507,6 +501,8 @@ int main(int argc, char** argv) {
   arm->add_option("--compare-time", arm_options.compare_time_s, "s per run")->check(CLI::PositiveNumber);
   arm->add_option("--ompl-log", arm_options.ompl_log, "write OMPL's benchmark log (of the last query) here");
   arm->add_option("--json", arm_json, "also write the report as JSON");
+  graspd::bench_cli::StressOptions stress;
+  const auto stress_commands = graspd::bench_cli::add_stress_commands(app, stress);
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
   ik_options.time_budget_s = budget_ms / 1e3;
@@ -516,6 +512,9 @@ int main(int argc, char** argv) {
     if (*ik) return ik_benchmark(ik_options, ik_json);
     if (*arm) return arm_benchmark(arm_options, arm_config, arm_proposer, arm_planner, arm_json);
     if (*run) return run_protocol(protocol, proposers, in_process, live, spawn, config_file, json_out, report_dir);
+    if (*stress_commands.overload) return graspd::bench_cli::run_overload(stress);
+    if (*stress_commands.chaos) return graspd::bench_cli::run_chaos(stress);
+    if (*stress_commands.soak) return graspd::bench_cli::run_soak(stress);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   graspd::add_common_options(app, options);
   CLI11_PARSE(app, argc, argv);
   graspd::setup_logging("graspd", options.log_level);
+  graspd::configure_allocator_for_service();
   graspd::install_shutdown_handlers();
   try {
     const graspd::Config config = graspd::load_config(options.config_file);

@@ -1,6 +1,8 @@
 # Multi-process tests: the real daemon and workers on a private DDS domain per test.
-add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp test_ros2.cpp test_datagen.cpp)
-target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client graspd_bench graspd_sim GTest::gtest_main
+add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp test_ros2.cpp test_datagen.cpp
+               test_reliability.cpp)
+target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client graspd_bench graspd_bench_load
+                      graspd_sim GTest::gtest_main
                       opencv_imgcodecs opencv_imgproc graspd_warnings)
 target_compile_definitions(test_integration PRIVATE GRASPD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                            GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")

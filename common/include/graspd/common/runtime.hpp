@@ -32,6 +32,14 @@ void setup_logging(const std::string& process_name, const std::string& level);
 /// A duration for a person to read in a progress line: "42s", "3m07s", "1h05m"; "?" when not finite.
 std::string duration_text(double seconds);
 
+/// glibc's allocator set for a process that runs for days (the daemon and its workers): a fixed
+/// mmap threshold (128 KiB: every frame-sized buffer is its own mapping, returned when freed,
+/// instead of glibc raising the threshold after the first free and then carving frames out of a
+/// heap it never gives back), the heap trimmed above 128 KiB free, and at most two arenas.
+/// Without it, resident memory climbs in steps for minutes before it levels off (docs/reliability.md
+/// "Soak"). Left alone when the user set GLIBC_TUNABLES.
+void configure_allocator_for_service();
+
 /// Installs SIGINT/SIGTERM handlers that set a flag (and ignores SIGPIPE).
 void install_shutdown_handlers();
 /// True once SIGINT or SIGTERM arrived.

@@ -22,6 +22,7 @@ int run_worker_main(int argc, char** argv, const std::string& name, const std::s
   add_common_options(app, options);
   CLI11_PARSE(app, argc, argv);
   setup_logging(name, options.log_level);
+  configure_allocator_for_service();
   install_shutdown_handlers();
   try {
     const Config config = load_config(options.config_file);

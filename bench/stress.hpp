@@ -1,0 +1,37 @@
+#pragma once
+// graspd-bench's reliability commands (docs/reliability.md): overload, chaos, soak.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace graspd::bench_cli {
+
+struct StressOptions {
+  uint32_t domain = 0;
+  bool spawn = false;          ///< start graspd beside this binary for the run
+  std::string config_file;     ///< graspd's configuration (with --spawn)
+  std::string protocol = "tabletop";
+  uint64_t seed = 1;
+  int clients = 3;
+  double seconds = 60;         ///< overload: per rate; chaos: of load
+  double minutes = 60;         ///< soak
+  double fps = 0;              ///< soak: per client cap (0: none, closed loop)
+  double warmup_s = 60;        ///< soak
+  double calibrate_s = 20;     ///< overload: measuring the sustainable rate
+  std::string json_out, out_dir;
+};
+
+/// Adds the three subcommands; returns them so that main can tell which one was chosen.
+struct StressCommands {
+  CLI::App* overload = nullptr;
+  CLI::App* chaos = nullptr;
+  CLI::App* soak = nullptr;
+};
+StressCommands add_stress_commands(CLI::App& app, StressOptions& options);
+
+int run_overload(const StressOptions& options);
+int run_chaos(const StressOptions& options);
+int run_soak(const StressOptions& options);
+
+}  // namespace graspd::bench_cli
