@@ -29,12 +29,25 @@ std::string describe(int status) {
 }
 }  // namespace
 
-ChildProcess::ChildProcess(const std::string& path, const std::vector<std::string>& args) {
+ChildProcess::ChildProcess(const std::string& path, const std::vector<std::string>& args,
+                           const std::vector<std::string>& environment) {
   std::vector<std::string> all{path};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The child's environment, made before fork (the child may not allocate).
+  std::vector<std::string> env = environment;
+  for (char** e = environ; *e; ++e) {
+    const std::string var(*e);
+    const std::string name = var.substr(0, var.find('='));
+    bool replaced = false;
+    for (const auto& set : environment) replaced = replaced || set.rfind(name + "=", 0) == 0;
+    if (!replaced) env.push_back(var);
+  }
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
@@ -44,7 +57,7 @@ ChildProcess::ChildProcess(const std::string& path, const std::vector<std::strin
     if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
     setpgid(0, 0);  // own process group: Ctrl-C in a terminal reaches only the daemon, which stops us
     close_inherited_descriptors();
-    execv(path.c_str(), argv.data());
+    execve(path.c_str(), argv.data(), envp.data());
     _exit(127);
   }
 }

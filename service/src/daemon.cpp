@@ -365,7 +365,8 @@ struct Daemon::Impl {
       args.push_back(launch.config_file);
     }
     const std::string path = launch.directory + "/graspd-" + w.name;
-    w.process = std::make_unique<ChildProcess>(path, args);
+    // Under DDS Security each worker authenticates as itself (deploy/secure/, docs/security.md).
+    w.process = std::make_unique<ChildProcess>(path, args, std::vector<std::string>{"GRASPD_IDENTITY=" + w.name});
     w.state = graspd_v1_WORKER_STARTING;
     w.started = Clock::now();
     w.last_heartbeat = w.started;

@@ -36,6 +36,18 @@ std::optional<std::string> wait_for_exit(ChildProcess& child, milliseconds timeo
 
 bool process_exists(pid_t pid) { return kill(pid, 0) == 0 || errno != ESRCH; }
 
+// A child sees the parent's environment with the variables it was given set or replaced (the
+// daemon gives each worker its DDS Security identity this way).
+TEST(ChildProcess, GetsTheParentsEnvironmentWithTheGivenVariablesSet) {
+  ::setenv("GRASPD_TEST_KEPT", "kept", 1);
+  ::setenv("GRASPD_TEST_REPLACED", "parent", 1);
+  ChildProcess child("/bin/sh",
+                     {"-c", "test \"$GRASPD_TEST_KEPT\" = kept && test \"$GRASPD_TEST_REPLACED\" = child && "
+                            "test \"$GRASPD_TEST_NEW\" = new"},
+                     {"GRASPD_TEST_REPLACED=child", "GRASPD_TEST_NEW=new"});
+  EXPECT_EQ(wait_for_exit(child).value_or("still running"), "exited with 0");
+}
+
 // The exit code comes back as "exited with N", and stays available after reaping.
 TEST(ChildProcess, ReportsExitCode) {
   ChildProcess child("/bin/sh", {"-c", "exit 3"});

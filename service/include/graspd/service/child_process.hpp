@@ -14,10 +14,12 @@ namespace graspd::service {
 
 class ChildProcess {
  public:
-  /// Starts `path` with `args` (argv[0] is set to path). A path that cannot be executed shows as
-  /// a child that "exited with 127" (like a shell).
+  /// Starts `path` with `args` (argv[0] is set to path) and the parent's environment, in which
+  /// `environment` ("NAME=value" each) sets or replaces variables. A path that cannot be executed
+  /// shows as a child that "exited with 127" (like a shell).
   /// @throws std::runtime_error when fork fails
-  ChildProcess(const std::string& path, const std::vector<std::string>& args);
+  ChildProcess(const std::string& path, const std::vector<std::string>& args,
+               const std::vector<std::string>& environment = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
