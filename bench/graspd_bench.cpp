@@ -313,14 +313,7 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
 
 /// Writes a benchmark's JSON report where --json asked for it (nowhere when empty); 1 when it cannot.
 int write_report(const nlohmann::json& r, const std::string& json_out) {
-  if (json_out.empty()) return 0;
-  std::ofstream out(json_out);
-  out << r.dump(2) << "\n";
-  if (!out) {
-    std::cerr << "graspd-bench: cannot write " << json_out << "\n";
-    return 1;
-  }
-  return 0;
+  return graspd::bench::write_json_report(r, json_out);
 }
 
 int ik_benchmark(const graspd::bench::IkBenchmarkOptions& options, const std::string& json_out) {

@@ -45,17 +45,6 @@ bench::LoadOptions base_load(const StressOptions& o) {
   return load;
 }
 
-int write_json(const nlohmann::json& j, const std::string& path) {
-  if (path.empty()) return 0;
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) {
-    std::cerr << "graspd-bench: cannot write " << path << "\n";
-    return 1;
-  }
-  return 0;
-}
-
 /// The largest resident memory of each process seen during a run (sampled once a second).
 struct MemoryWatch {
   client::Client observer;
@@ -176,7 +165,7 @@ int run_overload(const StressOptions& o) {
   }
   std::cout << "  machine: " << bench::machine_description() << "\n";
   if (!ok) std::cout << "  FAILED: some frame was lost, answered twice or answered for no request\n";
-  return write_json(report, o.json_out) != 0 || !ok ? 1 : 0;
+  return bench::write_json_report(report, o.json_out) != 0 || !ok ? 1 : 0;
 }
 
 int run_chaos(const StressOptions& o) {
@@ -217,7 +206,7 @@ int run_chaos(const StressOptions& o) {
   if (!ok) std::cout << "  FAILED: " << (r.recovered() ? "answers lost or repeated" : "graspd did not recover") << "\n";
   nlohmann::json j = r.to_json();
   j["machine"] = bench::machine_description();
-  return write_json(j, o.json_out) != 0 || !ok ? 1 : 0;
+  return bench::write_json_report(j, o.json_out) != 0 || !ok ? 1 : 0;
 }
 
 int run_soak(const StressOptions& o) {
@@ -242,7 +231,7 @@ int run_soak(const StressOptions& o) {
                            l.sent, l.sent / l.duration_s, l.count("ok"), r.errors);
   std::cout << fmt::format("  served frames: p50 {:.0f} ms, p99 {:.0f} ms\n", quantile(l.ok_latency_ms, 0.5),
                            quantile(l.ok_latency_ms, 0.99));
-  std::cout << fmt::format("  {:<11} {:>13} {:>11} {:>9} {:>10} {:>9}  (medians over {:.0f} s windows)\n", "process",
+  std::cout << fmt::format("  {:<11} {:>13} {:>11} {:>9} {:>10} {:>9}  (floors of {:.0f} s windows)\n", "process",
                            "RSS start MB", "RSS end MB", "growth", "fds", "restarts", r.window_s);
   for (const auto& p : r.processes) {
     std::cout << fmt::format("  {:<11} {:>13.1f} {:>11.1f} {:>8.2f}% {:>4} -> {:<4} {:>8}\n", p.name, p.rss_start_mb,
@@ -252,7 +241,7 @@ int run_soak(const StressOptions& o) {
   std::cout << "  machine: " << bench::machine_description() << "\n";
   nlohmann::json j = r.to_json();
   j["machine"] = bench::machine_description();
-  return write_json(j, o.json_out) != 0 || r.errors > 0 ? 1 : 0;
+  return bench::write_json_report(j, o.json_out) != 0 || r.errors > 0 ? 1 : 0;
 }
 
 }  // namespace graspd::bench_cli

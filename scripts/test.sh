@@ -2,7 +2,9 @@
 # Sets up everything and runs graspd's test suite: installs the Debian packages, builds the
 # release preset and runs every test, then builds the multi-process integration tests and the
 # executables they start with the ASan/LSan preset and runs them under it (no sample memory may
-# leak). GRASPD_SKIP_ASAN=1 skips the second part.
+# leak), and last builds the fuzz harnesses (clang, ASan + UBSan) and runs each for
+# GRASPD_FUZZ_SECONDS (default 15) from its corpus and regression inputs (scripts/fuzz.sh).
+# GRASPD_SKIP_ASAN=1 skips the second part, GRASPD_SKIP_FUZZ=1 the third.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,4 +18,8 @@ if [ "${GRASPD_SKIP_ASAN:-0}" != "1" ]; then
   cmake --preset asan
   cmake --build --preset asan --target test_integration  # and, through its dependencies, every executable it starts
   ctest --preset asan -L integration
+fi
+
+if [ "${GRASPD_SKIP_FUZZ:-0}" != "1" ]; then
+  GRASPD_SKIP_DEPS=1 ./scripts/fuzz.sh "${GRASPD_FUZZ_SECONDS:-15}"
 fi

@@ -1,5 +1,6 @@
 #include "graspd/bench/load.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <set>
@@ -50,6 +51,17 @@ std::string machine_description() {
     }
   }
   return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores";
+}
+
+int write_json_report(const nlohmann::json& report, const std::string& path) {
+  if (path.empty()) return 0;
+  std::ofstream out(path);
+  out << report.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "graspd-bench: cannot write %s\n", path.c_str());
+    return 1;
+  }
+  return 0;
 }
 
 std::vector<client::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count, bool noise) {

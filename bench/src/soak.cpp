@@ -20,7 +20,9 @@ struct Sample {
   std::map<std::string, ProcessUsage> usage;  ///< by process name
 };
 
-double median_in(const std::vector<Sample>& samples, const std::string& name, double from, double to, bool fds) {
+/// The smallest value in [from, to]: the floor of a process's memory, which frame-sized buffers
+/// mapped for a moment do not lift (they come and go by the megabyte every second).
+double floor_in(const std::vector<Sample>& samples, const std::string& name, double from, double to, bool fds) {
   std::vector<double> v;
   for (const auto& s : samples) {
     if (s.t_s < from || s.t_s > to) continue;
@@ -28,7 +30,7 @@ double median_in(const std::vector<Sample>& samples, const std::string& name, do
     if (it == s.usage.end() || it->second.fds < 0) continue;
     v.push_back(fds ? it->second.fds : it->second.rss_mb);
   }
-  return v.empty() ? NAN : quantile(v, 0.5);
+  return v.empty() ? NAN : *std::min_element(v.begin(), v.end());
 }
 
 void write_csv(const std::string& path, const std::vector<Sample>& samples, const std::vector<std::string>& names,
@@ -200,11 +202,11 @@ SoakReport run_soak(const SoakOptions& options) {
   for (const auto& n : names) {
     SoakProcess p;
     p.name = n;
-    p.rss_start_mb = median_in(samples, n, options.warmup_s, options.warmup_s + report.window_s, false);
-    p.rss_end_mb = median_in(samples, n, end - report.window_s, end, false);
+    p.rss_start_mb = floor_in(samples, n, options.warmup_s, options.warmup_s + report.window_s, false);
+    p.rss_end_mb = floor_in(samples, n, end - report.window_s, end, false);
     p.growth_pct = 100.0 * (p.rss_end_mb - p.rss_start_mb) / p.rss_start_mb;
-    p.fds_start = static_cast<int>(median_in(samples, n, options.warmup_s, options.warmup_s + report.window_s, true));
-    p.fds_end = static_cast<int>(median_in(samples, n, end - report.window_s, end, true));
+    p.fds_start = static_cast<int>(floor_in(samples, n, options.warmup_s, options.warmup_s + report.window_s, true));
+    p.fds_end = static_cast<int>(floor_in(samples, n, end - report.window_s, end, true));
     p.restarts = restarts_now[n] - restarts_at_start[n];
     report.processes.push_back(p);
   }

@@ -59,6 +59,10 @@ struct LoadReport {
 /// "<CPU model>, <n> cores": the machine a benchmark ran on.
 std::string machine_description();
 
+/// Writes a benchmark's JSON report to `path` (nothing when empty); 1, with a message on stderr,
+/// when it cannot, else 0.
+int write_json_report(const nlohmann::json& report, const std::string& path);
+
 /// `count` frames of a protocol's scenes as the mock robot renders them (its camera, seen from the
 /// protocol's viewpoints, with the sensor noise when `noise`): what the load sends.
 std::vector<client::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count,

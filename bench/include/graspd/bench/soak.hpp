@@ -28,7 +28,8 @@ struct SoakOptions {
 
 struct SoakProcess {
   std::string name;
-  double rss_start_mb = 0, rss_end_mb = 0, growth_pct = 0;  ///< medians of the first / last window after warm-up
+  /// The floor (smallest sample) of the first and the last window after the warm-up, and its growth.
+  double rss_start_mb = 0, rss_end_mb = 0, growth_pct = 0;
   int fds_start = 0, fds_end = 0;
   uint32_t restarts = 0;
 };
