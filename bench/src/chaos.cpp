@@ -26,10 +26,12 @@ const client::WorkerInfo* worker_of(const client::StatusInfo& s, const std::stri
 class Monkey {
  public:
   Monkey(const ChaosOptions& options, client::Client& observer)
-      : options_(options), observer_(observer), rng_(options.seed) {}
+      : options_(options), observer_(observer), rng_(options.seed), start_(Clock::now()) {}
 
-  /// `more`: a new fault may start (none once the load has ended).
-  void tick(double t, bool more) {
+  /// `more`: a new fault may start (none once the load has ended). Times are the monkey's own
+  /// (from its start), also while run_load waits for the last answers and calls no tick.
+  void tick(bool more) {
+    const double t = std::chrono::duration<double>(Clock::now() - start_).count();
     auto status = observer_.status(std::chrono::milliseconds(0));
     if (!status) return;
     if (!current_) {
@@ -98,6 +100,7 @@ class Monkey {
   std::mt19937_64 rng_;
   std::vector<ChaosFault> faults_;
   bool current_ = false;
+  Clock::time_point start_;
   double next_at_ = 1.0, recover_from_ = 0, restarted_at_ = 0;
   std::optional<double> hang_until_;
 };
@@ -128,11 +131,11 @@ ChaosReport run_chaos(const ChaosOptions& options) {
   if (auto ready = observer.wait_ready(std::chrono::seconds(30)); !ready) throw std::runtime_error(ready.error());
   Monkey monkey(options, observer);
   ChaosReport report;
-  report.load = run_load(options.load, [&](double t) { monkey.tick(t, true); });
+  report.load = run_load(options.load, [&](double) { monkey.tick(true); });
   // Recovery from the last fault may come after the sending ended: watch for it, no new faults.
   const auto after = Clock::now();
   while (monkey.busy() && Clock::now() - after < std::chrono::seconds(30)) {
-    monkey.tick(report.load.duration_s + std::chrono::duration<double>(Clock::now() - after).count(), false);
+    monkey.tick(false);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   report.faults = monkey.finish();

@@ -125,8 +125,11 @@ TEST_F(Chaos, EveryRequestIsAnsweredOnceWhileWorkersAreKilledAndHung) {
 }
 
 // Two minutes at the rate graspd sustains: no error, no worker restarted, no descriptor more at
-// the end than after the warm-up, and no memory growth beyond noise in any process (the floor of
-// the last 30 s against the 30 s after the warm-up; short windows are noisier than the hour's 5 %).
+// the end than after the warm-up, and no memory growth beyond noise in any process: the floor of
+// the last 30 s at most 3 MB or 10 % (whichever is more) above the floor of the 30 s after the
+// warm-up. On a busy 2-core machine a worker's floor moves by up to 2 MB between such windows, and
+// the planner's heap still settles for minutes (the hour-long soak: flat after 10 minutes); a leak
+// of 2 KB per frame or more shows.
 TEST_F(Soak, TwoMinutesAtTheSustainableRateGrowNothing) {
   start(172);
   bench::SoakOptions soak;
@@ -149,7 +152,8 @@ TEST_F(Soak, TwoMinutesAtTheSustainableRateGrowNothing) {
     SCOPED_TRACE(p.name);
     EXPECT_EQ(p.restarts, 0u);
     EXPECT_LE(p.fds_end, p.fds_start);
-    EXPECT_LT(p.growth_pct, 10.0) << p.rss_start_mb << " MB after the warm-up, " << p.rss_end_mb << " MB at the end";
+    EXPECT_LT(p.rss_end_mb - p.rss_start_mb, std::max(3.0, 0.1 * p.rss_start_mb))
+        << p.rss_start_mb << " MB after the warm-up, " << p.rss_end_mb << " MB at the end";
   }
   EXPECT_TRUE(std::filesystem::exists(soak.csv));
   EXPECT_TRUE(std::filesystem::exists(soak.png));

@@ -26,7 +26,7 @@ struct ChaosOptions {
 };
 
 struct ChaosFault {
-  double at_s = 0;       ///< since the load started
+  double at_s = 0;       ///< since the chaos started
   std::string worker, kind;
   int pid = 0;
   double hang_s = 0;     ///< kind "hang": how long it was stopped
