@@ -67,19 +67,24 @@ class Security : public ::testing::Test {
     return s.exit_code == 0 ? nlohmann::json::parse(s.out).value("requests_received", uint64_t{0}) : 0;
   }
 
-  /// What `identity` sees of graspd's results while a valid client is served: `graspctl watch`
-  /// for a few seconds, started before the request.
+  /// What `identity` ("" = no security) sees of graspd's results while a valid client is served:
+  /// `graspctl watch` for 10 s, started before the request.
   std::string watch_while_served(const std::string& identity) {
     const fs::path out = dir_ / ("watch_" + identity + ".txt");
-    std::string env = "CYCLONEDDS_URI=" + profile() + " GRASPD_SECURE_DIR=" + credentials_.string() +
-                      " GRASPD_IDENTITY=" + identity + " ";
-    if (identity.empty()) env.clear();
-    run_command("(" + env + "timeout 12 " + bin_dir() + "/graspctl watch --json --domain " + std::to_string(domain_) +
-                " > " + out.string() + " 2>&1 &)");
-    std::this_thread::sleep_for(3s);  // the watcher's discovery (a secure handshake takes ~0.3 s)
+    std::vector<std::string> env;
+    if (!identity.empty()) {
+      env = {"CYCLONEDDS_URI=" + profile(), "GRASPD_SECURE_DIR=" + credentials_.string(), "GRASPD_IDENTITY=" + identity};
+    }
+    service::ChildProcess watcher("/bin/sh",
+                                  {"-c", "exec timeout 10 " + bin_dir() + "/graspctl watch --json --domain " +
+                                             std::to_string(domain_) + " > " + out.string() + " 2>&1"},
+                                  env);
+    // A refused participant matches nothing, so there is no readiness to wait for: give it the
+    // time a valid one needs to discover graspd (a secure handshake takes ~0.3 s) several times over.
+    std::this_thread::sleep_for(3s);
     const auto served = graspctl("client", request_args(30));
     EXPECT_EQ(served.exit_code, 0) << served.out << served.err;
-    std::this_thread::sleep_for(10s);  // until the watcher's timeout ended it
+    EXPECT_TRUE(eventually([&] { return watcher.poll().has_value(); }, 20s)) << "graspctl watch did not end";
     std::ifstream in(out);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
@@ -104,6 +109,9 @@ TEST_F(Security, AClientWithValidCredentialsIsServed) {
   EXPECT_EQ(result["status"], "ok") << r.out;
   EXPECT_FALSE(result["grasps"].empty());
   EXPECT_EQ(requests_received(), 1u);
+  // The watcher the refused cases use sees a valid client's result when it may.
+  const auto seen = watch_while_served("client");
+  EXPECT_NE(seen.find("request_id"), std::string::npos) << seen;
 }
 
 // A participant without any security configuration sees no graspd, cannot send it a frame, and
