@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -62,6 +63,16 @@ bool write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
   return cv::imwrite(path, depth_to_millimetres(depth_m));
 }
 
+namespace {
+/// An image dimension of the camera JSON: a whole number of pixels an int holds (nlohmann's
+/// get<int>() of 1e96 is undefined behaviour; the fuzzer found it).
+std::optional<int> pixels(const json& j, const char* key) {
+  const json& v = j.at(key);
+  if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > 1000000) return std::nullopt;
+  return static_cast<int>(v.get<int64_t>());
+}
+}  // namespace
+
 tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) return tl::unexpected("cannot read camera file '" + path + "'");
@@ -69,8 +80,12 @@ tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path) 
   try {
     in >> j;
     CameraInfo c;
-    c.width = j.at("width").get<int>();
-    c.height = j.at("height").get<int>();
+    const auto width = pixels(j, "width"), height = pixels(j, "height");
+    if (!width || !height) {
+      return tl::unexpected("camera file '" + path + "': width and height must be whole numbers of pixels (0 to 1000000)");
+    }
+    c.width = *width;
+    c.height = *height;
     const auto k = j.at("K").get<std::vector<double>>();
     if (k.size() != 9) return tl::unexpected("camera file '" + path + "': K must have 9 values (row-major 3x3)");
     std::copy(k.begin(), k.end(), c.k.begin());

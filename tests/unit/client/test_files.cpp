@@ -74,6 +74,18 @@ TEST(CameraFile, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(c->T_base_camera.linear()(2, 2), -1.0);
 }
 
+// Width and height must be whole pixel counts: 1e96 (which the fuzzer sent) or 32.5 is refused with
+// a message, not converted (undefined behaviour).
+TEST(CameraFile, DimensionsThatAreNotPixelCountsAreRefused) {
+  for (const char* height : {"2.4e96", "24.5", "-24", "\"24\""}) {
+    json j = camera_json();
+    j["height"] = json::parse(height);
+    const auto c = read_camera_file(write_text(".json", j.dump()));
+    ASSERT_FALSE(c) << height;
+    EXPECT_NE(c.error().find("whole numbers of pixels"), std::string::npos) << c.error();
+  }
+}
+
 // Optional keys default: no D, plumb_bob, mm, identity pose.
 TEST(CameraFile, OptionalKeysDefault) {
   json j = camera_json();
