@@ -54,6 +54,7 @@ class SectionReader {
   void finish() const {
     if (!node_) return;
     for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) throw ConfigError("section '" + section_ + "': a key must be a plain word, not a list or a map");
       const auto key = kv.first.as<std::string>();
       if (!known_.count(key)) throw ConfigError("unknown key '" + section_ + "." + key + "'");
     }
@@ -315,6 +316,11 @@ Config load_config(const std::string& path) {
     if (root && !root.IsNull() && !root.IsMap()) throw ConfigError("config '" + path + "' must be a YAML map");
     const std::set<std::string> sections{"dds", "gripper", "perception", "inference", "planner", "service", "ros2"};
     for (const auto& kv : root) {
+      // A key that is a list or a map ("[a]: 1") has no name: as<std::string>() would throw past
+      // every handler (the fuzzer found it).
+      if (!kv.first.IsScalar()) {
+        throw ConfigError("config '" + path + "': a section name must be a plain word, not a list or a map");
+      }
       if (!sections.count(kv.first.as<std::string>())) {
         throw ConfigError("config '" + path + "': unknown section '" + kv.first.as<std::string>() + "'");
       }

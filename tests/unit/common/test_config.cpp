@@ -95,6 +95,14 @@ TEST(LoadConfig, UnknownSectionThrowsNamingIt) {
   EXPECT_TRUE(mentions(m, "grippr")) << m;
 }
 
+// A section or key written as a list or a map has no name: a ConfigError that says so, not an
+// exception past every handler (the fuzzer found it; fuzz/regressions/config/).
+TEST(LoadConfig, ASectionOrKeyThatIsAListOrAMapThrows) {
+  EXPECT_TRUE(mentions(load_error("[gripper]: 1\n"), "section name must be a plain word"));
+  EXPECT_TRUE(mentions(load_error("? {a: 1}\n: 2\n"), "section name must be a plain word"));
+  EXPECT_TRUE(mentions(load_error("gripper:\n  [max_opening]: 0.1\n"), "a key must be a plain word"));
+}
+
 // A typo in a key is an error, not a silently ignored setting; the message gives the full key.
 TEST(LoadConfig, UnknownKeyThrowsNamingIt) {
   const std::string m = load_error("gripper:\n  max_openning: 0.1\n");
