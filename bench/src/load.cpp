@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,7 @@ struct Sent {
 
 struct Sender {
   std::unordered_map<uint64_t, Sent> requests;
+  std::unordered_set<uint64_t> unanswered;  ///< of requests: what claim() still asks for
   std::vector<std::pair<uint64_t, client::Result>> answers;  ///< in arrival order
   std::vector<Clock::time_point> answered_at;
 };
@@ -140,13 +142,16 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
       client::Client& cl = *clients[c];
       Sender& me = senders[c];
       auto claim = [&] {
-        for (auto& [id, sent] : me.requests) {
-          if (sent.answered) continue;
-          if (auto r = cl.wait_result(id, Seconds(0))) {
-            sent.answered = true;
-            me.answers.emplace_back(id, std::move(*r));
-            me.answered_at.push_back(Clock::now());
+        for (auto it = me.unanswered.begin(); it != me.unanswered.end();) {
+          auto r = cl.wait_result(*it, Seconds(0));
+          if (!r) {
+            ++it;
+            continue;
           }
+          me.requests.at(*it).answered = true;
+          me.answers.emplace_back(*it, std::move(*r));
+          me.answered_at.push_back(Clock::now());
+          it = me.unanswered.erase(it);
         }
       };
       size_t k = c;  // each client starts at another frame
@@ -159,6 +164,7 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
         if (!sending.load()) break;
         const uint64_t id = cl.send(req);
         me.requests[id] = {Clock::now(), false};
+        me.unanswered.insert(id);
         next += period;
         while (Clock::now() + std::chrono::milliseconds(2) < next ||
                (options.closed_loop && !me.requests[id].answered && sending.load())) {
@@ -168,12 +174,7 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
         next = std::max(next, Clock::now());
       }
       const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(options.drain);
-      auto missing = [&] {
-        size_t n = 0;
-        for (const auto& kv : me.requests) n += !kv.second.answered;
-        return n;
-      };
-      while (missing() > 0 && Clock::now() < deadline) {
+      while (!me.unanswered.empty() && Clock::now() < deadline) {
         claim();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
