@@ -33,6 +33,12 @@
     </Discovery>
     <Internal>
       <SocketReceiveBufferSize min="default" max="4MiB"/>
+      <!-- A reliable writer asks its readers to acknowledge only when it has paused 4/5 of this
+           interval since its previous write (Cyclone's default 100 ms), or when half of WhcHigh is
+           unacknowledged. A worker answering every 50 ms never paused that long, so each of its
+           writers held up to 2 MiB of results its reader had long received (RSS grew for minutes).
+           At 10 ms every write slower than 125 Hz asks for its acknowledgement at once. -->
+      <HeartbeatInterval>10ms</HeartbeatInterval>
       <Watermarks>
         <WhcHigh>4MiB</WhcHigh>
         <WhcHighInit>4MiB</WhcHighInit>
