@@ -85,6 +85,9 @@ function(graspd_assert_no_dds target)
   endwhile()
 endfunction()
 
+# FHS install directories (bin, share, /etc for the /usr prefix): docs/deploy.md.
+include(GNUInstallDirs)
+
 # Where executables land, so that graspd finds its workers beside itself.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(GRASPD_SOURCE_DIR ${CMAKE_SOURCE_DIR})
@@ -109,3 +112,6 @@ if(GRASPD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(cmake/install.cmake)
+include(cmake/package.cmake)

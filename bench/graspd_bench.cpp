@@ -32,6 +32,7 @@
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/kinematics/robot.hpp"
+#include "graspd/common/paths.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/sim/tabletop.hpp"
 #include "stress.hpp"
@@ -161,7 +162,7 @@ struct SpawnedService {
     if (arm) yaml["planner"]["arm"]["enabled"] = true;
     config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
     std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
-    const std::string dir = graspd::service::executable_dir();
+    const std::string dir = graspd::executable_dir();
     std::vector<std::string> args{"--domain", std::to_string(domain), "--config", config_copy, "--log-level", "warn"};
     std::cerr << "starting graspd and graspd-mockrobot --serve on domain " << domain << " (proposer " << proposer << ")\n";
     daemon = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd", args);

@@ -16,6 +16,7 @@
 #include "graspd/bench/load.hpp"
 #include "graspd/bench/soak.hpp"
 #include "graspd/common/latency.hpp"
+#include "graspd/common/paths.hpp"
 #include "graspd/service/child_process.hpp"
 
 namespace graspd::bench_cli {
@@ -30,7 +31,7 @@ struct SpawnedDaemon {
       args.push_back(config_file);
     }
     std::cerr << "starting graspd on domain " << domain << "\n";
-    process = std::make_unique<service::ChildProcess>(service::executable_dir() + "/graspd", args);
+    process = std::make_unique<service::ChildProcess>(graspd::executable_dir() + "/graspd", args);
   }
   ~SpawnedDaemon() { process->stop(std::chrono::milliseconds(5000)); }
   std::unique_ptr<service::ChildProcess> process;

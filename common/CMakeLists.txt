@@ -16,6 +16,7 @@ add_library(graspd_core STATIC
   src/grasp.cpp
   src/gripper.cpp
   src/latency.cpp
+  src/paths.cpp
   src/runtime.cpp)
 target_include_directories(graspd_core
   PUBLIC include
@@ -23,6 +24,10 @@ target_include_directories(graspd_core
 target_link_libraries(graspd_core
   PUBLIC Eigen3::Eigen spdlog::spdlog CLI11::CLI11
   PRIVATE yaml-cpp graspd_warnings)
+# paths.cpp: an installed graspd reads its data from <bin>/<this>; a built one from the source tree.
+file(RELATIVE_PATH GRASPD_INSTALL_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/graspd)
+target_compile_definitions(graspd_core PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}"
+                                              GRASPD_INSTALL_DATA_FROM_BIN="${GRASPD_INSTALL_DATA_FROM_BIN}")
 
 add_library(graspd_dds STATIC
   src/dds.cpp

@@ -27,6 +27,8 @@ packages=(
   # GP-net+: libtorch for graspd-train only (run under jemalloc), ONNX's protobuf classes to write
   # and read the models (the inference process runs them with OpenCV DNN)
   libtorch-dev libonnx-dev libprotobuf-dev libjemalloc2
+  # the graspd .deb (cpack: dpkg-shlibdeps) and its package test (scripts/test-package.sh)
+  dpkg-dev adduser procps
 )
 
 missing=()

@@ -18,7 +18,6 @@ target_include_directories(graspd_inference PUBLIC include)
 target_link_libraries(graspd_inference
   PUBLIC graspd_core graspd_gpnet_input opencv_core
   PRIVATE opencv_imgproc opencv_dnn onnx_proto OpenMP::OpenMP_CXX graspd_warnings)
-target_compile_definitions(graspd_inference PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 
 add_library(graspd_inference_node STATIC src/inference_node.cpp)
 target_link_libraries(graspd_inference_node PUBLIC graspd_inference graspd_dds PRIVATE graspd_warnings)

@@ -7,7 +7,6 @@ target_include_directories(graspd_kinematics PUBLIC include)
 target_link_libraries(graspd_kinematics
   PUBLIC Eigen3::Eigen tl::expected
   PRIVATE graspd_core urdfdom::urdfdom_model yaml-cpp spdlog::spdlog fcl graspd_warnings)
-target_compile_definitions(graspd_kinematics PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 graspd_assert_no_dds(graspd_kinematics)
 
 add_executable(graspd-robot main.cpp)

@@ -6,6 +6,7 @@
 
 #include "graspd/common/runtime.hpp"
 #include "graspd/inference/proposer.hpp"
+#include "graspd/common/paths.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/service/daemon.hpp"
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
       if (!model.empty()) spdlog::info("proposer '{}', model {}", proposer->name(), model);
     }
     graspd::dds::Participant participant(options.domain_id, config.dds_xml());
-    graspd::service::WorkerLaunch launch{graspd::service::executable_dir(), options.config_file, options.domain_id,
+    graspd::service::WorkerLaunch launch{graspd::executable_dir(), options.config_file, options.domain_id,
                                          options.log_level};
     graspd::service::Daemon daemon(participant, config, launch);
     daemon.run();

@@ -11,6 +11,7 @@ endfunction()
 
 set(GRASPD_TEST_LIBS graspd_dds)
 graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_gripper.cpp
+                 unit/common/test_paths.cpp
                  unit/common/test_log_limiter.cpp
                  unit/common/test_latency.cpp
                  unit/common/test_worker_link.cpp)

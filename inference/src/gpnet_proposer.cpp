@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graspd/common/fingerprint.hpp"
+#include "graspd/common/paths.hpp"
 #include "graspd/inference/nms.hpp"
 
 namespace graspd::inference {
@@ -80,7 +81,7 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path) {
 }
 
 std::string gpnet_model_path(const InferenceConfig& inference) {
-  return inference.gpnet.model.empty() ? std::string(GRASPD_SOURCE_DIR) + "/models/gpnet.onnx" : inference.gpnet.model;
+  return inference.gpnet.model.empty() ? data_path("models/gpnet.onnx") : inference.gpnet.model;
 }
 
 struct GpnetProposer::Net {

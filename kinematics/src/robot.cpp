@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "graspd/common/paths.hpp"
+
 namespace graspd::kinematics {
 namespace fs = std::filesystem;
 
@@ -31,7 +33,7 @@ constexpr double kDefaultAcceleration = 1.0;
 
 }  // namespace
 
-std::string default_robot_path() { return std::string(GRASPD_SOURCE_DIR) + "/models/robots/tiago_like.yaml"; }
+std::string default_robot_path() { return data_path("models/robots/tiago_like.yaml"); }
 
 tl::expected<RobotDescription, std::string> load_robot(const std::string& yaml_path) {
   const auto fail = [&](const std::string& why) { return tl::make_unexpected(yaml_path + ": " + why); };

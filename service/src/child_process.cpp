@@ -98,12 +98,4 @@ std::string ChildProcess::stop(std::chrono::milliseconds grace) {
   return exit_;
 }
 
-std::string executable_dir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) throw std::runtime_error("cannot read /proc/self/exe");
-  std::string path(buf, static_cast<size_t>(n));
-  return path.substr(0, path.find_last_of('/'));
-}
-
 }  // namespace graspd::service

@@ -32,18 +32,19 @@ class DaemonTest : public ::testing::Test {
  protected:
   /// Starts graspd on `domain` and waits until it reports ready (the status's `ready`: every
   /// worker heard from and connected; never a sleep).
-  void start(uint32_t domain, const std::vector<std::string>& extra_args = {}) {
-    launch(domain, extra_args);
+  /// `graspd`: the daemon's executable (default: this build's).
+  void start(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "") {
+    launch(domain, extra_args, graspd);
     auto ready = client_->wait_ready(std::chrono::seconds(30));
     ASSERT_TRUE(ready) << ready.error();
   }
 
   /// Starts graspd on `domain` and a client, without waiting for anything.
-  void launch(uint32_t domain, const std::vector<std::string>& extra_args = {}) {
+  void launch(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "") {
     domain_ = domain;
     std::vector<std::string> args{"--domain", std::to_string(domain)};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
-    daemon_ = std::make_unique<service::ChildProcess>(bin_dir() + "/graspd", args);
+    daemon_ = std::make_unique<service::ChildProcess>(graspd.empty() ? bin_dir() + "/graspd" : graspd, args);
     client_ = std::make_unique<client::Client>(domain);
   }
 

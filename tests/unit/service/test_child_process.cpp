@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "graspd/common/paths.hpp"
 #include "graspd/service/child_process.hpp"
 
 namespace graspd::service {

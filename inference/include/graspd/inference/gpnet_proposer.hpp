@@ -33,7 +33,7 @@ struct GpnetModelInfo {
 GpnetModelInfo read_gpnet_model_info(const std::string& path);
 
 /// The model file an InferenceConfig names: inference.gpnet.model, or the shipped one
-/// (models/gpnet.onnx of the source tree) when that is empty.
+/// (models/gpnet.onnx in graspd's data folder, graspd/common/paths.hpp) when that is empty.
 std::string gpnet_model_path(const InferenceConfig& inference);
 
 class GpnetProposer final : public Proposer {

@@ -27,7 +27,7 @@ struct RobotDescription {
   std::string camera_frame;
 };
 
-/// The shipped robot's description: models/robots/tiago_like.yaml of the source tree.
+/// The shipped robot's description: models/robots/tiago_like.yaml in graspd's data folder (paths.hpp).
 std::string default_robot_path();
 
 /// Reads a robot description (models/robots/tiago_like.yaml is the shipped one). Fails with the

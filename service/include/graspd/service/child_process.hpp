@@ -38,7 +38,4 @@ class ChildProcess {
   std::string exit_;
 };
 
-/// The directory of the running executable (workers are found beside graspd).
-std::string executable_dir();
-
 }  // namespace graspd::service
