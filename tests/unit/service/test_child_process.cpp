@@ -1,5 +1,6 @@
 // The RAII child process the daemon runs its workers in (service/child_process.hpp): exit status
 // reporting, stopping, and no process left behind.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -117,36 +118,46 @@ TEST(ChildProcess, DestructorLeavesNoProcess) {
   EXPECT_EQ(errno, ESRCH);
 }
 
-/// The descriptor numbers a process holds (from /proc/PID/fd).
-std::vector<int> open_descriptors(pid_t pid) {
-  std::vector<int> fds;
-  DIR* dir = opendir(("/proc/" + std::to_string(pid) + "/fd").c_str());
-  if (!dir) return fds;
+/// What each descriptor above stderr of a process refers to ("socket:[123]", a path), from /proc/PID/fd.
+std::vector<std::string> descriptor_targets(pid_t pid) {
+  std::vector<std::string> targets;
+  const std::string dir_path = "/proc/" + std::to_string(pid) + "/fd";
+  DIR* dir = opendir(dir_path.c_str());
+  if (!dir) return targets;
   while (const dirent* e = readdir(dir)) {
-    if (e->d_name[0] != '.') fds.push_back(std::stoi(e->d_name));
+    if (e->d_name[0] == '.' || std::stoi(e->d_name) <= 2) continue;
+    char target[512] = {};
+    const ssize_t n = readlink((dir_path + "/" + e->d_name).c_str(), target, sizeof target - 1);
+    if (n > 0) targets.emplace_back(target, static_cast<size_t>(n));
   }
   closedir(dir);
-  return fds;
+  return targets;
 }
 
 // Sockets and files the parent holds without close-on-exec (as Cyclone's are) do not reach the
-// child: it starts with stdin, stdout and stderr only.
-TEST(ChildProcess, InheritsOnlyStandardStreams) {
+// child. (The child may open files of its own, as sleep's locale set-up does for a moment: what
+// must not be there is anything of the parent's.)
+TEST(ChildProcess, InheritsNoDescriptorOfItsParent) {
   const int sock = socket(AF_INET, SOCK_DGRAM, 0);  // no SOCK_CLOEXEC, like a DDS socket
   ASSERT_GE(sock, 3);
+  std::vector<std::string> parents = descriptor_targets(getpid());
+  ASSERT_FALSE(parents.empty());
   ChildProcess child("/bin/sleep", {"30"});
-  std::vector<int> fds;
-  // /proc/PID/fd shows the parent's table until exec has run: wait for sleep's own.
-  for (int i = 0; i < 200; ++i) {
-    std::this_thread::sleep_for(milliseconds(10));
-    fds = open_descriptors(child.pid());
+  // /proc/PID/fd shows the parent's table until exec has run: read the child's descriptors only
+  // once its executable is sleep (exec never goes back).
+  bool exec_done = false;
+  for (int i = 0; i < 500 && !exec_done; ++i) {
     char exe[256] = {};
     const ssize_t n = readlink(("/proc/" + std::to_string(child.pid()) + "/exe").c_str(), exe, sizeof exe - 1);
-    if (n > 0 && std::string(exe, static_cast<size_t>(n)).find("sleep") != std::string::npos) break;
+    exec_done = n > 0 && std::string(exe, static_cast<size_t>(n)).find("sleep") != std::string::npos;
+    if (!exec_done) std::this_thread::sleep_for(milliseconds(10));
   }
+  ASSERT_TRUE(exec_done) << "the child never ran /bin/sleep";
+  const std::vector<std::string> childs = descriptor_targets(child.pid());
   close(sock);
-  for (const int fd : fds) EXPECT_LE(fd, 2) << "the child holds descriptor " << fd << " of its parent";
-  EXPECT_FALSE(fds.empty());
+  for (const auto& target : childs) {
+    EXPECT_EQ(std::count(parents.begin(), parents.end(), target), 0) << "the child holds the parent's " << target;
+  }
 }
 
 // A path that cannot be executed must not look like a running worker.
