@@ -162,10 +162,11 @@ int run_overload(const StressOptions& o) {
     j["max_rss_mb"] = memory.max_mb;
     j["most_held"] = memory.most_held;
     report["rates"].push_back(j);
-    ok = ok && r.lost == 0 && r.duplicated == 0 && r.foreign == 0;
+    ok = ok && r.lost == 0 && r.duplicated == 0 && r.foreign == 0 && r.send_failed == 0;
+    for (const auto& e : r.errors) std::cout << "  " << e << "\n";
   }
   std::cout << "  machine: " << bench::machine_description() << "\n";
-  if (!ok) std::cout << "  FAILED: some frame was lost, answered twice or answered for no request\n";
+  if (!ok) std::cout << "  FAILED: some frame was not sent, lost, answered twice or answered for no request\n";
   return bench::write_json_report(report, o.json_out) != 0 || !ok ? 1 : 0;
 }
 
@@ -191,8 +192,9 @@ int run_chaos(const StressOptions& o) {
   const auto& l = r.load;
   std::cout << fmt::format("chaos: {:.0f} s, {} faults (kill {}, term {}, hang {})\n", l.duration_s, r.faults.size(),
                            kinds["kill"], kinds["term"], kinds["hang"]);
-  std::cout << fmt::format("  requests sent {}, answered {}, lost {}, answered twice {}, foreign {}\n", l.sent,
-                           l.answered, l.lost, l.duplicated, l.foreign);
+  std::cout << fmt::format("  requests sent {}, answered {}, lost {}, answered twice {}, foreign {}, not sent {}\n",
+                           l.sent, l.answered, l.lost, l.duplicated, l.foreign, l.send_failed);
+  for (const auto& e : l.errors) std::cout << "  " << e << "\n";
   std::string statuses;
   for (const auto& [s, n] : l.by_status) statuses += fmt::format(" {} {}", s, n);
   std::cout << "  by status:" << statuses << "\n";
@@ -203,7 +205,7 @@ int run_chaos(const StressOptions& o) {
   std::cout << fmt::format("  served frames: p50 {:.0f} ms, p99 {:.0f} ms\n", quantile(l.ok_latency_ms, 0.5),
                            quantile(l.ok_latency_ms, 0.99));
   std::cout << "  machine: " << bench::machine_description() << "\n";
-  const bool ok = l.lost == 0 && l.duplicated == 0 && l.foreign == 0 && r.recovered();
+  const bool ok = l.lost == 0 && l.duplicated == 0 && l.foreign == 0 && l.send_failed == 0 && r.recovered();
   if (!ok) std::cout << "  FAILED: " << (r.recovered() ? "answers lost or repeated" : "graspd did not recover") << "\n";
   nlohmann::json j = r.to_json();
   j["machine"] = bench::machine_description();

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -32,7 +33,15 @@ struct Sender {
   std::unordered_set<uint64_t> unanswered;  ///< of requests: what claim() still asks for
   std::vector<std::pair<uint64_t, client::Result>> answers;  ///< in arrival order
   std::vector<Clock::time_point> answered_at;
+  uint64_t send_failed = 0;  ///< frames Client::send could not publish
+  std::vector<std::string> errors;  ///< the first few of those, and what ended the client early
 };
+
+constexpr size_t kErrorsKept = 4;
+
+void note_error(Sender& me, const std::string& what) {
+  if (me.errors.size() < kErrorsKept) me.errors.push_back(what);
+}
 
 void add_to_second(LoadSecond& s, const std::string& status) {
   if (status == "ok") ++s.ok;
@@ -92,6 +101,8 @@ nlohmann::json LoadReport::to_json() const {
                           {"other", s.other}});
   }
   return {{"sent", sent},
+          {"send_failed", send_failed},
+          {"errors", errors},
           {"answered", answered},
           {"lost", lost},
           {"duplicated", duplicated},
@@ -123,14 +134,20 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
   std::atomic<bool> sending{true}, watching{true};
   std::mutex seen_mutex;
   std::unordered_map<uint64_t, int> seen;  // every answer published, by request id
+  std::string watcher_error;  // what ended the watcher early: its count of answers is incomplete
   std::thread watch_thread([&] {
-    watcher.watch(
-        [&](const client::Result& r) {
-          std::lock_guard<std::mutex> lock(seen_mutex);
-          ++seen[r.request_id];
-          return true;
-        },
-        [&] { return !watching.load(); });
+    try {
+      watcher.watch(
+          [&](const client::Result& r) {
+            std::lock_guard<std::mutex> lock(seen_mutex);
+            ++seen[r.request_id];
+            return true;
+          },
+          [&] { return !watching.load(); });
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(seen_mutex);
+      watcher_error = std::string("the watching client stopped: ") + e.what();
+    }
   });
 
   const auto start = Clock::now();
@@ -141,64 +158,85 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
     threads.emplace_back([&, c] {
       client::Client& cl = *clients[c];
       Sender& me = senders[c];
-      auto claim = [&] {
-        for (auto it = me.unanswered.begin(); it != me.unanswered.end();) {
-          auto r = cl.wait_result(*it, Seconds(0));
-          if (!r) {
-            ++it;
-            continue;
+      // A client that fails reports why; it never takes the process down (std::terminate).
+      try {
+        auto claim = [&] {
+          for (auto it = me.unanswered.begin(); it != me.unanswered.end();) {
+            auto r = cl.wait_result(*it, Seconds(0));
+            if (!r) {
+              ++it;
+              continue;
+            }
+            me.requests.at(*it).answered = true;
+            me.answers.emplace_back(*it, std::move(*r));
+            me.answered_at.push_back(Clock::now());
+            it = me.unanswered.erase(it);
           }
-          me.requests.at(*it).answered = true;
-          me.answers.emplace_back(*it, std::move(*r));
-          me.answered_at.push_back(Clock::now());
-          it = me.unanswered.erase(it);
+        };
+        size_t k = c;  // each client starts at another frame
+        // Clients are spread over the period so that their frames do not arrive in bursts.
+        auto next = start + period * static_cast<int64_t>(c) / static_cast<int64_t>(clients.size());
+        while (sending.load()) {
+          client::DepthRequest req = options.frames[k++ % options.frames.size()];
+          if (options.stream_ids) req.stream_id = "client-" + std::to_string(c);
+          std::this_thread::sleep_until(next);
+          if (!sending.load()) break;
+          std::optional<uint64_t> id;
+          try {
+            id = cl.send(req);
+            me.requests[*id] = {Clock::now(), false};
+            me.unanswered.insert(*id);
+          } catch (const std::runtime_error& e) {
+            ++me.send_failed;
+            note_error(me, std::string("not sent: ") + e.what());
+          }
+          next += period;
+          while (Clock::now() + std::chrono::milliseconds(2) < next ||
+                 (options.closed_loop && id && !me.requests[*id].answered && sending.load())) {
+            claim();
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          }
+          next = std::max(next, Clock::now());
         }
-      };
-      size_t k = c;  // each client starts at another frame
-      // Clients are spread over the period so that their frames do not arrive in bursts.
-      auto next = start + period * static_cast<int64_t>(c) / static_cast<int64_t>(clients.size());
-      while (sending.load()) {
-        client::DepthRequest req = options.frames[k++ % options.frames.size()];
-        if (options.stream_ids) req.stream_id = "client-" + std::to_string(c);
-        std::this_thread::sleep_until(next);
-        if (!sending.load()) break;
-        const uint64_t id = cl.send(req);
-        me.requests[id] = {Clock::now(), false};
-        me.unanswered.insert(id);
-        next += period;
-        while (Clock::now() + std::chrono::milliseconds(2) < next ||
-               (options.closed_loop && !me.requests[id].answered && sending.load())) {
+        const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(options.drain);
+        while (!me.unanswered.empty() && Clock::now() < deadline) {
           claim();
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        next = std::max(next, Clock::now());
-      }
-      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(options.drain);
-      while (!me.unanswered.empty() && Clock::now() < deadline) {
-        claim();
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      } catch (const std::exception& e) {
+        note_error(me, std::string("client ") + std::to_string(c) + " stopped: " + e.what());
       }
     });
   }
 
+  auto join_all = [&] {
+    sending = false;
+    for (auto& t : threads) t.join();
+    // Late duplicates would come within a moment of the last answer.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    watching = false;
+    watch_thread.join();
+  };
   const auto end_of_sending = start + std::chrono::duration_cast<Clock::duration>(options.duration);
-  while (Clock::now() < end_of_sending && !(stop && stop->load())) {
-    if (tick) tick(Seconds(Clock::now() - start).count());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  try {
+    while (Clock::now() < end_of_sending && !(stop && stop->load())) {
+      if (tick) tick(Seconds(Clock::now() - start).count());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  } catch (...) {
+    join_all();  // a joinable std::thread destroyed would end the process
+    throw;
   }
-  sending = false;
   const double duration_s = Seconds(Clock::now() - start).count();
-  for (auto& t : threads) t.join();
-  // Late duplicates would come within a moment of the last answer.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  watching = false;
-  watch_thread.join();
+  join_all();
 
   LoadReport report;
   report.duration_s = duration_s;
   report.seconds.resize(static_cast<size_t>(duration_s) + 1);
   std::set<uint64_t> sent_ids;
   for (const auto& me : senders) {
+    report.send_failed += me.send_failed;
+    for (const auto& e : me.errors) report.errors.push_back(e);
     for (const auto& [id, sent] : me.requests) {
       sent_ids.insert(id);
       ++report.sent;
@@ -223,6 +261,7 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
     }
   }
   std::lock_guard<std::mutex> lock(seen_mutex);
+  if (!watcher_error.empty()) report.errors.push_back(watcher_error);
   for (const auto& [id, n] : seen) {
     if (!sent_ids.count(id)) {
       ++report.foreign;

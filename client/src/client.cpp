@@ -332,7 +332,12 @@ tl::expected<Result, std::string> Client::request(const DepthRequest& req, std::
   const auto start = Clock::now();
   auto ready = wait_ready(timeout);
   if (!ready) return tl::unexpected(ready.error());
-  const uint64_t id = send(req);
+  uint64_t id = 0;
+  try {
+    id = send(req);
+  } catch (const std::runtime_error& e) {
+    return tl::unexpected(std::string("the frame was not sent: ") + e.what());
+  }
   const auto left = timeout - std::chrono::duration<double>(Clock::now() - start);
   return wait_result(id, std::max(left, std::chrono::duration<double>(0.1)));
 }

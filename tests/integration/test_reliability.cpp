@@ -30,10 +30,12 @@ std::vector<client::DepthRequest> box_frames() {
           make_request(named_scene("cylinder"), {})};
 }
 
-/// Every answer is one of `allowed`, one per request, none lost, none twice, none to a request
-/// nobody sent.
+/// Every frame was sent, and every answer is one of `allowed`, one per request, none lost, none
+/// twice, none to a request nobody sent.
 void expect_every_request_answered_once(const bench::LoadReport& r, const std::set<std::string>& allowed) {
   EXPECT_GT(r.sent, 0u);
+  EXPECT_EQ(r.send_failed, 0u);
+  for (const auto& e : r.errors) ADD_FAILURE() << e;
   EXPECT_EQ(r.answered, r.sent);
   EXPECT_EQ(r.lost, 0u);
   EXPECT_EQ(r.duplicated, 0u);
@@ -146,6 +148,7 @@ TEST_F(Soak, TwoMinutesAtTheSustainableRateGrowNothing) {
   soak.png = (dir / "soak.png").string();
   const auto report = bench::run_soak(soak);
   EXPECT_EQ(report.errors, 0u) << report.to_json()["load"]["examples"].dump();
+  for (const auto& e : report.load.errors) ADD_FAILURE() << e;
   EXPECT_GT(report.load.count("ok"), 20u);
   ASSERT_EQ(report.processes.size(), 4u);  // graspd and its three workers
   for (const auto& p : report.processes) {

@@ -42,6 +42,11 @@ struct LoadSecond {
 
 struct LoadReport {
   uint64_t sent = 0, answered = 0, lost = 0, duplicated = 0, foreign = 0;
+  /// Frames a client could not publish (Client::send threw): not sent, so not in `sent`.
+  uint64_t send_failed = 0;
+  /// The first few of those per client ("not sent: <why>"), and what ended a client or the
+  /// watching client early.
+  std::vector<std::string> errors;
   std::map<std::string, uint64_t> by_status;
   std::vector<double> ok_latency_ms;  ///< sent to answered, served frames
   std::vector<LoadSecond> seconds;    ///< by the second the frame was sent
@@ -71,7 +76,8 @@ std::vector<client::DepthRequest> scene_frames(const std::string& protocol, uint
 /// Runs the load. `tick` (may be empty) is called on the calling thread about every 20 ms while
 /// frames are sent, with the seconds since the start, and may block briefly (fault injection);
 /// `stop` (may be empty) ends the sending early. Throws std::runtime_error when graspd is not
-/// ready within 30 s.
+/// ready within 30 s, and rethrows what `tick` throws (after stopping the clients). A client's own
+/// failures never throw: they are in the report's send_failed and errors.
 LoadReport run_load(const LoadOptions& options, const std::function<void(double)>& tick = {},
                     const std::atomic<bool>* stop = nullptr);
 

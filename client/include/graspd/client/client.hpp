@@ -141,16 +141,21 @@ class Client {
   /// @throws std::invalid_argument when names and positions differ in number
   void send_joint_state(const std::vector<std::string>& names, const std::vector<double>& positions);
   /// Sends a frame without waiting; returns its request id.
+  /// @throws std::runtime_error when Cyclone cannot publish it: this client's writer already holds
+  ///         4 MiB (about six frames) that graspd has not acknowledged, and graspd acknowledged
+  ///         none of them for a second (dds.hpp, Qos::Reliable). The frame was not sent.
   uint64_t send(const DepthRequest& request);
   /// Sends a frame under a request id of another client's (reserve_request_id) and returns it:
   /// a camera publishing on behalf of that client, which then waits for the result.
+  /// @throws std::runtime_error as send above
   uint64_t send(const DepthRequest& request, uint64_t request_id);
   /// A request id of this client's sequence for a frame someone else sends (see send above);
   /// wait_result accepts it like one of its own.
   uint64_t reserve_request_id();
   /// Waits for the result of a request sent with send().
   tl::expected<Result, std::string> wait_result(uint64_t request_id, std::chrono::duration<double> timeout);
-  /// wait_ready, send, wait_result, within one timeout. The error string is for the user.
+  /// wait_ready, send, wait_result, within one timeout. The error string is for the user (a frame
+  /// send could not publish is one too: request never throws for it).
   tl::expected<Result, std::string> request(const DepthRequest& request, std::chrono::duration<double> timeout);
   /// The latest service status, waiting up to the timeout for one; with `fresh`, one published
   /// after this call began (the daemon publishes every service.status_period_s).
