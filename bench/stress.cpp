@@ -162,7 +162,7 @@ int run_overload(const StressOptions& o) {
     j["max_rss_mb"] = memory.max_mb;
     j["most_held"] = memory.most_held;
     report["rates"].push_back(j);
-    ok = ok && r.lost == 0 && r.duplicated == 0 && r.foreign == 0 && r.send_failed == 0;
+    ok = ok && r.failures() == 0;
     for (const auto& e : r.errors) std::cout << "  " << e << "\n";
   }
   std::cout << "  machine: " << bench::machine_description() << "\n";
@@ -205,8 +205,11 @@ int run_chaos(const StressOptions& o) {
   std::cout << fmt::format("  served frames: p50 {:.0f} ms, p99 {:.0f} ms\n", quantile(l.ok_latency_ms, 0.5),
                            quantile(l.ok_latency_ms, 0.99));
   std::cout << "  machine: " << bench::machine_description() << "\n";
-  const bool ok = l.lost == 0 && l.duplicated == 0 && l.foreign == 0 && l.send_failed == 0 && r.recovered();
-  if (!ok) std::cout << "  FAILED: " << (r.recovered() ? "answers lost or repeated" : "graspd did not recover") << "\n";
+  const bool ok = l.failures() == 0 && r.recovered();
+  if (!ok) {
+    const char* why = r.recovered() ? "frames not sent, or answers lost or repeated" : "graspd did not recover";
+    std::cout << "  FAILED: " << why << "\n";
+  }
   nlohmann::json j = r.to_json();
   j["machine"] = bench::machine_description();
   return bench::write_json_report(j, o.json_out) != 0 || !ok ? 1 : 0;

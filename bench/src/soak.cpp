@@ -210,7 +210,7 @@ SoakReport run_soak(const SoakOptions& options) {
     p.restarts = restarts_now[n] - restarts_at_start[n];
     report.processes.push_back(p);
   }
-  report.errors = report.load.lost + report.load.duplicated + report.load.foreign + report.load.send_failed;
+  report.errors = report.load.failures();
   for (const auto& [status, n] : report.load.by_status) {
     if (status != "ok" && status != "skipped") report.errors += n;
   }

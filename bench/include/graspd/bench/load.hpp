@@ -54,6 +54,8 @@ struct LoadReport {
   /// The first few answers that were not "ok", as "status: message" (what a user sees).
   std::vector<std::string> examples;
 
+  /// Frames not sent, lost, answered twice, and answers to no request: 0 in a clean run.
+  uint64_t failures() const { return send_failed + lost + duplicated + foreign; }
   uint64_t count(const std::string& status) const {
     auto it = by_status.find(status);
     return it == by_status.end() ? 0 : it->second;
