@@ -163,15 +163,29 @@ std::vector<Eigen::Vector3i> triangulate_polygon(const std::vector<Eigen::Vector
   return out;
 }
 
+/// Whether `head` has a line that is "end_header" (spaces, tabs and a carriage return may follow
+/// it before the line's end).
+bool has_end_header_line(const std::string& head) {
+  static const std::string kEnd = "end_header";
+  for (size_t at = head.find(kEnd); at != std::string::npos; at = head.find(kEnd, at + kEnd.size())) {
+    if (at != 0 && head[at - 1] != '\n' && head[at - 1] != '\r') continue;
+    size_t end = at + kEnd.size();
+    while (end < head.size() && (head[end] == ' ' || head[end] == '\t' || head[end] == '\r')) ++end;
+    if (end < head.size() && head[end] == '\n') return true;
+  }
+  return false;
+}
+
 /// What assimp 5.2 cannot be given: a PLY file (assimp knows one by its first bytes, whatever
-/// its name) whose header never ends makes its PLY reader loop forever (found by fuzzing,
+/// its name) whose header never ends makes its PLY reader loop forever, and so does one whose
+/// "end_header" is followed by other bytes on its line (both found by fuzzing,
 /// docs/reliability.md). A PLY header ends with an "end_header" line within its first 64 KiB.
 void check_before_assimp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
-  if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos) {
+  if (head.rfind("ply", 0) == 0 && !has_end_header_line(head)) {
     throw load_error(path, "a PLY file whose header has no end_header line in its first 64 KiB");
   }
 }

@@ -205,6 +205,12 @@ TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {
   expect_error((dir / "unended.ply").string(), "no end_header line");
   write_text(dir / "unended.obj", unended);
   expect_error((dir / "unended.obj").string(), "no end_header line");
+  // So did one whose end_header had other bytes after it on its line (fuzzing again:
+  // fuzz/regressions/mesh/ply-end_header-not-a-line).
+  write_text(dir / "glued.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\xff\xff\n0\n");
+  expect_error((dir / "glued.ply").string(), "no end_header line");
+  write_text(dir / "glued2.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nxend_header\n0\n");
+  expect_error((dir / "glued2.ply").string(), "no end_header line");
   write_text(dir / "box.obj", box_obj());
   MeshLoadOptions small;
   small.max_triangles = 10;
