@@ -4,6 +4,7 @@
 //   ik       inverse kinematics of a robot description on random reachable poses (TRAC-IK's benchmark).
 //   arm      the arm's motion planning for the best grasps of benchmark scenes.
 //   overload, chaos, soak   graspd under too much load, under faults, and for a long time (stress.cpp).
+//   pool                    graspd with 1, 2, 3 inference workers: what the pool serves (stress.cpp).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -509,6 +510,7 @@ int main(int argc, char** argv) {
     if (*stress_commands.overload) return graspd::bench_cli::run_overload(stress);
     if (*stress_commands.chaos) return graspd::bench_cli::run_chaos(stress);
     if (*stress_commands.soak) return graspd::bench_cli::run_soak(stress);
+    if (*stress_commands.pool) return graspd::bench_cli::run_pool(stress);
   } catch (const std::exception& e) {
     std::cerr << "graspd-bench: " << e.what() << "\n";
     return 1;

@@ -24,13 +24,18 @@ namespace {
 
 /// graspd started beside this binary for one run (--spawn), logging warnings only.
 struct SpawnedDaemon {
-  SpawnedDaemon(uint32_t domain, const std::string& config_file) {
+  SpawnedDaemon(uint32_t domain, const std::string& config_file, int inference_workers = 0) {
     std::vector<std::string> args{"--domain", std::to_string(domain), "--log-level", "warn"};
     if (!config_file.empty()) {
       args.push_back("--config");
       args.push_back(config_file);
     }
-    std::cerr << "starting graspd on domain " << domain << "\n";
+    if (inference_workers > 0) {
+      args.push_back("--inference-workers");
+      args.push_back(std::to_string(inference_workers));
+    }
+    std::cerr << "starting graspd on domain " << domain
+              << (inference_workers > 0 ? fmt::format(" with {} inference workers", inference_workers) : "") << "\n";
     process = std::make_unique<service::ChildProcess>(graspd::executable_dir() + "/graspd", args);
   }
   ~SpawnedDaemon() { process->stop(std::chrono::milliseconds(5000)); }
@@ -93,6 +98,9 @@ StressCommands add_stress_commands(CLI::App& app, StressOptions& o) {
     cmd->add_option("--clients", o.clients, "clients streaming, each its own participant and stream")
         ->check(CLI::Range(1, 64));
     cmd->add_option("--json", o.json_out, "also write the report as JSON");
+    cmd->add_option("--inference-workers", o.inference_workers,
+                    "with --spawn: inference workers graspd starts (a pool; default: its config's)")
+        ->check(CLI::Range(1, 16));
   };
   c.overload = app.add_subcommand(
       "overload", "stream more frames than graspd serves (1x, 2x and 4x its sustainable rate, split over --clients): "
@@ -116,12 +124,20 @@ StressCommands add_stress_commands(CLI::App& app, StressOptions& o) {
   c.soak->add_option("--fps", o.fps, "at most this many frames per second per client (default: no cap)")
       ->check(CLI::PositiveNumber);
   c.soak->add_option("--out", o.out_dir, "folder for soak.csv and soak.png (default soak-report)");
+  c.pool = app.add_subcommand("pool", "start graspd with each number of inference workers of --sizes in turn and "
+                                      "measure what --clients closed-loop streams get from it: frames served per "
+                                      "second and their latency; every request must get exactly one answer");
+  common(c.pool);
+  c.pool->add_option("--seconds", o.seconds, "of load per pool size")->check(CLI::PositiveNumber);
+  c.pool->add_option("--sizes", o.pool_sizes, "inference workers of each run (default 1,2,3)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 16));
   return c;
 }
 
 int run_overload(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
   const int pid = daemon ? daemon->process->pid() : 0;
   bench::LoadOptions load = base_load(o);
 
@@ -172,7 +188,7 @@ int run_overload(const StressOptions& o) {
 
 int run_chaos(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
   bench::ChaosOptions chaos;
   chaos.load = base_load(o);
   chaos.load.fps = o.fps > 0 ? o.fps : 5;
@@ -217,7 +233,7 @@ int run_chaos(const StressOptions& o) {
 
 int run_soak(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
   bench::SoakOptions soak;
   soak.load = base_load(o);
   soak.load.closed_loop = true;
@@ -248,6 +264,47 @@ int run_soak(const StressOptions& o) {
   nlohmann::json j = r.to_json();
   j["machine"] = bench::machine_description();
   return bench::write_json_report(j, o.json_out) != 0 || r.errors > 0 ? 1 : 0;
+}
+
+int run_pool(const StressOptions& o) {
+  bench::LoadOptions load = base_load(o);
+  load.closed_loop = true;
+  load.fps = 1000;
+  load.duration = std::chrono::duration<double>(o.seconds);
+  nlohmann::json report{{"machine", bench::machine_description()}, {"clients", o.clients}, {"seconds", o.seconds}};
+  std::cout << fmt::format("pool: {} closed-loop clients, {:.0f} s per pool size\n", o.clients, o.seconds);
+  std::cout << fmt::format("  {:<8} {:>9} {:>9} {:>9} {:>6} {:>6}  {}\n", "workers", "served/s", "p50 [ms]",
+                           "p99 [ms]", "other", "lost", "served per inference worker");
+  bool ok = true;
+  for (const int size : o.pool_sizes) {
+    SpawnedDaemon daemon(o.domain, o.config_file, size);
+    client::Client observer(o.domain);
+    if (auto ready = observer.wait_ready(std::chrono::seconds(120)); !ready) {
+      std::cerr << "graspd-bench: graspd with " << size << " inference workers did not become ready: " << ready.error()
+                << "\n";
+      return 1;
+    }
+    const auto r = bench::run_load(load);
+    std::string shares;
+    if (auto s = observer.status(std::chrono::seconds(5), true)) {
+      for (const auto& w : s->workers)
+        if (w.name == "inference") shares += fmt::format(" {}", w.frames_served);
+    }
+    const double d = std::max(r.duration_s, 1e-9);
+    std::cout << fmt::format("  {:<8} {:>9.2f} {:>9.0f} {:>9.0f} {:>6} {:>6} {}\n", size, r.count("ok") / d,
+                             quantile(r.ok_latency_ms, 0.5), quantile(r.ok_latency_ms, 0.99),
+                             r.answered - r.count("ok"), r.lost, shares)
+              << std::flush;
+    for (const auto& e : r.errors) std::cout << "  " << e << "\n";
+    nlohmann::json j = r.to_json();
+    j["inference_workers"] = size;
+    j["served_fps"] = r.count("ok") / d;
+    report["sizes"].push_back(j);
+    ok = ok && r.failures() == 0;
+  }
+  std::cout << "  machine: " << bench::machine_description() << "\n";
+  if (!ok) std::cout << "  FAILED: some frame was not sent, lost, answered twice or answered for no request\n";
+  return bench::write_json_report(report, o.json_out) != 0 || !ok ? 1 : 0;
 }
 
 }  // namespace graspd::bench_cli

@@ -1,7 +1,9 @@
 #pragma once
-// graspd-bench's reliability commands (docs/reliability.md): overload, chaos, soak.
+// graspd-bench's reliability and scale-out commands (docs/reliability.md, docs/deploy.md):
+// overload, chaos, soak, pool.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -19,6 +21,8 @@ struct StressOptions {
   double fps = 0;              ///< soak: per client cap (0: none, closed loop)
   double warmup_s = 60;        ///< soak
   double calibrate_s = 20;     ///< overload: measuring the sustainable rate
+  int inference_workers = 0;   ///< with --spawn: graspd --inference-workers (0: its config's)
+  std::vector<int> pool_sizes{1, 2, 3};  ///< pool: the inference workers of each run
   std::string json_out, out_dir;
 };
 
@@ -27,11 +31,13 @@ struct StressCommands {
   CLI::App* overload = nullptr;
   CLI::App* chaos = nullptr;
   CLI::App* soak = nullptr;
+  CLI::App* pool = nullptr;
 };
 StressCommands add_stress_commands(CLI::App& app, StressOptions& options);
 
 int run_overload(const StressOptions& options);
 int run_chaos(const StressOptions& options);
 int run_soak(const StressOptions& options);
+int run_pool(const StressOptions& options);
 
 }  // namespace graspd::bench_cli

@@ -27,6 +27,14 @@ constexpr int kStatusReady = 0;
 constexpr int kStatusNotReady = 1;
 constexpr int kStatusNoAnswer = 2;
 
+/// " on HOST (remote)", " (remote: lost on HOST)", " (remote: not joined)"; "" for a local worker.
+std::string worker_place(const graspd::client::WorkerInfo& w) {
+  if (w.origin != "remote") return "";
+  if (w.lost) return " (remote: lost on " + w.host + ")";
+  if (w.host.empty()) return " (remote: not joined)";
+  return " on " + w.host + " (remote)";
+}
+
 void print_result(const graspd::client::Result& r) {
   std::cout << fmt::format("request {}: {}{}\n", r.request_id, r.ok ? "ok" : r.status,
                            r.message.empty() ? "" : " - " + r.message);
@@ -180,10 +188,12 @@ int main(int argc, char** argv) {
         std::cout << fmt::format("requests {} (ok {}, error {}, in flight {}), latency p50 {:.1f} ms p99 {:.1f} ms\n",
                                  s->requests_received, s->results_ok, s->results_error, s->in_flight,
                                  s->latency_p50_ms, s->latency_p99_ms);
+        if (!s->daemon_host.empty()) std::cout << fmt::format("daemon on {} (pid {})\n", s->daemon_host, s->daemon_pid);
         for (const auto& w : s->workers) {
-          std::cout << fmt::format("  {:<11} {:<10} pid {:<7} restarts {:<3} served {:<6} errors {:<4} p50 {:.1f} ms p99 {:.1f} ms\n",
-                                   w.name, w.state, w.pid, w.restarts, w.frames_served, w.errors, w.latency_p50_ms,
-                                   w.latency_p99_ms);
+          std::cout << fmt::format(
+              "  {:<11} {:<10} pid {:<7} restarts {:<3} served {:<6} errors {:<4} p50 {:.1f} ms p99 {:.1f} ms{}\n",
+              w.name, w.state, w.pid, w.restarts, w.frames_served, w.errors, w.latency_p50_ms, w.latency_p99_ms,
+              worker_place(w));
         }
         if (s->ros2) {
           const auto& r = *s->ros2;

@@ -22,7 +22,8 @@ install(TARGETS ${GRASPD_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL
 set(GRASPD_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/graspd)
 install(FILES models/gpnet.onnx models/gpnet.md DESTINATION ${GRASPD_INSTALL_DATA}/models)
 install(DIRECTORY models/robots DESTINATION ${GRASPD_INSTALL_DATA}/models)
-install(FILES deploy/cyclonedds.xml deploy/graspd.yaml DESTINATION ${GRASPD_INSTALL_DATA}/deploy)
+install(FILES deploy/cyclonedds.xml deploy/cyclonedds-unicast.xml deploy/cyclonedds-multicast.xml deploy/graspd.yaml
+        DESTINATION ${GRASPD_INSTALL_DATA}/deploy)
 install(FILES deploy/secure/cyclonedds-secure.xml DESTINATION ${GRASPD_INSTALL_DATA}/deploy/secure)
 install(PROGRAMS deploy/secure/make-credentials.sh DESTINATION ${GRASPD_INSTALL_DATA}/deploy/secure)
 
@@ -31,5 +32,6 @@ install(FILES deploy/debian/default-graspd DESTINATION ${CMAKE_INSTALL_FULL_SYSC
 
 # systemd units (the .deb enables graspd.service where systemd runs; docs/deploy.md).
 install(FILES deploy/systemd/graspd.service deploy/systemd/graspd-mockrobot.service
+              deploy/systemd/graspd-worker@.service
         DESTINATION lib/systemd/system)
 install(FILES README.md docs/deploy.md docs/dds.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

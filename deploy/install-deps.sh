@@ -29,6 +29,8 @@ packages=(
   libtorch-dev libonnx-dev libprotobuf-dev libjemalloc2
   # the graspd .deb (cpack: dpkg-shlibdeps) and its package test (scripts/test-package.sh)
   dpkg-dev adduser procps
+  # the network-namespace test of workers on other hosts (scripts/netns-lab.sh)
+  iproute2
 )
 
 missing=()

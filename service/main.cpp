@@ -1,6 +1,8 @@
 // graspd: the grasp-planning daemon. Supervises the workers and owns the public DDS topics.
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -17,20 +19,34 @@ int main(int argc, char** argv) {
                "answers every depth frame on 'graspd/v1/depth_frame' with one result on\n"
                "'graspd/v1/grasp_result'. With ros2.enabled in the config (deploy/ros2.yaml) it also\n"
                "reads a ROS 2 depth camera and TF on rt/ topics and publishes geometry_msgs/PoseArray\n"
-               "and graspd_msgs/GraspArray (docs/ros2.md). Stop it with SIGINT or SIGTERM."};
+               "and graspd_msgs/GraspArray (docs/ros2.md). A worker left out of --workers is not started\n"
+               "here: one started by hand or by systemd, on any host of the domain, joins by its heartbeats\n"
+               "(docs/deploy.md). Stop it with SIGINT or SIGTERM."};
   graspd::CommonOptions options;
   graspd::add_common_options(app, options);
+  std::string workers;
+  app.add_option("--workers", workers,
+                 "workers started here, comma-separated, or 'none' (default: service.workers of the config, all "
+                 "three: perception,inference,planner); the others must join from a host of the domain");
+  int inference_workers = 0;
+  app.add_option("--inference-workers", inference_workers,
+                 "inference processes started here, a pool that shares the requests (default: "
+                 "service.inference_workers of the config, 1)")
+      ->check(CLI::Range(1, 16));
   CLI11_PARSE(app, argc, argv);
   graspd::setup_logging("graspd", options.log_level);
   graspd::configure_allocator_for_service();
   graspd::install_shutdown_handlers();
   try {
-    const graspd::Config config = graspd::load_config(options.config_file);
+    graspd::Config config = graspd::load_config(options.config_file);
+    if (app.count("--workers")) config.service.workers = graspd::parse_worker_list(workers);
+    if (app.count("--inference-workers")) config.service.inference_workers = inference_workers;
     spdlog::info("graspd {} on domain {}, pid {}: {}", graspd::version(), options.domain_id, getpid(), config.summary());
-    {
+    const auto& local = config.service.workers;
+    if (std::find(local.begin(), local.end(), "inference") != local.end()) {
       // The proposer the inference worker will build, built once here: a missing, corrupt or
       // other-gripper model is a start-up error with its reason, not a worker that dies and is
-      // restarted forever.
+      // restarted forever. (A remote inference worker checks its own at its start.)
       const auto proposer = graspd::inference::make_proposer(config.inference, config.gripper);
       const std::string model = proposer->model();
       if (!model.empty()) spdlog::info("proposer '{}', model {}", proposer->name(), model);

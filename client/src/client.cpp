@@ -37,8 +37,16 @@ StatusInfo to_status(const graspd_v1_ServiceStatus& s) {
   out.ready = s.ready;
   for (uint32_t i = 0; i < s.workers._length; ++i) {
     const auto& w = s.workers._buffer[i];
-    out.workers.push_back({wire::to_string(w.name), wire::worker_state_name(w.state), w.pid, w.restarts, w.frames_served,
-                           w.errors, w.latency_p50_ms, w.latency_p99_ms});
+    WorkerInfo info;
+    info.name = wire::to_string(w.name);
+    info.state = wire::worker_state_name(w.state);
+    info.pid = w.pid;
+    info.restarts = w.restarts;
+    info.frames_served = w.frames_served;
+    info.errors = w.errors;
+    info.latency_p50_ms = w.latency_p50_ms;
+    info.latency_p99_ms = w.latency_p99_ms;
+    out.workers.push_back(info);  // where it runs: add_places
   }
   out.requests_received = s.requests_received;
   out.results_ok = s.results_ok;
@@ -77,6 +85,50 @@ Ros2Info to_ros2(const graspd_v1_Ros2Status& s) {
 
 DeliveryInfo to_delivery(const graspd_v1_DeliveryStatus& s) {
   return {s.write_errors, s.results_undelivered, wire::to_string(s.last_error)};
+}
+
+/// Where the workers run (graspd/v1/workers), as read.
+struct Places {
+  std::string daemon_host;
+  int daemon_pid = 0;
+  std::vector<WorkerInfo> workers;  // name and the place fields only
+};
+
+Places to_places(const graspd_v1_WorkerPlaces& p) {
+  Places out{wire::to_string(p.daemon_host), p.daemon_pid, {}};
+  for (uint32_t i = 0; i < p.workers._length; ++i) {
+    const auto& w = p.workers._buffer[i];
+    WorkerInfo info;
+    info.name = wire::to_string(w.name);
+    info.origin = w.origin == graspd_v1_WORKER_REMOTE ? "remote" : "local";
+    info.host = wire::to_string(w.host);
+    info.in_flight = w.in_flight;
+    info.lost = w.lost;
+    info.heartbeat_age_s = w.heartbeat_age_s;
+    out.workers.push_back(info);
+  }
+  return out;
+}
+
+/// Adds where each worker runs to the status. The daemon lists the workers in the same order in
+/// both (a pool's inference workers share a name); a status and places of different moments (a
+/// worker joined in between) are not paired.
+void add_places(StatusInfo& s, const Places& p) {
+  if (p.workers.size() != s.workers.size()) return;
+  for (size_t i = 0; i < s.workers.size(); ++i) {
+    if (p.workers[i].name != s.workers[i].name) return;
+  }
+  s.daemon_host = p.daemon_host;
+  s.daemon_pid = p.daemon_pid;
+  for (size_t i = 0; i < s.workers.size(); ++i) {
+    auto& w = s.workers[i];
+    const auto& place = p.workers[i];
+    w.origin = place.origin;
+    w.host = place.host;
+    w.in_flight = place.in_flight;
+    w.lost = place.lost;
+    w.heartbeat_age_s = place.heartbeat_age_s;
+  }
 }
 
 std::string builtin_xml() { return Config{}.dds_xml(); }
@@ -137,6 +189,7 @@ struct Client::Impl {
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
+  dds::Topic<graspd_v1_WorkerPlaces> places_topic;
   dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
   dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
@@ -145,11 +198,13 @@ struct Client::Impl {
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
+  dds::Reader<graspd_v1_WorkerPlaces> worker_places;
   dds::Reader<graspd_v1_ArmPlanResult> arm_plans;
   dds::WaitSet waitset;
   std::optional<StatusInfo> last_status;
   std::optional<Ros2Info> last_ros2;
   std::optional<DeliveryInfo> last_delivery;
+  std::optional<Places> last_places;
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
   static constexpr size_t kArmPlansKept = 256;
   std::map<uint64_t, ArmPlans> arm_unclaimed;  // arm plans of this client's requests, until their result is claimed
@@ -163,6 +218,7 @@ struct Client::Impl {
         status_topic(participant, topics::kServiceStatus),
         ros2_topic(participant, topics::kRos2Status),
         delivery_topic(participant, topics::kDeliveryStatus),
+        places_topic(participant, topics::kWorkerPlaces),
         arm_topic(participant, topics::kArmPlans),
         joint_topic(participant, topics::kJointState),
         frames(participant, frame_topic, dds::Qos::Reliable),
@@ -171,6 +227,7 @@ struct Client::Impl {
         statuses(participant, status_topic, dds::Qos::Latest),
         ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
         delivery_statuses(participant, delivery_topic, dds::Qos::Latest),
+        worker_places(participant, places_topic, dds::Qos::Latest),
         arm_plans(participant, arm_topic, dds::Qos::Reliable),
         waitset(participant) {
     waitset.attach(results);
@@ -184,6 +241,7 @@ struct Client::Impl {
     waitset.wait(wait);
     ros2_statuses.take_each([&](const graspd_v1_Ros2Status& s) { last_ros2 = to_ros2(s); });
     delivery_statuses.take_each([&](const graspd_v1_DeliveryStatus& s) { last_delivery = to_delivery(s); });
+    worker_places.take_each([&](const graspd_v1_WorkerPlaces& p) { last_places = to_places(p); });
     statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
     arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) {
       if ((a.request_id & 0xffffffff00000000ull) == id_prefix) arm_unclaimed[a.request_id] = to_arm_plans(a);
@@ -216,6 +274,7 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
     impl_->last_status.reset();
     impl_->last_ros2.reset();
     impl_->last_delivery.reset();
+    impl_->last_places.reset();
   }
   while (!impl_->last_status && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
   // Take what else is queued so the newest status wins.
@@ -227,15 +286,18 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   }
   // A daemon with its ROS 2 front end publishes a Ros2Status beside the ServiceStatus: once its
   // writer is matched, wait (within the timeout) for the sample, which follows the match.
-  // The same for the DeliveryStatus, which every daemon publishes right after its status.
+  // The same for the DeliveryStatus and the workers' places, which every daemon publishes right
+  // after its status.
   const auto missing = [&] {
     return (!impl_->last_ros2 && impl_->ros2_statuses.matched() > 0) ||
-           (!impl_->last_delivery && impl_->delivery_statuses.matched() > 0);
+           (!impl_->last_delivery && impl_->delivery_statuses.matched() > 0) ||
+           (!impl_->last_places && impl_->worker_places.matched() > 0);
   };
   while (missing() && Clock::now() < deadline) impl_->pump(std::chrono::milliseconds(20));
   StatusInfo s = *impl_->last_status;
   s.ros2 = impl_->last_ros2;
   s.delivery = impl_->last_delivery;
+  if (impl_->last_places) add_places(s, *impl_->last_places);
   return s;
 }
 

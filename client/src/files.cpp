@@ -181,12 +181,20 @@ json status_to_json(const StatusInfo& s) {
     workers.push_back({{"name", w.name}, {"state", w.state}, {"pid", w.pid}, {"restarts", w.restarts},
                        {"frames_served", w.frames_served}, {"errors", w.errors},
                        {"latency_p50_ms", w.latency_p50_ms}, {"latency_p99_ms", w.latency_p99_ms}});
+    if (!w.origin.empty()) {
+      workers.back().update({{"origin", w.origin}, {"host", w.host}, {"in_flight", w.in_flight}, {"lost", w.lost},
+                             {"heartbeat_age_s", w.heartbeat_age_s}});
+    }
   }
   json out{{"version", s.version}, {"uptime_s", s.uptime_s}, {"ready", s.ready}, {"workers", workers},
             {"requests_received", s.requests_received}, {"results_ok", s.results_ok},
             {"results_error", s.results_error}, {"in_flight", s.in_flight},
             {"latency_p50_ms", s.latency_p50_ms}, {"latency_p99_ms", s.latency_p99_ms},
             {"proposer", s.proposer}, {"model", s.model}};
+  if (!s.daemon_host.empty()) {
+    out["daemon_host"] = s.daemon_host;
+    out["daemon_pid"] = s.daemon_pid;
+  }
   if (s.delivery) {
     out["delivery"] = {{"write_errors", s.delivery->write_errors},
                        {"results_undelivered", s.delivery->results_undelivered},

@@ -72,6 +72,21 @@ void emit(std::ostringstream& s, const char* key, const T& value, bool& first) {
   first = false;
 }
 
+/// What is wrong with a list of workers: unknown or repeated names.
+std::vector<std::string> worker_list_problems(const std::vector<std::string>& workers) {
+  std::vector<std::string> problems;
+  const auto& names = ServiceConfig::worker_names();
+  std::set<std::string> seen;
+  for (const auto& w : workers) {
+    if (std::find(names.begin(), names.end(), w) == names.end()) {
+      problems.push_back("unknown worker '" + w + "' (the workers are perception, inference and planner)");
+    } else if (!seen.insert(w).second) {
+      problems.push_back("'" + w + "' is named twice");
+    }
+  }
+  return problems;
+}
+
 }  // namespace
 
 std::vector<std::string> GripperConfig::validate() const {
@@ -183,7 +198,30 @@ std::vector<std::string> ServiceConfig::validate() const {
   require(e, result_history >= 0, "service.result_history must be >= 0 (0 = keep all)");
   require(e, startup_timeout_s >= heartbeat_timeout_s, "service.startup_timeout_s must be >= heartbeat_timeout_s");
   require(e, error_log_period_s >= 0, "service.error_log_period_s must be >= 0");
+  for (const auto& problem : worker_list_problems(workers)) e.push_back("service.workers: " + problem);
+  require(e, inference_workers >= 1 && inference_workers <= 16, "service.inference_workers must be in [1, 16]");
   return e;
+}
+
+const std::vector<std::string>& ServiceConfig::worker_names() {
+  static const std::vector<std::string> names{"perception", "inference", "planner"};
+  return names;
+}
+
+std::vector<std::string> parse_worker_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::string trimmed = text;
+  trimmed.erase(std::remove_if(trimmed.begin(), trimmed.end(), [](unsigned char c) { return std::isspace(c); }),
+                trimmed.end());
+  if (trimmed.empty() || trimmed == "none") return out;
+  std::stringstream items(trimmed);
+  for (std::string item; std::getline(items, item, ',');) {
+    if (item.empty()) throw ConfigError("--workers '" + text + "': an empty name between commas");
+    out.push_back(item);
+  }
+  const auto problems = worker_list_problems(out);
+  if (!problems.empty()) throw ConfigError("--workers '" + text + "': " + problems.front());
+  return out;
 }
 
 namespace {
@@ -290,6 +328,12 @@ std::string Config::summary() const {
   emit(s, "max_in_flight", service.max_in_flight, f);
   emit(s, "pipeline_depth", service.pipeline_depth, f);
   emit(s, "result_history", service.result_history, f);
+  if (service.workers != ServiceConfig::worker_names()) {
+    std::string local;
+    for (const auto& w : service.workers) local += (local.empty() ? "" : ",") + w;
+    emit(s, "workers", local.empty() ? std::string("none") : local, f);
+  }
+  if (service.inference_workers != 1) emit(s, "inference_workers", service.inference_workers, f);
   s << "}, ros2: {";
   f = true;
   emit(s, "enabled", ros2.enabled ? "true" : "false", f);
@@ -391,7 +435,8 @@ Config load_config(const std::string& path) {
           .get("stable_after_s", s.stable_after_s).get("status_period_s", s.status_period_s)
           .get("max_in_flight", s.max_in_flight).get("pipeline_depth", s.pipeline_depth)
           .get("result_history", s.result_history)
-          .get("startup_timeout_s", s.startup_timeout_s).get("error_log_period_s", s.error_log_period_s).finish();
+          .get("startup_timeout_s", s.startup_timeout_s).get("error_log_period_s", s.error_log_period_s)
+          .get("workers", s.workers).get("inference_workers", s.inference_workers).finish();
       auto& r = c.ros2;
       SectionReader(root, "ros2")
           .get("enabled", r.enabled).get("image_topic", r.image_topic).get("joint_states_topic", r.joint_states_topic)

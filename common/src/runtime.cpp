@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include <malloc.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -56,6 +57,12 @@ void install_shutdown_handlers() {
 
 bool shutdown_requested() { return g_signal.load() != 0; }
 int shutdown_signal() { return g_signal.load(); }
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof(name) - 1) != 0 || name[0] == '\0') return "localhost";
+  return name;
+}
 
 std::string duration_text(double seconds) {
   if (!std::isfinite(seconds)) return "?";

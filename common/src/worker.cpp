@@ -2,11 +2,25 @@
 
 #include <unistd.h>
 
+#include <random>
+
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 
 namespace graspd {
+namespace {
+
+/// A worker process's instance: 64 random bits, never 0 (0 means "none" to the daemon).
+uint64_t draw_instance() {
+  std::random_device rd;
+  uint64_t id = 0;
+  while (id == 0) id = (static_cast<uint64_t>(rd()) << 32) | rd();
+  return id;
+}
+
+}  // namespace
 
 graspd_v1_Time now_stamp() {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -17,6 +31,8 @@ graspd_v1_Time now_stamp() {
 
 WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config)
     : name_(std::move(worker_name)),
+      host_(host_name()),
+      instance_(draw_instance()),
       period_(config.heartbeat_period_s),
       event_topic_(participant, topics::kStageEvent),
       result_topic_(participant, topics::kWorkerResult),
@@ -78,6 +94,8 @@ void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string d
 void WorkerLink::publish_heartbeat(bool connected, const std::string& detail) {
   graspd_v1_Heartbeat h{};
   h.worker = wire::lend(name_);
+  h.instance = instance_;
+  h.host = wire::lend(host_);
   h.pid = static_cast<int32_t>(getpid());
   h.connected = connected;
   {

@@ -24,7 +24,7 @@ struct InferenceNode::Impl {
       : config(c),
         stage(c.inference, c.gripper),
         link(p, "inference", c.service),
-        prepared_topic(p, topics::kPreparedFrame),
+        prepared_topic(p, topics::prepared_frame_topic(link.instance())),  // its own: the daemon assigns
         candidates_topic(p, topics::kCandidates),
         frames(p, prepared_topic, dds::Qos::Reliable),
         candidates(p, candidates_topic, dds::Qos::Reliable),
@@ -62,8 +62,9 @@ struct InferenceNode::Impl {
 
   void run() {
     const std::string model = stage.proposer_model();
-    spdlog::info("inference ready: proposer '{}'{}, {} threads", stage.proposer_name(),
-                 model.empty() ? "" : ", model " + model, config.inference.threads);
+    spdlog::info("inference ready: proposer '{}'{}, {} threads; frames on '{}'", stage.proposer_name(),
+                 model.empty() ? "" : ", model " + model, config.inference.threads,
+                 topics::prepared_frame_topic(link.instance()));
     // The heartbeat's detail: the proposer, a tab, its model (the daemon's status shows both).
     link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name() + "\t" + model);
     while (!shutdown_requested()) {

@@ -1,5 +1,9 @@
 #include "graspd/perception/perception_node.hpp"
 
+#include <map>
+#include <memory>
+#include <thread>
+
 #include <spdlog/spdlog.h>
 
 #include "graspd/common/runtime.hpp"
@@ -35,34 +39,74 @@ DepthFrameView view_of(const graspd_v1_DepthFrame& f) {
   return v;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The prepared frames for one inference worker: a writer on that worker's own topic.
+struct InferenceOutlet {
+  dds::Topic<graspd_v1_PreparedFrame> topic;
+  dds::Writer<graspd_v1_PreparedFrame> writer;
+  Clock::time_point last_used;
+  InferenceOutlet(dds::Participant& p, uint64_t instance)
+      : topic(p, topics::prepared_frame_topic(instance)), writer(p, topic, dds::Qos::Reliable) {}
+};
+
+/// An outlet nobody was sent to for this long is closed (its worker is gone or idle).
+constexpr auto kOutletIdle = std::chrono::seconds(60);
+
+}  // namespace
+
 struct PerceptionNode::Impl {
   const Config& config;
+  dds::Participant& participant;
   WorkerLink link;
-  dds::Topic<graspd_v1_DepthFrame> frame_topic;
-  dds::Topic<graspd_v1_PreparedFrame> prepared_topic;
+  dds::Topic<graspd_v1_WorkerFrame> frame_topic;
   dds::Topic<graspd_v1_CollisionMap> map_topic;
-  dds::Reader<graspd_v1_DepthFrame> frames;
-  dds::Writer<graspd_v1_PreparedFrame> prepared;
+  dds::Reader<graspd_v1_WorkerFrame> frames;
   dds::Writer<graspd_v1_CollisionMap> maps;
+  std::map<uint64_t, std::unique_ptr<InferenceOutlet>> outlets;  // by inference worker instance
   dds::WaitSet waitset;
   PerceptionStage stage;  // the same code graspd-bench --in-process runs
 
   Impl(dds::Participant& p, const Config& c)
       : config(c),
+        participant(p),
         link(p, "perception", c.service),
         frame_topic(p, topics::kWorkerFrame),
-        prepared_topic(p, topics::kPreparedFrame),
         map_topic(p, topics::kCollisionMap),
         frames(p, frame_topic, dds::Qos::Reliable),
-        prepared(p, prepared_topic, dds::Qos::Reliable),
         maps(p, map_topic, dds::Qos::Reliable),
         waitset(p),
         stage(c.perception) {
     waitset.attach(frames);
   }
 
-  void serve(const graspd_v1_DepthFrame& f) {
+  /// The writer to the inference worker the daemon assigned a request to, made on its first
+  /// request and waited for (up to service.heartbeat_timeout_s) until it matches that worker's
+  /// reader. Null when it did not match: the worker is gone or cannot be reached from here.
+  dds::Writer<graspd_v1_PreparedFrame>* outlet(uint64_t instance) {
+    const auto now = Clock::now();
+    for (auto it = outlets.begin(); it != outlets.end();) {
+      it = it->first != instance && now - it->second->last_used > kOutletIdle ? outlets.erase(it) : std::next(it);
+    }
+    auto& o = outlets[instance];
+    if (!o) {
+      o = std::make_unique<InferenceOutlet>(participant, instance);
+      spdlog::info("frames for inference worker {:016x} on '{}'", instance, topics::prepared_frame_topic(instance));
+    }
+    o->last_used = now;
+    const auto deadline = now + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(config.service.heartbeat_timeout_s));
+    while (o->writer.matched() == 0 && Clock::now() < deadline && !shutdown_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return o->writer.matched() > 0 ? &o->writer : nullptr;
+  }
+
+  void serve(const graspd_v1_WorkerFrame& wf) {
     const auto start = std::chrono::steady_clock::now();
+    const graspd_v1_DepthFrame& f = wf.frame;
     const uint64_t id = f.request_id;
     link.accepted(id);
     const HeaderCopy header(f.header);
@@ -98,7 +142,17 @@ struct PerceptionNode::Impl {
     const std::string perception_stage = "perception";
     std::vector<graspd_v1_StageTiming> timings{{wire::lend(perception_stage), ms_since(start)}};
     wire::lend(out.timings, timings);
-    prepared.write(out);
+    auto* to_inference = outlet(wf.inference);
+    if (!to_inference) {
+      link.fail(id, header.lend(), graspd_v1_STATUS_UNAVAILABLE,
+                fmt::format("the inference worker it was assigned to ({:016x}) cannot be reached from perception: "
+                            "its reader on '{}' did not match within {} s",
+                            wf.inference, topics::prepared_frame_topic(wf.inference),
+                            config.service.heartbeat_timeout_s));
+      link.record(ms_since(start), false);
+      return;
+    }
+    to_inference->write(out);
 
     stage.build_map(*prepared_frame);
     const std::vector<uint8_t> bytes = serialize_octree(*prepared_frame->map);
@@ -116,16 +170,18 @@ struct PerceptionNode::Impl {
 
   void run() {
     spdlog::info("perception ready: frames on '{}'", topics::kWorkerFrame);
-    link.start_heartbeats([this] { return prepared.matched() > 0 && maps.matched() > 0; });
+    // Connected once the planner reads the maps (each inference worker's frames have a writer of
+    // their own, made with its first request).
+    link.start_heartbeats([this] { return maps.matched() > 0; });
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
-      frames.take_each([&](const graspd_v1_DepthFrame& f) {
+      frames.take_each([&](const graspd_v1_WorkerFrame& wf) {
         try {
-          serve(f);
+          serve(wf);
         } catch (const std::exception& e) {
           // Never across a DDS callback, never silently: the request gets an error result.
-          const HeaderCopy header(f.header);
-          link.fail(f.request_id, header.lend(), graspd_v1_STATUS_INTERNAL_ERROR,
+          const HeaderCopy header(wf.frame.header);
+          link.fail(wf.frame.request_id, header.lend(), graspd_v1_STATUS_INTERNAL_ERROR,
                     std::string("perception failed: ") + e.what());
           link.record(0, false);
         }

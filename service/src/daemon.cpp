@@ -1,9 +1,11 @@
 #include "graspd/service/daemon.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
-#include <array>
-#include <deque>
 #include <csignal>
+#include <deque>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -25,11 +27,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
-/// One supervised worker process.
+/// One worker of the pipeline. A local one is a child process the daemon starts and restarts; a
+/// remote one (of a stage left out of service.workers) is a process that joined by its
+/// heartbeats, from any host of the domain: it is watched by its heartbeats only and never
+/// restarted from here. Inference may have several (a pool), the other stages one each.
 struct WorkerSlot {
   std::string name;
   Stage stage;
-  std::unique_ptr<ChildProcess> process;
+  bool local = true;
+  std::unique_ptr<ChildProcess> process;  // local
+  std::string host;                       // remote: of the process that joined (kept once it is lost)
+  int32_t pid = 0;                        // remote: that process's pid, 0 while none has joined
+  uint64_t instance = 0;                  // Heartbeat.instance of the current process, 0 before it is heard
+  bool lost = false;                      // remote: its heartbeats stopped
+  bool heard = false;                     // a heartbeat came from the current process
+  Clock::time_point last_assigned{};      // inference: when it was last given a request
   graspd_v1_WorkerState state = graspd_v1_WORKER_STOPPED;
   uint32_t restarts = 0;
   double backoff_s = 0;
@@ -37,6 +49,8 @@ struct WorkerSlot {
   bool connected = false;
   uint64_t served = 0, errors = 0;
   double p50 = 0, p99 = 0;
+
+  int32_t current_pid() const { return local ? (process ? process->pid() : 0) : pid; }
 };
 
 }  // namespace
@@ -45,12 +59,14 @@ struct Daemon::Impl {
   const Config& config;
   WorkerLaunch launch;
   const Clock::time_point start_time = Clock::now();
+  const std::string this_host = host_name();
 
   dds::Topic<graspd_v1_DepthFrame> public_frame_topic;
   dds::Topic<graspd_v1_GraspResult> public_result_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
-  dds::Topic<graspd_v1_DepthFrame> worker_frame_topic;
+  dds::Topic<graspd_v1_WorkerPlaces> places_topic;
+  dds::Topic<graspd_v1_WorkerFrame> worker_frame_topic;
   dds::Topic<graspd_v1_GraspResult> worker_result_topic;
   dds::Topic<graspd_v1_StageEvent> event_topic;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
@@ -62,7 +78,8 @@ struct Daemon::Impl {
   dds::Writer<graspd_v1_GraspResult> results;
   dds::Writer<graspd_v1_ServiceStatus> status;
   dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
-  dds::Writer<graspd_v1_DepthFrame> to_perception;
+  dds::Writer<graspd_v1_WorkerPlaces> places;
+  dds::Writer<graspd_v1_WorkerFrame> to_perception;
   dds::Reader<graspd_v1_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
   dds::Reader<graspd_v1_Heartbeat> heartbeats;
@@ -75,8 +92,8 @@ struct Daemon::Impl {
   std::unique_ptr<dds::Reader<sensor_msgs_msg_dds__JointState_>> ros_joint_states;
   dds::WaitSet waitset;
 
-  std::array<WorkerSlot, 3> workers;
-  RequestTracker tracker;                 // handed to the workers (at most service.pipeline_depth)
+  std::vector<WorkerSlot> workers;        // perception, inference (one or a pool), planner
+  RequestTracker tracker;                 // handed to the workers (service.pipeline_depth per inference worker)
   FrameQueue<HeldFrame> waiting;          // held back until the pipeline has room
   LatencyWindow latency;
   uint64_t received = 0, answered_ok = 0, answered_error = 0, skipped = 0;
@@ -89,6 +106,7 @@ struct Daemon::Impl {
   std::string last_write_error;
   LogLimiter error_log;
   LogLimiter joint_log;  // malformed joint states
+  LogLimiter extra_worker_log;  // heartbeats of a second remote worker of a stage
   std::deque<uint64_t> recently_answered;  // whose arm plans may still arrive
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
@@ -98,6 +116,7 @@ struct Daemon::Impl {
         public_result_topic(p, topics::kGraspResult),
         status_topic(p, topics::kServiceStatus),
         delivery_topic(p, topics::kDeliveryStatus),
+        places_topic(p, topics::kWorkerPlaces),
         worker_frame_topic(p, topics::kWorkerFrame),
         worker_result_topic(p, topics::kWorkerResult),
         event_topic(p, topics::kStageEvent),
@@ -110,6 +129,7 @@ struct Daemon::Impl {
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
         delivery_status(p, delivery_topic, dds::Qos::Latest),
+        places(p, places_topic, dds::Qos::Latest),
         to_perception(p, worker_frame_topic, dds::Qos::Reliable),
         worker_results(p, worker_result_topic, dds::Qos::Reliable),
         events(p, event_topic, dds::Qos::Reliable),
@@ -130,12 +150,12 @@ struct Daemon::Impl {
           std::make_unique<dds::Reader<sensor_msgs_msg_dds__JointState_>>(p, *ros_joint_topic, dds::Qos::RosDefault);
     }
     waitset.attach(events);
-    workers[0].name = "perception";
-    workers[1].name = "inference";
-    workers[2].name = "planner";
-    for (auto& w : workers) {
-      w.stage = stage_of(w.name);
-      w.backoff_s = config.service.restart_backoff_initial_s;
+    const auto& local = config.service.workers;
+    for (const auto& name : ServiceConfig::worker_names()) {
+      const bool here = std::find(local.begin(), local.end(), name) != local.end();
+      // A stage left out gets one slot that waits for a worker to join (inference: more join).
+      const int slots = here && name == "inference" ? config.service.inference_workers : 1;
+      for (int i = 0; i < slots; ++i) workers.push_back(make_slot(name, here));
     }
     if (config.ros2.enabled) {
       ros2 = std::make_unique<Ros2FrontEnd>(p, config.ros2, waitset,
@@ -143,6 +163,15 @@ struct Daemon::Impl {
                                               return guarded_write([&] { return what; }, write);
                                             });
     }
+  }
+
+  WorkerSlot make_slot(const std::string& name, bool local) const {
+    WorkerSlot w;
+    w.name = name;
+    w.stage = stage_of(name);
+    w.local = local;
+    w.backoff_s = config.service.restart_backoff_initial_s;
+    return w;
   }
 
   // ---- writes ----
@@ -275,13 +304,56 @@ struct Daemon::Impl {
 
   // ---- requests ----
 
+  static bool serving(const WorkerSlot& w) { return w.state == graspd_v1_WORKER_RUNNING && w.connected; }
+
+  /// Why a worker does not serve ("" when it does).
+  std::string why_not_serving(const WorkerSlot& w) const {
+    if (!w.local && w.pid == 0) {
+      return "worker " + w.name + (w.lost ? " on " + w.host + " was lost" : " has not joined") +
+             ": graspd does not start it (service.workers); start graspd-" + w.name + " --domain " +
+             std::to_string(launch.domain_id) + " on a host of the domain";
+    }
+    if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + wire::worker_state_name(w.state);
+    if (!w.connected) return "worker " + w.name + " is not connected yet";
+    return "";
+  }
+
+  /// graspd is ready when each stage has a worker that serves (inference: one of its pool).
   std::string not_ready_reason() const {
-    for (const auto& w : workers) {
-      if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + wire::worker_state_name(w.state);
-      if (!w.connected) return "worker " + w.name + " is not connected yet";
+    for (const auto& name : ServiceConfig::worker_names()) {
+      std::string first_reason;
+      bool served = false;
+      for (const auto& w : workers) {
+        if (w.name != name) continue;
+        served = served || serving(w);
+        if (first_reason.empty()) first_reason = why_not_serving(w);
+      }
+      if (!served) return first_reason;
     }
     if (to_perception.matched() == 0) return "perception has not subscribed yet";
     return "";
+  }
+
+  /// The inference worker a new request goes to: of those that serve, the one holding the fewest
+  /// requests, and of those the one given a request longest ago. Null when none serves.
+  WorkerSlot* least_loaded_inference() {
+    WorkerSlot* best = nullptr;
+    size_t best_load = 0;
+    for (auto& w : workers) {
+      if (w.stage != Stage::Inference || !serving(w) || w.instance == 0) continue;
+      const size_t load = tracker.assigned_to(w.instance);
+      if (!best || load < best_load || (load == best_load && w.last_assigned < best->last_assigned)) {
+        best = &w;
+        best_load = load;
+      }
+    }
+    return best;
+  }
+
+  size_t inference_serving() const {
+    return static_cast<size_t>(std::count_if(workers.begin(), workers.end(), [](const WorkerSlot& w) {
+      return w.stage == Stage::Inference && serving(w) && w.instance != 0;
+    }));
   }
 
   void on_native_request(const graspd_v1_DepthFrame& f) {
@@ -337,15 +409,23 @@ struct Daemon::Impl {
     dispatch();
   }
 
-  /// Hands waiting requests to perception while the pipeline has room (service.pipeline_depth),
-  /// oldest turn first.
+  /// Hands waiting requests to perception while the pipeline has room (service.pipeline_depth per
+  /// inference worker that serves), oldest turn first, each assigned to the least-loaded inference
+  /// worker.
   void dispatch() {
-    while (tracker.in_flight() < static_cast<size_t>(config.service.pipeline_depth) && !waiting.empty() &&
-           not_ready_reason().empty()) {
+    while (!waiting.empty() && not_ready_reason().empty() &&
+           tracker.in_flight() < static_cast<size_t>(config.service.pipeline_depth) * inference_serving()) {
+      WorkerSlot* inference = least_loaded_inference();
+      if (!inference) return;
       auto e = waiting.pop();
       const auto f = e->frame.sample();
       tracker.add(e->id, e->received, e->deadline, f.header.stamp.sec, f.header.stamp.nanosec);
-      if (!guarded_write([&] { return request_name(e->id) + " to perception"; }, [&] { to_perception.write(f); })) {
+      tracker.assign(e->id, inference->instance);
+      inference->last_assigned = Clock::now();
+      graspd_v1_WorkerFrame wf{};
+      wf.inference = inference->instance;
+      wf.frame = f;
+      if (!guarded_write([&] { return request_name(e->id) + " to perception"; }, [&] { to_perception.write(wf); })) {
         if (auto req = tracker.complete(e->id)) {
           answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
         }
@@ -371,24 +451,58 @@ struct Daemon::Impl {
     w.started = Clock::now();
     w.last_heartbeat = w.started;
     w.connected = false;
+    w.heard = false;
     spdlog::info("started {} (pid {})", path, w.process->pid());
+  }
+
+  /// The requests a worker takes with it when it dies: those at its stage or before (they would
+  /// reach it next); of a pool's inference worker, only those assigned to it.
+  std::vector<RequestTracker::Request> lost_with(const WorkerSlot& w) {
+    if (w.stage != Stage::Inference) return tracker.fail_up_to(w.stage);
+    if (w.instance == 0) return {};  // never heard from: nothing was assigned to it
+    return tracker.fail_assigned(w.instance);
   }
 
   void on_death(WorkerSlot& w, const std::string& how) {
     spdlog::error("worker {} (pid {}) {}; restarting in {:.1f} s", w.name, w.process->pid(), how, w.backoff_s);
-    for (const auto& req : tracker.fail_up_to(w.stage)) {
+    for (const auto& req : lost_with(w)) {
       answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
     }
     w.process.reset();
+    w.instance = 0;
+    w.heard = false;
     w.state = graspd_v1_WORKER_RESTARTING;
     w.connected = false;
     w.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(w.backoff_s));
     w.backoff_s = std::min(2 * w.backoff_s, config.service.restart_backoff_max_s);
   }
 
+  /// A remote worker whose heartbeats stopped: its requests are answered, and the stage waits for
+  /// a worker to join (it may be this one again, once its heartbeats come back).
+  void on_lost(WorkerSlot& w) {
+    const std::string how = fmt::format("on {} (pid {}) sent no heartbeat for {:.1f} s", w.host, w.pid,
+                                        config.service.heartbeat_timeout_s);
+    spdlog::error("worker {} {}: lost; graspd did not start it and does not restart it: waiting for a worker {} to "
+                  "join on domain {}",
+                  w.name, how, w.name, launch.domain_id);
+    for (const auto& req : lost_with(w)) {
+      answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
+    }
+    w.pid = 0;
+    w.instance = 0;
+    w.lost = true;
+    w.heard = false;
+    w.connected = false;
+    w.state = graspd_v1_WORKER_STOPPED;
+  }
+
   void supervise() {
     const auto now = Clock::now();
     for (auto& w : workers) {
+      if (!w.local) {
+        if (w.pid != 0 && now - w.last_heartbeat > Seconds(config.service.heartbeat_timeout_s)) on_lost(w);
+        continue;
+      }
       if (w.process) {
         if (auto how = w.process->poll()) {
           on_death(w, *how);
@@ -415,25 +529,78 @@ struct Daemon::Impl {
     }
   }
 
-  void on_heartbeat(const graspd_v1_Heartbeat& h) {
-    const std::string name = wire::to_string(h.worker);
+  /// The slot a heartbeat belongs to: the local child of that pid, the remote worker of that
+  /// instance, or, for a process not yet in the service, the slot it joins. A process joins only a
+  /// stage left out of service.workers: a free slot of it (none joined, or the one there was lost),
+  /// or for inference a new one of the pool. Null for a heartbeat graspd does not use.
+  WorkerSlot* slot_of(const graspd_v1_Heartbeat& h, const std::string& name, const std::string& host) {
+    bool stage_is_remote = false;
+    WorkerSlot* free_slot = nullptr;
+    const WorkerSlot* serving_slot = nullptr;
     for (auto& w : workers) {
-      if (w.name != name || !w.process || w.process->pid() != h.pid) continue;
-      w.last_heartbeat = Clock::now();
-      w.connected = h.connected;
-      w.served = h.frames_served;
-      w.errors = h.errors;
-      w.p50 = h.latency_p50_ms;
-      w.p99 = h.latency_p99_ms;
-      if (w.name == "inference") {  // "proposer\tmodel"
-        const std::string detail = wire::to_string(h.detail);
-        const auto tab = detail.find('\t');
-        proposer = detail.substr(0, tab);
-        model = tab == std::string::npos ? "" : detail.substr(tab + 1);
+      if (w.name != name) continue;
+      if (w.local && w.process && w.process->pid() == h.pid && host == this_host) return &w;
+      if (w.local) continue;
+      stage_is_remote = true;
+      if (w.pid != 0 && w.instance == h.instance) return &w;
+      if (w.pid == 0 && !free_slot) free_slot = &w;
+      if (w.pid != 0) serving_slot = &w;
+    }
+    if (!stage_is_remote) return nullptr;  // a stage started here takes no other process
+    if (!free_slot && name == "inference") {
+      // A pool member more: after the last inference slot, so that the status lists them together.
+      auto last = std::find_if(workers.rbegin(), workers.rend(), [](const WorkerSlot& w) {
+        return w.stage == Stage::Inference;
+      });
+      free_slot = &*workers.insert(last.base(), make_slot(name, false));
+    }
+    if (!free_slot) {
+      uint64_t held_back = 0;
+      if (extra_worker_log.allow(Clock::now(), Seconds(config.service.error_log_period_s), held_back)) {
+        spdlog::warn("a second worker {} on {} (pid {}) sends heartbeats while the one on {} (pid {}) serves: it is "
+                     "ignored until that one's heartbeats stop, but it reads that stage's frames too; run one "
+                     "{} worker ({} more since the last warning)",
+                     name, host, h.pid, serving_slot->host, serving_slot->pid, name, held_back);
       }
-      if (w.state == graspd_v1_WORKER_STARTING && h.connected) {
-        w.state = graspd_v1_WORKER_RUNNING;
+      return nullptr;
+    }
+    WorkerSlot& w = *free_slot;
+    spdlog::info("worker {} joined from {} (pid {}){}", name, host, h.pid, w.lost ? ", replacing one lost" : "");
+    w.pid = h.pid;
+    w.host = host;
+    w.instance = h.instance;
+    w.lost = false;
+    w.connected = false;
+    w.state = graspd_v1_WORKER_STARTING;
+    w.started = Clock::now();
+    return &w;
+  }
+
+  void on_heartbeat(const graspd_v1_Heartbeat& h) {
+    const std::string name = wire::to_string(h.worker), host = wire::to_string(h.host);
+    WorkerSlot* slot = slot_of(h, name, host);
+    if (!slot) return;
+    WorkerSlot& w = *slot;
+    w.heard = true;
+    w.instance = h.instance;
+    w.last_heartbeat = Clock::now();
+    w.connected = h.connected;
+    w.served = h.frames_served;
+    w.errors = h.errors;
+    w.p50 = h.latency_p50_ms;
+    w.p99 = h.latency_p99_ms;
+    if (w.stage == Stage::Inference) {  // "proposer\tmodel"
+      const std::string detail = wire::to_string(h.detail);
+      const auto tab = detail.find('\t');
+      proposer = detail.substr(0, tab);
+      model = tab == std::string::npos ? "" : detail.substr(tab + 1);
+    }
+    if (w.state == graspd_v1_WORKER_STARTING && h.connected) {
+      w.state = graspd_v1_WORKER_RUNNING;
+      if (w.local) {
         spdlog::info("worker {} (pid {}) is running", w.name, h.pid);
+      } else {
+        spdlog::info("worker {} on {} (pid {}) is running", w.name, host, h.pid);
       }
     }
   }
@@ -444,7 +611,7 @@ struct Daemon::Impl {
       graspd_v1_WorkerStatus s{};
       s.name = wire::lend(w.name);
       s.state = w.state;
-      s.pid = w.process ? w.process->pid() : 0;
+      s.pid = w.current_pid();
       s.restarts = w.restarts;
       s.frames_served = w.served;
       s.errors = w.errors;
@@ -476,11 +643,50 @@ struct Daemon::Impl {
     d.last_error = wire::lend(last_write_error);
     guarded_write([] { return std::string("the delivery status on ") + topics::kDeliveryStatus; },
                   [&] { delivery_status.write(d); });
+    publish_places(s.header);
     if (ros2) ros2->publish_status();
   }
 
+  /// Where the workers run (graspd/v1/workers), in the status's order.
+  void publish_places(const graspd_v1_FrameHeader& header) {
+    const auto now = Clock::now();
+    std::vector<graspd_v1_WorkerPlace> ws;
+    for (const auto& w : workers) {
+      graspd_v1_WorkerPlace p{};
+      p.name = wire::lend(w.name);
+      p.origin = w.local ? graspd_v1_WORKER_LOCAL : graspd_v1_WORKER_REMOTE;
+      p.host = wire::lend(w.local ? this_host : w.host);
+      p.pid = w.current_pid();
+      p.in_flight = w.stage == Stage::Inference && w.instance != 0
+                        ? static_cast<uint32_t>(tracker.assigned_to(w.instance))
+                        : 0;
+      p.lost = w.lost;
+      p.heartbeat_age_s = w.heard ? Seconds(now - w.last_heartbeat).count() : -1.0;
+      ws.push_back(p);
+    }
+    graspd_v1_WorkerPlaces out{};
+    out.header = header;
+    out.daemon_host = wire::lend(this_host);
+    out.daemon_pid = static_cast<int32_t>(getpid());
+    wire::lend(out.workers, ws);
+    guarded_write([] { return std::string("the workers' places on ") + topics::kWorkerPlaces; },
+                  [&] { places.write(out); });
+  }
+
   void run() {
-    for (auto& w : workers) spawn(w);
+    std::string remote;
+    for (auto& w : workers) {
+      if (w.local) {
+        spawn(w);
+      } else {
+        remote += (remote.empty() ? "" : ", ") + w.name;
+      }
+    }
+    if (!remote.empty()) {
+      spdlog::info("not started here (service.workers): {}; graspd is ready once each has joined from a host of "
+                   "domain {}",
+                   remote, launch.domain_id);
+    }
     bool was_ready = false;
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(20));
@@ -543,6 +749,8 @@ struct Daemon::Impl {
       if (w.process) {
         spdlog::info("worker {} (pid {}) {}", w.name, w.process->pid(), w.process->stop(std::chrono::milliseconds(3000)));
         w.process.reset();
+      } else if (!w.local && w.pid != 0) {
+        spdlog::info("worker {} on {} (pid {}) was not started here: it keeps running", w.name, w.host, w.pid);
       }
       w.state = graspd_v1_WORKER_STOPPED;
     }

@@ -27,6 +27,17 @@ bool RequestTracker::add(uint64_t id, Clock::time_point received, Clock::time_po
   return true;
 }
 
+void RequestTracker::assign(uint64_t id, uint64_t inference) {
+  auto it = requests_.find(id);
+  if (it != requests_.end()) it->second.inference = inference;
+}
+
+size_t RequestTracker::assigned_to(uint64_t inference) const {
+  size_t n = 0;
+  for (const auto& [id, r] : requests_) n += r.inference == inference;
+  return n;
+}
+
 void RequestTracker::advance(uint64_t id, Stage stage) {
   auto it = requests_.find(id);
   if (it != requests_.end() && stage > it->second.stage) it->second.stage = stage;
@@ -56,6 +67,11 @@ static std::vector<RequestTracker::Request> take_if(std::map<uint64_t, RequestTr
 
 std::vector<RequestTracker::Request> RequestTracker::fail_up_to(Stage stage) {
   return take_if(requests_, [stage](const Request& r) { return r.stage <= stage; });
+}
+
+std::vector<RequestTracker::Request> RequestTracker::fail_assigned(uint64_t inference) {
+  return take_if(requests_,
+                 [inference](const Request& r) { return r.inference == inference && r.stage <= Stage::Inference; });
 }
 
 std::vector<RequestTracker::Request> RequestTracker::expire(Clock::time_point now) {

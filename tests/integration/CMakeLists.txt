@@ -1,6 +1,6 @@
 # Multi-process tests: the real daemon and workers on a private DDS domain per test.
 add_executable(test_integration test_service.cpp test_graspctl.cpp test_benchmark.cpp test_ros2.cpp test_datagen.cpp
-               test_reliability.cpp test_security.cpp test_install.cpp)
+               test_reliability.cpp test_security.cpp test_install.cpp test_workers.cpp)
 target_link_libraries(test_integration PRIVATE graspd_testing graspd_service graspd_client graspd_bench graspd_bench_load
                       graspd_sim GTest::gtest_main
                       opencv_imgcodecs opencv_imgproc graspd_warnings)

@@ -75,10 +75,13 @@ service:
   restart_backoff_max_s: 5.0
   stable_after_s: 10.0
   status_period_s: 1.0
-  max_in_flight: 64
+  max_in_flight: 64            # requests held at once (waiting + in the pipeline); more are refused "unavailable"
+  pipeline_depth: 2            # of those, handed to the workers per inference worker; the rest wait, one per stream
   result_history: 256          # results kept for a client that stopped reading (0 = keep all: it blocks writes)
   startup_timeout_s: 20.0      # a started worker's first heartbeat may take this long
   error_log_period_s: 5.0      # a failed DDS write is logged at most this often (all are counted)
+  workers: [perception, inference, planner]  # started here; one left out joins from elsewhere (docs/deploy.md)
+  inference_workers: 1         # inference processes started here: a pool sharing the requests, least-loaded first
 ros2:                          # the ROS 2 front end (docs/ros2.md); topic names are ROS 2 names
   enabled: false               # true: read a ROS 2 depth camera on rt/ topics, answer as ROS 2 messages
   image_topic: /camera/depth/image_rect_raw    # sensor_msgs/Image, 16UC1 (mm) or 32FC1 (m)

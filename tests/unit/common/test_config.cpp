@@ -1,6 +1,7 @@
 // Loading and validating the YAML configuration (common/config.hpp).
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -153,6 +154,34 @@ TEST(LoadConfig, ArmPlanningIsReadAndChecked) {
   EXPECT_TRUE(mentions(m, "planner.arm.planner")) << m;
   EXPECT_TRUE(mentions(m, "planner.arm.motion_resolution")) << m;
   EXPECT_TRUE(mentions(load_error("planner:\n  arm:\n    topk: 5\n"), "planner.arm.topk"));
+}
+
+// service.workers names the workers the daemon starts; --workers takes the same list.
+TEST(LoadConfig, ServiceWorkersAreReadAndChecked) {
+  EXPECT_EQ(load_config("").service.workers, (std::vector<std::string>{"perception", "inference", "planner"}));
+  EXPECT_EQ(load_config(write_yaml("service:\n  workers: [perception, planner]\n")).service.workers,
+            (std::vector<std::string>{"perception", "planner"}));
+  EXPECT_TRUE(load_config(write_yaml("service:\n  workers: []\n")).service.workers.empty());
+  const std::string unknown = load_error("service:\n  workers: [perception, gpu]\n");
+  EXPECT_TRUE(mentions(unknown, "service.workers: unknown worker 'gpu'")) << unknown;
+  const std::string twice = load_error("service:\n  workers: [planner, planner]\n");
+  EXPECT_TRUE(mentions(twice, "'planner' is named twice")) << twice;
+  EXPECT_TRUE(mentions(load_error("service:\n  workers: planner\n"), "service.workers"));
+}
+
+TEST(ParseWorkerList, CommaSeparatedNamesOrNone) {
+  EXPECT_EQ(parse_worker_list("perception,planner"), (std::vector<std::string>{"perception", "planner"}));
+  EXPECT_EQ(parse_worker_list(" inference , planner "), (std::vector<std::string>{"inference", "planner"}));
+  EXPECT_TRUE(parse_worker_list("none").empty());
+  EXPECT_TRUE(parse_worker_list("").empty());
+  for (const char* bad : {"perception,,planner", "perception,gpu", "inference,inference"}) {
+    try {
+      parse_worker_list(bad);
+      ADD_FAILURE() << "no ConfigError for '" << bad << "'";
+    } catch (const ConfigError& e) {
+      EXPECT_TRUE(mentions(e.what(), std::string("--workers '") + bad + "'")) << e.what();
+    }
+  }
 }
 
 // Every problem is reported at once, one line each.

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 
@@ -38,11 +40,18 @@ TEST(WorkerLink, EachWorkersLatestHeartbeatWaitsForABusyReader) {
   for (auto& link : links) link->stop_heartbeats();
 
   std::set<std::string> heard;
+  std::set<uint64_t> instances;
   daemon_side.take_each([&](const graspd_v1_Heartbeat& h) {
     heard.insert(h.worker);
     EXPECT_TRUE(h.connected);
+    // Who sent it, so that a daemon can tell a worker that joined from another host from its own.
+    EXPECT_EQ(std::string(h.host), host_name());
+    EXPECT_EQ(h.pid, static_cast<int32_t>(getpid()));
+    EXPECT_NE(h.instance, 0u);
+    instances.insert(h.instance);
   });
   EXPECT_EQ(heard, std::set<std::string>(names.begin(), names.end()));
+  EXPECT_EQ(instances.size(), names.size()) << "each link draws an instance of its own";
 }
 
 }  // namespace

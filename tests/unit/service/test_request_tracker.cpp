@@ -103,6 +103,33 @@ TEST(RequestTracker, FailUpToTakesStagesAtOrBefore) {
   EXPECT_EQ(ids(t.fail_up_to(Stage::Planner)), (std::vector<uint64_t>{13}));
 }
 
+// A pool of inference workers: a dead worker takes only the requests assigned to it that have not
+// passed it to the planner; the other worker's and the planner's are kept.
+TEST(RequestTracker, FailAssignedTakesOnlyThatWorkersRequestsNotYetPastIt) {
+  RequestTracker t;
+  constexpr uint64_t kA = 0xa, kB = 0xb;
+  for (uint64_t id : {20, 21, 22, 23, 24}) t.add(id, kT0, Seconds(5.0));
+  t.assign(20, kA);  // still at the daemon
+  t.assign(21, kA);
+  t.advance(21, Stage::Inference);
+  t.assign(22, kA);
+  t.advance(22, Stage::Planner);  // A is done with it
+  t.assign(23, kB);
+  t.advance(23, Stage::Inference);
+  // 24: not assigned
+  EXPECT_EQ(t.assigned_to(kA), 3u);
+  EXPECT_EQ(t.assigned_to(kB), 1u);
+  EXPECT_EQ(t.assigned_to(0), 1u);
+
+  EXPECT_EQ(ids(t.fail_assigned(kA)), (std::vector<uint64_t>{20, 21}));
+  EXPECT_EQ(t.assigned_to(kA), 1u);
+  EXPECT_TRUE(t.contains(22));
+  EXPECT_TRUE(t.contains(23));
+  EXPECT_TRUE(t.contains(24));
+  EXPECT_TRUE(t.fail_assigned(kA).empty());
+  EXPECT_EQ(t.complete(23)->inference, kB);
+}
+
 // Requests past their deadline (deadline <= now) expire; the others stay.
 TEST(RequestTracker, ExpireByDeadline) {
   RequestTracker t;

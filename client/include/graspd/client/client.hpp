@@ -91,6 +91,12 @@ struct WorkerInfo {
   uint32_t restarts = 0;
   uint64_t frames_served = 0, errors = 0;
   double latency_p50_ms = 0, latency_p99_ms = 0;
+  // Where it runs (graspd/v1/workers; empty origin when that did not arrive):
+  std::string origin;            ///< "local" (started by the daemon) or "remote" (joined by its heartbeats)
+  std::string host;              ///< "" while no remote worker has joined
+  uint32_t in_flight = 0;        ///< inference: requests assigned to it and not yet answered
+  bool lost = false;             ///< remote: its heartbeats stopped (it is not restarted from the daemon)
+  double heartbeat_age_s = -1;   ///< since its last heartbeat; -1 before the first
 };
 
 /// What the daemon could not publish (graspd/v1/delivery_status): failed DDS writes.
@@ -123,6 +129,8 @@ struct StatusInfo {
   std::string proposer, model;
   std::optional<Ros2Info> ros2;  ///< present when the daemon runs its ROS 2 front end
   std::optional<DeliveryInfo> delivery;  ///< present once the daemon's DeliveryStatus arrived
+  std::string daemon_host;               ///< from graspd/v1/workers ("" when it did not arrive)
+  int daemon_pid = 0;
 };
 
 class Client {

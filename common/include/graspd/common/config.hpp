@@ -147,8 +147,8 @@ struct ServiceConfig {
   /// Requests graspd holds at once, waiting or in the pipeline; a new one beyond is refused
   /// "unavailable" (a newer frame of a stream with one waiting replaces it instead: "skipped").
   int max_in_flight = 64;
-  /// Requests handed to the workers and not yet answered; the others wait in the daemon, at most
-  /// one per stream (docs/service.md "Overload").
+  /// Requests handed to the workers and not yet answered, per running inference worker; the others
+  /// wait in the daemon, at most one per stream (docs/service.md "Overload").
   int pipeline_depth = 2;
   /// Results kept for a client that has not acknowledged them (graspd/v1/grasp_result writer,
   /// KEEP_LAST): a client that stops reading loses its oldest results instead of blocking the
@@ -156,9 +156,24 @@ struct ServiceConfig {
   /// write fails (logged and counted in the DeliveryStatus) and its answer is lost for all.
   int result_history = 256;
   double error_log_period_s = 5.0;       ///< the same kind of DDS write error is logged at most this often
+  /// The workers the daemon starts (and restarts) on its own host; each one left out must join
+  /// from elsewhere on the domain: started by hand or by systemd, on this host or another
+  /// (docs/deploy.md "Workers on other hosts"). `graspd --workers` overrides it.
+  std::vector<std::string> workers = worker_names();
+  /// Inference worker processes started here when `workers` has inference: a pool that shares the
+  /// requests, least-loaded first (docs/deploy.md "A pool of inference workers"). Left out of
+  /// `workers`, any number join from elsewhere. `graspd --inference-workers` overrides it.
+  int inference_workers = 1;
 
+  /// perception, inference and planner: the workers in pipeline order.
+  static const std::vector<std::string>& worker_names();
   std::vector<std::string> validate() const;
 };
+
+/// A worker list as `graspd --workers` takes it: names separated by commas ("perception,planner"),
+/// or "none" (or nothing) for none.
+/// @throws ConfigError naming an unknown or repeated worker
+std::vector<std::string> parse_worker_list(const std::string& text);
 
 /// The ROS 2 front end (docs/ros2.md): depth images and camera_info from a ROS 2 camera driver on
 /// rt/ topics, the camera pose from TF, results as geometry_msgs/PoseArray and graspd_msgs/GraspArray.

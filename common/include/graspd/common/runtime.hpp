@@ -29,6 +29,10 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 /// Sets the process-wide logger: "[time] [name] [level] message" on stderr.
 void setup_logging(const std::string& process_name, const std::string& level);
 
+/// This machine's host name (gethostname), as workers and the daemon report it; "localhost" when
+/// it cannot be read.
+std::string host_name();
+
 /// A duration for a person to read in a progress line: "42s", "3m07s", "1h05m"; "?" when not finite.
 std::string duration_text(double seconds);
 

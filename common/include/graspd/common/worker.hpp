@@ -41,11 +41,15 @@ class WorkerLink {
   void stop_heartbeats();
 
   const std::string& name() const { return name_; }
+  /// This process's instance (Heartbeat.instance): random, never 0.
+  uint64_t instance() const { return instance_; }
 
  private:
   void publish_heartbeat(bool connected, const std::string& detail);
 
   std::string name_;
+  const std::string host_;     // this machine's name, sent in every heartbeat
+  const uint64_t instance_;    // drawn at random when the link is made
   std::chrono::duration<double> period_;
   std::mutex mutex_;  // guards the counters below
   uint64_t served_ = 0, errors_ = 0;

@@ -29,6 +29,7 @@ class RequestTracker {
     Stage stage = Stage::Daemon;
     int32_t stamp_sec = 0;
     uint32_t stamp_nanosec = 0;
+    uint64_t inference = 0;  ///< the inference worker it was assigned to (its instance; 0: none)
   };
 
   /// Starts tracking; false when the id is already in flight.
@@ -37,6 +38,10 @@ class RequestTracker {
   /// The same with the deadline given (a request that waited in the daemon keeps its own).
   bool add(uint64_t id, Clock::time_point received, Clock::time_point deadline, int32_t stamp_sec = 0,
            uint32_t stamp_nanosec = 0);
+  /// Records the inference worker the request was assigned to.
+  void assign(uint64_t id, uint64_t inference);
+  /// Requests assigned to an inference worker and not yet answered.
+  size_t assigned_to(uint64_t inference) const;
   /// A worker reported that it took the request (stages only move forward).
   void advance(uint64_t id, Stage stage);
   /// Stops tracking and returns the request, or nothing if it was not in flight (a late or
@@ -44,6 +49,9 @@ class RequestTracker {
   std::optional<Request> complete(uint64_t id);
   /// Stops tracking every request at or before `stage`: when that worker dies they are lost.
   std::vector<Request> fail_up_to(Stage stage);
+  /// Stops tracking the requests assigned to an inference worker that have not passed it: when it
+  /// dies they are lost (the pool's other workers lose nothing).
+  std::vector<Request> fail_assigned(uint64_t inference);
   /// Stops tracking every request past its deadline.
   std::vector<Request> expire(Clock::time_point now);
   /// Stops tracking everything (shutdown).
