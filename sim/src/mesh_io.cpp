@@ -66,6 +66,10 @@ class PartBuilder {
   std::map<std::array<float, 3>, int> index_of_;
 };
 
+/// The meshes of `node` and its children, in the file's frame. assimp passes on what a file says
+/// (we run none of its validating steps): a face that names a vertex the mesh does not have (the
+/// fuzzer found a PLY face "3 8 2 1" of four vertices, read past the vertices) or a node that
+/// names a mesh the scene does not have is refused with a std::runtime_error.
 void collect_parts(const aiScene& scene, const aiNode& node, const aiMatrix4x4& T_parent,
                    std::vector<TriangleMesh>& parts) {
   const aiMatrix4x4 T = T_parent * node.mTransformation;
@@ -73,11 +77,22 @@ void collect_parts(const aiScene& scene, const aiNode& node, const aiMatrix4x4& 
     PartBuilder part;
     std::vector<aiVector3D> corners;
     for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      if (node.mMeshes[k] >= scene.mNumMeshes || scene.mMeshes[node.mMeshes[k]] == nullptr) {
+        throw std::runtime_error("a node refers to mesh " + std::to_string(node.mMeshes[k]) + " of " +
+                                 std::to_string(scene.mNumMeshes));
+      }
       const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
       for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
         const aiFace& face = mesh.mFaces[f];
         corners.clear();
-        for (unsigned i = 0; i < face.mNumIndices; ++i) corners.push_back(T * mesh.mVertices[face.mIndices[i]]);
+        for (unsigned i = 0; i < face.mNumIndices; ++i) {
+          if (face.mIndices[i] >= mesh.mNumVertices || mesh.mVertices == nullptr) {
+            throw std::runtime_error("face " + std::to_string(f) + " refers to vertex " +
+                                     std::to_string(face.mIndices[i]) + " of a mesh with " +
+                                     std::to_string(mesh.mNumVertices) + " vertices");
+          }
+          corners.push_back(T * mesh.mVertices[face.mIndices[i]]);
+        }
         part.add_face(corners);
       }
     }
@@ -206,7 +221,11 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   }
 
   std::vector<TriangleMesh> parts;
-  collect_parts(*scene, *scene->mRootNode, aiMatrix4x4(), parts);
+  try {
+    collect_parts(*scene, *scene->mRootNode, aiMatrix4x4(), parts);
+  } catch (const std::runtime_error& e) {
+    throw load_error(path, e.what());
+  }
   TriangleMesh m;
   for (const auto& part : parts) m.append_parts(part);
   if (m.triangles.empty()) throw load_error(path, "no triangles in the file");

@@ -211,6 +211,12 @@ TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {
   expect_error((dir / "glued.ply").string(), "no end_header line");
   write_text(dir / "glued2.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nxend_header\n0\n");
   expect_error((dir / "glued2.ply").string(), "no end_header line");
+  // A face naming a vertex the mesh does not have was read past the vertices (fuzzing:
+  // fuzz/regressions/mesh/ply-face-index-past-the-vertices).
+  write_text(dir / "far.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 8\n");
+  expect_error((dir / "far.ply").string(), "face 0 refers to vertex 8 of a mesh with 3 vertices");
   write_text(dir / "box.obj", box_obj());
   MeshLoadOptions small;
   small.max_triangles = 10;
