@@ -334,13 +334,16 @@ struct Daemon::Impl {
     return "";
   }
 
+  /// An inference worker a request may be given: it serves, and its instance (its frame topic) is known.
+  static bool assignable(const WorkerSlot& w) { return w.stage == Stage::Inference && serving(w) && w.instance != 0; }
+
   /// The inference worker a new request goes to: of those that serve, the one holding the fewest
   /// requests, and of those the one given a request longest ago. Null when none serves.
   WorkerSlot* least_loaded_inference() {
     WorkerSlot* best = nullptr;
     size_t best_load = 0;
     for (auto& w : workers) {
-      if (w.stage != Stage::Inference || !serving(w) || w.instance == 0) continue;
+      if (!assignable(w)) continue;
       const size_t load = tracker.assigned_to(w.instance);
       if (!best || load < best_load || (load == best_load && w.last_assigned < best->last_assigned)) {
         best = &w;
@@ -351,9 +354,7 @@ struct Daemon::Impl {
   }
 
   size_t inference_serving() const {
-    return static_cast<size_t>(std::count_if(workers.begin(), workers.end(), [](const WorkerSlot& w) {
-      return w.stage == Stage::Inference && serving(w) && w.instance != 0;
-    }));
+    return static_cast<size_t>(std::count_if(workers.begin(), workers.end(), assignable));
   }
 
   void on_native_request(const graspd_v1_DepthFrame& f) {
