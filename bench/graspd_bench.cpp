@@ -82,8 +82,8 @@ std::function<std::optional<Timed>()> ros2_sender(graspd::client::Ros2Camera& ca
   };
 }
 
-int latency(uint32_t domain, const std::string& depth_file, const std::string& camera_file, int frames, int warmup,
-            bool as_json, bool over_ros2) {
+int latency(uint32_t domain, const std::string& service, const std::string& depth_file, const std::string& camera_file,
+            int frames, int warmup, bool as_json, bool over_ros2) {
   auto depth = graspd::client::read_depth_image(depth_file);
   if (!depth) throw std::runtime_error(depth.error());
   auto camera = graspd::client::read_camera_file(camera_file);
@@ -92,7 +92,7 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
   req.depth = *depth;
   req.camera = *camera;
 
-  graspd::client::Client client(domain);
+  graspd::client::Client client(domain, "", service);
   auto ready = client.wait_ready(std::chrono::seconds(30));
   if (!ready) throw std::runtime_error(ready.error());
   std::unique_ptr<graspd::client::Ros2Camera> ros2_camera;
@@ -157,15 +157,19 @@ int latency(uint32_t domain, const std::string& depth_file, const std::string& c
 /// They run the user's configuration with the proposer of the run (a copy in a temporary file)
 /// and log warnings only, so that the progress line stays readable.
 struct SpawnedService {
-  SpawnedService(uint32_t domain, const std::string& config_file, const std::string& proposer, bool arm) {
+  SpawnedService(const graspd::bench::LiveOptions& live, const std::string& config_file, const std::string& proposer,
+                 bool arm) {
     YAML::Node yaml = config_file.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(config_file);
     yaml["inference"]["proposer"] = proposer;
     if (arm) yaml["planner"]["arm"]["enabled"] = true;
     config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
     std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
     const std::string dir = graspd::executable_dir();
-    std::vector<std::string> args{"--domain", std::to_string(domain), "--config", config_copy, "--log-level", "warn"};
-    std::cerr << "starting graspd and graspd-mockrobot --serve on domain " << domain << " (proposer " << proposer << ")\n";
+    std::vector<std::string> args{"--domain", std::to_string(live.domain_id), "--config", config_copy,
+                                  "--log-level", "warn"};
+    if (!live.service.empty()) args.insert(args.end(), {"--service", live.service});
+    std::cerr << "starting graspd and graspd-mockrobot --serve on domain " << live.domain_id
+              << (live.service.empty() ? "" : ", service " + live.service) << " (proposer " << proposer << ")\n";
     daemon = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd", args);
     args.push_back("--serve");
     robot = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd-mockrobot", args);
@@ -205,7 +209,7 @@ graspd::bench::ProtocolReport run_one(const graspd::bench::ProtocolConfig& p, co
   };
   std::unique_ptr<SpawnedService> spawned;
   if (!in_process && spawn) {
-    spawned = std::make_unique<SpawnedService>(live.domain_id, config_file, p.proposer, p.executor == "arm");
+    spawned = std::make_unique<SpawnedService>(live, config_file, p.proposer, p.executor == "arm");
   }
   graspd::bench::LiveOptions options = live;
   options.dds_xml = config.dds_xml();
@@ -401,6 +405,8 @@ int main(int argc, char** argv) {
   int frames = 100, warmup = 5;
   bool as_json = false;
   lat->add_option("--domain", domain, "DDS domain id of the running graspd")->check(CLI::Range(0, 232));
+  std::string service;
+  graspd::add_service_option(*lat, service);
   lat->add_option("--depth", depth, "16-bit PNG (mm) or float TIFF (m)")->required()->check(CLI::ExistingFile);
   lat->add_option("--camera", camera, "camera JSON")->required()->check(CLI::ExistingFile);
   lat->add_option("--frames", frames, "frames to time")->check(CLI::PositiveNumber);
@@ -452,6 +458,7 @@ int main(int argc, char** argv) {
   graspd::bench::LiveOptions live;
   bool spawn = false;
   run->add_option("--domain", live.domain_id, "DDS domain of graspd and graspd-mockrobot --serve")->check(CLI::Range(0, 232));
+  graspd::add_service_option(*run, live.service);
   run->add_option("--timeout", live.timeout_s, "seconds to wait for the service, the mock robot and each answer")
       ->check(CLI::PositiveNumber);
   run->add_flag("--spawn", spawn, "start graspd and graspd-mockrobot --serve (beside this binary) for the run");
@@ -503,7 +510,7 @@ int main(int argc, char** argv) {
   ik_options.time_budget_s = budget_ms / 1e3;
   protocol.noise = !no_noise;
   try {
-    if (*lat) return latency(domain, depth, camera, frames, warmup, as_json, over_ros2);
+    if (*lat) return latency(domain, service, depth, camera, frames, warmup, as_json, over_ros2);
     if (*ik) return ik_benchmark(ik_options, ik_json);
     if (*arm) return arm_benchmark(arm_options, arm_config, arm_proposer, arm_planner, arm_json);
     if (*run) return run_protocol(protocol, proposers, in_process, live, spawn, config_file, json_out, report_dir);

@@ -17,6 +17,7 @@
 #include "graspd/bench/soak.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/paths.hpp"
+#include "graspd/common/runtime.hpp"
 #include "graspd/service/child_process.hpp"
 
 namespace graspd::bench_cli {
@@ -24,8 +25,10 @@ namespace {
 
 /// graspd started beside this binary for one run (--spawn), logging warnings only.
 struct SpawnedDaemon {
-  SpawnedDaemon(uint32_t domain, const std::string& config_file, int inference_workers = 0) {
-    std::vector<std::string> args{"--domain", std::to_string(domain), "--log-level", "warn"};
+  SpawnedDaemon(const StressOptions& o, int inference_workers) {
+    std::vector<std::string> args{"--domain", std::to_string(o.domain), "--log-level", "warn"};
+    if (!o.service.empty()) args.insert(args.end(), {"--service", o.service});
+    const std::string& config_file = o.config_file;
     if (!config_file.empty()) {
       args.push_back("--config");
       args.push_back(config_file);
@@ -34,7 +37,7 @@ struct SpawnedDaemon {
       args.push_back("--inference-workers");
       args.push_back(std::to_string(inference_workers));
     }
-    std::cerr << "starting graspd on domain " << domain
+    std::cerr << "starting graspd on domain " << o.domain << (o.service.empty() ? "" : ", service " + o.service)
               << (inference_workers > 0 ? fmt::format(" with {} inference workers", inference_workers) : "") << "\n";
     process = std::make_unique<service::ChildProcess>(graspd::executable_dir() + "/graspd", args);
   }
@@ -45,6 +48,7 @@ struct SpawnedDaemon {
 bench::LoadOptions base_load(const StressOptions& o) {
   bench::LoadOptions load;
   load.domain = o.domain;
+  load.service = o.service;
   load.clients = o.clients;
   std::cerr << "rendering 12 frames of " << o.protocol << " scenes (seed " << o.seed << ", with sensor noise)\n";
   load.frames = bench::scene_frames(o.protocol, o.seed, 12, true);
@@ -59,7 +63,7 @@ struct MemoryWatch {
   std::map<std::string, double> max_mb;
   uint32_t most_held = 0;
 
-  MemoryWatch(uint32_t domain, int pid) : observer(domain), daemon_pid(pid) {}
+  MemoryWatch(const StressOptions& o, int pid) : observer(o.domain, "", o.service), daemon_pid(pid) {}
   void tick(double t) {
     if (t < next) return;
     next = t + 1.0;
@@ -91,6 +95,7 @@ StressCommands add_stress_commands(CLI::App& app, StressOptions& o) {
   StressCommands c;
   auto common = [&](CLI::App* cmd) {
     cmd->add_option("--domain", o.domain, "DDS domain id of graspd")->check(CLI::Range(0, 232));
+    add_service_option(*cmd, o.service);
     cmd->add_flag("--spawn", o.spawn, "start graspd (beside this binary) for the run");
     cmd->add_option("--config", o.config_file, "graspd's configuration (with --spawn)")->check(CLI::ExistingFile);
     cmd->add_option("--protocol", o.protocol, "scenes the frames come from: tabletop or domestic");
@@ -137,7 +142,7 @@ StressCommands add_stress_commands(CLI::App& app, StressOptions& o) {
 
 int run_overload(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o, o.inference_workers);
   const int pid = daemon ? daemon->process->pid() : 0;
   bench::LoadOptions load = base_load(o);
 
@@ -168,7 +173,7 @@ int run_overload(const StressOptions& o) {
   for (const double factor : {1.0, 2.0, 4.0}) {
     load.fps = factor * sustainable / o.clients;
     load.duration = std::chrono::duration<double>(o.seconds);
-    MemoryWatch memory(o.domain, pid);
+    MemoryWatch memory(o, pid);
     const auto r = bench::run_load(load, [&](double t) { memory.tick(t); });
     const std::string label = fmt::format("{:.0f}x", factor);
     std::cout << rate_line(label, factor * sustainable, r, memory) << std::flush;
@@ -188,7 +193,7 @@ int run_overload(const StressOptions& o) {
 
 int run_chaos(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o, o.inference_workers);
   bench::ChaosOptions chaos;
   chaos.load = base_load(o);
   chaos.load.fps = o.fps > 0 ? o.fps : 5;
@@ -233,7 +238,7 @@ int run_chaos(const StressOptions& o) {
 
 int run_soak(const StressOptions& o) {
   std::unique_ptr<SpawnedDaemon> daemon;
-  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o.domain, o.config_file, o.inference_workers);
+  if (o.spawn) daemon = std::make_unique<SpawnedDaemon>(o, o.inference_workers);
   bench::SoakOptions soak;
   soak.load = base_load(o);
   soak.load.closed_loop = true;
@@ -277,8 +282,8 @@ int run_pool(const StressOptions& o) {
                            "p99 [ms]", "other", "lost", "served per inference worker");
   bool ok = true;
   for (const int size : o.pool_sizes) {
-    SpawnedDaemon daemon(o.domain, o.config_file, size);
-    client::Client observer(o.domain);
+    SpawnedDaemon daemon(o, size);
+    client::Client observer(o.domain, "", o.service);
     if (auto ready = observer.wait_ready(std::chrono::seconds(120)); !ready) {
       std::cerr << "graspd-bench: graspd with " << size << " inference workers did not become ready: " << ready.error()
                 << "\n";

@@ -11,6 +11,7 @@ namespace graspd::bench_cli {
 
 struct StressOptions {
   uint32_t domain = 0;
+  std::string service;         ///< graspd's service name ("" = the unnamed one)
   bool spawn = false;          ///< start graspd beside this binary for the run
   std::string config_file;     ///< graspd's configuration (with --spawn)
   std::string protocol = "tabletop";

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("graspd ") + graspd::version());
   app.require_subcommand(1);
   uint32_t domain = 0;
+  std::string service;
   double timeout = 10.0;
   bool as_json = false;
 
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   request->add_option("--camera", camera_file, "camera JSON (width, height, K, D, depth_unit, T_base_camera)")
       ->required()->check(CLI::ExistingFile);
   request->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  graspd::add_service_option(*request, service);
   request->add_option("--timeout", timeout, "seconds to wait for the service and the result");
   auto* box_opt = request->add_option("--target-box", box_text, "only grasps whose contact lies in x,y,w,h (pixels)");
   auto* mask_opt = request->add_option("--target-mask", mask_file, "only grasps whose contact lies on non-zero pixels")
@@ -102,6 +104,7 @@ int main(int argc, char** argv) {
                 "no daemon answers");
   double wait_s = 0;
   status->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  graspd::add_service_option(*status, service);
   status->add_option("--timeout", timeout, "seconds to wait for a daemon's answer")->default_val(5.0);
   status->add_option("--wait", wait_s, "wait up to this many seconds for graspd to be ready (then as without)")
       ->check(CLI::NonNegativeNumber);
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
   auto* watch = app.add_subcommand("watch", "print every result graspd publishes until Ctrl-C");
   int count = 0;
   watch->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  graspd::add_service_option(*watch, service);
   watch->add_option("--count", count, "stop after this many results (0 = never)");
   watch->add_flag("--json", as_json, "one JSON object per line");
 
@@ -137,7 +141,7 @@ int main(int argc, char** argv) {
         req.target_mask = cv::imread(mask_file, cv::IMREAD_GRAYSCALE);
         if (req.target_mask.empty()) return fail("cannot read target mask '" + mask_file + "'");
       }
-      Client client(domain);
+      Client client(domain, "", service);
       if (!joint_state_text.empty()) {
         std::vector<std::string> names;
         std::vector<double> positions;
@@ -175,16 +179,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*status) {
-      Client client(domain);
+      Client client(domain, "", service);
       // --wait: until ready (or the time is up); then the newest status, whatever it says.
       const bool became_ready = wait_s > 0 && client.wait_ready(std::chrono::duration<double>(wait_s)).has_value();
       auto s = client.status(std::chrono::duration<double>(wait_s > 0 && !became_ready ? 0.0 : timeout));
       if (!s) return fail(s.error(), kStatusNoAnswer);
       if (as_json) {
-        std::cout << graspd::client::status_to_json(*s).dump() << "\n";
+        auto json = graspd::client::status_to_json(*s);
+        json["domain"] = domain;
+        json["service"] = service;
+        std::cout << json.dump() << "\n";
       } else {
-        std::cout << fmt::format("graspd {} on domain {}: {}, up {:.0f} s, proposer '{}'\n", s->version, domain,
-                                 s->ready ? "ready" : "NOT READY", s->uptime_s, s->proposer);
+        std::cout << fmt::format("graspd {} on domain {}{}: {}, up {:.0f} s, proposer '{}'\n", s->version, domain,
+                                 service.empty() ? "" : ", service " + service, s->ready ? "ready" : "NOT READY",
+                                 s->uptime_s, s->proposer);
         std::cout << fmt::format("requests {} (ok {}, error {}, in flight {}), latency p50 {:.1f} ms p99 {:.1f} ms\n",
                                  s->requests_received, s->results_ok, s->results_error, s->in_flight,
                                  s->latency_p50_ms, s->latency_p99_ms);
@@ -214,7 +222,7 @@ int main(int argc, char** argv) {
       return s->ready ? kStatusReady : kStatusNotReady;
     }
     if (*watch) {
-      Client client(domain);
+      Client client(domain, "", service);
       int seen = 0;
       client.watch(
           [&](const graspd::client::Result& r) {

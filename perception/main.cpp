@@ -6,7 +6,8 @@ int main(int argc, char** argv) {
   return graspd::run_worker_main<graspd::perception::PerceptionNode>(
       argc, argv, "perception",
       "graspd-perception: the perception worker of graspd (started by graspd, or by hand on any\n"
-      "host of its domain when graspd leaves it out of --workers: docs/deploy.md).\n"
+      "host of its domain when graspd leaves it out of --workers; give it graspd's --domain and\n"
+      "--service: docs/deploy.md).\n"
       "Validates every depth frame, converts it to metres, averages frames of a stream,\n"
       "clips the depth range and publishes the prepared frame and an OctoMap.");
 }

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
                "reads a ROS 2 depth camera and TF on rt/ topics and publishes geometry_msgs/PoseArray\n"
                "and graspd_msgs/GraspArray (docs/ros2.md). A worker left out of --workers is not started\n"
                "here: one started by hand or by systemd, on any host of the domain, joins by its heartbeats\n"
-               "(docs/deploy.md). Stop it with SIGINT or SIGTERM."};
+               "(docs/deploy.md). Several daemons share a domain when each has its own --service name,\n"
+               "given to its workers and clients too. Stop it with SIGINT or SIGTERM."};
   graspd::CommonOptions options;
   graspd::add_common_options(app, options);
   std::string workers;
@@ -41,7 +42,9 @@ int main(int argc, char** argv) {
     graspd::Config config = graspd::load_config(options.config_file);
     if (app.count("--workers")) config.service.workers = graspd::parse_worker_list(workers);
     if (app.count("--inference-workers")) config.service.inference_workers = inference_workers;
-    spdlog::info("graspd {} on domain {}, pid {}: {}", graspd::version(), options.domain_id, getpid(), config.summary());
+    graspd::service::WorkerLaunch launch{graspd::executable_dir(), options.config_file, options.domain_id,
+                                         options.service, options.log_level};
+    spdlog::info("graspd {} on {}, pid {}: {}", graspd::version(), launch.where(), getpid(), config.summary());
     const auto& local = config.service.workers;
     if (std::find(local.begin(), local.end(), "inference") != local.end()) {
       // The proposer the inference worker will build, built once here: a missing, corrupt or
@@ -51,9 +54,7 @@ int main(int argc, char** argv) {
       const std::string model = proposer->model();
       if (!model.empty()) spdlog::info("proposer '{}', model {}", proposer->name(), model);
     }
-    graspd::dds::Participant participant(options.domain_id, config.dds_xml());
-    graspd::service::WorkerLaunch launch{graspd::executable_dir(), options.config_file, options.domain_id,
-                                         options.log_level};
+    graspd::dds::Participant participant(options.domain_id, config.dds_xml(), options.service);
     graspd::service::Daemon daemon(participant, config, launch);
     daemon.run();
   } catch (const std::exception& e) {

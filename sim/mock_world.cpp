@@ -66,16 +66,16 @@ struct StateReply {
 
 class World {
  public:
-  World(uint32_t domain, const Config& config)
+  World(uint32_t domain, const std::string& service, const Config& config)
       : config_(config),
-        participant_(domain, config.dds_xml()),
+        participant_(domain, config.dds_xml(), service),
         topics_(participant_),
         commands_(participant_, topics_.command, dds::Qos::Reliable),
         states_(participant_, topics_.state, dds::Qos::Reliable),
         executes_(participant_, topics_.execute, dds::Qos::Reliable),
         results_(participant_, topics_.result, dds::Qos::Reliable),
         waitset_(participant_),
-        graspd_(domain, config.dds_xml()) {
+        graspd_(domain, config.dds_xml(), service) {
     waitset_.attach(commands_);
     waitset_.attach(executes_);
   }
@@ -86,7 +86,7 @@ class World {
   }
 
   void serve() {
-    spdlog::info("serving the simulated world on domain {} (topics graspd/v1/sim/*)", participant_.domain_id());
+    spdlog::info("serving the simulated world on {} (topics graspd/v1/sim/*)", participant_.where());
     while (!shutdown_requested()) {
       waitset_.wait(std::chrono::milliseconds(200));
       commands_.take_each([&](const graspd_v1_sim_SceneCommand& c) { on_command(c); });
@@ -239,8 +239,8 @@ class World {
 
 }  // namespace
 
-int serve_world(uint32_t domain_id, const Config& config, double timeout_s) {
-  World world(domain_id, config);
+int serve_world(uint32_t domain_id, const std::string& service, const Config& config, double timeout_s) {
+  World world(domain_id, service, config);
   world.wait_for_graspd(timeout_s);
   world.serve();
   spdlog::info("stopped");

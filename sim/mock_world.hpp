@@ -12,8 +12,8 @@
 
 namespace graspd::sim {
 
-/// Serves until SIGINT/SIGTERM. `timeout_s` bounds the wait for graspd at start-up. Returns the
-/// process exit code.
-int serve_world(uint32_t domain_id, const Config& config, double timeout_s);
+/// Serves until SIGINT/SIGTERM, for the graspd of `service` ("" = the unnamed one) on the domain.
+/// `timeout_s` bounds the wait for graspd at start-up. Returns the process exit code.
+int serve_world(uint32_t domain_id, const std::string& service, const Config& config, double timeout_s);
 
 }  // namespace graspd::sim

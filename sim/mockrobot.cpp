@@ -86,10 +86,10 @@ int main(int argc, char** argv) {
     if (serve && executor == "arm") {
       throw graspd::ConfigError("with --serve the benchmark chooses the executor (graspd-bench run --executor arm)");
     }
-    if (serve) return graspd::sim::serve_world(options.domain_id, config, timeout);
+    if (serve) return graspd::sim::serve_world(options.domain_id, options.service, config, timeout);
     const std::optional<graspd::sim::ArmExecutor> arm =
         executor == "arm" ? std::optional(graspd::sim::arm_executor(config)) : std::nullopt;
-    graspd::client::Client client(options.domain_id, config.dds_xml());
+    graspd::client::Client client(options.domain_id, config.dds_xml(), options.service);
     auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
     if (!ready) throw std::runtime_error(ready.error());
     if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);

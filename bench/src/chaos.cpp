@@ -127,7 +127,7 @@ nlohmann::json ChaosReport::to_json() const {
 
 ChaosReport run_chaos(const ChaosOptions& options) {
   if (options.workers.empty() || options.kinds.empty()) throw std::invalid_argument("run_chaos: no workers or kinds");
-  client::Client observer(options.load.domain, options.load.config_xml);
+  client::Client observer(options.load.domain, options.load.config_xml, options.load.service);
   if (auto ready = observer.wait_ready(std::chrono::seconds(30)); !ready) throw std::runtime_error(ready.error());
   Monkey monkey(options, observer);
   ChaosReport report;

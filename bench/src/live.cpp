@@ -74,7 +74,7 @@ class LiveBackend final : public Backend {
   LiveBackend(const ProtocolConfig& p, const LiveOptions& o)
       : protocol_(p),
         options_(o),
-        participant_(o.domain_id, o.dds_xml),
+        participant_(o.domain_id, o.dds_xml, o.service),
         topics_(participant_),
         commands_(participant_, topics_.command, dds::Qos::Reliable),
         states_(participant_, topics_.state, dds::Qos::Reliable),
@@ -82,22 +82,22 @@ class LiveBackend final : public Backend {
         results_(participant_, topics_.result, dds::Qos::Reliable),
         state_wait_(participant_),
         result_wait_(participant_),
-        graspd_(o.domain_id, o.dds_xml) {
+        graspd_(o.domain_id, o.dds_xml, o.service) {
     state_wait_.attach(states_);
     result_wait_.attach(results_);
     const auto timeout = std::chrono::duration<double>(o.timeout_s);
     auto ready = graspd_.wait_ready(timeout);
     if (!ready) throw std::runtime_error(ready.error());
     if (ready->proposer != p.proposer) {
-      throw std::runtime_error(fmt::format("graspd on domain {} runs the {} proposer, not {}: start it with "
+      throw std::runtime_error(fmt::format("graspd on {} runs the {} proposer, not {}: start it with "
                                            "inference.proposer: {} in its config (or let graspd-bench --spawn it)",
-                                           o.domain_id, ready->proposer, p.proposer, p.proposer));
+                                           participant_.where(), ready->proposer, p.proposer, p.proposer));
     }
     const auto deadline = Clock::now() + timeout;
     while (!(commands_.matched() && states_.matched() && executes_.matched() && results_.matched())) {
       if (Clock::now() > deadline) {
-        throw std::runtime_error(fmt::format("no graspd-mockrobot --serve answered on domain {} within {:.0f} s",
-                                             o.domain_id, o.timeout_s));
+        throw std::runtime_error(fmt::format("no graspd-mockrobot --serve answered on {} within {:.0f} s",
+                                             participant_.where(), o.timeout_s));
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

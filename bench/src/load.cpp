@@ -121,11 +121,11 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
   if (options.clients < 1 || !(options.fps > 0)) throw std::invalid_argument("run_load: need clients >= 1, fps > 0");
 
   // The watcher first: it must see the first answer.
-  client::Client watcher(options.domain, options.config_xml);
+  client::Client watcher(options.domain, options.config_xml, options.service);
   if (auto ready = watcher.wait_ready(std::chrono::seconds(30)); !ready) throw std::runtime_error(ready.error());
   std::vector<std::unique_ptr<client::Client>> clients;
   for (int i = 0; i < options.clients; ++i) {
-    clients.push_back(std::make_unique<client::Client>(options.domain, options.config_xml));
+    clients.push_back(std::make_unique<client::Client>(options.domain, options.config_xml, options.service));
     if (auto ready = clients.back()->wait_ready(std::chrono::seconds(30)); !ready) {
       throw std::runtime_error(ready.error());
     }

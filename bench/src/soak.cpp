@@ -168,7 +168,7 @@ nlohmann::json SoakReport::to_json() const {
 }
 
 SoakReport run_soak(const SoakOptions& options) {
-  client::Client observer(options.load.domain, options.load.config_xml);
+  client::Client observer(options.load.domain, options.load.config_xml, options.load.service);
   if (auto ready = observer.wait_ready(std::chrono::seconds(30)); !ready) throw std::runtime_error(ready.error());
   const auto first = observer.status(std::chrono::seconds(1));
   std::map<std::string, uint32_t> restarts_at_start;

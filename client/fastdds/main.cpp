@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   add_connection_options(native_cmd, native.domain, native.timeout_s, native.transport);
+  native_cmd->add_option("--service", native.service,
+                         "graspd's service name (graspd --service; its DDS partition); default: the unnamed service");
   native_cmd
       ->add_option("--request-id", native.request_id, "request id (default: (pid << 32) | 1; bit 63 must be clear)")
       ->check(CLI::Range(uint64_t{1}, kRos2FrontEndBit - 1));

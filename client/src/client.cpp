@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/grasp_wire.hpp"
@@ -211,8 +213,8 @@ struct Client::Impl {
   uint64_t id_prefix;
   uint32_t next_id = 1;
 
-  Impl(uint32_t domain, const std::string& xml)
-      : participant(domain, xml.empty() ? builtin_xml() : xml),
+  Impl(uint32_t domain, const std::string& xml, const std::string& service)
+      : participant(domain, xml.empty() ? builtin_xml() : xml, service),
         frame_topic(participant, topics::kDepthFrame),
         result_topic(participant, topics::kGraspResult),
         status_topic(participant, topics::kServiceStatus),
@@ -263,8 +265,8 @@ struct Client::Impl {
   }
 };
 
-Client::Client(uint32_t domain_id, const std::string& config_xml)
-    : impl_(std::make_unique<Impl>(domain_id, config_xml)) {}
+Client::Client(uint32_t domain_id, const std::string& config_xml, const std::string& service)
+    : impl_(std::make_unique<Impl>(domain_id, config_xml, service)) {}
 Client::~Client() = default;
 
 tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<double> timeout, bool fresh) {
@@ -280,9 +282,11 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   // Take what else is queued so the newest status wins.
   impl_->pump(std::chrono::milliseconds(0));
   if (!impl_->last_status) {
-    return tl::unexpected(std::string("no graspd answered on domain ") + std::to_string(impl_->participant.domain_id()) +
-                          " within " + std::to_string(timeout.count()) + " s (is graspd running with --domain " +
-                          std::to_string(impl_->participant.domain_id()) + "?)");
+    const auto& p = impl_->participant;
+    const std::string args = "--domain " + std::to_string(p.domain_id()) +
+                             (p.service().empty() ? "" : " --service " + p.service());
+    return tl::unexpected(fmt::format("no graspd answered on {} within {} s (is graspd running with {}?)", p.where(),
+                                      timeout.count(), args));
   }
   // A daemon with its ROS 2 front end publishes a Ros2Status beside the ServiceStatus: once its
   // writer is matched, wait (within the timeout) for the sample, which follows the match.
@@ -311,7 +315,7 @@ tl::expected<StatusInfo, std::string> Client::wait_ready(std::chrono::duration<d
     }
   }
   if (!impl_->last_status) return status(std::chrono::seconds(0));  // the "no graspd answered" error
-  std::string why = "graspd on domain " + std::to_string(impl_->participant.domain_id()) + " is not ready:";
+  std::string why = "graspd on " + impl_->participant.where() + " is not ready:";
   for (const auto& w : impl_->last_status->workers) why += " " + w.name + "=" + w.state;
   return tl::unexpected(why);
 }

@@ -3,6 +3,8 @@
 #include <map>
 #include <mutex>
 
+#include "graspd/common/runtime.hpp"
+
 namespace graspd::dds {
 
 dds_return_t check(dds_return_t rc, const char* what) {
@@ -29,7 +31,24 @@ DomainRegistry& registry() {
 }
 }  // namespace
 
-Participant::Participant(uint32_t domain_id, const std::string& config_xml) : domain_id_(domain_id) {
+namespace {
+// A publisher (or subscriber) whose only partition is `name`.
+dds_entity_t create_in_partition(dds_entity_t participant, const std::string& name, bool publisher) {
+  dds_qos_t* qos = dds_create_qos();
+  const char* partitions[] = {name.c_str()};
+  dds_qset_partition(qos, 1, partitions);
+  const dds_entity_t e = publisher ? dds_create_publisher(participant, qos, nullptr)
+                                   : dds_create_subscriber(participant, qos, nullptr);
+  dds_delete_qos(qos);
+  return check(e, publisher ? "dds_create_publisher" : "dds_create_subscriber");
+}
+}  // namespace
+
+Participant::Participant(uint32_t domain_id, const std::string& config_xml, const std::string& service)
+    : domain_id_(domain_id), service_(service) {
+  if (!service.empty()) {
+    if (const std::string why = graspd::service_name_error(service); !why.empty()) throw Error(why);
+  }
   {
     std::lock_guard<std::mutex> lock(registry().mutex);
     auto& entry = registry().domains[domain_id];
@@ -43,7 +62,14 @@ Participant::Participant(uint32_t domain_id, const std::string& config_xml) : do
   try {
     participant_ = Entity(check(dds_create_participant(domain_id, nullptr, nullptr),
                                 "dds_create_participant"));
+    if (!service.empty()) {
+      publisher_ = Entity(create_in_partition(participant_.handle(), service, true));
+      subscriber_ = Entity(create_in_partition(participant_.handle(), service, false));
+    }
   } catch (...) {
+    publisher_ = Entity();
+    subscriber_ = Entity();
+    participant_ = Entity();
     std::lock_guard<std::mutex> lock(registry().mutex);
     auto& entry = registry().domains[domain_id];
     if (--entry.second == 0 && entry.first > 0) dds_delete(entry.first);
@@ -53,6 +79,8 @@ Participant::Participant(uint32_t domain_id, const std::string& config_xml) : do
 }
 
 Participant::~Participant() {
+  publisher_ = Entity();
+  subscriber_ = Entity();
   participant_ = Entity();
   std::lock_guard<std::mutex> lock(registry().mutex);
   auto& entry = registry().domains[domain_id_];
@@ -60,6 +88,22 @@ Participant::~Participant() {
     if (entry.first > 0) dds_delete(entry.first);
     registry().domains.erase(domain_id_);
   }
+}
+
+std::string Participant::where() const {
+  std::string w = "domain " + std::to_string(domain_id_);
+  if (!service_.empty()) w += ", service " + service_;
+  return w;
+}
+
+// Without a service name both scopes are the default partition: the participant is the parent,
+// and Cyclone gives each endpoint an implicit publisher or subscriber without partitions.
+dds_entity_t Participant::publisher(Scope scope) const {
+  return scope == Scope::Service && publisher_.handle() > 0 ? publisher_.handle() : participant_.handle();
+}
+
+dds_entity_t Participant::subscriber(Scope scope) const {
+  return scope == Scope::Service && subscriber_.handle() > 0 ? subscriber_.handle() : participant_.handle();
 }
 
 dds_qos_t* make_qos(Qos profile) {

@@ -26,9 +26,29 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--config", options.config_file, "YAML configuration file (default: built-in defaults)")
       ->check(CLI::ExistingFile);
   app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  add_service_option(app, options.service);
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("graspd ") + kGraspdVersion);
+}
+
+std::string service_name_error(const std::string& name) {
+  constexpr size_t kMaxLength = 64;
+  if (name.empty()) return "a service name may not be empty";
+  if (name.size() > kMaxLength) return "a service name has at most " + std::to_string(kMaxLength) + " characters";
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '_' || c == '.';
+    if (!ok) return "a service name has only letters, digits, '-', '_' and '.' (\"" + name + "\" does not)";
+  }
+  return "";
+}
+
+void add_service_option(CLI::App& app, std::string& service) {
+  app.add_option("--service", service,
+                 "service name, for several graspd daemons on one domain: a daemon, its workers and its "
+                 "clients take the same one (default, or empty: the unnamed service)")
+      ->check([](const std::string& name) { return name.empty() ? std::string() : service_name_error(name); });
 }
 
 void setup_logging(const std::string& process_name, const std::string& level) {

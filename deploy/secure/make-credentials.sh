@@ -23,7 +23,7 @@ set -euo pipefail
 usage() {
   cat <<'EOF'
 usage: make-credentials.sh [--force] [--rogue] [--outsider] [--ddsperf] [--test-identities]
-                           [--days N] [--domains MIN-MAX] [--org NAME] DIR
+                           [--days N] [--domains MIN-MAX] [--services LIST] [--org NAME] DIR
 
 Makes a test identity CA, a permissions CA, one identity per graspd process, a signed governance
 document and one signed permissions document per identity, in DIR.
@@ -37,11 +37,13 @@ document and one signed permissions document per identity, in DIR.
   --domains MIN-MAX  DDS domain ids the governance and the permissions cover (default 0-230,
                      all that Cyclone's access control accepts; graspd --domain 231/232 cannot
                      be secured)
+  --services LIST    graspd service names (graspd --service) the permissions cover, separated
+                     by commas: those only (default: the unnamed service only)
   --org NAME         the O= of every subject name (default "graspd test deployment")
 EOF
 }
 
-force=0 rogue=0 outsider=0 ddsperf=0 days=3650 domains=0-230 org="graspd test deployment" dir=
+force=0 rogue=0 outsider=0 ddsperf=0 days=3650 domains=0-230 services= org="graspd test deployment" dir=
 while [ $# -gt 0 ]; do
   case "$1" in
     --force) force=1 ;;
@@ -51,6 +53,7 @@ while [ $# -gt 0 ]; do
     --test-identities) rogue=1 outsider=1 ddsperf=1 ;;
     --days) days=${2:?--days needs a value}; shift ;;
     --domains) domains=${2:?--domains needs a value}; shift ;;
+    --services) services=${2:?--services needs a value}; shift ;;
     --org) org=${2:?--org needs a value}; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "make-credentials.sh: unknown option $1" >&2; usage >&2; exit 2 ;;
@@ -66,6 +69,12 @@ case "$domain_min$domain_max" in ''|*[!0-9]*)
 if [ "$domain_min" -gt "$domain_max" ] || [ "$domain_max" -gt 230 ]; then
   echo "make-credentials.sh: --domains wants MIN <= MAX <= 230 (a larger id makes Cyclone reject the governance)" >&2; exit 2
 fi
+services=${services//,/ }
+for s in $services; do
+  case "$s" in *[!A-Za-z0-9._-]*)
+    echo "make-credentials.sh: a service name has only letters, digits, '-', '_' and '.' ($s does not)" >&2; exit 2 ;; esac
+  [ ${#s} -le 64 ] || { echo "make-credentials.sh: a service name has at most 64 characters ($s)" >&2; exit 2; }
+done
 case "$org" in *[,/=+\"\\\<\>\;]*)
   echo "make-credentials.sh: --org may not contain , / = + \" \\ < > ;" >&2; exit 2 ;; esac
 command -v openssl >/dev/null || { echo "make-credentials.sh: openssl not found" >&2; exit 1; }
@@ -168,7 +177,7 @@ role_pub() {
 }
 role_sub() {
   case "$1" in
-    graspd) echo "$v/depth_frame $v/joint_state $i/worker_result $i/stage_event $i/heartbeat" \
+    graspd) echo "$v/depth_frame $v/joint_state $v/workers $i/worker_result $i/stage_event $i/heartbeat" \
                  "$i/arm_plans rt/*" ;;
     perception) echo "$i/frame" ;;
     inference) echo "$i/prepared_frame/*" ;;
@@ -180,11 +189,35 @@ role_sub() {
   esac
 }
 
-# graspd uses the default partition only, which a rule without <partitions> covers. One of
-# ddsperf's readers uses another partition.
+# A graspd service is a DDS partition (its name; the unnamed service is the default partition,
+# which a rule without <partitions> covers). One of ddsperf's readers uses another partition.
 partitions_xml() {
-  [ "$1" = ddsperf ] || return 0
-  printf '\n          <partitions><partition>*</partition></partitions>'
+  local s
+  if [ "$1" = ddsperf ]; then
+    printf '\n          <partitions><partition>*</partition></partitions>'
+  elif [ -n "$services" ]; then
+    printf '\n          <partitions>'
+    for s in $services; do printf '<partition>%s</partition>' "$s"; done
+    printf '</partitions>'
+  fi
+}
+
+# <publish> or <subscribe> rules for NAME's TOPICS: graspd's own in the service partitions, and
+# ROS 2's (rt/...) in the default partition, which ROS 2 nodes use whatever graspd's service.
+rules_xml() {  # publish|subscribe NAME "T1 T2 ..."
+  local kind=$1 name=$2 t list own=() ros=()
+  read -ra list <<<"$3"
+  for t in "${list[@]}"; do
+    case "$t" in rt/*) ros+=("$t") ;; *) own+=("$t") ;; esac
+  done
+  if [ ${#own[@]} -gt 0 ]; then
+    printf '        <%s>\n          <topics>\n%s\n          </topics>%s\n        </%s>\n' \
+      "$kind" "$(topics_xml "${own[*]}")" "$(partitions_xml "$name")" "$kind"
+  fi
+  if [ ${#ros[@]} -gt 0 ]; then
+    printf '        <%s>\n          <topics>\n%s\n          </topics>\n        </%s>\n' \
+      "$kind" "$(topics_xml "${ros[*]}")" "$kind"
+  fi
 }
 
 write_permissions() {  # NAME: DIR/NAME/permissions.{xml,p7s}, one grant for NAME's certificate
@@ -208,16 +241,8 @@ write_permissions() {  # NAME: DIR/NAME/permissions.{xml,p7s}, one grant for NAM
         <domains>
           <id_range><min>$domain_min</min><max>$domain_max</max></id_range>
         </domains>
-        <publish>
-          <topics>
-$(topics_xml "$(role_pub "$name")")
-          </topics>$(partitions_xml "$name")
-        </publish>
-        <subscribe>
-          <topics>
-$(topics_xml "$(role_sub "$name")")
-          </topics>$(partitions_xml "$name")
-        </subscribe>
+$(rules_xml publish "$name" "$(role_pub "$name")")
+$(rules_xml subscribe "$name" "$(role_sub "$name")")
       </allow_rule>
       <default>DENY</default>
     </grant>

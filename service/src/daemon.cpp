@@ -7,6 +7,7 @@
 #include <deque>
 #include <vector>
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "graspd/common/latency.hpp"
@@ -79,6 +80,9 @@ struct Daemon::Impl {
   dds::Writer<graspd_v1_ServiceStatus> status;
   dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
   dds::Writer<graspd_v1_WorkerPlaces> places;
+  /// The places every daemon of this service publishes: ours, and another daemon's when one runs
+  /// with the same service name on the domain (a mistake: both would answer every request).
+  dds::Reader<graspd_v1_WorkerPlaces> daemons;
   dds::Writer<graspd_v1_WorkerFrame> to_perception;
   dds::Reader<graspd_v1_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
@@ -107,6 +111,7 @@ struct Daemon::Impl {
   LogLimiter error_log;
   LogLimiter joint_log;  // malformed joint states
   LogLimiter extra_worker_log;  // heartbeats of a second remote worker of a stage
+  LogLimiter other_daemon_log;  // another daemon of the same service
   std::deque<uint64_t> recently_answered;  // whose arm plans may still arrive
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
@@ -130,6 +135,7 @@ struct Daemon::Impl {
         status(p, status_topic, dds::Qos::Latest),
         delivery_status(p, delivery_topic, dds::Qos::Latest),
         places(p, places_topic, dds::Qos::Latest),
+        daemons(p, places_topic, dds::Qos::Latest),
         to_perception(p, worker_frame_topic, dds::Qos::Reliable),
         worker_results(p, worker_result_topic, dds::Qos::Reliable),
         events(p, event_topic, dds::Qos::Reliable),
@@ -145,7 +151,7 @@ struct Daemon::Impl {
     waitset.attach(joint_states);
     if (c.ros2.enabled) {
       ros_joint_topic = std::make_unique<dds::Topic<sensor_msgs_msg_dds__JointState_>>(
-          p, ros2::dds_topic(c.ros2.joint_states_topic));
+          p, ros2::dds_topic(c.ros2.joint_states_topic), dds::Scope::Domain);
       ros_joint_states =
           std::make_unique<dds::Reader<sensor_msgs_msg_dds__JointState_>>(p, *ros_joint_topic, dds::Qos::RosDefault);
     }
@@ -310,8 +316,8 @@ struct Daemon::Impl {
   std::string why_not_serving(const WorkerSlot& w) const {
     if (!w.local && w.pid == 0) {
       return "worker " + w.name + (w.lost ? " on " + w.host + " was lost" : " has not joined") +
-             ": graspd does not start it (service.workers); start graspd-" + w.name + " --domain " +
-             std::to_string(launch.domain_id) + " on a host of the domain";
+             ": graspd does not start it (service.workers); start graspd-" + w.name + " " +
+             fmt::format("{}", fmt::join(launch.place_args(), " ")) + " on a host of the domain";
     }
     if (w.state != graspd_v1_WORKER_RUNNING) return "worker " + w.name + " is " + wire::worker_state_name(w.state);
     if (!w.connected) return "worker " + w.name + " is not connected yet";
@@ -440,7 +446,8 @@ struct Daemon::Impl {
   // ---- supervision ----
 
   void spawn(WorkerSlot& w) {
-    std::vector<std::string> args{"--domain", std::to_string(launch.domain_id), "--log-level", launch.log_level};
+    std::vector<std::string> args = launch.place_args();
+    args.insert(args.end(), {"--log-level", launch.log_level});
     if (!launch.config_file.empty()) {
       args.push_back("--config");
       args.push_back(launch.config_file);
@@ -484,8 +491,8 @@ struct Daemon::Impl {
     const std::string how = fmt::format("on {} (pid {}) sent no heartbeat for {:.1f} s", w.host, w.pid,
                                         config.service.heartbeat_timeout_s);
     spdlog::error("worker {} {}: lost; graspd did not start it and does not restart it: waiting for a worker {} to "
-                  "join on domain {}",
-                  w.name, how, w.name, launch.domain_id);
+                  "join on {}",
+                  w.name, how, w.name, launch.where());
     for (const auto& req : lost_with(w)) {
       answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
     }
@@ -674,6 +681,19 @@ struct Daemon::Impl {
                   [&] { places.write(out); });
   }
 
+  /// A daemon's places: when they are another daemon's, that daemon has our service name.
+  void on_daemon_places(const graspd_v1_WorkerPlaces& d) {
+    const std::string host = d.daemon_host ? d.daemon_host : "";
+    if (host == this_host && d.daemon_pid == static_cast<int32_t>(getpid())) return;
+    uint64_t held_back = 0;
+    if (other_daemon_log.allow(Clock::now(), Seconds(config.service.error_log_period_s), held_back)) {
+      spdlog::error("another graspd (on {}, pid {}) serves {} too: both answer every request and share the "
+                    "workers that join; give each daemon its own --service (docs/deploy.md \"Several daemons on "
+                    "one domain\") ({} more since the last error)",
+                    host, d.daemon_pid, launch.where(), held_back);
+    }
+  }
+
   void run() {
     std::string remote;
     for (auto& w : workers) {
@@ -685,8 +705,8 @@ struct Daemon::Impl {
     }
     if (!remote.empty()) {
       spdlog::info("not started here (service.workers): {}; graspd is ready once each has joined from a host of "
-                   "domain {}",
-                   remote, launch.domain_id);
+                   "{}",
+                   remote, launch.where());
     }
     bool was_ready = false;
     while (!shutdown_requested()) {
@@ -707,6 +727,7 @@ struct Daemon::Impl {
         });
       }
       worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
+      daemons.take_each([&](const graspd_v1_WorkerPlaces& d) { on_daemon_places(d); });
       requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
       if (ros2) {
         // Images the front end answered itself count as requests answered with an error.
@@ -731,7 +752,7 @@ struct Daemon::Impl {
       dispatch();  // results freed room, or graspd is ready again
       const bool ready = not_ready_reason().empty();
       if (ready != was_ready) {
-        spdlog::info(ready ? "graspd is ready on domain {}" : "graspd is not ready on domain {}: {}", launch.domain_id,
+        spdlog::info(ready ? "graspd is ready on {}" : "graspd is not ready on {}: {}", launch.where(),
                      not_ready_reason());
         was_ready = ready;
         last_status = {};
@@ -760,6 +781,16 @@ struct Daemon::Impl {
     publish_status();
   }
 };
+
+std::string WorkerLaunch::where() const {
+  return "domain " + std::to_string(domain_id) + (service.empty() ? "" : ", service " + service);
+}
+
+std::vector<std::string> WorkerLaunch::place_args() const {
+  std::vector<std::string> args{"--domain", std::to_string(domain_id)};
+  if (!service.empty()) args.insert(args.end(), {"--service", service});
+  return args;
+}
 
 Daemon::Daemon(dds::Participant& participant, const Config& config, WorkerLaunch launch)
     : impl_(std::make_unique<Impl>(participant, config, std::move(launch))) {}

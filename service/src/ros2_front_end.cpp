@@ -22,6 +22,7 @@ struct Ros2FrontEnd::Impl {
   const Ros2Config& config;
   WriteGuard guard;
   const std::string image_topic, info_topic, poses_topic, grasps_topic, arm_plans_topic;
+  // The ROS 2 topics are the domain's (dds::Scope::Domain): ROS 2 nodes know no service name.
   dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
   dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
   dds::Topic<tf2_msgs_msg_dds__TFMessage_> tf_t, tf_static_t;
@@ -59,13 +60,13 @@ struct Ros2FrontEnd::Impl {
         poses_topic(ros2::dds_topic(c.poses_topic)),
         grasps_topic(ros2::dds_topic(c.grasps_topic)),
         arm_plans_topic(ros2::dds_topic(c.arm_plans_topic)),
-        image_t(p, image_topic),
-        info_t(p, info_topic),
-        tf_t(p, topics::kRosTf),
-        tf_static_t(p, topics::kRosTfStatic),
-        poses_t(p, poses_topic),
-        grasps_t(p, grasps_topic),
-        arm_plans_t(p, arm_plans_topic),
+        image_t(p, image_topic, dds::Scope::Domain),
+        info_t(p, info_topic, dds::Scope::Domain),
+        tf_t(p, topics::kRosTf, dds::Scope::Domain),
+        tf_static_t(p, topics::kRosTfStatic, dds::Scope::Domain),
+        poses_t(p, poses_topic, dds::Scope::Domain),
+        grasps_t(p, grasps_topic, dds::Scope::Domain),
+        arm_plans_t(p, arm_plans_topic, dds::Scope::Domain),
         status_t(p, topics::kRos2Status),
         images(p, image_t, dds::Qos::SensorData),
         infos(p, info_t, dds::Qos::SensorData),

@@ -32,20 +32,24 @@ class DaemonTest : public ::testing::Test {
  protected:
   /// Starts graspd on `domain` and waits until it reports ready (the status's `ready`: every
   /// worker heard from and connected; never a sleep).
-  /// `graspd`: the daemon's executable (default: this build's).
-  void start(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "") {
-    launch(domain, extra_args, graspd);
+  /// `graspd`: the daemon's executable (default: this build's). `service`: graspd --service, and
+  /// the client's service ("" = the unnamed one).
+  void start(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "",
+             const std::string& service = "") {
+    launch(domain, extra_args, graspd, service);
     auto ready = client_->wait_ready(std::chrono::seconds(30));
     ASSERT_TRUE(ready) << ready.error();
   }
 
   /// Starts graspd on `domain` and a client, without waiting for anything.
-  void launch(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "") {
+  void launch(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "",
+              const std::string& service = "") {
     domain_ = domain;
     std::vector<std::string> args{"--domain", std::to_string(domain)};
+    if (!service.empty()) args.insert(args.end(), {"--service", service});
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     daemon_ = std::make_unique<service::ChildProcess>(graspd.empty() ? bin_dir() + "/graspd" : graspd, args);
-    client_ = std::make_unique<client::Client>(domain);
+    client_ = std::make_unique<client::Client>(domain, "", service);
   }
 
   void TearDown() override {

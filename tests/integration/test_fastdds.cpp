@@ -60,6 +60,25 @@ TEST_F(FastDdsClient, NativeFrameGetsTheSameGraspsAsGraspctl) {
   }
 }
 
+// A named service (graspd --service) is a DDS partition, which a client on another stack sets on its
+// publisher and subscriber (docs/deploy.md "Several daemons on one domain").
+TEST_F(FastDdsClient, NativeFrameReachesTheNamedServiceOfItsPartitionOnly) {
+  constexpr uint32_t kNamedDomain = 184;
+  start(kNamedDomain, {}, "", "robot-a");
+  const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
+  const std::string args =
+      " --domain " + std::to_string(kNamedDomain) + " --depth " + files.depth + " --camera " + files.camera;
+  const CommandRun named = run_command(fastdds_client() + " native --timeout 30 --service robot-a" + args);
+  ASSERT_EQ(named.exit_code, 0) << named.out << named.err;
+  EXPECT_EQ(json::parse(named.out).at("status"), "ok") << named.out;
+  const CommandRun unnamed = run_command(fastdds_client() + " native --timeout 3" + args);
+  EXPECT_NE(unnamed.exit_code, 0) << unnamed.out;
+  EXPECT_NE(unnamed.err.find("no graspd on DDS domain 184 within"), std::string::npos) << unnamed.err;
+  auto s = client().status(std::chrono::seconds(5), true);
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_EQ(s->requests_received, 1u) << "the frame without the partition reached graspd";
+}
+
 constexpr uint32_t kRos2Domain = 119;
 constexpr uint32_t kRos2MissingTfDomain = 122;
 

@@ -23,15 +23,21 @@ class Security : public ::testing::Test {
  protected:
   /// Makes test credentials (with the "rogue" and "outsider" identities) and starts graspd under
   /// the secure profile as identity "graspd"; waits until a valid client sees it ready.
-  void start(uint32_t domain) {
+  /// `service`: graspd --service, the credentials' --services, and the service graspctl talks to.
+  void start(uint32_t domain, const std::string& service = "") {
     domain_ = domain;
+    service_ = service;
     dir_ = scratch_dir();
     credentials_ = dir_ / "credentials";
-    const auto made = run_command(std::string(GRASPD_SOURCE_DIR) + "/deploy/secure/make-credentials.sh --rogue --outsider " +
+    const std::string services = service.empty() ? "" : " --services " + service;
+    const auto made = run_command(std::string(GRASPD_SOURCE_DIR) +
+                                  "/deploy/secure/make-credentials.sh --rogue --outsider" + services + " " +
                                   credentials_.string());
     ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
+    std::vector<std::string> args{"--domain", std::to_string(domain)};
+    if (!service.empty()) args.insert(args.end(), {"--service", service});
     daemon_ = std::make_unique<service::ChildProcess>(
-        bin_dir() + "/graspd", std::vector<std::string>{"--domain", std::to_string(domain)},
+        bin_dir() + "/graspd", args,
         std::vector<std::string>{"CYCLONEDDS_URI=" + profile(), "GRASPD_SECURE_DIR=" + credentials_.string(),
                                  "GRASPD_IDENTITY=graspd"});
     const auto ready = graspctl("client", "status --wait 60 --json");
@@ -45,8 +51,10 @@ class Security : public ::testing::Test {
 
   static std::string profile() { return "file://" + std::string(GRASPD_SOURCE_DIR) + "/deploy/secure/cyclonedds-secure.xml"; }
 
-  /// graspctl as `identity` ("" = without any security configuration).
-  CommandRun graspctl(const std::string& identity, const std::string& args) const {
+  /// graspctl as `identity` ("" = without any security configuration), for the service of start()
+  /// unless `args` names one.
+  CommandRun graspctl(const std::string& identity, std::string args) const {
+    if (!service_.empty() && args.find("--service") == std::string::npos) args += " --service " + service_;
     std::string env;
     if (!identity.empty()) {
       env = "CYCLONEDDS_URI=" + profile() + " GRASPD_SECURE_DIR=" + credentials_.string() + " GRASPD_IDENTITY=" + identity +
@@ -90,6 +98,7 @@ class Security : public ::testing::Test {
   }
 
   uint32_t domain_ = 0;
+  std::string service_;
   fs::path dir_, credentials_;
   RequestFiles files_;
   std::unique_ptr<service::ChildProcess> daemon_;
@@ -153,6 +162,21 @@ TEST_F(Security, PermissionsWithoutTheTopicsAllowNothing) {
   EXPECT_EQ(requests_received(), 0u) << "a frame of a participant without permissions reached graspd";
   const auto seen = watch_while_served("outsider");
   EXPECT_EQ(seen.find("request_id"), std::string::npos) << seen;
+}
+
+// A named service is a partition (docs/deploy.md "Several daemons on one domain"): credentials made
+// with --services grant it, and only it, so a valid client is served there and refused elsewhere.
+TEST_F(Security, ANamedServiceIsServedWhereThePermissionsGrantItsPartitionOnly) {
+  start(185, "robot-a");
+  const auto r = graspctl("client", request_args(30));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "ok") << r.out;
+  for (const std::string other : {"--service robot-b", "--service ''"}) {
+    const auto refused = graspctl("client", "status --timeout 5 " + other);
+    EXPECT_NE(refused.exit_code, 0) << other << ": " << refused.out;
+    EXPECT_NE(refused.err.find("Not Allowed By Security"), std::string::npos) << other << ": " << refused.err;
+  }
+  EXPECT_EQ(requests_received(), 1u);
 }
 
 }  // namespace

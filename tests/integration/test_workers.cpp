@@ -392,5 +392,116 @@ TEST(GraspdWorkersOption, AnUnknownWorkerStopsGraspdWithTheReason) {
   EXPECT_NE(run.err.find("unknown worker 'gpu'"), std::string::npos) << run.err;
 }
 
+
+// Several daemons on one domain (docs/deploy.md "Several daemons on one domain"): each has its own
+// service name; its workers and clients take the same one and see nothing of the other service.
+class SeveralDaemons : public ::testing::Test {
+ protected:
+  static constexpr uint32_t kDomain = 183;      // two services
+  static constexpr uint32_t kTwinDomain = 186;  // one service, two daemons (tests run in parallel)
+
+  /// One robot's service: its daemon (perception and planner started by it), an inference worker
+  /// started by hand as on an inference host, and a client.
+  struct Robot {
+    explicit Robot(const std::string& service_name, uint32_t domain_id = kDomain)
+        : domain(domain_id),
+          name(service_name),
+          daemon(bin_dir() + "/graspd", args({"--workers", "perception,planner"})),
+          inference(std::make_unique<service::ChildProcess>(bin_dir() + "/graspd-inference", args({}))),
+          user(domain_id, "", service_name) {}
+    ~Robot() {
+      if (inference) inference->signal(SIGCONT);
+      if (inference) inference->stop(std::chrono::milliseconds(5000));
+      daemon.stop(std::chrono::milliseconds(5000));
+    }
+    std::vector<std::string> args(std::vector<std::string> extra) const {
+      extra.insert(extra.begin(), {"--domain", std::to_string(domain), "--service", name});
+      return extra;
+    }
+    uint32_t domain;
+    std::string name;
+    service::ChildProcess daemon;
+    std::unique_ptr<service::ChildProcess> inference;
+    client::Client user;  ///< a client of this service
+  };
+
+  /// A fresh status of `robot`'s service (fails the test when none arrives).
+  static client::StatusInfo status_of(Robot& robot) {
+    auto s = robot.user.status(5s, true);
+    EXPECT_TRUE(s) << s.error();
+    return s ? *s : client::StatusInfo{};
+  }
+};
+
+TEST_F(SeveralDaemons, EachAnswersOnlyItsOwnClientsAndKeepsItsOwnWorkers) {
+  Robot a("robot-a"), b("robot-b");
+  for (Robot* r : {&a, &b}) {
+    auto ready = r->user.wait_ready(60s);
+    ASSERT_TRUE(ready) << r->name << ": " << ready.error();
+  }
+  // Each daemon took the inference worker of its own service, and no other.
+  for (Robot* r : {&a, &b}) {
+    const auto s = status_of(*r);
+    EXPECT_EQ(s.daemon_pid, r->daemon.pid()) << r->name;
+    const auto inference = worker_in(s, "inference");
+    EXPECT_EQ(inference.origin, "remote");
+    EXPECT_EQ(inference.pid, r->inference->pid()) << r->name;
+    EXPECT_EQ(std::count_if(s.workers.begin(), s.workers.end(), [](const auto& w) { return w.name == "inference"; }),
+              1)
+        << r->name << ": the other service's inference worker joined this one";
+  }
+
+  // One request each: each daemon received exactly its own client's.
+  const client::DepthRequest req = make_request(named_scene("box"), {});
+  for (Robot* r : {&a, &b}) {
+    auto served = r->user.request(req, 20s);
+    ASSERT_TRUE(served) << r->name << ": " << served.error();
+    EXPECT_TRUE(served->ok) << r->name << ": " << served->message;
+  }
+  for (Robot* r : {&a, &b}) {
+    EXPECT_EQ(status_of(*r).requests_received, 1u) << r->name << " received the other service's frame";
+  }
+
+  // A client of the unnamed service on the domain finds no daemon, and says where it looked.
+  client::Client unnamed(kDomain);
+  const auto none = unnamed.status(3s);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().find("no graspd answered on domain 183 within"), std::string::npos) << none.error();
+  const auto shown = run_command(bin_dir() + "/graspctl status --domain 183 --service robot-b");
+  EXPECT_EQ(shown.exit_code, 0) << shown.out << shown.err;
+  EXPECT_NE(shown.out.find("on domain 183, service robot-b: ready"), std::string::npos) << shown.out;
+  const auto elsewhere = run_command(bin_dir() + "/graspctl status --domain 183 --service robot-c --timeout 2");
+  EXPECT_EQ(elsewhere.exit_code, 2);
+  EXPECT_NE(elsewhere.err.find("domain 183, service robot-c"), std::string::npos) << elsewhere.err;
+
+  // Robot a's inference worker hangs: a's request is answered worker_failed, b serves on.
+  a.inference->signal(SIGSTOP);
+  auto failed = a.user.wait_result(a.user.send(req), 20s);
+  ASSERT_TRUE(failed) << failed.error();
+  EXPECT_EQ(failed->status, "worker_failed");
+  auto served = b.user.request(req, 20s);
+  ASSERT_TRUE(served) << served.error();
+  EXPECT_TRUE(served->ok) << served->message;
+  const auto b_status = status_of(b);
+  EXPECT_TRUE(b_status.ready);
+  EXPECT_FALSE(worker_in(b_status, "inference").lost);
+  EXPECT_TRUE(eventually([&] { return worker_in(status_of(a), "inference").lost; }));
+}
+
+TEST_F(SeveralDaemons, ASecondDaemonWithTheSameServiceNameIsReportedAsAnError) {
+  Robot a("robot-a", kTwinDomain);
+  auto ready = a.user.wait_ready(60s);
+  ASSERT_TRUE(ready) << ready.error();
+  // A user starts another daemon with the same name: it runs (it may be a deliberate standby for a
+  // moment), and says what is wrong until it is stopped.
+  const auto twin = run_command("timeout --preserve-status -s TERM 8 " + bin_dir() +
+                                "/graspd --workers none --domain 186 --service robot-a");
+  EXPECT_EQ(twin.exit_code, 0) << "graspd stops cleanly on SIGTERM: " << twin.err;
+  EXPECT_NE(twin.err.find("another graspd (on " + host_name() + ", pid " + std::to_string(a.daemon.pid()) +
+                          ") serves domain 186, service robot-a too"),
+            std::string::npos)
+      << twin.err;
+}
+
 }  // namespace
 }  // namespace graspd::integration

@@ -125,7 +125,7 @@ int run_native(const NativeOptions& o) {
   const uint64_t request_id = o.request_id != 0 ? o.request_id : default_request_id();
   const auto deadline = deadline_after(o.timeout_s);
 
-  Participant participant(o.domain, o.transport);
+  Participant participant(o.domain, o.transport, o.service);
   auto frame_qos = writer_qos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, dds::KEEP_ALL_HISTORY_QOS);
   enable_heartbeat_on_demand(frame_qos);
   auto* frames = participant.writer(participant.topic<v1::DepthFramePubSubType>(kDepthFrameTopic), frame_qos);
@@ -157,8 +157,9 @@ int run_native(const NativeOptions& o) {
       return report_interrupted();
     case WaitOutcome::kTimedOut: {
       if (!have_status && matched_readers(frames) == 0) {
-        spdlog::error("no graspd on DDS domain {} within {} s (is graspd running with --domain {}?)", o.domain,
-                      o.timeout_s, o.domain);
+        const std::string service = o.service.empty() ? "" : " --service " + o.service;
+        spdlog::error("no graspd on DDS domain {}{} within {} s (is graspd running with --domain {}{}?)", o.domain,
+                      service.empty() ? "" : ", service " + o.service, o.timeout_s, o.domain, service);
       } else if (have_status && !status.ready()) {
         std::string workers;
         for (const auto& w : status.workers()) workers += fmt::format(" {}={}", w.name(), worker_state_name(w.state()));

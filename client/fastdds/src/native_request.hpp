@@ -14,6 +14,7 @@ struct NativeOptions {
   std::string depth_file;
   std::string camera_file;
   uint32_t domain = 0;
+  std::string service;      ///< graspd's service name (its DDS partition); empty = the unnamed service
   double timeout_s = 10.0;  ///< for graspd to appear and answer, together
   uint64_t request_id = 0;  ///< 0 = (pid << 32) | 1
   TransportOptions transport;

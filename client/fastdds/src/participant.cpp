@@ -106,15 +106,21 @@ void route_fastdds_log_to_stderr() {
   dds::Log::SetVerbosity(dds::Log::Kind::Error);
 }
 
-Participant::Participant(uint32_t domain, const TransportOptions& transport) {
+Participant::Participant(uint32_t domain, const TransportOptions& transport, const std::string& partition) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(domain, participant_qos(transport));
   if (!participant_) {
     throw DdsError("cannot join DDS domain " + std::to_string(domain) + " on " + transport.interface_address +
                    " (is the address one of this host's interfaces? is the domain id at most 232?)");
   }
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  dds::PublisherQos publisher_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos subscriber_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!partition.empty()) {
+    publisher_qos.partition().push_back(partition.c_str());
+    subscriber_qos.partition().push_back(partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (!publisher_ || !subscriber_) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);

@@ -45,8 +45,10 @@ void route_fastdds_log_to_stderr();
 /// One DomainParticipant with a publisher and a subscriber; deletes everything it created.
 class Participant {
  public:
-  /// Joins `domain`; throws DdsError when Fast DDS refuses the configuration.
-  Participant(uint32_t domain, const TransportOptions& transport);
+  /// Joins `domain`; throws DdsError when Fast DDS refuses the configuration. `partition`: the
+  /// only partition of the publisher and the subscriber (graspd's service name, as graspd --service
+  /// makes it); empty = the default partition.
+  Participant(uint32_t domain, const TransportOptions& transport, const std::string& partition = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

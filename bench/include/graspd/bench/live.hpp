@@ -15,6 +15,7 @@ namespace graspd::bench {
 
 struct LiveOptions {
   uint32_t domain_id = 0;
+  std::string service;     ///< graspd's (and the mock robot's) service name; "" = the unnamed one
   std::string dds_xml;     ///< Cyclone XML; empty = graspd's built-in
   double timeout_s = 60;   ///< for graspd and the mock robot to appear, and for each answer
 };

@@ -22,6 +22,7 @@ namespace graspd::bench {
 
 struct LoadOptions {
   uint32_t domain = 0;
+  std::string service;     ///< graspd's service name ("" = the unnamed one)
   std::string config_xml;  ///< Cyclone XML of the clients; empty = graspd's built-in one
   int clients = 3;
   double fps = 30;                                ///< per client

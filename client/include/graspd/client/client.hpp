@@ -135,8 +135,10 @@ struct StatusInfo {
 
 class Client {
  public:
-  /// Joins `domain_id` (config_xml: Cyclone XML; empty = graspd's built-in loopback config).
-  explicit Client(uint32_t domain_id, const std::string& config_xml = "");
+  /// Joins `domain_id` (config_xml: Cyclone XML; empty = graspd's built-in loopback config) and
+  /// talks to the graspd of `service` there ("" = the unnamed service; graspd --service).
+  /// @throws dds::Error when `service` is not a valid service name
+  explicit Client(uint32_t domain_id, const std::string& config_xml = "", const std::string& service = "");
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;

@@ -63,43 +63,69 @@ enum class Qos {
                ///< broadcaster never overwrites another's transforms before they are read
 };
 
+/// Whose a topic is. graspd's own topics belong to one service: several daemons (two robots, a
+/// standby) share a domain, each with its own service name, and a daemon, its workers and its
+/// clients see only the endpoints of their service (the name is the DDS partition of every
+/// publisher and subscriber). ROS 2 topics (rt/...) belong to the whole domain: ROS 2 nodes use
+/// the default partition (docs/dds.md "Service names").
+enum class Scope {
+  Service,  ///< in the participant's service partition (the default partition when it has none)
+  Domain,   ///< in the default partition, whatever the participant's service
+};
+
 /// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI
 /// when that is set) the first time a participant of the process joins it.
 class Participant {
  public:
   /// @param domain_id DDS domain id
   /// @param config_xml Cyclone XML configuration text; empty = Cyclone's defaults / CYCLONEDDS_URI
-  explicit Participant(uint32_t domain_id, const std::string& config_xml = "");
+  /// @param service the service whose topics this participant reads and writes (Scope::Service);
+  ///        empty = the default partition, the unnamed service
+  /// @throws Error when `service` is not a valid service name (graspd::service_name_error)
+  explicit Participant(uint32_t domain_id, const std::string& config_xml = "", const std::string& service = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_.handle(); }
   uint32_t domain_id() const { return domain_id_; }
+  /// The service name ("" for the unnamed service).
+  const std::string& service() const { return service_; }
+  /// "domain 7" or "domain 7, service robot-a": where this participant is, for messages.
+  std::string where() const;
+  /// The parent of a writer (a publisher) or of a reader (a subscriber) of a topic of `scope`.
+  dds_entity_t publisher(Scope scope) const;
+  dds_entity_t subscriber(Scope scope) const;
 
  private:
   uint32_t domain_id_;
+  std::string service_;
   Entity participant_;
+  Entity publisher_;   // in the service partition; none for the unnamed service
+  Entity subscriber_;
 };
 
 /// Creates a QoS object for a profile; the caller owns it (dds_delete_qos).
 dds_qos_t* make_qos(Qos profile);
 
-/// A topic of generated type T.
+/// A topic of generated type T; its writers and readers are in the partition of its scope.
 template <class T>
 class Topic {
  public:
-  Topic(const Participant& participant, const std::string& name)
+  Topic(const Participant& participant, const std::string& name, Scope scope = Scope::Service)
       : entity_(check(dds_create_topic(participant.handle(), wire::TopicTraits<T>::descriptor(),
                                        name.c_str(), nullptr, nullptr),
                       "dds_create_topic")),
-        name_(name) {}
+        name_(name),
+        scope_(scope) {}
   dds_entity_t handle() const { return entity_.handle(); }
   const std::string& name() const { return name_; }
+  Scope scope() const { return scope_; }
 
  private:
   Entity entity_;
   std::string name_;
+  Scope scope_;
 };
 
 /// Number of readers (for a writer) or writers (for a reader) currently matched.
@@ -115,7 +141,7 @@ class Writer {
   Writer(const Participant& participant, const Topic<T>& topic, Qos profile, int keep_last = 0) {
     dds_qos_t* qos = make_qos(profile);
     if (keep_last > 0) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, keep_last);
-    dds_entity_t w = dds_create_writer(participant.handle(), topic.handle(), qos, nullptr);
+    dds_entity_t w = dds_create_writer(participant.publisher(topic.scope()), topic.handle(), qos, nullptr);
     dds_delete_qos(qos);
     entity_ = Entity(check(w, "dds_create_writer"));
   }
@@ -135,7 +161,7 @@ class Reader {
  public:
   Reader(const Participant& participant, const Topic<T>& topic, Qos profile) {
     dds_qos_t* qos = make_qos(profile);
-    dds_entity_t r = dds_create_reader(participant.handle(), topic.handle(), qos, nullptr);
+    dds_entity_t r = dds_create_reader(participant.subscriber(topic.scope()), topic.handle(), qos, nullptr);
     dds_delete_qos(qos);
     entity_ = Entity(check(r, "dds_create_reader"));
     condition_ = Entity(check(dds_create_readcondition(entity_.handle(), DDS_ANY_STATE),

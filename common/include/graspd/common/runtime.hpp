@@ -20,11 +20,19 @@ const char* version();
 struct CommonOptions {
   std::string config_file;     ///< --config
   uint32_t domain_id = 0;      ///< --domain
+  std::string service;         ///< --service: the service name, "" for the unnamed one (dds::Scope)
   std::string log_level = "info";
 };
 
-/// Adds --config, --domain and --log-level to an app.
+/// Adds --config, --domain, --service and --log-level to an app.
 void add_common_options(CLI::App& app, CommonOptions& options);
+
+/// Why `name` cannot be a service name ("" when it can): 1 to 64 letters, digits, '-', '_' and
+/// '.', so that it never is a DDS partition wildcard ('*', '?', '[').
+std::string service_name_error(const std::string& name);
+
+/// Adds --service to an app (or a subcommand), checked as a service name, stored in `service`.
+void add_service_option(CLI::App& app, std::string& service);
 
 /// Sets the process-wide logger: "[time] [name] [level] message" on stderr.
 void setup_logging(const std::string& process_name, const std::string& level);

@@ -26,9 +26,8 @@ int run_worker_main(int argc, char** argv, const std::string& name, const std::s
   install_shutdown_handlers();
   try {
     const Config config = load_config(options.config_file);
-    spdlog::info("graspd-{} {} on domain {}, pid {}: {}", name, version(), options.domain_id, getpid(),
-                 config.summary());
-    dds::Participant participant(options.domain_id, config.dds_xml());
+    dds::Participant participant(options.domain_id, config.dds_xml(), options.service);
+    spdlog::info("graspd-{} {} on {}, pid {}: {}", name, version(), participant.where(), getpid(), config.summary());
     Node node(participant, config);
     node.run();
   } catch (const std::exception& e) {
