@@ -24,7 +24,9 @@ class Security : public ::testing::Test {
   /// Makes test credentials (with the "rogue" and "outsider" identities) and starts graspd under
   /// the secure profile as identity "graspd"; waits until a valid client sees it ready.
   /// `service`: graspd --service, the credentials' --services, and the service graspctl talks to.
-  void start(uint32_t domain, const std::string& service = "") {
+  /// `remote_inference`: graspd starts perception and the planner only; the inference worker is
+  /// started here, by hand as on another host, with its own identity.
+  void start(uint32_t domain, const std::string& service = "", bool remote_inference = false) {
     domain_ = domain;
     service_ = service;
     dir_ = scratch_dir();
@@ -36,10 +38,18 @@ class Security : public ::testing::Test {
     ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
     std::vector<std::string> args{"--domain", std::to_string(domain)};
     if (!service.empty()) args.insert(args.end(), {"--service", service});
-    daemon_ = std::make_unique<service::ChildProcess>(
-        bin_dir() + "/graspd", args,
-        std::vector<std::string>{"CYCLONEDDS_URI=" + profile(), "GRASPD_SECURE_DIR=" + credentials_.string(),
-                                 "GRASPD_IDENTITY=graspd"});
+    const auto as = [&](const std::string& identity) {
+      return std::vector<std::string>{"CYCLONEDDS_URI=" + profile(), "GRASPD_SECURE_DIR=" + credentials_.string(),
+                                      "GRASPD_IDENTITY=" + identity};
+    };
+    if (remote_inference) {
+      args.insert(args.end(), {"--workers", "perception,planner"});
+      std::vector<std::string> worker_args{"--domain", std::to_string(domain)};
+      if (!service.empty()) worker_args.insert(worker_args.end(), {"--service", service});
+      inference_ =
+          std::make_unique<service::ChildProcess>(bin_dir() + "/graspd-inference", worker_args, as("inference"));
+    }
+    daemon_ = std::make_unique<service::ChildProcess>(bin_dir() + "/graspd", args, as("graspd"));
     const auto ready = graspctl("client", "status --wait 60 --json");
     ASSERT_EQ(ready.exit_code, 0) << ready.out << ready.err;
     files_ = write_request_files(dir_, testing::make_request(testing::named_scene("box"), {}));
@@ -47,6 +57,7 @@ class Security : public ::testing::Test {
 
   void TearDown() override {
     if (daemon_) daemon_->stop(std::chrono::milliseconds(5000));
+    if (inference_) inference_->stop(std::chrono::milliseconds(5000));
   }
 
   static std::string profile() { return "file://" + std::string(GRASPD_SOURCE_DIR) + "/deploy/secure/cyclonedds-secure.xml"; }
@@ -101,7 +112,7 @@ class Security : public ::testing::Test {
   std::string service_;
   fs::path dir_, credentials_;
   RequestFiles files_;
-  std::unique_ptr<service::ChildProcess> daemon_;
+  std::unique_ptr<service::ChildProcess> daemon_, inference_;
 };
 
 // A client with valid credentials is served: status, and a frame answered with grasps (the
@@ -162,6 +173,22 @@ TEST_F(Security, PermissionsWithoutTheTopicsAllowNothing) {
   EXPECT_EQ(requests_received(), 0u) << "a frame of a participant without permissions reached graspd";
   const auto seen = watch_while_served("outsider");
   EXPECT_EQ(seen.find("request_id"), std::string::npos) << seen;
+}
+
+// A worker started by hand (as on another host) authenticates as itself and joins: the daemon
+// reports it remote and a valid client is served through it.
+TEST_F(Security, ARemoteWorkerWithItsOwnIdentityJoinsAndServes) {
+  start(187, "", true);
+  const auto status = graspctl("client", "status --json");
+  ASSERT_EQ(status.exit_code, 0) << status.out << status.err;
+  const auto s = nlohmann::json::parse(status.out);
+  ASSERT_EQ(s["workers"].size(), 3u) << status.out;
+  EXPECT_EQ(s["workers"][1]["name"], "inference");
+  EXPECT_EQ(s["workers"][1]["origin"], "remote");
+  EXPECT_EQ(s["workers"][1]["pid"], inference_->pid());
+  const auto r = graspctl("client", request_args(30));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "ok") << r.out;
 }
 
 // A named service is a partition (docs/deploy.md "Several daemons on one domain"): credentials made
