@@ -2,7 +2,7 @@
 # library in every build, so that the test suite runs the seed corpora and the regression inputs
 # through them; with GRASPD_FUZZ (the fuzz preset, clang) each also becomes a libFuzzer executable
 # graspd-fuzz-<name>, which scripts/fuzz.sh runs.
-set(GRASPD_FUZZ_HARNESSES depth_frame ros2_frame config camera_json depth_image mesh object_urdf)
+set(GRASPD_FUZZ_HARNESSES depth_frame ros2_frame config camera_json depth_image mesh ply object_urdf)
 
 set(_sources)
 foreach(h IN LISTS GRASPD_FUZZ_HARNESSES)

@@ -2,6 +2,7 @@
 /// graspd-fuzz-seeds: writes the seed corpora of fuzz/corpus/ (one folder per harness): valid
 /// inputs of each kind, so that fuzzing starts from what graspd serves and mutates from there.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -213,6 +214,31 @@ void files(const fs::path& out, const fs::path& source) {
   write_text(out / "mesh" / "cube_obj", std::string(1, '\0') + cube_obj);
   write_text(out / "mesh" / "tetra_stl", std::string(1, '\1') + tetra_stl);
   write_text(out / "mesh" / "tetra_ply", std::string(1, '\2') + tetra_ply);
+  write_text(out / "ply" / "tetra_ascii", tetra_ply);
+  // The same tetrahedron in both binary byte orders, with a colour per vertex the reader skips.
+  for (const bool big_endian : {false, true}) {
+    std::string ply = std::string("ply\nformat binary_") + (big_endian ? "big" : "little") +
+                      "_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property uchar red\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+    const auto put = [&](const void* value, size_t size) {
+      std::string bytes(static_cast<const char*>(value), size);
+      if (big_endian != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)) std::reverse(bytes.begin(), bytes.end());
+      ply += bytes;
+    };
+    const float corners[4][3] = {{0, 0, 0}, {0.03f, 0, 0}, {0, 0.03f, 0}, {0, 0, 0.03f}};
+    for (const auto& c : corners) {
+      for (const float v : c) put(&v, sizeof v);
+      ply += '\x80';
+    }
+    const int32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (const auto& f : faces) {
+      ply += '\3';
+      for (const int32_t i : f) put(&i, sizeof i);
+    }
+    const std::string name = big_endian ? "tetra_big_endian" : "tetra_little_endian";
+    write_text(out / "mesh" / ("tetra_ply_" + name.substr(6)), std::string(1, '\2') + ply);
+    write_text(out / "ply" / name, ply);
+  }
 
   const std::string urdf =
       "<?xml version=\"1.0\"?>\n<robot name=\"thing\">\n  <link name=\"base\">\n"
@@ -243,7 +269,8 @@ int main(int argc, char** argv) {
   app.add_option("--source", source, "graspd's source folder (the configs of deploy/ are seeds)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    for (const char* h : {"depth_frame", "ros2_frame", "config", "camera_json", "depth_image", "mesh", "object_urdf"}) {
+    for (const char* h :
+         {"depth_frame", "ros2_frame", "config", "camera_json", "depth_image", "mesh", "ply", "object_urdf"}) {
       fs::create_directories(fs::path(out) / h);
     }
     depth_frames(fs::path(out) / "depth_frame");

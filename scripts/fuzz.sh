@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 
 seconds=${1:-60}
 shift || true
-all=(depth_frame ros2_frame config camera_json depth_image mesh object_urdf)
+all=(depth_frame ros2_frame config camera_json depth_image mesh ply object_urdf)
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=("${all[@]}")
 for h in "${harnesses[@]}"; do

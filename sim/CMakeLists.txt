@@ -19,6 +19,7 @@ add_library(graspd_sim STATIC
   src/internal/free_state_integrator.cpp
   src/internal/gripper_shapes.cpp
   src/internal/physics_geometry.cpp
+  src/internal/ply_reader.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/objects.cpp

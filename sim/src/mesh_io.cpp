@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cctype>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -13,6 +17,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
+
+#include "internal/ply_reader.hpp"
 
 namespace graspd::sim {
 namespace {
@@ -178,36 +184,63 @@ std::vector<Eigen::Vector3i> triangulate_polygon(const std::vector<Eigen::Vector
   return out;
 }
 
-/// Whether `head` has a line that is "end_header" (spaces, tabs and a carriage return may follow
-/// it before the line's end).
-bool has_end_header_line(const std::string& head) {
-  static const std::string kEnd = "end_header";
-  for (size_t at = head.find(kEnd); at != std::string::npos; at = head.find(kEnd, at + kEnd.size())) {
-    if (at != 0 && head[at - 1] != '\n' && head[at - 1] != '\r') continue;
-    size_t end = at + kEnd.size();
-    while (end < head.size() && (head[end] == ' ' || head[end] == '\t' || head[end] == '\r')) ++end;
-    if (end < head.size() && head[end] == '\n') return true;
-  }
-  return false;
-}
+namespace {
 
-/// What assimp 5.2 cannot be given: a PLY file (assimp knows one by its first bytes, whatever
-/// its name) whose header never ends makes its PLY reader loop forever, and so does one whose
-/// "end_header" is followed by other bytes on its line (both found by fuzzing,
-/// docs/reliability.md). A PLY header ends with an "end_header" line within its first 64 KiB.
-void check_before_assimp(const std::string& path) {
+std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string head(64 * 1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
-  if (head.rfind("ply", 0) == 0 && !has_end_header_line(head)) {
-    throw load_error(path, "a PLY file whose header has no end_header line in its first 64 KiB");
-  }
+  if (!in) throw load_error(path, "Unable to open file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
-TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
-  check_before_assimp(path);
-  Assimp::Importer importer;
+/// Whether graspd reads the file as PLY itself (internal/ply_reader.hpp says why not assimp):
+/// when it is called .ply, or when it begins as PLY and assimp knows no other format by its
+/// name (assimp would then take it for PLY by its first bytes).
+bool is_ply(const std::string& path, const Assimp::Importer& importer) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".ply") return true;
+  if (!ext.empty() && importer.IsExtensionSupported(ext)) return false;
+  std::ifstream in(path, std::ios::binary);
+  std::string head(3, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return internal::begins_as_ply(head);
+}
+
+/// The PLY file's polygons as one part.
+std::vector<TriangleMesh> ply_parts(const std::string& path) {
+  internal::PlyMesh ply;
+  try {
+    ply = internal::read_ply(file_bytes(path));
+  } catch (const std::runtime_error& e) {
+    throw load_error(path, e.what());
+  }
+  PartBuilder part;
+  std::vector<aiVector3D> corners;
+  std::size_t begin = 0;
+  for (std::size_t f = 0; f < ply.face_ends.size(); ++f) {
+    corners.clear();
+    for (std::size_t i = begin; i < ply.face_ends[f]; ++i) {
+      const std::int64_t v = ply.face_indices[i];
+      if (v < 0 || static_cast<std::uint64_t>(v) >= ply.vertices.size()) {
+        throw load_error(path, "face " + std::to_string(ply.face_numbers[f]) + " refers to vertex " +
+                                   std::to_string(v) + " of a mesh with " + std::to_string(ply.vertices.size()) +
+                                   " vertices");
+      }
+      const Eigen::Vector3f& p = ply.vertices[static_cast<std::size_t>(v)];
+      corners.emplace_back(p.x(), p.y(), p.z());
+    }
+    begin = ply.face_ends[f];
+    part.add_face(corners);
+  }
+  if (part.mesh().triangles.empty()) return {};
+  return {std::move(part.mesh())};
+}
+
+/// The parts of a file assimp reads (OBJ, STL, and whatever else it knows but PLY).
+std::vector<TriangleMesh> assimp_parts(Assimp::Importer& importer, const std::string& path) {
   // Polygons as the file has them: assimp's Triangulate fans a quad from its first corner, which
   // gives a zero-area triangle where that corner's neighbours lie on a straight edge, and its
   // FindDegenerates drops every triangle under 1e-6 file units^2 (1 mm^2 of a metre file: the
@@ -219,13 +252,20 @@ TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) 
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
     throw load_error(path, "assimp read an incomplete scene");
   }
-
   std::vector<TriangleMesh> parts;
   try {
     collect_parts(*scene, *scene->mRootNode, aiMatrix4x4(), parts);
   } catch (const std::runtime_error& e) {
     throw load_error(path, e.what());
   }
+  return parts;
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options) {
+  Assimp::Importer importer;
+  const std::vector<TriangleMesh> parts = is_ply(path, importer) ? ply_parts(path) : assimp_parts(importer, path);
   TriangleMesh m;
   for (const auto& part : parts) m.append_parts(part);
   if (m.triangles.empty()) throw load_error(path, "no triangles in the file");

@@ -62,9 +62,11 @@ TEST_P(FuzzInputs, EveryInputThatOnceCrashedRuns) {
 
 INSTANTIATE_TEST_SUITE_P(Harnesses, FuzzInputs,
                          ::testing::Values(Case{"depth_frame", graspd_fuzz_depth_frame},
-                                           Case{"ros2_frame", graspd_fuzz_ros2_frame}, Case{"config", graspd_fuzz_config},
+                                           Case{"ros2_frame", graspd_fuzz_ros2_frame},
+                                           Case{"config", graspd_fuzz_config},
                                            Case{"camera_json", graspd_fuzz_camera_json},
-                                           Case{"depth_image", graspd_fuzz_depth_image}, Case{"mesh", graspd_fuzz_mesh},
+                                           Case{"depth_image", graspd_fuzz_depth_image},
+                                           Case{"mesh", graspd_fuzz_mesh}, Case{"ply", graspd_fuzz_ply},
                                            Case{"object_urdf", graspd_fuzz_object_urdf}),
                          [](const auto& p) { return std::string(p.param.name); });
 

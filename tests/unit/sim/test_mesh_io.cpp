@@ -1,5 +1,11 @@
 // Mesh files through assimp: OBJ, STL and PLY written here and read back as closed, centred,
 // outward meshes; bad files give errors that name them.
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <sstream>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "graspd/sim/mesh_io.hpp"
@@ -198,19 +204,22 @@ TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {
   expect_error((dir / "broken.ply").string(), "");
   write_text(dir / "broken.stl", "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0\n");
   expect_error((dir / "broken.stl").string(), "");
-  // A PLY header that never ends made assimp read forever (fuzzing found it): refused before assimp,
-  // whatever the file is called.
+  // A PLY header that never ends made assimp read forever (fuzzing found it); graspd reads PLY
+  // itself now (the fuzzer found two more ways to hurt assimp's reader, below), also when a file
+  // without a name assimp knows begins as PLY (assimp would take it for PLY by its first bytes).
   const std::string unended = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty \n0 0 0\n";
   write_text(dir / "unended.ply", unended);
-  expect_error((dir / "unended.ply").string(), "no end_header line");
-  write_text(dir / "unended.obj", unended);
-  expect_error((dir / "unended.obj").string(), "no end_header line");
+  expect_error((dir / "unended.ply").string(), "'property' is not a header line");
+  write_text(dir / "unended", unended);
+  expect_error((dir / "unended").string(), "'property' is not a header line");
+  write_text(dir / "short.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
+  expect_error((dir / "short.ply").string(), "PLY header line 5: the file ends before the header's end_header line");
   // So did one whose end_header had other bytes after it on its line (fuzzing again:
   // fuzz/regressions/mesh/ply-end_header-not-a-line).
   write_text(dir / "glued.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\xff\xff\n0\n");
-  expect_error((dir / "glued.ply").string(), "no end_header line");
+  expect_error((dir / "glued.ply").string(), "PLY header line 5: 'end_header\xff\xff' is not a header line");
   write_text(dir / "glued2.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nxend_header\n0\n");
-  expect_error((dir / "glued2.ply").string(), "no end_header line");
+  expect_error((dir / "glued2.ply").string(), "'xend_header' is not a header line");
   // A face naming a vertex the mesh does not have was read past the vertices (fuzzing:
   // fuzz/regressions/mesh/ply-face-index-past-the-vertices).
   write_text(dir / "far.ply",
@@ -221,6 +230,153 @@ TEST(MeshIo, BadFilesNameThemselvesAndAssimpsReason) {
   MeshLoadOptions small;
   small.max_triangles = 10;
   expect_error((dir / "box.obj").string(), "12 triangles, more than the limit of 10", small);
+}
+
+/// The tetrahedron (0,0,0), (x0,0,0), (0,1,0), (0,0,1), faces outward, as a PLY file of this format
+/// (ascii, binary_little_endian, binary_big_endian), with a uchar colour per vertex.
+std::string tetra_ply(const std::string& format, float x0 = 1.0f) {
+  std::string ply = "ply\nformat " + format +
+                    " 1.0\ncomment a tetrahedron\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nproperty uchar red\nelement face 4\nproperty list uchar int vertex_indices\n"
+                    "end_header\n";
+  const float corners[4][3] = {{0, 0, 0}, {x0, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  if (format == "ascii") {
+    std::ostringstream s;
+    s.precision(9);
+    for (const auto& c : corners) s << c[0] << ' ' << c[1] << ' ' << c[2] << " 200\n";
+    for (const auto& f : faces) s << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+    return ply + s.str();
+  }
+  const bool swap = (format == "binary_big_endian") != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__);
+  const auto put = [&](const void* value, std::size_t size) {
+    std::string bytes(static_cast<const char*>(value), size);
+    if (swap) std::reverse(bytes.begin(), bytes.end());
+    ply += bytes;
+  };
+  for (const auto& c : corners) {
+    for (const float v : c) put(&v, sizeof v);
+    ply += '\xc8';
+  }
+  for (const auto& f : faces) {
+    ply += '\3';
+    for (const int32_t i : f) put(&i, sizeof i);
+  }
+  return ply;
+}
+
+TEST(MeshIo, PlyIsReadAlikeInAsciiAndBothBinaryByteOrders) {
+  MeshLoadOptions as_is;
+  as_is.centre = false;
+  for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+    const TriangleMesh m = load_text("tetra-" + format + ".ply", tetra_ply(format), as_is);
+    EXPECT_EQ(m.vertices.size(), 4u) << format;
+    EXPECT_EQ(m.triangles.size(), 4u) << format;
+    EXPECT_TRUE(m.is_closed()) << format;
+    EXPECT_NEAR(m.volume(), 1.0 / 6.0, 1e-6) << format;
+    EXPECT_TRUE(m.bounds().max().isApprox(Eigen::Vector3f(1, 1, 1))) << format;
+  }
+}
+
+// assimp 5.2 misread a binary PLY whose data begins with a line feed or carriage return byte: it
+// skipped it, and every value after it was shifted (x = 1.0000012 came back as 5.8e-39).
+TEST(MeshIo, BinaryPlyWhoseDataBeginsWithALineEndByteIsReadAsWritten) {
+  MeshLoadOptions as_is;
+  as_is.centre = false;
+  for (const std::uint32_t bits : {0x3f80000au, 0x3f80000du}) {  // little endian: 0a 00 80 3f, 0d 00 80 3f
+    float x0 = 0;
+    std::memcpy(&x0, &bits, sizeof x0);
+    // The tetrahedron with the first vertex moved to (x0, 0, 0) and the second to the origin.
+    std::string ply = tetra_ply("binary_little_endian", 0.0f);
+    const std::size_t body = ply.find("end_header\n") + 11;
+    ASSERT_EQ(ply.compare(body, 4, std::string(4, '\0')), 0);
+    ply.replace(body, 4, std::string(reinterpret_cast<const char*>(&x0), 4));
+    const TriangleMesh m = load_text("line-end-first.ply", ply, as_is);
+    EXPECT_EQ(m.triangles.size(), 4u);
+    EXPECT_FLOAT_EQ(m.bounds().max().x(), x0);
+    EXPECT_FLOAT_EQ(m.bounds().min().x(), 0.0f);
+  }
+}
+
+/// Writes the file, and expects load_mesh to refuse it for this reason.
+void expect_refused(const std::string& name, const std::string& text, const std::string& reason) {
+  const auto path = scratch_dir() / name;
+  write_text(path, text);
+  try {
+    load_mesh(path.string());
+    ADD_FAILURE() << name << " loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+  }
+}
+
+// The fuzzer found that assimp 5.2 allocates what a PLY file's counts say before it reads what
+// follows: a face list of 4000000000 indices (32 GB; fuzz/regressions/mesh/ply-list-count-out-of-memory)
+// or 400000000 vertices in a file of three lines. graspd's reader keeps only what the file holds.
+TEST(MeshIo, PlyCountsBeyondWhatTheFileHoldsAreRefusedWithoutBeingAllocated) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  expect_refused("long-list.ply", header + "4000000000 0 1 2\n",
+                 "the file ends inside face 0 of 1 (property 'vertex_indices')");
+  std::string many_vertices = header;
+  many_vertices.replace(many_vertices.find("vertex 3"), 8, "vertex 400000000");
+  expect_refused("many-vertices.ply", many_vertices + "3 0 1 2\n",
+                 "the file ends inside vertex 4 of 400000000 (property 'y')");
+  // The same in a binary file: a uint list count of 4000000000.
+  std::string binary = tetra_ply("binary_little_endian");
+  binary.replace(binary.find("list uchar"), 10, "list uint");
+  const std::uint32_t huge = 4000000000u;
+  std::string counted = binary.substr(0, binary.size() - 13 * 4);
+  counted += std::string(reinterpret_cast<const char*>(&huge), 4) + std::string(12, '\0');
+  expect_refused("long-list-binary.ply", counted, "the file ends inside face 0 of 4");
+  std::string no_properties = header;
+  const std::string faces = "element face 1\nproperty list uint int vertex_indices\n";
+  no_properties.replace(no_properties.find(faces), faces.size(), "element nothing 4000000000\n");
+  expect_refused("nothing.ply", no_properties, "element 'nothing' has 4000000000 instances but no properties");
+}
+
+TEST(MeshIo, PlyValuesOfTheWrongKindAreRefusedWithTheirLine) {
+  const std::string ply = tetra_ply("ascii");
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = ply;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  expect_refused("type.ply", with("property float z", "property uintt z"), "PLY header line 7: unknown type 'uintt'");
+  expect_refused("format.ply", with("format ascii", "format text"), "unknown format 'text'");
+  expect_refused("float-count.ply", with("list uchar", "list float"), "a list's count is of an integer type");
+  expect_refused("nan.ply", with("0 1 0 200", "0 nan 0 200"),
+                 "PLY line 14, vertex 2 of 4 (property 'y'): a coordinate");
+  expect_refused("word.ply", with("0 1 0 200", "0 one 0 200"), "PLY line 14, vertex 2 of 4 (property 'y'): 'one'");
+  expect_refused("colour.ply", with("0 1 0 200", "0 1 0 300"), "'300' is not a value of type uchar");
+  expect_refused("index.ply", with("3 1 2 3", "3 1 2.5 3"), "PLY line 19, face 3 of 4 (property 'vertex_indices')");
+  std::string negative = with("list uchar int", "list char int");
+  negative.replace(negative.rfind("3 1 2 3"), 1, "-1");
+  expect_refused("negative.ply", negative, "a list of -1 values");
+  expect_refused("no-z.ply", with("property float z\n", ""), "element 'vertex' has no x, y and z properties");
+  expect_refused("short.ply", ply.substr(0, ply.size() - 4), "the file ends inside face 3 of 4");
+}
+
+// A binary STL's 80-byte header is free text: one that begins with "ply" is still an STL, because
+// assimp knows the format by the name. A file whose name assimp does not know is read as PLY
+// when it begins as PLY.
+TEST(MeshIo, AFileIsReadAsPlyByItsNameOrElseByItsFirstBytes) {
+  std::string stl = "ply2stl output";
+  stl.resize(80, ' ');
+  const std::uint32_t count = 4;
+  stl += std::string(reinterpret_cast<const char*>(&count), 4);
+  const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& f : faces) {
+    const float normal[3] = {0, 0, 0};
+    stl += std::string(reinterpret_cast<const char*>(normal), sizeof normal);
+    for (const int i : f) stl += std::string(reinterpret_cast<const char*>(corners[i]), sizeof corners[i]);
+    stl += std::string(2, '\0');
+  }
+  EXPECT_EQ(load_text("ply-titled.stl", stl).triangles.size(), 4u);
+  EXPECT_EQ(load_text("tetra-without-a-name", tetra_ply("binary_big_endian")).triangles.size(), 4u);
+  EXPECT_EQ(load_text("tetra.PLY", tetra_ply("ascii")).triangles.size(), 4u);
 }
 
 }  // namespace

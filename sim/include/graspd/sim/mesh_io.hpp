@@ -32,8 +32,11 @@ struct MeshLoadOptions {
 /// closed polygon mesh stays closed; faces with fewer than three distinct corners and zero-area
 /// triangles are dropped (no other triangle is, however small). A closed part that is inside out
 /// is turned outward. Scaled by options.unit and, with options.centre, centred on its bounding box.
-/// Throws std::runtime_error naming the path: unreadable file (with assimp's message), no
-/// triangles, or more than options.max_triangles.
+/// OBJ, STL and other formats are read by assimp; PLY by graspd itself (a `.ply` file, or a file whose
+/// name assimp does not know that begins with "ply"), because Debian 12's assimp hangs, allocates
+/// without bound or misreads on some PLY files (docs/reliability.md, "Why graspd reads PLY itself").
+/// Throws std::runtime_error naming the path: unreadable file (with assimp's or the PLY reader's
+/// message, which says where), no triangles, or more than options.max_triangles.
 TriangleMesh load_mesh(const std::string& path, const MeshLoadOptions& options = {});
 
 /// Triangles that cover the simple polygon with these corners (counter-clockwise seen from where
