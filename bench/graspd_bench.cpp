@@ -165,11 +165,10 @@ struct SpawnedService {
     config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
     std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
     const std::string dir = graspd::executable_dir();
-    std::vector<std::string> args{"--domain", std::to_string(live.domain_id), "--config", config_copy,
-                                  "--log-level", "warn"};
-    if (!live.service.empty()) args.insert(args.end(), {"--service", live.service});
-    std::cerr << "starting graspd and graspd-mockrobot --serve on domain " << live.domain_id
-              << (live.service.empty() ? "" : ", service " + live.service) << " (proposer " << proposer << ")\n";
+    std::vector<std::string> args = graspd::place_args(live.domain_id, live.service);
+    args.insert(args.end(), {"--config", config_copy, "--log-level", "warn"});
+    std::cerr << "starting graspd and graspd-mockrobot --serve on " << graspd::place_text(live.domain_id, live.service)
+              << " (proposer " << proposer << ")\n";
     daemon = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd", args);
     args.push_back("--serve");
     robot = std::make_unique<graspd::service::ChildProcess>(dir + "/graspd-mockrobot", args);

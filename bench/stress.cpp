@@ -26,18 +26,14 @@ namespace {
 /// graspd started beside this binary for one run (--spawn), logging warnings only.
 struct SpawnedDaemon {
   SpawnedDaemon(const StressOptions& o, int inference_workers) {
-    std::vector<std::string> args{"--domain", std::to_string(o.domain), "--log-level", "warn"};
-    if (!o.service.empty()) args.insert(args.end(), {"--service", o.service});
-    const std::string& config_file = o.config_file;
-    if (!config_file.empty()) {
-      args.push_back("--config");
-      args.push_back(config_file);
-    }
+    std::vector<std::string> args = graspd::place_args(o.domain, o.service);
+    args.insert(args.end(), {"--log-level", "warn"});
+    if (!o.config_file.empty()) args.insert(args.end(), {"--config", o.config_file});
     if (inference_workers > 0) {
       args.push_back("--inference-workers");
       args.push_back(std::to_string(inference_workers));
     }
-    std::cerr << "starting graspd on domain " << o.domain << (o.service.empty() ? "" : ", service " + o.service)
+    std::cerr << "starting graspd on " << graspd::place_text(o.domain, o.service)
               << (inference_workers > 0 ? fmt::format(" with {} inference workers", inference_workers) : "") << "\n";
     process = std::make_unique<service::ChildProcess>(graspd::executable_dir() + "/graspd", args);
   }

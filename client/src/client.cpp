@@ -7,10 +7,12 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/grasp_wire.hpp"
+#include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 
@@ -283,10 +285,8 @@ tl::expected<StatusInfo, std::string> Client::status(std::chrono::duration<doubl
   impl_->pump(std::chrono::milliseconds(0));
   if (!impl_->last_status) {
     const auto& p = impl_->participant;
-    const std::string args = "--domain " + std::to_string(p.domain_id()) +
-                             (p.service().empty() ? "" : " --service " + p.service());
     return tl::unexpected(fmt::format("no graspd answered on {} within {} s (is graspd running with {}?)", p.where(),
-                                      timeout.count(), args));
+                                      timeout.count(), fmt::join(place_args(p.domain_id(), p.service()), " ")));
   }
   // A daemon with its ROS 2 front end publishes a Ros2Status beside the ServiceStatus: once its
   // writer is matched, wait (within the timeout) for the sample, which follows the match.

@@ -90,11 +90,7 @@ Participant::~Participant() {
   }
 }
 
-std::string Participant::where() const {
-  std::string w = "domain " + std::to_string(domain_id_);
-  if (!service_.empty()) w += ", service " + service_;
-  return w;
-}
+std::string Participant::where() const { return place_text(domain_id_, service_); }
 
 // Without a service name both scopes are the default partition: the participant is the parent,
 // and Cyclone gives each endpoint an implicit publisher or subscriber without partitions.

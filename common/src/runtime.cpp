@@ -51,6 +51,16 @@ void add_service_option(CLI::App& app, std::string& service) {
       ->check([](const std::string& name) { return name.empty() ? std::string() : service_name_error(name); });
 }
 
+std::string place_text(uint32_t domain_id, const std::string& service) {
+  return "domain " + std::to_string(domain_id) + (service.empty() ? "" : ", service " + service);
+}
+
+std::vector<std::string> place_args(uint32_t domain_id, const std::string& service) {
+  std::vector<std::string> args{"--domain", std::to_string(domain_id)};
+  if (!service.empty()) args.insert(args.end(), {"--service", service});
+  return args;
+}
+
 void setup_logging(const std::string& process_name, const std::string& level) {
   auto logger = spdlog::stderr_color_mt(process_name);
   logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%n] [%^%l%$] %v");

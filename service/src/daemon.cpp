@@ -80,8 +80,9 @@ struct Daemon::Impl {
   dds::Writer<graspd_v1_ServiceStatus> status;
   dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
   dds::Writer<graspd_v1_WorkerPlaces> places;
-  /// The places every daemon of this service publishes: ours, and another daemon's when one runs
-  /// with the same service name on the domain (a mistake: both would answer every request).
+  /// The places other daemons of this service publish (not ours: Senders::OthersOnly, so that two
+  /// daemons are told apart even where their host names and pids are alike, as in two containers).
+  /// One shows only by mistake: both daemons would answer every request.
   dds::Reader<graspd_v1_WorkerPlaces> daemons;
   dds::Writer<graspd_v1_WorkerFrame> to_perception;
   dds::Reader<graspd_v1_GraspResult> worker_results;
@@ -135,7 +136,7 @@ struct Daemon::Impl {
         status(p, status_topic, dds::Qos::Latest),
         delivery_status(p, delivery_topic, dds::Qos::Latest),
         places(p, places_topic, dds::Qos::Latest),
-        daemons(p, places_topic, dds::Qos::Latest),
+        daemons(p, places_topic, dds::Qos::Latest, dds::Senders::OthersOnly),
         to_perception(p, worker_frame_topic, dds::Qos::Reliable),
         worker_results(p, worker_result_topic, dds::Qos::Reliable),
         events(p, event_topic, dds::Qos::Reliable),
@@ -681,10 +682,9 @@ struct Daemon::Impl {
                   [&] { places.write(out); });
   }
 
-  /// A daemon's places: when they are another daemon's, that daemon has our service name.
+  /// Another daemon's places (`daemons` takes none of our own): that daemon has our service name.
   void on_daemon_places(const graspd_v1_WorkerPlaces& d) {
     const std::string host = d.daemon_host ? d.daemon_host : "";
-    if (host == this_host && d.daemon_pid == static_cast<int32_t>(getpid())) return;
     uint64_t held_back = 0;
     if (other_daemon_log.allow(Clock::now(), Seconds(config.service.error_log_period_s), held_back)) {
       spdlog::error("another graspd (on {}, pid {}) serves {} too: both answer every request and share the "
@@ -782,15 +782,9 @@ struct Daemon::Impl {
   }
 };
 
-std::string WorkerLaunch::where() const {
-  return "domain " + std::to_string(domain_id) + (service.empty() ? "" : ", service " + service);
-}
+std::string WorkerLaunch::where() const { return place_text(domain_id, service); }
 
-std::vector<std::string> WorkerLaunch::place_args() const {
-  std::vector<std::string> args{"--domain", std::to_string(domain_id)};
-  if (!service.empty()) args.insert(args.end(), {"--service", service});
-  return args;
-}
+std::vector<std::string> WorkerLaunch::place_args() const { return graspd::place_args(domain_id, service); }
 
 Daemon::Daemon(dds::Participant& participant, const Config& config, WorkerLaunch launch)
     : impl_(std::make_unique<Impl>(participant, config, std::move(launch))) {}

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "graspd/client/client.hpp"
+#include "graspd/common/runtime.hpp"
 #include "graspd/service/child_process.hpp"
 
 namespace graspd::integration {
@@ -45,8 +46,7 @@ class DaemonTest : public ::testing::Test {
   void launch(uint32_t domain, const std::vector<std::string>& extra_args = {}, const std::string& graspd = "",
               const std::string& service = "") {
     domain_ = domain;
-    std::vector<std::string> args{"--domain", std::to_string(domain)};
-    if (!service.empty()) args.insert(args.end(), {"--service", service});
+    std::vector<std::string> args = place_args(domain, service);
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     daemon_ = std::make_unique<service::ChildProcess>(graspd.empty() ? bin_dir() + "/graspd" : graspd, args);
     client_ = std::make_unique<client::Client>(domain, "", service);

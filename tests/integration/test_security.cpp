@@ -10,6 +10,7 @@
 
 #include "command_line.hpp"
 #include "daemon_fixture.hpp"
+#include "graspd/common/runtime.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/testing/scenes.hpp"
 
@@ -36,18 +37,15 @@ class Security : public ::testing::Test {
                                   "/deploy/secure/make-credentials.sh --rogue --outsider" + services + " " +
                                   credentials_.string());
     ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
-    std::vector<std::string> args{"--domain", std::to_string(domain)};
-    if (!service.empty()) args.insert(args.end(), {"--service", service});
+    std::vector<std::string> args = place_args(domain, service);
     const auto as = [&](const std::string& identity) {
       return std::vector<std::string>{"CYCLONEDDS_URI=" + profile(), "GRASPD_SECURE_DIR=" + credentials_.string(),
                                       "GRASPD_IDENTITY=" + identity};
     };
     if (remote_inference) {
       args.insert(args.end(), {"--workers", "perception,planner"});
-      std::vector<std::string> worker_args{"--domain", std::to_string(domain)};
-      if (!service.empty()) worker_args.insert(worker_args.end(), {"--service", service});
-      inference_ =
-          std::make_unique<service::ChildProcess>(bin_dir() + "/graspd-inference", worker_args, as("inference"));
+      inference_ = std::make_unique<service::ChildProcess>(bin_dir() + "/graspd-inference", place_args(domain, service),
+                                                           as("inference"));
     }
     daemon_ = std::make_unique<service::ChildProcess>(bin_dir() + "/graspd", args, as("graspd"));
     const auto ready = graspctl("client", "status --wait 60 --json");

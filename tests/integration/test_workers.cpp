@@ -415,7 +415,8 @@ class SeveralDaemons : public ::testing::Test {
       daemon.stop(std::chrono::milliseconds(5000));
     }
     std::vector<std::string> args(std::vector<std::string> extra) const {
-      extra.insert(extra.begin(), {"--domain", std::to_string(domain), "--service", name});
+      const std::vector<std::string> place = place_args(domain, name);
+      extra.insert(extra.begin(), place.begin(), place.end());
       return extra;
     }
     uint32_t domain;

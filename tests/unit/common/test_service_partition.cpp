@@ -123,5 +123,28 @@ TEST(ServiceName, DomainTopicsMatchWhateverTheService) {
   EXPECT_EQ(at_b, "from-ros");
 }
 
+// The daemon's check for a second daemon of its service reads the daemons' places with
+// Senders::OthersOnly: its own places must never count as another daemon's.
+TEST(ReaderSenders, OthersOnlyTakesNothingOfItsOwnParticipant) {
+  const std::string name = "test/reader_senders";
+  Side own("robot-a", name, Scope::Service);
+  Side other("robot-a", name, Scope::Service);
+  Reader<Sample> others_only(own.participant, own.topic, Qos::Reliable, Senders::OthersOnly);
+  ASSERT_TRUE(eventually([&] { return own.reader.matched() == 2 && others_only.matched() == 1; }));
+  send(own, "own");
+  send(other, "other");
+  std::string at_own, at_others_only;
+  ASSERT_TRUE(eventually([&] {
+    at_own += taken(own.reader);
+    at_others_only += taken(others_only);
+    return at_own.find("own") != std::string::npos && at_own.find("other") != std::string::npos &&
+           !at_others_only.empty();
+  }));
+  // Cyclone delivers a write to every local reader in the write call: "own" reached own.reader
+  // and, had it been let through, others_only at the same time.
+  at_others_only += taken(others_only);
+  EXPECT_EQ(at_others_only, "other");
+}
+
 }  // namespace
 }  // namespace graspd::dds

@@ -73,6 +73,12 @@ enum class Scope {
   Domain,   ///< in the default partition, whatever the participant's service
 };
 
+/// Whose samples a reader takes.
+enum class Senders {
+  Anyone,      ///< every matched writer's, this participant's own included
+  OthersOnly,  ///< other participants' only: Cyclone's ignorelocal (DDS_IGNORELOCAL_PARTICIPANT)
+};
+
 /// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI
 /// when that is set) the first time a participant of the process joins it.
 class Participant {
@@ -159,8 +165,9 @@ class Writer {
 template <class T>
 class Reader {
  public:
-  Reader(const Participant& participant, const Topic<T>& topic, Qos profile) {
+  Reader(const Participant& participant, const Topic<T>& topic, Qos profile, Senders senders = Senders::Anyone) {
     dds_qos_t* qos = make_qos(profile);
+    if (senders == Senders::OthersOnly) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
     dds_entity_t r = dds_create_reader(participant.subscriber(topic.scope()), topic.handle(), qos, nullptr);
     dds_delete_qos(qos);
     entity_ = Entity(check(r, "dds_create_reader"));

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -33,6 +34,12 @@ std::string service_name_error(const std::string& name);
 
 /// Adds --service to an app (or a subcommand), checked as a service name, stored in `service`.
 void add_service_option(CLI::App& app, std::string& service);
+
+/// Where a process serves, for messages: "domain 7", or "domain 7, service robot-a".
+std::string place_text(uint32_t domain_id, const std::string& service);
+
+/// The arguments that put a graspd process there: --domain 7, and --service robot-a when named.
+std::vector<std::string> place_args(uint32_t domain_id, const std::string& service);
 
 /// Sets the process-wide logger: "[time] [name] [level] message" on stderr.
 void setup_logging(const std::string& process_name, const std::string& level);
