@@ -7,7 +7,8 @@
 #
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     e.g. scripts/fuzz.sh 600 depth_frame ros2_frame
 #
-# GRASPD_FUZZ_JOBS=N runs N harnesses at a time (default 1); GRASPD_SKIP_DEPS=1 skips apt.
+# GRASPD_FUZZ_JOBS=N runs N harnesses at a time (default 1); GRASPD_FUZZ_RUNS=N stops a harness
+# after N executions if that comes before SECONDS (e.g. 10000000); GRASPD_SKIP_DEPS=1 skips apt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,7 +35,8 @@ run_one() {
   # The first folder collects what the fuzzer finds; the others are read only.
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 LSAN_OPTIONS=suppressions=tests/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$out/bin/graspd-fuzz-$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    "$out/bin/graspd-fuzz-$h" -max_total_time="$seconds" -runs="${GRASPD_FUZZ_RUNS:--1}" \
+      -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
       -print_final_stats=1 -artifact_prefix="$out/crashes/$h/" "$out/corpus/$h" "${seeds[@]}" \
       >"$out/logs/$h.log" 2>&1
 }

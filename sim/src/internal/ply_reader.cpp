@@ -359,7 +359,10 @@ void read_body(Values& values, const Header& h, PlyMesh& out) {
           const double v = values.value(prop.type, at);
           for (int axis = 0; axis < 3 && vertices; ++axis) {
             if (want.xyz[static_cast<std::size_t>(axis)] != static_cast<int>(k)) continue;
-            if (!std::isfinite(static_cast<float>(v))) throw values.failure(at, "a coordinate that is not finite");
+            // (a double beyond float's range would be undefined behaviour to convert)
+            if (!(std::abs(v) <= std::numeric_limits<float>::max())) {
+              throw values.failure(at, "a coordinate that is not a finite float");
+            }
             p[axis] = static_cast<float>(v);
           }
           continue;

@@ -348,6 +348,7 @@ TEST(MeshIo, PlyValuesOfTheWrongKindAreRefusedWithTheirLine) {
   expect_refused("float-count.ply", with("list uchar", "list float"), "a list's count is of an integer type");
   expect_refused("nan.ply", with("0 1 0 200", "0 nan 0 200"),
                  "PLY line 14, vertex 2 of 4 (property 'y'): a coordinate");
+  expect_refused("huge.ply", with("0 1 0 200", "0 1e300 0 200"), "(property 'y'): a coordinate that is not a finite");
   expect_refused("word.ply", with("0 1 0 200", "0 one 0 200"), "PLY line 14, vertex 2 of 4 (property 'y'): 'one'");
   expect_refused("colour.ply", with("0 1 0 200", "0 1 0 300"), "'300' is not a value of type uchar");
   expect_refused("index.ply", with("3 1 2 3", "3 1 2.5 3"), "PLY line 19, face 3 of 4 (property 'vertex_indices')");
