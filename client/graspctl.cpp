@@ -22,6 +22,20 @@ int fail(const std::string& message, int code = 1) {
   return code;
 }
 
+/// `graspctl request` ended without graspd's answer (bad input here, graspd not ready, no result in
+/// time): with --json it still prints its one object, with the status graspd would have given
+/// ("invalid_frame", "unavailable", "timeout"); the message goes to stderr either way.
+int fail_request(bool as_json, const std::string& error_code, const std::string& message, uint64_t request_id = 0) {
+  if (as_json) {
+    graspd::client::Result r;
+    r.request_id = request_id;
+    r.status = error_code;
+    r.message = message;
+    std::cout << graspd::client::result_to_json(r).dump() << "\n";
+  }
+  return fail(message);
+}
+
 // graspctl status exit codes (as pg_isready's): scripts wait for readiness with them.
 constexpr int kStatusReady = 0;
 constexpr int kStatusNotReady = 1;
@@ -122,10 +136,11 @@ int main(int argc, char** argv) {
 
   try {
     if (*request) {
+      const auto bad_input = [&](const std::string& message) { return fail_request(as_json, "invalid_frame", message); };
       auto depth = graspd::client::read_depth_image(depth_file);
-      if (!depth) return fail(depth.error());
+      if (!depth) return bad_input(depth.error());
       auto camera = graspd::client::read_camera_file(camera_file);
-      if (!camera) return fail(camera.error());
+      if (!camera) return bad_input(camera.error());
       graspd::client::DepthRequest req;
       req.depth = *depth;
       req.camera = *camera;
@@ -133,13 +148,13 @@ int main(int argc, char** argv) {
       if (!box_text.empty()) {
         int x, y, w, h;
         if (std::sscanf(box_text.c_str(), "%d,%d,%d,%d", &x, &y, &w, &h) != 4 || x < 0 || y < 0 || w <= 0 || h <= 0) {
-          return fail("--target-box must be x,y,w,h with x, y >= 0 and w, h > 0 (got '" + box_text + "')");
+          return bad_input("--target-box must be x,y,w,h with x, y >= 0 and w, h > 0 (got '" + box_text + "')");
         }
         req.target_box = cv::Rect(x, y, w, h);
       }
       if (!mask_file.empty()) {
         req.target_mask = cv::imread(mask_file, cv::IMREAD_GRAYSCALE);
-        if (req.target_mask.empty()) return fail("cannot read target mask '" + mask_file + "'");
+        if (req.target_mask.empty()) return bad_input("cannot read target mask '" + mask_file + "'");
       }
       Client client(domain, "", service);
       if (!joint_state_text.empty()) {
@@ -151,15 +166,15 @@ int main(int argc, char** argv) {
           char* end = nullptr;
           const double v = eq == std::string::npos ? 0 : std::strtod(item.c_str() + eq + 1, &end);
           if (eq == std::string::npos || eq == 0 || end == item.c_str() + eq + 1 || *end != '\0') {
-            return fail("--joint-state takes NAME=POSITION,... (got '" + item + "')");
+            return bad_input("--joint-state takes NAME=POSITION,... (got '" + item + "')");
           }
           names.push_back(item.substr(0, eq));
           positions.push_back(v);
         }
         client.send_joint_state(names, positions);
       }
-      auto result = client.request(req, std::chrono::duration<double>(timeout));
-      if (!result) return fail(result.error());
+      auto result = client.request_or_why(req, std::chrono::duration<double>(timeout));
+      if (!result) return fail_request(as_json, result.error().status, result.error().message, result.error().request_id);
       if (as_json) {
         std::cout << graspd::client::result_to_json(*result).dump() << "\n";
       } else {

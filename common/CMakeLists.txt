@@ -32,6 +32,7 @@ target_compile_definitions(graspd_core PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURC
 add_library(graspd_dds STATIC
   src/dds.cpp
   src/grasp_wire.cpp
+  src/peer_mismatch.cpp
   src/worker.cpp)
 target_link_libraries(graspd_dds
   PUBLIC graspd_core graspd_idl

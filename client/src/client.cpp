@@ -21,16 +21,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Result to_result(const graspd_v1_GraspResult& r) {
+ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a);
+
+Result to_result(const graspd_v2_GraspResult& r) {
   Result out;
   out.request_id = r.request_id;
-  out.ok = r.status == graspd_v1_STATUS_OK;
+  out.ok = r.status == graspd_v2_STATUS_OK;
   out.status = wire::result_status_name(r.status);
   out.message = wire::to_string(r.message);
   for (uint32_t i = 0; i < r.grasps._length; ++i) out.grasps.push_back(from_wire(r.grasps._buffer[i]));
   for (uint32_t i = 0; i < r.timings._length; ++i) {
     out.timings_ms.emplace_back(wire::to_string(r.timings._buffer[i].stage), r.timings._buffer[i].ms);
   }
+  if (r.arm._length > 0) out.arm = to_arm_plans(r.arm._buffer[0]);
   return out;
 }
 
@@ -180,50 +183,41 @@ ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a) {
   return out;
 }
 
-bool has_arm_planning(const Result& r) {
-  return std::any_of(r.timings_ms.begin(), r.timings_ms.end(), [](const auto& t) { return t.first == "arm_planning"; });
-}
-
 }  // namespace
 
 struct Client::Impl {
   dds::Participant participant;
   dds::Topic<graspd_v1_DepthFrame> frame_topic;
-  dds::Topic<graspd_v1_GraspResult> result_topic;
+  dds::Topic<graspd_v2_GraspResult> result_topic;  // v2: a status that can say "skipped", the arm plans inside
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Topic<graspd_v1_WorkerPlaces> places_topic;
-  dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
   dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Writer<graspd_v1_JointState> joint_states;
-  dds::Reader<graspd_v1_GraspResult> results;
+  dds::Reader<graspd_v2_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
   dds::Reader<graspd_v1_WorkerPlaces> worker_places;
-  dds::Reader<graspd_v1_ArmPlanResult> arm_plans;
   dds::WaitSet waitset;
   std::optional<StatusInfo> last_status;
   std::optional<Ros2Info> last_ros2;
   std::optional<DeliveryInfo> last_delivery;
   std::optional<Places> last_places;
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
-  static constexpr size_t kArmPlansKept = 256;
-  std::map<uint64_t, ArmPlans> arm_unclaimed;  // arm plans of this client's requests, until their result is claimed
   uint64_t id_prefix;
   uint32_t next_id = 1;
 
   Impl(uint32_t domain, const std::string& xml, const std::string& service)
       : participant(domain, xml.empty() ? builtin_xml() : xml, service),
         frame_topic(participant, topics::kDepthFrame),
-        result_topic(participant, topics::kGraspResult),
+        result_topic(participant, topics::kGraspResultV2),
         status_topic(participant, topics::kServiceStatus),
         ros2_topic(participant, topics::kRos2Status),
         delivery_topic(participant, topics::kDeliveryStatus),
         places_topic(participant, topics::kWorkerPlaces),
-        arm_topic(participant, topics::kArmPlans),
         joint_topic(participant, topics::kJointState),
         frames(participant, frame_topic, dds::Qos::Reliable),
         joint_states(participant, joint_topic, dds::Qos::Reliable),
@@ -232,10 +226,8 @@ struct Client::Impl {
         ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
         delivery_statuses(participant, delivery_topic, dds::Qos::Latest),
         worker_places(participant, places_topic, dds::Qos::Latest),
-        arm_plans(participant, arm_topic, dds::Qos::Reliable),
         waitset(participant) {
     waitset.attach(results);
-    waitset.attach(arm_plans);
     waitset.attach(statuses);
     std::random_device rd;
     id_prefix = (static_cast<uint64_t>(rd()) & 0x7fffffffu) << 32;
@@ -247,23 +239,6 @@ struct Client::Impl {
     delivery_statuses.take_each([&](const graspd_v1_DeliveryStatus& s) { last_delivery = to_delivery(s); });
     worker_places.take_each([&](const graspd_v1_WorkerPlaces& p) { last_places = to_places(p); });
     statuses.take_each([&](const graspd_v1_ServiceStatus& s) { last_status = to_status(s); });
-    arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) {
-      if ((a.request_id & 0xffffffff00000000ull) == id_prefix) arm_unclaimed[a.request_id] = to_arm_plans(a);
-    });
-    while (arm_unclaimed.size() > kArmPlansKept) arm_unclaimed.erase(arm_unclaimed.begin());  // never claimed
-  }
-
-  /// The result with its arm plans, when it says there are some: they were written before it, so
-  /// they are here or about to be (waited for until `until`).
-  Result with_arm_plans(Result r, Clock::time_point until) {
-    if (!has_arm_planning(r)) return r;
-    while (!arm_unclaimed.count(r.request_id) && Clock::now() < until) pump(std::chrono::milliseconds(10));
-    pump(std::chrono::milliseconds(0));
-    if (auto it = arm_unclaimed.find(r.request_id); it != arm_unclaimed.end()) {
-      r.arm = std::move(it->second);
-      arm_unclaimed.erase(it);
-    }
-    return r;
   }
 };
 
@@ -381,9 +356,9 @@ tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::
     if (auto it = impl_->unclaimed.find(request_id); it != impl_->unclaimed.end()) {
       Result r = std::move(it->second);
       impl_->unclaimed.erase(it);
-      return impl_->with_arm_plans(std::move(r), std::max(deadline, Clock::now() + std::chrono::milliseconds(500)));
+      return r;
     }
-    impl_->results.take_each([&](const graspd_v1_GraspResult& r) {
+    impl_->results.take_each([&](const graspd_v2_GraspResult& r) {
       if ((r.request_id & 0xffffffff00000000ull) == impl_->id_prefix) impl_->unclaimed[r.request_id] = to_result(r);
     });
     if (impl_->unclaimed.count(request_id)) continue;
@@ -395,24 +370,33 @@ tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::
 }
 
 tl::expected<Result, std::string> Client::request(const DepthRequest& req, std::chrono::duration<double> timeout) {
+  auto r = request_or_why(req, timeout);
+  if (!r) return tl::unexpected(r.error().message);
+  return std::move(*r);
+}
+
+tl::expected<Result, Client::NoAnswer> Client::request_or_why(const DepthRequest& req,
+                                                               std::chrono::duration<double> timeout) {
   const auto start = Clock::now();
   auto ready = wait_ready(timeout);
-  if (!ready) return tl::unexpected(ready.error());
+  if (!ready) return tl::unexpected(NoAnswer{"unavailable", ready.error()});
   uint64_t id = 0;
   try {
     id = send(req);
   } catch (const std::runtime_error& e) {
-    return tl::unexpected(std::string("the frame was not sent: ") + e.what());
+    return tl::unexpected(NoAnswer{"unavailable", std::string("the frame was not sent: ") + e.what()});
   }
   const auto left = timeout - std::chrono::duration<double>(Clock::now() - start);
-  return wait_result(id, std::max(left, std::chrono::duration<double>(0.1)));
+  auto r = wait_result(id, std::max(left, std::chrono::duration<double>(0.1)));
+  if (!r) return tl::unexpected(NoAnswer{"timeout", r.error(), id});
+  return std::move(*r);
 }
 
 void Client::watch(const std::function<bool(const Result&)>& fn, const std::function<bool()>& stop) {
   bool go_on = true;
   while (go_on && !stop()) {
     impl_->pump(std::chrono::milliseconds(50));
-    impl_->results.take_each([&](const graspd_v1_GraspResult& r) {
+    impl_->results.take_each([&](const graspd_v2_GraspResult& r) {
       if (go_on) go_on = fn(to_result(r));
     });
   }

@@ -152,10 +152,11 @@ topics_xml() {  # "T1 T2 ...": one <topic> each (read -a splits without expandin
 
 # Each role: the topics its process writes (publish) and reads (subscribe). Topic creation is
 # allowed where a topic is in either list.
-v=graspd/v1 i=graspd/v1/internal s=graspd/v1/sim
+v=graspd/v1 v2=graspd/v2 i=graspd/v1/internal s=graspd/v1/sim
 # Clients all use graspd's client library, which opens every public topic it may use.
 client_pub="$v/depth_frame $v/joint_state"
-client_sub="$v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
+# graspd's client library reads the v2 results; a client built from the v1 IDL reads v1 and arm_plans.
+client_sub="$v2/grasp_result $v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
 worker_pub="$i/stage_event $i/worker_result $i/heartbeat"  # every worker's link to the daemon
 # ROS 2 (only with ros2.enabled): rmw_cyclonedds puts /x on the DDS topic rt/x. The daemon reads
 # the camera, TF and joint states (topic names are configurable: rt/*) and writes rt/graspd/*;
@@ -164,11 +165,11 @@ ros_client_pub="rt/camera/* rt/tf rt/tf_static rt/joint_states"
 
 role_pub() {
   case "$1" in
-    graspd) echo "$v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
+    graspd) echo "$v2/grasp_result $v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
                  "$i/frame $i/joint_state rt/graspd/*" ;;
     perception) echo "$i/prepared_frame/* $i/collision_map $worker_pub" ;;  # one topic per inference worker
     inference) echo "$i/candidates $worker_pub" ;;
-    planner) echo "$i/arm_plans $worker_pub" ;;
+    planner) echo "$worker_pub" ;;
     client|rogue) echo "$client_pub $s/scene_command $s/execute_grasp $ros_client_pub" ;;
     mockrobot) echo "$client_pub $s/scene_state $s/execution_result" ;;
     outsider) echo "outsider/*" ;;
@@ -177,8 +178,7 @@ role_pub() {
 }
 role_sub() {
   case "$1" in
-    graspd) echo "$v/depth_frame $v/joint_state $v/workers $i/worker_result $i/stage_event $i/heartbeat" \
-                 "$i/arm_plans rt/*" ;;
+    graspd) echo "$v/depth_frame $v/joint_state $v/workers $i/worker_result $i/stage_event $i/heartbeat rt/*" ;;
     perception) echo "$i/frame" ;;
     inference) echo "$i/prepared_frame/*" ;;
     planner) echo "$i/collision_map $i/candidates $i/joint_state" ;;

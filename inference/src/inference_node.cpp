@@ -73,7 +73,7 @@ struct InferenceNode::Impl {
         try {
           serve(f);
         } catch (const std::exception& e) {
-          link.fail(f.request_id, f.header, graspd_v1_STATUS_INTERNAL_ERROR, std::string("inference failed: ") + e.what());
+          link.fail(f.request_id, f.header, graspd_v2_STATUS_INTERNAL_ERROR, std::string("inference failed: ") + e.what());
           link.record(0, false);
         }
       });

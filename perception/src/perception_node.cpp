@@ -113,7 +113,7 @@ struct PerceptionNode::Impl {
 
     auto prepared_frame = stage.prepare_frame(view_of(f), wire::to_string(f.stream_id));
     if (!prepared_frame) {
-      link.fail(id, header.lend(), graspd_v1_STATUS_INVALID_FRAME, prepared_frame.error());
+      link.fail(id, header.lend(), graspd_v2_STATUS_INVALID_FRAME, prepared_frame.error());
       link.record(ms_since(start), false);
       return;
     }
@@ -144,7 +144,7 @@ struct PerceptionNode::Impl {
     wire::lend(out.timings, timings);
     auto* to_inference = outlet(wf.inference);
     if (!to_inference) {
-      link.fail(id, header.lend(), graspd_v1_STATUS_UNAVAILABLE,
+      link.fail(id, header.lend(), graspd_v2_STATUS_UNAVAILABLE,
                 fmt::format("the inference worker it was assigned to ({:016x}) cannot be reached from perception: "
                             "its reader on '{}' did not match within {} s",
                             wf.inference, topics::prepared_frame_topic(wf.inference),
@@ -181,7 +181,7 @@ struct PerceptionNode::Impl {
         } catch (const std::exception& e) {
           // Never across a DDS callback, never silently: the request gets an error result.
           const HeaderCopy header(wf.frame.header);
-          link.fail(wf.frame.request_id, header.lend(), graspd_v1_STATUS_INTERNAL_ERROR,
+          link.fail(wf.frame.request_id, header.lend(), graspd_v2_STATUS_INTERNAL_ERROR,
                     std::string("perception failed: ") + e.what());
           link.record(0, false);
         }

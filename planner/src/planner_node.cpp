@@ -46,8 +46,6 @@ struct PlannerNode::Impl {
   dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
   dds::Reader<graspd_v1_CollisionMap> maps;
   dds::Reader<graspd_v1_GraspCandidates> candidates;
-  dds::Topic<graspd_v1_ArmPlanResult> arm_topic;
-  dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
   dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Reader<graspd_v1_JointState> joint_states;
   /// The newest joint state and when it arrived.
@@ -67,8 +65,6 @@ struct PlannerNode::Impl {
         candidates_topic(p, topics::kCandidates),
         maps(p, map_topic, dds::Qos::Reliable),
         candidates(p, candidates_topic, dds::Qos::Reliable),
-        arm_topic(p, topics::kWorkerArmPlans),
-        arm_plans(p, arm_topic, dds::Qos::Reliable),
         joint_topic(p, topics::kWorkerJointState),
         joint_states(p, joint_topic, dds::Qos::Latest),
         waitset(p) {
@@ -81,7 +77,7 @@ struct PlannerNode::Impl {
     const auto start = Clock::now();
     const graspd_v1_FrameHeader header{c.stamp, wire::lend(base_frame)};
     if (!m.tree) {
-      link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: " + m.error);
+      link.fail(id, header, graspd_v2_STATUS_INTERNAL_ERROR, "planner: " + m.error);
       link.record(ms_since(start), false);
       return;
     }
@@ -90,10 +86,10 @@ struct PlannerNode::Impl {
     std::vector<graspd_v1_Grasp> ranked;
     ranked.reserve(answer.grasps.size());
     for (const auto& g : answer.grasps) ranked.push_back(to_wire(g));
-    graspd_v1_GraspResult r{};
+    graspd_v2_GraspResult r{};
     r.header = header;
     r.request_id = id;
-    r.status = graspd_v1_STATUS_OK;
+    r.status = graspd_v2_STATUS_OK;
     const std::string no_message;
     r.message = wire::lend(no_message);
     wire::lend(r.grasps, ranked);
@@ -107,11 +103,10 @@ struct PlannerNode::Impl {
     names.push_back("collision_map");  // built beside inference (perception_node.cpp)
     timings.push_back({nullptr, m.build_ms});
     const double ms = ms_since(start);
+    std::optional<ArmPlanSample> plans;  // in the result's own sample (its `arm`)
     if (const kinematics::RobotDescription* robot = stage.robot()) {
-      // The plans first: the daemon forwards them as they come, and a client that sees
-      // "arm_planning" in the result's timings waits for them.
-      const ArmPlanSample plans(id, header, robot->yaml_path, robot->chain.joint_names(), answer.arm_start, answer.arm);
-      arm_plans.write(plans.sample());
+      plans.emplace(id, header, robot->yaml_path, robot->chain.joint_names(), answer.arm_start, answer.arm);
+      wire::lend(r.arm, &plans->sample(), 1);
       names.push_back("arm_planning");
       timings.push_back({nullptr, answer.arm_ms});
     }
@@ -181,7 +176,7 @@ struct PlannerNode::Impl {
     for (auto it = pending_candidates.begin(); it != pending_candidates.end();) {
       if (it->second.arrived < deadline) {
         const graspd_v1_FrameHeader header{it->second.stamp, wire::lend(base_frame)};
-        link.fail(it->first, header, graspd_v1_STATUS_INTERNAL_ERROR, "planner: no collision map arrived for the request");
+        link.fail(it->first, header, graspd_v2_STATUS_INTERNAL_ERROR, "planner: no collision map arrived for the request");
         link.record(0, false);
         it = pending_candidates.erase(it);
       } else {
@@ -225,7 +220,7 @@ struct PlannerNode::Impl {
           auto c = pending_candidates.find(id);
           const graspd_v1_FrameHeader header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
                                         wire::lend(base_frame)};
-          link.fail(id, header, graspd_v1_STATUS_INTERNAL_ERROR, std::string("planner failed: ") + e.what());
+          link.fail(id, header, graspd_v2_STATUS_INTERNAL_ERROR, std::string("planner failed: ") + e.what());
           link.record(0, false);
           pending_candidates.erase(id);
           pending_maps.erase(id);

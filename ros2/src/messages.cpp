@@ -165,15 +165,17 @@ graspd_msgs_msg_dds__GraspArray_ GraspArrayMessage::sample() const {
   return g;
 }
 
-uint8_t grasp_array_status(graspd_v1_ResultStatus status) {
+uint8_t grasp_array_status(graspd_v2_ResultStatus status) {
   switch (status) {
-    case graspd_v1_STATUS_OK: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_OK;
-    case graspd_v1_STATUS_INVALID_FRAME: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INVALID_INPUT;
-    case graspd_v1_STATUS_UNAVAILABLE: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_UNAVAILABLE;
-    case graspd_v1_STATUS_WORKER_FAILED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_WORKER_FAILED;
-    case graspd_v1_STATUS_TIMEOUT: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_TIMEOUT;
-    case graspd_v1_STATUS_INTERNAL_ERROR: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INTERNAL_ERROR;
-    case graspd_v1_STATUS_SKIPPED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_SKIPPED;
+    case graspd_v2_STATUS_OK: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_OK;
+    case graspd_v2_STATUS_INVALID_FRAME: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INVALID_INPUT;
+    case graspd_v2_STATUS_UNAVAILABLE: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_UNAVAILABLE;
+    case graspd_v2_STATUS_WORKER_FAILED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_WORKER_FAILED;
+    case graspd_v2_STATUS_TIMEOUT: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_TIMEOUT;
+    case graspd_v2_STATUS_INTERNAL_ERROR: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INTERNAL_ERROR;
+    // GraspArray's constants are published: a skipped image is "unavailable" there, and the
+    // message, which starts "skipped:", says why.
+    case graspd_v2_STATUS_SKIPPED: return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_UNAVAILABLE;
   }
   return graspd_msgs_msg_dds__GraspArray_Constants_STATUS_INTERNAL_ERROR;
 }
@@ -185,7 +187,7 @@ geometry_msgs_msg_dds__Pose_ ros_pose(const graspd_v1_Pose& p) {
 }
 }  // namespace
 
-PoseArrayMessage to_pose_array(const graspd_v1_GraspResult& result, const std::string& base_frame) {
+PoseArrayMessage to_pose_array(const graspd_v2_GraspResult& result, const std::string& base_frame) {
   PoseArrayMessage m;
   m.frame_id = base_frame;
   m.stamp = {result.header.stamp.sec, result.header.stamp.nanosec};
@@ -193,7 +195,7 @@ PoseArrayMessage to_pose_array(const graspd_v1_GraspResult& result, const std::s
   return m;
 }
 
-GraspArrayMessage to_grasp_array(const graspd_v1_GraspResult& result, const std::string& base_frame) {
+GraspArrayMessage to_grasp_array(const graspd_v2_GraspResult& result, const std::string& base_frame) {
   GraspArrayMessage m;
   m.frame_id = base_frame;
   m.stamp = {result.header.stamp.sec, result.header.stamp.nanosec};

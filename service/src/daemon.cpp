@@ -12,6 +12,7 @@
 
 #include "graspd/common/latency.hpp"
 #include "graspd/common/log_limiter.hpp"
+#include "graspd/common/peer_mismatch.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -64,19 +65,20 @@ struct Daemon::Impl {
 
   dds::Topic<graspd_v1_DepthFrame> public_frame_topic;
   dds::Topic<graspd_v1_GraspResult> public_result_topic;
+  dds::Topic<graspd_v2_GraspResult> public_result_v2_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Topic<graspd_v1_WorkerPlaces> places_topic;
   dds::Topic<graspd_v1_WorkerFrame> worker_frame_topic;
-  dds::Topic<graspd_v1_GraspResult> worker_result_topic;
+  dds::Topic<graspd_v2_GraspResult> worker_result_topic;
   dds::Topic<graspd_v1_StageEvent> event_topic;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
   dds::Topic<graspd_v1_ArmPlanResult> public_arm_topic;
-  dds::Topic<graspd_v1_ArmPlanResult> worker_arm_topic;
   dds::Topic<graspd_v1_JointState> public_joint_topic;
   dds::Topic<graspd_v1_JointState> worker_joint_topic;
   dds::Reader<graspd_v1_DepthFrame> requests;
-  dds::Writer<graspd_v1_GraspResult> results;
+  dds::Writer<graspd_v1_GraspResult> results;     // every answer twice: for v1 readers
+  dds::Writer<graspd_v2_GraspResult> results_v2;  // and for v2 readers
   dds::Writer<graspd_v1_ServiceStatus> status;
   dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
   dds::Writer<graspd_v1_WorkerPlaces> places;
@@ -85,17 +87,17 @@ struct Daemon::Impl {
   /// One shows only by mistake: both daemons would answer every request.
   dds::Reader<graspd_v1_WorkerPlaces> daemons;
   dds::Writer<graspd_v1_WorkerFrame> to_perception;
-  dds::Reader<graspd_v1_GraspResult> worker_results;
+  dds::Reader<graspd_v2_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
   dds::Reader<graspd_v1_Heartbeat> heartbeats;
-  dds::Writer<graspd_v1_ArmPlanResult> arm_plans;
-  dds::Reader<graspd_v1_ArmPlanResult> worker_arm_plans;
+  dds::Writer<graspd_v1_ArmPlanResult> arm_plans;  // v1 readers' plans, each before its result
   dds::Reader<graspd_v1_JointState> joint_states;
   dds::Writer<graspd_v1_JointState> to_planner_joints;
   /// With ros2.enabled: sensor_msgs/JointState on rt/<ros2.joint_states_topic>, as the native ones.
   std::unique_ptr<dds::Topic<sensor_msgs_msg_dds__JointState_>> ros_joint_topic;
   std::unique_ptr<dds::Reader<sensor_msgs_msg_dds__JointState_>> ros_joint_states;
   dds::WaitSet waitset;
+  dds::MismatchWatch mismatches;  // peers whose endpoints cannot match ours: logged once each
 
   std::vector<WorkerSlot> workers;        // perception, inference (one or a pool), planner
   RequestTracker tracker;                 // handed to the workers (service.pipeline_depth per inference worker)
@@ -113,13 +115,13 @@ struct Daemon::Impl {
   LogLimiter joint_log;  // malformed joint states
   LogLimiter extra_worker_log;  // heartbeats of a second remote worker of a stage
   LogLimiter other_daemon_log;  // another daemon of the same service
-  std::deque<uint64_t> recently_answered;  // whose arm plans may still arrive
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
         launch(std::move(l)),
         public_frame_topic(p, topics::kDepthFrame),
         public_result_topic(p, topics::kGraspResult),
+        public_result_v2_topic(p, topics::kGraspResultV2),
         status_topic(p, topics::kServiceStatus),
         delivery_topic(p, topics::kDeliveryStatus),
         places_topic(p, topics::kWorkerPlaces),
@@ -128,11 +130,11 @@ struct Daemon::Impl {
         event_topic(p, topics::kStageEvent),
         heartbeat_topic(p, topics::kHeartbeat),
         public_arm_topic(p, topics::kArmPlans),
-        worker_arm_topic(p, topics::kWorkerArmPlans),
         public_joint_topic(p, topics::kJointState),
         worker_joint_topic(p, topics::kWorkerJointState),
         requests(p, public_frame_topic, dds::Qos::Reliable),
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
+        results_v2(p, public_result_v2_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
         delivery_status(p, delivery_topic, dds::Qos::Latest),
         places(p, places_topic, dds::Qos::Latest),
@@ -142,13 +144,12 @@ struct Daemon::Impl {
         events(p, event_topic, dds::Qos::Reliable),
         heartbeats(p, heartbeat_topic, dds::Qos::Heartbeat),
         arm_plans(p, public_arm_topic, dds::Qos::Reliable, c.service.result_history),
-        worker_arm_plans(p, worker_arm_topic, dds::Qos::Reliable),
         joint_states(p, public_joint_topic, dds::Qos::RosDefault),
         to_planner_joints(p, worker_joint_topic, dds::Qos::Latest),
-        waitset(p) {
+        waitset(p),
+        mismatches(p) {
     waitset.attach(requests);
     waitset.attach(worker_results);
-    waitset.attach(worker_arm_plans);
     waitset.attach(joint_states);
     if (c.ros2.enabled) {
       ros_joint_topic = std::make_unique<dds::Topic<sensor_msgs_msg_dds__JointState_>>(
@@ -214,19 +215,30 @@ struct Daemon::Impl {
     return fmt::format("request {}", id);
   }
 
-  /// A result goes back the way its request came: the native topic or the ROS 2 front end.
-  /// False when the write failed (counted; the answer is lost).
-  bool deliver(const graspd_v1_GraspResult& r) {
-    const bool ok = (ros2 && ros2->owns(r.request_id))
-                        ? ros2->publish(r)  // its writes go through guarded_write
-                        : guarded_write([&] { return "the answer to " + request_name(r.request_id) + " on " + topics::kGraspResult; },
-                                        [&] { results.write(r); });
+  /// A result goes back the way its request came: the native topics (v2, and v1 with its arm plans
+  /// before it) or the ROS 2 front end. False when a write failed (counted; the answer is lost for
+  /// that topic's readers).
+  bool deliver(const graspd_v2_GraspResult& r) {
+    bool ok = true;
+    if (ros2 && ros2->owns(r.request_id)) {
+      if (r.arm._length > 0) ros2->publish_arm_plans(r.arm._buffer[0]);  // its writes go through guarded_write
+      ok = ros2->publish(r);
+    } else {
+      const auto on = [&](const char* topic) { return "the answer to " + request_name(r.request_id) + " on " + topic; };
+      if (r.arm._length > 0) {
+        guarded_write([&] { return "the arm plans of " + request_name(r.request_id) + " on " + topics::kArmPlans; },
+                      [&] { arm_plans.write(r.arm._buffer[0]); });
+      }
+      const graspd_v1_GraspResult v1 = wire::to_v1(r);
+      ok = guarded_write([&] { return on(topics::kGraspResultV2); }, [&] { results_v2.write(r); });
+      ok = guarded_write([&] { return on(topics::kGraspResult); }, [&] { results.write(v1); }) && ok;
+    }
     if (!ok) ++results_undelivered;
     return ok;
   }
 
-  void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v1_ResultStatus code, const std::string& message) {
-    graspd_v1_GraspResult r{};
+  void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v2_ResultStatus code, const std::string& message) {
+    graspd_v2_GraspResult r{};
     const std::string frame = "base";
     r.header = {{sec, nanosec}, wire::lend(frame)};
     r.request_id = id;
@@ -238,30 +250,23 @@ struct Daemon::Impl {
     spdlog::warn("{}: {}{}", name, message, delivered ? "" : " (answer not delivered)");
   }
 
-  void answer(const RequestTracker::Request& req, graspd_v1_ResultStatus code, const std::string& message) {
+  void answer(const RequestTracker::Request& req, graspd_v2_ResultStatus code, const std::string& message) {
     latency.add(std::chrono::duration<double, std::milli>(Clock::now() - req.received).count());
     publish_error(req.id, req.stamp_sec, req.stamp_nanosec, code, message);
   }
 
-  void answer(const FrameQueue<HeldFrame>::Entry& e, graspd_v1_ResultStatus code, const std::string& message) {
+  void answer(const FrameQueue<HeldFrame>::Entry& e, graspd_v2_ResultStatus code, const std::string& message) {
     const auto f = e.frame.sample();
     publish_error(e.id, f.header.stamp.sec, f.header.stamp.nanosec, code, message);
   }
 
-  /// Forwards the arm plans of a request still in flight on the native topic (the ROS 2 front end
-  /// does not publish them yet).
-  void on_arm_plans(const graspd_v1_ArmPlanResult& a) {
-    // Written before the result, but two topics keep no order between them: a result answered a
-    // moment ago may still get its plans.
-    const bool answered = std::find(recently_answered.begin(), recently_answered.end(), a.request_id) !=
-                          recently_answered.end();
-    if (!tracker.contains(a.request_id) && !answered) return;
-    if (a.request_id & Ros2FrontEnd::kRequestIdBit) {  // a ROS 2 image's: on its rt/ topic only
-      if (ros2) ros2->publish_arm_plans(a);
-      return;
+  /// A peer's reader or writer that cannot match graspd's on one of its topics, because of its type
+  /// or its QoS, never sees graspd and graspd never sees it; say so, once per peer and topic.
+  void report_mismatches() {
+    for (const auto& m : mismatches.poll()) {
+      spdlog::warn("the {} of {} on {} cannot be matched with graspd's {}: {}", m.peer_is_writer ? "writer" : "reader",
+                   m.peer, m.topic, m.peer_is_writer ? "reader" : "writer", m.reason);
     }
-    guarded_write([&] { return "the arm plans of " + request_name(a.request_id) + " on " + topics::kArmPlans; },
-                  [&] { arm_plans.write(a); });
   }
 
   /// A client's joint state goes to the planner (which keeps the newest); one whose names and
@@ -280,12 +285,8 @@ struct Daemon::Impl {
                   [&] { to_planner_joints.write(j); });
   }
 
-  void on_worker_result(const graspd_v1_GraspResult& r) {
+  void on_worker_result(const graspd_v2_GraspResult& r) {
     auto req = tracker.complete(r.request_id);
-    if (req) {
-      recently_answered.push_back(r.request_id);
-      if (recently_answered.size() > 64) recently_answered.pop_front();
-    }
     if (!req) {
       spdlog::debug("{}: late answer from a worker dropped (already answered)", request_name(r.request_id));
       return;
@@ -293,14 +294,14 @@ struct Daemon::Impl {
     const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - req->received).count();
     latency.add(total_ms);
     // Republish with the daemon's total appended to the stage timings.
-    graspd_v1_GraspResult out = r;
+    graspd_v2_GraspResult out = r;
     std::vector<graspd_v1_StageTiming> timings(r.timings._buffer, r.timings._buffer + r.timings._length);
     const std::string total = "service_total";
     timings.push_back({wire::lend(total), total_ms});
     wire::lend(out.timings, timings);
     const std::string name = request_name(r.request_id);
     const char* lost = deliver(out) ? "" : " (answer not delivered)";
-    if (r.status == graspd_v1_STATUS_OK) {
+    if (r.status == graspd_v2_STATUS_OK) {
       ++answered_ok;
       spdlog::info("{}: {} grasps in {:.1f} ms{}", name, r.grasps._length, total_ms, lost);
     } else {
@@ -367,7 +368,7 @@ struct Daemon::Impl {
   void on_native_request(const graspd_v1_DepthFrame& f) {
     if (f.request_id & Ros2FrontEnd::kRequestIdBit) {
       ++received;
-      publish_error(f.request_id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_INVALID_FRAME,
+      publish_error(f.request_id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v2_STATUS_INVALID_FRAME,
                     "request ids with bit 63 set are reserved for graspd's ROS 2 front end");
       return;
     }
@@ -385,18 +386,18 @@ struct Daemon::Impl {
     const uint64_t id = f.request_id;
     const std::string why = not_ready_reason();
     if (!why.empty()) {
-      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v2_STATUS_UNAVAILABLE,
                     "graspd is not ready: " + why);
       return;
     }
     if (tracker.contains(id) || waiting.contains(id)) {
-      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_INVALID_FRAME,
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v2_STATUS_INVALID_FRAME,
                     "request id " + std::to_string(id) + " is already in flight");
       return;
     }
     const std::string stream = wire::to_string(f.stream_id);
     if (!waiting.waiting(stream) && held() >= static_cast<size_t>(config.service.max_in_flight)) {
-      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v1_STATUS_UNAVAILABLE,
+      publish_error(id, f.header.stamp.sec, f.header.stamp.nanosec, graspd_v2_STATUS_UNAVAILABLE,
                     fmt::format("graspd is overloaded: it holds {} requests (service.max_in_flight), {} of them "
                                 "waiting for the pipeline; send fewer frames or give them a stream_id (a newer frame "
                                 "of a stream replaces the one waiting)",
@@ -410,8 +411,8 @@ struct Daemon::Impl {
                                   HeldFrame(f)});
     if (replaced) {
       ++skipped;
-      answer(*replaced, graspd_v1_STATUS_SKIPPED,
-             fmt::format("replaced by {}, a newer frame of stream '{}', before graspd could serve it",
+      answer(*replaced, graspd_v2_STATUS_SKIPPED,
+             fmt::format("skipped: replaced by {}, a newer frame of stream '{}', before graspd could serve it",
                          request_name(id), stream));
     }
     dispatch();
@@ -435,7 +436,7 @@ struct Daemon::Impl {
       wf.frame = f;
       if (!guarded_write([&] { return request_name(e->id) + " to perception"; }, [&] { to_perception.write(wf); })) {
         if (auto req = tracker.complete(e->id)) {
-          answer(*req, graspd_v1_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
+          answer(*req, graspd_v2_STATUS_UNAVAILABLE, "could not hand the frame to perception: " + last_write_error);
         }
         continue;
       }
@@ -475,7 +476,7 @@ struct Daemon::Impl {
   void on_death(WorkerSlot& w, const std::string& how) {
     spdlog::error("worker {} (pid {}) {}; restarting in {:.1f} s", w.name, w.process->pid(), how, w.backoff_s);
     for (const auto& req : lost_with(w)) {
-      answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
+      answer(req, graspd_v2_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
     }
     w.process.reset();
     w.instance = 0;
@@ -495,7 +496,7 @@ struct Daemon::Impl {
                   "join on {}",
                   w.name, how, w.name, launch.where());
     for (const auto& req : lost_with(w)) {
-      answer(req, graspd_v1_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
+      answer(req, graspd_v2_STATUS_WORKER_FAILED, "worker " + w.name + " " + how + " while the request was in flight");
     }
     w.pid = 0;
     w.instance = 0;
@@ -713,8 +714,6 @@ struct Daemon::Impl {
       waitset.wait(std::chrono::milliseconds(20));
       heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
       events.take_each([&](const graspd_v1_StageEvent& e) { tracker.advance(e.request_id, stage_of(wire::to_string(e.worker))); });
-      // A request's arm plans before its result (the planner writes them first).
-      worker_arm_plans.take_each([&](const graspd_v1_ArmPlanResult& a) { on_arm_plans(a); });
       joint_states.take_each([&](const graspd_v1_JointState& j) { on_joint_state(j); });
       if (ros_joint_states) {
         ros_joint_states->take_each([&](const sensor_msgs_msg_dds__JointState_& j) {
@@ -726,7 +725,7 @@ struct Daemon::Impl {
           on_joint_state(native);
         });
       }
-      worker_results.take_each([&](const graspd_v1_GraspResult& r) { on_worker_result(r); });
+      worker_results.take_each([&](const graspd_v2_GraspResult& r) { on_worker_result(r); });
       daemons.take_each([&](const graspd_v1_WorkerPlaces& d) { on_daemon_places(d); });
       requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
       if (ros2) {
@@ -740,11 +739,11 @@ struct Daemon::Impl {
       heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { on_heartbeat(h); });
       supervise();
       for (const auto& req : tracker.expire(Clock::now())) {
-        answer(req, graspd_v1_STATUS_TIMEOUT,
+        answer(req, graspd_v2_STATUS_TIMEOUT,
                fmt::format("no result within {} s (service.request_timeout_s)", config.service.request_timeout_s));
       }
       for (const auto& e : waiting.expire(Clock::now())) {
-        answer(e, graspd_v1_STATUS_TIMEOUT,
+        answer(e, graspd_v2_STATUS_TIMEOUT,
                fmt::format("no result within {} s (service.request_timeout_s): it waited for the pipeline all that "
                            "time",
                            config.service.request_timeout_s));
@@ -762,6 +761,7 @@ struct Daemon::Impl {
       const bool changed = received + answered_ok + answered_error + write_errors != status_counted;
       if (since > Seconds(config.service.status_period_s) || (changed && since > std::chrono::milliseconds(100))) {
         status_counted = received + answered_ok + answered_error + write_errors;
+        report_mismatches();
         publish_status();
         last_status = Clock::now();
       }
@@ -776,8 +776,8 @@ struct Daemon::Impl {
       }
       w.state = graspd_v1_WORKER_STOPPED;
     }
-    for (const auto& req : tracker.drain()) answer(req, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
-    for (const auto& e : waiting.drain()) answer(e, graspd_v1_STATUS_UNAVAILABLE, "graspd is shutting down");
+    for (const auto& req : tracker.drain()) answer(req, graspd_v2_STATUS_UNAVAILABLE, "graspd is shutting down");
+    for (const auto& e : waiting.drain()) answer(e, graspd_v2_STATUS_UNAVAILABLE, "graspd is shutting down");
     publish_status();
   }
 };

@@ -122,6 +122,26 @@ TEST(GraspctlAlone, StatusExitsTwoWhenNoDaemonAnswers) {
   EXPECT_EQ(w.exit_code, 2) << w.err;
 }
 
+// `graspctl request --json` prints its one object on every outcome: with no daemon to answer, it is
+// the "unavailable" error (and the message on stderr), as a script parsing stdout expects.
+TEST(GraspctlAlone, RequestJsonSaysUnavailableWhenNoDaemonAnswers) {
+  const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
+  const CommandRun r = run_command(bin_dir() + "/graspctl request --domain 110 --timeout 1 --json --depth " +
+                                   files.depth + " --camera " + files.camera);
+  EXPECT_NE(r.exit_code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "error");
+  EXPECT_EQ(j.at("error_code"), "unavailable");
+  EXPECT_NE(j.at("error").get<std::string>().find("no graspd answered"), std::string::npos) << j.dump();
+  EXPECT_TRUE(j.at("grasps").empty());
+  EXPECT_NE(r.err.find("no graspd answered"), std::string::npos) << r.err;
+  // A file it cannot read is the request's own fault: "invalid_frame", still one object.
+  const CommandRun bad = run_command(bin_dir() + "/graspctl request --domain 110 --timeout 1 --json --depth " +
+                                     files.camera + " --camera " + files.camera);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(bad.out).at("error_code"), "invalid_frame") << bad.out;
+}
+
 // Every --out folder is created where missing (graspd-testscene, as the README runs it).
 TEST(GraspctlAlone, TestsceneCreatesItsOutputFolder) {
   const auto dir = scratch_dir() / "not" / "there" / "yet";

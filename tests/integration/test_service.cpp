@@ -398,7 +398,8 @@ TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
   auto s = client().status(5s, true);
   ASSERT_TRUE(s) << s.error();
   EXPECT_TRUE(s->ready);
-  EXPECT_NE(s->delivery->last_error.find(topics::kGraspResult), std::string::npos) << s->delivery->last_error;
+  // The stopped client is graspd's client library, which reads the v2 results.
+  EXPECT_NE(s->delivery->last_error.find(topics::kGraspResultV2), std::string::npos) << s->delivery->last_error;
 
   stopped_->resume();
   ASSERT_TRUE(eventually([&] {

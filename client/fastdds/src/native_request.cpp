@@ -60,8 +60,6 @@ const char* status_name(v1::ResultStatus s) {
       return "timeout";
     case v1::STATUS_INTERNAL_ERROR:
       return "internal_error";
-    case v1::STATUS_SKIPPED:
-      return "skipped";
   }
   return "unknown";
 }

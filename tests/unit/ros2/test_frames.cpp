@@ -113,9 +113,9 @@ TEST(Ros2Results, PoseArrayAndGraspArrayCarryTheResultBestFirst) {
   g[0].pixel_v = 240;
   g[0].collision_free = true;
   g[1].pose_base = {{0.6, 0.2, 0.7}, {1, 0, 0, 0}};
-  graspd_v1_GraspResult r{};
+  graspd_v2_GraspResult r{};
   r.header.stamp = {5, 6};
-  r.status = graspd_v1_STATUS_OK;
+  r.status = graspd_v2_STATUS_OK;
   wire::lend(r.grasps, g, 2);
 
   const auto poses = to_pose_array(r, "base_link");
@@ -135,8 +135,11 @@ TEST(Ros2Results, PoseArrayAndGraspArrayCarryTheResultBestFirst) {
   EXPECT_EQ(a.grasps._buffer[0].pixel_v, 240u);
   EXPECT_TRUE(a.grasps._buffer[0].collision_free);
 
-  r.status = graspd_v1_STATUS_WORKER_FAILED;
+  r.status = graspd_v2_STATUS_WORKER_FAILED;
   EXPECT_EQ(to_grasp_array(r, "base_link").status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_WORKER_FAILED);
+  // GraspArray's constants are published and have no "skipped": a skipped image is unavailable there.
+  r.status = graspd_v2_STATUS_SKIPPED;
+  EXPECT_EQ(to_grasp_array(r, "base_link").status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_UNAVAILABLE);
 }
 
 // Arm plans become a graspd_msgs/ArmPlanArray: status constants, the trajectories as

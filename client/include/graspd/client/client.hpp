@@ -167,6 +167,14 @@ class Client {
   /// wait_ready, send, wait_result, within one timeout. The error string is for the user (a frame
   /// send could not publish is one too: request never throws for it).
   tl::expected<Result, std::string> request(const DepthRequest& request, std::chrono::duration<double> timeout);
+  /// Why request() got no answer from graspd, in the terms of a result's status.
+  struct NoAnswer {
+    std::string status;      ///< "unavailable" (graspd not ready, or the frame not sent) or "timeout"
+    std::string message;     ///< for the user
+    uint64_t request_id = 0; ///< the frame's, when it was sent
+  };
+  /// request(), with the reason there is no answer as a status.
+  tl::expected<Result, NoAnswer> request_or_why(const DepthRequest& request, std::chrono::duration<double> timeout);
   /// The latest service status, waiting up to the timeout for one; with `fresh`, one published
   /// after this call began (the daemon publishes every service.status_period_s).
   tl::expected<StatusInfo, std::string> status(std::chrono::duration<double> timeout, bool fresh = false);

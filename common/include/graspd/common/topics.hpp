@@ -11,6 +11,8 @@ namespace graspd::topics {
 // Public, owned by the daemon.
 inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
+/// The same answers as v2::GraspResult: a status that can say "skipped", and the arm plans inside.
+inline constexpr const char* kGraspResultV2 = "graspd/v2/grasp_result";
 inline constexpr const char* kArmPlans = "graspd/v1/arm_plans";  ///< with planner.arm.enabled
 inline constexpr const char* kJointState = "graspd/v1/joint_state";
 inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
@@ -32,7 +34,6 @@ inline constexpr const char* kPreparedFrame = "graspd/v1/internal/prepared_frame
 inline constexpr const char* kCollisionMap = "graspd/v1/internal/collision_map";
 inline constexpr const char* kCandidates = "graspd/v1/internal/candidates";
 inline constexpr const char* kWorkerResult = "graspd/v1/internal/worker_result";
-inline constexpr const char* kWorkerArmPlans = "graspd/v1/internal/arm_plans";
 inline constexpr const char* kWorkerJointState = "graspd/v1/internal/joint_state";
 inline constexpr const char* kStageEvent = "graspd/v1/internal/stage_event";
 inline constexpr const char* kHeartbeat = "graspd/v1/internal/heartbeat";

@@ -24,6 +24,7 @@ struct TopicTraits;
 
 GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
 GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
+GRASPD_WIRE_TYPE(graspd_v2_GraspResult)
 GRASPD_WIRE_TYPE(graspd_v1_ArmPlanResult)
 GRASPD_WIRE_TYPE(graspd_v1_JointState)
 GRASPD_WIRE_TYPE(graspd_v1_ServiceStatus)
@@ -76,18 +77,49 @@ std::vector<V> to_vector(const Seq& seq) {
   return std::vector<V>(seq._buffer, seq._buffer + seq._length);
 }
 
-/// The wire name of a result status ("ok", "invalid_frame", ...), as clients and JSON show it.
-inline const char* result_status_name(graspd_v1_ResultStatus s) {
+/// The wire name of a result status ("ok", "invalid_frame", ..., "skipped"), as clients and JSON show it.
+inline const char* result_status_name(graspd_v2_ResultStatus s) {
   switch (s) {
-    case graspd_v1_STATUS_OK: return "ok";
-    case graspd_v1_STATUS_INVALID_FRAME: return "invalid_frame";
-    case graspd_v1_STATUS_UNAVAILABLE: return "unavailable";
-    case graspd_v1_STATUS_WORKER_FAILED: return "worker_failed";
-    case graspd_v1_STATUS_TIMEOUT: return "timeout";
-    case graspd_v1_STATUS_INTERNAL_ERROR: return "internal_error";
-    case graspd_v1_STATUS_SKIPPED: return "skipped";
+    case graspd_v2_STATUS_OK: return "ok";
+    case graspd_v2_STATUS_INVALID_FRAME: return "invalid_frame";
+    case graspd_v2_STATUS_UNAVAILABLE: return "unavailable";
+    case graspd_v2_STATUS_WORKER_FAILED: return "worker_failed";
+    case graspd_v2_STATUS_TIMEOUT: return "timeout";
+    case graspd_v2_STATUS_INTERNAL_ERROR: return "internal_error";
+    case graspd_v2_STATUS_SKIPPED: return "skipped";
   }
   return "unknown";
+}
+
+/// The status a v1 reader is told. v1's enum is published and has no "skipped": a skipped frame is
+/// "unavailable" to it (the service could not take that frame; the newer one is served), and the
+/// message, which starts "skipped:", says why.
+inline graspd_v1_ResultStatus to_v1(graspd_v2_ResultStatus s) {
+  switch (s) {
+    case graspd_v2_STATUS_OK: return graspd_v1_STATUS_OK;
+    case graspd_v2_STATUS_INVALID_FRAME: return graspd_v1_STATUS_INVALID_FRAME;
+    case graspd_v2_STATUS_UNAVAILABLE: return graspd_v1_STATUS_UNAVAILABLE;
+    case graspd_v2_STATUS_WORKER_FAILED: return graspd_v1_STATUS_WORKER_FAILED;
+    case graspd_v2_STATUS_TIMEOUT: return graspd_v1_STATUS_TIMEOUT;
+    case graspd_v2_STATUS_INTERNAL_ERROR: return graspd_v1_STATUS_INTERNAL_ERROR;
+    case graspd_v2_STATUS_SKIPPED: return graspd_v1_STATUS_UNAVAILABLE;
+  }
+  return graspd_v1_STATUS_INTERNAL_ERROR;
+}
+
+/// The v1 sample of a v2 result: the same header, grasps and timings (borrowed: `r` must outlive
+/// the write), the status as to_v1 tells it, no arm plans (v1 has them on graspd/v1/arm_plans).
+inline graspd_v1_GraspResult to_v1(const graspd_v2_GraspResult& r) {
+  graspd_v1_GraspResult v1{};
+  v1.header = r.header;
+  v1.request_id = r.request_id;
+  v1.status = to_v1(r.status);
+  v1.message = r.message;
+  v1.grasps = r.grasps;
+  v1.grasps._release = false;
+  v1.timings = r.timings;
+  v1.timings._release = false;
+  return v1;
 }
 
 /// The name of a worker state ("starting", "running", "restarting", "stopped").
