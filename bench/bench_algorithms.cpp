@@ -24,6 +24,7 @@
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
 #include "graspd/planner/grasp_checker.hpp"
+#include "graspd/planner/scene_map.hpp"
 #include "graspd/sim/depth_noise.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -153,6 +154,30 @@ void BM_CollisionMap(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
+
+// The planner's map of a frame: perception's occupied voxels ray-cast from the camera into a map
+// with free and unknown space. Arg 0: a new map per frame (perception.map: frame); 1: the frame
+// into its stream's map, which already holds it (perception.map: kept, a camera that stands still).
+void BM_SceneMapInsert(benchmark::State& state) {
+  const auto& f = frame();
+  const auto occupied = graspd::perception::build_collision_map(
+      f.rendering.depth, graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
+      f.config.perception.octomap_resolution, f.config.perception.octomap_pixel_stride);
+  const auto points = graspd::planner::occupied_centres(*occupied);
+  const Eigen::Vector3d origin = f.request.camera.T_base_camera.translation();
+  graspd::planner::SceneMap kept(f.config.perception.octomap_resolution, f.config.planner.scene);
+  kept.insert(points, origin);
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      graspd::planner::SceneMap map(f.config.perception.octomap_resolution, f.config.planner.scene);
+      benchmark::DoNotOptimize(map.insert(points, origin));
+    } else {
+      benchmark::DoNotOptimize(kept.insert(points, origin));
+    }
+  }
+  state.SetLabel(std::to_string(points.size()) + " rays, " + std::to_string(kept.voxels()) + " leaves");
+}
+BENCHMARK(BM_SceneMapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The simulated depth camera (issue target: <= 20 ms per 640x480 frame without noise).
 void BM_RenderTabletop(benchmark::State& state) {

@@ -22,6 +22,7 @@ perception:
   average_max_age_s: 2.0
   octomap_resolution: 0.01     # m; an obstacle within about one voxel of the object is taken for it
   octomap_pixel_stride: 2
+  map: frame                   # frame: plan each frame against its own map | kept: its stream's map over frames
   max_image_dimension: 8192
   min_image_dimension: 8
 inference:
@@ -67,6 +68,11 @@ planner:
     motion_resolution: 0.004   # m a point of the robot moves between checks near obstacles (below the voxel)
     cartesian_step: 0.005      # m between the IK waypoints of the approach and the lift
     joint_state_max_age_s: 1.0 # plan from the newest graspd/v1/joint_state this fresh, else from home
+  scene:                       # the map of a stream kept over its frames (perception.map: kept)
+    workspace_min: [-3.0, -3.0, -0.5]  # m, base frame: the box the map holds
+    workspace_max: [3.0, 3.0, 2.5]
+    max_voxels: 2000000        # a frame that could grow a map past this is not inserted (logged)
+    max_range: 3.0             # m: rays are cut here
 service:
   request_timeout_s: 10.0
   heartbeat_period_s: 0.25

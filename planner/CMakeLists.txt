@@ -20,7 +20,8 @@ add_library(graspd_planner STATIC
   src/ompl_comparison.cpp
   src/ompl_setup.cpp
   src/grasp_checker.cpp
-  src/planner_stage.cpp)
+  src/planner_stage.cpp
+  src/scene_map.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
   PUBLIC graspd_core graspd_kinematics graspd_octomap

@@ -118,6 +118,7 @@ std::vector<std::string> PerceptionConfig::validate() const {
           "perception.octomap_pixel_stride must be in [1, 32]");
   require(e, min_image_dimension >= 1 && max_image_dimension >= min_image_dimension,
           "perception: need 1 <= min_image_dimension <= max_image_dimension");
+  require(e, map == "frame" || map == "kept", "perception.map must be 'frame' or 'kept' (got '" + map + "')");
   return e;
 }
 
@@ -155,6 +156,22 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
           "planner.max_upward_approach_deg must be in [-90, 90]");
   for (auto& m : arm.validate()) e.push_back(std::move(m));
+  for (auto& m : scene.validate()) e.push_back(std::move(m));
+  return e;
+}
+
+std::vector<std::string> SceneConfig::validate() const {
+  std::vector<std::string> e;
+  const bool three = workspace_min.size() == 3 && workspace_max.size() == 3;
+  require(e, three, "planner.scene.workspace_min and workspace_max must each be [x, y, z]");
+  if (three) {
+    for (size_t i = 0; i < 3; ++i) {
+      require(e, workspace_min[i] < workspace_max[i],
+              "planner.scene.workspace_min must be below workspace_max on every axis");
+    }
+  }
+  require(e, max_voxels >= 1000, "planner.scene.max_voxels must be >= 1000");
+  require(e, max_range > 0, "planner.scene.max_range must be > 0");
   return e;
 }
 
@@ -385,7 +402,7 @@ Config load_config(const std::string& path) {
           .get("min_depth", p.min_depth).get("max_depth", p.max_depth)
           .get("average_frames", p.average_frames).get("average_max_age_s", p.average_max_age_s)
           .get("octomap_resolution", p.octomap_resolution)
-          .get("octomap_pixel_stride", p.octomap_pixel_stride)
+          .get("octomap_pixel_stride", p.octomap_pixel_stride).get("map", p.map)
           .get("max_image_dimension", p.max_image_dimension)
           .get("min_image_dimension", p.min_image_dimension).finish();
       auto& i = c.inference;
@@ -424,6 +441,12 @@ Config load_config(const std::string& path) {
                      .get("threads", arm.threads).get("planner", arm.planner)
                      .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step)
                      .get("joint_state_max_age_s", arm.joint_state_max_age_s);
+               })
+          .sub("scene",
+               [&](SectionReader& r) {
+                 auto& sc = pl.scene;
+                 r.get("workspace_min", sc.workspace_min).get("workspace_max", sc.workspace_max)
+                     .get("max_voxels", sc.max_voxels).get("max_range", sc.max_range);
                })
           .finish();
       auto& s = c.service;

@@ -50,6 +50,10 @@ struct PerceptionConfig {
   /// object; at 2 cm the table under a low object was (tabletop GSR 26 %, 1 cm 35 %, docs/benchmarks.md).
   double octomap_resolution = 0.01;
   int octomap_pixel_stride = 2;       ///< every n-th pixel in u and v goes into the map
+  /// "frame": each frame is planned against a map of that frame alone (the thesis's protocols see
+  /// one view); "kept": against the map of its stream kept over its frames (planner/scene_map.hpp;
+  /// frames without a stream_id still get a map of their own).
+  std::string map = "frame";
   int max_image_dimension = 8192;     ///< px, larger frames are rejected as absurd
   int min_image_dimension = 8;        ///< px
 
@@ -125,12 +129,25 @@ struct ArmPlanningConfig {
   static std::string planner_list();
 };
 
+/// The map kept over a stream's frames (planner/scene_map.hpp), in the robot's base frame.
+struct SceneConfig {
+  std::vector<double> workspace_min{-3.0, -3.0, -0.5};  ///< m: the map holds this box of the base frame
+  std::vector<double> workspace_max{3.0, 3.0, 2.5};     ///< m
+  /// Leaves one map may hold (free and occupied; at 1 cm about 2 m³ of seen space). A frame that
+  /// could pass it is not inserted, and the log says so.
+  int max_voxels = 2000000;
+  double max_range = 3.0;  ///< m: rays are cut here (a depth camera's far readings are its worst)
+
+  std::vector<std::string> validate() const;
+};
+
 struct PlannerConfig {
   double collision_margin = 0.002;      ///< m, added around the gripper model (2 mm: a 5 mm margin rejected most grasps on lying objects)
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)
   ArmPlanningConfig arm;
+  SceneConfig scene;
 
   std::vector<std::string> validate() const;
 };
