@@ -1,13 +1,68 @@
 #include "graspd/planner/scene_map.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 
 #include <fmt/format.h>
 #include <octomap/OcTree.h>
 
 namespace graspd::planner {
+namespace internal {
+
+/// A set of keys within one box of the key grid, as a bit per voxel: a frame's rays mark tens of
+/// thousands of voxels many times over, and a hash set spent half the update on inserting them.
+class KeyGrid {
+ public:
+  /// The box [lo, hi] of keys; false when it would take more than `max_cells` bits.
+  bool reset(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, size_t max_cells) {
+    for (int i = 0; i < 3; ++i) {
+      lo_[i] = lo[i];
+      size_[i] = static_cast<size_t>(hi[i] - lo[i]) + 1;
+    }
+    const size_t cells = size_[0] * size_[1] * size_[2];
+    if (cells > max_cells) return false;
+    bits_.assign((cells + 63) / 64, 0);
+    return true;
+  }
+  void insert(const octomap::OcTreeKey& k) {
+    const size_t i = index(k);
+    bits_[i / 64] |= uint64_t{1} << (i % 64);
+  }
+  bool contains(const octomap::OcTreeKey& k) const {
+    const size_t i = index(k);
+    return (bits_[i / 64] >> (i % 64)) & 1;
+  }
+  /// Calls fn(key) for every key in the set.
+  template <class Fn>
+  void each(Fn&& fn) const {
+    for (size_t w = 0; w < bits_.size(); ++w) {
+      for (uint64_t word = bits_[w]; word; word &= word - 1) {
+        size_t i = w * 64 + static_cast<size_t>(__builtin_ctzll(word));
+        octomap::OcTreeKey k;
+        k[2] = static_cast<octomap::key_type>(lo_[2] + i % size_[2]);
+        i /= size_[2];
+        k[1] = static_cast<octomap::key_type>(lo_[1] + i % size_[1]);
+        k[0] = static_cast<octomap::key_type>(lo_[0] + i / size_[1]);
+        fn(k);
+      }
+    }
+  }
+
+ private:
+  size_t index(const octomap::OcTreeKey& k) const {
+    return ((static_cast<size_t>(k[0] - lo_[0]) * size_[1]) + static_cast<size_t>(k[1] - lo_[1])) * size_[2] +
+           static_cast<size_t>(k[2] - lo_[2]);
+  }
+  size_t lo_[3] = {0, 0, 0};
+  size_t size_[3] = {1, 1, 1};
+  std::vector<uint64_t> bits_;
+};
+
+}  // namespace internal
+
 namespace {
 
 // The sensor model of "the newest frame that sees a voxel decides it" (scene_map.hpp): with
@@ -22,19 +77,28 @@ octomap::point3d to_point(const Eigen::Vector3d& p) {
   return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
 }
 
+constexpr size_t kMaxGridCells = size_t{1} << 28;  // 32 MiB of bits: a frame's rays over 6 m at 1 cm
+
 }  // namespace
 
 const char* to_string(Knowledge k) {
   switch (k) {
-    case Knowledge::Unknown: return "unknown";
-    case Knowledge::Free: return "free";
-    case Knowledge::Occupied: return "occupied";
+    case Knowledge::Unknown:
+      return "unknown";
+    case Knowledge::Free:
+      return "free";
+    case Knowledge::Occupied:
+      return "occupied";
   }
   return "?";
 }
 
 SceneMap::SceneMap(double resolution, const SceneConfig& config)
-    : config_(config), tree_(std::make_unique<octomap::OcTree>(resolution)) {
+    : config_(config),
+      tree_(std::make_unique<octomap::OcTree>(resolution)),
+      occupied_(std::make_unique<internal::KeyGrid>()),
+      free_(std::make_unique<internal::KeyGrid>()),
+      ray_(std::make_unique<octomap::KeyRay>()) {
   clear();
 }
 
@@ -56,33 +120,68 @@ void SceneMap::clear() {
   tree_->setBBXMax(hi);
   tree_->useBBXLimit(true);
   frames_ = 0;
+  leaves_after_prune_ = 0;
 }
 
 tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen::Vector3f>& points,
                                                         const Eigen::Vector3d& origin) {
   const auto start = std::chrono::steady_clock::now();
-  octomap::Pointcloud cloud;
-  cloud.reserve(points.size());
-  for (const auto& p : points) cloud.push_back(p.x(), p.y(), p.z());
-  octomap::KeySet free_cells, occupied_cells;
-  // One ray per endpoint voxel: a 640x480 frame has a few ten thousand, not 300 000.
-  tree_->computeDiscreteUpdate(cloud, to_point(origin), free_cells, occupied_cells, config_.max_range);
-  // Each new key can add at most one leaf; pruning only takes leaves away.
-  const size_t could_hold = tree_->getNumLeafNodes() + free_cells.size() + occupied_cells.size();
+  const octomap::point3d o = to_point(origin);
+  // The readings the map uses: inside the workspace box and within range (as OctoMap's own
+  // computeUpdate with a bounding box), and the box of keys their rays can touch.
+  std::vector<octomap::point3d> ends;
+  ends.reserve(points.size());
+  octomap::OcTreeKey lo, hi, key;
+  const double max_range_sq = config_.max_range * config_.max_range;
+  const bool origin_known = tree_->coordToKeyChecked(o, lo);
+  hi = lo;
+  for (const auto& p : points) {
+    const octomap::point3d e(p.x(), p.y(), p.z());
+    if (!tree_->inBBX(e) || (e - o).norm_sq() > max_range_sq || !tree_->coordToKeyChecked(e, key)) continue;
+    ends.push_back(e);
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], key[i]);
+      hi[i] = std::max(hi[i], key[i]);
+    }
+  }
+  FrameFusion out;
+  if (!origin_known || !occupied_->reset(lo, hi, kMaxGridCells) || !free_->reset(lo, hi, kMaxGridCells)) {
+    return tl::unexpected(
+        fmt::format("the frame was not added to the map: its rays span more than {} voxels (the "
+                    "camera at ({:.2f}, {:.2f}, {:.2f}) m); shrink planner.scene.max_range",
+                    kMaxGridCells, origin.x(), origin.y(), origin.z()));
+  }
+  for (const auto& e : ends) {
+    occupied_->insert(tree_->coordToKey(e));
+    if (!tree_->computeRayKeys(o, e, *ray_)) continue;
+    // From the surface back to the camera, as long as the ray is in the workspace box.
+    for (auto it = ray_->rbegin(); it != ray_->rend() && tree_->inBBX(*it); ++it) free_->insert(*it);
+  }
+  // Occupied wins over free within a frame; each new key can add at most one leaf.
+  std::vector<octomap::OcTreeKey> free_keys, occupied_keys;
+  free_->each([&](const octomap::OcTreeKey& k) {
+    if (!occupied_->contains(k)) free_keys.push_back(k);
+  });
+  occupied_->each([&](const octomap::OcTreeKey& k) { occupied_keys.push_back(k); });
+  const size_t could_hold = tree_->getNumLeafNodes() + free_keys.size() + occupied_keys.size();
   if (could_hold > static_cast<size_t>(config_.max_voxels)) {
     return tl::unexpected(fmt::format(
         "the frame was not added to the map: the map holds {} voxels and this frame could add {} more, past "
         "planner.scene.max_voxels ({}); clear the map, shrink planner.scene.workspace_min/max or raise the limit",
-        tree_->getNumLeafNodes(), free_cells.size() + occupied_cells.size(), config_.max_voxels));
+        tree_->getNumLeafNodes(), free_keys.size() + occupied_keys.size(), config_.max_voxels));
   }
-  for (const auto& key : free_cells) tree_->updateNode(key, false, true);
-  for (const auto& key : occupied_cells) tree_->updateNode(key, true, true);
+  for (const auto& k : free_keys) tree_->updateNode(k, false, true);
+  for (const auto& k : occupied_keys) tree_->updateNode(k, true, true);
   tree_->updateInnerOccupancy();
-  tree_->prune();
+  // Pruning merges eight like leaves into one, and the next frame that touches them splits them
+  // again: per frame it cost as much as the update. Prune when the map has grown by half instead.
+  if (tree_->getNumLeafNodes() > leaves_after_prune_ + leaves_after_prune_ / 2) {
+    tree_->prune();
+    leaves_after_prune_ = tree_->getNumLeafNodes();
+  }
   ++frames_;
-  FrameFusion out;
-  out.occupied = occupied_cells.size();
-  out.free = free_cells.size();
+  out.occupied = occupied_keys.size();
+  out.free = free_keys.size();
   out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -119,7 +218,8 @@ std::vector<Eigen::Vector3f> occupied_centres(const octomap::OcTree& map) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k)
-          out.emplace_back(static_cast<float>(it.getX() + first + i * res), static_cast<float>(it.getY() + first + j * res),
+          out.emplace_back(static_cast<float>(it.getX() + first + i * res),
+                           static_cast<float>(it.getY() + first + j * res),
                            static_cast<float>(it.getZ() + first + k * res));
   }
   return out;

@@ -28,10 +28,13 @@
 
 namespace octomap {
 class OcTree;
-class Pointcloud;
+class KeyRay;
 }  // namespace octomap
 
 namespace graspd::planner {
+namespace internal {
+class KeyGrid;
+}
 
 /// What the map says of a point.
 enum class Knowledge { Unknown, Free, Occupied };
@@ -54,8 +57,8 @@ class SceneMap {
   SceneMap(SceneMap&&) noexcept;
   SceneMap& operator=(SceneMap&&) noexcept;
 
-  /// Inserts one frame: `points` in the base frame, seen from `origin` (the camera's optical
-  /// centre, base frame). A reading farther than planner.scene.max_range is not used (neither its
+  /// Inserts one frame: `points` (voxel centres, as occupied_centres gives them) in the base frame, seen from `origin`
+  /// (the camera's optical centre, base frame). A reading farther than planner.scene.max_range is not used (neither its
   /// end nor its ray), and only the part of a ray inside the workspace box is. A frame that could
   /// grow the map past planner.scene.max_voxels is not inserted: the error says so and what to do,
   /// and the map stays as it was.
@@ -83,6 +86,10 @@ class SceneMap {
   SceneConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
   size_t frames_ = 0;
+  size_t leaves_after_prune_ = 0;
+  // A frame's work space, kept between frames so that no frame allocates it anew.
+  std::unique_ptr<internal::KeyGrid> occupied_, free_;
+  std::unique_ptr<octomap::KeyRay> ray_;
 };
 
 /// The centres of a map's occupied leaves (a leaf pruned to more than one voxel gives the centre
