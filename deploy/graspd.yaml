@@ -72,7 +72,8 @@ planner:
     workspace_min: [-3.0, -3.0, -0.5]  # m, base frame: the box the map holds
     workspace_max: [3.0, 3.0, 2.5]
     max_voxels: 2000000        # a frame that could grow a map past this is not inserted (logged)
-    max_range: 3.0             # m: rays are cut here
+    max_range: 3.0             # m: readings farther are not used
+    max_camera_jump: 0.5       # m: a frame whose camera moved farther since the last one fused is not fused
 service:
   request_timeout_s: 10.0
   heartbeat_period_s: 0.25

@@ -21,6 +21,7 @@ add_library(graspd_planner STATIC
   src/ompl_setup.cpp
   src/grasp_checker.cpp
   src/planner_stage.cpp
+  src/scene.cpp
   src/scene_map.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner

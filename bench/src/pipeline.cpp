@@ -8,6 +8,7 @@
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/perception_stage.hpp"
 #include "graspd/planner/planner_stage.hpp"
+#include "graspd/planner/scene.hpp"
 
 namespace graspd::bench {
 namespace {
@@ -48,7 +49,8 @@ perception::DepthFrameView view_of(const client::DepthRequest& r, const cv::Mat&
 Pipeline::Pipeline(const Config& config)
     : perception_(std::make_unique<perception::PerceptionStage>(config.perception)),
       inference_(std::make_unique<inference::InferenceStage>(config.inference, config.gripper)),
-      planner_(std::make_unique<planner::PlannerStage>(config.gripper, config.planner)) {}
+      planner_(std::make_unique<planner::PlannerStage>(config.gripper, config.planner)),
+      scene_(std::make_unique<planner::Scene>(config.perception, config.planner.scene)) {}
 Pipeline::~Pipeline() = default;
 
 std::string Pipeline::proposer_name() const { return inference_->proposer_name(); }
@@ -70,7 +72,11 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const client::DepthRe
   a.inference_ms = ms_since(t_inference);
   a.proposals = candidates.size();
   const auto t_planner = std::chrono::steady_clock::now();
-  planner::Plan plan = planner_->plan(*prepared->map, std::move(candidates));
+  // As graspd-planner: the frame's own map, or with perception.map kept its stream's.
+  const double stamp_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const planner::SceneUse use = scene_->update(request.stream_id, *prepared->map, frame.T_base_camera, stamp_s);
+  planner::Plan plan = planner_->plan(*use.map, std::move(candidates));
   a.planner_ms = ms_since(t_planner);
   a.grasps = std::move(plan.grasps);
   a.clear = plan.clear;

@@ -172,6 +172,7 @@ std::vector<std::string> SceneConfig::validate() const {
   }
   require(e, max_voxels >= 1000, "planner.scene.max_voxels must be >= 1000");
   require(e, max_range > 0, "planner.scene.max_range must be > 0");
+  require(e, max_camera_jump > 0, "planner.scene.max_camera_jump must be > 0");
   return e;
 }
 
@@ -446,7 +447,8 @@ Config load_config(const std::string& path) {
                [&](SectionReader& r) {
                  auto& sc = pl.scene;
                  r.get("workspace_min", sc.workspace_min).get("workspace_max", sc.workspace_max)
-                     .get("max_voxels", sc.max_voxels).get("max_range", sc.max_range);
+                     .get("max_voxels", sc.max_voxels).get("max_range", sc.max_range)
+                     .get("max_camera_jump", sc.max_camera_jump);
                })
           .finish();
       auto& s = c.service;

@@ -158,6 +158,7 @@ struct PerceptionNode::Impl {
     const std::vector<uint8_t> bytes = serialize_octree(*prepared_frame->map);
     graspd_v1_CollisionMap map{};
     map.request_id = id;
+    map.stream_id = f.stream_id;
     map.resolution = config.perception.octomap_resolution;
     map.build_ms = prepared_frame->map_ms;
     wire::lend(map.octree, bytes);

@@ -7,6 +7,7 @@
 #include <octomap/OcTree.h>
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
@@ -14,6 +15,7 @@
 #include "graspd/common/worker.hpp"
 #include "graspd/planner/arm_plan_wire.hpp"
 #include "graspd/planner/planner_stage.hpp"
+#include "graspd/planner/scene.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -24,6 +26,7 @@ using Clock = std::chrono::steady_clock;
 struct PendingCandidates {
   Clock::time_point arrived;
   graspd_v1_Time stamp{};
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
   std::string proposer;
   std::vector<GraspProposal> grasps;
   std::vector<std::pair<std::string, double>> timings;
@@ -34,6 +37,7 @@ struct PendingMap {
   std::unique_ptr<octomap::OcTree> tree;
   std::string error;  // set when the bytes were not a map
   double build_ms = 0;  // perception's "collision_map" stage
+  std::string stream_id;
 };
 
 }  // namespace
@@ -41,6 +45,7 @@ struct PendingMap {
 struct PlannerNode::Impl {
   const Config& config;
   PlannerStage stage;  // the same code graspd-bench --in-process runs
+  Scene scene;         // the maps kept over frames (perception.map: kept)
   WorkerLink link;
   dds::Topic<graspd_v1_CollisionMap> map_topic;
   dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
@@ -60,6 +65,7 @@ struct PlannerNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         stage(c.gripper, c.planner),
+        scene(c.perception, c.planner.scene),
         link(p, "planner", c.service),
         map_topic(p, topics::kCollisionMap),
         candidates_topic(p, topics::kCandidates),
@@ -82,7 +88,9 @@ struct PlannerNode::Impl {
       return;
     }
     const std::optional<Eigen::VectorXd> from = start_posture();
-    const Plan answer = stage.plan(*m.tree, std::move(c.grasps), from ? &*from : nullptr);
+    const SceneUse use = scene.update(m.stream_id, *m.tree, c.T_base_camera, c.stamp.sec + 1e-9 * c.stamp.nanosec);
+    if (!use.note.empty()) spdlog::warn("request {}: {}", id, use.note);
+    const Plan answer = stage.plan(*use.map, std::move(c.grasps), from ? &*from : nullptr);
     std::vector<graspd_v1_Grasp> ranked;
     ranked.reserve(answer.grasps.size());
     for (const auto& g : answer.grasps) ranked.push_back(to_wire(g));
@@ -102,6 +110,10 @@ struct PlannerNode::Impl {
     }
     names.push_back("collision_map");  // built beside inference (perception_node.cpp)
     timings.push_back({nullptr, m.build_ms});
+    if (use.kept) {
+      names.push_back("scene_map");  // the frame ray-cast into its stream's map
+      timings.push_back({nullptr, use.fuse_ms});
+    }
     const double ms = ms_since(start);
     std::optional<ArmPlanSample> plans;  // in the result's own sample (its `arm`)
     if (const kinematics::RobotDescription* robot = stage.robot()) {
@@ -119,6 +131,10 @@ struct PlannerNode::Impl {
     std::string why;
     for (const auto& [check, n] : answer.rejected) why += fmt::format(", {} {}", n, to_string(check));
     spdlog::debug("request {}: {} grasps clear{} ({:.1f} ms)", id, answer.clear, why, ms);
+    if (use.kept) {
+      spdlog::debug("request {}: planned in the map of stream '{}': {} frames, {} voxels ({:.1f} ms to add this one)", id,
+                    m.stream_id, use.frames, use.voxels, use.fuse_ms);
+    }
     if (stage.robot()) {
       spdlog::debug("request {}: the arm reaches {} of the {} planned ({:.1f} ms)", id, answer.reachable,
                     std::count_if(answer.arm.begin(), answer.arm.end(), [](const auto& a) { return a.has_value(); }),
@@ -197,6 +213,7 @@ struct PlannerNode::Impl {
         PendingMap& entry = pending_maps[m.request_id];
         entry.arrived = Clock::now();
         entry.build_ms = m.build_ms;
+        entry.stream_id = wire::to_string(m.stream_id);
         entry.tree = read_collision_map(m.octree._buffer, m.octree._length, m.resolution);
         if (!entry.tree) entry.error = "the collision map could not be read";
         ready.push_back(m.request_id);
@@ -206,6 +223,7 @@ struct PlannerNode::Impl {
         PendingCandidates& entry = pending_candidates[c.request_id];
         entry.arrived = Clock::now();
         entry.stamp = c.header.stamp;
+        entry.T_base_camera = isometry_from_row_major(c.T_base_camera);
         entry.proposer = wire::to_string(c.proposer);
         for (uint32_t i = 0; i < c.grasps._length; ++i) entry.grasps.push_back(from_wire(c.grasps._buffer[i]));
         for (uint32_t i = 0; i < c.timings._length; ++i) {

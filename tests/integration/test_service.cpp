@@ -59,6 +59,39 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   EXPECT_FALSE(stages.count("arm_planning"));
 }
 
+// With perception.map kept, the frames of a stream are planned in the stream's map (the planner
+// ray-casts each into it: its "scene_map" stage), frames without a stream in their own, and a
+// frame whose camera jumped is served against its own map, not fused.
+TEST_F(Service, KeptMapTakesInTheFramesOfAStreamOnly) {
+  const auto config = testing::scratch_dir() / "kept.yaml";
+  std::ofstream(config) << "perception:\n  map: kept\n";
+  start(188, {"--config", config.string()});
+  const auto stages = [](const client::Result& r) {
+    std::set<std::string> out;
+    for (const auto& [stage, ms] : r.timings_ms) out.insert(stage);
+    return out;
+  };
+  client::DepthRequest request = make_request(named_scene("box"), {});
+  request.stream_id = "head";
+  for (int i = 0; i < 2; ++i) {
+    auto r = client().request(request, 30s);
+    ASSERT_TRUE(r) << r.error();
+    ASSERT_TRUE(r->ok) << r->message;
+    EXPECT_FALSE(r->grasps.empty());
+    EXPECT_TRUE(stages(*r).count("scene_map")) << "frame " << i << " was not planned in its stream's map";
+  }
+  client::DepthRequest alone = request;
+  alone.stream_id = "";
+  auto r = client().request(alone, 30s);
+  ASSERT_TRUE(r && r->ok);
+  EXPECT_FALSE(stages(*r).count("scene_map")) << "a frame without a stream has a map of its own";
+  client::DepthRequest moved = request;
+  moved.camera.T_base_camera.translation().x() += 1.0;  // the base drove off without a clear
+  r = client().request(moved, 30s);
+  ASSERT_TRUE(r && r->ok) << (r ? r->message : r.error());
+  EXPECT_FALSE(stages(*r).count("scene_map")) << "a camera 1 m from the last one is not fused";
+}
+
 // One pipeline: graspd's three workers over DDS answer a frame exactly as the in-process pipeline
 // of graspd-bench --in-process does (the same stage code, the same default configuration).
 TEST_F(Service, AnswersExactlyAsTheInProcessPipeline) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "graspd/planner/scene.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/testing/scratch_dir.hpp"
 
@@ -130,6 +131,89 @@ TEST(SceneMap, OccupiedCentresAreTheVoxelsOfAnOccupiedOnlyMap) {
   const auto centres = occupied_centres(tree);
   ASSERT_EQ(centres.size(), 1u);
   EXPECT_NEAR(centres[0].x(), 0.505, 1e-6);
+}
+
+}  // namespace
+}  // namespace graspd::planner
+
+namespace graspd::planner {
+namespace {
+
+/// What perception builds of a frame: its occupied voxels only.
+octomap::OcTree occupied_only(const std::vector<Eigen::Vector3f>& points) {
+  octomap::OcTree tree(kRes);
+  for (const auto& p : points) tree.updateNode(p.x(), p.y(), p.z(), true, true);
+  tree.updateInnerOccupancy();
+  return tree;
+}
+
+Eigen::Isometry3d camera_at(const Eigen::Vector3d& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p;
+  return T;
+}
+
+bool occupied(const octomap::OcTree& map, double x, double y, double z) {
+  const auto* n = map.search(x, y, z);
+  return n && map.isNodeOccupied(n);
+}
+
+// perception.map frame: every frame is planned against its own map. kept: a stream's frames go
+// into its map, which keeps what an earlier frame saw; frames without a stream get their own.
+TEST(Scene, KeptStreamsRememberWhatEarlierFramesSawFramesAndUnnamedStreamsDoNot) {
+  const auto with_box = occupied_only(table_scan(0.1));
+  // The second frame looks at the table beside the box only.
+  std::vector<Eigen::Vector3f> beside;
+  for (const auto& p : table_scan(0.0))
+    if (p.x() < 0.45) beside.push_back(p);
+  const auto without = occupied_only(beside);
+
+  PerceptionConfig frame_mode;
+  Scene frames(frame_mode, SceneConfig{});
+  EXPECT_EQ(frames.update("cam", with_box, camera_at(kCamera), 1.0).map, &with_box);
+  const SceneUse f2 = frames.update("cam", without, camera_at(kCamera), 2.0);
+  EXPECT_FALSE(f2.kept);
+  EXPECT_FALSE(occupied(*f2.map, 0.5, 0.0, 0.102));
+
+  PerceptionConfig kept_mode;
+  kept_mode.map = "kept";
+  Scene kept(kept_mode, SceneConfig{});
+  const SceneUse k1 = kept.update("cam", with_box, camera_at(kCamera), 1.0);
+  EXPECT_TRUE(k1.kept);
+  EXPECT_TRUE(k1.note.empty()) << k1.note;
+  const SceneUse k2 = kept.update("cam", without, camera_at(kCamera), 2.0);
+  ASSERT_TRUE(k2.kept) << k2.note;
+  EXPECT_EQ(k2.frames, 2u);
+  EXPECT_TRUE(occupied(*k2.map, 0.5, 0.0, 0.102)) << "the box the first frame saw";
+  EXPECT_TRUE(occupied(*k2.map, 0.4, 0.0, 0.002));
+  ASSERT_NE(kept.map("cam"), nullptr);
+  EXPECT_EQ(kept.map("cam")->at({0.5, 0.0, 0.3}), Knowledge::Free);
+
+  EXPECT_FALSE(kept.update("", without, camera_at(kCamera), 3.0).kept) << "no stream: its own map";
+  EXPECT_EQ(kept.update("other", without, camera_at(kCamera), 3.0).frames, 1u) << "another stream's map is its own";
+  kept.clear("cam");
+  EXPECT_EQ(kept.map("cam"), nullptr);
+  EXPECT_EQ(kept.update("cam", without, camera_at(kCamera), 4.0).frames, 1u) << "started afresh";
+}
+
+// A frame older than its stream's newest, or whose camera jumped, is not fused: it is planned
+// against its own map, and the note says why.
+TEST(Scene, OutOfOrderFramesAndCameraJumpsAreNotFused) {
+  PerceptionConfig kept_mode;
+  kept_mode.map = "kept";
+  Scene kept(kept_mode, SceneConfig{});
+  const auto frame = occupied_only(table_scan(0.1));
+  ASSERT_TRUE(kept.update("cam", frame, camera_at(kCamera), 10.0).kept);
+  const SceneUse late = kept.update("cam", frame, camera_at(kCamera), 9.5);
+  EXPECT_FALSE(late.kept);
+  EXPECT_EQ(late.map, &frame);
+  EXPECT_NE(late.note.find("out of order"), std::string::npos) << late.note;
+  const SceneUse jumped = kept.update("cam", frame, camera_at(kCamera + Eigen::Vector3d(0.8, 0, 0)), 11.0);
+  EXPECT_FALSE(jumped.kept);
+  EXPECT_NE(jumped.note.find("planner.scene.max_camera_jump"), std::string::npos) << jumped.note;
+  EXPECT_EQ(kept.map("cam")->frames(), 1u);
+  EXPECT_TRUE(kept.update("cam", frame, camera_at(kCamera + Eigen::Vector3d(0.05, 0, 0)), 12.0).kept)
+      << "a head that turns a little is the same base";
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ class InferenceStage;
 }
 namespace graspd::planner {
 class PlannerStage;
+class Scene;
 }
 
 namespace graspd::bench {
@@ -65,6 +66,7 @@ class Pipeline {
   std::unique_ptr<perception::PerceptionStage> perception_;
   std::unique_ptr<inference::InferenceStage> inference_;
   std::unique_ptr<planner::PlannerStage> planner_;
+  std::unique_ptr<planner::Scene> scene_;
 };
 
 }  // namespace graspd::bench

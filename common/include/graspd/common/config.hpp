@@ -136,7 +136,10 @@ struct SceneConfig {
   /// Leaves one map may hold (free and occupied; at 1 cm about 2 m³ of seen space). A frame that
   /// could pass it is not inserted, and the log says so.
   int max_voxels = 2000000;
-  double max_range = 3.0;  ///< m: rays are cut here (a depth camera's far readings are its worst)
+  double max_range = 3.0;  ///< m: readings farther are not used (a depth camera's far readings are its worst)
+  /// m: a frame whose camera is farther than this from the last frame fused into its stream's map
+  /// is not fused (the base moved, or the pose is wrong): planner/scene.hpp.
+  double max_camera_jump = 0.5;
 
   std::vector<std::string> validate() const;
 };

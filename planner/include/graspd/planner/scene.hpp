@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The scene graspd plans in, one per planner (the service): for each frame, the map its grasps
+/// and arm motions are checked against. With perception.map "frame" that is the frame's own map
+/// (what perception built: occupied voxels only, as the thesis's one-view protocols assume). With
+/// "kept", a frame of a stream (a non-empty stream_id) is first ray-cast into its stream's
+/// SceneMap, and planned against everything that stream has seen since it was cleared.
+///
+/// The map lives in the robot's base frame: the base is taken to stand still between clears. A
+/// frame is not fused where it cannot belong to its stream's map, and is planned against its own
+/// map instead: when it is older than the newest frame fused (out of order), or when its camera is
+/// farther than planner.scene.max_camera_jump from the last one fused (the base moved, or its pose
+/// is wrong). Clear the stream's map after the base moves.
+
+#include <map>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "graspd/common/config.hpp"
+#include "graspd/planner/scene_map.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace graspd::planner {
+
+/// What a frame was planned against.
+struct SceneUse {
+  const octomap::OcTree* map = nullptr;  ///< plan against this (the frame's own, or its stream's)
+  bool kept = false;                     ///< the stream's map
+  std::string note;    ///< why the frame was not fused into its stream's map ("" when it was, or in frame mode)
+  size_t frames = 0;   ///< kept: frames in the stream's map
+  size_t voxels = 0;   ///< kept: its leaves
+  double fuse_ms = 0;  ///< kept: the frame's ray casting and update
+};
+
+class Scene {
+ public:
+  Scene(const PerceptionConfig& perception, const SceneConfig& config);
+
+  /// The map to plan a frame against. `frame_map`: the frame's occupied voxels (base frame), which
+  /// must outlive the use; `stamp_s`: the frame's acquisition time.
+  SceneUse update(const std::string& stream_id, const octomap::OcTree& frame_map,
+                  const Eigen::Isometry3d& T_base_camera, double stamp_s);
+
+  /// Forgets a stream's map ("" : every stream's). The next frame starts it afresh.
+  void clear(const std::string& stream_id);
+
+  /// A stream's map, null when it has none.
+  const SceneMap* map(const std::string& stream_id) const;
+
+  /// Whether frames of streams are kept (perception.map: kept).
+  bool keeps() const { return keep_; }
+
+ private:
+  struct Stream {
+    SceneMap map;
+    Eigen::Vector3d camera = Eigen::Vector3d::Zero();  ///< of the newest frame fused
+    double stamp_s = 0;                                ///< of the newest frame fused
+  };
+  bool keep_;
+  double resolution_;
+  SceneConfig config_;
+  std::map<std::string, Stream> streams_;
+};
+
+}  // namespace graspd::planner

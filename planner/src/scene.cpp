@@ -1,0 +1,66 @@
+#include "graspd/planner/scene.hpp"
+
+#include <fmt/format.h>
+#include <octomap/OcTree.h>
+
+namespace graspd::planner {
+
+Scene::Scene(const PerceptionConfig& perception, const SceneConfig& config)
+    : keep_(perception.map == "kept"), resolution_(perception.octomap_resolution), config_(config) {}
+
+SceneUse Scene::update(const std::string& stream_id, const octomap::OcTree& frame_map,
+                       const Eigen::Isometry3d& T_base_camera, double stamp_s) {
+  SceneUse use;
+  use.map = &frame_map;
+  if (!keep_ || stream_id.empty()) return use;
+  auto it = streams_.find(stream_id);
+  if (it == streams_.end()) it = streams_.emplace(stream_id, Stream{SceneMap(resolution_, config_)}).first;
+  Stream& s = it->second;
+  const Eigen::Vector3d camera = T_base_camera.translation();
+  if (s.map.frames() > 0) {
+    const double jump = (camera - s.camera).norm();
+    if (stamp_s < s.stamp_s) {
+      use.note = fmt::format(
+          "not fused into the map of stream '{}': it is {:.3f} s older than the newest frame "
+          "fused (out of order); planned against its own map",
+          stream_id, s.stamp_s - stamp_s);
+    } else if (jump > config_.max_camera_jump) {
+      use.note = fmt::format(
+          "not fused into the map of stream '{}': its camera is {:.2f} m from the last frame's, "
+          "more than planner.scene.max_camera_jump ({} m); planned against its own map. Clear "
+          "the stream's map when the robot's base has moved",
+          stream_id, jump, config_.max_camera_jump);
+    }
+  }
+  if (use.note.empty()) {
+    auto fused = s.map.insert(occupied_centres(frame_map), camera);
+    if (fused) {
+      s.camera = camera;
+      s.stamp_s = stamp_s;
+      use.fuse_ms = fused->ms;
+    } else {
+      use.note = fused.error() + "; planned against its own map";
+    }
+  }
+  if (!use.note.empty()) return use;
+  use.map = &s.map.tree();
+  use.kept = true;
+  use.frames = s.map.frames();
+  use.voxels = s.map.voxels();
+  return use;
+}
+
+void Scene::clear(const std::string& stream_id) {
+  if (stream_id.empty()) {
+    streams_.clear();
+  } else {
+    streams_.erase(stream_id);
+  }
+}
+
+const SceneMap* Scene::map(const std::string& stream_id) const {
+  const auto it = streams_.find(stream_id);
+  return it == streams_.end() ? nullptr : &it->second.map;
+}
+
+}  // namespace graspd::planner
