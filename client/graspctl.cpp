@@ -1,6 +1,7 @@
 // graspctl: the command-line client of graspd (request, status, watch).
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -131,6 +132,19 @@ int main(int argc, char** argv) {
   watch->add_option("--count", count, "stop after this many results (0 = never)");
   watch->add_flag("--json", as_json, "one JSON object per line");
 
+  auto* map = app.add_subcommand("map", "the maps graspd keeps over each stream's frames (perception.map: kept)");
+  std::string map_action, map_file, map_stream;
+  map->add_option("action", map_action, "status: what each stream's map holds; clear: forget one (all without "
+                                        "--stream); save FILE.bt: write one in OctoMap's format (octovis opens it)")
+      ->required()
+      ->check(CLI::IsMember({"status", "clear", "save"}));
+  map->add_option("file", map_file, "save: the .bt file to write");
+  map->add_option("--stream", map_stream, "the stream (DepthFrame.stream_id); save needs one");
+  map->add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  graspd::add_service_option(*map, service);
+  map->add_option("--timeout", timeout, "seconds to wait for graspd and its answer");
+  map->add_flag("--json", as_json, "print one JSON object");
+
   CLI11_PARSE(app, argc, argv);
   graspd::install_shutdown_handlers();
 
@@ -235,6 +249,45 @@ int main(int argc, char** argv) {
         }
       }
       return s->ready ? kStatusReady : kStatusNotReady;
+    }
+    if (*map) {
+      if (map_action == "save" && (map_file.empty() || map_stream.empty())) {
+        return fail("map save needs the file to write and --stream (graspctl map save FILE.bt --stream ID)");
+      }
+      if (map_action != "save" && !map_file.empty()) return fail("map " + map_action + " takes no file");
+      using graspd::client::MapAction;
+      const MapAction action = map_action == "status" ? MapAction::Status
+                               : map_action == "clear" ? MapAction::Clear
+                                                       : MapAction::Save;
+      Client client(domain, "", service);
+      auto answer = client.map(action, map_stream, std::chrono::duration<double>(timeout));
+      if (!answer) return fail("map " + map_action + ": " + answer.error());
+      if (action == MapAction::Save) {
+        if (const auto made = graspd::client::make_parent_dir(map_file); !made) return fail(made.error());
+        std::ofstream out(map_file, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(answer->octree.data()), static_cast<std::streamsize>(answer->octree.size()));
+        if (!out.flush()) return fail("cannot write '" + map_file + "'");
+      }
+      if (as_json) {
+        nlohmann::json maps = nlohmann::json::array();
+        for (const auto& m : answer->maps) {
+          maps.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels},
+                          {"age_s", m.age_s}, {"resolution", m.resolution}});
+        }
+        nlohmann::json j{{"action", map_action}, {"mode", answer->mode}, {"maps", maps}};
+        if (action == MapAction::Save) j["file"] = map_file;
+        std::cout << j.dump() << "\n";
+        return 0;
+      }
+      if (answer->mode != "kept") std::cout << "graspd keeps no map: perception.map is '" << answer->mode << "'\n";
+      for (const auto& m : answer->maps) {
+        std::cout << fmt::format("{} '{}': {} frames, {} voxels of {} m, newest {:.1f} s ago\n",
+                                 action == MapAction::Clear ? "cleared" : "stream", m.stream_id, m.frames, m.voxels,
+                                 m.resolution, m.age_s);
+      }
+      if (action == MapAction::Status && answer->mode == "kept" && answer->maps.empty()) std::cout << "no map yet\n";
+      if (action == MapAction::Save) std::cout << "written to " << map_file << " (" << answer->octree.size() << " bytes)\n";
+      return 0;
     }
     if (*watch) {
       Client client(domain, "", service);

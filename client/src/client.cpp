@@ -209,6 +209,19 @@ struct Client::Impl {
   std::map<uint64_t, Result> unclaimed;  // results that arrived while waiting for another
   uint64_t id_prefix;
   uint32_t next_id = 1;
+  /// The map topics, made with the first map request (most clients never ask).
+  struct MapEndpoints {
+    dds::Topic<graspd_v2_MapRequest> request_topic;
+    dds::Topic<graspd_v2_MapReply> reply_topic;
+    dds::Writer<graspd_v2_MapRequest> requests;
+    dds::Reader<graspd_v2_MapReply> replies;
+    explicit MapEndpoints(const dds::Participant& p)
+        : request_topic(p, topics::kMapRequest),
+          reply_topic(p, topics::kMapReply),
+          requests(p, request_topic, dds::Qos::Reliable),
+          replies(p, reply_topic, dds::Qos::Reliable) {}
+  };
+  std::unique_ptr<MapEndpoints> map_endpoints;
 
   Impl(uint32_t domain, const std::string& xml, const std::string& service)
       : participant(domain, xml.empty() ? builtin_xml() : xml, service),
@@ -390,6 +403,50 @@ tl::expected<Result, Client::NoAnswer> Client::request_or_why(const DepthRequest
   auto r = wait_result(id, std::max(left, std::chrono::duration<double>(0.1)));
   if (!r) return tl::unexpected(NoAnswer{"timeout", r.error(), id});
   return std::move(*r);
+}
+
+tl::expected<MapAnswer, std::string> Client::map(MapAction action, const std::string& stream_id,
+                                                 std::chrono::duration<double> timeout) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  auto ready = wait_ready(timeout);
+  if (!ready) return tl::unexpected(ready.error());
+  if (!impl_->map_endpoints) impl_->map_endpoints = std::make_unique<Impl::MapEndpoints>(impl_->participant);
+  auto& m = *impl_->map_endpoints;
+  while ((m.requests.matched() == 0 || m.replies.matched() == 0) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (m.requests.matched() == 0 || m.replies.matched() == 0) {
+    return tl::unexpected(fmt::format("graspd on {} does not serve {} (a graspd older than this client?)",
+                                      impl_->participant.where(), topics::kMapRequest));
+  }
+  graspd_v2_MapRequest q{};
+  q.request_id = reserve_request_id();
+  q.action = action == MapAction::Status ? graspd_v2_MAP_STATUS
+             : action == MapAction::Clear ? graspd_v2_MAP_CLEAR
+                                          : graspd_v2_MAP_SAVE;
+  q.stream_id = wire::lend(stream_id);
+  m.requests.write(q);
+  std::optional<tl::expected<MapAnswer, std::string>> answer;
+  while (!answer && Clock::now() < deadline) {
+    m.replies.take_each([&](const graspd_v2_MapReply& r) {
+      if (r.request_id != q.request_id) return;
+      if (!r.ok) {
+        answer = tl::unexpected(wire::to_string(r.message));
+        return;
+      }
+      MapAnswer a;
+      a.mode = wire::to_string(r.mode);
+      for (uint32_t i = 0; i < r.maps._length; ++i) {
+        const auto& s = r.maps._buffer[i];
+        a.maps.push_back({wire::to_string(s.stream_id), s.frames, s.voxels, s.age_s, s.resolution});
+      }
+      a.octree = wire::to_vector<uint8_t>(r.octree);
+      answer = std::move(a);
+    });
+    if (!answer) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!answer) return tl::unexpected(fmt::format("no answer to the map request within {} s", timeout.count()));
+  return std::move(*answer);
 }
 
 void Client::watch(const std::function<bool(const Result&)>& fn, const std::function<bool()>& stop) {

@@ -317,6 +317,7 @@ std::string Config::summary() const {
                              std::to_string(perception.max_depth) + "]", f);
   emit(s, "average_frames", perception.average_frames, f);
   emit(s, "octomap_resolution", perception.octomap_resolution, f);
+  emit(s, "map", perception.map, f);
   s << "}, inference: {";
   f = true;
   emit(s, "proposer", inference.proposer, f);
@@ -333,6 +334,11 @@ std::string Config::summary() const {
   emit(s, "collision_margin", planner.collision_margin, f);
   emit(s, "max_upward_approach_deg", planner.max_upward_approach_deg, f);
   emit(s, "arm", planner.arm.enabled ? "true" : "false", f);
+  if (perception.map == "kept") {
+    emit(s, "scene_max_voxels", planner.scene.max_voxels, f);
+    emit(s, "scene_max_range", planner.scene.max_range, f);
+    emit(s, "scene_max_camera_jump", planner.scene.max_camera_jump, f);
+  }
   if (planner.arm.enabled) {
     emit(s, "arm_robot", planner.arm.robot.empty() ? std::string("(shipped)") : planner.arm.robot, f);
     emit(s, "arm_top_k", planner.arm.top_k, f);

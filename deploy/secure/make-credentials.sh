@@ -154,9 +154,9 @@ topics_xml() {  # "T1 T2 ...": one <topic> each (read -a splits without expandin
 # allowed where a topic is in either list.
 v=graspd/v1 v2=graspd/v2 i=graspd/v1/internal s=graspd/v1/sim
 # Clients all use graspd's client library, which opens every public topic it may use.
-client_pub="$v/depth_frame $v/joint_state"
+client_pub="$v/depth_frame $v/joint_state $v2/map_request"
 # graspd's client library reads the v2 results; a client built from the v1 IDL reads v1 and arm_plans.
-client_sub="$v2/grasp_result $v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
+client_sub="$v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
 worker_pub="$i/stage_event $i/worker_result $i/heartbeat"  # every worker's link to the daemon
 # ROS 2 (only with ros2.enabled): rmw_cyclonedds puts /x on the DDS topic rt/x. The daemon reads
 # the camera, TF and joint states (topic names are configurable: rt/*) and writes rt/graspd/*;
@@ -165,11 +165,11 @@ ros_client_pub="rt/camera/* rt/tf rt/tf_static rt/joint_states"
 
 role_pub() {
   case "$1" in
-    graspd) echo "$v2/grasp_result $v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
-                 "$i/frame $i/joint_state rt/graspd/*" ;;
+    graspd) echo "$v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
+                 "$i/frame $i/joint_state $i/map_request rt/graspd/*" ;;
     perception) echo "$i/prepared_frame/* $i/collision_map $worker_pub" ;;  # one topic per inference worker
     inference) echo "$i/candidates $worker_pub" ;;
-    planner) echo "$worker_pub" ;;
+    planner) echo "$i/map_reply $worker_pub" ;;
     client|rogue) echo "$client_pub $s/scene_command $s/execute_grasp $ros_client_pub" ;;
     mockrobot) echo "$client_pub $s/scene_state $s/execution_result" ;;
     outsider) echo "outsider/*" ;;
@@ -178,10 +178,11 @@ role_pub() {
 }
 role_sub() {
   case "$1" in
-    graspd) echo "$v/depth_frame $v/joint_state $v/workers $i/worker_result $i/stage_event $i/heartbeat rt/*" ;;
+    graspd) echo "$v/depth_frame $v/joint_state $v/workers $v2/map_request $i/worker_result $i/stage_event" \
+                 "$i/heartbeat $i/map_reply rt/*" ;;
     perception) echo "$i/frame" ;;
     inference) echo "$i/prepared_frame/*" ;;
-    planner) echo "$i/collision_map $i/candidates $i/joint_state" ;;
+    planner) echo "$i/collision_map $i/candidates $i/joint_state $i/map_request" ;;
     client|rogue) echo "$client_sub $s/scene_state $s/execution_result rt/graspd/*" ;;
     mockrobot) echo "$client_sub $s/scene_command $s/execute_grasp" ;;
     outsider) echo "outsider/*" ;;

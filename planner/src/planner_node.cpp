@@ -53,6 +53,10 @@ struct PlannerNode::Impl {
   dds::Reader<graspd_v1_GraspCandidates> candidates;
   dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Reader<graspd_v1_JointState> joint_states;
+  dds::Topic<graspd_v2_MapRequest> map_request_topic;
+  dds::Topic<graspd_v2_MapReply> map_reply_topic;
+  dds::Reader<graspd_v2_MapRequest> map_requests;
+  dds::Writer<graspd_v2_MapReply> map_replies;
   /// The newest joint state and when it arrived.
   std::vector<std::string> joint_names;
   std::vector<double> joint_positions;
@@ -73,10 +77,61 @@ struct PlannerNode::Impl {
         candidates(p, candidates_topic, dds::Qos::Reliable),
         joint_topic(p, topics::kWorkerJointState),
         joint_states(p, joint_topic, dds::Qos::Latest),
+        map_request_topic(p, topics::kWorkerMapRequest),
+        map_reply_topic(p, topics::kWorkerMapReply),
+        map_requests(p, map_request_topic, dds::Qos::Reliable),
+        map_replies(p, map_reply_topic, dds::Qos::Reliable),
         waitset(p) {
     waitset.attach(maps);
     waitset.attach(candidates);
     waitset.attach(joint_states);
+    waitset.attach(map_requests);
+  }
+
+  /// A client's question about the kept maps (graspd forwards it): status, clear or save.
+  void answer_map_request(const graspd_v2_MapRequest& q) {
+    const std::string stream = wire::to_string(q.stream_id);
+    std::vector<StreamMapInfo> told;
+    std::vector<uint8_t> octree;
+    std::string message;
+    bool ok = true;
+    switch (q.action) {
+      case graspd_v2_MAP_STATUS:
+        told = scene.streams();
+        break;
+      case graspd_v2_MAP_CLEAR:
+        if (stream.empty()) {
+          told = scene.streams();
+        } else if (auto m = scene.stream(stream)) {
+          told.push_back(*m);
+        }
+        scene.clear(stream);
+        spdlog::info("the map of {} cleared by a client", stream.empty() ? "every stream" : "stream '" + stream + "'");
+        break;
+      case graspd_v2_MAP_SAVE:
+        if (const SceneMap* m = scene.map(stream)) {
+          told.push_back(*scene.stream(stream));
+          octree = m->bytes();
+        } else {
+          ok = false;
+          message = !scene.keeps() ? "graspd keeps no map: perception.map is 'frame' (set it to 'kept')"
+                                   : "no map of stream '" + stream + "': no frame of it was fused since it was started or cleared";
+        }
+        break;
+    }
+    std::vector<graspd_v2_StreamMap> wire_maps;
+    for (const auto& m : told) {
+      wire_maps.push_back({wire::lend(m.stream_id), static_cast<uint32_t>(m.frames), m.voxels, m.age_s,
+                           config.perception.octomap_resolution});
+    }
+    graspd_v2_MapReply r{};
+    r.request_id = q.request_id;
+    r.ok = ok;
+    r.message = wire::lend(message);
+    r.mode = wire::lend(config.perception.map);
+    wire::lend(r.maps, wire_maps);
+    wire::lend(r.octree, octree);
+    map_replies.write(r);
   }
 
   void plan(uint64_t id, PendingCandidates& c, PendingMap& m) {
@@ -208,6 +263,7 @@ struct PlannerNode::Impl {
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
       take_joint_states();  // as they come: their age is counted from their arrival
+      map_requests.take_each([&](const graspd_v2_MapRequest& q) { answer_map_request(q); });
       std::vector<uint64_t> ready;
       maps.take_each([&](const graspd_v1_CollisionMap& m) {
         PendingMap& entry = pending_maps[m.request_id];

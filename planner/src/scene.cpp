@@ -37,6 +37,7 @@ SceneUse Scene::update(const std::string& stream_id, const octomap::OcTree& fram
     if (fused) {
       s.camera = camera;
       s.stamp_s = stamp_s;
+      s.fused_at = std::chrono::steady_clock::now();
       use.fuse_ms = fused->ms;
     } else {
       use.note = fused.error() + "; planned against its own map";
@@ -56,6 +57,27 @@ void Scene::clear(const std::string& stream_id) {
   } else {
     streams_.erase(stream_id);
   }
+}
+
+StreamMapInfo Scene::info(const std::string& id, const Stream& s) const {
+  StreamMapInfo out;
+  out.stream_id = id;
+  out.frames = s.map.frames();
+  out.voxels = s.map.voxels();
+  out.age_s = s.map.frames() ? std::chrono::duration<double>(std::chrono::steady_clock::now() - s.fused_at).count() : 0;
+  return out;
+}
+
+std::vector<StreamMapInfo> Scene::streams() const {
+  std::vector<StreamMapInfo> out;
+  for (const auto& [id, s] : streams_) out.push_back(info(id, s));
+  return out;
+}
+
+std::optional<StreamMapInfo> Scene::stream(const std::string& stream_id) const {
+  const auto it = streams_.find(stream_id);
+  if (it == streams_.end()) return std::nullopt;
+  return info(it->first, it->second);
 }
 
 const SceneMap* Scene::map(const std::string& stream_id) const {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <octomap/OcTree.h>
@@ -195,6 +196,13 @@ Knowledge SceneMap::at(const Eigen::Vector3d& p) const {
 }
 
 size_t SceneMap::voxels() const { return tree_->getNumLeafNodes(); }
+
+std::vector<uint8_t> SceneMap::bytes() const {
+  std::ostringstream out(std::ios::binary);
+  tree_->writeBinaryConst(out);
+  const std::string s = out.str();
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
 
 tl::expected<void, std::string> SceneMap::write(const std::string& path) const {
   std::ofstream out(path, std::ios::binary);

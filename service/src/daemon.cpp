@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <csignal>
 #include <deque>
+#include <map>
 #include <vector>
 
 #include <fmt/ranges.h>
@@ -76,6 +77,8 @@ struct Daemon::Impl {
   dds::Topic<graspd_v1_ArmPlanResult> public_arm_topic;
   dds::Topic<graspd_v1_JointState> public_joint_topic;
   dds::Topic<graspd_v1_JointState> worker_joint_topic;
+  dds::Topic<graspd_v2_MapRequest> public_map_request_topic, worker_map_request_topic;
+  dds::Topic<graspd_v2_MapReply> public_map_reply_topic, worker_map_reply_topic;
   dds::Reader<graspd_v1_DepthFrame> requests;
   dds::Writer<graspd_v1_GraspResult> results;     // every answer twice: for v1 readers
   dds::Writer<graspd_v2_GraspResult> results_v2;  // and for v2 readers
@@ -93,6 +96,12 @@ struct Daemon::Impl {
   dds::Writer<graspd_v1_ArmPlanResult> arm_plans;  // v1 readers' plans, each before its result
   dds::Reader<graspd_v1_JointState> joint_states;
   dds::Writer<graspd_v1_JointState> to_planner_joints;
+  // Questions about the kept maps go to the planner, which holds them; their answers come back.
+  dds::Reader<graspd_v2_MapRequest> map_requests;
+  dds::Writer<graspd_v2_MapRequest> to_planner_map_requests;
+  dds::Reader<graspd_v2_MapReply> planner_map_replies;
+  dds::Writer<graspd_v2_MapReply> map_replies;
+  std::map<uint64_t, Clock::time_point> map_requests_pending;  // forwarded, by deadline
   /// With ros2.enabled: sensor_msgs/JointState on rt/<ros2.joint_states_topic>, as the native ones.
   std::unique_ptr<dds::Topic<sensor_msgs_msg_dds__JointState_>> ros_joint_topic;
   std::unique_ptr<dds::Reader<sensor_msgs_msg_dds__JointState_>> ros_joint_states;
@@ -132,6 +141,10 @@ struct Daemon::Impl {
         public_arm_topic(p, topics::kArmPlans),
         public_joint_topic(p, topics::kJointState),
         worker_joint_topic(p, topics::kWorkerJointState),
+        public_map_request_topic(p, topics::kMapRequest),
+        worker_map_request_topic(p, topics::kWorkerMapRequest),
+        public_map_reply_topic(p, topics::kMapReply),
+        worker_map_reply_topic(p, topics::kWorkerMapReply),
         requests(p, public_frame_topic, dds::Qos::Reliable),
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         results_v2(p, public_result_v2_topic, dds::Qos::Reliable, c.service.result_history),
@@ -146,11 +159,17 @@ struct Daemon::Impl {
         arm_plans(p, public_arm_topic, dds::Qos::Reliable, c.service.result_history),
         joint_states(p, public_joint_topic, dds::Qos::RosDefault),
         to_planner_joints(p, worker_joint_topic, dds::Qos::Latest),
+        map_requests(p, public_map_request_topic, dds::Qos::Reliable),
+        to_planner_map_requests(p, worker_map_request_topic, dds::Qos::Reliable),
+        planner_map_replies(p, worker_map_reply_topic, dds::Qos::Reliable),
+        map_replies(p, public_map_reply_topic, dds::Qos::Reliable, c.service.result_history),
         waitset(p),
         mismatches(p) {
     waitset.attach(requests);
     waitset.attach(worker_results);
     waitset.attach(joint_states);
+    waitset.attach(map_requests);
+    waitset.attach(planner_map_replies);
     if (c.ros2.enabled) {
       ros_joint_topic = std::make_unique<dds::Topic<sensor_msgs_msg_dds__JointState_>>(
           p, ros2::dds_topic(c.ros2.joint_states_topic), dds::Scope::Domain);
@@ -266,6 +285,56 @@ struct Daemon::Impl {
     for (const auto& m : mismatches.poll()) {
       spdlog::warn("the {} of {} on {} cannot be matched with graspd's {}: {}", m.peer_is_writer ? "writer" : "reader",
                    m.peer, m.topic, m.peer_is_writer ? "reader" : "writer", m.reason);
+    }
+  }
+
+  // ---- the kept maps ----
+
+  void reply_map_error(uint64_t id, const std::string& message) {
+    graspd_v2_MapReply r{};
+    r.request_id = id;
+    r.ok = false;
+    r.message = wire::lend(message);
+    r.mode = wire::lend(config.perception.map);
+    guarded_write([&] { return fmt::format("the answer to map request {} on {}", id, topics::kMapReply); },
+                  [&] { map_replies.write(r); });
+    spdlog::warn("map request {}: {}", id, message);
+  }
+
+  /// A client's map request goes to the planner, which holds the maps; it is answered at once
+  /// when no planner serves, and with a timeout error when the planner does not answer in time.
+  void on_map_request(const graspd_v2_MapRequest& q) {
+    const auto planner = std::find_if(workers.begin(), workers.end(), [](const auto& w) { return w.name == "planner"; });
+    if (planner == workers.end() || !serving(*planner)) {
+      reply_map_error(q.request_id, "graspd cannot answer it now: " +
+                                        (planner == workers.end() ? std::string("no planner") : why_not_serving(*planner)));
+      return;
+    }
+    if (!guarded_write([&] { return std::string("a map request on ") + topics::kWorkerMapRequest; },
+                       [&] { to_planner_map_requests.write(q); })) {
+      reply_map_error(q.request_id, "could not hand it to the planner: " + last_write_error);
+      return;
+    }
+    map_requests_pending[q.request_id] =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(config.service.request_timeout_s));
+  }
+
+  void on_map_reply(const graspd_v2_MapReply& r) {
+    if (!map_requests_pending.erase(r.request_id)) return;  // answered already (timed out)
+    guarded_write([&] { return fmt::format("the answer to map request {} on {}", r.request_id, topics::kMapReply); },
+                  [&] { map_replies.write(r); });
+  }
+
+  void expire_map_requests() {
+    const auto now = Clock::now();
+    for (auto it = map_requests_pending.begin(); it != map_requests_pending.end();) {
+      if (it->second > now) {
+        ++it;
+        continue;
+      }
+      reply_map_error(it->first, fmt::format("the planner did not answer within {} s (service.request_timeout_s)",
+                                             config.service.request_timeout_s));
+      it = map_requests_pending.erase(it);
     }
   }
 
@@ -726,6 +795,9 @@ struct Daemon::Impl {
         });
       }
       worker_results.take_each([&](const graspd_v2_GraspResult& r) { on_worker_result(r); });
+      map_requests.take_each([&](const graspd_v2_MapRequest& q) { on_map_request(q); });
+      planner_map_replies.take_each([&](const graspd_v2_MapReply& r) { on_map_reply(r); });
+      expire_map_requests();
       daemons.take_each([&](const graspd_v1_WorkerPlaces& d) { on_daemon_places(d); });
       requests.take_each([&](const graspd_v1_DepthFrame& f) { on_native_request(f); });
       if (ros2) {

@@ -115,6 +115,63 @@ TEST_F(Graspctl, StatusExitCodeSaysWhetherGraspdIsReadyAndWaitWaitsForIt) {
   EXPECT_FALSE(nlohmann::json::parse(still.out).at("ready").get<bool>());
 }
 
+// With perception.map kept, `graspctl map` tells what each stream's map holds, saves one as an
+// OctoMap file and clears one; a stream without a map is an error that says so.
+TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
+  const auto dir = scratch_dir();
+  std::ofstream((dir / "kept.yaml").string()) << "perception:\n  map: kept\n";
+  start(189, {"--config", (dir / "kept.yaml").string()});
+  client::DepthRequest req = testing::make_request(testing::named_scene("box"), {});
+  req.stream_id = "head";
+  for (int i = 0; i < 2; ++i) {
+    auto r = client().request(req, std::chrono::seconds(30));
+    ASSERT_TRUE(r && r->ok);
+  }
+  const std::string where = " --domain 189";
+  const CommandRun status = run_command(bin_dir() + "/graspctl map status --json" + where);
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  const auto j = nlohmann::json::parse(status.out);
+  EXPECT_EQ(j.at("mode"), "kept");
+  ASSERT_EQ(j.at("maps").size(), 1u) << status.out;
+  EXPECT_EQ(j.at("maps")[0].at("stream_id"), "head");
+  EXPECT_EQ(j.at("maps")[0].at("frames"), 2);
+  EXPECT_GT(j.at("maps")[0].at("voxels").get<int>(), 1000);
+
+  const std::string bt = (dir / "head.bt").string();
+  const CommandRun save = run_command(bin_dir() + "/graspctl map save " + bt + " --stream head" + where);
+  ASSERT_EQ(save.exit_code, 0) << save.err;
+  std::ifstream file(bt, std::ios::binary);
+  std::string first_line;
+  std::getline(file, first_line);
+  EXPECT_EQ(first_line, "# Octomap OcTree binary file");
+  EXPECT_GT(std::filesystem::file_size(bt), 10000u);
+
+  const CommandRun clear = run_command(bin_dir() + "/graspctl map clear --stream head" + where);
+  ASSERT_EQ(clear.exit_code, 0) << clear.err;
+  EXPECT_NE(clear.out.find("cleared 'head': 2 frames"), std::string::npos) << clear.out;
+  EXPECT_TRUE(nlohmann::json::parse(run_command(bin_dir() + "/graspctl map status --json" + where).out).at("maps").empty());
+  const CommandRun none = run_command(bin_dir() + "/graspctl map save " + bt + " --stream head" + where);
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.err.find("no map of stream 'head'"), std::string::npos) << none.err;
+  // The next frame of the stream starts it afresh.
+  ASSERT_TRUE(client().request(req, std::chrono::seconds(30)));
+  const auto after = nlohmann::json::parse(run_command(bin_dir() + "/graspctl map status --json" + where).out);
+  ASSERT_EQ(after.at("maps").size(), 1u);
+  EXPECT_EQ(after.at("maps")[0].at("frames"), 1);
+}
+
+// With the default perception.map (frame) graspd keeps no map, and saving one says so.
+TEST_F(Graspctl, MapSaveSaysWhenGraspdKeepsNoMap) {
+  start(192);
+  const CommandRun save = run_command(bin_dir() + "/graspctl map save " + (scratch_dir() / "x.bt").string() +
+                                      " --stream head --domain 192");
+  EXPECT_NE(save.exit_code, 0);
+  EXPECT_NE(save.err.find("perception.map is 'frame'"), std::string::npos) << save.err;
+  const CommandRun status = run_command(bin_dir() + "/graspctl map status --domain 192");
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("graspd keeps no map"), std::string::npos) << status.out;
+}
+
 TEST(GraspctlAlone, StatusExitsTwoWhenNoDaemonAnswers) {
   const CommandRun r = run_command(bin_dir() + "/graspctl status --domain 110 --timeout 1");
   EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -118,6 +118,25 @@ struct Ros2Info {
   std::string last_error;
 };
 
+/// One stream's map, kept over its frames (perception.map kept).
+struct StreamMap {
+  std::string stream_id;
+  uint32_t frames = 0;     ///< fused since it was started or cleared
+  uint64_t voxels = 0;     ///< leaves, free and occupied
+  double age_s = 0;        ///< since the newest frame fused
+  double resolution = 0;   ///< m
+};
+
+/// What a map request can ask.
+enum class MapAction { Status, Clear, Save };
+
+/// graspd's answer to a map request.
+struct MapAnswer {
+  std::string mode;              ///< perception.map: "frame" (nothing kept) or "kept"
+  std::vector<StreamMap> maps;   ///< Status: every stream's; Clear, Save: the stream's, as it was
+  std::vector<uint8_t> octree;   ///< Save: an OctoMap .bt file
+};
+
 struct StatusInfo {
   std::string version;
   double uptime_s = 0;
@@ -180,6 +199,11 @@ class Client {
   tl::expected<StatusInfo, std::string> status(std::chrono::duration<double> timeout, bool fresh = false);
   /// Calls fn for every result published (any client's) until fn returns false or stop() is true.
   void watch(const std::function<bool(const Result&)>& fn, const std::function<bool()>& stop);
+  /// Asks graspd about the maps it keeps over each stream's frames (graspd/v2/map_request): their
+  /// status, to clear one (`stream_id` "": every stream's), or to save one. The error says why
+  /// graspd did not do it (no map of that stream, no planner running) or that no answer came.
+  tl::expected<MapAnswer, std::string> map(MapAction action, const std::string& stream_id,
+                                           std::chrono::duration<double> timeout);
 
  private:
   struct Impl;

@@ -13,6 +13,9 @@ inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
 /// The same answers as v2::GraspResult: a status that can say "skipped", and the arm plans inside.
 inline constexpr const char* kGraspResultV2 = "graspd/v2/grasp_result";
+/// The maps kept over frames (perception.map kept): status, clear, save.
+inline constexpr const char* kMapRequest = "graspd/v2/map_request";
+inline constexpr const char* kMapReply = "graspd/v2/map_reply";
 inline constexpr const char* kArmPlans = "graspd/v1/arm_plans";  ///< with planner.arm.enabled
 inline constexpr const char* kJointState = "graspd/v1/joint_state";
 inline constexpr const char* kServiceStatus = "graspd/v1/service_status";
@@ -35,6 +38,8 @@ inline constexpr const char* kCollisionMap = "graspd/v1/internal/collision_map";
 inline constexpr const char* kCandidates = "graspd/v1/internal/candidates";
 inline constexpr const char* kWorkerResult = "graspd/v1/internal/worker_result";
 inline constexpr const char* kWorkerJointState = "graspd/v1/internal/joint_state";
+inline constexpr const char* kWorkerMapRequest = "graspd/v1/internal/map_request";
+inline constexpr const char* kWorkerMapReply = "graspd/v1/internal/map_reply";
 inline constexpr const char* kStageEvent = "graspd/v1/internal/stage_event";
 inline constexpr const char* kHeartbeat = "graspd/v1/internal/heartbeat";
 

@@ -25,6 +25,8 @@ struct TopicTraits;
 GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
 GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
 GRASPD_WIRE_TYPE(graspd_v2_GraspResult)
+GRASPD_WIRE_TYPE(graspd_v2_MapRequest)
+GRASPD_WIRE_TYPE(graspd_v2_MapReply)
 GRASPD_WIRE_TYPE(graspd_v1_ArmPlanResult)
 GRASPD_WIRE_TYPE(graspd_v1_JointState)
 GRASPD_WIRE_TYPE(graspd_v1_ServiceStatus)

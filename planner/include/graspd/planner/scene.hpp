@@ -12,8 +12,11 @@
 /// farther than planner.scene.max_camera_jump from the last one fused (the base moved, or its pose
 /// is wrong). Clear the stream's map after the base moves.
 
+#include <chrono>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -25,6 +28,14 @@ class OcTree;
 }
 
 namespace graspd::planner {
+
+/// One stream's map, as the status tells it.
+struct StreamMapInfo {
+  std::string stream_id;
+  size_t frames = 0;  ///< fused since it was started or cleared
+  size_t voxels = 0;  ///< leaves, free and occupied
+  double age_s = 0;   ///< since the newest frame fused
+};
 
 /// What a frame was planned against.
 struct SceneUse {
@@ -54,12 +65,19 @@ class Scene {
   /// Whether frames of streams are kept (perception.map: kept).
   bool keeps() const { return keep_; }
 
+  /// Every stream's map, by stream id.
+  std::vector<StreamMapInfo> streams() const;
+  /// One stream's; nullopt when it has none.
+  std::optional<StreamMapInfo> stream(const std::string& stream_id) const;
+
  private:
   struct Stream {
     SceneMap map;
     Eigen::Vector3d camera = Eigen::Vector3d::Zero();  ///< of the newest frame fused
     double stamp_s = 0;                                ///< of the newest frame fused
+    std::chrono::steady_clock::time_point fused_at{};  ///< when it was fused
   };
+  StreamMapInfo info(const std::string& id, const Stream& s) const;
   bool keep_;
   double resolution_;
   SceneConfig config_;

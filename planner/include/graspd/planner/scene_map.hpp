@@ -16,6 +16,7 @@
 /// from growing without end on a stream that never clears.
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -81,6 +82,8 @@ class SceneMap {
 
   /// Writes the map in OctoMap's binary format (.bt, as Debian's octovis opens it).
   tl::expected<void, std::string> write(const std::string& path) const;
+  /// The same, as bytes.
+  std::vector<uint8_t> bytes() const;
 
  private:
   SceneConfig config_;
