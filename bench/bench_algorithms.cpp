@@ -23,6 +23,7 @@
 #include "graspd/inference/gpnet_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
 #include "graspd/perception/collision_map.hpp"
+#include "graspd/perception/depth_frame.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/sim/depth_noise.hpp"
@@ -178,6 +179,36 @@ void BM_SceneMapInsert(benchmark::State& state) {
   state.SetLabel(std::to_string(points.size()) + " rays, " + std::to_string(kept.voxels()) + " leaves");
 }
 BENCHMARK(BM_SceneMapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A stream of one scene into its kept map: 600 noisy frames (20 s at 30 fps) of five objects on a
+// table from one camera. Does the map grow with the frames, or with what was seen? Counters: the
+// map's leaves after the first, the 100th and the last frame, and the median insert.
+void BM_SceneMapStream(benchmark::State& state) {
+  const graspd::Config config;
+  const auto scene = graspd::sim::make_tabletop_scene(5, 1);
+  const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
+  const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
+  const int frames = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    graspd::planner::SceneMap map(config.perception.octomap_resolution, config.planner.scene);
+    std::vector<double> ms;
+    for (int i = 0; i < frames; ++i) {
+      cv::Mat1f depth = graspd::sim::add_depth_noise(image.depth, 620.3, {}, static_cast<uint64_t>(i) + 1);
+      graspd::perception::clip_depth_range(depth, config.perception.min_depth, config.perception.max_depth);
+      const auto occupied = graspd::perception::build_collision_map(depth, graspd::sim::thesis_camera(), T,
+                                                                    config.perception.octomap_resolution,
+                                                                    config.perception.octomap_pixel_stride);
+      const auto fused = map.insert(graspd::planner::occupied_centres(*occupied), T.translation());
+      if (fused) ms.push_back(fused->ms);
+      if (i == 0) state.counters["leaves_1"] = static_cast<double>(map.voxels());
+      if (i == 99) state.counters["leaves_100"] = static_cast<double>(map.voxels());
+    }
+    state.counters["leaves_last"] = static_cast<double>(map.voxels());
+    std::nth_element(ms.begin(), ms.begin() + static_cast<long>(ms.size() / 2), ms.end());
+    state.counters["insert_p50_ms"] = ms.empty() ? 0 : ms[ms.size() / 2];
+  }
+}
+BENCHMARK(BM_SceneMapStream)->Arg(600)->Unit(benchmark::kSecond)->Iterations(1);
 
 // The simulated depth camera (issue target: <= 20 ms per 640x480 frame without noise).
 void BM_RenderTabletop(benchmark::State& state) {
