@@ -7,16 +7,26 @@
 
 #include <octomap/OcTree.h>
 
+#include "graspd/planner/scene_map.hpp"
+
 namespace graspd::planner {
 
 const char* to_string(GraspCheck check) {
   switch (check) {
-    case GraspCheck::Clear: return "clear";
-    case GraspCheck::FromBelow: return "approach from below";
-    case GraspCheck::GraspCollides: return "grasp pose collides";
-    case GraspCheck::ApproachCollides: return "approach collides";
-    case GraspCheck::CloseCollides: return "closing collides";
-    case GraspCheck::LiftCollides: return "lift collides";
+    case GraspCheck::Clear:
+      return "clear";
+    case GraspCheck::FromBelow:
+      return "approach from below";
+    case GraspCheck::GraspCollides:
+      return "grasp pose collides";
+    case GraspCheck::ApproachCollides:
+      return "approach collides";
+    case GraspCheck::CloseCollides:
+      return "closing collides";
+    case GraspCheck::LiftCollides:
+      return "lift collides";
+    case GraspCheck::ApproachUnseen:
+      return "approach through unseen space";
   }
   return "unknown";
 }
@@ -70,9 +80,43 @@ bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_
   return false;
 }
 
+/// Whether the open gripper, at every pose of its approach and at the grasp, lies in space the
+/// kept map saw free. Points on a grid of the map's resolution in each solid part are looked up;
+/// a finger's point may be unseen where it lies in the slab behind the visible contact
+/// (x from -width / 2 to -width / 2 + max_opening in the grasp frame): the object's far side.
+bool passes_through_unseen(const SceneMap& known, const GraspMotion& motion, const GripperGeometry& g,
+                           const GraspProposal& grasp, double max_opening, double resolution) {
+  const double slab_min = -0.5 * grasp.width - resolution, slab_max = -0.5 * grasp.width + max_opening;
+  const Eigen::Isometry3d T_grasp_base = grasp.T_base_grasp.inverse();
+  const auto unseen_in = [&](const Eigen::Isometry3d& P, const GripperBox& box, bool finger) {
+    const Eigen::Vector3d size = box.size();
+    const Eigen::Vector3i n = (size / resolution).array().ceil().cast<int>().max(1);
+    for (int i = 0; i <= n.x(); ++i)
+      for (int j = 0; j <= n.y(); ++j)
+        for (int k = 0; k <= n.z(); ++k) {
+          const Eigen::Vector3d local =
+              box.min + size.cwiseProduct(Eigen::Vector3d(double(i) / n.x(), double(j) / n.y(), double(k) / n.z()));
+          const Eigen::Vector3d p = P * local;
+          if (known.at(p) != Knowledge::Unknown) continue;
+          const double x = (T_grasp_base * p).x();
+          if (finger && x >= slab_min && x <= slab_max) continue;
+          return true;
+        }
+    return false;
+  };
+  std::vector<Eigen::Isometry3d> poses = motion.approach;
+  poses.push_back(grasp.T_base_grasp);
+  for (const auto& P : poses) {
+    if (unseen_in(P, g.palm, false) || unseen_in(P, g.near_finger, true) || unseen_in(P, g.far_finger, true)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
-GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp) const {
+GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp, const SceneMap* known) const {
   const Eigen::Isometry3d& T = grasp.T_base_grasp;
   const Eigen::Vector3d approach = T.linear().col(2);
   if (std::asin(std::clamp(approach.z(), -1.0, 1.0)) > planner_.max_upward_approach_deg * M_PI / 180.0) {
@@ -121,6 +165,9 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   }
   for (const auto& P : motion.lift)
     if (collides(obstacles, P, open)) return GraspCheck::LiftCollides;
+  if (known && passes_through_unseen(*known, motion, open_geometry, grasp, gripper_.max_opening, map.getResolution())) {
+    return GraspCheck::ApproachUnseen;
+  }
   return GraspCheck::Clear;
 }
 

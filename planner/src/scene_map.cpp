@@ -121,7 +121,6 @@ void SceneMap::clear() {
   tree_->setBBXMax(hi);
   tree_->useBBXLimit(true);
   frames_ = 0;
-  leaves_after_prune_ = 0;
 }
 
 tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen::Vector3f>& points,
@@ -174,12 +173,10 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
   for (const auto& k : free_keys) tree_->updateNode(k, false, true);
   for (const auto& k : occupied_keys) tree_->updateNode(k, true, true);
   tree_->updateInnerOccupancy();
-  // Pruning merges eight like leaves into one, and the next frame that touches them splits them
-  // again: per frame it cost as much as the update. Prune when the map has grown by half instead.
-  if (tree_->getNumLeafNodes() > leaves_after_prune_ + leaves_after_prune_ / 2) {
-    tree_->prune();
-    leaves_after_prune_ = tree_->getNumLeafNodes();
-  }
+  // Never pruned: eight occupied voxels would become one leaf of twice the size, which the
+  // collision checks must take as a whole (perception's own maps are never pruned either), and
+  // pruned free space is split again by the next frame that touches it. The map stays bounded by
+  // planner.scene.max_voxels.
   ++frames_;
   out.occupied = occupied_keys.size();
   out.free = free_keys.size();

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "graspd/common/geometry.hpp"
+#include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/scene.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/testing/scratch_dir.hpp"
@@ -214,6 +216,39 @@ TEST(Scene, OutOfOrderFramesAndCameraJumpsAreNotFused) {
   EXPECT_EQ(kept.map("cam")->frames(), 1u);
   EXPECT_TRUE(kept.update("cam", frame, camera_at(kCamera + Eigen::Vector3d(0.05, 0, 0)), 12.0).kept)
       << "a head that turns a little is the same base";
+}
+
+}  // namespace
+}  // namespace graspd::planner
+
+namespace graspd::planner {
+namespace {
+
+// In a kept map the gripper must reach a grasp through space a frame saw free. The same top-down
+// grasp of the box is refused while only a camera at the box's side has looked (the space above
+// it never seen), and taken once a camera above has seen it.
+TEST(GraspCheckerInAKeptMap, AnApproachThroughUnseenSpaceIsRefusedUntilThatSpaceIsSeen) {
+  const GripperConfig gripper;
+  const PlannerConfig planner;
+  const GraspChecker checker(gripper, planner);
+  GraspProposal grasp;
+  grasp.T_base_grasp.linear() = rotation_from_xz({1, 0, 0}, {0, 0, -1});
+  grasp.T_base_grasp.translation() = Eigen::Vector3d(0.5, 0.0, 0.085);
+  grasp.width = 0.04;
+
+  SceneMap map(kRes, SceneConfig{});
+  // From the side: the box's front face and the table before it.
+  std::vector<Eigen::Vector3f> side;
+  for (double y = -0.02; y <= 0.02; y += 0.005)
+    for (double z = 0.0; z <= 0.1; z += 0.005) side.emplace_back(0.48f, static_cast<float>(y), static_cast<float>(z));
+  for (double x = 0.35; x < 0.475; x += 0.005)
+    for (double y = -0.1; y <= 0.1; y += 0.005) side.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+  ASSERT_TRUE(map.insert(side, {0.2, 0.0, 0.12}));
+  EXPECT_EQ(checker.check(map.tree(), grasp), GraspCheck::Clear) << "without the kept map, unseen counts as free";
+  EXPECT_EQ(checker.check(map.tree(), grasp, &map), GraspCheck::ApproachUnseen);
+
+  ASSERT_TRUE(map.insert(table_scan(0.1), kCamera));  // the camera above the table
+  EXPECT_EQ(checker.check(map.tree(), grasp, &map), GraspCheck::Clear);
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ class OcTree;
 
 namespace graspd::planner {
 
+class SceneMap;
+
 /// Why a grasp was rejected, or that it is clear.
 enum class GraspCheck {
   Clear,
@@ -40,6 +42,7 @@ enum class GraspCheck {
   ApproachCollides,   ///< ... at the pre-grasp pose or on the way from it
   CloseCollides,      ///< the near finger would touch something before the visible contact
   LiftCollides,       ///< ... while lifting
+  ApproachUnseen,     ///< the gripper would pass through space no frame of the kept map saw
 };
 
 /// A readable name for a check outcome ("clear", "approach collides", ...).
@@ -49,8 +52,11 @@ class GraspChecker {
  public:
   GraspChecker(const GripperConfig& gripper, const PlannerConfig& planner);
 
-  /// Checks one base-frame grasp against the map.
-  GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp) const;
+  /// Checks one base-frame grasp against the map. With `known` (a map kept over frames, which
+  /// knows free from unseen space), the open gripper must also approach and reach the grasp
+  /// through space a frame saw free: only the fingers may pass through unseen space, and only in
+  /// the slab behind the visible contact as deep as the gripper opens (the object's unseen side).
+  GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp, const SceneMap* known = nullptr) const;
 
  private:
   GripperConfig gripper_;

@@ -89,7 +89,6 @@ class SceneMap {
   SceneConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
   size_t frames_ = 0;
-  size_t leaves_after_prune_ = 0;
   // A frame's work space, kept between frames so that no frame allocates it anew.
   std::unique_ptr<internal::KeyGrid> occupied_, free_;
   std::unique_ptr<octomap::KeyRay> ray_;
