@@ -165,10 +165,9 @@ std::vector<PeerMismatch> MismatchWatch::poll() {
       } else {
         continue;  // a topic, a condition, a built-in reader's subscriber
       }
-      Counted& c = counted_[e];
-      if (total > c.total) scan(e, is_writer, policy, out);
-      c.total = total;
-      c.last_policy = policy;
+      uint32_t& seen = incompatible_seen_[e];
+      if (total > seen) scan(e, is_writer, policy, out);
+      seen = total;
     }
   }
   return out;

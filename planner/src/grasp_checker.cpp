@@ -13,20 +13,13 @@ namespace graspd::planner {
 
 const char* to_string(GraspCheck check) {
   switch (check) {
-    case GraspCheck::Clear:
-      return "clear";
-    case GraspCheck::FromBelow:
-      return "approach from below";
-    case GraspCheck::GraspCollides:
-      return "grasp pose collides";
-    case GraspCheck::ApproachCollides:
-      return "approach collides";
-    case GraspCheck::CloseCollides:
-      return "closing collides";
-    case GraspCheck::LiftCollides:
-      return "lift collides";
-    case GraspCheck::ApproachUnseen:
-      return "approach through unseen space";
+    case GraspCheck::Clear: return "clear";
+    case GraspCheck::FromBelow: return "approach from below";
+    case GraspCheck::GraspCollides: return "grasp pose collides";
+    case GraspCheck::ApproachCollides: return "approach collides";
+    case GraspCheck::CloseCollides: return "closing collides";
+    case GraspCheck::LiftCollides: return "lift collides";
+    case GraspCheck::ApproachUnseen: return "approach through unseen space";
   }
   return "unknown";
 }

@@ -30,11 +30,11 @@ PlannerStage::~PlannerStage() = default;
 const kinematics::RobotDescription* PlannerStage::robot() const { return arm_ ? &arm_->robot : nullptr; }
 
 Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-                        const Eigen::VectorXd* start, const SceneMap* known) const {
+                        const Eigen::VectorXd* start) const {
   Plan out;
   std::vector<GraspProposal> colliding;
   for (auto& g : candidates) {
-    const GraspCheck outcome = checker_.check(map, g, known);
+    const GraspCheck outcome = checker_.check(map, g);
     g.collision_free = outcome == GraspCheck::Clear;
     if (g.collision_free) {
       out.grasps.push_back(g);

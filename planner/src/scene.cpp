@@ -45,7 +45,6 @@ SceneUse Scene::update(const std::string& stream_id, const octomap::OcTree& fram
   }
   if (!use.note.empty()) return use;
   use.map = &s.map.tree();
-  use.known = &s.map;
   use.kept = true;
   use.frames = s.map.frames();
   use.voxels = s.map.voxels();

@@ -84,12 +84,9 @@ constexpr size_t kMaxGridCells = size_t{1} << 28;  // 32 MiB of bits: a frame's 
 
 const char* to_string(Knowledge k) {
   switch (k) {
-    case Knowledge::Unknown:
-      return "unknown";
-    case Knowledge::Free:
-      return "free";
-    case Knowledge::Occupied:
-      return "occupied";
+    case Knowledge::Unknown: return "unknown";
+    case Knowledge::Free: return "free";
+    case Knowledge::Occupied: return "occupied";
   }
   return "?";
 }
@@ -132,9 +129,13 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
   std::vector<octomap::point3d> ends;
   ends.reserve(points.size());
   octomap::OcTreeKey lo, hi, key;
-  const double max_range_sq = config_.max_range * config_.max_range;
-  const bool origin_known = tree_->coordToKeyChecked(o, lo);
+  if (!tree_->coordToKeyChecked(o, lo)) {
+    return tl::unexpected(fmt::format("the frame was not added to the map: its camera at ({:.2f}, {:.2f}, {:.2f}) m "
+                                      "is outside what an OctoMap can hold",
+                                      origin.x(), origin.y(), origin.z()));
+  }
   hi = lo;
+  const double max_range_sq = config_.max_range * config_.max_range;
   for (const auto& p : points) {
     const octomap::point3d e(p.x(), p.y(), p.z());
     if (!tree_->inBBX(e) || (e - o).norm_sq() > max_range_sq || !tree_->coordToKeyChecked(e, key)) continue;
@@ -144,8 +145,7 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
       hi[i] = std::max(hi[i], key[i]);
     }
   }
-  FrameFusion out;
-  if (!origin_known || !occupied_->reset(lo, hi, kMaxGridCells) || !free_->reset(lo, hi, kMaxGridCells)) {
+  if (!occupied_->reset(lo, hi, kMaxGridCells) || !free_->reset(lo, hi, kMaxGridCells)) {
     return tl::unexpected(
         fmt::format("the frame was not added to the map: its rays span more than {} voxels (the "
                     "camera at ({:.2f}, {:.2f}, {:.2f}) m); shrink planner.scene.max_range",
@@ -178,6 +178,7 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
   // pruned free space is split again by the next frame that touches it. The map stays bounded by
   // planner.scene.max_voxels.
   ++frames_;
+  FrameFusion out;
   out.occupied = occupied_keys.size();
   out.free = free_keys.size();
   out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

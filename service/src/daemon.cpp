@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <csignal>
-#include <deque>
 #include <map>
 #include <vector>
 
@@ -290,14 +289,18 @@ struct Daemon::Impl {
 
   // ---- the kept maps ----
 
+  void write_map_reply(const graspd_v2_MapReply& r) {
+    guarded_write([&] { return fmt::format("the answer to map request {} on {}", r.request_id, topics::kMapReply); },
+                  [&] { map_replies.write(r); });
+  }
+
   void reply_map_error(uint64_t id, const std::string& message) {
     graspd_v2_MapReply r{};
     r.request_id = id;
     r.ok = false;
     r.message = wire::lend(message);
     r.mode = wire::lend(config.perception.map);
-    guarded_write([&] { return fmt::format("the answer to map request {} on {}", id, topics::kMapReply); },
-                  [&] { map_replies.write(r); });
+    write_map_reply(r);
     spdlog::warn("map request {}: {}", id, message);
   }
 
@@ -321,8 +324,7 @@ struct Daemon::Impl {
 
   void on_map_reply(const graspd_v2_MapReply& r) {
     if (!map_requests_pending.erase(r.request_id)) return;  // answered already (timed out)
-    guarded_write([&] { return fmt::format("the answer to map request {} on {}", r.request_id, topics::kMapReply); },
-                  [&] { map_replies.write(r); });
+    write_map_reply(r);
   }
 
   void expire_map_requests() {

@@ -39,17 +39,13 @@ class MismatchWatch {
   std::vector<PeerMismatch> poll();
 
  private:
-  struct Counted {
-    uint32_t total = 0;
-    dds_qos_policy_id_t last_policy = DDS_INVALID_QOS_POLICY_ID;
-  };
   void scan(dds_entity_t ours, bool ours_is_writer, dds_qos_policy_id_t last_policy, std::vector<PeerMismatch>& out);
   std::string describe_participant(const dds_guid_t& key);
 
   const Participant& participant_;
   dds_guid_t own_{};
   Entity publications_, subscriptions_, participants_;  // built-in topic readers
-  std::map<dds_entity_t, Counted> counted_;
+  std::map<dds_entity_t, uint32_t> incompatible_seen_;  // per endpoint: DDS's count at the last poll
   std::set<std::string> reported_;  // participant GUID + topic
 };
 

@@ -14,7 +14,6 @@
 #include "graspd/planner/arm_planner.hpp"
 #include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/grasp_checker.hpp"
-#include "graspd/planner/scene_map.hpp"
 
 namespace graspd::planner {
 
@@ -44,10 +43,8 @@ class PlannerStage {
 
   /// Checks every candidate (base-frame poses set) against the map and ranks them; with arm
   /// planning, plans the best from `start` (the planning group's joints; null: the home posture).
-  /// `known`: the kept map that `map` is (perception.map kept), which knows free from unseen
-  /// space: the gripper must then approach through space it saw free (GraspCheck::ApproachUnseen).
   Plan plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-            const Eigen::VectorXd* start = nullptr, const SceneMap* known = nullptr) const;
+            const Eigen::VectorXd* start = nullptr) const;
 
   /// The robot the arm is planned for; null when planner.arm is off.
   const kinematics::RobotDescription* robot() const;

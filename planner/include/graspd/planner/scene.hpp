@@ -41,7 +41,6 @@ struct StreamMapInfo {
 struct SceneUse {
   const octomap::OcTree* map = nullptr;  ///< plan against this (the frame's own, or its stream's)
   bool kept = false;                     ///< the stream's map
-  const SceneMap* known = nullptr;       ///< kept: the stream's map, which knows free from unseen space
   std::string note;    ///< why the frame was not fused into its stream's map ("" when it was, or in frame mode)
   size_t frames = 0;   ///< kept: frames in the stream's map
   size_t voxels = 0;   ///< kept: its leaves
