@@ -237,8 +237,10 @@ void print_summary(const graspd::bench::ProtocolReport& report) {
   for (const auto& [outcome, n] : report.outcomes) std::cout << fmt::format("  {:<20} {}\n", outcome, n);
   if (p.executor == "arm") {
     const auto arm = report.to_json()["arm"];
-    std::cout << fmt::format("  arm: {} of {} planned grasps reachable ({:.1f}%)\n", arm["reachable"].get<int>(),
-                             arm["planned"].get<int>(), 100 * arm["reachable_share"].get<double>());
+    std::cout << fmt::format("  arm: {} of {} planned grasps reachable ({:.1f}%); executed: {} turned, {} flipped\n",
+                             arm["reachable"].get<int>(), arm["planned"].get<int>(),
+                             100 * arm["reachable_share"].get<double>(), arm["executed_turned"].get<int>(),
+                             arm["executed_flipped"].get<int>());
   }
 }
 
@@ -454,6 +456,12 @@ int main(int argc, char** argv) {
   run->add_option("--base-clearance", protocol.base_clearance,
                   "--executor arm: m the robot's base keeps from the table or the furniture")
       ->check(CLI::NonNegativeNumber);
+  int views = -1;
+  run->add_option("--views", views,
+                  "--executor arm: where the robot comes to stand, its head first looks over the workspace in K "
+                  "views that graspd keeps in its map (perception.map kept) before the attempt's frame; 0: one frame "
+                  "per attempt (default: 3 with --in-process; through the service only 0 is done yet)")
+      ->check(CLI::Range(0, 12));
   graspd::bench::LiveOptions live;
   bool spawn = false;
   run->add_option("--domain", live.domain_id, "DDS domain of graspd and graspd-mockrobot --serve")->check(CLI::Range(0, 232));
@@ -508,6 +516,7 @@ int main(int argc, char** argv) {
   graspd::install_shutdown_handlers();
   ik_options.time_budget_s = budget_ms / 1e3;
   protocol.noise = !no_noise;
+  protocol.views = views >= 0 ? views : in_process ? 3 : 0;
   try {
     if (*lat) return latency(domain, service, depth, camera, frames, warmup, as_json, over_ros2);
     if (*ik) return ik_benchmark(ik_options, ik_json);

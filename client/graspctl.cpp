@@ -213,10 +213,20 @@ int main(int argc, char** argv) {
       const bool became_ready = wait_s > 0 && client.wait_ready(std::chrono::duration<double>(wait_s)).has_value();
       auto s = client.status(std::chrono::duration<double>(wait_s > 0 && !became_ready ? 0.0 : timeout));
       if (!s) return fail(s.error(), kStatusNoAnswer);
+      // The maps graspd keeps (perception.map kept), when a planner answers for them.
+      const auto maps = s->ready ? client.map(graspd::client::MapAction::Status, "", std::chrono::duration<double>(timeout))
+                                 : tl::expected<graspd::client::MapAnswer, std::string>(tl::unexpected(std::string("not ready")));
       if (as_json) {
         auto json = graspd::client::status_to_json(*s);
         json["domain"] = domain;
         json["service"] = service;
+        if (maps) {
+          nlohmann::json kept = nlohmann::json::array();
+          for (const auto& m : maps->maps) {
+            kept.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels}, {"age_s", m.age_s}});
+          }
+          json["map"] = {{"mode", maps->mode}, {"maps", kept}};
+        }
         std::cout << json.dump() << "\n";
       } else {
         std::cout << fmt::format("graspd {} on domain {}{}: {}, up {:.0f} s, proposer '{}'\n", s->version, domain,
@@ -242,6 +252,13 @@ int main(int argc, char** argv) {
                                    r.images_received, r.images_served, r.skipped_busy, r.no_camera_info,
                                    r.no_transform, r.unsupported_encoding, r.size_mismatch, r.invalid_camera_info);
           if (!r.last_error.empty()) std::cout << "  last: " << r.last_error << "\n";
+        }
+        if (maps && maps->mode == "kept") {
+          std::cout << fmt::format("kept maps: {}\n", maps->maps.empty() ? std::string("none yet") : "");
+          for (const auto& m : maps->maps) {
+            std::cout << fmt::format("  stream '{}': {} frames, {} voxels of {} m, newest {:.1f} s ago\n", m.stream_id,
+                                     m.frames, m.voxels, m.resolution, m.age_s);
+          }
         }
         if (s->delivery && s->delivery->write_errors > 0) {
           std::cout << fmt::format("failed writes {} (answers lost {}), last: {}\n", s->delivery->write_errors,

@@ -17,7 +17,8 @@ add_library(graspd_core STATIC
   src/gripper.cpp
   src/latency.cpp
   src/paths.cpp
-  src/runtime.cpp)
+  src/runtime.cpp
+  src/sight_lines.cpp)
 target_include_directories(graspd_core
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)

@@ -57,6 +57,7 @@ planner:
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false
+  unseen_space: free           # free: unseen space counts as free (the thesis); avoid: the gripper approaches through seen space
   arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
     enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
     robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml
@@ -68,6 +69,10 @@ planner:
     motion_resolution: 0.004   # m a point of the robot moves between checks near obstacles (below the voxel)
     cartesian_step: 0.005      # m between the IK waypoints of the approach and the lift
     joint_state_max_age_s: 1.0 # plan from the newest graspd/v1/joint_state this fresh, else from home
+    turn_step_deg: 15          # a contact's orientations the arm tries: turned about the closing axis
+    max_turn_deg: 90           #   in these steps up to this far either way (step 0: the proposer's only),
+    flip: true                 #   and each turned 180 deg about the approach (the same grasp, the wrist turned)
+    turn_ik_attempts: 2        # IK solutions tried at a turned orientation (the proposer's gets 6)
   scene:                       # the map of a stream kept over its frames (perception.map: kept)
     workspace_min: [-3.0, -3.0, -0.5]  # m, base frame: the box the map holds
     workspace_max: [3.0, 3.0, 2.5]

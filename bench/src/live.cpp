@@ -157,6 +157,10 @@ class LiveBackend final : public Backend {
         if (o.chosen < 0 && p.grasp < o.grasps.size()) {
           o.chosen = static_cast<int>(p.grasp);
           plan_ = p;
+          if (p.grasp < result->choices.size()) {
+            o.chosen_turned = result->choices[p.grasp].turn != 0;
+            o.chosen_flipped = result->choices[p.grasp].flipped;
+          }
         }
       }
       if (o.chosen < 0 && !plans.empty()) {
@@ -264,6 +268,11 @@ class LiveBackend final : public Backend {
 std::unique_ptr<Backend> make_live_backend(const ProtocolConfig& protocol, const LiveOptions& options) {
   if (protocol.protocol != "tabletop" && protocol.protocol != "domestic") {
     throw std::invalid_argument("unknown protocol '" + protocol.protocol + "' (tabletop or domestic)");
+  }
+  if (protocol.executor == "arm" && protocol.views > 0) {
+    throw std::invalid_argument("--views " + std::to_string(protocol.views) +
+                                ": through the service the robot does not look around yet (graspd-mockrobot sends one "
+                                "frame per attempt); use --in-process, or --views 0");
   }
   return std::make_unique<LiveBackend>(protocol, options);
 }

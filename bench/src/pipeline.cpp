@@ -55,6 +55,17 @@ Pipeline::~Pipeline() = default;
 
 std::string Pipeline::proposer_name() const { return inference_->proposer_name(); }
 
+tl::expected<std::string, std::string> Pipeline::look(const client::DepthRequest& request) {
+  const cv::Mat depth = request.depth.isContinuous() ? request.depth : request.depth.clone();
+  auto prepared = perception_->prepare(view_of(request, depth, cv::Mat1b()), request.stream_id);
+  if (!prepared) return tl::unexpected(prepared.error());
+  const double stamp_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return scene_->update(request.stream_id, *prepared->map, prepared->frame.T_base_camera, stamp_s).note;
+}
+
+void Pipeline::clear_map(const std::string& stream_id) { scene_->clear(stream_id); }
+
 tl::expected<PipelineAnswer, std::string> Pipeline::answer(const client::DepthRequest& request) {
   const cv::Mat depth = request.depth.isContinuous() ? request.depth : request.depth.clone();
   const cv::Mat1b mask = request.target_mask.empty() || request.target_mask.isContinuous()
@@ -76,11 +87,13 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const client::DepthRe
   const double stamp_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const planner::SceneUse use = scene_->update(request.stream_id, *prepared->map, frame.T_base_camera, stamp_s);
-  planner::Plan plan = planner_->plan(*use.map, std::move(candidates));
+  const planner::SeenSpace seen{&prepared->sight, use.kept ? scene_->map(request.stream_id) : nullptr};
+  planner::Plan plan = planner_->plan(*use.map, std::move(candidates), nullptr, &seen);
   a.planner_ms = ms_since(t_planner);
   a.grasps = std::move(plan.grasps);
   a.clear = plan.clear;
   a.arm = std::move(plan.arm);
+  a.choices = std::move(plan.choices);
   a.reachable = plan.reachable;
   a.arm_world_ms = plan.arm_world_ms;
   a.map = std::move(prepared->map);

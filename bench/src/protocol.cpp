@@ -22,6 +22,18 @@
 
 namespace graspd::bench {
 
+std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
+                                                   int views) {
+  constexpr double kRadius = 0.25;
+  const Eigen::Vector3d left = T_world_base.linear().col(1), up = Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < views; ++i) {
+    const double a = 2 * M_PI * i / views;
+    out.push_back(target + kRadius * (std::cos(a) * left + std::sin(a) * up));
+  }
+  return out;
+}
+
 sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   sim::EpisodeConfig c;
   c.protocol = sim::parse_protocol(p.protocol);
@@ -50,11 +62,13 @@ class InProcessBackend final : public Backend {
     c.inference.proposer = p.proposer;
     c.inference.random_seed = p.seed;
     if (p.executor == "arm") c.planner.arm.enabled = true;
+    if (p.executor == "arm" && p.views > 0) c.perception.map = "kept";
     return c;
   }
 
   Scene load_scene(int index) override {
     episode_ = std::make_unique<sim::Episode>(episode_config_, protocol_.seed, index);
+    stood_ = false;  // a new scene: what the robot saw of the last one is no more
     Scene s;
     s.kind = episode_->kind();
     for (const auto& o : episode_->objects()) s.shapes[o.id] = o.shape;
@@ -63,20 +77,24 @@ class InProcessBackend final : public Backend {
 
   Observation observe() override {
     sim::Episode::Frame frame;
+    int views = 0;
     if (arm_) {
       // The robot stands at the table (always the same place) or in front of the furniture where
       // the protocol's camera would have been, its head turned to the workspace or the support.
-      const sim::RobotStance stance = sim::robot_stance(*arm_, *episode_, episode_->next_view(), protocol_.base_radius,
-                                                        protocol_.base_clearance);
+      const sim::Episode::View view = episode_->next_view();
+      const sim::RobotStance stance =
+          sim::robot_stance(*arm_, *episode_, view, protocol_.base_radius, protocol_.base_clearance);
+      const bool moved = !stood_ || !stance.T_world_base.isApprox(T_world_base_, 1e-9);
       T_world_base_ = stance.T_world_base;
+      stood_ = true;
+      if (moved && protocol_.views > 0) views = look_around(stance, view.target);
       frame = episode_->render(stance.T_world_camera);
     } else {
       frame = episode_->next_frame();
     }
-    client::DepthRequest request;
-    request.depth = client::depth_to_millimetres(frame.image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), T_world_base_.inverse() * frame.T_world_camera);
+    client::DepthRequest request = request_of(frame);
     Observation o;
+    o.views = views;
     o.T_world_camera = frame.T_world_camera;
     o.mask = frame.image.mask;
     auto answer = pipeline_.answer(request);
@@ -107,6 +125,10 @@ class InProcessBackend final : public Backend {
         const planner::ArmPlan& plan = *answer->arm.front();
         motion_ = {T_world_base_, plan.to_pregrasp, plan.approach, plan.lift};
         o.chosen = 0;
+        if (!answer->choices.empty()) {
+          o.chosen_turned = answer->choices.front().turn != 0;
+          o.chosen_flipped = answer->choices.front().flipped;
+        }
       }
     } else if (answer->clear > 0) {
       o.chosen = 0;
@@ -131,12 +153,39 @@ class InProcessBackend final : public Backend {
 
   int visible_objects() override { return static_cast<int>(episode_->ever_visible().size()); }
 
+  /// A frame as graspd-mockrobot sends it: 16UC1 millimetres, the camera in the base frame, on the
+  /// head camera's stream where graspd keeps its map.
+  client::DepthRequest request_of(const sim::Episode::Frame& frame) const {
+    client::DepthRequest request;
+    request.depth = client::depth_to_millimetres(frame.image.depth);
+    request.camera = client::camera_info(sim::thesis_camera(), T_world_base_.inverse() * frame.T_world_camera);
+    if (arm_ && protocol_.views > 0) request.stream_id = kHeadStream;
+    return request;
+  }
+
+  /// The robot has come to stand somewhere else: the map of its old place is forgotten, and its head
+  /// looks over the workspace. A view in which the camera measures nothing is not sent.
+  /// Returns the views sent.
+  int look_around(const sim::RobotStance& stance, const Eigen::Vector3d& centre) {
+    pipeline_.clear_map(kHeadStream);
+    int sent = 0;
+    for (const Eigen::Vector3d& target : looked_around_targets(stance.T_world_base, centre, protocol_.views)) {
+      const sim::Episode::Frame frame = episode_->render(arm_->camera_pose(stance.T_world_base, target));
+      if (cv::countNonZero(frame.image.depth > 0) == 0) continue;
+      // A view graspd refuses adds nothing to the map; the attempt's own frame gets the answer.
+      if (pipeline_.look(request_of(frame))) ++sent;
+    }
+    return sent;
+  }
+
  private:
   ProtocolConfig protocol_;
   Config config_;
   Pipeline pipeline_;
   sim::FreeFlyingGripper gripper_{config_.gripper};
   std::optional<sim::ArmExecutor> arm_;             ///< executor "arm"
+  bool stood_ = false;                              ///< the robot stood somewhere before this attempt
+  static constexpr const char* kHeadStream = "head";
   Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< the service's base frame
   sim::ArmMotion motion_;                           ///< of the grasp chosen last
   sim::EpisodeConfig episode_config_;
@@ -180,6 +229,9 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
       a.planner_ms = o.planner_ms;
       a.arm_planned = o.arm_planned;
       a.arm_reachable = o.arm_reachable;
+      a.arm_turned = o.chosen_turned;
+      a.views = o.views;
+      a.arm_flipped = o.chosen_flipped;
       if (o.chosen < 0) {
         a.outcome = o.failure;
         a.detail = o.failure_detail;
@@ -242,10 +294,13 @@ ProtocolReport run_in_process(const ProtocolConfig& protocol, Config config,
 nlohmann::json ProtocolReport::to_json() const {
   std::vector<double> proposer_ms, planner_ms, trial_s, trial_evaluations;
   double proposals = 0;
-  int arm_planned = 0, arm_reachable = 0;
+  int arm_planned = 0, arm_reachable = 0, arm_turned = 0, arm_flipped = 0, views = 0;
   for (const auto& a : log) {
+    views += a.views;
     arm_planned += a.arm_planned;
     arm_reachable += a.arm_reachable;
+    arm_turned += a.arm_turned;
+    arm_flipped += a.arm_flipped;
     proposer_ms.push_back(a.proposer_ms);
     planner_ms.push_back(a.planner_ms);
     if (a.trial_s > 0) trial_s.push_back(a.trial_s);
@@ -278,7 +333,11 @@ nlohmann::json ProtocolReport::to_json() const {
           {"executor", config.executor},
           {"arm", {{"planned", arm_planned},
                    {"reachable", arm_reachable},
-                   {"reachable_share", arm_planned ? double(arm_reachable) / arm_planned : 0.0}}},
+                   {"reachable_share", arm_planned ? double(arm_reachable) / arm_planned : 0.0},
+                   {"executed_turned", arm_turned},
+                   {"executed_flipped", arm_flipped},
+                   {"views_per_stance", config.views},
+                   {"views_sent", views}}},
           {"interrupted", interrupted},
           {"proposer", config.proposer},
           {"objects_per_scene", config.objects},
@@ -347,9 +406,11 @@ void write_markdown_report(const ProtocolReport& r, const std::string& dir, cons
   const auto j = r.to_json();
   if (r.config.executor == "arm") {
     md << fmt::format("Executed by the robot's arm along its planned trajectories; of the {} grasps whose arm motion "
-                      "was planned, {} were reachable ({}).\n\n",
+                      "was planned, {} were reachable ({}). Of the grasps executed, {} were turned about their "
+                      "closing axis from the proposer's orientation and {} taken flipped.\n\n",
                       j["arm"]["planned"].get<int>(), j["arm"]["reachable"].get<int>(),
-                      pct(j["arm"]["reachable_share"].get<double>()));
+                      pct(j["arm"]["reachable_share"].get<double>()), j["arm"]["executed_turned"].get<int>(),
+                      j["arm"]["executed_flipped"].get<int>());
   }
   md << "## Outcomes of the attempts\n\n![outcomes](outcomes.png)\n\n| outcome | attempts |\n|---|---:|\n";
   for (const auto& [outcome, n] : r.outcomes) md << fmt::format("| {} | {} |\n", outcome, n);

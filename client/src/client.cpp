@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 
 ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a);
 
-Result to_result(const graspd_v2_GraspResult& r) {
+Result to_result(const graspd_v3_GraspResult& r) {
   Result out;
   out.request_id = r.request_id;
   out.ok = r.status == graspd_v2_STATUS_OK;
@@ -34,6 +34,11 @@ Result to_result(const graspd_v2_GraspResult& r) {
     out.timings_ms.emplace_back(wire::to_string(r.timings._buffer[i].stage), r.timings._buffer[i].ms);
   }
   if (r.arm._length > 0) out.arm = to_arm_plans(r.arm._buffer[0]);
+  for (uint32_t i = 0; i < r.choices._length; ++i) {
+    const auto& c = r.choices._buffer[i];
+    out.choices.push_back({c.tried, c.turn, c.flipped});
+  }
+  for (uint32_t i = 0; i < r.notes._length; ++i) out.notes.push_back(wire::to_string(r.notes._buffer[i]));
   return out;
 }
 
@@ -188,7 +193,7 @@ ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a) {
 struct Client::Impl {
   dds::Participant participant;
   dds::Topic<graspd_v1_DepthFrame> frame_topic;
-  dds::Topic<graspd_v2_GraspResult> result_topic;  // v2: a status that can say "skipped", the arm plans inside
+  dds::Topic<graspd_v3_GraspResult> result_topic;  // v3: "skipped", the arm plans and the grasps' choices inside
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_Ros2Status> ros2_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
@@ -196,7 +201,7 @@ struct Client::Impl {
   dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Writer<graspd_v1_JointState> joint_states;
-  dds::Reader<graspd_v2_GraspResult> results;
+  dds::Reader<graspd_v3_GraspResult> results;
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
@@ -226,7 +231,7 @@ struct Client::Impl {
   Impl(uint32_t domain, const std::string& xml, const std::string& service)
       : participant(domain, xml.empty() ? builtin_xml() : xml, service),
         frame_topic(participant, topics::kDepthFrame),
-        result_topic(participant, topics::kGraspResultV2),
+        result_topic(participant, topics::kGraspResultV3),
         status_topic(participant, topics::kServiceStatus),
         ros2_topic(participant, topics::kRos2Status),
         delivery_topic(participant, topics::kDeliveryStatus),
@@ -371,7 +376,7 @@ tl::expected<Result, std::string> Client::wait_result(uint64_t request_id, std::
       impl_->unclaimed.erase(it);
       return r;
     }
-    impl_->results.take_each([&](const graspd_v2_GraspResult& r) {
+    impl_->results.take_each([&](const graspd_v3_GraspResult& r) {
       if ((r.request_id & 0xffffffff00000000ull) == impl_->id_prefix) impl_->unclaimed[r.request_id] = to_result(r);
     });
     if (impl_->unclaimed.count(request_id)) continue;
@@ -453,7 +458,7 @@ void Client::watch(const std::function<bool(const Result&)>& fn, const std::func
   bool go_on = true;
   while (go_on && !stop()) {
     impl_->pump(std::chrono::milliseconds(50));
-    impl_->results.take_each([&](const graspd_v2_GraspResult& r) {
+    impl_->results.take_each([&](const graspd_v3_GraspResult& r) {
       if (go_on) go_on = fn(to_result(r));
     });
   }

@@ -1,6 +1,7 @@
 #include "graspd/client/files.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -133,7 +134,8 @@ const ArmPlanInfo* arm_plan_of(const Result& r, uint32_t grasp) {
 
 json result_to_json(const Result& r) {
   json grasps = json::array();
-  for (const auto& g : r.grasps) {
+  for (size_t i = 0; i < r.grasps.size(); ++i) {
+    const GraspProposal& g = r.grasps[i];
     grasps.push_back({{"position", vec3(g.T_base_grasp.translation())},
                       {"orientation", quat_wxyz(g.T_base_grasp.linear())},
                       {"width", g.width},
@@ -144,11 +146,17 @@ json result_to_json(const Result& r) {
                       {"orientation_camera", quat_wxyz(g.T_camera_grasp.linear())},
                       {"contact_camera", vec3(g.contact_camera)},
                       {"collision_free", g.collision_free}});
+    if (i < r.choices.size()) {
+      const GraspChoice& c = r.choices[i];
+      grasps.back()["arm_choice"] = {
+          {"orientations_tried", c.tried}, {"turn_deg", c.turn * 180 / M_PI}, {"flipped", c.flipped}};
+    }
   }
   json timing = json::object();
   for (const auto& [stage, ms] : r.timings_ms) timing[stage] = ms;
   json out{{"status", r.ok ? "ok" : "error"}, {"error", r.message}, {"error_code", r.status},
            {"request_id", r.request_id}, {"grasps", grasps}, {"timing_ms", timing}};
+  if (!r.notes.empty()) out["notes"] = r.notes;  // what graspd noted about the frame, where it did
   if (r.arm) {
     const auto trajectory = [](const TrajectoryInfo& t) {
       json points = json::array();
@@ -274,8 +282,17 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     cv::line(out, px(a - finger * zax), px(b - finger * zax), colour, thick, cv::LINE_AA);  // palm
     cv::line(out, px(tcp - finger * zax), px(tcp - 2.5 * finger * zax), colour, thick, cv::LINE_AA);  // approach
     cv::circle(out, cv::Point(g.u, g.v), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // visible contact
-    cv::putText(out, std::to_string(i + 1), px(tcp - 2.5 * finger * zax) + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX,
-                0.4, colour, 1, cv::LINE_AA);
+    // Its number; with the arm, the turn kept about the closing axis, "f" when the arm takes it
+    // flipped, and how many orientations were tried: "2 +30f/5".
+    std::string label = std::to_string(i + 1);
+    if (static_cast<size_t>(i) < result.choices.size() && result.choices[static_cast<size_t>(i)].tried > 0) {
+      const GraspChoice& c = result.choices[static_cast<size_t>(i)];
+      char turn[48];
+      std::snprintf(turn, sizeof turn, " %+.0f%s/%u", c.turn * 180 / M_PI, c.flipped ? "f" : "", c.tried);
+      label += turn;
+    }
+    cv::putText(out, label, px(tcp - 2.5 * finger * zax) + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1,
+                cv::LINE_AA);
     if (unreachable) {
       const cv::Point c = px(tcp);
       cv::line(out, c + cv::Point(-6, -6), c + cv::Point(6, 6), colour, 2, cv::LINE_AA);
@@ -287,7 +304,7 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     int reachable = 0;
     for (const auto& p : result.arm->plans) reachable += p.reachable();
     caption += "; arm reaches " + std::to_string(reachable) + " of " + std::to_string(result.arm->plans.size()) +
-               " planned (not: red x)";
+               " planned (not: red x; deg turned, f flipped / tried)";
   }
   cv::putText(out, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return out;

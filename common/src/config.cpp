@@ -155,6 +155,9 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, sweep_step > 0, "planner.sweep_step must be > 0");
   require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
           "planner.max_upward_approach_deg must be in [-90, 90]");
+  require(e, unseen_space == "free" || unseen_space == "contact" || unseen_space == "avoid",
+          "planner.unseen_space must be 'free' (unseen counts as free), 'contact' (the visible contact must have been "
+          "seen) or 'avoid' (the whole approach through seen space)");
   for (auto& m : arm.validate()) e.push_back(std::move(m));
   for (auto& m : scene.validate()) e.push_back(std::move(m));
   return e;
@@ -198,6 +201,9 @@ std::vector<std::string> ArmPlanningConfig::validate() const {
   require(e, motion_resolution > 0 && motion_resolution <= 0.05, "planner.arm.motion_resolution must be in (0, 0.05] m");
   require(e, cartesian_step > 0 && cartesian_step <= 0.05, "planner.arm.cartesian_step must be in (0, 0.05] m");
   require(e, joint_state_max_age_s > 0, "planner.arm.joint_state_max_age_s must be > 0");
+  require(e, turn_step_deg >= 0 && turn_step_deg <= 180, "planner.arm.turn_step_deg must be in [0, 180] (0: no turns)");
+  require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.arm.max_turn_deg must be in [0, 180]");
+  require(e, turn_ik_attempts >= 1 && turn_ik_attempts <= 50, "planner.arm.turn_ik_attempts must be in [1, 50]");
   return e;
 }
 
@@ -333,6 +339,7 @@ std::string Config::summary() const {
   f = true;
   emit(s, "collision_margin", planner.collision_margin, f);
   emit(s, "max_upward_approach_deg", planner.max_upward_approach_deg, f);
+  emit(s, "unseen_space", planner.unseen_space, f);
   emit(s, "arm", planner.arm.enabled ? "true" : "false", f);
   if (perception.map == "kept") {
     emit(s, "scene_max_voxels", planner.scene.max_voxels, f);
@@ -344,6 +351,10 @@ std::string Config::summary() const {
     emit(s, "arm_top_k", planner.arm.top_k, f);
     emit(s, "arm_time_budget_s", planner.arm.time_budget_s, f);
     emit(s, "arm_planner", planner.arm.planner, f);
+    std::ostringstream turns;
+    turns << planner.arm.turn_step_deg << " deg steps to " << planner.arm.max_turn_deg << " deg"
+          << (planner.arm.flip ? " and flipped" : "");
+    emit(s, "arm_turns", turns.str(), f);
   }
   s << "}, service: {";
   f = true;
@@ -439,7 +450,7 @@ Config load_config(const std::string& path) {
       SectionReader(root, "planner")
           .get("collision_margin", pl.collision_margin).get("sweep_step", pl.sweep_step)
           .get("max_upward_approach_deg", pl.max_upward_approach_deg)
-          .get("publish_colliding", pl.publish_colliding)
+          .get("publish_colliding", pl.publish_colliding).get("unseen_space", pl.unseen_space)
           .sub("arm",
                [&](SectionReader& a) {
                  auto& arm = pl.arm;
@@ -447,7 +458,9 @@ Config load_config(const std::string& path) {
                      .get("time_budget_s", arm.time_budget_s).get("grasp_time_budget_s", arm.grasp_time_budget_s)
                      .get("threads", arm.threads).get("planner", arm.planner)
                      .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step)
-                     .get("joint_state_max_age_s", arm.joint_state_max_age_s);
+                     .get("joint_state_max_age_s", arm.joint_state_max_age_s)
+                     .get("turn_step_deg", arm.turn_step_deg).get("max_turn_deg", arm.max_turn_deg)
+                     .get("flip", arm.flip).get("turn_ik_attempts", arm.turn_ik_attempts);
                })
           .sub("scene",
                [&](SectionReader& r) {

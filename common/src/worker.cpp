@@ -49,7 +49,7 @@ void WorkerLink::accepted(uint64_t request_id) {
 void WorkerLink::fail(uint64_t request_id, const graspd_v1_FrameHeader& header, graspd_v2_ResultStatus status,
                       const std::string& message) {
   spdlog::warn("request {}: {}", request_id, message);
-  graspd_v2_GraspResult r{};
+  graspd_v3_GraspResult r{};
   r.header = header;
   r.request_id = request_id;
   r.status = status;
@@ -57,7 +57,7 @@ void WorkerLink::fail(uint64_t request_id, const graspd_v1_FrameHeader& header, 
   results_.write(r);
 }
 
-void WorkerLink::finish(const graspd_v2_GraspResult& result) { results_.write(result); }
+void WorkerLink::finish(const graspd_v3_GraspResult& result) { results_.write(result); }
 
 WorkerLink::~WorkerLink() { stop_heartbeats(); }
 

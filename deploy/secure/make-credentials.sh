@@ -152,11 +152,12 @@ topics_xml() {  # "T1 T2 ...": one <topic> each (read -a splits without expandin
 
 # Each role: the topics its process writes (publish) and reads (subscribe). Topic creation is
 # allowed where a topic is in either list.
-v=graspd/v1 v2=graspd/v2 i=graspd/v1/internal s=graspd/v1/sim
+v=graspd/v1 v2=graspd/v2 v3=graspd/v3 i=graspd/v1/internal s=graspd/v1/sim
 # Clients all use graspd's client library, which opens every public topic it may use.
 client_pub="$v/depth_frame $v/joint_state $v2/map_request"
-# graspd's client library reads the v2 results; a client built from the v1 IDL reads v1 and arm_plans.
-client_sub="$v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
+# graspd's client library reads the v3 results; a client built from the v2 or v1 IDL reads those
+# (v1 with arm_plans).
+client_sub="$v3/grasp_result $v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/ros2_status $v/delivery_status $v/workers $v/arm_plans"
 worker_pub="$i/stage_event $i/worker_result $i/heartbeat"  # every worker's link to the daemon
 # ROS 2 (only with ros2.enabled): rmw_cyclonedds puts /x on the DDS topic rt/x. The daemon reads
 # the camera, TF and joint states (topic names are configurable: rt/*) and writes rt/graspd/*;
@@ -165,7 +166,7 @@ ros_client_pub="rt/camera/* rt/tf rt/tf_static rt/joint_states"
 
 role_pub() {
   case "$1" in
-    graspd) echo "$v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
+    graspd) echo "$v3/grasp_result $v2/grasp_result $v2/map_reply $v/grasp_result $v/service_status $v/delivery_status $v/workers $v/arm_plans $v/ros2_status" \
                  "$i/frame $i/joint_state $i/map_request rt/graspd/*" ;;
     perception) echo "$i/prepared_frame/* $i/collision_map $worker_pub" ;;  # one topic per inference worker
     inference) echo "$i/candidates $worker_pub" ;;

@@ -162,6 +162,11 @@ struct PerceptionNode::Impl {
     map.resolution = config.perception.octomap_resolution;
     map.build_ms = prepared_frame->map_ms;
     wire::lend(map.octree, bytes);
+    map.camera = out.camera;
+    isometry_to_row_major(valid.T_base_camera, map.T_base_camera);
+    map.sight_block = static_cast<uint32_t>(prepared_frame->sight.block());
+    const std::vector<uint16_t> sight_mm = prepared_frame->sight.nearest_mm();
+    wire::lend(map.sight_mm, sight_mm);
     maps.write(map);
     const double total_ms = ms_since(start);
     link.record(total_ms, true);

@@ -38,6 +38,8 @@ tl::expected<PreparedFrame, std::string> PerceptionStage::prepare_frame(const De
   out.frame = std::move(*valid);
   // The averager keeps its own copies, so clipping below never changes its history.
   out.frame.depth = averager_.add(stream_id, out.frame.depth);
+  if (!out.frame.depth.isContinuous()) out.frame.depth = out.frame.depth.clone();
+  out.sight = SightLines(out.frame.depth.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock);
   out.valid_pixels = clip_depth_range(out.frame.depth, config_.min_depth, config_.max_depth);
   if (out.valid_pixels == 0) {
     return tl::unexpected(

@@ -139,8 +139,13 @@ ArmCollisionWorld::Box ArmPlanner::object_region(const GraspProposal& grasp, dou
   return box;
 }
 
+Eigen::Isometry3d arm_pose(const Eigen::Isometry3d& T_base_grasp, bool flipped) {
+  if (!flipped) return T_base_grasp;
+  return T_base_grasp * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+}
+
 ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,
-                         double time_budget_s) {
+                         double time_budget_s, ArmTake take) {
   const auto t0 = Clock::now();
   const double budget = time_budget_s > 0 ? time_budget_s : impl_->options.time_budget_s;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
@@ -160,7 +165,9 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
     return fail(ArmPlanStatus::StartInvalid, "at the start posture " + describe(*hit));
   }
 
-  const GraspMotion motion = grasp_motion(impl_->gripper, grasp.T_base_grasp, impl_->options.cartesian_step);
+  // The approach runs along z and the lift straight up: a flipped take follows the same lines.
+  const Eigen::Isometry3d T_tcp = arm_pose(grasp.T_base_grasp, take.flipped);
+  const GraspMotion motion = grasp_motion(impl_->gripper, T_tcp, impl_->options.cartesian_step);
   // On the approach and the lift the object is no obstacle, and the gripper check has checked the
   // gripper's own links against the map (with its model of the object between the fingers).
   const ArmCollisionWorld::Skip around_object{{object_region(grasp, world.voxel_size())}, true};
@@ -171,9 +178,10 @@ ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& 
   ArmPlanStatus failed = ArmPlanStatus::NoIk;
   std::string why = "no IK solution at the grasp pose";
   std::vector<Eigen::VectorXd> approach, lift;
-  for (int attempt = 0; attempt < impl_->options.grasp_ik_attempts && Clock::now() < deadline; ++attempt) {
+  const int attempts = take.ik_attempts > 0 ? take.ik_attempts : impl_->options.grasp_ik_attempts;
+  for (int attempt = 0; attempt < attempts && Clock::now() < deadline; ++attempt) {
     const Eigen::VectorXd seed = attempt == 0 ? start : impl_->ik.random_configuration();
-    const kinematics::IkResult at = impl_->ik.solve(grasp.T_base_grasp, seed);
+    const kinematics::IkResult at = impl_->ik.solve(T_tcp, seed);
     if (at.status == kinematics::IkResult::Status::OutOfReach) return fail(ArmPlanStatus::OutOfReach, at.reason);
     if (!at.solved()) continue;
     if (const auto hit = world.collision(at.q, around_object)) {

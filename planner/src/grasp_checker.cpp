@@ -7,6 +7,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/planner/scene_map.hpp"
 
 namespace graspd::planner {
@@ -22,6 +23,11 @@ const char* to_string(GraspCheck check) {
     case GraspCheck::ApproachUnseen: return "approach through unseen space";
   }
   return "unknown";
+}
+
+bool SeenSpace::seen(const Eigen::Vector3d& p_base) const {
+  if (frame && frame->seen_free(p_base)) return true;
+  return kept && kept->at(p_base) != Knowledge::Unknown;
 }
 
 GraspChecker::GraspChecker(const GripperConfig& gripper, const PlannerConfig& planner)
@@ -73,15 +79,16 @@ bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_
   return false;
 }
 
-/// Whether the open gripper, at every pose of its approach and at the grasp, lies in space the
-/// kept map saw free. Points on a grid of the map's resolution in each solid part are looked up;
-/// a finger's point may be unseen where it lies in the slab behind the visible contact
-/// (x from -width / 2 to -width / 2 + max_opening in the grasp frame): the object's far side.
-bool passes_through_unseen(const SceneMap& known, const GraspMotion& motion, const GripperGeometry& g,
-                           const GraspProposal& grasp, double max_opening, double resolution) {
-  const double slab_min = -0.5 * grasp.width - resolution, slab_max = -0.5 * grasp.width + max_opening;
+/// Whether the open gripper, at every pose of its approach and at the grasp (`whole_approach`; else
+/// the near finger at the grasp only), lies in space that was seen. Points on a grid of the map's resolution in each solid part are looked up. The far finger
+/// closes on the object's side the camera does not see, so it may be in unseen space; the near
+/// finger stands in front of the visible contact, so it may be unseen only within half a voxel in
+/// front of it (x >= -width / 2 - resolution / 2 in the grasp frame); the palm must be seen.
+bool passes_through_unseen(const SeenSpace& seen, const GraspMotion& motion, const GripperGeometry& g,
+                           const GraspProposal& grasp, double resolution, bool whole_approach) {
+  const double near_allowed = -0.5 * grasp.width - 0.5 * resolution;
   const Eigen::Isometry3d T_grasp_base = grasp.T_base_grasp.inverse();
-  const auto unseen_in = [&](const Eigen::Isometry3d& P, const GripperBox& box, bool finger) {
+  const auto unseen_in = [&](const Eigen::Isometry3d& P, const GripperBox& box, bool near_finger) {
     const Eigen::Vector3d size = box.size();
     const Eigen::Vector3i n = (size / resolution).array().ceil().cast<int>().max(1);
     for (int i = 0; i <= n.x(); ++i)
@@ -90,26 +97,23 @@ bool passes_through_unseen(const SceneMap& known, const GraspMotion& motion, con
           const Eigen::Vector3d local =
               box.min + size.cwiseProduct(Eigen::Vector3d(double(i) / n.x(), double(j) / n.y(), double(k) / n.z()));
           const Eigen::Vector3d p = P * local;
-          if (known.at(p) != Knowledge::Unknown) continue;
-          const double x = (T_grasp_base * p).x();
-          if (finger && x >= slab_min && x <= slab_max) continue;
-          return true;
+          if (near_finger && (T_grasp_base * p).x() >= near_allowed) continue;
+          if (!seen.seen(p)) return true;
         }
     return false;
   };
+  if (!whole_approach) return unseen_in(grasp.T_base_grasp, g.near_finger, true);
   std::vector<Eigen::Isometry3d> poses = motion.approach;
   poses.push_back(grasp.T_base_grasp);
   for (const auto& P : poses) {
-    if (unseen_in(P, g.palm, false) || unseen_in(P, g.near_finger, true) || unseen_in(P, g.far_finger, true)) {
-      return true;
-    }
+    if (unseen_in(P, g.palm, false) || unseen_in(P, g.near_finger, true)) return true;
   }
   return false;
 }
 
 }  // namespace
 
-GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp, const SceneMap* known) const {
+GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen) const {
   const Eigen::Isometry3d& T = grasp.T_base_grasp;
   const Eigen::Vector3d approach = T.linear().col(2);
   if (std::asin(std::clamp(approach.z(), -1.0, 1.0)) > planner_.max_upward_approach_deg * M_PI / 180.0) {
@@ -158,7 +162,8 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   }
   for (const auto& P : motion.lift)
     if (collides(obstacles, P, open)) return GraspCheck::LiftCollides;
-  if (known && passes_through_unseen(*known, motion, open_geometry, grasp, gripper_.max_opening, map.getResolution())) {
+  if (seen && planner_.unseen_space != "free" &&
+      passes_through_unseen(*seen, motion, open_geometry, grasp, map.getResolution(), planner_.unseen_space == "avoid")) {
     return GraspCheck::ApproachUnseen;
   }
   return GraspCheck::Clear;

@@ -10,6 +10,7 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/grasp_wire.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -38,6 +39,7 @@ struct PendingMap {
   std::string error;  // set when the bytes were not a map
   double build_ms = 0;  // perception's "collision_map" stage
   std::string stream_id;
+  SightLines sight;     // where the frame saw through
 };
 
 }  // namespace
@@ -145,17 +147,24 @@ struct PlannerNode::Impl {
     const std::optional<Eigen::VectorXd> from = start_posture();
     const SceneUse use = scene.update(m.stream_id, *m.tree, c.T_base_camera, c.stamp.sec + 1e-9 * c.stamp.nanosec);
     if (!use.note.empty()) spdlog::warn("request {}: {}", id, use.note);
-    const Plan answer = stage.plan(*use.map, std::move(c.grasps), from ? &*from : nullptr);
+    const SeenSpace seen{&m.sight, use.kept ? scene.map(m.stream_id) : nullptr};
+    const Plan answer = stage.plan(*use.map, std::move(c.grasps), from ? &*from : nullptr, &seen);
     std::vector<graspd_v1_Grasp> ranked;
     ranked.reserve(answer.grasps.size());
     for (const auto& g : answer.grasps) ranked.push_back(to_wire(g));
-    graspd_v2_GraspResult r{};
+    graspd_v3_GraspResult r{};
     r.header = header;
     r.request_id = id;
     r.status = graspd_v2_STATUS_OK;
     const std::string no_message;
     r.message = wire::lend(no_message);
     wire::lend(r.grasps, ranked);
+    std::vector<graspd_v3_GraspChoice> choices;
+    for (const auto& k : answer.choices) choices.push_back({static_cast<uint32_t>(k.tried), k.turn, k.flipped});
+    wire::lend(r.choices, choices);
+    std::vector<char*> notes;
+    if (!use.note.empty()) notes.push_back(wire::lend(use.note));
+    wire::lend(r.notes, notes);
     std::vector<std::string> names;
     names.reserve(c.timings.size() + 1);
     std::vector<graspd_v1_StageTiming> timings;
@@ -272,6 +281,10 @@ struct PlannerNode::Impl {
         entry.stream_id = wire::to_string(m.stream_id);
         entry.tree = read_collision_map(m.octree._buffer, m.octree._length, m.resolution);
         if (!entry.tree) entry.error = "the collision map could not be read";
+        entry.sight = SightLines(SightLines::from_mm(wire::to_vector<uint16_t>(m.sight_mm)), static_cast<int>(m.sight_block),
+                                 PinholeCamera::from_k(static_cast<int>(m.camera.width),
+                                                       static_cast<int>(m.camera.height), m.camera.k),
+                                 isometry_from_row_major(m.T_base_camera));
         ready.push_back(m.request_id);
       });
       candidates.take_each([&](const graspd_v1_GraspCandidates& c) {

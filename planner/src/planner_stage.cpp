@@ -1,8 +1,11 @@
 #include "graspd/planner/planner_stage.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
+#include <map>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -29,82 +32,204 @@ PlannerStage::~PlannerStage() = default;
 
 const kinematics::RobotDescription* PlannerStage::robot() const { return arm_ ? &arm_->robot : nullptr; }
 
-Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-                        const Eigen::VectorXd* start) const {
-  Plan out;
-  std::vector<GraspProposal> colliding;
-  for (auto& g : candidates) {
-    const GraspCheck outcome = checker_.check(map, g);
-    g.collision_free = outcome == GraspCheck::Clear;
-    if (g.collision_free) {
-      out.grasps.push_back(g);
-    } else {
-      ++out.rejected[outcome];
-      if (config_.publish_colliding) colliding.push_back(g);
+GraspProposal turned(const GraspProposal& grasp, double angle) {
+  if (angle == 0) return grasp;
+  GraspProposal out = grasp;
+  const Eigen::AngleAxisd about_closing(angle, Eigen::Vector3d::UnitX());
+  out.T_base_grasp = grasp.T_base_grasp * about_closing;
+  out.T_camera_grasp = grasp.T_camera_grasp * about_closing;
+  return out;
+}
+
+std::vector<std::pair<double, bool>> PlannerStage::orientations() const {
+  const ArmPlanningConfig& c = config_.arm;
+  std::vector<double> turns{0};
+  if (c.turn_step_deg > 0) {
+    for (int k = 1; k * c.turn_step_deg <= c.max_turn_deg + 1e-9; ++k) {
+      const double deg = k * c.turn_step_deg;
+      if (deg >= 180 - 1e-9) {  // +180 and -180 are one turn
+        turns.push_back(M_PI);
+        break;
+      }
+      turns.push_back(deg * M_PI / 180);
+      turns.push_back(-deg * M_PI / 180);
     }
+  }
+  std::vector<std::pair<double, bool>> out;
+  for (double t : turns) {
+    out.emplace_back(t, false);
+    if (c.flip) out.emplace_back(t, true);
+  }
+  return out;
+}
+
+namespace {
+
+/// A candidate the arm is planned for, and what came of it.
+struct ArmCandidate {
+  size_t index = 0;            ///< into the candidates
+  double first_clear = 0;      ///< the nearest turn that passes the gripper check
+  GraspProposal grasp;         ///< as published: the orientation reached, else the nearest clear one
+  std::optional<ArmPlan> plan;  ///< the reached orientation's, else the first tried's
+  GraspChoice choice;
+};
+
+}  // namespace
+
+Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
+                        const Eigen::VectorXd* start, const SeenSpace* seen_space) const {
+  Plan out;
+  const SeenSpace* seen = config_.unseen_space == "free" ? nullptr : seen_space;
+  std::vector<GraspCheck> outcome(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    outcome[i] = checker_.check(map, candidates[i], seen);
+    candidates[i].collision_free = outcome[i] == GraspCheck::Clear;
+  }
+  if (!arm_) {
+    std::vector<GraspProposal> colliding;
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      if (candidates[i].collision_free) {
+        out.grasps.push_back(candidates[i]);
+      } else {
+        ++out.rejected[outcome[i]];
+        if (config_.publish_colliding) colliding.push_back(candidates[i]);
+      }
+    }
+    out.clear = out.grasps.size();
+    out.grasps.insert(out.grasps.end(), colliding.begin(), colliding.end());
+    return out;
+  }
+
+  const ArmPlanningConfig& c = config_.arm;
+  const auto t0 = Clock::now();
+  const std::vector<std::pair<double, bool>> turns = orientations();
+  // The best top_k candidates with a clear orientation: their own, or the nearest clear turn.
+  std::vector<ArmCandidate> chosen;
+  std::vector<bool> taken(candidates.size(), false);
+  for (size_t i = 0; i < candidates.size() && chosen.size() < static_cast<size_t>(c.top_k); ++i) {
+    std::optional<double> clear;
+    if (candidates[i].collision_free) {
+      clear = 0.0;
+    } else {
+      for (const auto& [turn, flipped] : turns) {
+        if (turn == 0 || flipped) continue;  // a flip passes the gripper check as its turn does
+        if (checker_.check(map, turned(candidates[i], turn), seen) == GraspCheck::Clear) {
+          clear = turn;
+          break;
+        }
+      }
+    }
+    if (!clear) continue;
+    ArmCandidate a;
+    a.index = i;
+    a.first_clear = *clear;
+    a.grasp = turned(candidates[i], *clear);
+    a.grasp.collision_free = true;
+    chosen.push_back(std::move(a));
+    taken[i] = true;
+  }
+
+  // The chosen planned on all threads against one world, within the frame's budget; each thread
+  // has its own planner (IK restarts and OMPL draw random numbers).
+  const auto t_world = Clock::now();
+  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution);
+  out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();
+  const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
+  const auto deadline = t0 + seconds(c.time_budget_s);
+  const Eigen::VectorXd from = start ? *start : arm_->robot.home;
+  std::atomic<size_t> next{0};
+  std::vector<std::exception_ptr> failed(static_cast<size_t>(std::max(1, c.threads)));
+  const auto plan_one = [&](ArmPlanner& planner, ArmCandidate& a) {
+    const GraspProposal& proposed = candidates[a.index];
+    const auto grasp_deadline = std::min(deadline, Clock::now() + seconds(c.grasp_time_budget_s));
+    std::map<double, bool> clear{{a.first_clear, true}};
+    // From the nearest clear orientation on: the nearer ones were checked and collide.
+    const auto nearest = std::find(turns.begin(), turns.end(), std::make_pair(a.first_clear, false));
+    for (auto it = nearest; it != turns.end(); ++it) {
+      const auto [turn, flipped] = *it;
+      const double left = std::chrono::duration<double>(grasp_deadline - Clock::now()).count();
+      if (left <= 0) break;
+      const GraspProposal g = turned(proposed, turn);
+      auto known = clear.find(turn);
+      if (known == clear.end()) known = clear.emplace(turn, checker_.check(map, g, seen) == GraspCheck::Clear).first;
+      if (!known->second) continue;
+      const bool own = turn == 0 && !flipped;
+      ArmPlan p = planner.plan(world, from, g, left, ArmTake{flipped, own ? 0 : c.turn_ik_attempts});
+      ++a.choice.tried;
+      if (p.planned()) {
+        a.grasp = g;
+        a.grasp.collision_free = true;
+        a.choice.turn = turn;
+        a.choice.flipped = flipped;
+        a.plan = std::move(p);
+        return;
+      }
+      if (!a.plan) a.plan = std::move(p);  // why the nearest clear orientation is not reached
+    }
+    a.choice.turn = a.first_clear;
+  };
+  const auto plan_some = [&](int thread) {
+    ArmPlannerOptions o;
+    o.planner = c.planner;
+    o.cartesian_step = c.cartesian_step;
+    o.seed = static_cast<uint64_t>(thread) + 1;
+    ArmPlanner planner(arm_->robot, gripper_, o);
+    for (size_t i = next++; i < chosen.size(); i = next++) {
+      if (Clock::now() >= deadline) break;
+      plan_one(planner, chosen[i]);
+    }
+  };
+  const auto work = [&](int thread) noexcept {
+    try {
+      plan_some(thread);
+    } catch (...) {
+      failed[static_cast<size_t>(thread)] = std::current_exception();
+    }
+  };
+  const int threads = static_cast<int>(std::min<size_t>(static_cast<size_t>(c.threads), std::max<size_t>(chosen.size(), 1)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (const auto& e : failed) {
+    if (e) std::rethrow_exception(e);
+  }
+
+  // Reachable first, then not planned, then unreachable; each in the proposer's order. The clear
+  // candidates beyond the chosen ones are not planned.
+  struct Ranked {
+    GraspProposal grasp;
+    std::optional<ArmPlan> plan;
+    GraspChoice choice;
+    size_t index;
+  };
+  std::vector<Ranked> all;
+  for (auto& a : chosen) all.push_back({std::move(a.grasp), std::move(a.plan), a.choice, a.index});
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (!taken[i] && candidates[i].collision_free) all.push_back({candidates[i], std::nullopt, {}, i});
+  }
+  const auto rank = [](const Ranked& r) { return !r.plan ? 1 : r.plan->planned() ? 0 : 2; };
+  std::stable_sort(all.begin(), all.end(), [&](const Ranked& a, const Ranked& b) {
+    return rank(a) != rank(b) ? rank(a) < rank(b) : a.index < b.index;
+  });
+  for (auto& r : all) {
+    out.grasps.push_back(std::move(r.grasp));
+    if (r.plan && r.plan->planned()) ++out.reachable;
+    out.arm.push_back(std::move(r.plan));
+    out.choices.push_back(r.choice);
   }
   out.clear = out.grasps.size();
-  if (arm_) {
-    // The best collision-free grasps planned on all threads against one world, within the frame's
-    // budget; each thread has its own planner (IK restarts and OMPL draw random numbers).
-    const ArmPlanningConfig& c = config_.arm;
-    const auto t0 = Clock::now();
-    const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution);
-    out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.time_budget_s));
-    const Eigen::VectorXd from = start ? *start : arm_->robot.home;
-    const size_t n = std::min(out.grasps.size(), static_cast<size_t>(c.top_k));
-    std::vector<std::optional<ArmPlan>> plans(out.grasps.size());
-    std::atomic<size_t> next{0};
-    std::vector<std::exception_ptr> failed(static_cast<size_t>(std::max(1, c.threads)));
-    const auto plan_some = [&](int thread) {
-      ArmPlannerOptions o;
-      o.planner = c.planner;
-      o.cartesian_step = c.cartesian_step;
-      o.seed = static_cast<uint64_t>(thread) + 1;
-      ArmPlanner planner(arm_->robot, gripper_, o);
-      for (size_t i = next++; i < n; i = next++) {
-        const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-        if (left <= 0) break;
-        plans[i] = planner.plan(world, from, out.grasps[i], std::min(left, c.grasp_time_budget_s));
-      }
-    };
-    const auto work = [&](int thread) noexcept {
-      try {
-        plan_some(thread);
-      } catch (...) {
-        failed[static_cast<size_t>(thread)] = std::current_exception();
-      }
-    };
-    const int threads = static_cast<int>(std::min<size_t>(static_cast<size_t>(c.threads), std::max<size_t>(n, 1)));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& t : pool) t.join();
-    for (const auto& e : failed) {
-      if (e) std::rethrow_exception(e);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (taken[i] || candidates[i].collision_free) continue;
+    ++out.rejected[outcome[i]];
+    if (config_.publish_colliding) {
+      out.grasps.push_back(candidates[i]);
+      out.arm.emplace_back();
+      out.choices.emplace_back();
     }
-
-    // Reachable first, then not planned, then unreachable; each in the proposer's order.
-    std::vector<size_t> order;
-    for (int rank = 0; rank < 3; ++rank) {
-      for (size_t i = 0; i < out.clear; ++i) {
-        const int r = !plans[i] ? 1 : plans[i]->planned() ? 0 : 2;
-        if (r == rank) order.push_back(i);
-      }
-    }
-    std::vector<GraspProposal> ranked;
-    for (size_t i : order) {
-      ranked.push_back(out.grasps[i]);
-      out.arm.push_back(std::move(plans[i]));
-      if (out.arm.back() && out.arm.back()->planned()) ++out.reachable;
-    }
-    out.grasps = std::move(ranked);
-    out.arm.resize(out.grasps.size() + colliding.size());
-    out.arm_start = from;
-    out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   }
-  out.grasps.insert(out.grasps.end(), colliding.begin(), colliding.end());
+  out.arm_start = from;
+  out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;
 }
 

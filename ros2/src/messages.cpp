@@ -187,7 +187,7 @@ geometry_msgs_msg_dds__Pose_ ros_pose(const graspd_v1_Pose& p) {
 }
 }  // namespace
 
-PoseArrayMessage to_pose_array(const graspd_v2_GraspResult& result, const std::string& base_frame) {
+PoseArrayMessage to_pose_array(const graspd_v3_GraspResult& result, const std::string& base_frame) {
   PoseArrayMessage m;
   m.frame_id = base_frame;
   m.stamp = {result.header.stamp.sec, result.header.stamp.nanosec};
@@ -195,7 +195,7 @@ PoseArrayMessage to_pose_array(const graspd_v2_GraspResult& result, const std::s
   return m;
 }
 
-GraspArrayMessage to_grasp_array(const graspd_v2_GraspResult& result, const std::string& base_frame) {
+GraspArrayMessage to_grasp_array(const graspd_v3_GraspResult& result, const std::string& base_frame) {
   GraspArrayMessage m;
   m.frame_id = base_frame;
   m.stamp = {result.header.stamp.sec, result.header.stamp.nanosec};

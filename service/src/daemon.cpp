@@ -66,11 +66,12 @@ struct Daemon::Impl {
   dds::Topic<graspd_v1_DepthFrame> public_frame_topic;
   dds::Topic<graspd_v1_GraspResult> public_result_topic;
   dds::Topic<graspd_v2_GraspResult> public_result_v2_topic;
+  dds::Topic<graspd_v3_GraspResult> public_result_v3_topic;
   dds::Topic<graspd_v1_ServiceStatus> status_topic;
   dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
   dds::Topic<graspd_v1_WorkerPlaces> places_topic;
   dds::Topic<graspd_v1_WorkerFrame> worker_frame_topic;
-  dds::Topic<graspd_v2_GraspResult> worker_result_topic;
+  dds::Topic<graspd_v3_GraspResult> worker_result_topic;
   dds::Topic<graspd_v1_StageEvent> event_topic;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic;
   dds::Topic<graspd_v1_ArmPlanResult> public_arm_topic;
@@ -79,8 +80,9 @@ struct Daemon::Impl {
   dds::Topic<graspd_v2_MapRequest> public_map_request_topic, worker_map_request_topic;
   dds::Topic<graspd_v2_MapReply> public_map_reply_topic, worker_map_reply_topic;
   dds::Reader<graspd_v1_DepthFrame> requests;
-  dds::Writer<graspd_v1_GraspResult> results;     // every answer twice: for v1 readers
-  dds::Writer<graspd_v2_GraspResult> results_v2;  // and for v2 readers
+  dds::Writer<graspd_v1_GraspResult> results;     // every answer three times: for v1 readers,
+  dds::Writer<graspd_v2_GraspResult> results_v2;  // for v2 readers
+  dds::Writer<graspd_v3_GraspResult> results_v3;  // and for v3 readers
   dds::Writer<graspd_v1_ServiceStatus> status;
   dds::Writer<graspd_v1_DeliveryStatus> delivery_status;
   dds::Writer<graspd_v1_WorkerPlaces> places;
@@ -89,7 +91,7 @@ struct Daemon::Impl {
   /// One shows only by mistake: both daemons would answer every request.
   dds::Reader<graspd_v1_WorkerPlaces> daemons;
   dds::Writer<graspd_v1_WorkerFrame> to_perception;
-  dds::Reader<graspd_v2_GraspResult> worker_results;
+  dds::Reader<graspd_v3_GraspResult> worker_results;
   dds::Reader<graspd_v1_StageEvent> events;
   dds::Reader<graspd_v1_Heartbeat> heartbeats;
   dds::Writer<graspd_v1_ArmPlanResult> arm_plans;  // v1 readers' plans, each before its result
@@ -130,6 +132,7 @@ struct Daemon::Impl {
         public_frame_topic(p, topics::kDepthFrame),
         public_result_topic(p, topics::kGraspResult),
         public_result_v2_topic(p, topics::kGraspResultV2),
+        public_result_v3_topic(p, topics::kGraspResultV3),
         status_topic(p, topics::kServiceStatus),
         delivery_topic(p, topics::kDeliveryStatus),
         places_topic(p, topics::kWorkerPlaces),
@@ -147,6 +150,7 @@ struct Daemon::Impl {
         requests(p, public_frame_topic, dds::Qos::Reliable),
         results(p, public_result_topic, dds::Qos::Reliable, c.service.result_history),
         results_v2(p, public_result_v2_topic, dds::Qos::Reliable, c.service.result_history),
+        results_v3(p, public_result_v3_topic, dds::Qos::Reliable, c.service.result_history),
         status(p, status_topic, dds::Qos::Latest),
         delivery_status(p, delivery_topic, dds::Qos::Latest),
         places(p, places_topic, dds::Qos::Latest),
@@ -233,10 +237,10 @@ struct Daemon::Impl {
     return fmt::format("request {}", id);
   }
 
-  /// A result goes back the way its request came: the native topics (v2, and v1 with its arm plans
-  /// before it) or the ROS 2 front end. False when a write failed (counted; the answer is lost for
-  /// that topic's readers).
-  bool deliver(const graspd_v2_GraspResult& r) {
+  /// A result goes back the way its request came: the native topics (v3, v2, and v1 with its arm
+  /// plans before it) or the ROS 2 front end. False when a write failed (counted; the answer is lost
+  /// for that topic's readers).
+  bool deliver(const graspd_v3_GraspResult& r) {
     bool ok = true;
     if (ros2 && ros2->owns(r.request_id)) {
       if (r.arm._length > 0) ros2->publish_arm_plans(r.arm._buffer[0]);  // its writes go through guarded_write
@@ -248,7 +252,9 @@ struct Daemon::Impl {
                       [&] { arm_plans.write(r.arm._buffer[0]); });
       }
       const graspd_v1_GraspResult v1 = wire::to_v1(r);
-      ok = guarded_write([&] { return on(topics::kGraspResultV2); }, [&] { results_v2.write(r); });
+      const graspd_v2_GraspResult v2 = wire::to_v2(r);
+      ok = guarded_write([&] { return on(topics::kGraspResultV3); }, [&] { results_v3.write(r); });
+      ok = guarded_write([&] { return on(topics::kGraspResultV2); }, [&] { results_v2.write(v2); }) && ok;
       ok = guarded_write([&] { return on(topics::kGraspResult); }, [&] { results.write(v1); }) && ok;
     }
     if (!ok) ++results_undelivered;
@@ -256,7 +262,7 @@ struct Daemon::Impl {
   }
 
   void publish_error(uint64_t id, int32_t sec, uint32_t nanosec, graspd_v2_ResultStatus code, const std::string& message) {
-    graspd_v2_GraspResult r{};
+    graspd_v3_GraspResult r{};
     const std::string frame = "base";
     r.header = {{sec, nanosec}, wire::lend(frame)};
     r.request_id = id;
@@ -356,7 +362,7 @@ struct Daemon::Impl {
                   [&] { to_planner_joints.write(j); });
   }
 
-  void on_worker_result(const graspd_v2_GraspResult& r) {
+  void on_worker_result(const graspd_v3_GraspResult& r) {
     auto req = tracker.complete(r.request_id);
     if (!req) {
       spdlog::debug("{}: late answer from a worker dropped (already answered)", request_name(r.request_id));
@@ -365,7 +371,7 @@ struct Daemon::Impl {
     const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - req->received).count();
     latency.add(total_ms);
     // Republish with the daemon's total appended to the stage timings.
-    graspd_v2_GraspResult out = r;
+    graspd_v3_GraspResult out = r;
     std::vector<graspd_v1_StageTiming> timings(r.timings._buffer, r.timings._buffer + r.timings._length);
     const std::string total = "service_total";
     timings.push_back({wire::lend(total), total_ms});
@@ -796,7 +802,7 @@ struct Daemon::Impl {
           on_joint_state(native);
         });
       }
-      worker_results.take_each([&](const graspd_v2_GraspResult& r) { on_worker_result(r); });
+      worker_results.take_each([&](const graspd_v3_GraspResult& r) { on_worker_result(r); });
       map_requests.take_each([&](const graspd_v2_MapRequest& q) { on_map_request(q); });
       planner_map_replies.take_each([&](const graspd_v2_MapReply& r) { on_map_reply(r); });
       expire_map_requests();

@@ -162,7 +162,7 @@ struct Ros2FrontEnd::Impl {
     return result;
   }
 
-  bool publish(const graspd_v2_GraspResult& r) {
+  bool publish(const graspd_v3_GraspResult& r) {
     in_flight.erase(r.request_id);
     bool ok = true;
     if (r.status == graspd_v2_STATUS_OK) {
@@ -216,7 +216,7 @@ Ros2FrontEnd::Poll Ros2FrontEnd::poll(Clock::time_point now,
   return impl_->poll(now, submit);
 }
 bool Ros2FrontEnd::owns(uint64_t request_id) const { return impl_->in_flight.count(request_id) > 0; }
-bool Ros2FrontEnd::publish(const graspd_v2_GraspResult& result) { return impl_->publish(result); }
+bool Ros2FrontEnd::publish(const graspd_v3_GraspResult& result) { return impl_->publish(result); }
 void Ros2FrontEnd::publish_status() { impl_->publish_status(); }
 bool Ros2FrontEnd::publish_arm_plans(const graspd_v1_ArmPlanResult& plans) { return impl_->publish_arm_plans(plans); }
 

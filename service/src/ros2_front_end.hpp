@@ -46,7 +46,7 @@ class Ros2FrontEnd {
 
   /// Publishes the answer to one of its requests (owns(result.request_id)); false when a write
   /// failed.
-  bool publish(const graspd_v2_GraspResult& result);
+  bool publish(const graspd_v3_GraspResult& result);
 
   /// Publishes the arm plans of one of its requests (request id with kRequestIdBit) as a
   /// graspd_msgs/ArmPlanArray on rt/<ros2.arm_plans_topic>; false when the write failed.

@@ -295,7 +295,10 @@ std::string ArmExecutor::Impl::invalid_motion(const ArmMotion& m, const Eigen::I
   if (!joins(m.to_pregrasp, m.approach) || !joins(m.approach, m.lift)) return "the trajectories do not join";
   const Eigen::Isometry3d T_at = m.T_world_base * robot.chain.forward(m.approach.points.back().position);
   const double miss = (T_at.translation() - T_world_grasp.translation()).norm();
-  const double turn = Eigen::AngleAxisd(T_at.linear().transpose() * T_world_grasp.linear()).angle();
+  // A parallel jaw turned 180 deg about its approach holds the same grasp: the arm may end either way.
+  const Eigen::Matrix3d flipped = T_world_grasp.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double turn = std::min(Eigen::AngleAxisd(T_at.linear().transpose() * T_world_grasp.linear()).angle(),
+                               Eigen::AngleAxisd(T_at.linear().transpose() * flipped).angle());
   if (miss > kGraspPositionTolerance || turn > kGraspAngleTolerance) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the approach ends %.1f mm and %.1f deg from the grasp", 1e3 * miss,

@@ -136,6 +136,11 @@ TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
   EXPECT_EQ(j.at("maps")[0].at("stream_id"), "head");
   EXPECT_EQ(j.at("maps")[0].at("frames"), 2);
   EXPECT_GT(j.at("maps")[0].at("voxels").get<int>(), 1000);
+  // graspctl status tells the kept maps' size and age too.
+  const CommandRun service = run_command(bin_dir() + "/graspctl status" + where);
+  EXPECT_NE(service.out.find("stream 'head': 2 frames"), std::string::npos) << service.out;
+  const auto service_json = nlohmann::json::parse(run_command(bin_dir() + "/graspctl status --json" + where).out);
+  EXPECT_EQ(service_json.at("map").at("maps")[0].at("voxels"), j.at("maps")[0].at("voxels"));
 
   const std::string bt = (dir / "head.bt").string();
   const CommandRun save = run_command(bin_dir() + "/graspctl map save " + bt + " --stream head" + where);

@@ -129,7 +129,9 @@ TEST_F(Service, StandingCylinderClosesThroughItsAxis) {
   EXPECT_LT(std::abs(c.dot(n.normalized())), 0.015);
 }
 
-// With the analytic proposer (GP-net+'s limit on this box: tests/unit/bench/test_pipeline.cpp).
+// With the analytic proposer: nothing on a box wider than the gripper opens, nor on the table.
+// (GP-net+ gets one grasp on this view, on a mixed pixel beyond the box's far edge: models/gpnet.md
+// "Limits".)
 TEST_F(Service, BoxWiderThanTheGripperGetsNoAnalyticGraspAndNorDoesTheTable) {
   const auto dir = testing::scratch_dir();
   std::ofstream((dir / "analytic.yaml").string()) << "inference:\n  proposer: analytic\n";
@@ -431,8 +433,8 @@ TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
   auto s = client().status(5s, true);
   ASSERT_TRUE(s) << s.error();
   EXPECT_TRUE(s->ready);
-  // The stopped client is graspd's client library, which reads the v2 results.
-  EXPECT_NE(s->delivery->last_error.find(topics::kGraspResultV2), std::string::npos) << s->delivery->last_error;
+  // The stopped client is graspd's client library, which reads the v3 results.
+  EXPECT_NE(s->delivery->last_error.find(topics::kGraspResultV3), std::string::npos) << s->delivery->last_error;
 
   stopped_->resume();
   ASSERT_TRUE(eventually([&] {

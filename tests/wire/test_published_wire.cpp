@@ -84,6 +84,16 @@ std::string v1_module(const std::string& idl) {
   return sim == std::string::npos ? v1 : v1.substr(0, sim);
 }
 
+/// The text of module `name` (v2, v3, ...) of an IDL text: from "module NAME {" to its closing
+/// "};  // module NAME"; empty where there is none.
+std::string module_text(const std::string& idl, const std::string& name) {
+  const auto begin = idl.find("module " + name + " {");
+  if (begin == std::string::npos) return {};
+  const std::string end_mark = "};  // module " + name;
+  const auto end = idl.find(end_mark, begin);
+  return idl.substr(begin, end == std::string::npos ? std::string::npos : end - begin + end_mark.size());
+}
+
 // ---- a child process ----
 
 class Process {
@@ -349,6 +359,21 @@ TEST_F(PublishedWire, TodaysV1TypesAreTheOnesPublished) {
     }
     ASSERT_TRUE(today.count(now_name)) << name << " is no longer declared in idl/graspd.idl";
     EXPECT_EQ(today.at(now_name), expected) << name << " changed since it was published";
+  }
+}
+
+// The same for the versions after v1: each module's types as they were published.
+TEST_F(PublishedWire, TodaysV2AndV3TypesAreTheOnesPublished) {
+  const std::string frozen = read_file(fs::path(GRASPD_SOURCE_DIR) / "tests/wire/v2_v3_published.idl");
+  const std::string idl = read_file(fs::path(GRASPD_SOURCE_DIR) / "idl/graspd.idl");
+  for (const char* version : {"v2", "v3"}) {
+    const auto published = declarations(module_text(frozen, version));
+    const auto today = declarations(module_text(idl, version));
+    ASSERT_FALSE(published.empty()) << version;
+    for (const auto& [name, decl] : published) {
+      ASSERT_TRUE(today.count(name)) << version << "::" << name << " is no longer declared in idl/graspd.idl";
+      EXPECT_EQ(today.at(name), decl) << version << "::" << name << " changed since it was published";
+    }
   }
 }
 

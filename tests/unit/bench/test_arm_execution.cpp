@@ -11,6 +11,7 @@
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/client/files.hpp"
 #include "graspd/kinematics/robot_geometry.hpp"
+#include "graspd/planner/arm_planner.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/depth_camera.hpp"
 
@@ -100,6 +101,32 @@ TEST(ArmExecution, AMotionThatMissesTheGraspIsUnreachable) {
   const sim::TrialResult r = p.executor.execute(p.scene, p.command(&motion));
   EXPECT_EQ(r.outcome, sim::TrialOutcome::Unreachable) << r.detail;
   EXPECT_NE(r.detail.find("mm and"), std::string::npos) << r.detail;
+}
+
+// A parallel jaw turned 180 deg about its approach holds the same grasp: the arm's motion to the
+// best grasp, planned flipped against the frame's map, ends at the grasp turned so, and the robot
+// executes it (the trial itself is the same grasp's: GraspTrial.TheGripperTurnedHalf...).
+TEST(ArmExecution, AGraspTheArmTakesFlippedIsExecuted) {
+  const Planned& p = planned();
+  ASSERT_GT(p.answer->reachable, 0u);
+  const auto geometry = kinematics::RobotGeometry::load(shipped_robot());
+  ASSERT_TRUE(geometry) << geometry.error();
+  const auto allowed = geometry->compute_allowed_collisions(2000, 1);
+  const planner::ArmCollisionWorld world(*geometry, allowed, *p.answer->map, PlannerConfig{}.collision_margin);
+  planner::ArmPlannerOptions options;
+  options.time_budget_s = 5;
+  planner::ArmPlanner arm(shipped_robot(), GripperConfig{}, options);
+  const bool was_flipped = !p.answer->choices.empty() && p.answer->choices.front().flipped;
+  const planner::ArmPlan plan =
+      arm.plan(world, shipped_robot().home, p.answer->grasps.front(), 0, planner::ArmTake{!was_flipped});
+  ASSERT_TRUE(plan.planned()) << plan.reason;
+  const sim::ArmMotion motion{p.T_world_base, plan.to_pregrasp, plan.approach, plan.lift};
+  const sim::TrialResult r = p.executor.execute(p.scene, p.command(&motion));
+  // Executed to the grasp, the fingers closed there. (Whether this grasp, 5.3 cm proposed on a box
+  // held across 6.9 cm, survives the lift depends on how fast the arm arrives, and the flipped
+  // wrist arrives otherwise: the trial is not asked here.)
+  EXPECT_TRUE(r.outcome == sim::TrialOutcome::Success || r.outcome == sim::TrialOutcome::FailedToGrasp)
+      << sim::to_string(r.outcome) << ": " << r.detail;
 }
 
 // An object the camera never saw, where the forearm passes halfway to the pre-grasp posture: the

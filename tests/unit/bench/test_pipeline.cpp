@@ -38,16 +38,21 @@ TEST(Pipeline, StandingCylinderSeenLowGetsAGraspThroughItsAxis) {
   EXPECT_LT(closing_line_to_axis(best), 0.015);
 }
 
-// The analytic proposer reads the far side's extent beside the fingers. GP-net+ (the shipped model)
-// proposes a grasp across this box's top edge, and the planner passes it: its far finger is in the
-// box's unseen inside (models/gpnet.md, limits).
+// A box wider than the gripper opens (20 cm) cannot be grasped, from any side: the analytic proposer
+// gets no grasp past the planner, the arm's turned orientations included. (GP-net+ gets one from
+// this view, on a mixed pixel in the air beyond the box's far edge: models/gpnet.md "Limits".)
 TEST(Pipeline, BoxWiderThanTheGripperGetsNoAnalyticGrasp) {
-  Config config;
-  config.inference.proposer = "analytic";
-  Pipeline pipeline{config};
-  const auto answer = pipeline.answer(testing::make_request(testing::named_scene("wide-box"), {}));
-  ASSERT_TRUE(answer) << answer.error();
-  EXPECT_EQ(answer->clear, 0u);
+  for (const char* proposer : {"analytic"}) {
+    for (const bool arm : {false, true}) {
+      Config config;
+      config.inference.proposer = proposer;
+      config.planner.arm.enabled = arm;
+      Pipeline pipeline{config};
+      const auto answer = pipeline.answer(testing::make_request(testing::named_scene("wide-box"), {}));
+      ASSERT_TRUE(answer) << answer.error();
+      EXPECT_EQ(answer->clear, 0u) << proposer << (arm ? " with the arm" : "");
+    }
+  }
 }
 
 // Bad input is answered with the service's own message.

@@ -123,8 +123,31 @@ TEST(TabletopProtocol, TheArmExecutesReachableGraspsOnTheSameScenes) {
       EXPECT_EQ(a.arm_reachable, 0);
     }
   }
+  // Wherever it stood, the robot looked around in three views first (ProtocolConfig::views).
+  EXPECT_GE(j.at("arm").at("views_sent").get<int>(), 3) << j.dump();
+  EXPECT_LE(j.at("arm").at("views_sent").get<int>(), 3 * static_cast<int>(arm.log.size()));
   p.executor = "hand";
   EXPECT_THROW(run_in_process(p, c), ConfigError);
+}
+
+// The views before an attempt: around the workspace centre, across the base's forward axis, the
+// first to the base's left.
+TEST(ArmViews, TheHeadLooksAroundTheCentreAcrossTheBasesForwardAxis) {
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  T_world_base.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // facing +y
+  const Eigen::Vector3d centre(0.0, 0.8, 0.75);
+  const auto targets = looked_around_targets(T_world_base, centre, 3);
+  ASSERT_EQ(targets.size(), 3u);
+  EXPECT_TRUE(targets[0].isApprox(centre + Eigen::Vector3d(-0.25, 0, 0))) << targets[0].transpose();  // its left
+  bool above = false, below = false;
+  for (const auto& t : targets) {
+    EXPECT_NEAR((t - centre).norm(), 0.25, 1e-9);
+    EXPECT_NEAR(t.y(), centre.y(), 1e-9) << "across the forward axis";
+    above = above || t.z() > centre.z() + 0.1;
+    below = below || t.z() < centre.z() - 0.1;
+  }
+  EXPECT_TRUE(above && below);
+  EXPECT_TRUE(looked_around_targets(T_world_base, centre, 0).empty());
 }
 
 /// A closed box as OBJ text (size in metres).

@@ -26,12 +26,14 @@ TEST(WireVersions, AV1ReaderIsToldASkippedAnswerAsUnavailable) {
   graspd_v1_Grasp grasps[2]{};
   grasps[1].width = 0.03;
   graspd_v1_ArmPlanResult plans{};
+  graspd_v3_GraspChoice choices[2]{{3, 0.5, true}, {0, 0, false}};
   const std::string message = "skipped: replaced by request 7";
-  graspd_v2_GraspResult r{};
+  graspd_v3_GraspResult r{};
   r.request_id = 6;
   r.status = graspd_v2_STATUS_SKIPPED;
   r.message = wire::lend(message);
   wire::lend(r.grasps, grasps, 2);
+  wire::lend(r.choices, choices, 2);
   wire::lend(r.arm, &plans, 1);
   const graspd_v1_GraspResult v1 = wire::to_v1(r);
   EXPECT_EQ(v1.request_id, 6u);
@@ -40,6 +42,13 @@ TEST(WireVersions, AV1ReaderIsToldASkippedAnswerAsUnavailable) {
   ASSERT_EQ(v1.grasps._length, 2u);
   EXPECT_DOUBLE_EQ(v1.grasps._buffer[1].width, 0.03);
   EXPECT_FALSE(v1.grasps._release);
+  // v2 says "skipped" and carries the arm plans; v3's choices and notes it has no room for.
+  const graspd_v2_GraspResult v2 = wire::to_v2(r);
+  EXPECT_EQ(v2.status, graspd_v2_STATUS_SKIPPED);
+  ASSERT_EQ(v2.grasps._length, 2u);
+  EXPECT_EQ(v2.arm._length, 1u);
+  EXPECT_FALSE(v2.arm._release);
+  EXPECT_FALSE(v2.grasps._release);
 }
 
 // A reader that asks for more than a writer offers never matches it; the writer's side is told

@@ -178,5 +178,119 @@ TEST(PlannerStage, RanksTheGraspsTheArmReachesFirstAndSaysWhyNotForTheOthers) {
   }
 }
 
+TEST(ArmPlanner, AFlippedTakeEndsAtTheGraspTurnedHalfAboutItsApproach) {
+  const ShippedRobot r = shipped();
+  const octomap::OcTree map = table_with_box();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, 0.002);
+  ArmPlanner planner(r.robot, GripperConfig{}, generous());
+  const GraspProposal grasp = top_grasp();
+  const ArmPlan plan = planner.plan(world, r.robot.home, grasp, 0, ArmTake{true});
+  ASSERT_TRUE(plan.planned()) << to_string(plan.status) << ": " << plan.reason;
+  const Eigen::Isometry3d at = r.robot.chain.forward(plan.approach.points.back().position);
+  const Eigen::Isometry3d flipped = arm_pose(grasp.T_base_grasp, true);
+  EXPECT_LT((at.translation() - grasp.T_base_grasp.translation()).norm(), 1e-4);
+  EXPECT_TRUE(at.linear().isApprox(flipped.linear(), 1e-4));
+  // The same approach and closing line, the fingers on each other's contact.
+  EXPECT_TRUE(at.linear().col(2).isApprox(grasp.T_base_grasp.linear().col(2), 1e-4));
+  EXPECT_TRUE(at.linear().col(0).isApprox(-grasp.T_base_grasp.linear().col(0), 1e-4));
+}
+
+/// The box taken from behind, the approach pointing back at the robot: the fingers close along y
+/// at the box's mid-height. The arm cannot turn its gripper back on itself there.
+GraspProposal grasp_from_behind() {
+  GraspProposal g;
+  g.T_base_grasp.linear().col(0) = Eigen::Vector3d::UnitY();   // closing
+  g.T_base_grasp.linear().col(1) = -Eigen::Vector3d::UnitZ();
+  g.T_base_grasp.linear().col(2) = -Eigen::Vector3d::UnitX();  // approach: towards the robot
+  g.T_base_grasp.translation() = Eigen::Vector3d(0.625, 0.0, 0.77);
+  g.width = 0.05;
+  g.confidence = 0.9;
+  return g;
+}
+
+TEST(PlannerStage, ATurnedOrientationTheArmReachesIsChosenOverTheProposersWhichItDoesNot) {
+  const octomap::OcTree map = table_with_box();
+  PlannerConfig config;
+  config.arm.enabled = true;
+  config.arm.time_budget_s = 20;  // the test asks which orientation is reachable, not how fast
+  config.arm.grasp_time_budget_s = 20;
+  config.arm.turn_ik_attempts = 20;  // IK restarts are timed: many, for a loaded test machine
+  const GraspProposal proposed = grasp_from_behind();
+
+  // The proposer's orientation passes the gripper check, and the arm does not reach it.
+  const ShippedRobot r = shipped();
+  const ArmCollisionWorld world(r.geometry, r.allowed, map, config.collision_margin);
+  ArmPlanner direct(r.robot, GripperConfig{}, generous());
+  const ArmPlan own = direct.plan(world, r.robot.home, proposed);
+  ASSERT_FALSE(own.planned()) << "the scene must be one where the proposer's orientation is unreachable";
+  const ArmPlan own_flipped = direct.plan(world, r.robot.home, proposed, 0, ArmTake{true});
+  ASSERT_FALSE(own_flipped.planned());
+
+  const PlannerStage stage(GripperConfig{}, config);
+  const Plan plan = stage.plan(map, {proposed});
+  ASSERT_EQ(plan.grasps.size(), 1u);
+  ASSERT_EQ(plan.choices.size(), 1u);
+  EXPECT_EQ(plan.clear, 1u);
+  ASSERT_EQ(plan.reachable, 1u) << (plan.arm[0] ? plan.arm[0]->reason : "not planned");
+  const GraspChoice& choice = plan.choices[0];
+  EXPECT_NE(choice.turn, 0.0);
+  EXPECT_GT(choice.tried, 2) << "the proposer's orientation and its flip first";
+  // Turned about the closing axis, nearest first: both contacts stay, the approach turns down
+  // towards the table (a turn the other way approaches from below).
+  const GraspProposal& kept = plan.grasps[0];
+  EXPECT_TRUE(kept.T_base_grasp.translation().isApprox(proposed.T_base_grasp.translation(), 1e-9));
+  EXPECT_TRUE(kept.T_base_grasp.linear().col(0).isApprox(proposed.T_base_grasp.linear().col(0), 1e-9));
+  EXPECT_TRUE(kept.T_base_grasp.isApprox(turned(proposed, choice.turn).T_base_grasp, 1e-9));
+  EXPECT_LT(kept.T_base_grasp.linear().col(2).z(), 0) << "approaching from above";
+  EXPECT_DOUBLE_EQ(kept.confidence, proposed.confidence);
+  // The plan is the kept orientation's: it ends there.
+  const Eigen::Isometry3d at = stage.robot()->chain.forward(plan.arm[0]->approach.points.back().position);
+  EXPECT_TRUE(at.isApprox(arm_pose(kept.T_base_grasp, choice.flipped), 1e-4));
+
+  // Without turns the same contact is unreachable.
+  config.arm.turn_step_deg = 0;
+  config.arm.flip = false;
+  const Plan only_own = PlannerStage(GripperConfig{}, config).plan(map, {proposed});
+  ASSERT_EQ(only_own.grasps.size(), 1u);
+  EXPECT_EQ(only_own.reachable, 0u);
+  EXPECT_EQ(only_own.choices[0].tried, 1);
+  EXPECT_TRUE(only_own.grasps[0].T_base_grasp.isApprox(proposed.T_base_grasp));
+}
+
+TEST(PlannerStage, ACandidateWhoseOwnOrientationCollidesIsTakenTurned) {
+  // A board 10 cm above the box: the gripper cannot come down onto it, but it can come from the
+  // side and lift it 7 cm.
+  octomap::OcTree map = table_with_box();
+  fill(map, Eigen::Vector3d(0.45, -0.45, 0.90), Eigen::Vector3d(0.80, 0.45, 0.91));
+  PlannerConfig config;
+  config.arm.enabled = true;
+  config.arm.time_budget_s = 20;
+  config.arm.grasp_time_budget_s = 20;
+  config.arm.turn_ik_attempts = 20;  // IK restarts are timed: many, for a loaded test machine
+  const GraspProposal proposed = top_grasp();
+
+  config.arm.turn_step_deg = 0;
+  const Plan own = PlannerStage(GripperConfig{}, config).plan(map, {proposed});
+  EXPECT_TRUE(own.grasps.empty());
+  EXPECT_EQ(own.rejected.size(), 1u);
+
+  config.arm.turn_step_deg = 15;
+  const Plan plan = PlannerStage(GripperConfig{}, config).plan(map, {proposed});
+  ASSERT_EQ(plan.grasps.size(), 1u);
+  EXPECT_TRUE(plan.rejected.empty());
+  EXPECT_EQ(plan.clear, 1u);
+  EXPECT_TRUE(plan.grasps[0].collision_free);
+  ASSERT_EQ(plan.reachable, 1u) << (plan.arm[0] ? plan.arm[0]->reason : "not planned");
+  const double turn = plan.choices[0].turn;
+  EXPECT_GE(std::abs(turn), M_PI / 6 - 1e-9) << "nearer turns reach the board on the approach";
+  EXPECT_LE(std::abs(turn), M_PI / 2 + 1e-9);
+  // Turned about the closing axis: the contacts stay.
+  const GraspProposal& t = plan.grasps[0];
+  EXPECT_TRUE(t.T_base_grasp.translation().isApprox(proposed.T_base_grasp.translation()));
+  EXPECT_TRUE(t.T_base_grasp.linear().col(0).isApprox(proposed.T_base_grasp.linear().col(0)));
+  EXPECT_NEAR(t.T_base_grasp.linear().col(2).dot(proposed.T_base_grasp.linear().col(2)), std::cos(turn), 1e-9);
+  EXPECT_TRUE(t.T_camera_grasp.isApprox(proposed.T_camera_grasp * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX())));
+}
+
 }  // namespace
 }  // namespace graspd::planner

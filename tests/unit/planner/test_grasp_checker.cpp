@@ -11,6 +11,7 @@
 // to 0.0573). Grasps are placed so that the voxel centres used sit at known grasp-frame offsets
 // (checked by expect_voxel_at()).
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/gripper.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {
@@ -250,6 +252,112 @@ TEST(ReadCollisionMap, BadResolutionOrTruncatedBytesGiveNull) {
   EXPECT_EQ(read_collision_map(&byte, 1, 0.0), nullptr);
   EXPECT_EQ(read_collision_map(&byte, 1, -0.02), nullptr);
   EXPECT_EQ(read_collision_map(&byte, 1, kResolution), nullptr);  // half a node header
+}
+
+// ---- unseen space: a box 5 cm thick and tall on a table, seen once from low on its -x side ----
+
+/// The depth a camera at T_base_camera measures of the box [-0.025, 0.025] x [-half_y, half_y] x
+/// [0, 0.05] on the table z = 0 (metres along the optical axis; no reading where a ray meets
+/// neither).
+std::vector<float> render_box_on_table(const PinholeCamera& cam, const Eigen::Isometry3d& T_base_camera,
+                                       double half_y) {
+  std::vector<float> depth(static_cast<size_t>(cam.width * cam.height), 0.0f);
+  const Eigen::Vector3d o = T_base_camera.translation();
+  const Eigen::Vector3d lo(-0.025, -half_y, 0.0), hi(0.025, half_y, 0.05);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d ray_c = cam.deproject(u + 0.5, v + 0.5, 1.0);  // z = 1 along the optical axis
+      const Eigen::Vector3d d = T_base_camera.linear() * ray_c;
+      double t = std::numeric_limits<double>::infinity();
+      // The box (slabs), then the table.
+      double t0 = 0, t1 = t;
+      bool hit = true;
+      for (int i = 0; i < 3 && hit; ++i) {
+        const double a = (lo[i] - o[i]) / d[i], b = (hi[i] - o[i]) / d[i];
+        t0 = std::max(t0, std::min(a, b));
+        t1 = std::min(t1, std::max(a, b));
+        hit = t0 <= t1;
+      }
+      if (hit) t = t0;
+      if (d.z() < 0) t = std::min(t, -o.z() / d.z());
+      if (std::isfinite(t)) depth[static_cast<size_t>(v * cam.width + u)] = static_cast<float>(t);  // z of ray_c is 1
+    }
+  return depth;
+}
+
+struct BoxSeenFromItsSide {
+  PinholeCamera cam;
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+  octomap::OcTree map{0.01};
+  SightLines sight;
+
+  /// half_y: half the box's length along y
+  explicit BoxSeenFromItsSide(double half_y) {
+    cam.width = 640;  // a 640 x 480 depth camera, in blocks of 2 pixels as perception makes them
+    cam.height = 480;
+    cam.fx = cam.fy = 520;
+    cam.cx = 320;
+    cam.cy = 240;
+    // 0.9 m away on the -x side, 26.6 deg above the table, looking at the box's middle.
+    const Eigen::Vector3d eye(-0.8, 0.0, 0.425), target(0.0, 0.0, 0.025);
+    const Eigen::Vector3d z = (target - eye).normalized();
+    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+    T_base_camera.linear() << x, z.cross(x), z;
+    T_base_camera.translation() = eye;
+    const std::vector<float> depth = render_box_on_table(cam, T_base_camera, half_y);
+    sight = SightLines(depth.data(), cam, T_base_camera, 2);
+    for (double px = -0.025; px <= 0.025 + 1e-9; px += 0.01)
+      for (double py = -half_y; py <= half_y + 1e-9; py += 0.01)
+        for (double pz = 0.005; pz <= 0.045 + 1e-9; pz += 0.01) map.updateNode(px, py, pz, true);
+    for (double px = -0.3; px <= 0.3; px += 0.01)
+      for (double py = -0.3; py <= 0.3; py += 0.01) map.updateNode(px, py, -0.005, true);
+  }
+};
+
+// A box 20 cm long, taken from above across its thickness with the near finger on the camera's
+// side: the palm and the near finger move through space the camera saw; the far finger closes on
+// the box's unseen side, where it may. With its "visible contact" in the air in the box's shadow
+// (as a mixed pixel at an edge gives one), a grasp has its near finger in space no frame saw:
+// refused, though nothing occupied is in its way.
+TEST(GraspCheckerUnseen, TheNearFingerAndThePalmMustBeInSeenSpaceTheFarFingerNeedNot) {
+  const BoxSeenFromItsSide scene(0.1);
+  const GripperConfig gripper;
+  PlannerConfig planner;
+  planner.unseen_space = "contact";  // the near finger at the grasp: its visible contact was seen
+  const GraspChecker checker(gripper, planner);
+  const SeenSpace seen{&scene.sight, nullptr};
+  ASSERT_TRUE(seen.seen({-0.06, 0.0, 0.03})) << "in front of the box, on the camera's side";
+  ASSERT_FALSE(seen.seen({0.06, 0.0, 0.02})) << "in the box's shadow";
+
+  const GraspProposal from_above = grasp_at({0.0, 0.0, 0.035}, {1, 0, 0}, {0, 0, -1}, 0.05);
+  EXPECT_EQ(checker.check(scene.map, from_above), GraspCheck::Clear);
+  EXPECT_EQ(checker.check(scene.map, from_above, &seen), GraspCheck::Clear);
+
+  const GraspProposal in_the_shadow = grasp_at({0.055, 0.0, 0.02}, {0, 1, 0}, {0, 0, -1}, 0.03);
+  EXPECT_EQ(checker.check(scene.map, in_the_shadow), GraspCheck::Clear) << "nothing occupied is in its way";
+  EXPECT_EQ(checker.check(scene.map, in_the_shadow, &seen), GraspCheck::ApproachUnseen);
+  planner.unseen_space = "avoid";  // the whole approach: the same two answers
+  EXPECT_EQ(GraspChecker(gripper, planner).check(scene.map, from_above, &seen), GraspCheck::Clear);
+  EXPECT_EQ(GraspChecker(gripper, planner).check(scene.map, in_the_shadow, &seen), GraspCheck::ApproachUnseen);
+  planner.unseen_space = "free";
+  EXPECT_EQ(GraspChecker(gripper, planner).check(scene.map, in_the_shadow, &seen), GraspCheck::Clear);
+}
+
+// The same rule along the approach: a 5 cm box taken from its unseen +x side, approaching towards
+// the camera through the box's shadow, is refused; from the camera's side it is taken.
+TEST(GraspCheckerUnseen, AnApproachThroughTheShadowIsRefusedAndOneThroughSeenSpaceIsNot) {
+  const BoxSeenFromItsSide scene(0.025);
+  PlannerConfig planner;
+  planner.unseen_space = "avoid";
+  const GraspChecker checker(GripperConfig{}, planner);
+  const SeenSpace seen{&scene.sight, nullptr};
+  const GraspProposal from_behind = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {-1, 0, 0}, 0.05);
+  EXPECT_EQ(checker.check(scene.map, from_behind), GraspCheck::Clear);
+  EXPECT_EQ(checker.check(scene.map, from_behind, &seen), GraspCheck::ApproachUnseen);
+  planner.unseen_space = "contact";  // its near finger at the grasp stands beside the box, seen
+  EXPECT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_behind, &seen), GraspCheck::Clear);
+  const GraspProposal from_the_front = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {1, 0, 0}, 0.05);
+  EXPECT_EQ(checker.check(scene.map, from_the_front, &seen), GraspCheck::Clear);
 }
 
 }  // namespace

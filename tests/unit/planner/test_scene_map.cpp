@@ -229,7 +229,8 @@ namespace {
 // it never seen), and taken once a camera above has seen it.
 TEST(GraspCheckerInAKeptMap, AnApproachThroughUnseenSpaceIsRefusedUntilThatSpaceIsSeen) {
   const GripperConfig gripper;
-  const PlannerConfig planner;
+  PlannerConfig planner;
+  planner.unseen_space = "avoid";
   const GraspChecker checker(gripper, planner);
   GraspProposal grasp;
   grasp.T_base_grasp.linear() = rotation_from_xz({1, 0, 0}, {0, 0, -1});
@@ -245,10 +246,11 @@ TEST(GraspCheckerInAKeptMap, AnApproachThroughUnseenSpaceIsRefusedUntilThatSpace
     for (double y = -0.1; y <= 0.1; y += 0.005) side.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
   ASSERT_TRUE(map.insert(side, {0.2, 0.0, 0.12}));
   EXPECT_EQ(checker.check(map.tree(), grasp), GraspCheck::Clear) << "without the kept map, unseen counts as free";
-  EXPECT_EQ(checker.check(map.tree(), grasp, &map), GraspCheck::ApproachUnseen);
+  const SeenSpace seen{nullptr, &map};
+  EXPECT_EQ(checker.check(map.tree(), grasp, &seen), GraspCheck::ApproachUnseen);
 
   ASSERT_TRUE(map.insert(table_scan(0.1), kCamera));  // the camera above the table
-  EXPECT_EQ(checker.check(map.tree(), grasp, &map), GraspCheck::Clear);
+  EXPECT_EQ(checker.check(map.tree(), grasp, &seen), GraspCheck::Clear);
 }
 
 }  // namespace

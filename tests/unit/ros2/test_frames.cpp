@@ -113,7 +113,7 @@ TEST(Ros2Results, PoseArrayAndGraspArrayCarryTheResultBestFirst) {
   g[0].pixel_v = 240;
   g[0].collision_free = true;
   g[1].pose_base = {{0.6, 0.2, 0.7}, {1, 0, 0, 0}};
-  graspd_v2_GraspResult r{};
+  graspd_v3_GraspResult r{};
   r.header.stamp = {5, 6};
   r.status = graspd_v2_STATUS_OK;
   wire::lend(r.grasps, g, 2);

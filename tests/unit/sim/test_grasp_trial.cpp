@@ -142,6 +142,16 @@ TEST(GraspTrial, CentredTopDownGraspLiftsTheBox) {
   std::printf("centred grasp: %s, %s, %.3f s\n", to_string(r.outcome), r.detail.c_str(), r.wall_time_s);
 }
 
+// A parallel jaw turned 180 deg about its approach is the same grasp: the fingers trade contacts.
+TEST(GraspTrial, TheGripperTurnedHalfAboutItsApproachHoldsTheSameGrasp) {
+  const TabletopScene scene = one_box_scene();
+  const Eigen::Isometry3d flipped = top_down_grasp(scene) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+  const TrialResult r = run_grasp_trial(scene, flipped, 0.05, GripperConfig{}, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::Success) << r.detail;
+  EXPECT_EQ(r.object_id, 2) << r.detail;
+  EXPECT_NEAR(r.final_width, kBoxSide, 0.003) << r.detail;
+}
+
 // A box too slippery to hold slides out of the grip as the gripper rises: once the fingers have
 // closed fully the outcome is decided, and the simulation ends there instead of lifting and
 // holding nothing to the end.

@@ -45,6 +45,7 @@ struct PipelineAnswer {
   double perception_ms = 0, collision_map_ms = 0, inference_ms = 0, planner_ms = 0;
   /// With planner.arm.enabled, one per grasp (planner::Plan::arm): the arm's motion or nullopt.
   std::vector<std::optional<planner::ArmPlan>> arm;
+  std::vector<planner::GraspChoice> choices;  ///< with the arm, one per grasp: its orientation's choice
   size_t reachable = 0;     ///< the first `reachable` grasps have a planned arm motion
   double arm_world_ms = 0;  ///< part of planner_ms
   std::shared_ptr<const octomap::OcTree> map;  ///< the frame's collision map (base frame)
@@ -59,6 +60,12 @@ class Pipeline {
   /// Answers one request as graspd would; the error is the message graspd answers an invalid
   /// frame with.
   tl::expected<PipelineAnswer, std::string> answer(const client::DepthRequest& request);
+  /// Only what a frame adds to its stream's kept map (perception.map kept): perception, then the
+  /// scene; no proposals, no plan. Returns the note of a frame that was not fused ("" when it was),
+  /// or the invalid frame's message.
+  tl::expected<std::string, std::string> look(const client::DepthRequest& request);
+  /// Forgets a stream's kept map (graspctl map clear).
+  void clear_map(const std::string& stream_id);
   /// The proposer's name, as the service status reports it.
   std::string proposer_name() const;
 

@@ -43,10 +43,21 @@ struct ProtocolConfig {
   std::string executor = "gripper";
   double base_radius = 0.27;     ///< m, the robot's base (executor "arm")
   double base_clearance = 0.05;  ///< m it keeps from the table or the furniture (executor "arm")
+  /// Executor "arm": wherever the robot comes to stand, it first turns its head over the
+  /// workspace in this many views (looked_around_targets) and graspd keeps what they saw
+  /// (perception.map kept, one stream) before the frame of the attempt; the map is started afresh
+  /// when the robot stands somewhere else. 0: one frame per attempt, in its own map (the thesis).
+  int views = 3;
 
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;
 };
+
+/// Where the head looks before an attempt (ProtocolConfig::views): `views` points 0.25 m around
+/// `target`, evenly on the circle in the plane across the base's forward axis (left, then on round
+/// over above and below), so that the head turns both ways and up and down within its limits.
+std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
+                                                   int views);
 
 /// The simulation's episode settings of a protocol (the object set loaded once).
 sim::EpisodeConfig episode_config(const ProtocolConfig& p);
@@ -62,6 +73,8 @@ struct Attempt {
   std::string detail;   ///< the trial's explanation of its outcome (empty without a trial)
   int force_evaluations = -1;  ///< the trial's simulation cost (sim::TrialResult); -1 where unknown
   int arm_planned = 0, arm_reachable = 0;  ///< executor "arm": grasps whose arm motion was planned, and reachable
+  bool arm_turned = false, arm_flipped = false;  ///< executor "arm": the grasp executed was turned, flipped
+  int views = 0;  ///< executor "arm": frames the head looked around in and sent before this attempt's
 };
 
 /// Counts of one group of scenes (all of them, or one furniture type).
@@ -120,6 +133,10 @@ class Backend {
     int proposals = 0;
     double proposer_ms = 0, planner_ms = 0;
     int arm_planned = 0, arm_reachable = 0;  ///< with an arm: grasps planned, and those reachable
+    /// With an arm: the grasp to execute is the proposer's turned about its closing axis, and the
+    /// arm takes it flipped (planner::GraspChoice).
+    bool chosen_turned = false, chosen_flipped = false;
+    int views = 0;  ///< frames sent while looking around before this one (ProtocolConfig::views)
   };
   /// A new camera view of the current scene and the planner's answer to it.
   virtual Observation observe() = 0;

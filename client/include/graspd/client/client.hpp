@@ -73,6 +73,16 @@ struct ArmPlans {
   std::vector<ArmPlanInfo> plans;        ///< one per grasp planned
 };
 
+/// How graspd chose a grasp's orientation for the arm (planner.arm.enabled): the contacts are the
+/// proposer's, the grasp's pose is turned `turn` rad about its closing axis from the proposer's,
+/// and the arm takes it as it is or turned 180 deg about the approach (`flipped`, the same grasp for
+/// a parallel jaw).
+struct GraspChoice {
+  uint32_t tried = 0;  ///< orientations the arm was planned for; 0: not planned
+  double turn = 0;
+  bool flipped = false;
+};
+
 struct Result {
   uint64_t request_id = 0;
   bool ok = false;
@@ -83,6 +93,11 @@ struct Result {
   std::vector<std::pair<std::string, double>> timings_ms;
   /// With the service's arm planning on: the arm's plans for the best grasps.
   std::optional<ArmPlans> arm;
+  /// With the arm: one per grasp, in the grasps' order.
+  std::vector<GraspChoice> choices;
+  /// What graspd noted about the frame beside its grasps (why it was not fused into its stream's
+  /// map, ...).
+  std::vector<std::string> notes;
 };
 
 struct WorkerInfo {

@@ -118,6 +118,15 @@ struct ArmPlanningConfig {
   std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
   double motion_resolution = 0.004;    ///< m a robot point moves between motion checks near obstacles
   double cartesian_step = 0.005;       ///< m between IK waypoints of the approach and the lift
+  /// The orientations of a contact the arm is planned for (planner/planner_stage.hpp): the
+  /// proposer's, then turned about the closing axis in steps of turn_step_deg up to max_turn_deg
+  /// either way (0: the proposer's only), each also flipped 180 deg about the approach with `flip`.
+  double turn_step_deg = 15;
+  double max_turn_deg = 90;
+  bool flip = true;
+  /// IK solutions at the grasp tried for an orientation other than the proposer's (the
+  /// proposer's gets ArmPlannerOptions' six): fewer, so that many turns fit the budget.
+  int turn_ik_attempts = 2;
   /// s: a joint state (graspd/v1/joint_state) older than this when a frame is planned is not used:
   /// the arm is planned from the home posture.
   double joint_state_max_age_s = 1.0;
@@ -149,6 +158,9 @@ struct PlannerConfig {
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)
+  /// "free": unseen space counts as free, as in the thesis's one-view protocols; "avoid": the
+  /// gripper must approach through space a frame saw (docs/service.md "Unseen space").
+  std::string unseen_space = "free";
   ArmPlanningConfig arm;
   SceneConfig scene;
 

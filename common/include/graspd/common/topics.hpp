@@ -13,6 +13,8 @@ inline constexpr const char* kDepthFrame = "graspd/v1/depth_frame";
 inline constexpr const char* kGraspResult = "graspd/v1/grasp_result";
 /// The same answers as v2::GraspResult: a status that can say "skipped", and the arm plans inside.
 inline constexpr const char* kGraspResultV2 = "graspd/v2/grasp_result";
+/// The same answers as v3::GraspResult: v2's, and how each grasp was chosen for the arm, and notes.
+inline constexpr const char* kGraspResultV3 = "graspd/v3/grasp_result";
 /// The maps kept over frames (perception.map kept): status, clear, save.
 inline constexpr const char* kMapRequest = "graspd/v2/map_request";
 inline constexpr const char* kMapReply = "graspd/v2/map_reply";

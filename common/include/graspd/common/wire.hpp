@@ -25,6 +25,7 @@ struct TopicTraits;
 GRASPD_WIRE_TYPE(graspd_v1_DepthFrame)
 GRASPD_WIRE_TYPE(graspd_v1_GraspResult)
 GRASPD_WIRE_TYPE(graspd_v2_GraspResult)
+GRASPD_WIRE_TYPE(graspd_v3_GraspResult)
 GRASPD_WIRE_TYPE(graspd_v2_MapRequest)
 GRASPD_WIRE_TYPE(graspd_v2_MapReply)
 GRASPD_WIRE_TYPE(graspd_v1_ArmPlanResult)
@@ -109,9 +110,9 @@ inline graspd_v1_ResultStatus to_v1(graspd_v2_ResultStatus s) {
   return graspd_v1_STATUS_INTERNAL_ERROR;
 }
 
-/// The v1 sample of a v2 result: the same header, grasps and timings (borrowed: `r` must outlive
+/// The v1 sample of a v3 result: the same header, grasps and timings (borrowed: `r` must outlive
 /// the write), the status as to_v1 tells it, no arm plans (v1 has them on graspd/v1/arm_plans).
-inline graspd_v1_GraspResult to_v1(const graspd_v2_GraspResult& r) {
+inline graspd_v1_GraspResult to_v1(const graspd_v3_GraspResult& r) {
   graspd_v1_GraspResult v1{};
   v1.header = r.header;
   v1.request_id = r.request_id;
@@ -122,6 +123,22 @@ inline graspd_v1_GraspResult to_v1(const graspd_v2_GraspResult& r) {
   v1.timings = r.timings;
   v1.timings._release = false;
   return v1;
+}
+
+/// The v2 sample of a v3 result: all but its choices and notes (borrowed, as to_v1's).
+inline graspd_v2_GraspResult to_v2(const graspd_v3_GraspResult& r) {
+  graspd_v2_GraspResult v2{};
+  v2.header = r.header;
+  v2.request_id = r.request_id;
+  v2.status = r.status;
+  v2.message = r.message;
+  v2.grasps = r.grasps;
+  v2.grasps._release = false;
+  v2.timings = r.timings;
+  v2.timings._release = false;
+  v2.arm = r.arm;
+  v2.arm._release = false;
+  return v2;
 }
 
 /// The name of a worker state ("starting", "running", "restarting", "stopped").

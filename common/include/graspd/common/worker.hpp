@@ -31,7 +31,7 @@ class WorkerLink {
   void fail(uint64_t request_id, const graspd_v1_FrameHeader& header, graspd_v2_ResultStatus status,
             const std::string& message);
   /// Publishes a final result (the planner's ok answer).
-  void finish(const graspd_v2_GraspResult& result);
+  void finish(const graspd_v3_GraspResult& result);
   /// Counts one request this worker finished (ok or not) and its time in this worker.
   void record(double ms, bool ok);
   /// Starts publishing heartbeats every service.heartbeat_period_s until destruction;
@@ -57,10 +57,10 @@ class WorkerLink {
   std::atomic<bool> stop_{false};
   std::thread heartbeat_thread_;
   dds::Topic<graspd_v1_StageEvent> event_topic_;
-  dds::Topic<graspd_v2_GraspResult> result_topic_;
+  dds::Topic<graspd_v3_GraspResult> result_topic_;
   dds::Topic<graspd_v1_Heartbeat> heartbeat_topic_;
   dds::Writer<graspd_v1_StageEvent> events_;
-  dds::Writer<graspd_v2_GraspResult> results_;
+  dds::Writer<graspd_v3_GraspResult> results_;
   dds::Writer<graspd_v1_Heartbeat> heartbeats_;
 };
 

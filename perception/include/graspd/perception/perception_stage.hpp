@@ -11,6 +11,7 @@
 #include <tl/expected.hpp>
 
 #include "graspd/common/config.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/perception/depth_frame.hpp"
 #include "graspd/perception/frame_averager.hpp"
 
@@ -25,6 +26,9 @@ struct PreparedFrame {
   ValidFrame frame;          ///< depth in metres, averaged over its stream, clipped to the range
   size_t valid_pixels = 0;   ///< readings left within [min_depth, max_depth]
   std::unique_ptr<octomap::OcTree> map;  ///< occupied space in the base frame
+  /// Where the frame saw through, from its averaged depth before the clipping (a reading beyond
+  /// the range still saw through what lies in front of it), in blocks of kSightBlock pixels.
+  SightLines sight;
   double prepare_ms = 0;     ///< validation, conversion, averaging, clipping
   double map_ms = 0;         ///< the OctoMap
 
@@ -33,6 +37,11 @@ struct PreparedFrame {
   PreparedFrame& operator=(PreparedFrame&&) noexcept;
   ~PreparedFrame();
 };
+
+/// Pixels per side of a block of a frame's SightLines: 320 x 240 blocks at 640 x 480 (154 kB on the
+/// wire), a block 3.8 mm wide at 1 m. (At 4 pixels, the blocks beside an object's edge took the
+/// object's depth for the fingers' place beside it.)
+inline constexpr int kSightBlock = 2;
 
 class PerceptionStage {
  public:

@@ -62,6 +62,27 @@ struct ArmPlan {
   bool planned() const { return status == ArmPlanStatus::Planned; }
 };
 
+/// How the arm takes a grasp.
+struct ArmTake {
+  /// The gripper turned 180 deg about the approach: for a parallel jaw the same grasp (the fingers
+  /// trade places), with the wrist half a turn from the grasp pose's. The trajectory then ends at
+  /// the grasp pose turned so; the grasp itself, and the object's place between the fingers, stay.
+  bool flipped = false;
+  int ik_attempts = 0;  ///< IK solutions at the grasp tried; 0: ArmPlannerOptions::grasp_ik_attempts
+};
+
+/// How the orientation of one grasp was chosen for the arm (PlannerStage): the contacts stay, the
+/// gripper is turned about the closing axis (x) by `turn` from the proposer's orientation, and
+/// the arm takes it flipped or not (ArmTake).
+struct GraspChoice {
+  int tried = 0;        ///< orientations the arm was planned for (0: not planned)
+  double turn = 0;      ///< rad about the closing axis from the proposer's orientation
+  bool flipped = false;
+};
+
+/// The grasp pose as the arm takes it (flipped: turned 180 deg about its approach, z).
+Eigen::Isometry3d arm_pose(const Eigen::Isometry3d& T_base_grasp, bool flipped);
+
 /// Plans grasps for one robot; not thread-safe (its IK restarts and OMPL draw random numbers): one
 /// planner per thread, the world shared.
 class ArmPlanner {
@@ -78,7 +99,7 @@ class ArmPlanner {
   /// pose, not on the approach and the lift. time_budget_s
   /// > 0 replaces the options' budget for this grasp.
   ArmPlan plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,
-               double time_budget_s = 0);
+               double time_budget_s = 0, ArmTake take = {});
 
   /// The region the object occupies at a grasp (the gripper's `held` region, grown by half a
   /// voxel's diagonal as the gripper check grows it): not an obstacle for the approach and the lift.

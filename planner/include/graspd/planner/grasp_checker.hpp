@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Collision checks of the gripper against the OctoMap of what the camera saw, along the motion
-/// that is executed (DESIGN.md execution; the model is graspd/common/gripper.hpp, the same the
+/// that is executed (the model is graspd/common/gripper.hpp, the same the
 /// proposer and the grasp trial use): the open gripper (approach_opening) at the pre-grasp pose,
 /// along the approach and at the grasp; the closing sweep; the lift with what it holds.
 ///
@@ -30,9 +30,21 @@ namespace octomap {
 class OcTree;
 }
 
+namespace graspd {
+class SightLines;
+}
+
 namespace graspd::planner {
 
 class SceneMap;
+
+/// Where space was seen free for a frame: along its own sight lines, and with a map kept over
+/// frames wherever one of them saw (free or occupied: an occupied voxel is the collision checks').
+struct SeenSpace {
+  const SightLines* frame = nullptr;
+  const SceneMap* kept = nullptr;
+  bool seen(const Eigen::Vector3d& p_base) const;
+};
 
 /// Why a grasp was rejected, or that it is clear.
 enum class GraspCheck {
@@ -42,7 +54,7 @@ enum class GraspCheck {
   ApproachCollides,   ///< ... at the pre-grasp pose or on the way from it
   CloseCollides,      ///< the near finger would touch something before the visible contact
   LiftCollides,       ///< ... while lifting
-  ApproachUnseen,     ///< the gripper would pass through space no frame of the kept map saw
+  ApproachUnseen,     ///< the gripper would be in space no frame saw (planner.unseen_space)
 };
 
 /// A readable name for a check outcome ("clear", "approach collides", ...).
@@ -52,11 +64,12 @@ class GraspChecker {
  public:
   GraspChecker(const GripperConfig& gripper, const PlannerConfig& planner);
 
-  /// Checks one base-frame grasp against the map. With `known` (a map kept over frames, which
-  /// knows free from unseen space), the open gripper must also approach and reach the grasp
-  /// through space a frame saw free: only the fingers may pass through unseen space, and only in
-  /// the slab behind the visible contact as deep as the gripper opens (the object's unseen side).
-  GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp, const SceneMap* known = nullptr) const;
+  /// Checks one base-frame grasp against the map. With `seen`, unseen space is respected as
+  /// planner.unseen_space says (docs/service.md "Unseen space"): "contact", the near finger at the
+  /// grasp must be in seen space but within half a voxel in front of the visible contact (the
+  /// contact was really seen); "avoid", the palm too, and both at every pose of the approach. The
+  /// far finger, on the object's unseen side, may always be in unseen space. "free": not checked.
+  GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen = nullptr) const;
 
  private:
   GripperConfig gripper_;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The planner stage of the one pipeline (DESIGN.md): a frame's candidates and its collision map
+/// The planner stage of the one pipeline: a frame's candidates and its collision map
 /// in, the ranked answer out, without DDS. graspd-planner and graspd-bench --in-process both call
 /// it.
 
@@ -17,6 +17,10 @@
 
 namespace graspd::planner {
 
+/// The proposer's grasp turned by `angle` (rad) about its closing axis: both contacts stay where
+/// they are.
+GraspProposal turned(const GraspProposal& grasp, double angle);
+
 /// The answer to one frame.
 struct Plan {
   /// As published: the collision-free grasps first, in the proposer's order (best first), then,
@@ -28,6 +32,8 @@ struct Plan {
   /// (below the top planner.arm.top_k, past the frame's budget, or colliding). The collision-free
   /// grasps are ranked reachable first, then those not planned, then those the arm cannot reach.
   std::vector<std::optional<ArmPlan>> arm;
+  /// With planner.arm.enabled, one per grasp: the orientation the arm was planned for.
+  std::vector<GraspChoice> choices;
   size_t reachable = 0;  ///< the first `reachable` grasps have a planned arm motion
   double arm_world_ms = 0;  ///< building the arm's collision world for the frame
   double arm_ms = 0;        ///< the arm's planning for the frame, its world included
@@ -43,13 +49,25 @@ class PlannerStage {
 
   /// Checks every candidate (base-frame poses set) against the map and ranks them; with arm
   /// planning, plans the best from `start` (the planning group's joints; null: the home posture).
-  Plan plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-            const Eigen::VectorXd* start = nullptr) const;
+  ///
+  /// With the arm, the best planner.arm.top_k candidates that have a collision-free orientation
+  /// are planned: for each, its orientations (the proposer's, then turned about the closing axis,
+  /// nearest first; each right after it flipped, the same grasp for a parallel jaw) that pass the
+  /// gripper check are planned in turn until the arm reaches one, within the grasp's budget. A
+  /// candidate whose own orientation collides can so be taken turned. The grasp published is the
+  /// orientation the arm reaches, or, where it reaches none, the nearest clear one.
+  ///
+  /// `seen`: where the frame (and with a kept map its stream) saw; the gripper check respects it as
+  /// planner.unseen_space says (GraspChecker). Null: unseen counts as free.
+  Plan plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates, const Eigen::VectorXd* start = nullptr,
+            const SeenSpace* seen = nullptr) const;
 
   /// The robot the arm is planned for; null when planner.arm is off.
   const kinematics::RobotDescription* robot() const;
 
  private:
+  /// One candidate's orientations, nearest the proposer's first: (turn, flipped).
+  std::vector<std::pair<double, bool>> orientations() const;
   GraspChecker checker_;
   GripperConfig gripper_;
   PlannerConfig config_;

@@ -136,9 +136,9 @@ struct ArmPlanArrayMessage {
 uint8_t grasp_array_status(graspd_v2_ResultStatus status);
 
 /// The grasps of a result as a PoseArray (TCP poses in the base frame, best first).
-PoseArrayMessage to_pose_array(const graspd_v2_GraspResult& result, const std::string& base_frame);
+PoseArrayMessage to_pose_array(const graspd_v3_GraspResult& result, const std::string& base_frame);
 /// The whole result as a GraspArray (status, message and every grasp).
-GraspArrayMessage to_grasp_array(const graspd_v2_GraspResult& result, const std::string& base_frame);
+GraspArrayMessage to_grasp_array(const graspd_v3_GraspResult& result, const std::string& base_frame);
 /// A result's arm plans as an ArmPlanArray; the header as the GraspArray's of the same image.
 ArmPlanArrayMessage to_arm_plan_array(const graspd_v1_ArmPlanResult& plans, const std::string& base_frame);
 /// The answer to an image graspd could not use.
