@@ -67,18 +67,27 @@ void print_result(const graspd::client::Result& r) {
     if (r.arm) {
       std::cout << fmt::format("arm ({}): {} grasps planned\n", r.arm->robot, r.arm->plans.size());
       for (const auto& p : r.arm->plans) {
+        // How the orientation was chosen: "turned +30 deg, flipped, 5 orientations tried".
+        std::string chosen;
+        if (p.grasp < r.choices.size()) {
+          const auto& c = r.choices[p.grasp];
+          chosen = fmt::format(" [{}{}, {} orientation{} tried]",
+                               c.turn != 0 ? fmt::format("turned {:+.0f} deg", c.turn * 180 / M_PI) : "as proposed",
+                               c.flipped ? ", flipped" : "", c.tried, c.tried == 1 ? "" : "s");
+        }
         if (p.reachable()) {
           std::cout << fmt::format("{:>3} reachable: {:.2f} s to the pre-grasp pose, {:.2f} s approach, {:.2f} s lift "
-                                   "({:.1f} ms to plan)\n",
+                                   "({:.1f} ms to plan){}\n",
                                    p.grasp + 1, p.to_pregrasp.points.empty() ? 0.0 : p.to_pregrasp.points.back().time,
                                    p.approach.points.empty() ? 0.0 : p.approach.points.back().time,
-                                   p.lift.points.empty() ? 0.0 : p.lift.points.back().time, p.planning_ms);
+                                   p.lift.points.empty() ? 0.0 : p.lift.points.back().time, p.planning_ms, chosen);
         } else {
-          std::cout << fmt::format("{:>3} {}: {}\n", p.grasp + 1, p.status, p.reason);
+          std::cout << fmt::format("{:>3} {}: {}{}\n", p.grasp + 1, p.status, p.reason, chosen);
         }
       }
     }
   }
+  for (const auto& note : r.notes) std::cout << "note: " << note << "\n";
   std::string t;
   for (const auto& [stage, ms] : r.timings_ms) t += fmt::format(" {} {:.1f} ms,", stage, ms);
   if (!t.empty()) std::cout << "timing:" << t.substr(0, t.size() - 1) << "\n";

@@ -282,14 +282,16 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     cv::line(out, px(a - finger * zax), px(b - finger * zax), colour, thick, cv::LINE_AA);  // palm
     cv::line(out, px(tcp - finger * zax), px(tcp - 2.5 * finger * zax), colour, thick, cv::LINE_AA);  // approach
     cv::circle(out, cv::Point(g.u, g.v), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // visible contact
-    // Its number; with the arm, the turn kept about the closing axis, "f" when the arm takes it
-    // flipped, and how many orientations were tried: "2 +30f/5".
+    // Its number; with the arm, where the arm takes it otherwise than the proposer drew it, the
+    // turn kept about the closing axis in degrees and "f" when flipped: "2 +30f".
     std::string label = std::to_string(i + 1);
-    if (static_cast<size_t>(i) < result.choices.size() && result.choices[static_cast<size_t>(i)].tried > 0) {
+    if (static_cast<size_t>(i) < result.choices.size()) {
       const GraspChoice& c = result.choices[static_cast<size_t>(i)];
-      char turn[48];
-      std::snprintf(turn, sizeof turn, " %+.0f%s/%u", c.turn * 180 / M_PI, c.flipped ? "f" : "", c.tried);
-      label += turn;
+      if (c.turn != 0 || c.flipped) {
+        char turn[48];
+        std::snprintf(turn, sizeof turn, " %+.0f%s", c.turn * 180 / M_PI, c.flipped ? "f" : "");
+        label += turn;
+      }
     }
     cv::putText(out, label, px(tcp - 2.5 * finger * zax) + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1,
                 cv::LINE_AA);
@@ -300,13 +302,18 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     }
   }
   std::string caption = result.ok ? std::to_string(n) + " grasps (best: green)" : "error: " + result.message;
+  std::string legend;
   if (result.ok && result.arm) {
     int reachable = 0;
     for (const auto& p : result.arm->plans) reachable += p.reachable();
     caption += "; arm reaches " + std::to_string(reachable) + " of " + std::to_string(result.arm->plans.size()) +
-               " planned (not: red x; deg turned, f flipped / tried)";
+               " planned (not: red x)";
+    legend = "+30f: the arm takes it turned 30 deg about its closing axis, f: flipped";
   }
   cv::putText(out, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  if (!legend.empty()) {
+    cv::putText(out, legend, cv::Point(8, 36), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
   return out;
 }
 

@@ -164,7 +164,11 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
         a.plan = std::move(p);
         return;
       }
+      // A start posture that touches something, or a grasp beyond the arm's stretch, is not
+      // mended by another orientation of the same contact.
+      const bool hopeless = p.status == ArmPlanStatus::StartInvalid || p.status == ArmPlanStatus::OutOfReach;
       if (!a.plan) a.plan = std::move(p);  // why the nearest clear orientation is not reached
+      if (hopeless) break;
     }
     a.choice.turn = a.first_clear;
   };

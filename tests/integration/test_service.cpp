@@ -487,6 +487,11 @@ TEST_F(Service, TheArmsPlansComeWithTheGraspsReachableOnesFirst) {
   ASSERT_FALSE(arm.plans.empty());
   ASSERT_TRUE(arm.plans.front().reachable()) << arm.plans.front().status << ": " << arm.plans.front().reason;
   EXPECT_EQ(arm.plans.front().grasp, 0u) << "the reachable grasps are ranked first";
+  // How each grasp's orientation was chosen comes with it (v3): the best was planned at least once,
+  // and the grasp's pose is the orientation kept.
+  ASSERT_EQ(result->choices.size(), result->grasps.size());
+  EXPECT_GE(result->choices.front().tried, 1u);
+  EXPECT_LE(std::abs(result->choices.front().turn), M_PI / 2 + 1e-9);
   bool seen_unreachable = false;
   for (const auto& plan : arm.plans) {
     ASSERT_LT(plan.grasp, result->grasps.size());
