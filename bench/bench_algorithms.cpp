@@ -22,7 +22,9 @@
 #include "graspd/inference/gpnet_input.hpp"
 #include "graspd/inference/gpnet_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/perception/collision_map.hpp"
+#include "graspd/perception/perception_stage.hpp"
 #include "graspd/perception/depth_frame.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/scene_map.hpp"
@@ -156,6 +158,18 @@ void BM_CollisionMap(benchmark::State& state) {
 }
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
 
+// Where a 640 x 480 frame saw through (perception keeps it for the planner's unseen-space rule).
+void BM_SightLines(benchmark::State& state) {
+  const auto& f = frame();
+  const cv::Mat1f depth = f.rendering.depth.isContinuous() ? f.rendering.depth : f.rendering.depth.clone();
+  for (auto _ : state) {
+    const graspd::SightLines sight(depth.ptr<float>(0), graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
+                                   graspd::perception::kSightBlock);
+    benchmark::DoNotOptimize(sight.nearest().data());
+  }
+}
+BENCHMARK(BM_SightLines)->Unit(benchmark::kMillisecond);
+
 // The planner's map of a frame: perception's occupied voxels ray-cast from the camera into a map
 // with free and unknown space. Arg 0: a new map per frame (perception.map: frame); 1: the frame
 // into its stream's map, which already holds it (perception.map: kept, a camera that stands still).
@@ -201,11 +215,14 @@ void BM_SceneMapStream(benchmark::State& state) {
       const auto fused = map.insert(graspd::planner::occupied_centres(*occupied), T.translation());
       if (fused) ms.push_back(fused->ms);
       if (i == 0) state.counters["leaves_1"] = static_cast<double>(map.voxels());
+      if (i == 0) state.counters["tree_MB_1"] = static_cast<double>(map.tree().memoryUsage()) / 1e6;
       if (i == 99) state.counters["leaves_100"] = static_cast<double>(map.voxels());
     }
     state.counters["leaves_last"] = static_cast<double>(map.voxels());
-    std::nth_element(ms.begin(), ms.begin() + static_cast<long>(ms.size() / 2), ms.end());
+    state.counters["tree_MB_last"] = static_cast<double>(map.tree().memoryUsage()) / 1e6;
+    std::sort(ms.begin(), ms.end());
     state.counters["insert_p50_ms"] = ms.empty() ? 0 : ms[ms.size() / 2];
+    state.counters["insert_p99_ms"] = ms.empty() ? 0 : ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
   }
 }
 BENCHMARK(BM_SceneMapStream)->Arg(600)->Unit(benchmark::kSecond)->Iterations(1);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -35,6 +36,10 @@ class KeyGrid {
   bool contains(const octomap::OcTreeKey& k) const {
     const size_t i = index(k);
     return (bits_[i / 64] >> (i % 64)) & 1;
+  }
+  void erase(const octomap::OcTreeKey& k) {
+    const size_t i = index(k);
+    bits_[i / 64] &= ~(uint64_t{1} << (i % 64));
   }
   /// Calls fn(key) for every key in the set.
   template <class Fn>
@@ -79,6 +84,57 @@ octomap::point3d to_point(const Eigen::Vector3d& p) {
 }
 
 constexpr size_t kMaxGridCells = size_t{1} << 28;  // 32 MiB of bits: a frame's rays over 6 m at 1 cm
+constexpr size_t kMaxSettledCells = size_t{1} << 28;  // 32 MiB of bits: a workspace box of 268 m^3 at 1 cm
+
+/// Marks the voxels of `free` that the ray from a frame's reading at `end` back to its camera at
+/// `origin` passes.
+void mark_free_towards_camera(const octomap::OcTree& tree, internal::KeyGrid& free, const octomap::point3d& end,
+                              const octomap::point3d& origin) {
+  // A 3-D DDA in key space (as OctoMap's computeRayKeys, Amanatides and Woo), walked from the
+  // surface back to the camera, marking as it goes without a key list. It stops where the ray
+  // leaves the workspace box, and where it has run along voxels that other rays of this frame
+  // marked for a while: those rays went on to the same camera, within a voxel of this one's path.
+  // The rays of a frame converge on the camera, so most of every ray is shared with its
+  // neighbours'.
+  const double res = tree.getResolution();
+  octomap::OcTreeKey key = tree.coordToKey(end);
+  const octomap::OcTreeKey last = tree.coordToKey(origin);
+  const octomap::point3d d = origin - end;
+  const double length = d.norm();
+  if (length <= 0 || key == last) return;
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int i = 0; i < 3; ++i) {
+    const double dir = d(static_cast<unsigned>(i)) / length;
+    step[i] = dir > 0 ? 1 : dir < 0 ? -1 : 0;
+    if (step[i] == 0) {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double border = tree.keyToCoord(key[static_cast<unsigned>(i)]) + step[i] * 0.5 * res;
+    t_max[i] = (border - end(static_cast<unsigned>(i))) / dir;
+    t_delta[i] = res / std::abs(dir);
+  }
+  // Voxels in a row that a ray of this frame marked before. After 32 the ray has joined another
+  // one's path for good: on the benchmark's frame stopping there leaves 5 of 103 720 voxels
+  // unknown (they stay unseen, never wrongly free) and takes the update from 10.0 to 7.5 ms; after
+  // 4, 3.5 % were lost.
+  int shared = 0;
+  constexpr int kShared = 32;
+  while (true) {
+    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[dim] > length) return;  // the camera's own voxel is reached
+    key[static_cast<unsigned>(dim)] = static_cast<octomap::key_type>(key[static_cast<unsigned>(dim)] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (key == last || !tree.inBBX(key)) return;
+    if (free.contains(key)) {
+      if (++shared >= kShared) return;
+      continue;
+    }
+    shared = 0;
+    free.insert(key);
+  }
+}
 
 }  // namespace
 
@@ -96,7 +152,7 @@ SceneMap::SceneMap(double resolution, const SceneConfig& config)
       tree_(std::make_unique<octomap::OcTree>(resolution)),
       occupied_(std::make_unique<internal::KeyGrid>()),
       free_(std::make_unique<internal::KeyGrid>()),
-      ray_(std::make_unique<octomap::KeyRay>()) {
+      settled_free_(std::make_unique<internal::KeyGrid>()) {
   clear();
 }
 
@@ -118,6 +174,12 @@ void SceneMap::clear() {
   tree_->setBBXMax(hi);
   tree_->useBBXLimit(true);
   frames_ = 0;
+  // The voxels at the free clamp, over the whole workspace box (a bit each: 13.5 MB for the
+  // default 6 x 6 x 3 m at 1 cm). None where the box is too large to hold them: then every free
+  // voxel is updated, as OctoMap would.
+  octomap::OcTreeKey klo, khi;
+  has_settled_ = tree_->coordToKeyChecked(lo, klo) && tree_->coordToKeyChecked(hi, khi) &&
+                 settled_free_->reset(klo, khi, kMaxSettledCells);
 }
 
 tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen::Vector3f>& points,
@@ -153,9 +215,7 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
   }
   for (const auto& e : ends) {
     occupied_->insert(tree_->coordToKey(e));
-    if (!tree_->computeRayKeys(o, e, *ray_)) continue;
-    // From the surface back to the camera, as long as the ray is in the workspace box.
-    for (auto it = ray_->rbegin(); it != ray_->rend() && tree_->inBBX(*it); ++it) free_->insert(*it);
+    mark_free_towards_camera(*tree_, *free_, e, o);
   }
   // Occupied wins over free within a frame; each new key can add at most one leaf.
   std::vector<octomap::OcTreeKey> free_keys, occupied_keys;
@@ -170,8 +230,18 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
         "planner.scene.max_voxels ({}); clear the map, shrink planner.scene.workspace_min/max or raise the limit",
         tree_->getNumLeafNodes(), free_keys.size() + occupied_keys.size(), config_.max_voxels));
   }
-  for (const auto& k : free_keys) tree_->updateNode(k, false, true);
-  for (const auto& k : occupied_keys) tree_->updateNode(k, true, true);
+  // A voxel already at the free clamp stays there under another miss: it is not updated again,
+  // which in a kept map of a still scene is nearly every voxel a frame sees through.
+  const float free_clamp = tree_->getClampingThresMinLog();
+  for (const auto& k : free_keys) {
+    if (has_settled_ && settled_free_->contains(k)) continue;
+    const octomap::OcTreeNode* node = tree_->updateNode(k, false, true);
+    if (has_settled_ && node && node->getLogOdds() <= free_clamp) settled_free_->insert(k);
+  }
+  for (const auto& k : occupied_keys) {
+    tree_->updateNode(k, true, true);
+    if (has_settled_) settled_free_->erase(k);
+  }
   tree_->updateInnerOccupancy();
   // Never pruned: eight occupied voxels would become one leaf of twice the size, which the
   // collision checks must take as a whole (perception's own maps are never pruned either), and

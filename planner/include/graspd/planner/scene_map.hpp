@@ -29,7 +29,6 @@
 
 namespace octomap {
 class OcTree;
-class KeyRay;
 }  // namespace octomap
 
 namespace graspd::planner {
@@ -91,7 +90,9 @@ class SceneMap {
   size_t frames_ = 0;
   // A frame's work space, kept between frames so that no frame allocates it anew.
   std::unique_ptr<internal::KeyGrid> occupied_, free_;
-  std::unique_ptr<octomap::KeyRay> ray_;
+  /// The voxels of the workspace box at the free clamp (insert(): they need no update).
+  std::unique_ptr<internal::KeyGrid> settled_free_;
+  bool has_settled_ = false;
 };
 
 /// The centres of a map's occupied leaves (a leaf pruned to more than one voxel gives the centre
