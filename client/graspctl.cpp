@@ -93,6 +93,21 @@ void print_result(const graspd::client::Result& r) {
   if (!t.empty()) std::cout << "timing:" << t.substr(0, t.size() - 1) << "\n";
 }
 
+/// One stream's kept map, as `graspctl map` and `graspctl status` print it.
+std::string map_line(const graspd::client::StreamMap& m) {
+  return fmt::format("'{}': {} frames, {} voxels of {} m, newest {:.1f} s ago", m.stream_id, m.frames, m.voxels,
+                     m.resolution, m.age_s);
+}
+
+nlohmann::json maps_json(const std::vector<graspd::client::StreamMap>& maps) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& m : maps) {
+    out.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels}, {"age_s", m.age_s},
+                   {"resolution", m.resolution}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,13 +244,7 @@ int main(int argc, char** argv) {
         auto json = graspd::client::status_to_json(*s);
         json["domain"] = domain;
         json["service"] = service;
-        if (maps) {
-          nlohmann::json kept = nlohmann::json::array();
-          for (const auto& m : maps->maps) {
-            kept.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels}, {"age_s", m.age_s}});
-          }
-          json["map"] = {{"mode", maps->mode}, {"maps", kept}};
-        }
+        if (maps) json["map"] = {{"mode", maps->mode}, {"maps", maps_json(maps->maps)}};
         std::cout << json.dump() << "\n";
       } else {
         std::cout << fmt::format("graspd {} on domain {}{}: {}, up {:.0f} s, proposer '{}'\n", s->version, domain,
@@ -264,10 +273,7 @@ int main(int argc, char** argv) {
         }
         if (maps && maps->mode == "kept") {
           std::cout << fmt::format("kept maps: {}\n", maps->maps.empty() ? std::string("none yet") : "");
-          for (const auto& m : maps->maps) {
-            std::cout << fmt::format("  stream '{}': {} frames, {} voxels of {} m, newest {:.1f} s ago\n", m.stream_id,
-                                     m.frames, m.voxels, m.resolution, m.age_s);
-          }
+          for (const auto& m : maps->maps) std::cout << "  stream " << map_line(m) << "\n";
         }
         if (s->delivery && s->delivery->write_errors > 0) {
           std::cout << fmt::format("failed writes {} (answers lost {}), last: {}\n", s->delivery->write_errors,
@@ -295,21 +301,14 @@ int main(int argc, char** argv) {
         if (!out.flush()) return fail("cannot write '" + map_file + "'");
       }
       if (as_json) {
-        nlohmann::json maps = nlohmann::json::array();
-        for (const auto& m : answer->maps) {
-          maps.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels},
-                          {"age_s", m.age_s}, {"resolution", m.resolution}});
-        }
-        nlohmann::json j{{"action", map_action}, {"mode", answer->mode}, {"maps", maps}};
+        nlohmann::json j{{"action", map_action}, {"mode", answer->mode}, {"maps", maps_json(answer->maps)}};
         if (action == MapAction::Save) j["file"] = map_file;
         std::cout << j.dump() << "\n";
         return 0;
       }
       if (answer->mode != "kept") std::cout << "graspd keeps no map: perception.map is '" << answer->mode << "'\n";
       for (const auto& m : answer->maps) {
-        std::cout << fmt::format("{} '{}': {} frames, {} voxels of {} m, newest {:.1f} s ago\n",
-                                 action == MapAction::Clear ? "cleared" : "stream", m.stream_id, m.frames, m.voxels,
-                                 m.resolution, m.age_s);
+        std::cout << (action == MapAction::Clear ? "cleared " : "stream ") << map_line(m) << "\n";
       }
       if (action == MapAction::Status && answer->mode == "kept" && answer->maps.empty()) std::cout << "no map yet\n";
       if (action == MapAction::Save) std::cout << "written to " << map_file << " (" << answer->octree.size() << " bytes)\n";

@@ -47,7 +47,7 @@ perception::DepthFrameView view_of(const client::DepthRequest& r, const cv::Mat&
 }  // namespace
 
 Pipeline::Pipeline(const Config& config)
-    : perception_(std::make_unique<perception::PerceptionStage>(config.perception)),
+    : perception_(std::make_unique<perception::PerceptionStage>(config.perception, config.planner.unseen_space != "free")),
       inference_(std::make_unique<inference::InferenceStage>(config.inference, config.gripper)),
       planner_(std::make_unique<planner::PlannerStage>(config.gripper, config.planner)),
       scene_(std::make_unique<planner::Scene>(config.perception, config.planner.scene)) {}

@@ -41,6 +41,10 @@ GripperBox GripperGeometry::held(double width) const {
 
 double approach_opening(const GripperConfig& g) { return g.pregrasp_opening > 0 ? g.pregrasp_opening : g.max_opening; }
 
+Eigen::Isometry3d flipped_about_approach(const Eigen::Isometry3d& T_base_grasp) {
+  return T_base_grasp * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+}
+
 GraspMotion grasp_motion(const GripperConfig& g, const Eigen::Isometry3d& T, double step) {
   // At most `step` apart; 0.07 / 0.01 is 7.000000000000001 in floating point, which is 7 steps.
   const auto steps = [&](double length) { return std::max(1, static_cast<int>(std::ceil(length / step - 1e-9))); };

@@ -78,7 +78,7 @@ struct PerceptionNode::Impl {
         frames(p, frame_topic, dds::Qos::Reliable),
         maps(p, map_topic, dds::Qos::Reliable),
         waitset(p),
-        stage(c.perception) {
+        stage(c.perception, c.planner.unseen_space != "free") {
     waitset.attach(frames);
   }
 

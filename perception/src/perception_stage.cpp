@@ -19,8 +19,8 @@ PreparedFrame::PreparedFrame(PreparedFrame&&) noexcept = default;
 PreparedFrame& PreparedFrame::operator=(PreparedFrame&&) noexcept = default;
 PreparedFrame::~PreparedFrame() = default;
 
-PerceptionStage::PerceptionStage(const PerceptionConfig& config)
-    : config_(config), averager_(config.average_frames, std::chrono::duration<double>(config.average_max_age_s)) {}
+PerceptionStage::PerceptionStage(const PerceptionConfig& config, bool sight_lines)
+    : config_(config), sight_lines_(sight_lines), averager_(config.average_frames, std::chrono::duration<double>(config.average_max_age_s)) {}
 
 tl::expected<PreparedFrame, std::string> PerceptionStage::prepare(const DepthFrameView& view,
                                                                   const std::string& stream_id) {
@@ -38,8 +38,10 @@ tl::expected<PreparedFrame, std::string> PerceptionStage::prepare_frame(const De
   out.frame = std::move(*valid);
   // The averager keeps its own copies, so clipping below never changes its history.
   out.frame.depth = averager_.add(stream_id, out.frame.depth);
-  if (!out.frame.depth.isContinuous()) out.frame.depth = out.frame.depth.clone();
-  out.sight = SightLines(out.frame.depth.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock);
+  if (sight_lines_) {
+    if (!out.frame.depth.isContinuous()) out.frame.depth = out.frame.depth.clone();
+    out.sight = SightLines(out.frame.depth.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock);
+  }
   out.valid_pixels = clip_depth_range(out.frame.depth, config_.min_depth, config_.max_depth);
   if (out.valid_pixels == 0) {
     return tl::unexpected(

@@ -140,8 +140,7 @@ ArmCollisionWorld::Box ArmPlanner::object_region(const GraspProposal& grasp, dou
 }
 
 Eigen::Isometry3d arm_pose(const Eigen::Isometry3d& T_base_grasp, bool flipped) {
-  if (!flipped) return T_base_grasp;
-  return T_base_grasp * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+  return flipped ? flipped_about_approach(T_base_grasp) : T_base_grasp;
 }
 
 ArmPlan ArmPlanner::plan(const ArmCollisionWorld& world, const Eigen::VectorXd& start, const GraspProposal& grasp,

@@ -80,10 +80,11 @@ bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_
 }
 
 /// Whether the open gripper, at every pose of its approach and at the grasp (`whole_approach`; else
-/// the near finger at the grasp only), lies in space that was seen. Points on a grid of the map's resolution in each solid part are looked up. The far finger
-/// closes on the object's side the camera does not see, so it may be in unseen space; the near
-/// finger stands in front of the visible contact, so it may be unseen only within half a voxel in
-/// front of it (x >= -width / 2 - resolution / 2 in the grasp frame); the palm must be seen.
+/// the near finger at the grasp only), lies in space that was seen. Points on a grid of the map's
+/// resolution in each solid part are looked up. The far finger closes on the object's side the
+/// camera does not see, so it may be in unseen space; the near finger stands in front of the
+/// visible contact, so it may be unseen only within half a voxel in front of it
+/// (x >= -width / 2 - resolution / 2 in the grasp frame); the palm must be seen.
 bool passes_through_unseen(const SeenSpace& seen, const GraspMotion& motion, const GripperGeometry& g,
                            const GraspProposal& grasp, double resolution, bool whole_approach) {
   const double near_allowed = -0.5 * grasp.width - 0.5 * resolution;

@@ -77,9 +77,8 @@ struct ArmCandidate {
 }  // namespace
 
 Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-                        const Eigen::VectorXd* start, const SeenSpace* seen_space) const {
+                        const Eigen::VectorXd* start, const SeenSpace* seen) const {
   Plan out;
-  const SeenSpace* seen = config_.unseen_space == "free" ? nullptr : seen_space;
   std::vector<GraspCheck> outcome(candidates.size());
   for (size_t i = 0; i < candidates.size(); ++i) {
     outcome[i] = checker_.check(map, candidates[i], seen);

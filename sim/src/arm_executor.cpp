@@ -17,6 +17,7 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "graspd/common/gripper.hpp"
 #include "graspd/kinematics/robot_geometry.hpp"
 #include "graspd/sim/furniture.hpp"
 #include "internal/gripper_shapes.hpp"
@@ -296,7 +297,7 @@ std::string ArmExecutor::Impl::invalid_motion(const ArmMotion& m, const Eigen::I
   const Eigen::Isometry3d T_at = m.T_world_base * robot.chain.forward(m.approach.points.back().position);
   const double miss = (T_at.translation() - T_world_grasp.translation()).norm();
   // A parallel jaw turned 180 deg about its approach holds the same grasp: the arm may end either way.
-  const Eigen::Matrix3d flipped = T_world_grasp.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d flipped = flipped_about_approach(T_world_grasp).linear();
   const double turn = std::min(Eigen::AngleAxisd(T_at.linear().transpose() * T_world_grasp.linear()).angle(),
                                Eigen::AngleAxisd(T_at.linear().transpose() * flipped).angle());
   if (miss > kGraspPositionTolerance || turn > kGraspAngleTolerance) {

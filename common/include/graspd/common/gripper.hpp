@@ -72,6 +72,10 @@ struct GraspMotion {
   std::vector<Eigen::Isometry3d> lift;      ///< above the grasp, up to the lifted pose (last)
 };
 
+/// The grasp frame turned 180 deg about its approach (z): for a parallel jaw the same grasp, the
+/// fingers on each other's contact and the wrist half a turn away.
+Eigen::Isometry3d flipped_about_approach(const Eigen::Isometry3d& T_base_grasp);
+
 /// Samples the motion of a grasp at most `step` apart: gripper.pregrasp_offset back along -z of
 /// the grasp frame, the straight approach, and gripper.lift_height up along the base's +z.
 GraspMotion grasp_motion(const GripperConfig& gripper, const Eigen::Isometry3d& T_base_grasp, double step);

@@ -27,7 +27,8 @@ struct PreparedFrame {
   size_t valid_pixels = 0;   ///< readings left within [min_depth, max_depth]
   std::unique_ptr<octomap::OcTree> map;  ///< occupied space in the base frame
   /// Where the frame saw through, from its averaged depth before the clipping (a reading beyond
-  /// the range still saw through what lies in front of it), in blocks of kSightBlock pixels.
+  /// the range still saw through what lies in front of it), in blocks of kSightBlock pixels; empty
+  /// when the stage keeps no sight lines.
   SightLines sight;
   double prepare_ms = 0;     ///< validation, conversion, averaging, clipping
   double map_ms = 0;         ///< the OctoMap
@@ -45,7 +46,9 @@ inline constexpr int kSightBlock = 2;
 
 class PerceptionStage {
  public:
-  explicit PerceptionStage(const PerceptionConfig& config);
+  /// `sight_lines`: keep each frame's SightLines, which only the planner's unseen-space rule reads
+  /// (planner.unseen_space other than "free").
+  explicit PerceptionStage(const PerceptionConfig& config, bool sight_lines = false);
 
   /// Validates and converts one frame as a client sent it (the error says what to fix, prefixed
   /// "invalid frame: "), averages it with the recent frames of `stream_id`
@@ -61,6 +64,7 @@ class PerceptionStage {
 
  private:
   PerceptionConfig config_;
+  bool sight_lines_;
   FrameAverager averager_;
 };
 
