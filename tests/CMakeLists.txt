@@ -17,6 +17,7 @@ graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_conf
                  unit/common/test_worker_link.cpp
                  unit/common/test_cyclone_profiles.cpp
                  unit/common/test_service_partition.cpp
+                 unit/common/test_dds_senders.cpp
                  unit/common/test_wire_versions.cpp
                  unit/common/test_sight_lines.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")

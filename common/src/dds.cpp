@@ -1,5 +1,7 @@
 #include "graspd/common/dds.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <map>
 #include <mutex>
 
@@ -155,6 +157,37 @@ uint32_t matched_count(dds_entity_t endpoint, bool is_writer) {
   dds_subscription_matched_status_t s;
   check(dds_get_subscription_matched_status(endpoint, &s), "dds_get_subscription_matched_status");
   return s.current_count;
+}
+
+ParticipantKey Participant::key() const {
+  dds_guid_t guid;
+  check(dds_get_guid(participant_.handle(), &guid), "dds_get_guid");
+  ParticipantKey key;
+  std::memcpy(key.data(), guid.v, key.size());
+  return key;
+}
+
+std::optional<ParticipantKey> writer_participant(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* w = dds_get_matched_publication_data(reader, publication);
+  if (!w) return std::nullopt;
+  ParticipantKey key;
+  std::memcpy(key.data(), w->participant_key.v, key.size());
+  dds_builtintopic_free_endpoint(w);
+  return key;
+}
+
+bool reaches_participant(dds_entity_t writer, const ParticipantKey& participant) {
+  constexpr size_t kMaxReaders = 256;
+  std::vector<dds_instance_handle_t> handles(kMaxReaders);
+  const dds_return_t n = dds_get_matched_subscriptions(writer, handles.data(), handles.size());
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(handles.size())); ++i) {
+    dds_builtintopic_endpoint_t* r = dds_get_matched_subscription_data(writer, handles[i]);
+    if (!r) continue;
+    const bool same = std::memcmp(r->participant_key.v, participant.data(), participant.size()) == 0;
+    dds_builtintopic_free_endpoint(r);
+    if (same) return true;
+  }
+  return false;
 }
 
 WaitSet::WaitSet(const Participant& participant)

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <csignal>
 #include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <fmt/ranges.h>
@@ -103,6 +105,15 @@ struct Daemon::Impl {
   dds::Reader<graspd_v2_MapReply> planner_map_replies;
   dds::Writer<graspd_v2_MapReply> map_replies;
   std::map<uint64_t, Clock::time_point> map_requests_pending;  // forwarded, by deadline
+  /// A map request, kept until graspd's map-reply writer reaches the client's reply reader.
+  struct HeldMapRequest {
+    uint64_t id;
+    graspd_v2_MapAction action;
+    std::string stream_id;
+    std::optional<dds::ParticipantKey> client;  // none: its writer was gone when it was read
+    Clock::time_point until;
+  };
+  std::vector<HeldMapRequest> map_requests_held;
   /// With ros2.enabled: sensor_msgs/JointState on rt/<ros2.joint_states_topic>, as the native ones.
   std::unique_ptr<dds::Topic<sensor_msgs_msg_dds__JointState_>> ros_joint_topic;
   std::unique_ptr<dds::Reader<sensor_msgs_msg_dds__JointState_>> ros_joint_states;
@@ -310,9 +321,41 @@ struct Daemon::Impl {
     spdlog::warn("map request {}: {}", id, message);
   }
 
-  /// A client's map request goes to the planner, which holds the maps; it is answered at once
-  /// when no planner serves, and with a timeout error when the planner does not answer in time.
-  void on_map_request(const graspd_v2_MapRequest& q) {
+  /// A client's map request is handled once its answer can reach the client. A client that has
+  /// just started sees graspd's request reader, and writes, before graspd sees the client's reply
+  /// reader; an answer written then would be lost (the replies are VOLATILE). So a request waits,
+  /// up to service.request_timeout_s, for graspd's reply writer to match a reader of the client.
+  void on_map_request(const graspd_v2_MapRequest& q, const std::optional<dds::ParticipantKey>& client) {
+    map_requests_held.push_back({q.request_id, q.action, wire::to_string(q.stream_id), client,
+                                 Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                    Seconds(config.service.request_timeout_s))});
+  }
+
+  /// Handles the held map requests whose client graspd's reply writer now reaches; drops those
+  /// whose client it never reached in time (nobody could read the answer).
+  void handle_held_map_requests() {
+    const auto now = Clock::now();
+    for (auto it = map_requests_held.begin(); it != map_requests_held.end();) {
+      if (!it->client || map_replies.reaches(*it->client)) {
+        graspd_v2_MapRequest q{};
+        q.request_id = it->id;
+        q.action = it->action;
+        q.stream_id = wire::lend(it->stream_id);
+        handle_map_request(q);
+      } else if (now >= it->until) {
+        spdlog::warn("map request {}: not answered, its client's reply reader on {} was not matched within {} s", it->id,
+                     topics::kMapReply, config.service.request_timeout_s);
+      } else {
+        ++it;
+        continue;
+      }
+      it = map_requests_held.erase(it);
+    }
+  }
+
+  /// A map request goes to the planner, which holds the maps; it is answered at once when no
+  /// planner serves, and with a timeout error when the planner does not answer in time.
+  void handle_map_request(const graspd_v2_MapRequest& q) {
     const auto planner = std::find_if(workers.begin(), workers.end(), [](const auto& w) { return w.name == "planner"; });
     if (planner == workers.end() || !serving(*planner)) {
       reply_map_error(q.request_id, "graspd cannot answer it now: " +
@@ -803,7 +846,9 @@ struct Daemon::Impl {
         });
       }
       worker_results.take_each([&](const graspd_v3_GraspResult& r) { on_worker_result(r); });
-      map_requests.take_each([&](const graspd_v2_MapRequest& q) { on_map_request(q); });
+      map_requests.take_each_with_sender(
+          [&](const graspd_v2_MapRequest& q, const std::optional<dds::ParticipantKey>& client) { on_map_request(q, client); });
+      handle_held_map_requests();
       planner_map_replies.take_each([&](const graspd_v2_MapReply& r) { on_map_reply(r); });
       expire_map_requests();
       daemons.take_each([&](const graspd_v1_WorkerPlaces& d) { on_daemon_places(d); });

@@ -3,8 +3,10 @@
 /// A small RAII layer over the Cyclone DDS C API: every entity is deleted with its owner, samples
 /// are taken on loan and returned before the call ends, and QoS comes from named profiles.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -79,6 +81,9 @@ enum class Senders {
   OthersOnly,  ///< other participants' only: Cyclone's ignorelocal (DDS_IGNORELOCAL_PARTICIPANT)
 };
 
+/// A participant's GUID, as discovery names it: which participant an endpoint is of.
+using ParticipantKey = std::array<unsigned char, 16>;
+
 /// A domain participant. The domain is created from the given Cyclone XML (or CYCLONEDDS_URI
 /// when that is set) the first time a participant of the process joins it.
 class Participant {
@@ -94,6 +99,8 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_.handle(); }
+  /// This participant's GUID, as its peers' discovery data names it.
+  ParticipantKey key() const;
   uint32_t domain_id() const { return domain_id_; }
   /// The service name ("" for the unnamed service).
   const std::string& service() const { return service_; }
@@ -137,6 +144,15 @@ class Topic {
 /// Number of readers (for a writer) or writers (for a reader) currently matched.
 uint32_t matched_count(dds_entity_t endpoint, bool is_writer);
 
+/// The participant of the matched writer `publication` of a reader (a sample's
+/// publication_handle); none when that writer is no longer matched.
+std::optional<ParticipantKey> writer_participant(dds_entity_t reader, dds_instance_handle_t publication);
+
+/// Whether a writer is matched by at least one reader of the participant. Discovery is not
+/// symmetric: a peer can see our reader (and send to it) before our writer sees the peer's reader,
+/// and a VOLATILE sample written in between never reaches that reader.
+bool reaches_participant(dds_entity_t writer, const ParticipantKey& participant);
+
 /// A typed data writer.
 template <class T>
 class Writer {
@@ -155,6 +171,8 @@ class Writer {
   void write(const T& sample) const { check(dds_write(entity_.handle(), &sample), "dds_write"); }
   /// Readers matched right now.
   uint32_t matched() const { return matched_count(entity_.handle(), true); }
+  /// Whether a reader of `participant` is matched (see reaches_participant).
+  bool reaches(const ParticipantKey& participant) const { return reaches_participant(entity_.handle(), participant); }
   dds_entity_t handle() const { return entity_.handle(); }
 
  private:
@@ -179,6 +197,27 @@ class Reader {
   /// loan. fn must not keep references into the sample. Returns the number of valid samples.
   template <class Fn>
   size_t take_each(Fn&& fn) {
+    return take_with_info([&](const T& sample, const dds_sample_info_t&) { fn(sample); });
+  }
+
+  /// As take_each, with the participant of each sample's writer: fn(const T&,
+  /// std::optional<ParticipantKey>), none when that writer is no longer matched.
+  template <class Fn>
+  size_t take_each_with_sender(Fn&& fn) {
+    return take_with_info([&](const T& sample, const dds_sample_info_t& info) {
+      fn(sample, writer_participant(entity_.handle(), info.publication_handle));
+    });
+  }
+
+  /// Writers matched right now.
+  uint32_t matched() const { return matched_count(entity_.handle(), false); }
+  dds_entity_t handle() const { return entity_.handle(); }
+  /// The read condition (triggered while samples are available).
+  dds_entity_t condition() const { return condition_.handle(); }
+
+ private:
+  template <class Fn>
+  size_t take_with_info(Fn&& fn) {
     constexpr size_t kBatch = 16;
     size_t total = 0;
     while (true) {
@@ -189,7 +228,7 @@ class Reader {
       LoanGuard guard{entity_.handle(), samples, n};
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          fn(*static_cast<const T*>(samples[i]));
+          fn(*static_cast<const T*>(samples[i]), infos[i]);
           ++total;
         }
       }
@@ -198,13 +237,6 @@ class Reader {
     return total;
   }
 
-  /// Writers matched right now.
-  uint32_t matched() const { return matched_count(entity_.handle(), false); }
-  dds_entity_t handle() const { return entity_.handle(); }
-  /// The read condition (triggered while samples are available).
-  dds_entity_t condition() const { return condition_.handle(); }
-
- private:
   struct LoanGuard {
     dds_entity_t reader;
     void** samples;

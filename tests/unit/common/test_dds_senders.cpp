@@ -1,0 +1,67 @@
+// Which participant wrote a sample, and which participants a writer reaches, on real Cyclone
+// participants: what lets graspd answer a client only once the answer can reach it.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "graspd/common/dds.hpp"
+
+namespace graspd::dds {
+namespace {
+
+constexpr uint32_t kDomain = 135;  // this test's own: no other test uses it
+
+using Sample = graspd_v1_Heartbeat;
+
+bool eventually(const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+TEST(DdsSenders, AWriterReachesTheParticipantsOfItsMatchedReadersAndASampleNamesItsWriters) {
+  Participant writing(kDomain), reading(kDomain), bystander(kDomain);
+  const std::string name = "test/dds_senders";
+  Topic<Sample> writing_topic(writing, name), reading_topic(reading, name), bystander_topic(bystander, name);
+  Writer<Sample> writer(writing, writing_topic, Qos::Reliable);
+  auto reader = std::make_unique<Reader<Sample>>(reading, reading_topic, Qos::Reliable);
+  ASSERT_NE(writing.key(), reading.key());
+
+  ASSERT_TRUE(eventually([&] { return writer.reaches(reading.key()); }));
+  EXPECT_FALSE(writer.reaches(writing.key())) << "no reader of its own participant";
+  EXPECT_FALSE(writer.reaches(bystander.key())) << "the bystander has no reader";
+
+  std::string empty;
+  Sample s{};
+  s.worker = empty.data();
+  s.host = empty.data();
+  s.detail = empty.data();
+  writer.write(s);
+  std::optional<ParticipantKey> sender;
+  size_t taken = 0;
+  ASSERT_TRUE(eventually([&] {
+    taken += reader->take_each_with_sender(
+        [&](const Sample&, const std::optional<ParticipantKey>& from) { sender = from; });
+    return taken > 0;
+  }));
+  ASSERT_TRUE(sender.has_value());
+  EXPECT_EQ(*sender, writing.key());
+
+  // A reader of the bystander is reached too once matched; a deleted reader no longer is.
+  Reader<Sample> late(bystander, bystander_topic, Qos::Reliable);
+  EXPECT_TRUE(eventually([&] { return writer.reaches(bystander.key()); }));
+  reader.reset();
+  EXPECT_TRUE(eventually([&] { return !writer.reaches(reading.key()); }));
+  EXPECT_TRUE(writer.reaches(bystander.key()));
+}
+
+}  // namespace
+}  // namespace graspd::dds
