@@ -204,6 +204,10 @@ std::vector<std::string> ArmPlanningConfig::validate() const {
   require(e, turn_step_deg >= 0 && turn_step_deg <= 180, "planner.arm.turn_step_deg must be in [0, 180] (0: no turns)");
   require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.arm.max_turn_deg must be in [0, 180]");
   require(e, turn_ik_attempts >= 1 && turn_ik_attempts <= 50, "planner.arm.turn_ik_attempts must be in [1, 50]");
+  require(e, unseen_space == "obstacle" || unseen_space == "free",
+          "planner.arm.unseen_space must be 'obstacle' (the arm moves through space seen free) or 'free'");
+  require(e, self_padding >= 0 && self_padding <= 0.5, "planner.arm.self_padding must be in [0, 0.5] m");
+  require(e, shoulder_space >= 0 && shoulder_space <= 1.0, "planner.arm.shoulder_space must be in [0, 1] m");
   return e;
 }
 
@@ -460,7 +464,9 @@ Config load_config(const std::string& path) {
                      .get("motion_resolution", arm.motion_resolution).get("cartesian_step", arm.cartesian_step)
                      .get("joint_state_max_age_s", arm.joint_state_max_age_s)
                      .get("turn_step_deg", arm.turn_step_deg).get("max_turn_deg", arm.max_turn_deg)
-                     .get("flip", arm.flip).get("turn_ik_attempts", arm.turn_ik_attempts);
+                     .get("flip", arm.flip).get("turn_ik_attempts", arm.turn_ik_attempts)
+                     .get("unseen_space", arm.unseen_space).get("self_padding", arm.self_padding)
+                     .get("shoulder_space", arm.shoulder_space);
                })
           .sub("scene",
                [&](SectionReader& r) {

@@ -9,6 +9,8 @@
 #include <nanoflann.hpp>
 #include <octomap/OcTree.h>
 
+#include "graspd/planner/scene_map.hpp"
+
 namespace graspd::planner {
 
 namespace {
@@ -36,10 +38,22 @@ struct VoxelCloud {
 };
 using VoxelTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VoxelCloud>, VoxelCloud, 3>;
 
+/// Obstacle voxels of one kind and their k-d tree.
+struct Voxels {
+  VoxelCloud cloud;
+  std::unique_ptr<VoxelTree> tree;  ///< none when there are no voxels
+  void index() {
+    if (!cloud.centres.empty()) tree = std::make_unique<VoxelTree>(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  }
+};
+
 struct Link {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;  ///< grown by the margin
   std::vector<kinematics::Sphere> spheres;                       ///< hold them
   std::vector<double> speed;  ///< per group joint: kinematics::RobotGeometry::speed_bound
+  /// Moved by a revolute joint: an arm link, which keeps to seen space. The robot's body (moved
+  /// by the torso lift at most) rises and sinks in its own column, which its camera cannot see.
+  bool keeps_to_seen = false;
 };
 
 bool ignored(const std::vector<ArmCollisionWorld::Box>& ignore, const Eigen::Vector3d& p) {
@@ -62,8 +76,8 @@ struct ArmCollisionWorld::Impl {
   /// Per checked pair and group joint: how fast the joint moves one link of the pair against the
   /// other (a joint that moves both moves them together: 0).
   std::vector<std::vector<double>> relative_speed;
-  VoxelCloud cloud;
-  std::unique_ptr<VoxelTree> tree;
+  Voxels occupied;  ///< within reach
+  Voxels unseen;    ///< the border of unseen space within reach (Unseen), away from the robot
   std::shared_ptr<fcl::Boxd> voxel;
   double voxel_half_diagonal = 0;
 
@@ -78,13 +92,18 @@ struct ArmCollisionWorld::Impl {
   std::optional<Contact> check(const Eigen::VectorXd& q, const Skip& skip, Probe* probe) const;
 
   /// A lower bound on the distance from a sphere's surface to the nearest voxel not ignored.
-  double clearance(const Eigen::Vector3d& centre, double radius, const std::vector<Box>& ignore) const;
-  bool touches_map(size_t link, const Eigen::Isometry3d& T_base_link, const std::vector<Eigen::Vector3d>& centres,
-                   const std::vector<double>& clear, const std::vector<Box>& ignore) const;
+  double clearance(const Voxels& voxels, const Eigen::Vector3d& centre, double radius,
+                   const std::vector<Box>& ignore) const;
+  /// Whether the link touches one of the voxels; `clear`: its spheres' clearances from them.
+  bool touches(const Voxels& voxels, size_t link, const Eigen::Isometry3d& T_base_link,
+               const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& clear,
+               const std::vector<Box>& ignore) const;
 };
 
-double ArmCollisionWorld::Impl::clearance(const Eigen::Vector3d& c, double radius,
+double ArmCollisionWorld::Impl::clearance(const Voxels& voxels, const Eigen::Vector3d& c, double radius,
                                           const std::vector<Box>& ignore) const {
+  const VoxelCloud& cloud = voxels.cloud;
+  const std::unique_ptr<VoxelTree>& tree = voxels.tree;
   if (!tree) return kInfinity;
   const size_t k = ignore.empty() ? 1 : std::min(kIgnoredNeighbours, cloud.centres.size());
   uint32_t index[kIgnoredNeighbours];
@@ -98,9 +117,11 @@ double ArmCollisionWorld::Impl::clearance(const Eigen::Vector3d& c, double radiu
   return std::sqrt(squared[found - 1]) - radius - voxel_half_diagonal;
 }
 
-bool ArmCollisionWorld::Impl::touches_map(size_t i, const Eigen::Isometry3d& T_base_link,
-                                          const std::vector<Eigen::Vector3d>& centres,
-                                          const std::vector<double>& clear, const std::vector<Box>& ignore) const {
+bool ArmCollisionWorld::Impl::touches(const Voxels& voxels, size_t i, const Eigen::Isometry3d& T_base_link,
+                                      const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& clear,
+                                      const std::vector<Box>& ignore) const {
+  const VoxelCloud& cloud = voxels.cloud;
+  const VoxelTree& tree = *voxels.tree;
   // The voxels near the spheres that touch one; each against every shape of the link.
   std::vector<uint32_t> near;
   std::vector<std::pair<uint32_t, double>> hits;
@@ -108,7 +129,7 @@ bool ArmCollisionWorld::Impl::touches_map(size_t i, const Eigen::Isometry3d& T_b
   for (size_t s = 0; s < centres.size(); ++s) {
     if (clear[s] > 0) continue;
     const double r = links[i].spheres[s].radius + voxel_half_diagonal;
-    tree->radiusSearch(centres[s].data(), r * r, hits, unsorted);
+    tree.radiusSearch(centres[s].data(), r * r, hits, unsorted);
     for (const auto& [index, squared] : hits) near.push_back(index);
   }
   std::sort(near.begin(), near.end());
@@ -163,14 +184,18 @@ std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const E
 
   for (size_t i = 0; i < links.size(); ++i) {
     if (skip.tool_checked && robot.on_tool(i)) continue;  // clearance infinite: the gripper check's
-    std::vector<double> clear(centres[i].size());
-    bool touching = false;
-    for (size_t s = 0; s < centres[i].size(); ++s) {
-      clear[s] = clearance(centres[i][s], links[i].spheres[s].radius, ignore);
-      touching = touching || clear[s] <= 0;
-      if (probe) probe->link_clear[i] = std::min(probe->link_clear[i], clear[s]);
+    const std::pair<const Voxels*, const char*> kinds[] = {{&occupied, "the map"}, {&unseen, "unseen space"}};
+    for (const auto& [voxels, what] : kinds) {
+      if (voxels == &unseen && !links[i].keeps_to_seen) continue;
+      std::vector<double> clear(centres[i].size());
+      bool touching = false;
+      for (size_t s = 0; s < centres[i].size(); ++s) {
+        clear[s] = clearance(*voxels, centres[i][s], links[i].spheres[s].radius, ignore);
+        touching = touching || clear[s] <= 0;
+        if (probe) probe->link_clear[i] = std::min(probe->link_clear[i], clear[s]);
+      }
+      if (touching && touches(*voxels, i, poses[i], centres[i], clear, ignore)) return Contact{names[i], what};
     }
-    if (touching && touches_map(i, poses[i], centres[i], clear, ignore)) return Contact{names[i], "the map"};
   }
   return std::nullopt;
 }
@@ -178,6 +203,11 @@ std::optional<ArmCollisionWorld::Contact> ArmCollisionWorld::Impl::check(const E
 ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
                                      const kinematics::AllowedCollisions& allowed, const octomap::OcTree& map,
                                      double margin, double motion_resolution)
+    : ArmCollisionWorld(robot, allowed, map, margin, motion_resolution, Unseen{}) {}
+
+ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
+                                     const kinematics::AllowedCollisions& allowed, const octomap::OcTree& map,
+                                     double margin, double motion_resolution, const Unseen& unseen)
     : impl_(std::make_unique<Impl>(robot, allowed)) {
   impl_->margin = margin;
   impl_->resolution = motion_resolution;
@@ -189,7 +219,11 @@ ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
       link.shapes.push_back(kinematics::fcl_geometry(s, margin));
       for (const auto& sphere : kinematics::covering_spheres(s, margin)) link.spheres.push_back(sphere);
     }
-    for (int j = 0; j < dof; ++j) link.speed.push_back(robot.speed_bound(i, j, margin));
+    for (int j = 0; j < dof; ++j) {
+      link.speed.push_back(robot.speed_bound(i, j, margin));
+      const bool revolute = robot.chain().joints()[static_cast<size_t>(j)].type != kinematics::Joint::Type::Prismatic;
+      link.keeps_to_seen = link.keeps_to_seen || (revolute && link.speed.back() > 0);
+    }
     impl_->links.push_back(std::move(link));
   }
   for (size_t a = 0; a < names.size(); ++a) {
@@ -225,23 +259,43 @@ ArmCollisionWorld::ArmCollisionWorld(const kinematics::RobotGeometry& robot,
       for (int b = 0; b < n; ++b) {
         for (int c = 0; c < n; ++c) {
           const Eigen::Vector3d p = corner + resolution * Eigen::Vector3d(a, b, c);
-          if ((p - root).norm() <= reach) impl_->cloud.centres.push_back(p);
+          if ((p - root).norm() <= reach) impl_->occupied.cloud.centres.push_back(p);
         }
       }
     }
   }
+  if (unseen.kept) {
+    // The robot's own links at the start, padded: the spheres that hold them.
+    std::vector<std::pair<Eigen::Vector3d, double>> own;
+    const std::vector<Eigen::Isometry3d> poses = robot.link_poses(unseen.posture);
+    for (size_t i = 0; i < impl_->links.size(); ++i) {
+      for (const auto& s : impl_->links[i].spheres) own.emplace_back(poses[i] * s.centre, s.radius + unseen.self_padding);
+    }
+    const auto shoulder = std::find_if(impl_->links.begin(), impl_->links.end(), [](const Link& l) { return l.keeps_to_seen; });
+    if (shoulder != impl_->links.end()) {
+      own.emplace_back(poses[static_cast<size_t>(shoulder - impl_->links.begin())].translation(), unseen.shoulder_space);
+    }
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(reach);
+    for (const Eigen::Vector3d& p : unseen.kept->unseen_border(root - half, root + half)) {
+      if ((p - root).norm() > reach) continue;
+      const bool robot_itself = std::any_of(own.begin(), own.end(), [&](const auto& s) {
+        return (p - s.first).squaredNorm() <= s.second * s.second;
+      });
+      if (!robot_itself) impl_->unseen.cloud.centres.push_back(p);
+    }
+  }
   impl_->voxel = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
   impl_->voxel_half_diagonal = 0.5 * std::sqrt(3.0) * resolution;
-  if (!impl_->cloud.centres.empty()) {
-    impl_->tree = std::make_unique<VoxelTree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  }
+  impl_->occupied.index();
+  impl_->unseen.index();
 }
 
 ArmCollisionWorld::~ArmCollisionWorld() = default;
 ArmCollisionWorld::ArmCollisionWorld(ArmCollisionWorld&&) noexcept = default;
 ArmCollisionWorld& ArmCollisionWorld::operator=(ArmCollisionWorld&&) noexcept = default;
 
-size_t ArmCollisionWorld::voxels() const { return impl_->cloud.centres.size(); }
+size_t ArmCollisionWorld::voxels() const { return impl_->occupied.cloud.centres.size(); }
+size_t ArmCollisionWorld::unseen_voxels() const { return impl_->unseen.cloud.centres.size(); }
 double ArmCollisionWorld::margin() const { return impl_->margin; }
 double ArmCollisionWorld::voxel_size() const { return impl_->voxel->side.x(); }
 double ArmCollisionWorld::motion_resolution() const { return impl_->resolution; }

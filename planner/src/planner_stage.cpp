@@ -130,12 +130,16 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
 
   // The chosen planned on all threads against one world, within the frame's budget; each thread
   // has its own planner (IK restarts and OMPL draw random numbers).
+  // In a stream's kept map the arm keeps to the space seen free.
+  const Eigen::VectorXd from = start ? *start : arm_->robot.home;
   const auto t_world = Clock::now();
-  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution);
+  ArmCollisionWorld::Unseen unseen;
+  if (seen && seen->kept && c.unseen_space == "obstacle") unseen = {seen->kept, from, c.self_padding, c.shoulder_space};
+  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution,
+                                unseen);
   out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();
   const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
   const auto deadline = t0 + seconds(c.time_budget_s);
-  const Eigen::VectorXd from = start ? *start : arm_->robot.home;
   std::atomic<size_t> next{0};
   std::vector<std::exception_ptr> failed(static_cast<size_t>(std::max(1, c.threads)));
   const auto plan_one = [&](ArmPlanner& planner, ArmCandidate& a) {

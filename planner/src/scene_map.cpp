@@ -29,6 +29,13 @@ class KeyGrid {
     bits_.assign((cells + 63) / 64, 0);
     return true;
   }
+  /// Whether k is in the box.
+  bool holds(const octomap::OcTreeKey& k) const {
+    for (int i = 0; i < 3; ++i) {
+      if (k[i] < lo_[i] || static_cast<size_t>(k[i] - lo_[i]) >= size_[i]) return false;
+    }
+    return true;
+  }
   void insert(const octomap::OcTreeKey& k) {
     const size_t i = index(k);
     bits_[i / 64] |= uint64_t{1} << (i % 64);
@@ -126,7 +133,8 @@ void mark_free_towards_camera(const octomap::OcTree& tree, internal::KeyGrid& fr
     if (t_max[dim] > length) return;  // the camera's own voxel is reached
     key[static_cast<unsigned>(dim)] = static_cast<octomap::key_type>(key[static_cast<unsigned>(dim)] + step[dim]);
     t_max[dim] += t_delta[dim];
-    if (key == last || !tree.inBBX(key)) return;
+    // A ray that passes the camera's voxel by a corner (rounding) ends beside it, at the box's rim.
+    if (key == last || !tree.inBBX(key) || !free.holds(key)) return;
     if (free.contains(key)) {
       if (++shared >= kShared) return;
       continue;
@@ -257,10 +265,55 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
 
 Knowledge SceneMap::at(const Eigen::Vector3d& p) const {
   octomap::OcTreeKey key;
-  if (!tree_->inBBX(to_point(p)) || !tree_->coordToKeyChecked(to_point(p), key)) return Knowledge::Unknown;
+  // The box by keys, as the map's updates take it: a voxel the box's face cuts is in it.
+  if (!tree_->coordToKeyChecked(to_point(p), key) || !tree_->inBBX(key)) return Knowledge::Unknown;
   const octomap::OcTreeNode* node = tree_->search(key);
   if (!node) return Knowledge::Unknown;
   return tree_->isNodeOccupied(node) ? Knowledge::Occupied : Knowledge::Free;
+}
+
+std::vector<Eigen::Vector3d> SceneMap::unseen_border(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+  // The keys of the box, one voxel wider on each side so that the neighbours of its free voxels
+  // are in it too.
+  std::vector<Eigen::Vector3d> out;
+  const double res = tree_->getResolution();
+  octomap::OcTreeKey klo, khi;
+  if (!tree_->coordToKeyChecked(to_point(lo - Eigen::Vector3d::Constant(res)), klo) ||
+      !tree_->coordToKeyChecked(to_point(hi + Eigen::Vector3d::Constant(res)), khi)) {
+    return out;
+  }
+  internal::KeyGrid known, border;
+  if (!known.reset(klo, khi, kMaxGridCells) || !border.reset(klo, khi, kMaxGridCells)) return out;
+  const auto inside = [&](const octomap::OcTreeKey& k) {
+    for (unsigned i = 0; i < 3; ++i) {
+      if (k[i] <= klo[i] || k[i] >= khi[i]) return false;  // the box's own voxels, not its rim
+    }
+    return true;
+  };
+  // The map is never pruned (insert()): every leaf is one voxel.
+  std::vector<octomap::OcTreeKey> free_keys;
+  for (auto it = tree_->begin_leafs_bbx(klo, khi), end = tree_->end_leafs_bbx(); it != end; ++it) {
+    const octomap::OcTreeKey k = it.getKey();
+    known.insert(k);
+    if (!tree_->isNodeOccupied(*it) && inside(k)) free_keys.push_back(k);
+  }
+  size_t found = 0;
+  for (const octomap::OcTreeKey& k : free_keys) {
+    for (unsigned axis = 0; axis < 3; ++axis) {
+      for (int step : {-1, 1}) {
+        octomap::OcTreeKey n = k;
+        n[axis] = static_cast<octomap::key_type>(n[axis] + step);
+        if (known.contains(n) || border.contains(n)) continue;
+        border.insert(n);
+        ++found;
+      }
+    }
+  }
+  out.reserve(found);
+  border.each([&](const octomap::OcTreeKey& k) {
+    out.emplace_back(tree_->keyToCoord(k[0]), tree_->keyToCoord(k[1]), tree_->keyToCoord(k[2]));
+  });
+  return out;
 }
 
 size_t SceneMap::voxels() const { return tree_->getNumLeafNodes(); }

@@ -1,11 +1,14 @@
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include "arm_world.hpp"
+#include "graspd/common/geometry.hpp"
 #include "graspd/planner/arm_planner.hpp"
 #include "graspd/planner/planner_stage.hpp"
+#include "graspd/planner/scene_map.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -117,6 +120,95 @@ TEST(ArmPlanner, ABoxBehindAWallGetsNoPlanAndSaysWhy) {
   EXPECT_NE(plan.status, ArmPlanStatus::OutOfReach) << "the box is within reach; the wall is in the way";
   EXPECT_NE(plan.reason.find("the map"), std::string::npos) << to_string(plan.status) << ": " << plan.reason;
   EXPECT_TRUE(plan.to_pregrasp.points.empty());
+}
+
+/// An axis-aligned block of a scene.
+struct Block {
+  Eigen::Vector3d lo, hi;
+};
+
+/// The points a camera at `camera` looking at `target` sees of `blocks`: a ray every `step` rad
+/// within `half_angle` of its axis, each ending on the first block it meets (slab test).
+std::vector<Eigen::Vector3f> scan(const Eigen::Vector3d& camera, const Eigen::Vector3d& target, double half_angle,
+                                  const std::vector<Block>& blocks, double step = 0.004) {
+  const Eigen::Vector3d axis = (target - camera).normalized();
+  const Eigen::Vector3d side = axis.unitOrthogonal(), up = axis.cross(side);
+  std::vector<Eigen::Vector3f> points;
+  for (double a = -half_angle; a <= half_angle; a += step) {
+    for (double b = -half_angle; b <= half_angle; b += step) {
+      const Eigen::Vector3d d = (axis + std::tan(a) * side + std::tan(b) * up).normalized();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Block& k : blocks) {
+        double t0 = 0, t1 = nearest;
+        for (int i = 0; i < 3 && t0 <= t1; ++i) {
+          if (std::abs(d[i]) < 1e-12) {
+            if (camera[i] < k.lo[i] || camera[i] > k.hi[i]) t0 = t1 + 1;
+            continue;
+          }
+          double u = (k.lo[i] - camera[i]) / d[i], v = (k.hi[i] - camera[i]) / d[i];
+          if (u > v) std::swap(u, v);
+          t0 = std::max(t0, u);
+          t1 = std::min(t1, v);
+        }
+        if (t0 <= t1) nearest = std::min(nearest, t0);
+      }
+      if (std::isfinite(nearest)) points.push_back((camera + nearest * d).cast<float>());
+    }
+  }
+  return points;
+}
+
+// The arm keeps to space a camera saw. A box stands behind a low wall on the table. A camera right
+// above the box saw only the box and the table around it: the wall's place was never seen, and the
+// arm gets no plan through it. A planner to which unseen space is free plans one, whatever stands
+// there. Once the head camera has looked around and seen the wall, the grasp posture over the wall
+// is in seen space and no longer refused; the way to it from the tucked start is what stays unseen
+// (the robot's side, which no head view sees).
+TEST(ArmPlanner, ABoxBehindAWallNotSeenYetGetsNoPlanThroughIt) {
+  const ShippedRobot r = shipped();
+  const std::vector<Block> scene{{{0.45, -0.45, 0.70}, {1.0, 0.45, 0.71}},     // the table top
+                                 {{0.60, -0.025, 0.72}, {0.65, 0.025, 0.80}},  // the box
+                                 {{0.50, -0.45, 0.72}, {0.51, 0.45, 0.84}},    // the wall before it
+                                 {{-1.0, -1.5, -0.03}, {2.0, 1.5, -0.02}},     // the floor, below the base
+                                 {{2.0, -1.5, -0.03}, {2.01, 1.5, 2.5}},       // the room's walls
+                                 {{-1.0, 1.5, -0.03}, {2.0, 1.51, 2.5}},
+                                 {{-1.0, -1.51, -0.03}, {2.0, -1.5, 2.5}}};
+  const GraspProposal grasp = top_grasp();
+  ArmPlanner planner(r.robot, GripperConfig{}, generous());
+  const auto world_of = [&](const SceneMap& map, bool unseen_is_obstacle) {
+    ArmCollisionWorld::Unseen u{nullptr, r.robot.home, 0.05, 0.3};
+    if (unseen_is_obstacle) u.kept = &map;
+    return ArmCollisionWorld(r.geometry, r.allowed, map.tree(), 0.002, 0.004, u);
+  };
+
+  SceneConfig room;
+  room.workspace_min = {-0.5, -1.6, -0.1};
+  room.workspace_max = {2.1, 1.6, 1.6};
+  room.max_voxels = 20000000;  // the head's three wide views of the room hold millions
+  SceneMap map(0.01, room);
+  ASSERT_TRUE(map.insert(scan({0.625, 0.0, 1.3}, {0.625, 0.0, 0.7}, 0.15, scene), {0.625, 0.0, 1.3}));
+  ASSERT_EQ(map.at({0.505, 0.0, 0.8}), Knowledge::Unknown) << "the wall is not seen yet";
+  const ArmCollisionWorld blind = world_of(map, true);
+  EXPECT_GT(blind.unseen_voxels(), 1000u);
+  const ArmPlan refused = planner.plan(blind, r.robot.home, grasp);
+  EXPECT_FALSE(refused.planned());
+  EXPECT_NE(refused.status, ArmPlanStatus::StartInvalid) << refused.reason;
+  EXPECT_NE(refused.reason.find("unseen space"), std::string::npos) << to_string(refused.status) << ": " << refused.reason;
+  const ArmPlan careless = planner.plan(world_of(map, false), r.robot.home, grasp);
+  ASSERT_TRUE(careless.planned()) << "unseen space counted free: " << careless.reason;
+  const Eigen::VectorXd& at_grasp = careless.approach.points.back().position;
+  EXPECT_TRUE(blind.collision(at_grasp)) << "the arm at the grasp stands in unseen space";
+
+  const Eigen::Vector3d head(0.15, 0.0, 1.2);  // the head camera, looking around
+  for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.6, 0.0, 0.75), Eigen::Vector3d(0.45, 0.35, 0.8),
+                                        Eigen::Vector3d(0.45, -0.35, 0.8)}) {
+    const auto fused = map.insert(scan(head, target, 0.75, scene), head);
+    ASSERT_TRUE(fused) << fused.error();
+  }
+  ASSERT_EQ(map.at({0.505, 0.0, 0.8}), Knowledge::Occupied) << "the head camera saw the wall";
+  const ArmCollisionWorld seen = world_of(map, true);
+  const ArmCollisionWorld::Skip around_object{{planner.object_region(grasp, 0.01)}, true};
+  EXPECT_FALSE(seen.collision(at_grasp, around_object)) << "the grasp posture is in seen space now";
 }
 
 TEST(ArmPlanner, OutOfReachAndABadStartAreReportedAsSuch) {

@@ -1,5 +1,6 @@
 // The map kept over frames: ray-cast insertion (free, occupied, unknown), what a later frame
 // clears, and the bounds a stream's map keeps.
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -28,6 +29,44 @@ std::vector<Eigen::Vector3f> table_scan(double box_height) {
     }
   }
   return points;
+}
+
+// The border of unseen space: unknown voxels each beside a free one, around the frustum the camera
+// saw through and beyond the workspace box; nothing inside seen space, nothing behind a surface
+// where only occupied voxels face it.
+TEST(SceneMap, TheBorderOfUnseenSpaceIsTheUnknownVoxelsThatFaceFreeOnes) {
+  SceneConfig config;
+  config.workspace_max = {3.0, 3.0, 0.5};  // the camera's rays leave the box at its top
+  SceneMap map(kRes, config);
+  EXPECT_TRUE(map.unseen_border({0, -0.5, -0.2}, {1, 0.5, 0.7}).empty()) << "nothing seen: no border";
+  ASSERT_TRUE(map.insert(table_scan(0.1), kCamera));
+  const std::vector<Eigen::Vector3d> border = map.unseen_border({0, -0.5, -0.2}, {1, 0.5, 0.7});
+  ASSERT_GT(border.size(), 1000u);
+  const double r = kRes;
+  size_t at_box_top = 0;
+  for (const Eigen::Vector3d& p : border) {
+    ASSERT_EQ(map.at(p), Knowledge::Unknown) << p.transpose();
+    bool faces_free = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double step : {-r, r}) {
+        Eigen::Vector3d n = p;
+        n[axis] += step;
+        faces_free = faces_free || map.at(n) == Knowledge::Free;
+      }
+    }
+    ASSERT_TRUE(faces_free) << p.transpose();
+    ASSERT_GE(p.x(), -r);
+    ASSERT_LE(p.z(), 0.7 + r);
+    if (p.z() > 0.5) ++at_box_top;
+  }
+  EXPECT_GT(at_box_top, 0u) << "beyond the workspace box is unseen too";
+  // The frustum's side: beside seen space at the height of the box.
+  const auto near = [&](const Eigen::Vector3d& q) {
+    return std::any_of(border.begin(), border.end(), [&](const Eigen::Vector3d& p) { return (p - q).norm() < 0.03; });
+  };
+  EXPECT_TRUE(near({0.5, 0.16, 0.05})) << "the side of what the camera saw";
+  EXPECT_FALSE(near({0.5, 0.0, -0.05})) << "under the table: behind its occupied top, no free voxel beside it";
+  EXPECT_FALSE(near({0.47, 0.05, 0.3})) << "seen free";
 }
 
 // Space between the camera and what it saw is free, the surfaces occupied, what lies behind them

@@ -127,6 +127,17 @@ struct ArmPlanningConfig {
   /// IK solutions at the grasp tried for an orientation other than the proposer's (the
   /// proposer's gets ArmPlannerOptions' six): fewer, so that many turns fit the budget.
   int turn_ik_attempts = 2;
+  /// "obstacle": planned in a stream's kept map (perception.map kept), the arm moves only through
+  /// space seen free: the border of the space never seen is an obstacle to it (docs/service.md
+  /// "Unseen space and the arm"); "free": unseen space is free for the arm, as in a frame's own map.
+  std::string unseen_space = "free";
+  /// m: unseen space within this of the robot's links at the start posture is not an obstacle (the
+  /// head camera does not see the robot itself, and the robot is where it stands).
+  double self_padding = 0.05;
+  /// m: nor within this of the arm's shoulder (the first link a revolute joint moves) at the start:
+  /// the space right in front of the robot's chest, where the upper arm swings, lies under the
+  /// head camera, which cannot look into it.
+  double shoulder_space = 0.3;
   /// s: a joint state (graspd/v1/joint_state) older than this when a frame is planned is not used:
   /// the arm is planned from the home posture.
   double joint_state_max_age_s = 1.0;

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The robot arm's collision world (issue 11): the robot's links (their URDF shapes, grown by a
-/// margin) against the occupied voxels of the frame's OctoMap within the arm's reach, and against
-/// each other through the allowed-collision matrix.
+/// The robot arm's collision world: the robot's links (their URDF shapes, grown by a margin)
+/// against the occupied voxels of the frame's OctoMap within the arm's reach, against the border of
+/// the space never seen where the map is a stream's kept one, and against each other through the
+/// allowed-collision matrix.
 ///
 /// Every check first bounds each link's clearance with spheres that hold its shapes
 /// (kinematics::covering_spheres) and the nearest occupied voxel (a k-d tree of the voxel centres);
@@ -28,6 +29,8 @@ class OcTree;
 
 namespace graspd::planner {
 
+class SceneMap;
+
 class ArmCollisionWorld {
  public:
   /// A box in the base frame whose voxels are not obstacles (at the grasp: the object).
@@ -45,6 +48,23 @@ class ArmCollisionWorld {
   /// read-only after construction and may be queried from several threads.
   ArmCollisionWorld(const kinematics::RobotGeometry& robot, const kinematics::AllowedCollisions& allowed,
                     const octomap::OcTree& map, double margin, double motion_resolution = 0.004);
+
+  /// Space never seen, as an obstacle: the voxels of `kept` that border it within the arm's reach
+  /// (SceneMap::unseen_border) are obstacles to the arm's links like occupied ones, so that the
+  /// arm moves only through space seen free. The arm's links are those a revolute joint moves; the
+  /// robot's body, which the torso lift at most moves, rises and sinks in its own column, which its
+  /// camera cannot see. Border voxels within `self_padding` of the robot's links at `posture` (its
+  /// start), or within `shoulder_space` of the shoulder there (the origin of the first link a
+  /// revolute joint moves), are no obstacles: the robot stands in space its own camera does not
+  /// see, and the space right in front of its chest lies under the camera.
+  struct Unseen {
+    const SceneMap* kept = nullptr;
+    Eigen::VectorXd posture;
+    double self_padding = 0.05;
+    double shoulder_space = 0.3;
+  };
+  ArmCollisionWorld(const kinematics::RobotGeometry& robot, const kinematics::AllowedCollisions& allowed,
+                    const octomap::OcTree& map, double margin, double motion_resolution, const Unseen& unseen);
   ~ArmCollisionWorld();
   ArmCollisionWorld(ArmCollisionWorld&&) noexcept;
   ArmCollisionWorld& operator=(ArmCollisionWorld&&) noexcept;
@@ -59,8 +79,8 @@ class ArmCollisionWorld {
     bool tool_checked = false;
   };
 
-  /// What touches at q (the planning group's joints): two links (names in alphabetical order), or
-  /// a link and "the map"; nullopt when nothing does.
+  /// What touches at q (the planning group's joints): two links (names in alphabetical order), a
+  /// link and "the map" (occupied space), or a link and "unseen space"; nullopt when nothing does.
   struct Contact {
     std::string link, other;
   };
@@ -82,6 +102,8 @@ class ArmCollisionWorld {
 
   /// Occupied voxels kept (within reach).
   size_t voxels() const;
+  /// Voxels of the border of unseen space kept (within reach, away from the robot's own links).
+  size_t unseen_voxels() const;
   double margin() const;
   double voxel_size() const;  ///< m, the map's resolution
   double motion_resolution() const;

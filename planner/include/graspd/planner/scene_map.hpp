@@ -71,6 +71,12 @@ class SceneMap {
   /// What the map says at `p` (base frame); outside the workspace box: unknown.
   Knowledge at(const Eigen::Vector3d& p) const;
 
+  /// The unknown voxels in the box [lo, hi] of the base frame that face a free one, as centres: the
+  /// border of the space seen free. Whatever moves from seen-free space into space never seen
+  /// crosses it, so a motion checked against these voxels stays in seen space. Beyond the
+  /// workspace box everything is unknown: a free voxel on its faces borders it.
+  std::vector<Eigen::Vector3d> unseen_border(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
+
   /// The OctoMap itself, for the collision checks (occupied leaves: isNodeOccupied).
   const octomap::OcTree& tree() const { return *tree_; }
 
