@@ -130,7 +130,7 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
 
   // The chosen planned on all threads against one world, within the frame's budget; each thread
   // has its own planner (IK restarts and OMPL draw random numbers).
-  // In a stream's kept map the arm keeps to the space seen free.
+  // With planner.arm.unseen_space "obstacle", the arm keeps to the space seen free in a stream's kept map.
   const Eigen::VectorXd from = start ? *start : arm_->robot.home;
   const auto t_world = Clock::now();
   ArmCollisionWorld::Unseen unseen;
