@@ -82,6 +82,8 @@ planner:
     max_voxels: 2000000        # a frame that could grow a map past this is not inserted (logged)
     max_range: 3.0             # m: readings farther are not used
     max_camera_jump: 0.5       # m: a frame whose camera moved farther since the last one fused is not fused
+    self_filter: true          # with planner.arm.enabled: the robot's own links are cut out of each frame's map
+    self_filter_padding: 0.03  # m around them
 service:
   request_timeout_s: 10.0
   heartbeat_period_s: 0.25

@@ -22,7 +22,8 @@ add_library(graspd_planner STATIC
   src/grasp_checker.cpp
   src/planner_stage.cpp
   src/scene.cpp
-  src/scene_map.cpp)
+  src/scene_map.cpp
+  src/self_filter.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
   PUBLIC graspd_core graspd_kinematics graspd_octomap

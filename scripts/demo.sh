@@ -22,7 +22,7 @@ mkdir -p "$out"
 config=()
 retries=()
 if [ "$executor" = arm ]; then
-  printf 'planner:\n  arm:\n    enabled: true\n' >"$out/arm.yaml"
+  printf 'perception:\n  map: kept\nplanner:\n  arm:\n    enabled: true\n' >"$out/arm.yaml"
   config=(--config "$out/arm.yaml")
   # The robot walks to a new side of the table after each failure (half its grasps are out of the
   # arm's reach from where it stands): it gives up after 5 in a row, not the thesis's 2.

@@ -2,8 +2,9 @@
 // scene, renders its depth camera (with the thesis's sensor noise), sends each frame to graspd
 // over DDS, executes the best grasp it gets back in Simbody physics, reports the outcome, and
 // repeats until the scene is cleared or it gives up. With --executor arm it is the robot of
-// planner.arm.robot: it stands at the table or the furniture, sees with its head camera, sends its
-// joint state, and its arm follows the trajectory graspd planned for the best reachable grasp.
+// planner.arm.robot: it stands at the table or the furniture, looks around with its head camera
+// wherever it comes to stand (--views, on one stream that graspd keeps a map of), sends its joint
+// state, and its arm follows the trajectory graspd planned for the best reachable grasp.
 // With --serve it is the simulated world of a benchmark instead (mock_world.hpp): scenes, frames
 // and grasps on request over DDS.
 #include <algorithm>
@@ -25,6 +26,9 @@
 #include "mock_world.hpp"
 
 namespace {
+
+/// The head camera's stream, on which graspd keeps what the robot saw where it stands.
+constexpr const char* kHeadStream = "head";
 
 graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::TrajectoryInfo& t) {
   graspd::kinematics::JointTrajectory out;
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
   bool no_noise = false;
   double timeout = 30;
   std::string overlay_dir, executor = "gripper";
+  int views = 3;
   app.add_option("--objects", objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
   app.add_option("--scenes", scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "scenes, cameras and noise are deterministic per seed");
@@ -78,6 +83,11 @@ int main(int argc, char** argv) {
                  "planner.arm.robot at the table or furniture, its head camera, its arm following the trajectory "
                  "graspd plans (start graspd with planner.arm.enabled: true)")
       ->check(CLI::IsMember({"gripper", "arm"}));
+  app.add_option("--views", views,
+                 "with --executor arm: wherever the robot comes to stand, its head first looks over the workspace "
+                 "in this many views, sent on stream 'head' for graspd to keep (start graspd with perception.map: "
+                 "kept); then each attempt's frame on the same stream. 0: one frame per attempt, no stream")
+      ->check(CLI::Range(0, 12));
   CLI11_PARSE(app, argc, argv);
   graspd::setup_logging("mockrobot", options.log_level);
   graspd::install_shutdown_handlers();
@@ -103,6 +113,39 @@ int main(int argc, char** argv) {
         max_failures > 0 ? max_failures : graspd::sim::default_max_failures(episode_config.protocol);
     episode_config.noise = !no_noise;
     const graspd::sim::FreeFlyingGripper gripper(config.gripper);
+    const bool looks = arm && views > 0;
+    if (looks) {
+      // Whether graspd keeps what the head sees; it answers the views either way.
+      auto status = client.map(graspd::client::MapAction::Status, "", std::chrono::duration<double>(timeout));
+      if (status && status->mode != "kept") {
+        spdlog::warn("graspd keeps no map (perception.map: {}): the head's views are answered but not kept; start it "
+                     "with perception.map: kept, or pass --views 0",
+                     status->mode);
+      }
+    }
+    const auto request_of = [&](const graspd::sim::Episode::Frame& frame, const Eigen::Isometry3d& T_world_base) {
+      graspd::client::DepthRequest r;
+      r.depth = graspd::client::depth_to_millimetres(frame.image.depth);
+      r.camera = graspd::client::camera_info(camera, T_world_base.inverse() * frame.T_world_camera);
+      if (looks) r.stream_id = kHeadStream;
+      return r;
+    };
+    // Standing somewhere new: graspd's map of the old place is cleared, and the head looks around.
+    const auto look_around = [&](graspd::sim::Episode& episode, const graspd::sim::RobotStance& stance,
+                                 const Eigen::Vector3d& centre) {
+      auto cleared = client.map(graspd::client::MapAction::Clear, kHeadStream, std::chrono::duration<double>(timeout));
+      if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
+      int sent = 0;
+      for (const Eigen::Vector3d& target : graspd::sim::looked_around_targets(stance.T_world_base, centre, views)) {
+        const auto frame = episode.render(arm->camera_pose(stance.T_world_base, target));
+        if (!graspd::sim::measures_anything(frame.image)) continue;  // not a frame to send
+        auto answer = client.request(request_of(frame, stance.T_world_base), std::chrono::duration<double>(timeout));
+        if (!answer) throw std::runtime_error(answer.error());
+        if (!answer->ok) spdlog::warn("graspd refused a view of the head: {}", answer->message);
+        sent += answer->ok;
+      }
+      std::cout << fmt::format("  looked around: {} of {} views sent\n", sent, views);
+    };
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
       graspd::sim::Episode episode(episode_config, seed, k);
@@ -111,19 +154,36 @@ int main(int argc, char** argv) {
       for (const auto& o : episode.objects()) shapes += fmt::format(" {}={}", o.id, o.shape);
       std::cout << fmt::format("scene {} (seed {}, {}): {} objects:{}\n", k + 1, episode.scene_seed(), episode.kind(),
                                episode.initial_objects(), shapes);
+      std::optional<Eigen::Isometry3d> stood;  // where the robot's base stood for the last attempt
       while (!episode.done() && !graspd::shutdown_requested()) {
         // The free gripper's world is graspd's base frame; a robot's base is where it stands.
         graspd::sim::RobotStance stance;
+        graspd::sim::Episode::Frame frame;
         if (arm) {
-          stance = graspd::sim::robot_stance(*arm, episode, episode.next_view());
+          const graspd::sim::Episode::View view = episode.next_view();
+          stance = graspd::sim::robot_stance(*arm, episode, view);
           const auto names = arm->robot().chain.joint_names();
           const Eigen::VectorXd& home = arm->robot().home;  // the arm returns home after every attempt
           client.send_joint_state(names, std::vector<double>(home.data(), home.data() + home.size()));
+          const auto moved = [&] { return !stood || !stance.T_world_base.isApprox(*stood, 1e-9); };
+          if (looks && moved()) look_around(episode, stance, view.target);
+          stood = stance.T_world_base;
+          frame = episode.render(stance.T_world_camera);
+          if (!graspd::sim::measures_anything(frame.image)) {
+            // Not a frame to send: the robot turns its head, or stands farther back.
+            if (auto better = graspd::sim::view_that_measures(*arm, episode, view)) {
+              stance = better->stance;
+              std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m farther back\n",
+                                       better->head_turns, better->stepped_back);
+              if (looks && moved()) look_around(episode, stance, view.target);
+              stood = stance.T_world_base;
+              frame = std::move(better->frame);
+            }
+          }
+        } else {
+          frame = episode.next_frame();
         }
-        const auto frame = arm ? episode.render(stance.T_world_camera) : episode.next_frame();
-        graspd::client::DepthRequest req;
-        req.depth = graspd::client::depth_to_millimetres(frame.image.depth);
-        req.camera = graspd::client::camera_info(camera, stance.T_world_base.inverse() * frame.T_world_camera);
+        const graspd::client::DepthRequest req = request_of(frame, stance.T_world_base);
         auto result = client.request(req, std::chrono::duration<double>(timeout));
         if (!result) throw std::runtime_error(result.error());
         if (arm && result->ok && !result->arm) {

@@ -32,7 +32,7 @@ graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_
                  unit/inference/test_gpnet_proposer.cpp)
 set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
 graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp unit/planner/test_arm_collision.cpp
-  unit/planner/test_arm_planner.cpp unit/planner/test_scene_map.cpp)
+  unit/planner/test_arm_planner.cpp unit/planner/test_scene_map.cpp unit/planner/test_self_filter.cpp)
 set(GRASPD_TEST_LIBS graspd_service)
 graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service/test_child_process.cpp
                  unit/service/test_frame_queue.cpp)

@@ -50,7 +50,7 @@ Pipeline::Pipeline(const Config& config)
     : perception_(std::make_unique<perception::PerceptionStage>(config.perception, config.planner.unseen_space != "free")),
       inference_(std::make_unique<inference::InferenceStage>(config.inference, config.gripper)),
       planner_(std::make_unique<planner::PlannerStage>(config.gripper, config.planner)),
-      scene_(std::make_unique<planner::Scene>(config.perception, config.planner.scene)) {}
+      scene_(std::make_unique<planner::Scene>(config.perception, config.planner.scene, planner_->arm())) {}
 Pipeline::~Pipeline() = default;
 
 std::string Pipeline::proposer_name() const { return inference_->proposer_name(); }

@@ -22,18 +22,6 @@
 
 namespace graspd::bench {
 
-std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
-                                                   int views) {
-  constexpr double kRadius = 0.25;
-  const Eigen::Vector3d left = T_world_base.linear().col(1), up = Eigen::Vector3d::UnitZ();
-  std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i < views; ++i) {
-    const double a = 2 * M_PI * i / views;
-    out.push_back(target + kRadius * (std::cos(a) * left + std::sin(a) * up));
-  }
-  return out;
-}
-
 sim::EpisodeConfig episode_config(const ProtocolConfig& p) {
   sim::EpisodeConfig c;
   c.protocol = sim::parse_protocol(p.protocol);
@@ -89,6 +77,18 @@ class InProcessBackend final : public Backend {
       stood_ = true;
       if (moved && protocol_.views > 0) views = look_around(stance, view.target);
       frame = episode_->render(stance.T_world_camera);
+      if (!sim::measures_anything(frame.image)) {
+        // Not a frame to send: the robot turns its head, or stands farther back and looks around
+        // there first.
+        if (auto better = sim::view_that_measures(*arm_, *episode_, view, protocol_.base_radius,
+                                                  protocol_.base_clearance)) {
+          if (!better->stance.T_world_base.isApprox(T_world_base_, 1e-9)) {
+            T_world_base_ = better->stance.T_world_base;
+            if (protocol_.views > 0) views += look_around(better->stance, view.target);
+          }
+          frame = std::move(better->frame);
+        }
+      }
     } else {
       frame = episode_->next_frame();
     }
@@ -169,9 +169,9 @@ class InProcessBackend final : public Backend {
   int look_around(const sim::RobotStance& stance, const Eigen::Vector3d& centre) {
     pipeline_.clear_map(kHeadStream);
     int sent = 0;
-    for (const Eigen::Vector3d& target : looked_around_targets(stance.T_world_base, centre, protocol_.views)) {
+    for (const Eigen::Vector3d& target : sim::looked_around_targets(stance.T_world_base, centre, protocol_.views)) {
       const sim::Episode::Frame frame = episode_->render(arm_->camera_pose(stance.T_world_base, target));
-      if (cv::countNonZero(frame.image.depth > 0) == 0) continue;
+      if (!sim::measures_anything(frame.image)) continue;
       // A view graspd refuses adds nothing to the map; the attempt's own frame gets the answer.
       if (pipeline_.look(request_of(frame))) ++sent;
     }

@@ -176,6 +176,8 @@ std::vector<std::string> SceneConfig::validate() const {
   require(e, max_voxels >= 1000, "planner.scene.max_voxels must be >= 1000");
   require(e, max_range > 0, "planner.scene.max_range must be > 0");
   require(e, max_camera_jump > 0, "planner.scene.max_camera_jump must be > 0");
+  require(e, self_filter_padding >= 0 && self_filter_padding <= 0.5,
+          "planner.scene.self_filter_padding must be in [0, 0.5] m");
   return e;
 }
 
@@ -351,6 +353,11 @@ std::string Config::summary() const {
     emit(s, "scene_max_camera_jump", planner.scene.max_camera_jump, f);
   }
   if (planner.arm.enabled) {
+    if (planner.scene.self_filter) {
+      emit(s, "self_filter_padding", planner.scene.self_filter_padding, f);
+    } else {
+      emit(s, "self_filter", "off", f);
+    }
     emit(s, "arm_robot", planner.arm.robot.empty() ? std::string("(shipped)") : planner.arm.robot, f);
     emit(s, "arm_top_k", planner.arm.top_k, f);
     emit(s, "arm_time_budget_s", planner.arm.time_budget_s, f);
@@ -473,7 +480,8 @@ Config load_config(const std::string& path) {
                  auto& sc = pl.scene;
                  r.get("workspace_min", sc.workspace_min).get("workspace_max", sc.workspace_max)
                      .get("max_voxels", sc.max_voxels).get("max_range", sc.max_range)
-                     .get("max_camera_jump", sc.max_camera_jump);
+                     .get("max_camera_jump", sc.max_camera_jump).get("self_filter", sc.self_filter)
+                     .get("self_filter_padding", sc.self_filter_padding);
                })
           .finish();
       auto& s = c.service;

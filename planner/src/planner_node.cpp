@@ -71,7 +71,7 @@ struct PlannerNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         stage(c.gripper, c.planner),
-        scene(c.perception, c.planner.scene),
+        scene(c.perception, c.planner.scene, stage.arm()),
         link(p, "planner", c.service),
         map_topic(p, topics::kCollisionMap),
         candidates_topic(p, topics::kCandidates),
@@ -145,7 +145,8 @@ struct PlannerNode::Impl {
       return;
     }
     const std::optional<Eigen::VectorXd> from = start_posture();
-    const SceneUse use = scene.update(m.stream_id, *m.tree, c.T_base_camera, c.stamp.sec + 1e-9 * c.stamp.nanosec);
+    const SceneUse use = scene.update(m.stream_id, *m.tree, c.T_base_camera, c.stamp.sec + 1e-9 * c.stamp.nanosec,
+                                      from ? &*from : nullptr);
     if (!use.note.empty()) spdlog::warn("request {}: {}", id, use.note);
     const SeenSpace seen{&m.sight, use.kept ? scene.map(m.stream_id) : nullptr};
     const Plan answer = stage.plan(*use.map, std::move(c.grasps), from ? &*from : nullptr, &seen);
@@ -174,6 +175,10 @@ struct PlannerNode::Impl {
     }
     names.push_back("collision_map");  // built beside inference (perception_node.cpp)
     timings.push_back({nullptr, m.build_ms});
+    if (use.self_filtered) {
+      names.push_back("self_filter");  // the robot's links cut out of the frame's map
+      timings.push_back({nullptr, use.self_ms});
+    }
     if (use.kept) {
       names.push_back("scene_map");  // the frame ray-cast into its stream's map
       timings.push_back({nullptr, use.fuse_ms});
@@ -195,6 +200,10 @@ struct PlannerNode::Impl {
     std::string why;
     for (const auto& [check, n] : answer.rejected) why += fmt::format(", {} {}", n, to_string(check));
     spdlog::debug("request {}: {} grasps clear{} ({:.1f} ms)", id, answer.clear, why, ms);
+    if (use.self_voxels > 0) {
+      spdlog::debug("request {}: {} voxels of the frame on the robot's own links, cut out ({:.1f} ms)", id,
+                    use.self_voxels, use.self_ms);
+    }
     if (use.kept) {
       spdlog::debug("request {}: planned in the map of stream '{}': {} frames, {} voxels ({:.1f} ms to add this one)", id,
                     m.stream_id, use.frames, use.voxels, use.fuse_ms);

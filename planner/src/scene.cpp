@@ -5,13 +5,23 @@
 
 namespace graspd::planner {
 
-Scene::Scene(const PerceptionConfig& perception, const SceneConfig& config)
-    : keep_(perception.map == "kept"), resolution_(perception.octomap_resolution), config_(config) {}
+Scene::Scene(const PerceptionConfig& perception, const SceneConfig& config, const ArmRobot* robot)
+    : keep_(perception.map == "kept"), resolution_(perception.octomap_resolution), config_(config), robot_(robot) {
+  if (robot_ && config_.self_filter) self_filter_.emplace(robot_->geometry, config_.self_filter_padding);
+}
 
-SceneUse Scene::update(const std::string& stream_id, const octomap::OcTree& frame_map,
-                       const Eigen::Isometry3d& T_base_camera, double stamp_s) {
+SceneUse Scene::update(const std::string& stream_id, octomap::OcTree& frame_map,
+                       const Eigen::Isometry3d& T_base_camera, double stamp_s, const Eigen::VectorXd* posture) {
   SceneUse use;
   use.map = &frame_map;
+  std::vector<Eigen::Vector3f> on_robot;
+  if (self_filter_) {
+    const auto t0 = std::chrono::steady_clock::now();
+    on_robot = self_filter_->cut(frame_map, posture ? *posture : robot_->robot.home);
+    use.self_filtered = true;
+    use.self_voxels = on_robot.size();
+    use.self_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
   if (!keep_ || stream_id.empty()) return use;
   auto it = streams_.find(stream_id);
   if (it == streams_.end()) it = streams_.emplace(stream_id, Stream{SceneMap(resolution_, config_)}).first;
@@ -33,7 +43,7 @@ SceneUse Scene::update(const std::string& stream_id, const octomap::OcTree& fram
     }
   }
   if (use.note.empty()) {
-    auto fused = s.map.insert(occupied_centres(frame_map), camera);
+    auto fused = s.map.insert(occupied_centres(frame_map), camera, on_robot);
     if (fused) {
       s.camera = camera;
       s.stamp_s = stamp_s;

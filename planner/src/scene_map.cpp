@@ -191,13 +191,14 @@ void SceneMap::clear() {
 }
 
 tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen::Vector3f>& points,
-                                                        const Eigen::Vector3d& origin) {
+                                                        const Eigen::Vector3d& origin,
+                                                        const std::vector<Eigen::Vector3f>& robot_points) {
   const auto start = std::chrono::steady_clock::now();
   const octomap::point3d o = to_point(origin);
   // The readings the map uses: inside the workspace box and within range (as OctoMap's own
   // computeUpdate with a bounding box), and the box of keys their rays can touch.
   std::vector<octomap::point3d> ends;
-  ends.reserve(points.size());
+  ends.reserve(points.size() + robot_points.size());
   octomap::OcTreeKey lo, hi, key;
   if (!tree_->coordToKeyChecked(o, lo)) {
     return tl::unexpected(fmt::format("the frame was not added to the map: its camera at ({:.2f}, {:.2f}, {:.2f}) m "
@@ -206,24 +207,32 @@ tl::expected<FrameFusion, std::string> SceneMap::insert(const std::vector<Eigen:
   }
   hi = lo;
   const double max_range_sq = config_.max_range * config_.max_range;
-  for (const auto& p : points) {
+  const auto take = [&](const Eigen::Vector3f& p) {
     const octomap::point3d e(p.x(), p.y(), p.z());
-    if (!tree_->inBBX(e) || (e - o).norm_sq() > max_range_sq || !tree_->coordToKeyChecked(e, key)) continue;
+    if (!tree_->inBBX(e) || (e - o).norm_sq() > max_range_sq || !tree_->coordToKeyChecked(e, key)) return;
     ends.push_back(e);
     for (int i = 0; i < 3; ++i) {
       lo[i] = std::min(lo[i], key[i]);
       hi[i] = std::max(hi[i], key[i]);
     }
-  }
+  };
+  for (const auto& p : points) take(p);
+  const size_t surfaces = ends.size();  // the rest are the robot's
+  for (const auto& p : robot_points) take(p);
   if (!occupied_->reset(lo, hi, kMaxGridCells) || !free_->reset(lo, hi, kMaxGridCells)) {
     return tl::unexpected(
         fmt::format("the frame was not added to the map: its rays span more than {} voxels (the "
                     "camera at ({:.2f}, {:.2f}, {:.2f}) m); shrink planner.scene.max_range",
                     kMaxGridCells, origin.x(), origin.y(), origin.z()));
   }
-  for (const auto& e : ends) {
-    occupied_->insert(tree_->coordToKey(e));
-    mark_free_towards_camera(*tree_, *free_, e, o);
+  for (size_t i = 0; i < ends.size(); ++i) {
+    const octomap::OcTreeKey k = tree_->coordToKey(ends[i]);
+    if (i < surfaces) {
+      occupied_->insert(k);
+    } else {
+      free_->insert(k);
+    }
+    mark_free_towards_camera(*tree_, *free_, ends[i], o);
   }
   // Occupied wins over free within a frame; each new key can add at most one leaf.
   std::vector<octomap::OcTreeKey> free_keys, occupied_keys;

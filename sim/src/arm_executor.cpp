@@ -504,4 +504,50 @@ RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const E
   return s;
 }
 
+std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
+                                                   int views) {
+  constexpr double kRadius = 0.25;
+  const Eigen::Vector3d left = T_world_base.linear().col(1), up = Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < views; ++i) {
+    const double a = 2 * M_PI * i / views;
+    out.push_back(target + kRadius * (std::cos(a) * left + std::sin(a) * up));
+  }
+  return out;
+}
+
+bool measures_anything(const DepthImage& image) {
+  for (int r = 0; r < image.depth.rows; ++r) {
+    const float* row = image.depth.ptr<float>(r);
+    for (int c = 0; c < image.depth.cols; ++c) {
+      if (std::isfinite(row[c]) && row[c] > 0) return true;
+    }
+  }
+  return false;
+}
+
+std::optional<MeasuringView> view_that_measures(const ArmExecutor& arm, Episode& episode, const Episode::View& view,
+                                                double base_radius, double clearance) {
+  constexpr double kStepBack = 0.25;
+  constexpr int kStepsBack = 3;
+  constexpr int kHeadTurns = 4;
+  for (int back = 0; back <= kStepsBack; ++back) {
+    MeasuringView v;
+    v.stepped_back = back * kStepBack;
+    v.stance = robot_stance(arm, episode, view, base_radius, clearance + v.stepped_back);
+    std::vector<Eigen::Isometry3d> cameras{v.stance.T_world_camera};
+    for (const Eigen::Vector3d& t : looked_around_targets(v.stance.T_world_base, view.target, kHeadTurns)) {
+      cameras.push_back(arm.camera_pose(v.stance.T_world_base, t));
+    }
+    for (size_t k = 0; k < cameras.size(); ++k) {
+      v.frame = episode.render(cameras[k]);
+      if (!measures_anything(v.frame.image)) continue;
+      v.stance.T_world_camera = cameras[k];
+      v.head_turns = static_cast<int>(k);
+      return v;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace graspd::sim

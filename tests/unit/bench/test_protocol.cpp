@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "graspd/bench/protocol.hpp"
+#include "graspd/sim/arm_executor.hpp"
 
 namespace graspd::bench {
 namespace {
@@ -136,7 +137,7 @@ TEST(ArmViews, TheHeadLooksAroundTheCentreAcrossTheBasesForwardAxis) {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   T_world_base.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // facing +y
   const Eigen::Vector3d centre(0.0, 0.8, 0.75);
-  const auto targets = looked_around_targets(T_world_base, centre, 3);
+  const auto targets = sim::looked_around_targets(T_world_base, centre, 3);
   ASSERT_EQ(targets.size(), 3u);
   EXPECT_TRUE(targets[0].isApprox(centre + Eigen::Vector3d(-0.25, 0, 0))) << targets[0].transpose();  // its left
   bool above = false, below = false;
@@ -147,7 +148,7 @@ TEST(ArmViews, TheHeadLooksAroundTheCentreAcrossTheBasesForwardAxis) {
     below = below || t.z() < centre.z() - 0.1;
   }
   EXPECT_TRUE(above && below);
-  EXPECT_TRUE(looked_around_targets(T_world_base, centre, 0).empty());
+  EXPECT_TRUE(sim::looked_around_targets(T_world_base, centre, 0).empty());
 }
 
 /// A closed box as OBJ text (size in metres).

@@ -202,12 +202,12 @@ bool occupied(const octomap::OcTree& map, double x, double y, double z) {
 // perception.map frame: every frame is planned against its own map. kept: a stream's frames go
 // into its map, which keeps what an earlier frame saw; frames without a stream get their own.
 TEST(Scene, KeptStreamsRememberWhatEarlierFramesSawFramesAndUnnamedStreamsDoNot) {
-  const auto with_box = occupied_only(table_scan(0.1));
+  auto with_box = occupied_only(table_scan(0.1));
   // The second frame looks at the table beside the box only.
   std::vector<Eigen::Vector3f> beside;
   for (const auto& p : table_scan(0.0))
     if (p.x() < 0.45) beside.push_back(p);
-  const auto without = occupied_only(beside);
+  auto without = occupied_only(beside);
 
   PerceptionConfig frame_mode;
   Scene frames(frame_mode, SceneConfig{});
@@ -243,7 +243,7 @@ TEST(Scene, OutOfOrderFramesAndCameraJumpsAreNotFused) {
   PerceptionConfig kept_mode;
   kept_mode.map = "kept";
   Scene kept(kept_mode, SceneConfig{});
-  const auto frame = occupied_only(table_scan(0.1));
+  auto frame = occupied_only(table_scan(0.1));
   ASSERT_TRUE(kept.update("cam", frame, camera_at(kCamera), 10.0).kept);
   const SceneUse late = kept.update("cam", frame, camera_at(kCamera), 9.5);
   EXPECT_FALSE(late.kept);

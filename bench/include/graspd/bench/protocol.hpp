@@ -44,7 +44,7 @@ struct ProtocolConfig {
   double base_radius = 0.27;     ///< m, the robot's base (executor "arm")
   double base_clearance = 0.05;  ///< m it keeps from the table or the furniture (executor "arm")
   /// Executor "arm": wherever the robot comes to stand, it first turns its head over the
-  /// workspace in this many views (looked_around_targets) and graspd keeps what they saw
+  /// workspace in this many views (sim::looked_around_targets) and graspd keeps what they saw
   /// (perception.map kept, one stream) before the frame of the attempt; the map is started afresh
   /// when the robot stands somewhere else. 0: one frame per attempt, in its own map (the thesis).
   int views = 3;
@@ -52,12 +52,6 @@ struct ProtocolConfig {
   /// The failure limit in force (max_consecutive_failures, or the protocol's default).
   int failure_limit() const;
 };
-
-/// Where the head looks before an attempt (ProtocolConfig::views): `views` points 0.25 m around
-/// `target`, evenly on the circle in the plane across the base's forward axis (left, then on round
-/// over above and below), so that the head turns both ways and up and down within its limits.
-std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
-                                                   int views);
 
 /// The simulation's episode settings of a protocol (the object set loaded once).
 sim::EpisodeConfig episode_config(const ProtocolConfig& p);

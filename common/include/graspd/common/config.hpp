@@ -160,6 +160,11 @@ struct SceneConfig {
   /// m: a frame whose camera is farther than this from the last frame fused into its stream's map
   /// is not fused (the base moved, or the pose is wrong): planner/scene.hpp.
   double max_camera_jump = 0.5;
+  /// With planner.arm.enabled, the robot's own links (its description at the posture planned from,
+  /// grown by self_filter_padding, m) are cut out of every frame's map before it is planned in or
+  /// fused: the arm in view is no obstacle to itself (planner/self_filter.hpp).
+  bool self_filter = true;
+  double self_filter_padding = 0.03;
 
   std::vector<std::string> validate() const;
 };

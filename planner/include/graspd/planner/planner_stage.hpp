@@ -64,6 +64,8 @@ class PlannerStage {
 
   /// The robot the arm is planned for; null when planner.arm is off.
   const kinematics::RobotDescription* robot() const;
+  /// The same with its links' geometry (for the scene's self filter); null when planner.arm is off.
+  const ArmRobot* arm() const { return arm_.get(); }
 
  private:
   /// One candidate's orientations, nearest the proposer's first: (turn, flipped).

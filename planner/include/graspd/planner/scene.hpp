@@ -11,6 +11,10 @@
 /// map instead: when it is older than the newest frame fused (out of order), or when its camera is
 /// farther than planner.scene.max_camera_jump from the last one fused (the base moved, or its pose
 /// is wrong). Clear the stream's map after the base moves.
+///
+/// With a robot (planner.arm.enabled) and planner.scene.self_filter, the robot's own links are cut
+/// out of every frame's map first, in both modes (SelfFilter): the arm in view is not an obstacle,
+/// and in a kept map the space it stands in is seen.
 
 #include <chrono>
 #include <map>
@@ -21,7 +25,9 @@
 #include <Eigen/Geometry>
 
 #include "graspd/common/config.hpp"
+#include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/scene_map.hpp"
+#include "graspd/planner/self_filter.hpp"
 
 namespace octomap {
 class OcTree;
@@ -45,16 +51,21 @@ struct SceneUse {
   size_t frames = 0;   ///< kept: frames in the stream's map
   size_t voxels = 0;   ///< kept: its leaves
   double fuse_ms = 0;  ///< kept: the frame's ray casting and update
+  bool self_filtered = false;  ///< the robot's links were cut out of the frame's map
+  size_t self_voxels = 0;      ///< the frame's voxels on the robot, cut out
+  double self_ms = 0;          ///< the cut
 };
 
 class Scene {
  public:
-  Scene(const PerceptionConfig& perception, const SceneConfig& config);
+  /// `robot`: the robot whose links are cut out of the frames (null: none); it must outlive the scene.
+  Scene(const PerceptionConfig& perception, const SceneConfig& config, const ArmRobot* robot = nullptr);
 
   /// The map to plan a frame against. `frame_map`: the frame's occupied voxels (base frame), which
-  /// must outlive the use; `stamp_s`: the frame's acquisition time.
-  SceneUse update(const std::string& stream_id, const octomap::OcTree& frame_map,
-                  const Eigen::Isometry3d& T_base_camera, double stamp_s);
+  /// must outlive the use, and from which the robot is cut; `stamp_s`: the frame's acquisition time;
+  /// `posture`: the planning group's joints when the frame was taken (null: the home posture).
+  SceneUse update(const std::string& stream_id, octomap::OcTree& frame_map, const Eigen::Isometry3d& T_base_camera,
+                  double stamp_s, const Eigen::VectorXd* posture = nullptr);
 
   /// Forgets a stream's map ("" : every stream's). The next frame starts it afresh.
   void clear(const std::string& stream_id);
@@ -81,6 +92,8 @@ class Scene {
   bool keep_;
   double resolution_;
   SceneConfig config_;
+  const ArmRobot* robot_;
+  std::optional<SelfFilter> self_filter_;
   std::map<std::string, Stream> streams_;
 };
 

@@ -62,8 +62,12 @@ class SceneMap {
   /// end nor its ray), and only the part of a ray inside the workspace box is. A frame that could
   /// grow the map past planner.scene.max_voxels is not inserted: the error says so and what to do,
   /// and the map stays as it was.
+  ///
+  /// `robot_points`: readings of the robot itself (SelfFilter::cut). Their rays are seen through as
+  /// any others, and their own voxels are free: the robot stands there, so nothing else can.
   tl::expected<FrameFusion, std::string> insert(const std::vector<Eigen::Vector3f>& points,
-                                                const Eigen::Vector3d& origin);
+                                                const Eigen::Vector3d& origin,
+                                                const std::vector<Eigen::Vector3f>& robot_points = {});
 
   /// Forgets everything: all space is unknown again.
   void clear();
