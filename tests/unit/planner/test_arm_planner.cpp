@@ -162,9 +162,10 @@ std::vector<Eigen::Vector3f> scan(const Eigen::Vector3d& camera, const Eigen::Ve
 // above the box saw only the box and the table around it: the wall's place was never seen, and the
 // arm gets no plan through it. A planner to which unseen space is free plans one, whatever stands
 // there. Once the head camera has looked around and seen the wall, the grasp posture over the wall
-// is in seen space and no longer refused; the way to it from the tucked start is what stays unseen
-// (the robot's side, which no head view sees).
-TEST(ArmPlanner, ABoxBehindAWallNotSeenYetGetsNoPlanThroughIt) {
+// is in seen space and no longer refused, and from a posture in front of the robot, where the views
+// saw, the arm gets a plan around the wall. The way out of the tucked start stays unseen (the
+// robot's side, which no head view sees).
+TEST(ArmPlanner, ABoxBehindAWallNotSeenYetGetsNoPlanThroughItAndOneAroundItOnceSeen) {
   const ShippedRobot r = shipped();
   const std::vector<Block> scene{{{0.45, -0.45, 0.70}, {1.0, 0.45, 0.71}},     // the table top
                                  {{0.60, -0.025, 0.72}, {0.65, 0.025, 0.80}},  // the box
@@ -201,7 +202,8 @@ TEST(ArmPlanner, ABoxBehindAWallNotSeenYetGetsNoPlanThroughIt) {
 
   const Eigen::Vector3d head(0.15, 0.0, 1.2);  // the head camera, looking around
   for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.6, 0.0, 0.75), Eigen::Vector3d(0.45, 0.35, 0.8),
-                                        Eigen::Vector3d(0.45, -0.35, 0.8)}) {
+                                        Eigen::Vector3d(0.45, -0.35, 0.8),
+                                        Eigen::Vector3d(1.0, 0.0, 1.3)}) {  // and ahead, where the elbow goes
     const auto fused = map.insert(scan(head, target, 0.75, scene), head);
     ASSERT_TRUE(fused) << fused.error();
   }
@@ -209,6 +211,22 @@ TEST(ArmPlanner, ABoxBehindAWallNotSeenYetGetsNoPlanThroughIt) {
   const ArmCollisionWorld seen = world_of(map, true);
   const ArmCollisionWorld::Skip around_object{{planner.object_region(grasp, 0.01)}, true};
   EXPECT_FALSE(seen.collision(at_grasp, around_object)) << "the grasp posture is in seen space now";
+
+  // From a posture in front of the robot, over the table, where the views saw, the arm now gets a
+  // plan to the box, and it goes around the wall it saw.
+  const ArmPlan over_table = planner.plan(world_of(map, false), r.robot.home, top_grasp({0.625, 0.3, 0.78}));
+  ASSERT_TRUE(over_table.planned()) << over_table.reason;
+  const Eigen::VectorXd in_view = over_table.to_pregrasp.points.back().position;
+  ArmCollisionWorld::Unseen from_view{&map, in_view, 0.05, 0.3};
+  const ArmCollisionWorld seen_from_view(r.geometry, r.allowed, map.tree(), 0.002, 0.004, from_view);
+  const ArmPlan around = planner.plan(seen_from_view, in_view, grasp);
+  ASSERT_TRUE(around.planned()) << to_string(around.status) << ": " << around.reason;
+  for (const auto& point : around.to_pregrasp.points) {
+    EXPECT_FALSE(seen_from_view.collision(point.position)) << "the way to the pre-grasp pose touches the wall or unseen space";
+  }
+  for (const auto& point : around.approach.points) {
+    EXPECT_FALSE(seen_from_view.collision(point.position, around_object)) << "the approach touches the wall or unseen space";
+  }
 }
 
 TEST(ArmPlanner, OutOfReachAndABadStartAreReportedAsSuch) {
