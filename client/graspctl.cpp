@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <CLI/CLI.hpp>
+#include <octomap/OcTree.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -220,7 +221,18 @@ int main(int argc, char** argv) {
       }
       if (!overlay_file.empty()) {
         if (const auto made = graspd::client::make_parent_dir(overlay_file); !made) return fail(made.error());
-        const cv::Mat3b overlay = graspd::client::draw_overlay(*depth, *camera, *result);
+        // Planned in a kept map: the overlay shows what it knew around each grasp.
+        std::unique_ptr<octomap::OcTree> kept;
+        if (!stream_id.empty() && result->ok) {
+          auto saved = client.map(graspd::client::MapAction::Save, stream_id, std::chrono::duration<double>(timeout));
+          if (saved) {
+            if (auto tree = graspd::client::read_octree(saved->octree)) kept = std::move(*tree);
+          } else if (!as_json) {
+            std::cout << "the overlay shows no map: " << saved.error() << "\n";
+          }
+        }
+        const cv::Mat3b overlay = kept ? graspd::client::draw_overlay(*depth, *camera, *result, *kept)
+                                       : graspd::client::draw_overlay(*depth, *camera, *result);
         if (!cv::imwrite(overlay_file, overlay)) return fail("cannot write overlay '" + overlay_file + "'");
         if (!as_json) std::cout << "overlay written to " << overlay_file << "\n";
       }

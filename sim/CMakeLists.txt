@@ -46,4 +46,4 @@ add_executable(graspd-sim graspd_sim.cpp)
 target_link_libraries(graspd-sim PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)
 
 add_executable(graspd-mockrobot mockrobot.cpp mock_world.cpp)
-target_link_libraries(graspd-mockrobot PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)
+target_link_libraries(graspd-mockrobot PRIVATE graspd_sim graspd_client graspd_octomap opencv_imgcodecs graspd_warnings)

@@ -13,6 +13,7 @@
 #include <map>
 
 #include <CLI/CLI.hpp>
+#include <octomap/OcTree.h>
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
@@ -239,8 +240,18 @@ int main(int argc, char** argv) {
           }
         }
         if (!overlay_dir.empty()) {
+          // Looking around, the frame was planned in graspd's map of the stream: the overlay shows
+          // what it knew around each grasp.
+          std::unique_ptr<octomap::OcTree> map;
+          if (looks && result->ok) {
+            auto saved = client.map(graspd::client::MapAction::Save, kHeadStream, std::chrono::duration<double>(timeout));
+            if (saved) {
+              if (auto tree = graspd::client::read_octree(saved->octree)) map = std::move(*tree);
+            }
+          }
           cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", overlay_dir, k + 1, attempts),
-                      graspd::client::draw_overlay(req.depth, req.camera, *result));
+                      map ? graspd::client::draw_overlay(req.depth, req.camera, *result, *map)
+                          : graspd::client::draw_overlay(req.depth, req.camera, *result));
         }
         std::cout << fmt::format("  attempt {}: {}\n", attempts, outcome) << std::flush;
       }

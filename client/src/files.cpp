@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -235,8 +237,37 @@ cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit) {
   return m;
 }
 
-cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result, double min_depth,
-                       double max_depth) {
+namespace {
+
+/// What `map` knew of the gripper's space around each grasp, drawn as a dot per voxel: occupied and
+/// unknown; seen free is left undrawn.
+void draw_known_space(cv::Mat3b& out, const PinholeCamera& cam, const Result& result, const octomap::OcTree& map) {
+  const double res = map.getResolution();
+  for (const auto& g : result.grasps) {
+    // The grasp frame: x closing, z the approach (towards the object); the fingers reach 2 cm back
+    // from the grasp point, the palm and the approach behind them.
+    const double half = 0.5 * g.width + res;
+    for (double z = -0.06; z <= 0.01 + 1e-9; z += res) {
+      for (double x = -half; x <= half + 1e-9; x += res) {
+        for (double y = -res; y <= res + 1e-9; y += res) {
+          const Eigen::Vector3d local(x, y, z);
+          const Eigen::Vector3d p = g.T_base_grasp * local;
+          const octomap::OcTreeNode* node = map.search(p.x(), p.y(), p.z());
+          if (node && !map.isNodeOccupied(node)) continue;
+          const Eigen::Vector3d c = g.T_camera_grasp * local;
+          if (c.z() <= 0) continue;
+          const Eigen::Vector2d uv = cam.project(c);
+          const cv::Point at(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+          const cv::Vec3b colour = node ? kOverlayOccupied : kOverlayUnknown;
+          cv::circle(out, at, 1, cv::Scalar(colour[0], colour[1], colour[2]), cv::FILLED);
+        }
+      }
+    }
+  }
+}
+
+cv::Mat3b overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result, const octomap::OcTree* map,
+                  double min_depth, double max_depth) {
   const cv::Mat1f z = depth_in_metres(depth, camera.depth_unit);
   cv::Mat1b scaled(z.size());
   cv::Mat1b missing(z.size());
@@ -254,6 +285,7 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
   out = out * 0.6;
 
   const PinholeCamera cam = PinholeCamera::from_k(camera.width, camera.height, camera.k.data());
+  if (map) draw_known_space(out, cam, result, *map);
   const auto px = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector2d uv = cam.project(p);
     return cv::Point(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
@@ -311,10 +343,52 @@ cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Res
     legend = "+30f: the arm takes it turned 30 deg about its closing axis, f: flipped";
   }
   cv::putText(out, caption, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  if (!legend.empty()) {
-    cv::putText(out, legend, cv::Point(8, 36), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  std::vector<std::string> lines{legend};
+  if (map) lines.push_back("around the grasps, in the kept map: orange occupied, violet unknown");
+  int y = 36;
+  for (const auto& line : lines) {
+    if (line.empty()) continue;
+    cv::putText(out, line, cv::Point(8, y), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    y += 16;
   }
   return out;
+}
+
+}  // namespace
+
+cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result, double min_depth,
+                       double max_depth) {
+  return overlay(depth, camera, result, nullptr, min_depth, max_depth);
+}
+
+cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
+                       const octomap::OcTree& map, double min_depth, double max_depth) {
+  return overlay(depth, camera, result, &map, min_depth, max_depth);
+}
+
+tl::expected<std::unique_ptr<octomap::OcTree>, std::string> read_octree(const std::vector<uint8_t>& bt) {
+  // The header read here rather than by OcTree::readBinary, which reports every read on stderr.
+  std::istringstream in(std::string(bt.begin(), bt.end()), std::ios::binary);
+  const auto refuse = [](const std::string& why) { return tl::unexpected("not an OctoMap binary (.bt) map: " + why); };
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("# Octomap OcTree binary file", 0) != 0) return refuse("no header");
+  double resolution = 0;
+  while (std::getline(in, line) && line != "data") {
+    std::istringstream field(line);
+    std::string key;
+    field >> key;
+    if (key == "id") {
+      std::string id;
+      field >> id;
+      if (id != "OcTree") return refuse("a tree of type '" + id + "'");
+    } else if (key == "res") {
+      field >> resolution;
+    }
+  }
+  if (line != "data" || !(resolution > 0)) return refuse("no resolution or no data");
+  auto tree = std::make_unique<octomap::OcTree>(resolution);
+  if (!tree->readBinaryData(in)) return refuse("its data end early");
+  return tree;
 }
 
 }  // namespace graspd::client

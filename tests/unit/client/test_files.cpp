@@ -4,11 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "graspd/client/files.hpp"
@@ -370,6 +372,74 @@ TEST(Overlay, DrawsGraspsOnDepthSizedImage) {
   cv::absdiff(plain, drawn, diff);
   const cv::Mat below_caption = diff(cv::Rect(0, 26, 64, 22)).clone();
   EXPECT_GT(cv::countNonZero(below_caption.reshape(1)), 0);
+}
+
+}  // namespace
+}  // namespace graspd::client
+
+namespace graspd::client {
+namespace {
+
+/// Pixels of exactly one colour.
+int count_colour(const cv::Mat3b& image, const cv::Vec3b& colour) {
+  int n = 0;
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) n += image(r, c) == colour;
+  return n;
+}
+
+// With the kept map a frame was planned in, the overlay shows what it knew of the gripper's space
+// around each grasp: unknown space violet, occupied orange, seen-free space not at all.
+TEST(Overlay, ShowsWhatTheMapKnewAroundEachGrasp) {
+  CameraInfo camera;
+  camera.width = 320;
+  camera.height = 240;
+  camera.k = {300, 0, 160, 0, 300, 120, 0, 0, 1};
+  const cv::Mat1w depth(240, 320, static_cast<uint16_t>(700));
+  Result r;
+  r.ok = true;
+  GraspProposal g;  // 0.6 m ahead of the camera, approaching along its optical axis
+  g.T_camera_grasp.translation() = Eigen::Vector3d(0, 0, 0.6);
+  g.T_base_grasp.translation() = Eigen::Vector3d(0.5, 0, 0.3);
+  g.width = 0.04;
+  g.u = 160;
+  g.v = 120;
+  r.grasps.push_back(g);
+  const auto fill = [](octomap::OcTree& map, bool occupied) {
+    for (double x = 0.46; x <= 0.54; x += 0.005)
+      for (double y = -0.02; y <= 0.02; y += 0.005)
+        for (double z = 0.23; z <= 0.32; z += 0.005) map.updateNode(x, y, z, occupied);
+  };
+
+  const octomap::OcTree unknown(0.01);
+  const cv::Mat3b blind = draw_overlay(depth, camera, r, unknown);
+  EXPECT_GT(count_colour(blind, kOverlayUnknown), 50);
+  EXPECT_EQ(count_colour(blind, kOverlayOccupied), 0);
+
+  octomap::OcTree occupied(0.01);
+  fill(occupied, true);
+  const cv::Mat3b full = draw_overlay(depth, camera, r, occupied);
+  EXPECT_GT(count_colour(full, kOverlayOccupied), 50);
+  EXPECT_EQ(count_colour(full, kOverlayUnknown), 0);
+
+  octomap::OcTree seen(0.01);
+  fill(seen, false);
+  const cv::Mat3b clear = draw_overlay(depth, camera, r, seen);
+  EXPECT_EQ(count_colour(clear, kOverlayOccupied), 0);
+  EXPECT_EQ(count_colour(clear, kOverlayUnknown), 0);
+  const cv::Mat3b plain = draw_overlay(depth, camera, r);
+  cv::Mat diff;
+  cv::absdiff(plain(cv::Rect(0, 48, 320, 192)), clear(cv::Rect(0, 48, 320, 192)), diff);
+  EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "seen-free space adds nothing below the legend";
+
+  // The map travels as graspctl map save writes it.
+  std::ostringstream bt(std::ios::binary);
+  occupied.writeBinaryConst(bt);
+  const std::string bytes = bt.str();
+  const auto back = read_octree(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(count_colour(draw_overlay(depth, camera, r, **back), kOverlayOccupied), count_colour(full, kOverlayOccupied));
+  EXPECT_FALSE(read_octree({1, 2, 3}));
 }
 
 }  // namespace

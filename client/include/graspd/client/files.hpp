@@ -3,13 +3,20 @@
 /// The files a user hands graspctl (DESIGN.md): depth images and the camera JSON, and the result
 /// JSON and overlay image it writes back.
 
+#include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 #include <opencv2/core.hpp>
 #include <tl/expected.hpp>
 
 #include "graspd/client/client.hpp"
+
+namespace octomap {
+class OcTree;
+}
 
 namespace graspd::client {
 
@@ -43,6 +50,16 @@ nlohmann::json status_to_json(const StatusInfo& status);
 /// the closing line between the contacts, the fingers, the approach, the rank. Best = green.
 cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
                        double min_depth = 0.2, double max_depth = 1.5);
+/// The same, and around each grasp what `map` (the kept map it was planned in, in the base frame)
+/// knew of the gripper's space there: the voxels between and around the fingers, the palm and the
+/// approach, a dot each, orange where occupied, violet where unknown, none where seen free.
+cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
+                       const octomap::OcTree& map, double min_depth = 0.2, double max_depth = 1.5);
+/// The overlay's colours (BGR) of occupied and unknown space around a grasp.
+inline const cv::Vec3b kOverlayOccupied(0, 150, 255), kOverlayUnknown(230, 60, 200);
+
+/// An OctoMap from its binary (.bt) bytes, as graspctl map save writes them (Client::map).
+tl::expected<std::unique_ptr<octomap::OcTree>, std::string> read_octree(const std::vector<uint8_t>& bt);
 
 /// Depth in metres as CV_32FC1 (NaN = no reading) from a 16UC1 or 32FC1 image.
 cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit);
