@@ -158,10 +158,11 @@ int latency(uint32_t domain, const std::string& service, const std::string& dept
 /// and log warnings only, so that the progress line stays readable.
 struct SpawnedService {
   SpawnedService(const graspd::bench::LiveOptions& live, const std::string& config_file, const std::string& proposer,
-                 bool arm) {
+                 bool arm, int views) {
     YAML::Node yaml = config_file.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(config_file);
     yaml["inference"]["proposer"] = proposer;
     if (arm) yaml["planner"]["arm"]["enabled"] = true;
+    if (arm && views > 0) yaml["perception"]["map"] = "kept";  // what the head sees is kept
     config_copy = (std::filesystem::temp_directory_path() / fmt::format("graspd-bench-{}.yaml", getpid())).string();
     std::ofstream(config_copy) << YAML::Dump(yaml) << "\n";
     const std::string dir = graspd::executable_dir();
@@ -208,7 +209,7 @@ graspd::bench::ProtocolReport run_one(const graspd::bench::ProtocolConfig& p, co
   };
   std::unique_ptr<SpawnedService> spawned;
   if (!in_process && spawn) {
-    spawned = std::make_unique<SpawnedService>(live, config_file, p.proposer, p.executor == "arm");
+    spawned = std::make_unique<SpawnedService>(live, config_file, p.proposer, p.executor == "arm", p.views);
   }
   graspd::bench::LiveOptions options = live;
   options.dds_xml = config.dds_xml();
@@ -456,11 +457,11 @@ int main(int argc, char** argv) {
   run->add_option("--base-clearance", protocol.base_clearance,
                   "--executor arm: m the robot's base keeps from the table or the furniture")
       ->check(CLI::NonNegativeNumber);
-  int views = -1;
+  int views = 3;
   run->add_option("--views", views,
                   "--executor arm: where the robot comes to stand, its head first looks over the workspace in K "
-                  "views that graspd keeps in its map (perception.map kept) before the attempt's frame; 0: one frame "
-                  "per attempt (default: 3 with --in-process; through the service only 0 is done yet)")
+                  "views that graspd keeps in its map (perception.map kept; --spawn sets it) before the attempt's "
+                  "frame; 0: one frame per attempt, in its own map")
       ->check(CLI::Range(0, 12));
   graspd::bench::LiveOptions live;
   bool spawn = false;
@@ -516,7 +517,7 @@ int main(int argc, char** argv) {
   graspd::install_shutdown_handlers();
   ik_options.time_budget_s = budget_ms / 1e3;
   protocol.noise = !no_noise;
-  protocol.views = views >= 0 ? views : in_process ? 3 : 0;
+  protocol.views = views;
   try {
     if (*lat) return latency(domain, service, depth, camera, frames, warmup, as_json, over_ros2);
     if (*ik) return ik_benchmark(ik_options, ik_json);

@@ -12,6 +12,7 @@ add_library(graspd_sim STATIC
   src/clearance.cpp
   src/depth_camera.cpp
   src/depth_noise.cpp
+  src/head_views.cpp
   src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp

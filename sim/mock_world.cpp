@@ -1,5 +1,6 @@
 #include "mock_world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "graspd/common/wire.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
+#include "graspd/sim/head_views.hpp"
 
 namespace graspd::sim {
 namespace {
@@ -62,12 +64,14 @@ struct StateReply {
   uint64_t request_id = 0;
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
   cv::Mat1w depth_mm, mask;
+  int views_sent = 0;
 };
 
 class World {
  public:
-  World(uint32_t domain, const std::string& service, const Config& config)
+  World(uint32_t domain, const std::string& service, const Config& config, double timeout_s)
       : config_(config),
+        timeout_(timeout_s),
         participant_(domain, config.dds_xml(), service),
         topics_(participant_),
         commands_(participant_, topics_.command, dds::Qos::Reliable),
@@ -130,6 +134,8 @@ class World {
     ec.catalog = catalog_;
     if (c.arm && !arm_) arm_ = arm_executor(config_);  // a bad robot description: the command fails
     with_arm_ = c.arm;
+    // A new scene: the robot stood nowhere yet.
+    if (c.arm) head_.emplace(*arm_, static_cast<int>(std::min<uint32_t>(c.views, 12)));
     episode_ = std::make_unique<Episode>(ec, c.seed, static_cast<int>(c.scene_index));
     spdlog::info("scene {} of seed {} ({}, {}): {} objects", c.scene_index, c.seed, to_string(ec.protocol),
                  episode_->kind(), episode_->initial_objects());
@@ -140,17 +146,36 @@ class World {
     // The free gripper's world is graspd's base frame; the arm's robot stands where it looks from.
     T_world_base_ = Eigen::Isometry3d::Identity();
     Episode::Frame frame;
+    const bool looks = with_arm_ && head_->views() > 0;
+    const auto request_of = [&](const Episode::Frame& f, const Eigen::Isometry3d& T_world_base) {
+      client::DepthRequest r;
+      r.depth = client::depth_to_millimetres(f.image.depth);
+      r.camera = client::camera_info(thesis_camera(), T_world_base.inverse() * f.T_world_camera);
+      if (looks) r.stream_id = kHeadStream;
+      return r;
+    };
     if (with_arm_) {
-      const RobotStance stance = robot_stance(*arm_, *episode_, episode_->next_view());
-      T_world_base_ = stance.T_world_base;
-      frame = episode_->render(stance.T_world_camera);
+      // Where it comes to stand anew the head looks around first; graspd answers its views to this
+      // world's own client, the attempt's frame to the benchmark.
+      const std::chrono::duration<double> timeout(timeout_);
+      const HeadStream stream{[&] {
+                                auto cleared = graspd_.map(client::MapAction::Clear, kHeadStream, timeout);
+                                if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream,
+                                                           cleared.error());
+                              },
+                              [&](const Episode::Frame& view, const RobotStance& stance) {
+                                auto answer = graspd_.request(request_of(view, stance.T_world_base), timeout);
+                                if (!answer) throw std::runtime_error("a view of the head: " + answer.error());
+                                return answer->ok;
+                              }};
+      RobotHead::Attempt a = head_->next(*episode_, episode_->next_view(), stream);
+      T_world_base_ = a.stance.T_world_base;
+      reply.views_sent = a.views_sent;
+      frame = std::move(a.frame);
     } else {
       frame = episode_->next_frame();
     }
-    const PinholeCamera camera = thesis_camera();
-    client::DepthRequest req;
-    req.depth = client::depth_to_millimetres(frame.image.depth);
-    req.camera = client::camera_info(camera, T_world_base_.inverse() * frame.T_world_camera);
+    const client::DepthRequest req = request_of(frame, T_world_base_);
     graspd_.send(req, request_id);
     reply.request_id = request_id;
     reply.T_base_camera = req.camera.T_base_camera;
@@ -182,6 +207,7 @@ class World {
     const cv::Mat1w mask = r.mask.isContinuous() ? r.mask : cv::Mat1w(r.mask.clone());
     wire::lend(s.depth_mm, depth.ptr<uint16_t>(), depth.total());
     wire::lend(s.mask, mask.ptr<uint16_t>(), mask.total());
+    s.views_sent = static_cast<uint32_t>(r.views_sent);
     states_.write(s);
   }
 
@@ -220,8 +246,10 @@ class World {
   }
 
   Config config_;
+  double timeout_;  ///< s, for graspd's answers to the head's views and map requests
   FreeFlyingGripper gripper_{config_.gripper};
   std::optional<ArmExecutor> arm_;  ///< built by the first scene an arm executes
+  std::optional<RobotHead> head_;   ///< the arm's head, per scene
   bool with_arm_ = false;
   Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< where the robot stood for the last frame
   dds::Participant participant_;
@@ -240,7 +268,7 @@ class World {
 }  // namespace
 
 int serve_world(uint32_t domain_id, const std::string& service, const Config& config, double timeout_s) {
-  World world(domain_id, service, config);
+  World world(domain_id, service, config, timeout_s);
   world.wait_for_graspd(timeout_s);
   world.serve();
   spdlog::info("stopped");

@@ -24,12 +24,12 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
+#include "graspd/sim/head_views.hpp"
 #include "mock_world.hpp"
 
 namespace {
 
-/// The head camera's stream, on which graspd keeps what the robot saw where it stands.
-constexpr const char* kHeadStream = "head";
+using graspd::sim::kHeadStream;
 
 graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::TrajectoryInfo& t) {
   graspd::kinematics::JointTrajectory out;
@@ -132,21 +132,20 @@ int main(int argc, char** argv) {
       return r;
     };
     // Standing somewhere new: graspd's map of the old place is cleared, and the head looks around.
-    const auto look_around = [&](graspd::sim::Episode& episode, const graspd::sim::RobotStance& stance,
-                                 const Eigen::Vector3d& centre) {
-      auto cleared = client.map(graspd::client::MapAction::Clear, kHeadStream, std::chrono::duration<double>(timeout));
-      if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
-      int sent = 0;
-      for (const Eigen::Vector3d& target : graspd::sim::looked_around_targets(stance.T_world_base, centre, views)) {
-        const auto frame = episode.render(arm->camera_pose(stance.T_world_base, target));
-        if (!graspd::sim::measures_anything(frame.image)) continue;  // not a frame to send
-        auto answer = client.request(request_of(frame, stance.T_world_base), std::chrono::duration<double>(timeout));
-        if (!answer) throw std::runtime_error(answer.error());
-        if (!answer->ok) spdlog::warn("graspd refused a view of the head: {}", answer->message);
-        sent += answer->ok;
-      }
-      std::cout << fmt::format("  looked around: {} of {} views sent\n", sent, views);
-    };
+    std::optional<graspd::sim::RobotHead> head;
+    if (arm) head.emplace(*arm, looks ? views : 0);
+    const std::chrono::duration<double> wait(timeout);
+    const graspd::sim::HeadStream stream{
+        [&] {
+          auto cleared = client.map(graspd::client::MapAction::Clear, kHeadStream, wait);
+          if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
+        },
+        [&](const graspd::sim::Episode::Frame& view, const graspd::sim::RobotStance& stance) {
+          auto answer = client.request(request_of(view, stance.T_world_base), wait);
+          if (!answer) throw std::runtime_error(answer.error());
+          if (!answer->ok) spdlog::warn("graspd refused a view of the head: {}", answer->message);
+          return answer->ok;
+        }};
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
       graspd::sim::Episode episode(episode_config, seed, k);
@@ -155,32 +154,23 @@ int main(int argc, char** argv) {
       for (const auto& o : episode.objects()) shapes += fmt::format(" {}={}", o.id, o.shape);
       std::cout << fmt::format("scene {} (seed {}, {}): {} objects:{}\n", k + 1, episode.scene_seed(), episode.kind(),
                                episode.initial_objects(), shapes);
-      std::optional<Eigen::Isometry3d> stood;  // where the robot's base stood for the last attempt
+      if (head) head->forget();
       while (!episode.done() && !graspd::shutdown_requested()) {
         // The free gripper's world is graspd's base frame; a robot's base is where it stands.
         graspd::sim::RobotStance stance;
         graspd::sim::Episode::Frame frame;
         if (arm) {
-          const graspd::sim::Episode::View view = episode.next_view();
-          stance = graspd::sim::robot_stance(*arm, episode, view);
           const auto names = arm->robot().chain.joint_names();
           const Eigen::VectorXd& home = arm->robot().home;  // the arm returns home after every attempt
           client.send_joint_state(names, std::vector<double>(home.data(), home.data() + home.size()));
-          const auto moved = [&] { return !stood || !stance.T_world_base.isApprox(*stood, 1e-9); };
-          if (looks && moved()) look_around(episode, stance, view.target);
-          stood = stance.T_world_base;
-          frame = episode.render(stance.T_world_camera);
-          if (!graspd::sim::measures_anything(frame.image)) {
-            // Not a frame to send: the robot turns its head, or stands farther back.
-            if (auto better = graspd::sim::view_that_measures(*arm, episode, view)) {
-              stance = better->stance;
-              std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m farther back\n",
-                                       better->head_turns, better->stepped_back);
-              if (looks && moved()) look_around(episode, stance, view.target);
-              stood = stance.T_world_base;
-              frame = std::move(better->frame);
-            }
+          graspd::sim::RobotHead::Attempt a = head->next(episode, episode.next_view(), stream);
+          if (a.views_sent > 0) std::cout << fmt::format("  looked around: {} of {} views sent\n", a.views_sent, views);
+          if (a.head_turns > 0 || a.stepped_back > 0) {
+            std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m farther back\n",
+                                     a.head_turns, a.stepped_back);
           }
+          stance = a.stance;
+          frame = std::move(a.frame);
         } else {
           frame = episode.next_frame();
         }

@@ -67,6 +67,7 @@ struct State {
   uint64_t request_id = 0;
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
   cv::Mat1w depth_mm, mask;
+  int views_sent = 0;
 };
 
 class LiveBackend final : public Backend {
@@ -114,6 +115,7 @@ class LiveBackend final : public Backend {
     c.object_set = wire::lend(protocol_.object_set);
     c.object_scaling = wire::lend(protocol_.object_scaling);
     c.arm = protocol_.executor == "arm";
+    c.views = c.arm ? static_cast<uint32_t>(protocol_.views) : 0;
     state_ = command(c);
     return {state_.kind, state_.shapes};
   }
@@ -126,6 +128,7 @@ class LiveBackend final : public Backend {
     c.request_id = graspd_.reserve_request_id();
     state_ = command(c);
     Observation o;
+    o.views = state_.views_sent;
     o.T_world_camera = state_.T_base_camera;
     o.mask = state_.mask;
     state_.depth_mm.convertTo(o.depth, CV_32F, 0.001);
@@ -240,6 +243,7 @@ class LiveBackend final : public Backend {
           st.depth_mm = cv::Mat1w(rows, cols, s.depth_mm._buffer).clone();
         }
         if (s.mask._length == s.width * s.height && rows > 0) st.mask = cv::Mat1w(rows, cols, s.mask._buffer).clone();
+        st.views_sent = static_cast<int>(s.views_sent);
         got = std::move(st);
       });
     }
@@ -268,11 +272,6 @@ class LiveBackend final : public Backend {
 std::unique_ptr<Backend> make_live_backend(const ProtocolConfig& protocol, const LiveOptions& options) {
   if (protocol.protocol != "tabletop" && protocol.protocol != "domestic") {
     throw std::invalid_argument("unknown protocol '" + protocol.protocol + "' (tabletop or domestic)");
-  }
-  if (protocol.executor == "arm" && protocol.views > 0) {
-    throw std::invalid_argument("--views " + std::to_string(protocol.views) +
-                                ": through the service the robot does not look around yet (graspd-mockrobot sends one "
-                                "frame per attempt); use --in-process, or --views 0");
   }
   return std::make_unique<LiveBackend>(protocol, options);
 }

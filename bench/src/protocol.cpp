@@ -18,6 +18,7 @@
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
+#include "graspd/sim/head_views.hpp"
 #include "graspd/sim/tabletop.hpp"
 
 namespace graspd::bench {
@@ -43,7 +44,10 @@ class InProcessBackend final : public Backend {
   InProcessBackend(const ProtocolConfig& p, Config config)
       : protocol_(p), config_(with_proposer(std::move(config), p)), pipeline_(config_) {
     episode_config_ = episode_config(p);  // loads the object set once
-    if (p.executor == "arm") arm_ = sim::arm_executor(config_);
+    if (p.executor == "arm") {
+      arm_ = sim::arm_executor(config_);
+      head_.emplace(*arm_, p.views, p.base_radius, p.base_clearance);
+    }
   }
 
   static Config with_proposer(Config c, const ProtocolConfig& p) {
@@ -56,7 +60,7 @@ class InProcessBackend final : public Backend {
 
   Scene load_scene(int index) override {
     episode_ = std::make_unique<sim::Episode>(episode_config_, protocol_.seed, index);
-    stood_ = false;  // a new scene: what the robot saw of the last one is no more
+    if (head_) head_->forget();  // a new scene: what the robot saw of the last one is no more
     Scene s;
     s.kind = episode_->kind();
     for (const auto& o : episode_->objects()) s.shapes[o.id] = o.shape;
@@ -68,31 +72,22 @@ class InProcessBackend final : public Backend {
     int views = 0;
     if (arm_) {
       // The robot stands at the table (always the same place) or in front of the furniture where
-      // the protocol's camera would have been, its head turned to the workspace or the support.
-      const sim::Episode::View view = episode_->next_view();
-      const sim::RobotStance stance =
-          sim::robot_stance(*arm_, *episode_, view, protocol_.base_radius, protocol_.base_clearance);
-      const bool moved = !stood_ || !stance.T_world_base.isApprox(T_world_base_, 1e-9);
-      T_world_base_ = stance.T_world_base;
-      stood_ = true;
-      if (moved && protocol_.views > 0) views = look_around(stance, view.target);
-      frame = episode_->render(stance.T_world_camera);
-      if (!sim::measures_anything(frame.image)) {
-        // Not a frame to send: the robot turns its head, or stands farther back and looks around
-        // there first.
-        if (auto better = sim::view_that_measures(*arm_, *episode_, view, protocol_.base_radius,
-                                                  protocol_.base_clearance)) {
-          if (!better->stance.T_world_base.isApprox(T_world_base_, 1e-9)) {
-            T_world_base_ = better->stance.T_world_base;
-            if (protocol_.views > 0) views += look_around(better->stance, view.target);
-          }
-          frame = std::move(better->frame);
-        }
-      }
+      // the protocol's camera would have been, its head turned to the workspace or the support;
+      // where it comes to stand anew it looks around first (sim::RobotHead).
+      const sim::HeadStream stream{[&] { pipeline_.clear_map(sim::kHeadStream); },
+                                   [&](const sim::Episode::Frame& f, const sim::RobotStance& stance) {
+                                     // A view graspd refuses adds nothing to the map; the attempt's
+                                     // own frame gets the answer.
+                                     return static_cast<bool>(pipeline_.look(request_of(f, stance.T_world_base)));
+                                   }};
+      sim::RobotHead::Attempt a = head_->next(*episode_, episode_->next_view(), stream);
+      T_world_base_ = a.stance.T_world_base;
+      views = a.views_sent;
+      frame = std::move(a.frame);
     } else {
       frame = episode_->next_frame();
     }
-    client::DepthRequest request = request_of(frame);
+    client::DepthRequest request = request_of(frame, T_world_base_);
     Observation o;
     o.views = views;
     o.T_world_camera = frame.T_world_camera;
@@ -155,27 +150,12 @@ class InProcessBackend final : public Backend {
 
   /// A frame as graspd-mockrobot sends it: 16UC1 millimetres, the camera in the base frame, on the
   /// head camera's stream where graspd keeps its map.
-  client::DepthRequest request_of(const sim::Episode::Frame& frame) const {
+  client::DepthRequest request_of(const sim::Episode::Frame& frame, const Eigen::Isometry3d& T_world_base) const {
     client::DepthRequest request;
     request.depth = client::depth_to_millimetres(frame.image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), T_world_base_.inverse() * frame.T_world_camera);
-    if (arm_ && protocol_.views > 0) request.stream_id = kHeadStream;
+    request.camera = client::camera_info(sim::thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
+    if (arm_ && protocol_.views > 0) request.stream_id = sim::kHeadStream;
     return request;
-  }
-
-  /// The robot has come to stand somewhere else: the map of its old place is forgotten, and its head
-  /// looks over the workspace. A view in which the camera measures nothing is not sent.
-  /// Returns the views sent.
-  int look_around(const sim::RobotStance& stance, const Eigen::Vector3d& centre) {
-    pipeline_.clear_map(kHeadStream);
-    int sent = 0;
-    for (const Eigen::Vector3d& target : sim::looked_around_targets(stance.T_world_base, centre, protocol_.views)) {
-      const sim::Episode::Frame frame = episode_->render(arm_->camera_pose(stance.T_world_base, target));
-      if (!sim::measures_anything(frame.image)) continue;
-      // A view graspd refuses adds nothing to the map; the attempt's own frame gets the answer.
-      if (pipeline_.look(request_of(frame))) ++sent;
-    }
-    return sent;
   }
 
  private:
@@ -184,8 +164,7 @@ class InProcessBackend final : public Backend {
   Pipeline pipeline_;
   sim::FreeFlyingGripper gripper_{config_.gripper};
   std::optional<sim::ArmExecutor> arm_;             ///< executor "arm"
-  bool stood_ = false;                              ///< the robot stood somewhere before this attempt
-  static constexpr const char* kHeadStream = "head";
+  std::optional<sim::RobotHead> head_;              ///< executor "arm"
   Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< the service's base frame
   sim::ArmMotion motion_;                           ///< of the grasp chosen last
   sim::EpisodeConfig episode_config_;

@@ -64,9 +64,10 @@ TEST(ServiceBenchmark, TabletopFiveObjectsThroughTheServiceReportsEveryMetric) {
 
 // Several proposers in one run: each on the same scenes, the JSON keyed by proposer, a table of
 // them side by side at the end.
-// The robot's arm through the service (issue 11): graspd plans it (--spawn switches
-// planner.arm.enabled on), graspd-mockrobot --serve renders the robot's head camera and its Simbody
-// arm follows the plan graspd-bench sends with the grasp.
+// The robot's arm through the service: graspd plans it (--spawn switches planner.arm.enabled on,
+// and perception.map kept for the head's views), graspd-mockrobot --serve renders the robot's head
+// camera, looks around where it comes to stand, and its Simbody arm follows the plan graspd-bench
+// sends with the grasp.
 TEST(ServiceBenchmark, TheArmExecutesThePlansGraspdSends) {
   const std::string dir = temp_dir("graspd-bench-arm");
   std::ofstream(dir + "/arm.yaml") << "planner:\n  arm:\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
@@ -79,6 +80,8 @@ TEST(ServiceBenchmark, TheArmExecutesThePlansGraspdSends) {
   EXPECT_EQ(j.at("executor"), "arm");
   EXPECT_GT(j.at("arm").at("planned").get<int>(), 0);
   EXPECT_GT(j.at("arm").at("reachable").get<int>(), 0);
+  EXPECT_GE(j.at("arm").at("views_sent").get<int>(), 3) << "the head looked around first (--views 3)";
+  EXPECT_EQ(j.at("arm").at("views_per_stance").get<int>(), 3);
   EXPECT_GT(j.at("successes").get<int>(), 0) << j.dump();
   const std::set<std::string> known{"success",      "approach collides", "failed to grasp", "grasped furniture",
                                     "retreat collides", "trial overrun", "unreachable",     "arm collides",

@@ -67,17 +67,40 @@ TEST_F(ClosedLoop, MockRobotSendsFramesExecutesTheGraspsAndClearsTheScene) {
   EXPECT_GE(status->results_ok, 1u);
 }
 
-// The mock robot with an arm (issue 11): it stands at the table, sends its joint state and its head
-// camera's frames, and its Simbody arm follows the trajectories graspd planned for it.
+// The mock robot with an arm: it stands at the table, sends its joint state and its head camera's
+// frames, and its Simbody arm follows the trajectories graspd planned for it.
 TEST_F(ClosedLoop, MockRobotsArmFollowsThePlannedTrajectoriesAndClearsTheScene) {
   const auto config = testing::scratch_dir() / "arm.yaml";
   std::ofstream(config) << "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
   start(161, {"--config", config.string()});
   const CommandRun r = run_command(bin_dir() + "/graspd-mockrobot --domain 161 --objects 1 --scenes 1 --seed 1 "
-                                               "--executor arm --config " + config.string());
+                                               "--executor arm --views 0 --config " + config.string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("grasps planned are reachable"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("looked around"), std::string::npos) << "--views 0: one frame per attempt";
   EXPECT_NE(r.out.find("1 of 1 objects cleared"), std::string::npos) << r.out;
+}
+
+// Looking before reaching: where the robot comes to stand, its head sends three views on stream
+// "head" first, which graspd keeps (perception.map kept), then the attempt's frame on that stream.
+TEST_F(ClosedLoop, MockRobotsHeadLooksAroundWhereItStandsAndGraspdKeepsWhatItSaw) {
+  const auto config = testing::scratch_dir() / "arm_kept.yaml";
+  std::ofstream(config) << "perception:\n  map: kept\n"
+                        << "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
+  start(152, {"--config", config.string()});
+  const CommandRun r = run_command(bin_dir() + "/graspd-mockrobot --domain 152 --objects 1 --scenes 1 --seed 1 "
+                                               "--max-failures 1 --executor arm --config " + config.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("looked around: 3 of 3 views sent"), std::string::npos) << r.out;
+  const CommandRun maps = run_command(bin_dir() + "/graspctl map status --domain 152 --json");
+  ASSERT_EQ(maps.exit_code, 0) << maps.out << maps.err;
+  const auto j = nlohmann::json::parse(maps.out);
+  ASSERT_TRUE(j.contains("maps")) << maps.out;
+  bool head = false;
+  for (const auto& m : j.at("maps")) {
+    if (m.at("stream_id") == "head") head = m.at("frames").get<int>() >= 4;  // three views and the attempt's
+  }
+  EXPECT_TRUE(head) << "graspd kept the head's views and the attempt's frame: " << maps.out;
 }
 
 // Without arm plans from graspd the robot cannot move its arm, and says so.

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "graspd/bench/protocol.hpp"
-#include "graspd/sim/arm_executor.hpp"
+#include "graspd/sim/head_views.hpp"
 
 namespace graspd::bench {
 namespace {

@@ -12,9 +12,7 @@
 /// inside arm_executor.cpp.
 
 #include <memory>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <Eigen/Geometry>
 #include <tl/expected.hpp>
@@ -74,29 +72,5 @@ struct RobotStance {
 /// `clearance` (m) from the table or the furniture and its walls.
 RobotStance robot_stance(const ArmExecutor& arm, const Episode& episode, const Episode::View& view,
                          double base_radius = 0.27, double clearance = 0.05);
-
-/// Where the head looks before the robot reaches: `views` points 0.25 m around `target`, evenly on
-/// the circle in the plane across the base's forward axis (left, then on round over above and
-/// below), so that the head turns both ways and up and down within its limits.
-std::vector<Eigen::Vector3d> looked_around_targets(const Eigen::Isometry3d& T_world_base, const Eigen::Vector3d& target,
-                                                   int views);
-
-/// Whether the camera measured anything: a frame without one reading is not a frame to send.
-bool measures_anything(const DepthImage& image);
-
-/// A stance whose head camera measures something, and its frame.
-struct MeasuringView {
-  RobotStance stance;
-  Episode::Frame frame;
-  int head_turns = 0;       ///< the head turned away from the view's target this many times
-  double stepped_back = 0;  ///< m the robot stood farther back than robot_stance puts it
-};
-
-/// Where robot_stance's camera measures nothing (right in front of a shelf, all of it nearer than
-/// the camera can measure): the head turned to the points around the target
-/// (looked_around_targets, four), then the robot standing farther back, 0.25 m at a time up to
-/// 0.75 m, each time with the head turned again. nullopt when no such view measures anything.
-std::optional<MeasuringView> view_that_measures(const ArmExecutor& arm, Episode& episode, const Episode::View& view,
-                                                double base_radius = 0.27, double clearance = 0.05);
 
 }  // namespace graspd::sim
