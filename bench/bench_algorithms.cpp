@@ -27,7 +27,9 @@
 #include "graspd/perception/perception_stage.hpp"
 #include "graspd/perception/depth_frame.hpp"
 #include "graspd/planner/grasp_checker.hpp"
+#include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/scene_map.hpp"
+#include "graspd/planner/self_filter.hpp"
 #include "graspd/sim/depth_noise.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -193,6 +195,28 @@ void BM_SceneMapInsert(benchmark::State& state) {
   state.SetLabel(std::to_string(points.size()) + " rays, " + std::to_string(kept.voxels()) + " leaves");
 }
 BENCHMARK(BM_SceneMapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The robot's own links cut out of a 640 x 480 frame's map (planner.scene.self_filter, the shipped
+// robot at its home posture): every occupied voxel against each link shape's bounding sphere, and
+// exactly against the shapes whose sphere holds it.
+void BM_SelfFilter(benchmark::State& state) {
+  const auto& f = frame();
+  const auto occupied = graspd::perception::build_collision_map(
+      f.rendering.depth, graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
+      f.config.perception.octomap_resolution, f.config.perception.octomap_pixel_stride);
+  const graspd::planner::ArmRobot arm = graspd::planner::load_arm_robot("");
+  const graspd::planner::SelfFilter filter(arm.geometry, f.config.planner.scene.self_filter_padding);
+  size_t cut = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    octomap::OcTree map(*occupied);
+    state.ResumeTiming();
+    cut = filter.cut(map, arm.robot.home).size();
+  }
+  state.SetLabel(std::to_string(graspd::planner::occupied_centres(*occupied).size()) + " voxels, " +
+                 std::to_string(cut) + " on the robot");
+}
+BENCHMARK(BM_SelfFilter)->Unit(benchmark::kMillisecond);
 
 // A stream of one scene into its kept map: 600 noisy frames (20 s at 30 fps) of five objects on a
 // table from one camera. Does the map grow with the frames, or with what was seen? Counters: the
