@@ -14,20 +14,13 @@
 #include "graspd/client/client.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/service/child_process.hpp"
+#include "graspd/testing/eventually.hpp"
 
 namespace graspd::integration {
 
 inline std::string bin_dir() { return GRASPD_BIN_DIR; }
 
-/// Polls `done` every 20 ms until it is true or `timeout` passes; returns its last answer.
-inline bool eventually(const std::function<bool()>& done, std::chrono::seconds timeout = std::chrono::seconds(30)) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
+using graspd::testing::eventually;  // polls every 20 ms, 30 s unless told
 
 class DaemonTest : public ::testing::Test {
  protected:

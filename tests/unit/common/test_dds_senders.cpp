@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "graspd/common/dds.hpp"
+#include "graspd/testing/eventually.hpp"
 
 namespace graspd::dds {
 namespace {
@@ -18,13 +19,9 @@ constexpr uint32_t kDomain = 135;  // this test's own: no other test uses it
 
 using Sample = graspd_v1_Heartbeat;
 
+/// Waits until `done` or 10 s.
 bool eventually(const std::function<bool()>& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
+  return testing::eventually(done, std::chrono::seconds(10), std::chrono::milliseconds(10));
 }
 
 TEST(DdsSenders, AWriterReachesTheParticipantsOfItsMatchedReadersAndASampleNamesItsWriters) {

@@ -9,6 +9,7 @@
 
 #include "graspd/common/dds.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/testing/eventually.hpp"
 
 namespace graspd::dds {
 namespace {
@@ -32,12 +33,7 @@ struct Side {
 
 /// Waits until `done` or 10 s.
 bool eventually(const std::function<bool()>& done) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
+  return testing::eventually(done, std::chrono::seconds(10), std::chrono::milliseconds(10));
 }
 
 /// The workers named in the samples `reader` holds, in order ("" when none).
