@@ -47,6 +47,9 @@ TEST(Pipeline, BoxWiderThanTheGripperGetsNoAnalyticGrasp) {
       Config config;
       config.inference.proposer = proposer;
       config.planner.arm.enabled = arm;
+      // The named scene stands at its base frame's origin, where the robot's body would be: the self
+      // filter would cut it out of the map.
+      config.planner.scene.self_filter = false;
       Pipeline pipeline{config};
       const auto answer = pipeline.answer(testing::make_request(testing::named_scene("wide-box"), {}));
       ASSERT_TRUE(answer) << answer.error();
