@@ -198,12 +198,21 @@ BENCHMARK(BM_SceneMapInsert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The robot's own links cut out of a 640 x 480 frame's map (planner.scene.self_filter, the shipped
 // robot at its home posture): every occupied voxel against each link shape's bounding sphere, and
-// exactly against the shapes whose sphere holds it.
+// exactly against the shapes whose sphere holds it. Arg 0: the frame's table stands 0.75 m in front
+// of the robot at 0.72 m, as the arm protocols place it; 1: where the frame has it, at the base
+// frame's origin, inside the robot (the most the filter has to cut).
 void BM_SelfFilter(benchmark::State& state) {
   const auto& f = frame();
-  const auto occupied = graspd::perception::build_collision_map(
+  auto occupied = graspd::perception::build_collision_map(
       f.rendering.depth, graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
       f.config.perception.octomap_resolution, f.config.perception.octomap_pixel_stride);
+  if (state.range(0) == 0) {
+    auto ahead = std::make_unique<octomap::OcTree>(occupied->getResolution());
+    for (const auto& c : graspd::planner::occupied_centres(*occupied)) {
+      ahead->updateNode(octomap::point3d(c.x() + 0.75f, c.y(), c.z() + 0.72f), true);
+    }
+    occupied = std::move(ahead);
+  }
   const graspd::planner::ArmRobot arm = graspd::planner::load_arm_robot("");
   const graspd::planner::SelfFilter filter(arm.geometry, f.config.planner.scene.self_filter_padding);
   size_t cut = 0;
@@ -216,7 +225,7 @@ void BM_SelfFilter(benchmark::State& state) {
   state.SetLabel(std::to_string(graspd::planner::occupied_centres(*occupied).size()) + " voxels, " +
                  std::to_string(cut) + " on the robot");
 }
-BENCHMARK(BM_SelfFilter)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SelfFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // A stream of one scene into its kept map: 600 noisy frames (20 s at 30 fps) of five objects on a
 // table from one camera. Does the map grow with the frames, or with what was seen? Counters: the
