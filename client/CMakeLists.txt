@@ -13,7 +13,7 @@ add_library(graspd_client STATIC
   src/ros2_camera.cpp)
 target_link_libraries(graspd_client
   PUBLIC graspd_client_files graspd_dds
-  PRIVATE graspd_ros2 opencv_imgproc graspd_warnings)
+  PRIVATE graspd_ros2 graspd_octomap opencv_imgproc graspd_warnings)
 
 add_executable(graspctl graspctl.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client graspd_octomap opencv_imgcodecs graspd_warnings)

@@ -224,9 +224,9 @@ int main(int argc, char** argv) {
         // Planned in a kept map: the overlay shows what it knew around each grasp.
         std::unique_ptr<octomap::OcTree> kept;
         if (!stream_id.empty() && result->ok) {
-          auto saved = client.map(graspd::client::MapAction::Save, stream_id, std::chrono::duration<double>(timeout));
+          auto saved = client.saved_map(stream_id, std::chrono::duration<double>(timeout));
           if (saved) {
-            if (auto tree = graspd::client::read_octree(saved->octree)) kept = std::move(*tree);
+            kept = std::move(*saved);
           } else if (!as_json) {
             std::cout << "the overlay shows no map: " << saved.error() << "\n";
           }

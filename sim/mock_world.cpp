@@ -146,36 +146,18 @@ class World {
     // The free gripper's world is graspd's base frame; the arm's robot stands where it looks from.
     T_world_base_ = Eigen::Isometry3d::Identity();
     Episode::Frame frame;
-    const bool looks = with_arm_ && head_->views() > 0;
-    const auto request_of = [&](const Episode::Frame& f, const Eigen::Isometry3d& T_world_base) {
-      client::DepthRequest r;
-      r.depth = client::depth_to_millimetres(f.image.depth);
-      r.camera = client::camera_info(thesis_camera(), T_world_base.inverse() * f.T_world_camera);
-      if (looks) r.stream_id = kHeadStream;
-      return r;
-    };
     if (with_arm_) {
       // Where it comes to stand anew the head looks around first; graspd answers its views to this
       // world's own client, the attempt's frame to the benchmark.
-      const std::chrono::duration<double> timeout(timeout_);
-      const HeadStream stream{[&] {
-                                auto cleared = graspd_.map(client::MapAction::Clear, kHeadStream, timeout);
-                                if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream,
-                                                           cleared.error());
-                              },
-                              [&](const Episode::Frame& view, const RobotStance& stance) {
-                                auto answer = graspd_.request(request_of(view, stance.T_world_base), timeout);
-                                if (!answer) throw std::runtime_error("a view of the head: " + answer.error());
-                                return answer->ok;
-                              }};
-      RobotHead::Attempt a = head_->next(*episode_, episode_->next_view(), stream);
+      RobotHead::Attempt a = head_->next(*episode_, episode_->next_view(),
+                                         head_stream(graspd_, std::chrono::duration<double>(timeout_)));
       T_world_base_ = a.stance.T_world_base;
       reply.views_sent = a.views_sent;
       frame = std::move(a.frame);
     } else {
       frame = episode_->next_frame();
     }
-    const client::DepthRequest req = request_of(frame, T_world_base_);
+    const client::DepthRequest req = frame_request(frame, T_world_base_, with_arm_ && head_->views() > 0);
     graspd_.send(req, request_id);
     reply.request_id = request_id;
     reply.T_base_camera = req.camera.T_base_camera;
@@ -266,6 +248,28 @@ class World {
 };
 
 }  // namespace
+
+client::DepthRequest frame_request(const Episode::Frame& frame, const Eigen::Isometry3d& T_world_base,
+                                   bool on_head_stream) {
+  client::DepthRequest r;
+  r.depth = client::depth_to_millimetres(frame.image.depth);
+  r.camera = client::camera_info(thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
+  if (on_head_stream) r.stream_id = kHeadStream;
+  return r;
+}
+
+HeadStream head_stream(client::Client& graspd, std::chrono::duration<double> timeout) {
+  return {[&graspd, timeout] {
+            auto cleared = graspd.map(client::MapAction::Clear, kHeadStream, timeout);
+            if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
+          },
+          [&graspd, timeout](const Episode::Frame& view, const RobotStance& stance) {
+            auto answer = graspd.request(frame_request(view, stance.T_world_base, true), timeout);
+            if (!answer) throw std::runtime_error("a view of the head: " + answer.error());
+            if (!answer->ok) spdlog::warn("graspd refused a view of the head: {}", answer->message);
+            return answer->ok;
+          }};
+}
 
 int serve_world(uint32_t domain_id, const std::string& service, const Config& config, double timeout_s) {
   World world(domain_id, service, config, timeout_s);

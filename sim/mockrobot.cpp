@@ -104,7 +104,6 @@ int main(int argc, char** argv) {
     auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
     if (!ready) throw std::runtime_error(ready.error());
     if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
-    const auto camera = graspd::sim::thesis_camera();
     graspd::sim::EpisodeConfig episode_config;
     episode_config.protocol = graspd::sim::parse_protocol(protocol);
     episode_config.objects = objects;
@@ -124,28 +123,10 @@ int main(int argc, char** argv) {
                      status->mode);
       }
     }
-    const auto request_of = [&](const graspd::sim::Episode::Frame& frame, const Eigen::Isometry3d& T_world_base) {
-      graspd::client::DepthRequest r;
-      r.depth = graspd::client::depth_to_millimetres(frame.image.depth);
-      r.camera = graspd::client::camera_info(camera, T_world_base.inverse() * frame.T_world_camera);
-      if (looks) r.stream_id = kHeadStream;
-      return r;
-    };
     // Standing somewhere new: graspd's map of the old place is cleared, and the head looks around.
     std::optional<graspd::sim::RobotHead> head;
     if (arm) head.emplace(*arm, looks ? views : 0);
-    const std::chrono::duration<double> wait(timeout);
-    const graspd::sim::HeadStream stream{
-        [&] {
-          auto cleared = client.map(graspd::client::MapAction::Clear, kHeadStream, wait);
-          if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
-        },
-        [&](const graspd::sim::Episode::Frame& view, const graspd::sim::RobotStance& stance) {
-          auto answer = client.request(request_of(view, stance.T_world_base), wait);
-          if (!answer) throw std::runtime_error(answer.error());
-          if (!answer->ok) spdlog::warn("graspd refused a view of the head: {}", answer->message);
-          return answer->ok;
-        }};
+    const graspd::sim::HeadStream stream = graspd::sim::head_stream(client, std::chrono::duration<double>(timeout));
     int attempts = 0, successes = 0, total = 0;
     for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
       graspd::sim::Episode episode(episode_config, seed, k);
@@ -166,7 +147,8 @@ int main(int argc, char** argv) {
           graspd::sim::RobotHead::Attempt a = head->next(episode, episode.next_view(), stream);
           if (a.views_sent > 0) std::cout << fmt::format("  looked around: {} of {} views sent\n", a.views_sent, views);
           if (a.head_turns > 0 || a.stepped_back > 0) {
-            std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m farther back\n",
+            std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m "
+                                     "farther back\n",
                                      a.head_turns, a.stepped_back);
           }
           stance = a.stance;
@@ -174,7 +156,7 @@ int main(int argc, char** argv) {
         } else {
           frame = episode.next_frame();
         }
-        const graspd::client::DepthRequest req = request_of(frame, stance.T_world_base);
+        const graspd::client::DepthRequest req = graspd::sim::frame_request(frame, stance.T_world_base, looks);
         auto result = client.request(req, std::chrono::duration<double>(timeout));
         if (!result) throw std::runtime_error(result.error());
         if (arm && result->ok && !result->arm) {
@@ -234,10 +216,8 @@ int main(int argc, char** argv) {
           // what it knew around each grasp.
           std::unique_ptr<octomap::OcTree> map;
           if (looks && result->ok) {
-            auto saved = client.map(graspd::client::MapAction::Save, kHeadStream, std::chrono::duration<double>(timeout));
-            if (saved) {
-              if (auto tree = graspd::client::read_octree(saved->octree)) map = std::move(*tree);
-            }
+            auto saved = client.saved_map(kHeadStream, std::chrono::duration<double>(timeout));
+            if (saved) map = std::move(*saved);
           }
           cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", overlay_dir, k + 1, attempts),
                       map ? graspd::client::draw_overlay(req.depth, req.camera, *result, *map)

@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <octomap/OcTree.h>
 
+#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/grasp_wire.hpp"
@@ -462,6 +464,13 @@ void Client::watch(const std::function<bool(const Result&)>& fn, const std::func
       if (go_on) go_on = fn(to_result(r));
     });
   }
+}
+
+tl::expected<std::unique_ptr<octomap::OcTree>, std::string> Client::saved_map(const std::string& stream_id,
+                                                                              std::chrono::duration<double> timeout) {
+  auto saved = map(MapAction::Save, stream_id, timeout);
+  if (!saved) return tl::unexpected(saved.error());
+  return read_octree(saved->octree);
 }
 
 }  // namespace graspd::client

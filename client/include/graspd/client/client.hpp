@@ -19,6 +19,10 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 
+namespace octomap {
+class OcTree;
+}
+
 namespace graspd::client {
 
 /// The camera of a frame (the camera file of DESIGN.md).
@@ -219,6 +223,9 @@ class Client {
   /// graspd did not do it (no map of that stream, no planner running) or that no answer came.
   tl::expected<MapAnswer, std::string> map(MapAction action, const std::string& stream_id,
                                            std::chrono::duration<double> timeout);
+  /// One stream's kept map as an OctoMap (map(MapAction::Save), read_octree): for the overlay.
+  tl::expected<std::unique_ptr<octomap::OcTree>, std::string> saved_map(const std::string& stream_id,
+                                                                        std::chrono::duration<double> timeout);
 
  private:
   struct Impl;
