@@ -14,15 +14,17 @@ SceneUse Scene::update(const std::string& stream_id, octomap::OcTree& frame_map,
                        const Eigen::Isometry3d& T_base_camera, double stamp_s, const Eigen::VectorXd* posture) {
   SceneUse use;
   use.map = &frame_map;
-  std::vector<Eigen::Vector3f> on_robot;
+  // The frame's occupied voxels, once: the self filter splits them, the kept map takes the rest.
+  std::vector<Eigen::Vector3f> on_robot, surfaces;
+  const bool fuses = keep_ && !stream_id.empty();
   if (self_filter_) {
     const auto t0 = std::chrono::steady_clock::now();
-    on_robot = self_filter_->cut(frame_map, posture ? *posture : robot_->robot.home);
+    on_robot = self_filter_->cut(frame_map, posture ? *posture : robot_->robot.home, fuses ? &surfaces : nullptr);
     use.self_filtered = true;
     use.self_voxels = on_robot.size();
     use.self_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
-  if (!keep_ || stream_id.empty()) return use;
+  if (!fuses) return use;
   auto it = streams_.find(stream_id);
   if (it == streams_.end()) it = streams_.emplace(stream_id, Stream{SceneMap(resolution_, config_)}).first;
   Stream& s = it->second;
@@ -43,7 +45,8 @@ SceneUse Scene::update(const std::string& stream_id, octomap::OcTree& frame_map,
     }
   }
   if (use.note.empty()) {
-    auto fused = s.map.insert(occupied_centres(frame_map), camera, on_robot);
+    if (!self_filter_) surfaces = occupied_centres(frame_map);
+    auto fused = s.map.insert(surfaces, camera, on_robot);
     if (fused) {
       s.camera = camera;
       s.stamp_s = stamp_s;

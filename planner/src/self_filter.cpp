@@ -47,11 +47,17 @@ bool SelfFilter::on_robot(const Posed& robot, const Eigen::Vector3d& p) const {
   return false;
 }
 
-std::vector<Eigen::Vector3f> SelfFilter::cut(octomap::OcTree& map, const Eigen::VectorXd& q) const {
+std::vector<Eigen::Vector3f> SelfFilter::cut(octomap::OcTree& map, const Eigen::VectorXd& q,
+                                             std::vector<Eigen::Vector3f>* rest) const {
   const Posed robot = pose(q);
   std::vector<Eigen::Vector3f> on;
+  if (rest) rest->clear();
   for (const Eigen::Vector3f& c : occupied_centres(map)) {
-    if (on_robot(robot, c.cast<double>())) on.push_back(c);
+    if (on_robot(robot, c.cast<double>())) {
+      on.push_back(c);
+    } else if (rest) {
+      rest->push_back(c);
+    }
   }
   // Set free rather than deleted: OctoMap 1.9.7's deleteNode fails an assertion on a pruned leaf,
   // while setNodeValue splits one down to the voxel. Every check reads only occupied voxels.

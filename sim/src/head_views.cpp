@@ -75,10 +75,7 @@ RobotHead::Attempt RobotHead::next(Episode& episode, const Episode::View& view, 
   if (measures_anything(a.frame.image)) return a;
   // Not a frame to send: the head turns, or the robot stands farther back and looks around there.
   auto better = view_that_measures(arm_, episode, view, base_radius_, clearance_);
-  if (!better) {
-    a.measured = false;
-    return a;
-  }
+  if (!better) return a;  // sent as it is: graspd answers it as an invalid frame
   a.stance = better->stance;
   a.head_turns = better->head_turns;
   a.stepped_back = better->stepped_back;

@@ -38,8 +38,10 @@ class SelfFilter {
   bool on_robot(const Posed& robot, const Eigen::Vector3d& p) const;
 
   /// Makes the voxels of `map` (perception's frame map) whose centres lie on the robot at q free,
-  /// and returns those centres (for the kept map: seen, and not an obstacle).
-  std::vector<Eigen::Vector3f> cut(octomap::OcTree& map, const Eigen::VectorXd& q) const;
+  /// and returns those centres (for the kept map: seen, and not an obstacle). `rest`, when given,
+  /// receives the centres of the occupied voxels left (occupied_centres of the map after the cut).
+  std::vector<Eigen::Vector3f> cut(octomap::OcTree& map, const Eigen::VectorXd& q,
+                                   std::vector<Eigen::Vector3f>* rest = nullptr) const;
 
   double padding() const { return padding_; }
 

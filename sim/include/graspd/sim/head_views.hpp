@@ -64,9 +64,8 @@ class RobotHead {
   struct Attempt {
     RobotStance stance;
     Episode::Frame frame;
-    int views_sent = 0;    ///< looking around first (0 where the robot stood before)
-    bool measured = true;  ///< false: no stance found whose camera measures anything (sent as it is)
-    int head_turns = 0;    ///< MeasuringView's, where the first view measured nothing
+    int views_sent = 0;  ///< looking around first (0 where the robot stood before)
+    int head_turns = 0;  ///< MeasuringView's, where the first view measured nothing (none found: sent as it is)
     double stepped_back = 0;
   };
   /// Where the robot stands for `view`, what it looks at first (into `stream`), and the frame of
