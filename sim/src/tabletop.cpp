@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "graspd/sim/objects.hpp"
 
@@ -211,11 +212,22 @@ Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, const Eigen::Isome
   Eigen::AlignedBox2d top;
   for (const Eigen::Vector3f& v : scene.table.vertices) top.extend((scene.T_world_table * v).cast<double>().head<2>());
   const Eigen::Vector2d centre = scene.workspace_centre.head<2>();
-  Eigen::Vector2d ahead = centre - T_world_camera.translation().head<2>();
-  ahead = ahead.norm() > 1e-6 ? ahead.normalized() : Eigen::Vector2d::UnitX();
-  // Back out from the centre, 1 cm at a time, until the base clears the table top.
+  Eigen::Vector2d back = T_world_camera.translation().head<2>() - centre;
+  if (back.norm() < 1e-6) back = -Eigen::Vector2d::UnitX();
+  // The edge the horizontal line from the centre to the camera leaves the table through; the
+  // robot stands square to it, in front of the centre, as close as its base lets it.
+  const Eigen::Vector2d half = 0.5 * top.sizes();
+  const Eigen::Vector2d off = centre - top.center();
+  const auto exit_along = [&](int axis) {
+    if (std::abs(back[axis]) < 1e-12) return std::numeric_limits<double>::infinity();
+    return ((back[axis] > 0 ? half[axis] : -half[axis]) - off[axis]) / back[axis];
+  };
+  const int axis = exit_along(0) <= exit_along(1) ? 0 : 1;
+  const double side = back[axis] > 0 ? 1.0 : -1.0;
   Eigen::Vector2d at = centre;
-  for (int step = 0; step < 1000 && top.exteriorDistance(at) < radius + clearance; ++step) at -= 0.01 * ahead;
+  at[axis] = top.center()[axis] + side * (half[axis] + radius + clearance);
+  Eigen::Vector2d ahead = Eigen::Vector2d::Zero();
+  ahead[axis] = -side;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(std::atan2(ahead.y(), ahead.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(at.x(), at.y(), 0);

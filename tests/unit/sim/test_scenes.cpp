@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -210,7 +212,7 @@ TEST(Domestic, RobotCamerasKeepTheThesisRangesAndClearOfWalls) {
   EXPECT_GT(samples, 400);
 }
 
-TEST(Domestic, TheRobotStandsUpToTheFurnitureOnTheCamerasLineOfSight) {
+TEST(Domestic, TheRobotStandsUpToTheFurnitureOnTheCamerasLineOfSightAndSquareToATable) {
   PlacementOptions no_objects;
   no_objects.settle = false;
   std::mt19937_64 rng(4);
@@ -242,19 +244,24 @@ TEST(Domestic, TheRobotStandsUpToTheFurnitureOnTheCamerasLineOfSight) {
   for (const auto& v : table.table.vertices) near_edge = std::min(near_edge, double((table.T_world_table * v).x()));
   EXPECT_NEAR(base.translation().x(), near_edge - radius - clearance, 1e-9);
   EXPECT_LT(base.translation().x(), table.workspace_centre.x());
-  // On the side a camera looks from: on the line from it to the workspace centre, facing the
-  // centre, clear of the table top by no more than a 1 cm step beyond what it needs.
+  // On the side a camera looks from: square to the edge the line from the centre to the camera
+  // leaves the table through, in front of the centre, clear of the table top by exactly what it
+  // needs.
   Eigen::AlignedBox2d top;
   for (const auto& v : table.table.vertices) top.extend((table.T_world_table * v).cast<double>().head<2>());
-  for (const double theta : {0.3, 1.6, 2.9, 4.4}) {
+  const Eigen::Vector2d centre = table.workspace_centre.head<2>();
+  // Thetas towards -x, +y (across a corner's diagonal: nearer the long edge), +x and -y.
+  const std::vector<std::pair<double, Eigen::Vector2d>> sides{
+      {M_PI + 0.3, -Eigen::Vector2d::UnitX()}, {M_PI / 2 + 0.6, Eigen::Vector2d::UnitY()},
+      {0.2, Eigen::Vector2d::UnitX()}, {-M_PI / 2 - 0.5, -Eigen::Vector2d::UnitY()}};
+  for (const auto& [theta, outward] : sides) {
     const Eigen::Isometry3d camera = camera_on_sphere(table.workspace_centre, 0.6, M_PI / 3, theta);
     const Eigen::Isometry3d at = robot_base_pose(table, camera, radius, clearance);
-    const Eigen::Vector2d to_centre = table.workspace_centre.head<2>() - at.translation().head<2>();
-    const Eigen::Vector2d from_camera = table.workspace_centre.head<2>() - camera.translation().head<2>();
-    EXPECT_NEAR(to_centre.normalized().dot(from_camera.normalized()), 1, 1e-9) << theta;
-    EXPECT_NEAR(at.linear().col(0).head<2>().dot(to_centre.normalized()), 1, 1e-9) << theta;
-    EXPECT_GE(top.exteriorDistance(at.translation().head<2>()), radius + clearance) << theta;
-    EXPECT_LT(top.exteriorDistance(at.translation().head<2>() + 0.011 * to_centre.normalized()), radius + clearance);
+    const Eigen::Vector2d p = at.translation().head<2>();
+    EXPECT_NEAR(at.linear().col(0).head<2>().dot(-outward), 1, 1e-9) << theta << ": faces the table squarely";
+    EXPECT_NEAR((p - centre).normalized().dot(outward), 1, 1e-9) << theta << ": in front of the centre";
+    EXPECT_NEAR(top.exteriorDistance(p), radius + clearance, 1e-9) << theta;
+    EXPECT_GT((camera.translation().head<2>() - centre).dot(outward), 0) << theta << ": on the camera's side";
   }
 }
 

@@ -78,9 +78,11 @@ struct TabletopScene {
 /// the floor in front of the table's near edge (towards -x), facing the workspace, a base of
 /// `radius` keeping `clearance` from the edge.
 Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, double radius, double clearance = 0.05);
-/// The same on the side of the table a camera looks from: on the floor where the horizontal line
-/// from the camera to the workspace centre leaves the table, the base `clearance` off its edge,
-/// facing the workspace centre (the thesis's camera around the workspace, carried by a robot).
+/// The same on the side of the table a camera looks from: at the edge through which the horizontal
+/// line from the workspace centre to the camera leaves the table, square to that edge and in front
+/// of the centre, the base `clearance` off it (the thesis's camera around the workspace, carried by
+/// a robot that drives up to the table as close as it can, as a mobile manipulator does: standing
+/// on that line instead put a diagonal's workspace up to 1.1 m away, beyond the arm).
 Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, const Eigen::Isometry3d& T_world_camera, double radius,
                                   double clearance = 0.05);
 
