@@ -60,8 +60,8 @@ add_library(graspd_octomap INTERFACE)
 target_include_directories(graspd_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(graspd_octomap INTERFACE ${OCTOMAP_LIBRARIES})
 
-# The algorithm libraries (and the in-process benchmark) must build without DDS (DESIGN.md
-# "Libraries and adapters"): fail the configuration when one of them links the DDS layer.
+# The algorithm libraries (and the in-process benchmark) must build without DDS (docs/architecture.md,
+# "Components and their dependency order"): fail the configuration when one of them links the DDS layer.
 function(graspd_assert_no_dds target)
   set(seen "")
   set(queue ${target})

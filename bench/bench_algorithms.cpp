@@ -88,7 +88,7 @@ BENCHMARK(BM_AnalyticProposerMillimetres)->Unit(benchmark::kMillisecond);
 // The inference stage as graspd-inference runs it, default configuration (GP-net+ with the shipped
 // model: input, forward, decoding, NMS): the clean box frame
 // against a noisy 5-object tabletop frame (the thesis's sensor noise, as graspd-sim render and the
-// mock robot make it), in one run. The issue's target: noisy no slower than 1.5x clean.
+// mock robot make it), in one run. The target: noisy no slower than 1.5x clean.
 const cv::Mat1f& noisy_tabletop_depth() {
   static const cv::Mat1f depth = [] {
     const auto scene = graspd::sim::make_tabletop_scene(5, 3);
@@ -128,7 +128,7 @@ BENCHMARK(BM_AnalyticInferenceStage)->Unit(benchmark::kMillisecond)->UseRealTime
 
 // The shipped GP-net+ network's forward pass alone (OpenCV DNN, inference.threads threads) on the
 // prepared noisy 640x480 frame, up to its head (1/8 or 1/4 of the frame): no input preparation, upsampling,
-// decoding or NMS (issue 10: <= 20 ms).
+// decoding or NMS (target: <= 20 ms).
 void BM_GpnetForward(benchmark::State& state) {
   const auto config = frame().config;
   const auto info = graspd::inference::read_gpnet_model_info(graspd::inference::gpnet_model_path(config.inference));
@@ -260,7 +260,7 @@ void BM_SceneMapStream(benchmark::State& state) {
 }
 BENCHMARK(BM_SceneMapStream)->Arg(600)->Unit(benchmark::kSecond)->Iterations(1);
 
-// The simulated depth camera (issue target: <= 20 ms per 640x480 frame without noise).
+// The simulated depth camera (target: <= 20 ms per 640x480 frame without noise).
 void BM_RenderTabletop(benchmark::State& state) {
   const auto scene = graspd::sim::make_tabletop_scene(static_cast<int>(state.range(0)), 1);
   const auto rc = scene.ray_cast_scene();
@@ -278,7 +278,7 @@ void BM_DepthNoise(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthNoise)->Unit(benchmark::kMillisecond);
 
-// One physics grasp trial (issue target: <= 0.5 s per trial): the centred top-down grasp across
+// One physics grasp trial (target: <= 0.5 s per trial): the centred top-down grasp across
 // a 5 x 5 x 10 cm box standing on the table, pre-checks and Simbody simulation included.
 void BM_GraspTrial(benchmark::State& state) {
   auto scene = graspd::sim::make_tabletop_scene(0, 1);
@@ -306,7 +306,7 @@ void BM_GraspTrial(benchmark::State& state) {
 }
 BENCHMARK(BM_GraspTrial)->Unit(benchmark::kMillisecond);
 
-// Grasp trials in 5-object scenes (issue target: p50 <= 0.5 s, p99 <= 2 s): a top-down grasp at
+// Grasp trials in 5-object scenes (target: p50 <= 0.5 s, p99 <= 2 s): a top-down grasp at
 // the top of every object of three settled tabletop scenes (placed as the protocol places them),
 // closing across its narrower horizontal side.
 // Trials that stop at the geometric pre-checks are not counted; overruns are counted apart.
@@ -437,7 +437,7 @@ void BM_LabelPhysicsAgreement(benchmark::State& state) {
 }
 BENCHMARK(BM_LabelPhysicsAgreement)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// One labelled image of a labelled 5-object scene (issue 10 target: >= 3 per second): the camera
+// One labelled image of a labelled 5-object scene (target: >= 3 per second): the camera
 // on the thesis's sphere, the clean render, the sensor noise, the labels projected into it.
 void BM_LabelledImage(benchmark::State& state) {
   static const graspd::sim::TabletopScene scene = graspd::sim::make_tabletop_scene(5, 1);

@@ -2,7 +2,7 @@
 # Units are SI (metres, radians unless a key says _deg, seconds, newtons).
 dds:
   config_file: ""              # Cyclone XML; empty = deploy/cyclonedds.xml (built in)
-gripper:                       # PAL-like parallel jaw (DESIGN.md)
+gripper:                       # PAL-like parallel jaw (docs/architecture.md)
   max_opening: 0.08
   pregrasp_opening: 0          # opening it approaches and closes from; 0 = max_opening (fully open)
   finger_length: 0.05

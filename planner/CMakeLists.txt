@@ -1,7 +1,7 @@
 # graspd_planner: the collision checks and the planner stage, no DDS; graspd_planner_node: the
 # worker's DDS adapter around them.
 find_package(fcl REQUIRED)
-# OMPL's config names Boost libraries by path that Debian may not install (NOTES.md): link libompl alone.
+# OMPL's config names Boost libraries by path that Debian may not install (docs/architecture.md, "Facts about the dependencies"): link libompl alone.
 find_package(ompl REQUIRED)
 set(GRASPD_OMPL_LIBRARY "")
 foreach(lib ${OMPL_LIBRARIES})

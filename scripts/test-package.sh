@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The graspd .deb, installed on this machine and used the way a robot team would (issue 13):
+# The graspd .deb, installed on this machine and used the way a robot team would:
 #   builds it from the release build (cpack), installs it with apt, starts the service as
 #   graspd.service does (systemctl where systemd runs, else the unit's ExecStart as the graspd user),
 #   with its inference worker left out (--workers) and started from graspd-worker@.service instead,

@@ -71,7 +71,7 @@ target_link_libraries(test_datagen PRIVATE opencv_imgcodecs)
 set(GRASPD_TEST_LIBS graspd_train_torch graspd_datagen opencv_dnn)
 add_executable(test_train unit/train/test_train.cpp)
 target_link_libraries(test_train PRIVATE graspd_testing GTest::gtest_main graspd_warnings ${GRASPD_TEST_LIBS})
-# libtorch trains 5x slower with glibc's malloc (NOTES.md): as graspd-train does, under jemalloc.
+# libtorch trains 5x slower with glibc's malloc (docs/architecture.md): as graspd-train does, under jemalloc.
 gtest_discover_tests(test_train DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT
                      "LD_PRELOAD=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2;MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1")
 
@@ -79,7 +79,7 @@ set(GRASPD_TEST_LIBS graspd_bench graspd_kinematics graspd_sim)
 graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipeline.cpp unit/bench/test_ik_benchmark.cpp
                  unit/bench/test_arm_benchmark.cpp unit/bench/test_arm_execution.cpp)
 
-# One pipeline, no DDS in the algorithms (DESIGN.md): the libraries are checked at configure time
+# One pipeline, no DDS in the algorithms (docs/architecture.md): the libraries are checked at configure time
 # (graspd_assert_no_dds); this checks the linked result — the algorithm tests and the in-process
 # benchmark's tests are executables without Cyclone.
 add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds

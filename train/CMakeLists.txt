@@ -1,4 +1,4 @@
-# train: GP-net+'s trainer, libtorch on the CPU (NOTES.md). Its own folder and targets: nothing of
+# train: GP-net+'s trainer, libtorch on the CPU (docs/architecture.md). Its own folder and targets: nothing of
 # the service links libtorch; the inference process runs the exported ONNX model with OpenCV DNN.
 #   graspd_train_core  the network's operations, the dataset's batches, the ONNX writer (no torch)
 #   graspd-train       the command (torch: the module, the loss, the training loop)

@@ -40,7 +40,7 @@ using namespace graspd;
 using namespace graspd::train;
 using nlohmann::json;
 
-/// libtorch trains 5x slower with glibc's malloc here (NOTES.md): unless told not to, the trainer
+/// libtorch trains 5x slower with glibc's malloc here (docs/architecture.md): unless told not to, the trainer
 /// starts itself again under jemalloc when Debian's libjemalloc2 is installed.
 void reexec_under_jemalloc(char** argv) {
   const char* library = "/usr/lib/x86_64-linux-gnu/libjemalloc.so.2";

@@ -400,7 +400,7 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
     out.contact_camera = c1.cast<double>();
     out.T_camera_grasp = Eigen::Isometry3d::Identity();
     out.T_camera_grasp.linear() = rotation_from_xz(x.cast<double>(), z.cast<double>());
-    out.T_camera_grasp.translation() = (c1 + 0.5f * width * x).cast<double>();  // TCP, DESIGN.md step 4
+    out.T_camera_grasp.translation() = (c1 + 0.5f * width * x).cast<double>();  // the TCP: contact + w/2 x
     return true;
   }
   return false;

@@ -1,6 +1,6 @@
 # The allowed-collision matrix of tiago_like.urdf, computed by sampling (graspd kinematics::RobotGeometry::compute_allowed_collisions)
 # and cached here (graspd-robot prints it); it is computed again when the URDF or the method changes.
-urdf_fingerprint: "f0deb79f19453e13"
+urdf_fingerprint: "8ee8049a61c80cc1"
 method: "adjacent, default, always >= 95 %, never within 0.15 m"
 samples: 10000
 pairs:

@@ -2,7 +2,7 @@
 <!-- graspd's TIAGo-like mobile manipulator: our own description with primitive collision shapes.
      Joint ranges, velocities and efforts are TIAGo's published ones (torso lift 0-0.35 m, arm_1 0-157.5 deg,
      arm_2 -90-62.5, arm_3 -202.5-90, arm_4 -22.5-135, arm_5 +-120, arm_6 +-81, arm_7 +-120); the link
-     lengths are ours (about 0.8 m of reach from the shoulder). The gripper is the one of DESIGN.md; the
+     lengths are ours (about 0.8 m of reach from the shoulder). The gripper is graspd's one gripper model (docs/architecture.md); the
      planning group, the TCP and the home posture are in tiago_like.yaml. -->
 <robot name="tiago_like">
   <link name="base_footprint"/>
@@ -57,7 +57,7 @@
     <inertial><origin xyz="0 0 0.015"/><mass value="0.6"/><inertia ixx="0.00017" ixy="0" ixz="0" iyy="0.000545" iyz="0" izz="0.000625"/></inertial>
     <collision><origin xyz="0 0 0.015" rpy="0 0 0"/><geometry><box size="0.1 0.05 0.03"/></geometry></collision>
   </link>
-  <!-- The fingers of DESIGN.md's gripper (deploy/graspd.yaml gripper: 0.08 m opening, fingers 0.05 long,
+  <!-- The fingers of graspd's gripper model (deploy/graspd.yaml gripper: 0.08 m opening, fingers 0.05 long,
        0.01 thick, 0.02 wide, their tips 0.01 m past the TCP): each on a prismatic joint that closes it
        towards the other, 0 = fully open (the planner holds them there: the arm moves with the gripper open). -->
   <link name="gripper_left_finger_link">

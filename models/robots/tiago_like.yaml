@@ -1,10 +1,10 @@
-# How graspd plans with tiago_like.urdf (issue 11). Paths are relative to this file.
+# How graspd plans with tiago_like.urdf. Paths are relative to this file.
 urdf: tiago_like.urdf
 planning_group:
   # the kinematic chain IK solves for: the torso lift and the 7-DoF arm
   base_link: base_footprint
   tip_link: gripper_link
-  # the grasp frame (DESIGN.md: z the approach, x the closing axis) in the tip link's frame: the TCP
+  # the grasp frame (z the approach, x the closing axis) in the tip link's frame: the TCP
   # between the fingers, 3 cm of palm and 4 cm of finger (the tips reach 1 cm past it) in front of
   # the wrist flange
   tcp: {xyz: [0.0, 0.0, 0.07], rpy: [0.0, 0.0, 0.0]}

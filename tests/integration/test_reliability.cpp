@@ -1,4 +1,4 @@
-// graspd under more load than it can serve, and under faults (issue 12, docs/reliability.md):
+// graspd under more load than it can serve, and under faults (docs/reliability.md):
 // real daemon, real workers, several real clients streaming frames over DDS.
 #include <filesystem>
 #include <fstream>

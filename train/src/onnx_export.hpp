@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Writes GP-net+ as an ONNX model (opset 11) that OpenCV DNN runs, from gpnet_ops() and the
-/// trained weights with batch norm folded into the convolutions (NOTES.md: the operators OpenCV
+/// trained weights with batch norm folded into the convolutions (docs/architecture.md: the operators OpenCV
 /// 4.6 loads). One input "input" (N, 2, H, W); one output "head" (N, 6, H / 4, W / 4), the ops up
 /// to the last but one: the meaning of its channels is in graspd/inference/gpnet_input.hpp.
 /// Its metadata_props carry what the runtime checks (gpnet_model_info.hpp). No libtorch here.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The files a user hands the client, as graspctl reads them (DESIGN.md): the depth image and the
+/// The files a user hands the client, as graspctl reads them (README.md "Using the service"): the depth image and the
 /// camera JSON. Read here again, without graspd's libraries, from their documented format.
 
 #include <array>

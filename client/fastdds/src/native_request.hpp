@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `native`: one DepthFrame on graspd/v1/depth_frame, its GraspResult from graspd/v1/grasp_result,
-/// printed as graspctl's result JSON (DESIGN.md "Result JSON").
+/// printed as graspctl's result JSON (README.md "Using the service").
 
 #include <cstdint>
 #include <string>

@@ -29,7 +29,7 @@ nlohmann::json point_json(const Point& p) {
   return {p.x(), p.y(), p.z()};
 }
 
-/// [w, x, y, z] of a generated Quaternion (graspctl's JSON order, DESIGN.md).
+/// [w, x, y, z] of a generated Quaternion (graspctl's JSON order).
 template <class Quaternion>
 nlohmann::json quaternion_wxyz_json(const Quaternion& q) {
   return {q.w(), q.x(), q.y(), q.z()};

@@ -1,4 +1,4 @@
-// The arm executing what the planner planned (issue 11): a box on a table in front of the robot,
+// The arm executing what the planner planned: a box on a table in front of the robot,
 // seen by the robot's head camera; the service's pipeline (bench/pipeline.hpp) with arm planning
 // proposes and plans; the Simbody arm (sim/arm_executor.hpp) follows the plan in physics.
 #include <cmath>

@@ -1,5 +1,5 @@
 // The tabletop protocol in-process on identical scenes: GP-net+ (the shipped model) and the
-// analytic proposer grasp, the random floor does not (issue "what must hold": GSR >= 40 % vs < 15 %).
+// analytic proposer grasp, the random floor does not (GSR >= 40 % against < 15 %).
 #include <array>
 #include <filesystem>
 #include <fstream>
@@ -101,7 +101,7 @@ TEST(TabletopProtocol, TheShippedGpnetModelGraspsOnTheSameScenes) {
   EXPECT_EQ(gpnet.to_json().at("proposer"), "gpnet");
 }
 
-// The arm executes (issue 11): the robot at the table, its head camera, the planned trajectories.
+// The arm executes: the robot at the table, its head camera, the planned trajectories.
 // Every executed grasp was reachable; grasps it could not reach are failures of their own.
 TEST(TabletopProtocol, TheArmExecutesReachableGraspsOnTheSameScenes) {
   ProtocolConfig p;

@@ -1,5 +1,5 @@
 // The files graspctl reads and writes (client/files.hpp): camera JSON, depth images, result JSON
-// (DESIGN.md "Interfaces") and the overlay image.
+// (README.md "Using the service") and the overlay image.
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -34,7 +34,7 @@ std::string write_text(const std::string& suffix, const std::string& text) {
 
 bool mentions(const std::string& message, const std::string& part) { return message.find(part) != std::string::npos; }
 
-/// The camera JSON of DESIGN.md, with T_base_camera looking down from 1 m.
+/// The camera JSON of README.md, with T_base_camera looking down from 1 m.
 json camera_json() {
   return {{"width", 64},
           {"height", 48},
@@ -268,7 +268,7 @@ void expect_array(const json& j, const std::vector<double>& expected, const char
   for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(j[i].get<double>(), expected[i], 1e-9) << key << "[" << i << "]";
 }
 
-// The result JSON has DESIGN.md's keys and values, quaternions [w, x, y, z].
+// The result JSON has README.md's keys and values, quaternions [w, x, y, z].
 TEST(ResultJson, OneGraspHasDesignKeys) {
   const json j = result_to_json(one_grasp_result());
   EXPECT_EQ(j.at("status"), "ok");

@@ -1,4 +1,4 @@
-// The analytic proposer on exact renderings of known objects (DESIGN/issue "what must hold").
+// The analytic proposer on exact renderings of known objects.
 #include <cmath>
 
 #include <gtest/gtest.h>

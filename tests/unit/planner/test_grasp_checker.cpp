@@ -114,7 +114,7 @@ TEST_F(GraspCheckerTest, ObjectBetweenFingersIsClear) {
   EXPECT_EQ(check(map_, g), GraspCheck::Clear);
 }
 
-// The standing cylinder: a width proposed from the visible half underestimates the far
+// A standing cylinder: a width proposed from the visible half underestimates the far
 // side. The gripper approaches open, so the far side's voxels 4.5 cm from the TCP are the object
 // (the old model put the far finger at the proposed width + margin: inside the object).
 TEST_F(GraspCheckerTest, FarSideWiderThanProposedIsTheObject) {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The arm's motion planning on benchmark scenes (issue 11): for every scene one noisy frame from
+/// The arm's motion planning on benchmark scenes: for every scene one noisy frame from
 /// the protocol's camera, the robot standing where a mobile robot would (sim::robot_base_pose), the
 /// service's pipeline with planner.arm on; per planned grasp its status and planning time, per
 /// frame the planner stage's time and the whole pipeline's.

@@ -3,7 +3,7 @@
 /// The protocols through the live service: graspd-mockrobot --serve holds the world (scenes,
 /// camera, physics) and sends each frame to graspd under this benchmark's request id; the
 /// benchmark reads graspd's result, picks the best collision-free grasp and asks the mock robot
-/// to execute it (DESIGN.md data flow). Everything crosses DDS.
+/// to execute it (docs/architecture.md "Processes and topics"). Everything crosses DDS.
 
 #include <cstdint>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The service's pipeline in one process (DESIGN.md "One pipeline"): the perception, inference
+/// The service's pipeline in one process (docs/architecture.md "One pipeline"): the perception, inference
 /// and planner stages chained exactly as graspd's three workers chain them over DDS, on a frame
 /// exactly as a client sends it. graspd-bench --in-process runs it, so its figures are figures of
 /// the service; it builds without DDS.

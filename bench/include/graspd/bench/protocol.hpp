@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The thesis's benchmark protocols (thesis §4.4.1, §5.4, DESIGN.md) on simulated scenes with
+/// The thesis's benchmark protocols (thesis §4.4.1, §5.4) on simulated scenes with
 /// Simbody grasp trials, run in-process (the libraries the service runs) or through the live
 /// service and the mock robot (live.hpp). Identical scenes for every proposer of one seed.
 

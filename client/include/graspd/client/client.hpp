@@ -25,7 +25,7 @@ class OcTree;
 
 namespace graspd::client {
 
-/// The camera of a frame (the camera file of DESIGN.md).
+/// The camera of a frame (the camera file of README.md "Using the service").
 struct CameraInfo {
   int width = 0, height = 0;
   std::array<double, 9> k{};

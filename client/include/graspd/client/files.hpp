@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The files a user hands graspctl (DESIGN.md): depth images and the camera JSON, and the result
+/// The files a user hands graspctl (README.md "Using the service"): depth images and the camera JSON, and the result
 /// JSON and overlay image it writes back.
 
 #include <cstdint>
@@ -39,7 +39,7 @@ tl::expected<CameraInfo, std::string> read_camera_file(const std::string& path);
 /// The camera JSON of a camera.
 nlohmann::json camera_to_json(const CameraInfo& camera);
 
-/// The result JSON of DESIGN.md (quaternions [w, x, y, z]).
+/// graspctl's result JSON (quaternions [w, x, y, z]).
 nlohmann::json result_to_json(const Result& result);
 /// The arm plan of grasp `grasp` of a result, or null (no arm planning, or that grasp not planned).
 const ArmPlanInfo* arm_plan_of(const Result& result, uint32_t grasp);

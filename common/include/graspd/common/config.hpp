@@ -16,10 +16,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Parallel-jaw gripper geometry (PAL-like default; DESIGN.md). Grasp frame: x closing,
+/// Parallel-jaw gripper geometry (PAL-like default; docs/architecture.md "The gripper model"). Grasp frame: x closing,
 /// z approach, origin at the TCP between the finger pads.
 struct GripperConfig {
-  double max_opening = 0.08;       ///< m, PAL gripper stroke (DESIGN.md)
+  double max_opening = 0.08;       ///< m, PAL gripper stroke
   /// m, the opening it approaches, closes from and retreats with; 0 = fully open (max_opening),
   /// as in the thesis. Smaller fits between clutter, but a grasp wider than it cannot be taken.
   double pregrasp_opening = 0;
@@ -107,7 +107,7 @@ struct InferenceConfig {
   std::vector<std::string> validate() const;
 };
 
-/// The arm's motion planning (issue 11): which robot, how many grasps a frame, how long.
+/// The arm's motion planning: which robot, how many grasps a frame, how long.
 struct ArmPlanningConfig {
   bool enabled = false;         ///< plan the arm's motion for the best grasps (off: the free gripper only)
   std::string robot;            ///< robot description YAML; empty: the shipped models/robots/tiago_like.yaml

@@ -9,7 +9,7 @@
 
 namespace graspd {
 
-/// One parallel-jaw grasp in the GP-net representation (DESIGN.md): TCP pose with
+/// One parallel-jaw grasp in the GP-net representation (docs/architecture.md "Conventions"): TCP pose with
 /// x = closing axis from the visible contact to the other, z = approach, y = z x x.
 struct GraspProposal {
   Eigen::Isometry3d T_camera_grasp = Eigen::Isometry3d::Identity();

@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// The one gripper model (DESIGN.md "One gripper model"): the parallel-jaw gripper of
+/// The one gripper model (docs/architecture.md "The gripper model"): the parallel-jaw gripper of
 /// GripperConfig as boxes in its grasp frame (origin at the TCP between the finger pads, x closing,
 /// z approach), and the motion that is executed with it. The analytic proposer's clearance test,
 /// the planner's collision checks and the Simbody grasp trial all build their geometry here, so
 /// that what is proposed, what is checked and what is simulated are the same gripper.
 ///
-/// Execution (DESIGN.md, thesis §5.4): the gripper approaches *open* (approach_opening()) from the
+/// Execution (docs/architecture.md "Conventions", thesis §5.4): the gripper approaches *open* (approach_opening()) from the
 /// pre-grasp pose along +z to the grasp pose, closes on contact (each finger sweeps from its open
 /// position towards the other until it touches), and lifts vertically with what it holds.
 

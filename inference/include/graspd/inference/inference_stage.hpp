@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The inference stage of the one pipeline (DESIGN.md): a prepared frame in, grasp proposals in
+/// The inference stage of the one pipeline (docs/architecture.md "One pipeline"): a prepared frame in, grasp proposals in
 /// the camera and the base frame out, without DDS. graspd-inference and graspd-bench --in-process
 /// both call it.
 

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// A serial kinematic chain read from a URDF: forward kinematics and the geometric Jacobian of its
-/// tip (with a TCP offset) in its base link's frame. The planner and the simulation share it
-/// (DESIGN.md "Arms"); it has no DDS and no URDF types in its interface.
+/// tip (with a TCP offset) in its base link's frame. The planner and the simulation share it;
+/// it has no DDS and no URDF types in its interface.
 
 #include <random>
 #include <string>

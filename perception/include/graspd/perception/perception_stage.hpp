@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The perception stage of the one pipeline (DESIGN.md): everything graspd does with a frame
+/// The perception stage of the one pipeline (docs/architecture.md "One pipeline"): everything graspd does with a frame
 /// before inference, without DDS. graspd-perception calls it for every frame it takes off the
 /// wire, and graspd-bench --in-process for every frame the simulated camera renders, so a
 /// benchmark figure is a figure of the service.

@@ -10,7 +10,7 @@
 /// only a link whose spheres touch a voxel is tested exactly, its FCL shapes against the boxes of the
 /// voxels near it. The voxels are boxes here rather than FCL's octree: an octree is built once for
 /// one set of obstacles, and the object between the fingers is an obstacle on the way to the
-/// pre-grasp pose but not on the approach (FCL 0.7's octree distances are wrong too, NOTES.md).
+/// pre-grasp pose but not on the approach (FCL 0.7's octree distances are wrong too: docs/architecture.md).
 /// The clearances also size the steps of a motion check: a link with clearance c cannot touch
 /// anything while no point of it moves farther than c.
 
@@ -43,7 +43,7 @@ class ArmCollisionWorld {
   /// `map` is the frame's OctoMap in the planning group's base frame (graspd's base frame); occupied
   /// voxels farther than the arm's reach from the chain's root are left out. `motion_resolution`
   /// (m): on a motion, no point of the robot moves farther than this between two checks where the
-  /// clearance does not allow a longer step; keep it below the voxel size (NOTES.md: coarser steps
+  /// clearance does not allow a longer step; keep it below the voxel size (docs/architecture.md: coarser steps
   /// pass through thin obstacles). The geometry and the matrix must outlive the world; the world is
   /// read-only after construction and may be queried from several threads.
   ArmCollisionWorld(const kinematics::RobotGeometry& robot, const kinematics::AllowedCollisions& allowed,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The arm's motion for one grasp (issue 11): from the current joint state to the pre-grasp pose
+/// The arm's motion for one grasp: from the current joint state to the pre-grasp pose
 /// through joint space (OMPL), then the approach and the lift as straight Cartesian lines of the
 /// grasp frame through IK (graspd/common/gripper.hpp grasp_motion: the executed motion), every
 /// motion checked against the ArmCollisionWorld, and each part timed within the joints' velocity

@@ -63,7 +63,7 @@ struct CameraInfoMessage {
   static CameraInfoMessage copy_of(const sensor_msgs_msg_dds__CameraInfo_& info);
 };
 
-/// The depth encodings graspd takes (DESIGN.md): 16UC1 millimetres, 32FC1 metres.
+/// The depth encodings graspd takes: 16UC1 millimetres, 32FC1 metres.
 tl::expected<void, InputError> check_encoding(const ImageMessage& image);
 
 /// A graspd DepthFrame with its own memory.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The robot's arm executing a grasp in a simulated scene (issue 11). It follows the planner's
+/// The robot's arm executing a grasp in a simulated scene. It follows the planner's
 /// trajectories (ArmMotion): first every link of the robot, the URDF's collision shapes, is
 /// checked against the scene's true geometry (furniture, table, objects) along the whole motion,
 /// no link moving more than 5 mm between two checks; then the trial of grasp_trial.hpp runs with

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// What executes a grasp in a simulated scene: the thesis's free-flying parallel-jaw gripper
-/// (DESIGN.md "Execution": pre-grasp, linear approach, close with a force limit, lift), or the
+/// (docs/architecture.md "Conventions": pre-grasp, linear approach, close with a force limit, lift), or the
 /// robot's arm following its planned trajectories (arm_executor.hpp). Scenes, the mock robot and
 /// the benchmark only see this interface.
 

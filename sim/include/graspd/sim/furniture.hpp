@@ -70,7 +70,7 @@ struct RobotCameraRanges {
 Eigen::Isometry3d robot_camera_pose(const Furniture& furniture, const SupportSurface& target, std::mt19937_64& rng,
                                     const RobotCameraRanges& ranges = {});
 
-/// Where a mobile robot stands to grasp what a camera at T_world_camera looks at (issue 11): its
+/// Where a mobile robot stands to grasp what a camera at T_world_camera looks at: its
 /// base frame (x ahead, z up) on the floor on the camera's horizontal line of sight, facing along
 /// it, as close to the furniture as a base of `radius` can come keeping `clearance` from its
 /// footprint and from every wall.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One physics grasp trial (DESIGN.md "Execution", thesis §5.4): geometric pre-checks of the
+/// One physics grasp trial (docs/architecture.md "Conventions", thesis §5.4): geometric pre-checks of the
 /// pre-grasp and retreat poses with FCL, then a Simbody simulation of the parallel-jaw gripper
 /// approaching, closing with a force limit and lifting. Simbody and FCL stay inside
 /// grasp_trial.cpp; this header only needs Eigen and the scene types.

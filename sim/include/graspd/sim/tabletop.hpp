@@ -74,7 +74,7 @@ struct TabletopScene {
   RayCastScene ray_cast_scene() const;
 };
 
-/// Where a mobile robot stands to grasp on the table (issue 11): its base frame (x ahead, z up) on
+/// Where a mobile robot stands to grasp on the table: its base frame (x ahead, z up) on
 /// the floor in front of the table's near edge (towards -x), facing the workspace, a base of
 /// `radius` keeping `clearance` from the edge.
 Eigen::Isometry3d robot_base_pose(const TabletopScene& scene, double radius, double clearance = 0.05);

@@ -30,7 +30,7 @@ struct Scene {
   static Scene table_with(const std::vector<Shape>& objects);
 };
 
-/// The thesis's simulated camera (NOTES.md): 640x480, fx 620.3, fy 620.7, cx 331.3, cy 235.2.
+/// The thesis's simulated camera (its public code's): 640x480, fx 620.3, fy 620.7, cx 331.3, cy 235.2.
 PinholeCamera thesis_camera();
 
 /// A camera on a sphere around `target`: distance d, polar angle phi from the vertical, azimuth
