@@ -1,10 +1,20 @@
-add_library(graspd_service STATIC
+# The daemon's parts that need no DDS: the supervisor (its worker processes, heartbeats,
+# restarts), the dispatcher (admission, the line, exactly one answer; a header template), the
+# status's content and schedule. Tested without a participant.
+add_library(graspd_supervision STATIC
   src/child_process.cpp
-  src/daemon.cpp
   src/request_tracker.cpp
+  src/status.cpp
+  src/supervisor.cpp)
+target_include_directories(graspd_supervision PUBLIC include)
+target_link_libraries(graspd_supervision PUBLIC graspd_core PRIVATE graspd_warnings)
+graspd_assert_no_dds(graspd_supervision)
+
+add_library(graspd_service STATIC
+  src/daemon.cpp
   src/ros2_front_end.cpp)
 target_include_directories(graspd_service PUBLIC include)
-target_link_libraries(graspd_service PUBLIC graspd_dds PRIVATE graspd_ros2 graspd_warnings)
+target_link_libraries(graspd_service PUBLIC graspd_supervision graspd_dds PRIVATE graspd_ros2 graspd_warnings)
 
 add_executable(graspd main.cpp)
 # graspd_inference: the daemon builds the configured proposer once (a GP-net+ model is checked) before it starts the workers.

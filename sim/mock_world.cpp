@@ -13,11 +13,11 @@
 #include "graspd/client/client.hpp"
 #include "graspd/client/files.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/common/sim_topics.hpp"
 #include "graspd/common/wire.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
@@ -73,11 +73,10 @@ class World {
       : config_(config),
         timeout_(timeout_s),
         participant_(domain, config.dds_xml(), service),
-        topics_(participant_),
-        commands_(participant_, topics_.command, dds::Qos::Reliable),
-        states_(participant_, topics_.state, dds::Qos::Reliable),
-        executes_(participant_, topics_.execute, dds::Qos::Reliable),
-        results_(participant_, topics_.result, dds::Qos::Reliable),
+        commands_(participant_, endpoints::scene_command()),
+        states_(participant_, endpoints::scene_state()),
+        executes_(participant_, endpoints::execute_grasp()),
+        results_(participant_, endpoints::execution_result()),
         waitset_(participant_),
         graspd_(domain, config.dds_xml(), service) {
     waitset_.attach(commands_);
@@ -235,7 +234,6 @@ class World {
   bool with_arm_ = false;
   Eigen::Isometry3d T_world_base_ = Eigen::Isometry3d::Identity();  ///< where the robot stood for the last frame
   dds::Participant participant_;
-  dds::SimTopics topics_;
   dds::Reader<graspd_v1_sim_SceneCommand> commands_;
   dds::Writer<graspd_v1_sim_SceneState> states_;
   dds::Reader<graspd_v1_sim_ExecuteGrasp> executes_;

@@ -33,9 +33,10 @@ graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_
 set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
 graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp unit/planner/test_arm_collision.cpp
   unit/planner/test_arm_planner.cpp unit/planner/test_scene_map.cpp unit/planner/test_self_filter.cpp)
-set(GRASPD_TEST_LIBS graspd_service)
+set(GRASPD_TEST_LIBS graspd_supervision)
 graspd_unit_test(test_service unit/service/test_request_tracker.cpp unit/service/test_child_process.cpp
-                 unit/service/test_frame_queue.cpp)
+                 unit/service/test_frame_queue.cpp unit/service/test_supervisor.cpp unit/service/test_dispatcher.cpp
+                 unit/service/test_status.cpp)
 set(GRASPD_TEST_LIBS graspd_ros2)
 set(GRASPD_TEST_PREFIX "ros2.")  # `ctest -R ros2` selects every test of the ROS 2 path
 graspd_unit_test(test_ros2 unit/ros2/test_transform_buffer.cpp unit/ros2/test_frames.cpp unit/ros2/test_ros2_msgs.cpp)
@@ -85,7 +86,8 @@ graspd_unit_test(test_bench unit/bench/test_protocol.cpp unit/bench/test_pipelin
 add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds
          COMMAND sh -c "for t in \"$@\"; do if ldd \"$t\" | grep -q libddsc; then echo \"$t links Cyclone DDS\"; exit 1; fi; done; echo \"$# executables without Cyclone DDS\""
                  sh $<TARGET_FILE:test_perception> $<TARGET_FILE:test_inference> $<TARGET_FILE:test_planner>
-                    $<TARGET_FILE:test_sim> $<TARGET_FILE:test_datagen> $<TARGET_FILE:test_bench>)
+                    $<TARGET_FILE:test_sim> $<TARGET_FILE:test_datagen> $<TARGET_FILE:test_bench>
+                    $<TARGET_FILE:test_service>)
 set_tests_properties(BuildGraph.AlgorithmTestsLinkNoDds PROPERTIES LABELS unit)
 
 add_subdirectory(integration)

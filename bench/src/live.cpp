@@ -9,9 +9,9 @@
 
 #include "graspd/client/client.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp_wire.hpp"
-#include "graspd/common/sim_topics.hpp"
 #include "graspd/common/wire.hpp"
 
 namespace graspd::bench {
@@ -76,11 +76,10 @@ class LiveBackend final : public Backend {
       : protocol_(p),
         options_(o),
         participant_(o.domain_id, o.dds_xml, o.service),
-        topics_(participant_),
-        commands_(participant_, topics_.command, dds::Qos::Reliable),
-        states_(participant_, topics_.state, dds::Qos::Reliable),
-        executes_(participant_, topics_.execute, dds::Qos::Reliable),
-        results_(participant_, topics_.result, dds::Qos::Reliable),
+        commands_(participant_, endpoints::scene_command()),
+        states_(participant_, endpoints::scene_state()),
+        executes_(participant_, endpoints::execute_grasp()),
+        results_(participant_, endpoints::execution_result()),
         state_wait_(participant_),
         result_wait_(participant_),
         graspd_(o.domain_id, o.dds_xml, o.service) {
@@ -254,7 +253,6 @@ class LiveBackend final : public Backend {
   ProtocolConfig protocol_;
   LiveOptions options_;
   dds::Participant participant_;
-  dds::SimTopics topics_;
   dds::Writer<graspd_v1_sim_SceneCommand> commands_;
   dds::Reader<graspd_v1_sim_SceneState> states_;
   dds::Writer<graspd_v1_sim_ExecuteGrasp> executes_;

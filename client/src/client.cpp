@@ -13,6 +13,7 @@
 #include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
@@ -194,16 +195,9 @@ ArmPlans to_arm_plans(const graspd_v1_ArmPlanResult& a) {
 
 struct Client::Impl {
   dds::Participant participant;
-  dds::Topic<graspd_v1_DepthFrame> frame_topic;
-  dds::Topic<graspd_v3_GraspResult> result_topic;  // v3: "skipped", the arm plans and the grasps' choices inside
-  dds::Topic<graspd_v1_ServiceStatus> status_topic;
-  dds::Topic<graspd_v1_Ros2Status> ros2_topic;
-  dds::Topic<graspd_v1_DeliveryStatus> delivery_topic;
-  dds::Topic<graspd_v1_WorkerPlaces> places_topic;
-  dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Writer<graspd_v1_DepthFrame> frames;
   dds::Writer<graspd_v1_JointState> joint_states;
-  dds::Reader<graspd_v3_GraspResult> results;
+  dds::Reader<graspd_v3_GraspResult> results;  // v3: "skipped", the arm plans and the grasps' choices inside
   dds::Reader<graspd_v1_ServiceStatus> statuses;
   dds::Reader<graspd_v1_Ros2Status> ros2_statuses;
   dds::Reader<graspd_v1_DeliveryStatus> delivery_statuses;
@@ -218,34 +212,22 @@ struct Client::Impl {
   uint32_t next_id = 1;
   /// The map topics, made with the first map request (most clients never ask).
   struct MapEndpoints {
-    dds::Topic<graspd_v2_MapRequest> request_topic;
-    dds::Topic<graspd_v2_MapReply> reply_topic;
     dds::Writer<graspd_v2_MapRequest> requests;
     dds::Reader<graspd_v2_MapReply> replies;
     explicit MapEndpoints(const dds::Participant& p)
-        : request_topic(p, topics::kMapRequest),
-          reply_topic(p, topics::kMapReply),
-          requests(p, request_topic, dds::Qos::Reliable),
-          replies(p, reply_topic, dds::Qos::Reliable) {}
+        : requests(p, endpoints::map_request()), replies(p, endpoints::map_reply()) {}
   };
   std::unique_ptr<MapEndpoints> map_endpoints;
 
   Impl(uint32_t domain, const std::string& xml, const std::string& service)
       : participant(domain, xml.empty() ? builtin_xml() : xml, service),
-        frame_topic(participant, topics::kDepthFrame),
-        result_topic(participant, topics::kGraspResultV3),
-        status_topic(participant, topics::kServiceStatus),
-        ros2_topic(participant, topics::kRos2Status),
-        delivery_topic(participant, topics::kDeliveryStatus),
-        places_topic(participant, topics::kWorkerPlaces),
-        joint_topic(participant, topics::kJointState),
-        frames(participant, frame_topic, dds::Qos::Reliable),
-        joint_states(participant, joint_topic, dds::Qos::Reliable),
-        results(participant, result_topic, dds::Qos::Reliable),
-        statuses(participant, status_topic, dds::Qos::Latest),
-        ros2_statuses(participant, ros2_topic, dds::Qos::Latest),
-        delivery_statuses(participant, delivery_topic, dds::Qos::Latest),
-        worker_places(participant, places_topic, dds::Qos::Latest),
+        frames(participant, endpoints::depth_frame()),
+        joint_states(participant, endpoints::joint_state_writer()),
+        results(participant, endpoints::grasp_result_v3()),
+        statuses(participant, endpoints::service_status()),
+        ros2_statuses(participant, endpoints::ros2_status()),
+        delivery_statuses(participant, endpoints::delivery_status()),
+        worker_places(participant, endpoints::worker_places()),
         waitset(participant) {
     waitset.attach(results);
     waitset.attach(statuses);

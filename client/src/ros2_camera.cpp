@@ -4,6 +4,7 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/ros2/names.hpp"
 
@@ -18,11 +19,6 @@ bool Ros2Camera::Answer::ok() const {
 struct Ros2Camera::Impl {
   Topics names;
   dds::Participant participant;
-  dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
-  dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
-  dds::Topic<tf2_msgs_msg_dds__TFMessage_> tf_t, tf_static_t;
-  dds::Topic<geometry_msgs_msg_dds__PoseArray_> poses_t;
-  dds::Topic<graspd_msgs_msg_dds__GraspArray_> grasps_t;
   dds::Writer<sensor_msgs_msg_dds__Image_> images;
   dds::Writer<sensor_msgs_msg_dds__CameraInfo_> infos;
   dds::Writer<tf2_msgs_msg_dds__TFMessage_> tf, tf_static;
@@ -33,18 +29,12 @@ struct Ros2Camera::Impl {
   Impl(uint32_t domain, Topics t, const std::string& xml)
       : names(std::move(t)),
         participant(domain, xml.empty() ? Config{}.dds_xml() : xml),
-        image_t(participant, ros2::dds_topic(names.image)),
-        info_t(participant, ros2::dds_topic(names.camera_info)),
-        tf_t(participant, topics::kRosTf),
-        tf_static_t(participant, topics::kRosTfStatic),
-        poses_t(participant, ros2::dds_topic(names.poses)),
-        grasps_t(participant, ros2::dds_topic(names.grasps)),
-        images(participant, image_t, dds::Qos::SensorData),
-        infos(participant, info_t, dds::Qos::SensorData),
-        tf(participant, tf_t, dds::Qos::RosDefault),
-        tf_static(participant, tf_static_t, dds::Qos::Latest),
-        poses(participant, poses_t, dds::Qos::RosDefault),
-        grasps(participant, grasps_t, dds::Qos::RosDefault),
+        images(participant, endpoints::ros2(ros2::dds_topic(names.image), dds::Qos::SensorData)),
+        infos(participant, endpoints::ros2(ros2::dds_topic(names.camera_info), dds::Qos::SensorData)),
+        tf(participant, endpoints::ros2(topics::kRosTf, dds::Qos::RosDefault)),
+        tf_static(participant, endpoints::ros2(topics::kRosTfStatic, dds::Qos::Latest)),
+        poses(participant, endpoints::ros2(ros2::dds_topic(names.poses), dds::Qos::RosDefault)),
+        grasps(participant, endpoints::ros2(ros2::dds_topic(names.grasps), dds::Qos::RosDefault)),
         waitset(participant) {
     waitset.attach(poses);
     waitset.attach(grasps);

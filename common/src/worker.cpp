@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 
@@ -34,12 +35,9 @@ WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, c
       host_(host_name()),
       instance_(draw_instance()),
       period_(config.heartbeat_period_s),
-      event_topic_(participant, topics::kStageEvent),
-      result_topic_(participant, topics::kWorkerResult),
-      heartbeat_topic_(participant, topics::kHeartbeat),
-      events_(participant, event_topic_, dds::Qos::Reliable),
-      results_(participant, result_topic_, dds::Qos::Reliable),
-      heartbeats_(participant, heartbeat_topic_, dds::Qos::Heartbeat) {}
+      events_(participant, endpoints::stage_event()),
+      results_(participant, endpoints::worker_result()),
+      heartbeats_(participant, endpoints::heartbeat()) {}
 
 void WorkerLink::accepted(uint64_t request_id) {
   graspd_v1_StageEvent e{request_id, wire::lend(name_)};

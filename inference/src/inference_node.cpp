@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
@@ -14,9 +15,7 @@ struct InferenceNode::Impl {
   const Config& config;
   InferenceStage stage;  // the same code graspd-bench --in-process runs
   WorkerLink link;
-  dds::Topic<graspd_v1_PreparedFrame> prepared_topic;
-  dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
-  dds::Reader<graspd_v1_PreparedFrame> frames;
+  dds::Reader<graspd_v1_PreparedFrame> frames;  // on its own topic: the daemon assigns
   dds::Writer<graspd_v1_GraspCandidates> candidates;
   dds::WaitSet waitset;
 
@@ -24,10 +23,8 @@ struct InferenceNode::Impl {
       : config(c),
         stage(c.inference, c.gripper),
         link(p, "inference", c.service),
-        prepared_topic(p, topics::prepared_frame_topic(link.instance())),  // its own: the daemon assigns
-        candidates_topic(p, topics::kCandidates),
-        frames(p, prepared_topic, dds::Qos::Reliable),
-        candidates(p, candidates_topic, dds::Qos::Reliable),
+        frames(p, endpoints::prepared_frame(link.instance())),
+        candidates(p, endpoints::candidates()),
         waitset(p) {
     waitset.attach(frames);
   }

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -45,11 +46,9 @@ using Clock = std::chrono::steady_clock;
 
 /// The prepared frames for one inference worker: a writer on that worker's own topic.
 struct InferenceOutlet {
-  dds::Topic<graspd_v1_PreparedFrame> topic;
   dds::Writer<graspd_v1_PreparedFrame> writer;
   Clock::time_point last_used;
-  InferenceOutlet(dds::Participant& p, uint64_t instance)
-      : topic(p, topics::prepared_frame_topic(instance)), writer(p, topic, dds::Qos::Reliable) {}
+  InferenceOutlet(dds::Participant& p, uint64_t instance) : writer(p, endpoints::prepared_frame(instance)) {}
 };
 
 /// An outlet nobody was sent to for this long is closed (its worker is gone or idle).
@@ -61,8 +60,6 @@ struct PerceptionNode::Impl {
   const Config& config;
   dds::Participant& participant;
   WorkerLink link;
-  dds::Topic<graspd_v1_WorkerFrame> frame_topic;
-  dds::Topic<graspd_v1_CollisionMap> map_topic;
   dds::Reader<graspd_v1_WorkerFrame> frames;
   dds::Writer<graspd_v1_CollisionMap> maps;
   std::map<uint64_t, std::unique_ptr<InferenceOutlet>> outlets;  // by inference worker instance
@@ -73,10 +70,8 @@ struct PerceptionNode::Impl {
       : config(c),
         participant(p),
         link(p, "perception", c.service),
-        frame_topic(p, topics::kWorkerFrame),
-        map_topic(p, topics::kCollisionMap),
-        frames(p, frame_topic, dds::Qos::Reliable),
-        maps(p, map_topic, dds::Qos::Reliable),
+        frames(p, endpoints::worker_frame()),
+        maps(p, endpoints::collision_map()),
         waitset(p),
         stage(c.perception, c.planner.unseen_space != "free") {
     waitset.attach(frames);

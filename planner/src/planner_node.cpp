@@ -7,6 +7,7 @@
 #include <octomap/OcTree.h>
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/grasp_wire.hpp"
@@ -49,14 +50,9 @@ struct PlannerNode::Impl {
   PlannerStage stage;  // the same code graspd-bench --in-process runs
   Scene scene;         // the maps kept over frames (perception.map: kept)
   WorkerLink link;
-  dds::Topic<graspd_v1_CollisionMap> map_topic;
-  dds::Topic<graspd_v1_GraspCandidates> candidates_topic;
   dds::Reader<graspd_v1_CollisionMap> maps;
   dds::Reader<graspd_v1_GraspCandidates> candidates;
-  dds::Topic<graspd_v1_JointState> joint_topic;
   dds::Reader<graspd_v1_JointState> joint_states;
-  dds::Topic<graspd_v2_MapRequest> map_request_topic;
-  dds::Topic<graspd_v2_MapReply> map_reply_topic;
   dds::Reader<graspd_v2_MapRequest> map_requests;
   dds::Writer<graspd_v2_MapReply> map_replies;
   /// The newest joint state and when it arrived.
@@ -73,16 +69,11 @@ struct PlannerNode::Impl {
         stage(c.gripper, c.planner),
         scene(c.perception, c.planner.scene, stage.arm()),
         link(p, "planner", c.service),
-        map_topic(p, topics::kCollisionMap),
-        candidates_topic(p, topics::kCandidates),
-        maps(p, map_topic, dds::Qos::Reliable),
-        candidates(p, candidates_topic, dds::Qos::Reliable),
-        joint_topic(p, topics::kWorkerJointState),
-        joint_states(p, joint_topic, dds::Qos::Latest),
-        map_request_topic(p, topics::kWorkerMapRequest),
-        map_reply_topic(p, topics::kWorkerMapReply),
-        map_requests(p, map_request_topic, dds::Qos::Reliable),
-        map_replies(p, map_reply_topic, dds::Qos::Reliable),
+        maps(p, endpoints::collision_map()),
+        candidates(p, endpoints::candidates()),
+        joint_states(p, endpoints::worker_joint_state()),
+        map_requests(p, endpoints::worker_map_request()),
+        map_replies(p, endpoints::worker_map_reply()),
         waitset(p) {
     waitset.attach(maps);
     waitset.attach(candidates);

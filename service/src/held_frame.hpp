@@ -39,6 +39,8 @@ class HeldFrame {
     return s;
   }
   size_t bytes() const { return data_.size() + mask_.size(); }
+  int32_t stamp_sec() const { return sample_.header.stamp.sec; }
+  uint32_t stamp_nanosec() const { return sample_.header.stamp.nanosec; }
 
  private:
   std::string frame_id_, stream_id_, distortion_model_, encoding_;

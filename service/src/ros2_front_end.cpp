@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/endpoints.hpp"
 #include "graspd/common/log_limiter.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
@@ -22,14 +23,7 @@ struct Ros2FrontEnd::Impl {
   const Ros2Config& config;
   WriteGuard guard;
   const std::string image_topic, info_topic, poses_topic, grasps_topic, arm_plans_topic;
-  // The ROS 2 topics are the domain's (dds::Scope::Domain): ROS 2 nodes know no service name.
-  dds::Topic<sensor_msgs_msg_dds__Image_> image_t;
-  dds::Topic<sensor_msgs_msg_dds__CameraInfo_> info_t;
-  dds::Topic<tf2_msgs_msg_dds__TFMessage_> tf_t, tf_static_t;
-  dds::Topic<geometry_msgs_msg_dds__PoseArray_> poses_t;
-  dds::Topic<graspd_msgs_msg_dds__GraspArray_> grasps_t;
-  dds::Topic<graspd_msgs_msg_dds__ArmPlanArray_> arm_plans_t;
-  dds::Topic<graspd_v1_Ros2Status> status_t;
+  // The ROS 2 topics are the domain's (endpoints::ros2): ROS 2 nodes know no service name.
   dds::Reader<sensor_msgs_msg_dds__Image_> images;
   dds::Reader<sensor_msgs_msg_dds__CameraInfo_> infos;
   std::unique_ptr<dds::Reader<tf2_msgs_msg_dds__TFMessage_>> tf, tf_static;  // none with a fixed pose
@@ -60,26 +54,19 @@ struct Ros2FrontEnd::Impl {
         poses_topic(ros2::dds_topic(c.poses_topic)),
         grasps_topic(ros2::dds_topic(c.grasps_topic)),
         arm_plans_topic(ros2::dds_topic(c.arm_plans_topic)),
-        image_t(p, image_topic, dds::Scope::Domain),
-        info_t(p, info_topic, dds::Scope::Domain),
-        tf_t(p, topics::kRosTf, dds::Scope::Domain),
-        tf_static_t(p, topics::kRosTfStatic, dds::Scope::Domain),
-        poses_t(p, poses_topic, dds::Scope::Domain),
-        grasps_t(p, grasps_topic, dds::Scope::Domain),
-        arm_plans_t(p, arm_plans_topic, dds::Scope::Domain),
-        status_t(p, topics::kRos2Status),
-        images(p, image_t, dds::Qos::SensorData),
-        infos(p, info_t, dds::Qos::SensorData),
-        poses(p, poses_t, dds::Qos::RosDefault),
-        grasps(p, grasps_t, dds::Qos::RosDefault),
-        arm_plans(p, arm_plans_t, dds::Qos::RosDefault),
-        status(p, status_t, dds::Qos::Latest),
+        images(p, endpoints::ros2(image_topic, dds::Qos::SensorData)),
+        infos(p, endpoints::ros2(info_topic, dds::Qos::SensorData)),
+        poses(p, endpoints::ros2(poses_topic, dds::Qos::RosDefault)),
+        grasps(p, endpoints::ros2(grasps_topic, dds::Qos::RosDefault)),
+        arm_plans(p, endpoints::ros2(arm_plans_topic, dds::Qos::RosDefault)),
+        status(p, endpoints::ros2_status()),
         assembler(c) {
     waitset.attach(images);
     waitset.attach(infos);
     if (c.T_base_camera.empty()) {
-      tf = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_t, dds::Qos::RosTf);
-      tf_static = std::make_unique<dds::Reader<tf2_msgs_msg_dds__TFMessage_>>(p, tf_static_t, dds::Qos::RosStatic);
+      using TfReader = dds::Reader<tf2_msgs_msg_dds__TFMessage_>;
+      tf = std::make_unique<TfReader>(p, endpoints::ros2(topics::kRosTf, dds::Qos::RosTf));
+      tf_static = std::make_unique<TfReader>(p, endpoints::ros2(topics::kRosTfStatic, dds::Qos::RosStatic));
       waitset.attach(*tf);
       waitset.attach(*tf_static);
     }

@@ -13,7 +13,7 @@
 
 #include "command_line.hpp"
 #include "daemon_fixture.hpp"
-#include "graspd/common/sim_topics.hpp"
+#include "graspd/common/endpoints.hpp"
 #include "graspd/sim/episode.hpp"
 
 namespace graspd::integration {
@@ -160,11 +160,10 @@ TEST_F(MockWorld, BadRequestsAreAnsweredWithErrorsAndTheWorldKeepsServing) {
   start(115);
   service::ChildProcess robot(bin_dir() + "/graspd-mockrobot", {"--domain", "115", "--serve"});
   dds::Participant p(115);
-  const dds::SimTopics topics(p);
-  dds::Writer<graspd_v1_sim_SceneCommand> commands(p, topics.command, dds::Qos::Reliable);
-  dds::Reader<graspd_v1_sim_SceneState> states(p, topics.state, dds::Qos::Reliable);
-  dds::Writer<graspd_v1_sim_ExecuteGrasp> executes(p, topics.execute, dds::Qos::Reliable);
-  dds::Reader<graspd_v1_sim_ExecutionResult> results(p, topics.result, dds::Qos::Reliable);
+  dds::Writer<graspd_v1_sim_SceneCommand> commands(p, endpoints::scene_command());
+  dds::Reader<graspd_v1_sim_SceneState> states(p, endpoints::scene_state());
+  dds::Writer<graspd_v1_sim_ExecuteGrasp> executes(p, endpoints::execute_grasp());
+  dds::Reader<graspd_v1_sim_ExecutionResult> results(p, endpoints::execution_result());
   eventually([&] { return commands.matched() && states.matched() && executes.matched() && results.matched(); });
   ASSERT_TRUE(commands.matched() && results.matched()) << "graspd-mockrobot --serve did not come up";
 

@@ -60,5 +60,33 @@ TEST(DdsSenders, AWriterReachesTheParticipantsOfItsMatchedReadersAndASampleNames
   EXPECT_TRUE(writer.reaches(bystander.key()));
 }
 
+// An endpoint made from an EndpointSpec owns its topic: a writer and readers of one topic, two of
+// them in the writer's own participant (as the daemon writes and reads the workers' places), each
+// with the senders its spec names.
+TEST(DdsEndpoints, EndpointsOwnTheirTopicAndKeepTheirSpecsSenders) {
+  constexpr uint32_t kEndpointsDomain = 193;  // this test's own: no other test uses it
+  Participant own(kEndpointsDomain), other(kEndpointsDomain);
+  const std::string name = "test/dds_endpoints";
+  Writer<Sample> writer(own, EndpointSpec{name, Qos::Latest});
+  Reader<Sample> same_participant(own, EndpointSpec{name, Qos::Latest});
+  Reader<Sample> others_only_here(own, EndpointSpec{name, Qos::Latest, Scope::Service, 0, Senders::OthersOnly});
+  Reader<Sample> elsewhere(other, EndpointSpec{name, Qos::Latest, Scope::Service, 0, Senders::OthersOnly});
+  ASSERT_TRUE(eventually([&] { return writer.reaches(other.key()) && same_participant.matched() > 0; }));
+  std::string empty;
+  Sample s{};
+  s.worker = empty.data();
+  s.host = empty.data();
+  s.detail = empty.data();
+  s.pid = 42;
+  writer.write(s);
+  int here = 0, there = 0;
+  ASSERT_TRUE(eventually([&] {
+    here += static_cast<int>(same_participant.take_each([](const Sample& x) { EXPECT_EQ(x.pid, 42); }));
+    there += static_cast<int>(elsewhere.take_each([](const Sample& x) { EXPECT_EQ(x.pid, 42); }));
+    return here == 1 && there == 1;
+  }));
+  EXPECT_EQ(others_only_here.take_each([](const Sample&) {}), 0u) << "its own participant's samples are not taken";
+}
+
 }  // namespace
 }  // namespace graspd::dds

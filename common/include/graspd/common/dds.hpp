@@ -153,19 +153,31 @@ std::optional<ParticipantKey> writer_participant(dds_entity_t reader, dds_instan
 /// and a VOLATILE sample written in between never reaches that reader.
 bool reaches_participant(dds_entity_t writer, const ParticipantKey& participant);
 
+/// One endpoint of a topic, in one place: the topic's name and scope, the QoS profile, and what the
+/// profile leaves to the endpoint (a writer's history for a reader that has not acknowledged, a
+/// reader's senders). graspd's own endpoints are listed in endpoints.hpp.
+struct EndpointSpec {
+  std::string topic;
+  Qos qos = Qos::Reliable;
+  Scope scope = Scope::Service;
+  int keep_last = 0;                  ///< writers: > 0 keeps only the newest samples (see Writer)
+  Senders senders = Senders::Anyone;  ///< readers
+};
+
 /// A typed data writer.
 template <class T>
 class Writer {
  public:
+  /// A writer that owns its topic.
+  Writer(const Participant& participant, const EndpointSpec& spec)
+      : topic_(std::in_place, participant, spec.topic, spec.scope) {
+    create(participant, *topic_, spec.qos, spec.keep_last);
+  }
   /// @param keep_last > 0: keep only the newest `keep_last` samples for a reader that has not
   ///        acknowledged them (KEEP_LAST instead of the profile's history), so that a reader that
   ///        stops acknowledging never blocks a write; 0: the profile's history
   Writer(const Participant& participant, const Topic<T>& topic, Qos profile, int keep_last = 0) {
-    dds_qos_t* qos = make_qos(profile);
-    if (keep_last > 0) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, keep_last);
-    dds_entity_t w = dds_create_writer(participant.publisher(topic.scope()), topic.handle(), qos, nullptr);
-    dds_delete_qos(qos);
-    entity_ = Entity(check(w, "dds_create_writer"));
+    create(participant, topic, profile, keep_last);
   }
   /// Publishes one sample (Cyclone serialises it; the sample's memory stays the caller's).
   void write(const T& sample) const { check(dds_write(entity_.handle(), &sample), "dds_write"); }
@@ -176,6 +188,15 @@ class Writer {
   dds_entity_t handle() const { return entity_.handle(); }
 
  private:
+  void create(const Participant& participant, const Topic<T>& topic, Qos profile, int keep_last) {
+    dds_qos_t* qos = make_qos(profile);
+    if (keep_last > 0) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, keep_last);
+    dds_entity_t w = dds_create_writer(participant.publisher(topic.scope()), topic.handle(), qos, nullptr);
+    dds_delete_qos(qos);
+    entity_ = Entity(check(w, "dds_create_writer"));
+  }
+
+  std::optional<Topic<T>> topic_;  ///< its own, when made from an EndpointSpec (outlives entity_)
   Entity entity_;
 };
 
@@ -183,14 +204,13 @@ class Writer {
 template <class T>
 class Reader {
  public:
+  /// A reader that owns its topic.
+  Reader(const Participant& participant, const EndpointSpec& spec)
+      : topic_(std::in_place, participant, spec.topic, spec.scope) {
+    create(participant, *topic_, spec.qos, spec.senders);
+  }
   Reader(const Participant& participant, const Topic<T>& topic, Qos profile, Senders senders = Senders::Anyone) {
-    dds_qos_t* qos = make_qos(profile);
-    if (senders == Senders::OthersOnly) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
-    dds_entity_t r = dds_create_reader(participant.subscriber(topic.scope()), topic.handle(), qos, nullptr);
-    dds_delete_qos(qos);
-    entity_ = Entity(check(r, "dds_create_reader"));
-    condition_ = Entity(check(dds_create_readcondition(entity_.handle(), DDS_ANY_STATE),
-                              "dds_create_readcondition"));
+    create(participant, topic, profile, senders);
   }
 
   /// Takes every available sample on loan, calls fn(const T&) for each valid one, returns the
@@ -237,12 +257,23 @@ class Reader {
     return total;
   }
 
+  void create(const Participant& participant, const Topic<T>& topic, Qos profile, Senders senders) {
+    dds_qos_t* qos = make_qos(profile);
+    if (senders == Senders::OthersOnly) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
+    dds_entity_t r = dds_create_reader(participant.subscriber(topic.scope()), topic.handle(), qos, nullptr);
+    dds_delete_qos(qos);
+    entity_ = Entity(check(r, "dds_create_reader"));
+    condition_ = Entity(check(dds_create_readcondition(entity_.handle(), DDS_ANY_STATE),
+                              "dds_create_readcondition"));
+  }
+
   struct LoanGuard {
     dds_entity_t reader;
     void** samples;
     dds_return_t n;
     ~LoanGuard() { dds_return_loan(reader, samples, n); }
   };
+  std::optional<Topic<T>> topic_;  ///< its own, when made from an EndpointSpec (outlives entity_)
   Entity entity_;
   Entity condition_;
 };

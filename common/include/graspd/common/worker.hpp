@@ -56,9 +56,6 @@ class WorkerLink {
   LatencyWindow latency_;
   std::atomic<bool> stop_{false};
   std::thread heartbeat_thread_;
-  dds::Topic<graspd_v1_StageEvent> event_topic_;
-  dds::Topic<graspd_v3_GraspResult> result_topic_;
-  dds::Topic<graspd_v1_Heartbeat> heartbeat_topic_;
   dds::Writer<graspd_v1_StageEvent> events_;
   dds::Writer<graspd_v3_GraspResult> results_;
   dds::Writer<graspd_v1_Heartbeat> heartbeats_;

@@ -9,22 +9,9 @@
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/service/supervisor.hpp"
 
 namespace graspd::service {
-
-/// How the daemon starts its workers.
-struct WorkerLaunch {
-  std::string directory;    ///< where graspd-perception, -inference, -planner are
-  std::string config_file;  ///< passed on as --config (empty = none)
-  uint32_t domain_id = 0;
-  std::string service;      ///< passed on as --service (empty = the unnamed service)
-  std::string log_level = "info";
-
-  /// "domain 7" or "domain 7, service robot-a", for messages.
-  std::string where() const;
-  /// The options that put a worker where the daemon is: --domain, and --service when it has one.
-  std::vector<std::string> place_args() const;
-};
 
 class Daemon {
  public:
