@@ -46,14 +46,9 @@ graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::Trajecto
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
-               "frames to a running graspd, executes the best grasp of each result and reports the outcome.\n"
-               "With --serve it waits for a benchmark (graspd-bench run) to drive it over DDS instead."};
-  graspd::CommonOptions options;
-  graspd::add_common_options(app, options);
+/// What graspd-mockrobot was told on its command line.
+struct Options {
+  graspd::CommonOptions common;
   int objects = 5, scenes = 1, max_failures = 0;
   std::string protocol = "tabletop", object_set, object_scaling = "none";
   bool serve = false;
@@ -62,61 +57,64 @@ int main(int argc, char** argv) {
   double timeout = 30;
   std::string overlay_dir, executor = "gripper";
   int views = 3;
-  app.add_option("--objects", objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
-  app.add_option("--scenes", scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
-  app.add_option("--seed", seed, "scenes, cameras and noise are deterministic per seed");
-  app.add_option("--protocol", protocol, "tabletop (objects on a table) or domestic (tables, shelves, sideboards)")
+};
+
+void add_options(CLI::App& app, Options& o) {
+  graspd::add_common_options(app, o.common);
+  app.add_option("--objects", o.objects, "objects per tabletop scene")->check(CLI::Range(1, 20));
+  app.add_option("--scenes", o.scenes, "scenes, one after the other")->check(CLI::PositiveNumber);
+  app.add_option("--seed", o.seed, "scenes, cameras and noise are deterministic per seed");
+  app.add_option("--protocol", o.protocol, "tabletop (objects on a table) or domestic (tables, shelves, sideboards)")
       ->check(CLI::IsMember({"tabletop", "domestic"}));
-  app.add_option("--max-failures", max_failures,
+  app.add_option("--max-failures", o.max_failures,
                  "next scene after this many consecutive failures (default: the thesis's 2 tabletop, 5 domestic)");
-  app.add_option("--object-set", object_set,
+  app.add_option("--object-set", o.object_set,
                  "draw the objects from this folder of meshes (a mesh file, or a folder with its mesh or a URDF "
                  "naming its collision and visual meshes, per object); default: the procedural shapes")
       ->check(CLI::ExistingDirectory);
-  app.add_option("--object-scaling", object_scaling, "for --object-set: none, gripper_fit or width_range")
+  app.add_option("--object-scaling", o.object_scaling, "for --object-set: none, gripper_fit or width_range")
       ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
-  app.add_flag("--serve", serve, "serve scenes, frames and grasp execution to a benchmark over DDS (graspd/v1/sim/*)");
-  app.add_option("--timeout", timeout, "seconds to wait for graspd and for each result");
-  app.add_option("--overlay-dir", overlay_dir, "write each frame's grasps as an overlay PNG here");
-  app.add_flag("--no-noise", no_noise, "exact depth instead of the structured-light noise model");
-  app.add_option("--executor", executor,
+  app.add_flag("--serve", o.serve,
+               "serve scenes, frames and grasp execution to a benchmark over DDS (graspd/v1/sim/*)");
+  app.add_option("--timeout", o.timeout, "seconds to wait for graspd and for each result");
+  app.add_option("--overlay-dir", o.overlay_dir, "write each frame's grasps as an overlay PNG here");
+  app.add_flag("--no-noise", o.no_noise, "exact depth instead of the structured-light noise model");
+  app.add_option("--executor", o.executor,
                  "gripper: the thesis's free-flying gripper, its camera on the protocol's sphere; arm: the robot of "
                  "planner.arm.robot at the table or furniture, its head camera, its arm following the trajectory "
                  "graspd plans (start graspd with planner.arm.enabled: true)")
       ->check(CLI::IsMember({"gripper", "arm"}));
-  app.add_option("--views", views,
+  app.add_option("--views", o.views,
                  "with --executor arm: wherever the robot comes to stand, its head first looks over the workspace "
                  "in this many views, sent on stream 'head' for graspd to keep (start graspd with perception.map: "
                  "kept); then each attempt's frame on the same stream. 0: one frame per attempt, no stream")
       ->check(CLI::Range(0, 12));
-  CLI11_PARSE(app, argc, argv);
-  graspd::setup_logging("mockrobot", options.log_level);
-  graspd::install_shutdown_handlers();
-  try {
-    const graspd::Config config = graspd::load_config(options.config_file);
-    if (serve && executor == "arm") {
-      throw graspd::ConfigError("with --serve the benchmark chooses the executor (graspd-bench run --executor arm)");
-    }
-    if (serve) return graspd::sim::serve_world(options.domain_id, options.service, config, timeout);
-    const std::optional<graspd::sim::ArmExecutor> arm =
-        executor == "arm" ? std::optional(graspd::sim::arm_executor(config)) : std::nullopt;
-    graspd::client::Client client(options.domain_id, config.dds_xml(), options.service);
-    auto ready = client.wait_ready(std::chrono::duration<double>(timeout));
+}
+
+/// The robot closing the loop through graspd: scene after scene, a frame to graspd for every
+/// attempt, the best grasp of its answer executed in physics, the outcome printed.
+class ClosedLoop {
+ public:
+  ClosedLoop(const Options& o, const graspd::Config& config)
+      : o_(o),
+        timeout_(o.timeout),
+        arm_(o.executor == "arm" ? std::optional(graspd::sim::arm_executor(config)) : std::nullopt),
+        gripper_(config.gripper),
+        client_(o.common.domain_id, config.dds_xml(), o.common.service),
+        looks_(arm_ && o.views > 0),
+        stream_(graspd::sim::head_stream(client_, timeout_)) {
+    auto ready = client_.wait_ready(timeout_);
     if (!ready) throw std::runtime_error(ready.error());
-    if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
-    graspd::sim::EpisodeConfig episode_config;
-    episode_config.protocol = graspd::sim::parse_protocol(protocol);
-    episode_config.objects = objects;
-    episode_config.catalog =
-        graspd::sim::load_object_set(object_set, graspd::sim::parse_object_scaling(object_scaling));
-    episode_config.max_consecutive_failures =
-        max_failures > 0 ? max_failures : graspd::sim::default_max_failures(episode_config.protocol);
-    episode_config.noise = !no_noise;
-    const graspd::sim::FreeFlyingGripper gripper(config.gripper);
-    const bool looks = arm && views > 0;
-    if (looks) {
+    if (!o.overlay_dir.empty()) std::filesystem::create_directories(o.overlay_dir);
+    episode_.protocol = graspd::sim::parse_protocol(o.protocol);
+    episode_.objects = o.objects;
+    episode_.catalog = graspd::sim::load_object_set(o.object_set, graspd::sim::parse_object_scaling(o.object_scaling));
+    episode_.max_consecutive_failures =
+        o.max_failures > 0 ? o.max_failures : graspd::sim::default_max_failures(episode_.protocol);
+    episode_.noise = !o.no_noise;
+    if (looks_) {
       // Whether graspd keeps what the head sees; it answers the views either way.
-      auto status = client.map(graspd::client::MapAction::Status, "", std::chrono::duration<double>(timeout));
+      auto status = client_.map(graspd::client::MapAction::Status, "", timeout_);
       if (status && status->mode != "kept") {
         spdlog::warn("graspd keeps no map (perception.map: {}): the head's views are answered but not kept; start it "
                      "with perception.map: kept, or pass --views 0",
@@ -124,112 +122,149 @@ int main(int argc, char** argv) {
       }
     }
     // Standing somewhere new: graspd's map of the old place is cleared, and the head looks around.
-    std::optional<graspd::sim::RobotHead> head;
-    if (arm) head.emplace(*arm, looks ? views : 0);
-    const graspd::sim::HeadStream stream = graspd::sim::head_stream(client, std::chrono::duration<double>(timeout));
-    int attempts = 0, successes = 0, total = 0;
-    for (int k = 0; k < scenes && !graspd::shutdown_requested(); ++k) {
-      graspd::sim::Episode episode(episode_config, seed, k);
-      total += episode.initial_objects();
+    if (arm_) head_.emplace(*arm_, looks_ ? o.views : 0);
+  }
+
+  void run() {
+    for (int k = 0; k < o_.scenes && !graspd::shutdown_requested(); ++k) {
+      graspd::sim::Episode episode(episode_, o_.seed, k);
+      total_ += episode.initial_objects();
       std::string shapes;
-      for (const auto& o : episode.objects()) shapes += fmt::format(" {}={}", o.id, o.shape);
+      for (const auto& obj : episode.objects()) shapes += fmt::format(" {}={}", obj.id, obj.shape);
       std::cout << fmt::format("scene {} (seed {}, {}): {} objects:{}\n", k + 1, episode.scene_seed(), episode.kind(),
                                episode.initial_objects(), shapes);
-      if (head) head->forget();
-      while (!episode.done() && !graspd::shutdown_requested()) {
-        // The free gripper's world is graspd's base frame; a robot's base is where it stands.
-        graspd::sim::RobotStance stance;
-        graspd::sim::Episode::Frame frame;
-        if (arm) {
-          const auto names = arm->robot().chain.joint_names();
-          const Eigen::VectorXd& home = arm->robot().home;  // the arm returns home after every attempt
-          client.send_joint_state(names, std::vector<double>(home.data(), home.data() + home.size()));
-          graspd::sim::RobotHead::Attempt a = head->next(episode, episode.next_view(), stream);
-          if (a.views_sent > 0) std::cout << fmt::format("  looked around: {} of {} views sent\n", a.views_sent, views);
-          if (a.head_turns > 0 || a.stepped_back > 0) {
-            std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m "
-                                     "farther back\n",
-                                     a.head_turns, a.stepped_back);
-          }
-          stance = a.stance;
-          frame = std::move(a.frame);
-        } else {
-          frame = episode.next_frame();
-        }
-        const graspd::client::DepthRequest req = graspd::sim::frame_request(frame, stance.T_world_base, looks);
-        auto result = client.request(req, std::chrono::duration<double>(timeout));
-        if (!result) throw std::runtime_error(result.error());
-        if (arm && result->ok && !result->arm) {
-          throw graspd::ConfigError("graspd planned no arm motion: start it with planner.arm.enabled: true");
-        }
-        ++attempts;
-        std::string outcome;
-        // The best collision-free grasp (with planner.publish_colliding the rejected ones follow it);
-        // with an arm, the best reachable one (reachable grasps come first).
-        auto best = std::find_if(result->grasps.begin(), result->grasps.end(),
-                                 [](const graspd::GraspProposal& g) { return g.collision_free; });
-        std::optional<graspd::sim::ArmMotion> motion;
-        if (arm && result->ok) {
-          const auto& plans = result->arm->plans;
-          const auto plan = std::find_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
-          best = result->grasps.end();
-          if (plan != plans.end() && plan->grasp < result->grasps.size()) {
-            best = result->grasps.begin() + plan->grasp;
-            motion = graspd::sim::ArmMotion{stance.T_world_base, to_trajectory(plan->to_pregrasp),
-                                            to_trajectory(plan->approach), to_trajectory(plan->lift)};
-          }
-          const auto reachable =
-              std::count_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
-          std::cout << fmt::format("  attempt {}: {} of {} grasps planned are reachable\n", attempts, reachable,
-                                   plans.size());
-        }
-        if (!result->ok || best == result->grasps.end()) {
-          outcome = !result->ok                ? "error: " + result->message
-                    : result->grasps.empty()   ? "no proposal"
-                    : arm && result->arm && !result->arm->plans.empty() ? "unreachable"
-                                                                         : "no plan";
-          if (outcome == "unreachable") {
-            const auto& first = result->arm->plans.front();
-            outcome += " (best planned grasp: " + first.status + ": " + first.reason + ")";
-          }
-          episode.record_failure();
-        } else {
-          const auto& g = *best;
-          const Eigen::Vector3d p = g.T_base_grasp.translation();
-          std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
-                                   attempts, result->grasps.size(), p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
-          std::map<int, std::string> shape_of;
-          for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
-          const graspd::sim::GraspCommand command{stance.T_world_base * g.T_base_grasp, g.width,
-                                                  motion ? &*motion : nullptr};
-          const auto trial = arm ? episode.execute(*arm, command) : episode.execute(gripper, command);
-          outcome = graspd::sim::to_string(trial.outcome);
-          if (trial.outcome == graspd::sim::TrialOutcome::Success) {
-            ++successes;
-            outcome += fmt::format(" (object {} {} lifted)", trial.object_id, shape_of[trial.object_id]);
-          } else if (arm) {
-            outcome += ": " + trial.detail;
-          }
-        }
-        if (!overlay_dir.empty()) {
-          // Looking around, the frame was planned in graspd's map of the stream: the overlay shows
-          // what it knew around each grasp.
-          std::unique_ptr<octomap::OcTree> map;
-          if (looks && result->ok) {
-            auto saved = client.saved_map(kHeadStream, std::chrono::duration<double>(timeout));
-            if (saved) map = std::move(*saved);
-          }
-          cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", overlay_dir, k + 1, attempts),
-                      map ? graspd::client::draw_overlay(req.depth, req.camera, *result, *map)
-                          : graspd::client::draw_overlay(req.depth, req.camera, *result));
-        }
-        std::cout << fmt::format("  attempt {}: {}\n", attempts, outcome) << std::flush;
-      }
+      if (head_) head_->forget();
+      while (!episode.done() && !graspd::shutdown_requested()) attempt(episode, k);
     }
-    const int cleared = successes;
+    const int cleared = successes_;
     std::cout << fmt::format("done: {} attempts, {} successes (GSR {:.1f}%), {} of {} objects cleared (CR {:.1f}%)\n",
-                             attempts, successes, attempts ? 100.0 * successes / attempts : 0.0, cleared, total,
-                             total ? 100.0 * cleared / total : 0.0);
+                             attempts_, successes_, attempts_ ? 100.0 * successes_ / attempts_ : 0.0, cleared, total_,
+                             total_ ? 100.0 * cleared / total_ : 0.0);
+  }
+
+ private:
+  /// Where the robot stands and what its camera sees for the next attempt.
+  std::pair<graspd::sim::RobotStance, graspd::sim::Episode::Frame> look(graspd::sim::Episode& episode) {
+    if (!arm_) return {graspd::sim::RobotStance{}, episode.next_frame()};  // the free gripper's world is the base
+    const auto names = arm_->robot().chain.joint_names();
+    const Eigen::VectorXd& home = arm_->robot().home;  // the arm returns home after every attempt
+    client_.send_joint_state(names, std::vector<double>(home.data(), home.data() + home.size()));
+    graspd::sim::RobotHead::Attempt a = head_->next(episode, episode.next_view(), stream_);
+    if (a.views_sent > 0) std::cout << fmt::format("  looked around: {} of {} views sent\n", a.views_sent, o_.views);
+    if (a.head_turns > 0 || a.stepped_back > 0) {
+      std::cout << fmt::format("  the head camera measured nothing: head turned {} times, {:.2f} m farther back\n",
+                               a.head_turns, a.stepped_back);
+    }
+    return {a.stance, std::move(a.frame)};
+  }
+
+  void attempt(graspd::sim::Episode& episode, int scene) {
+    const auto [stance, frame] = look(episode);
+    const graspd::client::DepthRequest req = graspd::sim::frame_request(frame, stance.T_world_base, looks_);
+    auto result = client_.request(req, timeout_);
+    if (!result) throw std::runtime_error(result.error());
+    if (arm_ && result->ok && !result->arm) {
+      throw graspd::ConfigError("graspd planned no arm motion: start it with planner.arm.enabled: true");
+    }
+    ++attempts_;
+    std::string outcome;
+    // The best collision-free grasp (with planner.publish_colliding the rejected ones follow it);
+    // with an arm, the best reachable one (reachable grasps come first).
+    auto best = std::find_if(result->grasps.begin(), result->grasps.end(),
+                             [](const graspd::GraspProposal& g) { return g.collision_free; });
+    std::optional<graspd::sim::ArmMotion> motion;
+    if (arm_ && result->ok) {
+      const auto& plans = result->arm->plans;
+      const auto plan = std::find_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
+      best = result->grasps.end();
+      if (plan != plans.end() && plan->grasp < result->grasps.size()) {
+        best = result->grasps.begin() + plan->grasp;
+        motion = graspd::sim::ArmMotion{stance.T_world_base, to_trajectory(plan->to_pregrasp),
+                                        to_trajectory(plan->approach), to_trajectory(plan->lift)};
+      }
+      const auto reachable = std::count_if(plans.begin(), plans.end(), [](const auto& a) { return a.reachable(); });
+      std::cout << fmt::format("  attempt {}: {} of {} grasps planned are reachable\n", attempts_, reachable,
+                               plans.size());
+    }
+    if (!result->ok || best == result->grasps.end()) {
+      outcome = !result->ok                                          ? "error: " + result->message
+                : result->grasps.empty()                             ? "no proposal"
+                : arm_ && result->arm && !result->arm->plans.empty() ? "unreachable"
+                                                                     : "no plan";
+      if (outcome == "unreachable") {
+        const auto& first = result->arm->plans.front();
+        outcome += " (best planned grasp: " + first.status + ": " + first.reason + ")";
+      }
+      episode.record_failure();
+    } else {
+      outcome = execute(episode, *best, stance, motion ? &*motion : nullptr, result->grasps.size());
+    }
+    if (!o_.overlay_dir.empty()) write_overlay(req, *result, scene);
+    std::cout << fmt::format("  attempt {}: {}\n", attempts_, outcome) << std::flush;
+  }
+
+  std::string execute(graspd::sim::Episode& episode, const graspd::GraspProposal& g,
+                      const graspd::sim::RobotStance& stance, const graspd::sim::ArmMotion* motion, size_t grasps) {
+    const Eigen::Vector3d p = g.T_base_grasp.translation();
+    std::cout << fmt::format("  attempt {}: {} grasps, best at [{:.3f} {:.3f} {:.3f}] width {:.1f} mm conf {:.2f}\n",
+                             attempts_, grasps, p.x(), p.y(), p.z(), 1000 * g.width, g.confidence);
+    std::map<int, std::string> shape_of;
+    for (const auto& o : episode.objects()) shape_of[o.id] = o.shape;
+    const graspd::sim::GraspCommand command{stance.T_world_base * g.T_base_grasp, g.width, motion};
+    const auto trial = arm_ ? episode.execute(*arm_, command) : episode.execute(gripper_, command);
+    std::string outcome = graspd::sim::to_string(trial.outcome);
+    if (trial.outcome == graspd::sim::TrialOutcome::Success) {
+      ++successes_;
+      outcome += fmt::format(" (object {} {} lifted)", trial.object_id, shape_of[trial.object_id]);
+    } else if (arm_) {
+      outcome += ": " + trial.detail;
+    }
+    return outcome;
+  }
+
+  /// Looking around, the frame was planned in graspd's map of the stream: the overlay shows what it
+  /// knew around each grasp.
+  void write_overlay(const graspd::client::DepthRequest& req, const graspd::client::Result& result, int scene) {
+    std::unique_ptr<octomap::OcTree> map;
+    if (looks_ && result.ok) {
+      auto saved = client_.saved_map(kHeadStream, timeout_);
+      if (saved) map = std::move(*saved);
+    }
+    cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", o_.overlay_dir, scene + 1, attempts_),
+                map ? graspd::client::draw_overlay(req.depth, req.camera, result, *map)
+                    : graspd::client::draw_overlay(req.depth, req.camera, result));
+  }
+
+  const Options& o_;
+  const std::chrono::duration<double> timeout_;
+  const std::optional<graspd::sim::ArmExecutor> arm_;
+  const graspd::sim::FreeFlyingGripper gripper_;
+  graspd::client::Client client_;
+  const bool looks_;
+  const graspd::sim::HeadStream stream_;
+  graspd::sim::EpisodeConfig episode_;
+  std::optional<graspd::sim::RobotHead> head_;
+  int attempts_ = 0, successes_ = 0, total_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspd-mockrobot: a simulated robot (Simbody gripper, simulated depth camera) that sends\n"
+               "frames to a running graspd, executes the best grasp of each result and reports the outcome.\n"
+               "With --serve it waits for a benchmark (graspd-bench run) to drive it over DDS instead."};
+  Options o;
+  add_options(app, o);
+  CLI11_PARSE(app, argc, argv);
+  graspd::setup_logging("mockrobot", o.common.log_level);
+  graspd::install_shutdown_handlers();
+  try {
+    const graspd::Config config = graspd::load_config(o.common.config_file);
+    if (o.serve && o.executor == "arm") {
+      throw graspd::ConfigError("with --serve the benchmark chooses the executor (graspd-bench run --executor arm)");
+    }
+    if (o.serve) return graspd::sim::serve_world(o.common.domain_id, o.common.service, config, o.timeout);
+    ClosedLoop(o, config).run();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

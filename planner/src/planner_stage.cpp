@@ -65,6 +65,8 @@ std::vector<std::pair<double, bool>> PlannerStage::orientations() const {
 
 namespace {
 
+using Orientations = std::vector<std::pair<double, bool>>;
+
 /// A candidate the arm is planned for, and what came of it.
 struct ArmCandidate {
   size_t index = 0;            ///< into the candidates
@@ -74,45 +76,42 @@ struct ArmCandidate {
   GraspChoice choice;
 };
 
-}  // namespace
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
 
-Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
-                        const Eigen::VectorXd* start, const SeenSpace* seen) const {
+/// The free gripper's plan: the clear grasps in the proposer's order, then (publish_colliding)
+/// the others, flagged.
+Plan gripper_plan(const std::vector<GraspProposal>& candidates, const std::vector<GraspCheck>& outcome,
+                  bool publish_colliding) {
   Plan out;
-  std::vector<GraspCheck> outcome(candidates.size());
+  std::vector<GraspProposal> colliding;
   for (size_t i = 0; i < candidates.size(); ++i) {
-    outcome[i] = checker_.check(map, candidates[i], seen);
-    candidates[i].collision_free = outcome[i] == GraspCheck::Clear;
-  }
-  if (!arm_) {
-    std::vector<GraspProposal> colliding;
-    for (size_t i = 0; i < candidates.size(); ++i) {
-      if (candidates[i].collision_free) {
-        out.grasps.push_back(candidates[i]);
-      } else {
-        ++out.rejected[outcome[i]];
-        if (config_.publish_colliding) colliding.push_back(candidates[i]);
-      }
+    if (candidates[i].collision_free) {
+      out.grasps.push_back(candidates[i]);
+    } else {
+      ++out.rejected[outcome[i]];
+      if (publish_colliding) colliding.push_back(candidates[i]);
     }
-    out.clear = out.grasps.size();
-    out.grasps.insert(out.grasps.end(), colliding.begin(), colliding.end());
-    return out;
   }
+  out.clear = out.grasps.size();
+  out.grasps.insert(out.grasps.end(), colliding.begin(), colliding.end());
+  return out;
+}
 
-  const ArmPlanningConfig& c = config_.arm;
-  const auto t0 = Clock::now();
-  const std::vector<std::pair<double, bool>> turns = orientations();
-  // The best top_k candidates with a clear orientation: their own, or the nearest clear turn.
+/// The best top_k candidates with a clear orientation: their own, or the nearest clear turn.
+std::vector<ArmCandidate> choose_for_arm(const GraspChecker& checker, const octomap::OcTree& map,
+                                         const std::vector<GraspProposal>& candidates, const SeenSpace* seen,
+                                         const Orientations& turns, int top_k) {
   std::vector<ArmCandidate> chosen;
-  std::vector<bool> taken(candidates.size(), false);
-  for (size_t i = 0; i < candidates.size() && chosen.size() < static_cast<size_t>(c.top_k); ++i) {
+  for (size_t i = 0; i < candidates.size() && chosen.size() < static_cast<size_t>(top_k); ++i) {
     std::optional<double> clear;
     if (candidates[i].collision_free) {
       clear = 0.0;
     } else {
       for (const auto& [turn, flipped] : turns) {
         if (turn == 0 || flipped) continue;  // a flip passes the gripper check as its turn does
-        if (checker_.check(map, turned(candidates[i], turn), seen) == GraspCheck::Clear) {
+        if (checker.check(map, turned(candidates[i], turn), seen) == GraspCheck::Clear) {
           clear = turn;
           break;
         }
@@ -125,28 +124,26 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
     a.grasp = turned(candidates[i], *clear);
     a.grasp.collision_free = true;
     chosen.push_back(std::move(a));
-    taken[i] = true;
   }
+  return chosen;
+}
 
-  // The chosen planned on all threads against one world, within the frame's budget; each thread
-  // has its own planner (IK restarts and OMPL draw random numbers).
-  // With planner.arm.unseen_space "obstacle", the arm keeps to the space seen free in a stream's kept map.
-  const Eigen::VectorXd from = start ? *start : arm_->robot.home;
-  const auto t_world = Clock::now();
-  ArmCollisionWorld::Unseen unseen;
-  if (seen && seen->kept && c.unseen_space == "obstacle") unseen = {seen->kept, from, c.self_padding, c.shoulder_space};
-  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution,
-                                unseen);
-  out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();
-  const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
-  const auto deadline = t0 + seconds(c.time_budget_s);
-  std::atomic<size_t> next{0};
-  std::vector<std::exception_ptr> failed(static_cast<size_t>(std::max(1, c.threads)));
-  const auto plan_one = [&](ArmPlanner& planner, ArmCandidate& a) {
-    const GraspProposal& proposed = candidates[a.index];
-    const auto grasp_deadline = std::min(deadline, Clock::now() + seconds(c.grasp_time_budget_s));
+/// What planning one candidate for the arm needs.
+struct ArmPlanning {
+  const GraspChecker& checker;
+  const ArmPlanningConfig& config;
+  const ArmCollisionWorld& world;
+  const octomap::OcTree& map;
+  const SeenSpace* seen;
+  const Orientations& turns;
+  const Eigen::VectorXd& from;
+  Clock::time_point deadline;  ///< the frame's
+
+  /// The candidate's orientations from the nearest clear one on (the nearer ones were checked and
+  /// collide), until one is reached or its budget is spent.
+  void plan_one(ArmPlanner& planner, const GraspProposal& proposed, ArmCandidate& a) const {
+    const auto grasp_deadline = std::min(deadline, Clock::now() + seconds(config.grasp_time_budget_s));
     std::map<double, bool> clear{{a.first_clear, true}};
-    // From the nearest clear orientation on: the nearer ones were checked and collide.
     const auto nearest = std::find(turns.begin(), turns.end(), std::make_pair(a.first_clear, false));
     for (auto it = nearest; it != turns.end(); ++it) {
       const auto [turn, flipped] = *it;
@@ -154,10 +151,10 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
       if (left <= 0) break;
       const GraspProposal g = turned(proposed, turn);
       auto known = clear.find(turn);
-      if (known == clear.end()) known = clear.emplace(turn, checker_.check(map, g, seen) == GraspCheck::Clear).first;
+      if (known == clear.end()) known = clear.emplace(turn, checker.check(map, g, seen) == GraspCheck::Clear).first;
       if (!known->second) continue;
       const bool own = turn == 0 && !flipped;
-      ArmPlan p = planner.plan(world, from, g, left, ArmTake{flipped, own ? 0 : c.turn_ik_attempts});
+      ArmPlan p = planner.plan(world, from, g, left, ArmTake{flipped, own ? 0 : config.turn_ik_attempts});
       ++a.choice.tried;
       if (p.planned()) {
         a.grasp = g;
@@ -174,44 +171,61 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
       if (hopeless) break;
     }
     a.choice.turn = a.first_clear;
-  };
-  const auto plan_some = [&](int thread) {
-    ArmPlannerOptions o;
-    o.planner = c.planner;
-    o.cartesian_step = c.cartesian_step;
-    o.seed = static_cast<uint64_t>(thread) + 1;
-    ArmPlanner planner(arm_->robot, gripper_, o);
-    for (size_t i = next++; i < chosen.size(); i = next++) {
-      if (Clock::now() >= deadline) break;
-      plan_one(planner, chosen[i]);
-    }
-  };
-  const auto work = [&](int thread) noexcept {
-    try {
-      plan_some(thread);
-    } catch (...) {
-      failed[static_cast<size_t>(thread)] = std::current_exception();
-    }
-  };
-  const int threads = static_cast<int>(std::min<size_t>(static_cast<size_t>(c.threads), std::max<size_t>(chosen.size(), 1)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (const auto& e : failed) {
-    if (e) std::rethrow_exception(e);
   }
 
-  // Reachable first, then not planned, then unreachable; each in the proposer's order. The clear
-  // candidates beyond the chosen ones are not planned.
+  /// Every chosen candidate, on config.threads threads against the one world, within the frame's
+  /// budget; each thread has its own planner (IK restarts and OMPL draw random numbers).
+  void plan_all(const kinematics::RobotDescription& robot, const GripperConfig& gripper,
+                const std::vector<GraspProposal>& candidates, std::vector<ArmCandidate>& chosen) const {
+    std::atomic<size_t> next{0};
+    std::vector<std::exception_ptr> failed(static_cast<size_t>(std::max(1, config.threads)));
+    const auto plan_some = [&](int thread) {
+      ArmPlannerOptions o;
+      o.planner = config.planner;
+      o.cartesian_step = config.cartesian_step;
+      o.seed = static_cast<uint64_t>(thread) + 1;
+      ArmPlanner planner(robot, gripper, o);
+      for (size_t i = next++; i < chosen.size(); i = next++) {
+        if (Clock::now() >= deadline) break;
+        plan_one(planner, candidates[chosen[i].index], chosen[i]);
+      }
+    };
+    const auto work = [&](int thread) noexcept {
+      try {
+        plan_some(thread);
+      } catch (...) {
+        failed[static_cast<size_t>(thread)] = std::current_exception();
+      }
+    };
+    const int threads =
+        static_cast<int>(std::min<size_t>(static_cast<size_t>(config.threads), std::max<size_t>(chosen.size(), 1)));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& t : pool) t.join();
+    for (const auto& e : failed) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+};
+
+/// The arm's plan as published: reachable first, then not planned, then unreachable, each in the
+/// proposer's order; the clear candidates beyond the chosen ones are not planned; then
+/// (publish_colliding) the colliding ones.
+void rank_for_arm(Plan& out, std::vector<ArmCandidate>& chosen, const std::vector<GraspProposal>& candidates,
+                  const std::vector<GraspCheck>& outcome, bool publish_colliding) {
   struct Ranked {
     GraspProposal grasp;
     std::optional<ArmPlan> plan;
     GraspChoice choice;
     size_t index;
   };
+  std::vector<bool> taken(candidates.size(), false);
   std::vector<Ranked> all;
-  for (auto& a : chosen) all.push_back({std::move(a.grasp), std::move(a.plan), a.choice, a.index});
+  for (auto& a : chosen) {
+    taken[a.index] = true;
+    all.push_back({std::move(a.grasp), std::move(a.plan), a.choice, a.index});
+  }
   for (size_t i = 0; i < candidates.size(); ++i) {
     if (!taken[i] && candidates[i].collision_free) all.push_back({candidates[i], std::nullopt, {}, i});
   }
@@ -229,12 +243,43 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
   for (size_t i = 0; i < candidates.size(); ++i) {
     if (taken[i] || candidates[i].collision_free) continue;
     ++out.rejected[outcome[i]];
-    if (config_.publish_colliding) {
+    if (publish_colliding) {
       out.grasps.push_back(candidates[i]);
       out.arm.emplace_back();
       out.choices.emplace_back();
     }
   }
+}
+
+}  // namespace
+
+Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
+                        const Eigen::VectorXd* start, const SeenSpace* seen) const {
+  std::vector<GraspCheck> outcome(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    outcome[i] = checker_.check(map, candidates[i], seen);
+    candidates[i].collision_free = outcome[i] == GraspCheck::Clear;
+  }
+  if (!arm_) return gripper_plan(candidates, outcome, config_.publish_colliding);
+
+  const ArmPlanningConfig& c = config_.arm;
+  const auto t0 = Clock::now();
+  const Orientations turns = orientations();
+  std::vector<ArmCandidate> chosen = choose_for_arm(checker_, map, candidates, seen, turns, c.top_k);
+
+  // With planner.arm.unseen_space "obstacle", the arm keeps to the space seen free in a stream's kept map.
+  Plan out;
+  const Eigen::VectorXd from = start ? *start : arm_->robot.home;
+  const auto t_world = Clock::now();
+  ArmCollisionWorld::Unseen unseen;
+  if (seen && seen->kept && c.unseen_space == "obstacle") unseen = {seen->kept, from, c.self_padding, c.shoulder_space};
+  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution,
+                                unseen);
+  out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();
+  const ArmPlanning planning{checker_, c, world, map, seen, turns, from, t0 + seconds(c.time_budget_s)};
+  planning.plan_all(arm_->robot, gripper_, candidates, chosen);
+
+  rank_for_arm(out, chosen, candidates, outcome, config_.publish_colliding);
   out.arm_start = from;
   out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;

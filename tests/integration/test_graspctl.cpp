@@ -166,7 +166,7 @@ TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
   EXPECT_EQ(service_json.at("map").at("maps")[0].at("voxels"), j.at("maps")[0].at("voxels"));
 
   const std::string bt = (dir / "head.bt").string();
-  const CommandRun save = run_command(bin_dir() + "/graspctl map save " + bt + " --stream head" + where);
+  const CommandRun save = run_command(bin_dir() + "/graspctl map save " + bt + " --stream-id head" + where);
   ASSERT_EQ(save.exit_code, 0) << save.err;
   std::ifstream file(bt, std::ios::binary);
   std::string first_line;
@@ -174,11 +174,12 @@ TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
   EXPECT_EQ(first_line, "# Octomap OcTree binary file");
   EXPECT_GT(std::filesystem::file_size(bt), 10000u);
 
+  // --stream is --stream-id's other name.
   const CommandRun clear = run_command(bin_dir() + "/graspctl map clear --stream head" + where);
   ASSERT_EQ(clear.exit_code, 0) << clear.err;
   EXPECT_NE(clear.out.find("cleared 'head': 2 frames"), std::string::npos) << clear.out;
   EXPECT_TRUE(nlohmann::json::parse(run_command(bin_dir() + "/graspctl map status --json" + where).out).at("maps").empty());
-  const CommandRun none = run_command(bin_dir() + "/graspctl map save " + bt + " --stream head" + where);
+  const CommandRun none = run_command(bin_dir() + "/graspctl map save " + bt + " --stream-id head" + where);
   EXPECT_NE(none.exit_code, 0);
   EXPECT_NE(none.err.find("no map of stream 'head'"), std::string::npos) << none.err;
   // The next frame of the stream starts it afresh.
@@ -192,7 +193,7 @@ TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
 TEST_F(Graspctl, MapSaveSaysWhenGraspdKeepsNoMap) {
   start(192);
   const CommandRun save = run_command(bin_dir() + "/graspctl map save " + (scratch_dir() / "x.bt").string() +
-                                      " --stream head --domain 192");
+                                      " --stream-id head --domain 192");
   EXPECT_NE(save.exit_code, 0);
   EXPECT_NE(save.err.find("perception.map is 'frame'"), std::string::npos) << save.err;
   const CommandRun status = run_command(bin_dir() + "/graspctl map status --domain 192");
