@@ -16,6 +16,7 @@ add_library(graspd_sim STATIC
   src/episode.cpp
   src/furniture.cpp
   src/grasp_trial.cpp
+  src/internal/trial_simulation.cpp
   src/internal/finger_contact.cpp
   src/internal/free_state_integrator.cpp
   src/internal/gripper_shapes.cpp
@@ -40,6 +41,7 @@ target_include_directories(graspd_sim SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 # wrong size: realizeTopology() crashed. Sources that include Simbody's headers compile as the
 # library was compiled. (tests/CMakeLists.txt does the same for the tests that include them.)
 set_source_files_properties(src/arm_executor.cpp src/grasp_trial.cpp src/settle.cpp src/internal/finger_contact.cpp
+                            src/internal/trial_simulation.cpp
                             src/internal/free_state_integrator.cpp src/internal/physics_geometry.cpp
                             PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 

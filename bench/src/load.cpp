@@ -50,6 +50,51 @@ void add_to_second(LoadSecond& s, const std::string& status) {
   else ++s.other;
 }
 
+/// The report of a finished run: what each sender sent and got back, and what the watcher saw
+/// published (`seen`: answers by request id).
+LoadReport tally(const std::vector<Sender>& senders, const std::unordered_map<uint64_t, int>& seen,
+                 const std::string& watcher_error, Clock::time_point start, double duration_s) {
+  LoadReport report;
+  report.duration_s = duration_s;
+  report.seconds.resize(static_cast<size_t>(duration_s) + 1);
+  std::set<uint64_t> sent_ids;
+  for (const auto& me : senders) {
+    report.send_failed += me.send_failed;
+    for (const auto& e : me.errors) report.errors.push_back(e);
+    for (const auto& [id, sent] : me.requests) {
+      sent_ids.insert(id);
+      ++report.sent;
+      const auto second = static_cast<size_t>(Seconds(sent.at - start).count());
+      if (second < report.seconds.size()) ++report.seconds[second].sent;
+      if (!sent.answered) ++report.lost;
+    }
+    for (size_t i = 0; i < me.answers.size(); ++i) {
+      const auto& [id, r] = me.answers[i];
+      ++report.answered;
+      ++report.by_status[r.status];
+      const auto& sent = me.requests.at(id);
+      const auto second = static_cast<size_t>(Seconds(sent.at - start).count());
+      if (second < report.seconds.size()) add_to_second(report.seconds[second], r.status);
+      if (r.ok) {
+        const double ms = std::chrono::duration<double, std::milli>(me.answered_at[i] - sent.at).count();
+        report.ok_latency_ms.push_back(ms);
+        if (second < report.seconds.size()) report.seconds[second].ok_latency_ms.push_back(ms);
+      } else if (report.examples.size() < 8) {
+        report.examples.push_back(r.status + ": " + r.message);
+      }
+    }
+  }
+  if (!watcher_error.empty()) report.errors.push_back(watcher_error);
+  for (const auto& [id, n] : seen) {
+    if (!sent_ids.count(id)) {
+      ++report.foreign;
+    } else if (n > 1) {
+      report.duplicated += static_cast<uint64_t>(n - 1);
+    }
+  }
+  return report;
+}
+
 }  // namespace
 
 std::string machine_description() {
@@ -230,46 +275,8 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
   const double duration_s = Seconds(Clock::now() - start).count();
   join_all();
 
-  LoadReport report;
-  report.duration_s = duration_s;
-  report.seconds.resize(static_cast<size_t>(duration_s) + 1);
-  std::set<uint64_t> sent_ids;
-  for (const auto& me : senders) {
-    report.send_failed += me.send_failed;
-    for (const auto& e : me.errors) report.errors.push_back(e);
-    for (const auto& [id, sent] : me.requests) {
-      sent_ids.insert(id);
-      ++report.sent;
-      const auto second = static_cast<size_t>(Seconds(sent.at - start).count());
-      if (second < report.seconds.size()) ++report.seconds[second].sent;
-      if (!sent.answered) ++report.lost;
-    }
-    for (size_t i = 0; i < me.answers.size(); ++i) {
-      const auto& [id, r] = me.answers[i];
-      ++report.answered;
-      ++report.by_status[r.status];
-      const auto& sent = me.requests.at(id);
-      const auto second = static_cast<size_t>(Seconds(sent.at - start).count());
-      if (second < report.seconds.size()) add_to_second(report.seconds[second], r.status);
-      if (r.ok) {
-        const double ms = std::chrono::duration<double, std::milli>(me.answered_at[i] - sent.at).count();
-        report.ok_latency_ms.push_back(ms);
-        if (second < report.seconds.size()) report.seconds[second].ok_latency_ms.push_back(ms);
-      } else if (report.examples.size() < 8) {
-        report.examples.push_back(r.status + ": " + r.message);
-      }
-    }
-  }
   std::lock_guard<std::mutex> lock(seen_mutex);
-  if (!watcher_error.empty()) report.errors.push_back(watcher_error);
-  for (const auto& [id, n] : seen) {
-    if (!sent_ids.count(id)) {
-      ++report.foreign;
-    } else if (n > 1) {
-      report.duplicated += static_cast<uint64_t>(n - 1);
-    }
-  }
-  return report;
+  return tally(senders, seen, watcher_error, start, duration_s);
 }
 
 }  // namespace graspd::bench

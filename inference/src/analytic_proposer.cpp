@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
@@ -219,6 +220,62 @@ cv::Mat1f smooth_depth(const cv::Mat1f& depth, int diameter_px, double depth_sig
   return smoothed;
 }
 
+namespace {
+
+/// Whether the segment has points behind the contact c1 along x, within the closing region (a
+/// cylinder of squared radius axis_r2 up to max_open deep): at least min_support_points of them,
+/// and one at least min_width deep.
+bool has_far_side(const SurfaceMaps& maps, const PinholeCamera& camera, int segment, const Eigen::Vector3f& c1,
+                  const Eigen::Vector3f& x, float max_open, float axis_r2, float tol, const AnalyticConfig& cfg,
+                  int stride) {
+  const Eigen::Vector3f centre = c1 + 0.5f * max_open * x;
+  const double r = std::sqrt(0.25 * max_open * max_open + axis_r2);
+  const cv::Rect w = window_for(camera, centre, r);
+  const float min_width = static_cast<float>(cfg.min_width);
+  int support = 0;
+  bool deep = false;
+  for (int vv = w.y; vv < w.y + w.height && !(deep && support >= cfg.min_support_points); vv += stride) {
+    const cv::Vec3f* row = maps.points.ptr<cv::Vec3f>(vv);
+    const int* labels = maps.segments.ptr<int>(vv);
+    for (int uu = w.x; uu < w.x + w.width; uu += stride) {
+      if (labels[uu] != segment) continue;
+      const Eigen::Vector3f d = vec(row[uu]) - c1;
+      const float a = d.dot(x);
+      if (a > tol && a <= max_open && (d - a * x).squaredNorm() <= axis_r2) {
+        ++support;
+        deep = deep || a >= min_width;
+      }
+    }
+  }
+  return support >= cfg.min_support_points && deep;
+}
+
+/// Antipodality of the far side: the far edge across the finger width (its depth along x in each of
+/// `bins` bins across the band, < 0 where none) must be square to x within the friction cone (its
+/// outward normal is never visible: it faces away from the camera). 1 square, 0 at the cone's
+/// edge, 0.5 unknown (one bin); none outside the cone.
+std::optional<float> far_side_antipodality(const float* far_edge, int bins, float half_band, float friction_angle) {
+  float sb = 0, sa = 0, sbb = 0, sba = 0;
+  int nb = 0;
+  for (int k = 0; k < bins; ++k) {
+    if (far_edge[k] < 0) continue;
+    const float b = (static_cast<float>(k) + 0.5f) / bins * 2 * half_band - half_band;
+    sb += b;
+    sa += far_edge[k];
+    sbb += b * b;
+    sba += b * far_edge[k];
+    ++nb;
+  }
+  if (nb < 2) return 0.5f;
+  const float denom = nb * sbb - sb * sb;
+  const float slope = denom > 1e-12f ? (nb * sba - sb * sa) / denom : 0.0f;
+  const float tilt = std::atan(std::abs(slope));
+  if (tilt > friction_angle) return std::nullopt;
+  return 1.0f - tilt / friction_angle;
+}
+
+}  // namespace
+
 AnalyticProposer::AnalyticProposer(const InferenceConfig& inference, const GripperConfig& gripper)
     : config_(inference), gripper_(gripper), open_(GripperGeometry::approaching(gripper)) {}
 
@@ -251,27 +308,8 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
   // at least min_width deep? (A surface point whose normal noise tilts the closing axis into its
   // own surface finds support just behind the contact, never an object's far side.)
   {
-    const Eigen::Vector3f centre = c1 + 0.5f * max_open * x;
     const float axis_r2 = back * back + half_fw * half_fw;
-    const double r = std::sqrt(0.25 * max_open * max_open + axis_r2);
-    const cv::Rect w = window_for(camera, centre, r);
-    const float min_width = static_cast<float>(cfg.min_width);
-    int support = 0;
-    bool deep = false;
-    for (int vv = w.y; vv < w.y + w.height && !(deep && support >= cfg.min_support_points); vv += stride) {
-      const cv::Vec3f* row = maps.points.ptr<cv::Vec3f>(vv);
-      const int* labels = maps.segments.ptr<int>(vv);
-      for (int uu = w.x; uu < w.x + w.width; uu += stride) {
-        if (labels[uu] != segment) continue;
-        const Eigen::Vector3f d = vec(row[uu]) - c1;
-        const float a = d.dot(x);
-        if (a > tol && a <= max_open && (d - a * x).squaredNorm() <= axis_r2) {
-          ++support;
-          deep = deep || a >= min_width;
-        }
-      }
-    }
-    if (support < cfg.min_support_points || !deep) return false;
+    if (!has_far_side(maps, camera, segment, c1, x, max_open, axis_r2, tol, cfg, stride)) return false;
   }
 
   // Gather every point the gripper could touch in any hinge rotation.
@@ -365,34 +403,15 @@ bool AnalyticProposer::evaluate(const SurfaceMaps& maps, const PinholeCamera& ca
     }
     if (collides) continue;
 
-    // Antipodality of the far side: the far edge across the finger width must be square to x
-    // within the friction cone (its outward normal is never visible: it faces away from the camera).
-    float sb = 0, sa = 0, sbb = 0, sba = 0;
-    int nb = 0;
-    for (int k = 0; k < kBins; ++k) {
-      if (far_edge[k] < 0) continue;
-      const float b = (static_cast<float>(k) + 0.5f) / kBins * 2 * half_band - half_band;
-      sb += b;
-      sa += far_edge[k];
-      sbb += b * b;
-      sba += b * far_edge[k];
-      ++nb;
-    }
-    float antipodal = 0.5f;  // one bin: unknown
-    if (nb >= 2) {
-      const float denom = nb * sbb - sb * sb;
-      const float slope = denom > 1e-12f ? (nb * sba - sb * sa) / denom : 0.0f;
-      const float tilt = std::atan(std::abs(slope));
-      if (tilt > friction_angle) continue;
-      antipodal = 1.0f - tilt / friction_angle;
-    }
+    const std::optional<float> antipodal = far_side_antipodality(far_edge, kBins, half_band, friction_angle);
+    if (!antipodal) continue;
     int covered = 0;
     for (auto& row : pad)
       for (bool b : row) covered += b;
     const float coverage = static_cast<float>(covered) / (kBins * kBins);
     const float width_room = std::clamp((max_open - 2 * m - width) / (0.25f * max_open), 0.0f, 1.0f);
 
-    out.confidence = std::sqrt(coverage) * (0.5f + 0.5f * alignment) * (0.5f + 0.5f * antipodal) *
+    out.confidence = std::sqrt(coverage) * (0.5f + 0.5f * alignment) * (0.5f + 0.5f * *antipodal) *
                      (0.7f + 0.3f * width_room);
     out.width = width;
     out.u = u;

@@ -66,14 +66,8 @@ struct InferenceNode::Impl {
     link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name() + "\t" + model);
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
-      frames.take_each([&](const graspd_v1_PreparedFrame& f) {
-        try {
-          serve(f);
-        } catch (const std::exception& e) {
-          link.fail(f.request_id, f.header, graspd_v2_STATUS_INTERNAL_ERROR, std::string("inference failed: ") + e.what());
-          link.record(0, false);
-        }
-      });
+      frames.take_each(
+          [&](const graspd_v1_PreparedFrame& f) { link.guarded(f.request_id, f.header, [&] { serve(f); }); });
     }
     link.stop_heartbeats();
     spdlog::info("inference stopping (signal {})", shutdown_signal());

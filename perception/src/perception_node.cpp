@@ -177,15 +177,7 @@ struct PerceptionNode::Impl {
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each([&](const graspd_v1_WorkerFrame& wf) {
-        try {
-          serve(wf);
-        } catch (const std::exception& e) {
-          // Never across a DDS callback, never silently: the request gets an error result.
-          const HeaderCopy header(wf.frame.header);
-          link.fail(wf.frame.request_id, header.lend(), graspd_v2_STATUS_INTERNAL_ERROR,
-                    std::string("perception failed: ") + e.what());
-          link.record(0, false);
-        }
+        link.guarded(wf.frame.request_id, wf.frame.header, [&] { serve(wf); });
       });
     }
     link.stop_heartbeats();

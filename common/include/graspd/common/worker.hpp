@@ -34,6 +34,17 @@ class WorkerLink {
   void finish(const graspd_v3_GraspResult& result);
   /// Counts one request this worker finished (ok or not) and its time in this worker.
   void record(double ms, bool ok);
+  /// Serves request `request_id` with `serve`: an exception is answered as the request's internal
+  /// error ("<worker> failed: ...") and counted, never thrown across a DDS callback, never silent.
+  template <class Serve>
+  void guarded(uint64_t request_id, const graspd_v1_FrameHeader& header, Serve&& serve) {
+    try {
+      serve();
+    } catch (const std::exception& e) {
+      fail(request_id, header, graspd_v2_STATUS_INTERNAL_ERROR, name_ + " failed: " + e.what());
+      record(0, false);
+    }
+  }
   /// Starts publishing heartbeats every service.heartbeat_period_s until destruction;
   /// `connected` says whether the worker's downstream readers are matched.
   void start_heartbeats(std::function<bool()> connected, std::string detail = "");
