@@ -17,5 +17,6 @@ target_include_directories(graspd_service PUBLIC include)
 target_link_libraries(graspd_service PUBLIC graspd_supervision graspd_dds PRIVATE graspd_ros2 graspd_warnings)
 
 add_executable(graspd main.cpp)
-# graspd_inference: the daemon builds the configured proposer once (a GP-net+ model is checked) before it starts the workers.
-target_link_libraries(graspd PRIVATE graspd_service graspd_inference graspd_warnings)
+# graspd_gpnet_model: the daemon checks the configured model once (as the worker will load it)
+# before it starts the workers.
+target_link_libraries(graspd PRIVATE graspd_service graspd_gpnet_model graspd_warnings)

@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "graspd/common/runtime.hpp"
-#include "graspd/inference/proposer.hpp"
 #include "graspd/common/paths.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/inference/gpnet_model.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/service/daemon.hpp"
 
@@ -47,12 +47,11 @@ int main(int argc, char** argv) {
     spdlog::info("graspd {} on {}, pid {}: {}", graspd::version(), launch.where(), getpid(), config.summary());
     const auto& local = config.service.workers;
     if (std::find(local.begin(), local.end(), "inference") != local.end()) {
-      // The proposer the inference worker will build, built once here: a missing, corrupt or
-      // other-gripper model is a start-up error with its reason, not a worker that dies and is
-      // restarted forever. (A remote inference worker checks its own at its start.)
-      const auto proposer = graspd::inference::make_proposer(config.inference, config.gripper);
-      const std::string model = proposer->model();
-      if (!model.empty()) spdlog::info("proposer '{}', model {}", proposer->name(), model);
+      // The model the inference worker will load, checked once here as it will load it: a
+      // missing, corrupt or other-gripper model is a start-up error with its reason, not a worker
+      // that dies and is restarted forever. (A remote inference worker checks its own at its start.)
+      const std::string model = graspd::inference::check_model(config.inference, config.gripper);
+      if (!model.empty()) spdlog::info("proposer '{}', model {}", config.inference.proposer, model);
     }
     graspd::dds::Participant participant(options.domain_id, config.dds_xml(), options.service);
     graspd::service::Daemon daemon(participant, config, launch);

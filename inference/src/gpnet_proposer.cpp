@@ -2,87 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
-#include <onnx/onnx_pb.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "graspd/common/fingerprint.hpp"
-#include "graspd/common/paths.hpp"
 #include "graspd/inference/nms.hpp"
 
 namespace graspd::inference {
-
-namespace {
-
-double metadata_number(const GpnetModelInfo& info, const std::string& key) {
-  const auto it = info.metadata.find(key);
-  if (it == info.metadata.end()) throw ConfigError("model '" + info.path + "' has no " + key + " in its metadata");
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    throw ConfigError("model '" + info.path + "': " + key + " is not a number ('" + it->second + "')");
-  }
-}
-
-}  // namespace
-
-GpnetModelInfo read_gpnet_model_info(const std::string& path) {
-  GpnetModelInfo info;
-  info.path = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("inference.gpnet.model: cannot read '" + path + "'");
-  onnx::ModelProto model;
-  if (!model.ParseFromIstream(&in) || !model.has_graph()) {
-    throw ConfigError("inference.gpnet.model: '" + path + "' is not an ONNX model (corrupt or another format)");
-  }
-  for (const auto& entry : model.metadata_props()) {
-    if (entry.key().rfind("graspd.", 0) == 0) info.metadata[entry.key()] = entry.value();
-  }
-  const auto kind = info.metadata.find("graspd.model");
-  if (kind == info.metadata.end() || kind->second != "gpnet") {
-    throw ConfigError("inference.gpnet.model: '" + path +
-                      "' is an ONNX model but not one of graspd-train's GP-net+ models");
-  }
-  const auto v = info.metadata.find("graspd.format_version");
-  const std::string version = v == info.metadata.end() ? std::string("none") : v->second;
-  if (version != "2" && version != std::to_string(kGpnetFormatVersion)) {
-    throw ConfigError("inference.gpnet.model: '" + path + "' has format version " + version +
-                      ", this build reads 2 and " + std::to_string(kGpnetFormatVersion) +
-                      (version == "1" ? " (version 1 ends at full size): re-export its run with "
-                                        "'graspd-train export --run RUN --out FILE'"
-                                      : ""));
-  }
-  if (version != "2") {  // format 2 models have their head at 1/4 and take multiples of 16
-    const double stride = metadata_number(info, "graspd.output_stride");
-    if (stride != 4 && stride != 8) {
-      throw ConfigError("inference.gpnet.model: '" + path + "' has its head at 1/" +
-                        info.metadata["graspd.output_stride"] + " of the input; this build reads 1/4 and 1/8");
-    }
-    const double multiple = metadata_number(info, "graspd.size_multiple");
-    if (multiple != 16 && multiple != 32) {
-      throw ConfigError("inference.gpnet.model: '" + path + "' takes image sides in multiples of " +
-                        info.metadata["graspd.size_multiple"] + "; this build pads to multiples of 16 and 32");
-    }
-    info.output_stride = static_cast<int>(stride);
-    info.size_multiple = static_cast<int>(multiple);
-  }
-  info.input.min_depth = metadata_number(info, "graspd.min_depth");
-  info.input.max_depth = metadata_number(info, "graspd.max_depth");
-  info.max_opening = metadata_number(info, "graspd.max_opening");
-  if (info.metadata.count("graspd.threshold")) info.threshold = metadata_number(info, "graspd.threshold");
-  info.fingerprint = file_fingerprint(path).value_or("");
-  return info;
-}
-
-std::string gpnet_model_path(const InferenceConfig& inference) {
-  return inference.gpnet.model.empty() ? data_path("models/gpnet.onnx") : inference.gpnet.model;
-}
 
 struct GpnetProposer::Net {
   cv::dnn::Net dnn;
@@ -97,29 +26,17 @@ GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConf
       gripper_(gripper),
       info_(read_gpnet_model_info(gpnet_model_path(inference))),
       net_(std::make_unique<Net>()) {
-  if (std::abs(info_.max_opening - gripper.max_opening) > 1e-6) {
-    throw ConfigError("inference.gpnet.model: '" + info_.path + "' was trained for a gripper opening of " +
-                      std::to_string(info_.max_opening) + " m, gripper.max_opening is " +
-                      std::to_string(gripper.max_opening) + " m: retrain it for this gripper (README)");
-  }
+  check_gpnet_gripper(info_, gripper);
   threshold_ = inference.gpnet.threshold > 0 ? inference.gpnet.threshold
                                              : (info_.threshold > 0 ? info_.threshold : inference.nms.threshold);
-  try {
-    net_->dnn = cv::dnn::readNetFromONNX(info_.path);
-  } catch (const cv::Exception& e) {
-    throw ConfigError("inference.gpnet.model: OpenCV DNN cannot load '" + info_.path + "': " + e.what());
-  }
-  net_->dnn.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  net_->dnn.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  net_->dnn = load_gpnet_net(info_);
   // OpenCV's thread pool is the process's: graspd-inference runs this proposer only.
   cv::setNumThreads(inference.threads);
 }
 
 GpnetProposer::~GpnetProposer() = default;
 
-std::string GpnetProposer::model() const {
-  return std::filesystem::path(info_.path).filename().string() + " fnv1a64:" + info_.fingerprint;
-}
+std::string GpnetProposer::model() const { return model_name(info_); }
 
 std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   const cv::Mat1f& depth = in.depth;

@@ -12,29 +12,10 @@
 #include <string>
 
 #include "graspd/inference/gpnet_input.hpp"
+#include "graspd/inference/gpnet_model.hpp"
 #include "graspd/inference/proposer.hpp"
 
 namespace graspd::inference {
-
-/// What a model file says about itself (its ONNX metadata, written by graspd-train).
-struct GpnetModelInfo {
-  std::string path;
-  std::string fingerprint;        ///< FNV-1a of the file (fingerprint.hpp)
-  GpnetInputConfig input;         ///< the depth range it was trained on
-  double max_opening = 0;         ///< m, the gripper opening its widths are shares of
-  double threshold = 0;           ///< the quality threshold chosen on validation data; 0 = none recorded
-  int output_stride = kGpnetOutputStride;  ///< the head is at 1/output_stride of the input (4 or 8)
-  int size_multiple = kGpnetSizeMultiple;  ///< the input's sides must be multiples of this (16 or 32)
-  std::map<std::string, std::string> metadata;  ///< every graspd.* entry
-};
-
-/// Reads a model file's metadata and checks that it is a GP-net+ model of graspd's format.
-/// @throws ConfigError naming the file and what is wrong (missing, not ONNX, not a graspd model)
-GpnetModelInfo read_gpnet_model_info(const std::string& path);
-
-/// The model file an InferenceConfig names: inference.gpnet.model, or the shipped one
-/// (models/gpnet.onnx in graspd's data folder, graspd/common/paths.hpp) when that is empty.
-std::string gpnet_model_path(const InferenceConfig& inference);
 
 class GpnetProposer final : public Proposer {
  public:
