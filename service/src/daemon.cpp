@@ -40,7 +40,6 @@ constexpr std::chrono::milliseconds kLoopPeriod{20};
 
 struct Daemon::Impl {
   const Config& config;
-  WorkerLaunch launch;
   const Clock::time_point start_time = Clock::now();
 
   dds::Reader<graspd_v1_DepthFrame> requests;
@@ -94,7 +93,6 @@ struct Daemon::Impl {
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
-        launch(std::move(l)),
         requests(p, endpoints::depth_frame()),
         results(p, endpoints::grasp_result(c.service.result_history)),
         results_v2(p, endpoints::grasp_result_v2(c.service.result_history)),
@@ -116,12 +114,13 @@ struct Daemon::Impl {
         map_replies(p, endpoints::map_reply(c.service.result_history)),
         waitset(p),
         mismatches(p),
-        supervisor(c.service, launch, host_name(),
+        supervisor(c.service, std::move(l), host_name(),
                    [this](const WorkerSlot& w, const std::string& how) { dispatcher.worker_failed(w, how); }),
         dispatcher(c.service, [this](const ErrorAnswer& a) { answer(a); },
                    [this](uint64_t id, const HeldFrame& frame, uint64_t inference) {
                      return hand_to_perception(id, frame, inference);
-                   }),
+                   },
+                   [this](uint64_t id) { return request_name(id); }),
         status_schedule(c.service.status_period_s) {
     waitset.attach(requests);
     waitset.attach(worker_results);
@@ -376,8 +375,8 @@ struct Daemon::Impl {
   /// A request joins the dispatcher's line, which hands it on when the pipeline has room.
   void on_request(const graspd_v1_DepthFrame& f) {
     ++counters.received;
-    dispatcher.admit(f.request_id, wire::to_string(f.stream_id), HeldFrame(f), not_ready_reason(),
-                     request_name(f.request_id), Clock::now());
+    dispatcher.admit(f.request_id, wire::to_string(f.stream_id), f.header.stamp.sec, f.header.stamp.nanosec,
+                     [&f] { return HeldFrame(f); }, not_ready_reason(), Clock::now());
     dispatch();
   }
 
@@ -398,7 +397,7 @@ struct Daemon::Impl {
     return "";
   }
 
-  // ---- supervision ----
+  // ---- status ----
 
   void publish_status() {
     const auto now = Clock::now();
@@ -455,7 +454,7 @@ struct Daemon::Impl {
       spdlog::error("another graspd (on {}, pid {}) serves {} too: both answer every request and share the "
                     "workers that join; give each daemon its own --service (docs/deploy.md \"Several daemons on "
                     "one domain\") ({} more since the last error)",
-                    host, d.daemon_pid, launch.where(), held_back);
+                    host, d.daemon_pid, supervisor.launch().where(), held_back);
     }
   }
 
@@ -501,7 +500,7 @@ struct Daemon::Impl {
       dispatch();  // results freed room, or graspd is ready again
       const bool ready = not_ready_reason().empty();
       if (ready != was_ready) {
-        spdlog::info(ready ? "graspd is ready on {}" : "graspd is not ready on {}: {}", launch.where(),
+        spdlog::info(ready ? "graspd is ready on {}" : "graspd is not ready on {}: {}", supervisor.launch().where(),
                      not_ready_reason());
         was_ready = ready;
         status_schedule.reset();

@@ -22,6 +22,18 @@ struct TestFrame {
   uint32_t stamp_nanosec() const { return 0; }
 };
 
+/// Request `id` of `stream`, stamped `sec`, offered to the dispatcher; `made` counts the frames
+/// the dispatcher had made (an admitted request's).
+void admit(Dispatcher<TestFrame>& d, uint64_t id, const std::string& stream, int32_t sec,
+           const std::string& not_ready, Clock::time_point now, int* made = nullptr) {
+  d.admit(id, stream, sec, 0,
+          [&] {
+            if (made) ++*made;
+            return TestFrame{sec};
+          },
+          not_ready, now);
+}
+
 /// A service whose three stages all join from elsewhere, two inference workers among them.
 struct Pool {
   ServiceConfig config;
@@ -70,27 +82,31 @@ struct Record {
       return hand_error;
     };
   }
+  static Dispatcher<TestFrame>::Name name() {
+    return [](uint64_t id) { return "request " + std::to_string(id); };
+  }
 };
 
 TEST(Dispatcher, RefusesWhatItCannotServeAndANewerFrameOfAStreamReplacesTheOneWaiting) {
   Pool pool;
   Record r;
-  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand());
+  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand(), Record::name());
   const auto now = pool.t0;
-  d.admit(1, "", TestFrame{11}, "worker planner is restarting", "request 1", now);
+  int made = 0;
+  admit(d, 1, "", 11, "worker planner is restarting", now, &made);
   ASSERT_EQ(r.answers.size(), 1u);
   EXPECT_EQ(r.answers[0].code, Refusal::Unavailable);
   EXPECT_EQ(r.answers[0].message, "graspd is not ready: worker planner is restarting");
   EXPECT_EQ(r.answers[0].stamp_sec, 11);
   EXPECT_FALSE(r.answers[0].received);
 
-  d.admit(2, "head", TestFrame{12}, "", "request 2", now);
-  d.admit(2, "", TestFrame{12}, "", "request 2", now);
+  admit(d, 2, "head", 12, "", now, &made);
+  admit(d, 2, "", 12, "", now, &made);
   ASSERT_EQ(r.answers.size(), 2u);
   EXPECT_EQ(r.answers[1].code, Refusal::InvalidFrame);
   EXPECT_EQ(r.answers[1].message, "request id 2 is already in flight");
 
-  d.admit(3, "head", TestFrame{13}, "", "request 3", now);  // replaces 2
+  admit(d, 3, "head", 13, "", now, &made);  // replaces 2
   ASSERT_EQ(r.answers.size(), 3u);
   EXPECT_EQ(r.answers[2].id, 2u);
   EXPECT_EQ(r.answers[2].code, Refusal::Skipped);
@@ -98,17 +114,19 @@ TEST(Dispatcher, RefusesWhatItCannotServeAndANewerFrameOfAStreamReplacesTheOneWa
             "skipped: replaced by request 3, a newer frame of stream 'head', before graspd could serve it");
   EXPECT_EQ(d.waiting(), 1u);
   EXPECT_EQ(d.skipped(), 1u);
+  EXPECT_EQ(made, 2) << "only the admitted requests' frames are made (2 and 3)";
 
   // Up to service.max_in_flight (6) held; then frames of no stream are refused, while a stream's
   // newer frame still replaces its waiting one.
-  for (uint64_t id = 10; id < 15; ++id) d.admit(id, "", TestFrame{}, "", "request", now);
+  for (uint64_t id = 10; id < 15; ++id) admit(d, id, "", 0, "", now);
   EXPECT_EQ(d.held(), 6u);
-  d.admit(20, "", TestFrame{}, "", "request 20", now);
+  admit(d, 20, "", 0, "", now, &made);
   ASSERT_EQ(r.answers.size(), 4u);
   EXPECT_EQ(r.answers[3].id, 20u);
   EXPECT_EQ(r.answers[3].code, Refusal::Unavailable);
   EXPECT_NE(r.answers[3].message.find("graspd is overloaded: it holds 6 requests"), std::string::npos);
-  d.admit(21, "head", TestFrame{}, "", "request 21", now);
+  EXPECT_EQ(made, 2) << "a refused request's frame is not made";
+  admit(d, 21, "head", 0, "", now);
   EXPECT_EQ(r.answers.back().id, 3u);
   EXPECT_EQ(r.answers.back().code, Refusal::Skipped);
   EXPECT_EQ(d.held(), 6u);
@@ -118,10 +136,10 @@ TEST(Dispatcher, RefusesWhatItCannotServeAndANewerFrameOfAStreamReplacesTheOneWa
 TEST(Dispatcher, HandsFramesToTheLeastLoadedInferenceWorkerWhileThePipelineHasRoom) {
   Pool pool;
   Record r;
-  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand());
+  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand(), Record::name());
   bool ready = true;
   const auto is_ready = [&] { return ready; };
-  for (uint64_t id = 1; id <= 6; ++id) d.admit(id, "", TestFrame{}, "", "request", pool.t0);
+  for (uint64_t id = 1; id <= 6; ++id) admit(d, id, "", 0, "", pool.t0);
   d.dispatch(pool.workers, is_ready, pool.t0);
   // Two per inference worker (service.pipeline_depth), alternating between them, oldest first.
   ASSERT_EQ(r.handed.size(), 4u);
@@ -163,9 +181,9 @@ TEST(Dispatcher, ALostWorkerTakesItsRequestsWithItAndEachIsAnsweredOnce) {
   Record r;
   Dispatcher<TestFrame>* dispatcher = nullptr;
   Pool pool([&](const WorkerSlot& w, const std::string& how) { dispatcher->worker_failed(w, how); });
-  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand());
+  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand(), Record::name());
   dispatcher = &d;
-  for (uint64_t id = 1; id <= 4; ++id) d.admit(id, "", TestFrame{}, "", "request", pool.t0);
+  for (uint64_t id = 1; id <= 4; ++id) admit(d, id, "", 0, "", pool.t0);
   d.dispatch(pool.workers, [] { return true; }, pool.t0);
   ASSERT_EQ(r.handed.size(), 4u);
   // Request 1 has reached the planner; the others are still at perception or inference.
@@ -199,10 +217,10 @@ TEST(Dispatcher, ALostWorkerTakesItsRequestsWithItAndEachIsAnsweredOnce) {
 TEST(Dispatcher, RequestsPastTheirDeadlineAreAnsweredWhereverTheyAreAndShutdownAnswersTheRest) {
   Pool pool;
   Record r;
-  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand());
-  for (uint64_t id = 1; id <= 5; ++id) d.admit(id, "", TestFrame{}, "", "request", pool.t0);
+  Dispatcher<TestFrame> d(pool.config, r.answer(), r.hand(), Record::name());
+  for (uint64_t id = 1; id <= 5; ++id) admit(d, id, "", 0, "", pool.t0);
   d.dispatch(pool.workers, [] { return true; }, pool.t0);  // 4 in flight, 1 waiting
-  d.admit(6, "", TestFrame{}, "", "request", pool.t0 + milliseconds(900));
+  admit(d, 6, "", 0, "", pool.t0 + milliseconds(900));
   d.expire(pool.t0 + milliseconds(1100));  // request_timeout_s 1.0
   ASSERT_EQ(r.answers.size(), 5u);
   int in_pipeline = 0, waited = 0;

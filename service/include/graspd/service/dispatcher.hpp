@@ -4,7 +4,8 @@
 /// the pipeline (a newer frame of a stream replaces the one waiting), which inference worker serves
 /// each, the timeouts, and exactly one answer for every request. It knows no DDS: the daemon hands it
 /// each request's frame, tells it when a result came back, and gives it two functions, one to hand a
-/// frame to perception and one to answer a request with an error.
+/// frame to perception, one to answer a request with an error, and one that names a request for a
+/// person.
 
 #include <chrono>
 #include <cstdint>
@@ -45,18 +46,22 @@ class Dispatcher {
   using Answer = std::function<void(const ErrorAnswer&)>;
   /// Hands a frame to perception for the inference worker `inference`; "" when it went, else why not.
   using Hand = std::function<std::string(uint64_t id, const Frame& frame, uint64_t inference)>;
+  /// How the log and the answers call request `id` ("request 7", "ROS 2 image #3").
+  using Name = std::function<std::string(uint64_t id)>;
 
-  Dispatcher(const ServiceConfig& config, Answer answer, Hand hand)
-      : config_(config), answer_(std::move(answer)), hand_(std::move(hand)) {}
+  Dispatcher(const ServiceConfig& config, Answer answer, Hand hand, Name name)
+      : config_(config), answer_(std::move(answer)), hand_(std::move(hand)), name_(std::move(name)) {}
 
   /// A request joins the line (docs/service.md "Overload"): refused when `not_ready` says why
   /// graspd cannot serve, when its id is in flight, or when graspd holds service.max_in_flight
   /// requests; a newer frame of a stream with one waiting replaces that one, which is answered
-  /// "skipped" (never refused: it holds nothing more). `name` is how the log calls request `id`.
-  void admit(uint64_t id, const std::string& stream, Frame frame, const std::string& not_ready,
-             const std::string& name, Clock::time_point now) {
+  /// "skipped" (never refused: it holds nothing more). `make_frame()` makes the frame the line
+  /// holds, only once the request is admitted: a refused request's frame is never copied.
+  template <class MakeFrame>
+  void admit(uint64_t id, const std::string& stream, int32_t stamp_sec, uint32_t stamp_nanosec,
+             MakeFrame&& make_frame, const std::string& not_ready, Clock::time_point now) {
     const auto refuse = [&](Refusal code, std::string message) {
-      answer_({id, frame.stamp_sec(), frame.stamp_nanosec(), code, std::move(message), std::nullopt});
+      answer_({id, stamp_sec, stamp_nanosec, code, std::move(message), std::nullopt});
     };
     if (!not_ready.empty()) return refuse(Refusal::Unavailable, "graspd is not ready: " + not_ready);
     if (tracker_.contains(id) || waiting_.contains(id)) {
@@ -69,12 +74,12 @@ class Dispatcher {
                                 "of a stream replaces the one waiting)",
                                 held(), waiting_.size()));
     }
-    auto replaced = waiting_.push({id, stream, now, now + timeout(), std::move(frame)});
+    auto replaced = waiting_.push({id, stream, now, now + timeout(), make_frame()});
     if (replaced) {
       ++skipped_;
       answer(*replaced, Refusal::Skipped,
-             fmt::format("skipped: replaced by {}, a newer frame of stream '{}', before graspd could serve it", name,
-                         stream));
+             fmt::format("skipped: replaced by {}, a newer frame of stream '{}', before graspd could serve it",
+                         name_(id), stream));
     }
   }
 
@@ -161,6 +166,7 @@ class Dispatcher {
   const ServiceConfig& config_;
   Answer answer_;
   Hand hand_;
+  Name name_;
   RequestTracker tracker_;
   FrameQueue<Frame> waiting_;
   uint64_t skipped_ = 0;

@@ -37,17 +37,6 @@ struct WorkerReport {
   double heartbeat_age_s = -1;   ///< -1 before its first heartbeat
 };
 
-struct ServiceReport {
-  double uptime_s = 0;
-  bool ready = false;
-  std::vector<WorkerReport> workers;  ///< in the supervisor's order (a pool one entry each)
-  ServiceCounters counters;
-  uint32_t in_flight = 0;             ///< requests held: handed to the workers and waiting for room
-  double latency_p50_ms = 0, latency_p99_ms = 0;
-  std::string proposer, model;
-  std::string daemon_host;
-};
-
 /// The report of the workers the supervisor holds at `now`; `assigned_to` counts the requests an
 /// inference worker (by its instance) holds.
 std::vector<WorkerReport> report_workers(const Supervisor& supervisor,
