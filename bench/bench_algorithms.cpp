@@ -10,26 +10,26 @@
 
 #include <octomap/OcTree.h>
 
-#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/dataset.hpp"
 #include "graspd/datagen/hinge.hpp"
 #include "graspd/datagen/image_labels.hpp"
 #include "graspd/datagen/scene_labels.hpp"
-#include "graspd/sim/clearance.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/inference/gpnet_input.hpp"
 #include "graspd/inference/gpnet_proposer.hpp"
 #include "graspd/inference/inference_stage.hpp"
-#include "graspd/common/sight_lines.hpp"
 #include "graspd/perception/collision_map.hpp"
-#include "graspd/perception/perception_stage.hpp"
 #include "graspd/perception/depth_frame.hpp"
-#include "graspd/planner/grasp_checker.hpp"
+#include "graspd/perception/perception_stage.hpp"
 #include "graspd/planner/arm_robot.hpp"
+#include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/planner/self_filter.hpp"
+#include "graspd/sim/clearance.hpp"
 #include "graspd/sim/depth_noise.hpp"
 #include "graspd/sim/grasp_trial.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -40,7 +40,7 @@ namespace {
 struct Frame {
   graspd::Config config;
   graspd::testing::Rendering rendering;
-  graspd::client::DepthRequest request;
+  graspd::formats::DepthRequest request;
   Frame() { request = graspd::testing::make_request(graspd::testing::named_scene("box"), {}, &rendering); }
 };
 
@@ -77,7 +77,7 @@ BENCHMARK(BM_AnalyticProposer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 void BM_AnalyticProposerMillimetres(benchmark::State& state) {
   const auto& f = frame();
   graspd::inference::AnalyticProposer proposer(f.config.inference, f.config.gripper);
-  const cv::Mat1f depth = graspd::client::depth_in_metres(f.request.depth, 0.001);
+  const cv::Mat1f depth = graspd::formats::depth_in_metres(f.request.depth, 0.001);
   graspd::inference::DepthInput in{depth, graspd::testing::thesis_camera(), {}};
   size_t n = 0;
   for (auto _ : state) n = proposer.propose(in).size();
@@ -95,8 +95,8 @@ const cv::Mat1f& noisy_tabletop_depth() {
     const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
     const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
     // Packed as a camera driver sends it and read back as perception does (millimetres).
-    return graspd::client::depth_in_metres(
-        graspd::client::depth_to_millimetres(graspd::sim::add_depth_noise(image.depth, 620.3, {}, 3)), 0.001);
+    return graspd::formats::depth_in_metres(
+        graspd::formats::depth_to_millimetres(graspd::sim::add_depth_noise(image.depth, 620.3, {}, 3)), 0.001);
   }();
   return depth;
 }
@@ -104,7 +104,7 @@ const cv::Mat1f& noisy_tabletop_depth() {
 void BM_InferenceStage(benchmark::State& state) {
   const auto& f = frame();
   graspd::inference::InferenceStage stage(f.config.inference, f.config.gripper);
-  const cv::Mat1f depth = state.range(0) == 0 ? graspd::client::depth_in_metres(f.request.depth, 0.001)
+  const cv::Mat1f depth = state.range(0) == 0 ? graspd::formats::depth_in_metres(f.request.depth, 0.001)
                                               : noisy_tabletop_depth();
   size_t n = 0;
   for (auto _ : state) n = stage.propose(depth, graspd::sim::thesis_camera(), {}, Eigen::Isometry3d::Identity()).size();

@@ -28,12 +28,13 @@
 #include "graspd/bench/load.hpp"
 #include "graspd/bench/protocol.hpp"
 #include "graspd/client/client.hpp"
-#include "graspd/client/files.hpp"
 #include "graspd/client/ros2_camera.hpp"
 #include "graspd/common/latency.hpp"
-#include "graspd/common/runtime.hpp"
-#include "graspd/kinematics/robot.hpp"
 #include "graspd/common/paths.hpp"
+#include "graspd/common/runtime.hpp"
+#include "graspd/formats/files.hpp"
+#include "graspd/formats/overlay.hpp"
+#include "graspd/kinematics/robot.hpp"
 #include "graspd/service/child_process.hpp"
 #include "graspd/sim/tabletop.hpp"
 #include "stress.hpp"
@@ -54,7 +55,7 @@ struct Timed {
 
 /// Sends one frame at a time as a native client and waits for its result.
 std::function<std::optional<Timed>()> native_sender(graspd::client::Client& client,
-                                                    const graspd::client::DepthRequest& req) {
+                                                    const graspd::formats::DepthRequest& req) {
   return [&client, &req]() -> std::optional<Timed> {
     const auto start = std::chrono::steady_clock::now();
     const uint64_t id = client.send(req);
@@ -69,7 +70,7 @@ std::function<std::optional<Timed>()> native_sender(graspd::client::Client& clie
 /// Sends one frame at a time as a ROS 2 camera (Image + CameraInfo, pose on rt/tf_static) and
 /// waits for the PoseArray: graspd's ROS 2 front end (docs/ros2.md) end to end.
 std::function<std::optional<Timed>()> ros2_sender(graspd::client::Ros2Camera& camera,
-                                                  const graspd::client::DepthRequest& req) {
+                                                  const graspd::formats::DepthRequest& req) {
   return [&camera, &req, n = uint32_t{0}]() mutable -> std::optional<Timed> {
     graspd::client::Ros2Camera::Shot shot{req.depth, req.camera, {1, ++n}};
     const auto start = std::chrono::steady_clock::now();
@@ -84,11 +85,11 @@ std::function<std::optional<Timed>()> ros2_sender(graspd::client::Ros2Camera& ca
 
 int latency(uint32_t domain, const std::string& service, const std::string& depth_file, const std::string& camera_file,
             int frames, int warmup, bool as_json, bool over_ros2) {
-  auto depth = graspd::client::read_depth_image(depth_file);
+  auto depth = graspd::formats::read_depth_image(depth_file);
   if (!depth) throw std::runtime_error(depth.error());
-  auto camera = graspd::client::read_camera_file(camera_file);
+  auto camera = graspd::formats::read_camera_file(camera_file);
   if (!camera) throw std::runtime_error(camera.error());
-  graspd::client::DepthRequest req;
+  graspd::formats::DepthRequest req;
   req.depth = *depth;
   req.camera = *camera;
 
@@ -193,12 +194,12 @@ graspd::bench::ProtocolReport run_one(const graspd::bench::ProtocolConfig& p, co
   std::vector<std::string> overlays;
   const auto keep_overlay = [&](const graspd::bench::AttemptView& a) {
     if (report_dir.empty() || overlays.size() >= 4) return;
-    const auto camera = graspd::client::camera_info(graspd::sim::thesis_camera(), a.T_world_camera);
-    graspd::client::Result shown;
+    const auto camera = graspd::formats::camera_info(graspd::sim::thesis_camera(), a.T_world_camera);
+    graspd::formats::Result shown;
     shown.ok = true;
     shown.grasps = a.grasps;
     const std::string name = fmt::format("attempt{}_{}.png", overlays.size() + 1, a.attempt.outcome == "success" ? "success" : "failure");
-    cv::imwrite(report_dir + "/" + name, graspd::client::draw_overlay(a.depth, camera, shown));
+    cv::imwrite(report_dir + "/" + name, graspd::formats::draw_overlay(a.depth, camera, shown));
     overlays.push_back(name);
   };
   const auto progress = [&](int done, int total, const graspd::bench::ProtocolReport& r) {
@@ -284,7 +285,7 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
     }
   }
   const bool several = proposers.size() > 1;
-  for (const auto& made : {graspd::client::make_output_dir(report_dir), graspd::client::make_parent_dir(json_out)}) {
+  for (const auto& made : {graspd::formats::make_output_dir(report_dir), graspd::formats::make_parent_dir(json_out)}) {
     if (!made) {
       std::cerr << "graspd-bench: " << made.error() << "\n";
       return 2;
@@ -297,7 +298,7 @@ int run_protocol(graspd::bench::ProtocolConfig p, std::vector<std::string> propo
     std::string dir = report_dir;
     if (several && !dir.empty()) {
       dir += "/" + proposer;
-      if (const auto made = graspd::client::make_output_dir(dir); !made) {
+      if (const auto made = graspd::formats::make_output_dir(dir); !made) {
         std::cerr << "graspd-bench: " << made.error() << "\n";
         return 2;
       }

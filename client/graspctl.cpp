@@ -16,8 +16,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "graspd/client/client.hpp"
-#include "graspd/client/files.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/formats/files.hpp"
+#include "graspd/formats/overlay.hpp"
 
 namespace {
 
@@ -33,11 +34,11 @@ int fail(const std::string& message, int code = 1) {
 /// ("invalid_frame", "unavailable", "timeout"); the message goes to stderr either way.
 int fail_request(bool as_json, const std::string& error_code, const std::string& message, uint64_t request_id = 0) {
   if (as_json) {
-    graspd::client::Result r;
+    graspd::formats::Result r;
     r.request_id = request_id;
     r.status = error_code;
     r.message = message;
-    std::cout << graspd::client::result_to_json(r).dump() << "\n";
+    std::cout << graspd::formats::result_to_json(r).dump() << "\n";
   }
   return fail(message);
 }
@@ -48,14 +49,14 @@ constexpr int kStatusNotReady = 1;
 constexpr int kStatusNoAnswer = 2;
 
 /// " on HOST (remote)", " (remote: lost on HOST)", " (remote: not joined)"; "" for a local worker.
-std::string worker_place(const graspd::client::WorkerInfo& w) {
+std::string worker_place(const graspd::formats::WorkerInfo& w) {
   if (w.origin != "remote") return "";
   if (w.lost) return " (remote: lost on " + w.host + ")";
   if (w.host.empty()) return " (remote: not joined)";
   return " on " + w.host + " (remote)";
 }
 
-void print_result(const graspd::client::Result& r) {
+void print_result(const graspd::formats::Result& r) {
   std::cout << fmt::format("request {}: {}{}\n", r.request_id, r.ok ? "ok" : r.status,
                            r.message.empty() ? "" : " - " + r.message);
   if (r.ok) {
@@ -99,12 +100,12 @@ void print_result(const graspd::client::Result& r) {
 }
 
 /// One stream's kept map, as `graspctl map` and `graspctl status` print it.
-std::string map_line(const graspd::client::StreamMap& m) {
+std::string map_line(const graspd::formats::StreamMap& m) {
   return fmt::format("'{}': {} frames, {} voxels of {} m, newest {:.1f} s ago", m.stream_id, m.frames, m.voxels,
                      m.resolution, m.age_s);
 }
 
-nlohmann::json maps_json(const std::vector<graspd::client::StreamMap>& maps) {
+nlohmann::json maps_json(const std::vector<graspd::formats::StreamMap>& maps) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& m : maps) {
     out.push_back({{"stream_id", m.stream_id}, {"frames", m.frames}, {"voxels", m.voxels}, {"age_s", m.age_s},
@@ -145,12 +146,12 @@ tl::expected<std::pair<std::vector<std::string>, std::vector<double>>, std::stri
 }
 
 /// The request's files and target as a DepthRequest, or why not.
-tl::expected<graspd::client::DepthRequest, std::string> read_request(const RequestOptions& o) {
-  auto depth = graspd::client::read_depth_image(o.depth_file);
+tl::expected<graspd::formats::DepthRequest, std::string> read_request(const RequestOptions& o) {
+  auto depth = graspd::formats::read_depth_image(o.depth_file);
   if (!depth) return tl::unexpected(depth.error());
-  auto camera = graspd::client::read_camera_file(o.camera_file);
+  auto camera = graspd::formats::read_camera_file(o.camera_file);
   if (!camera) return tl::unexpected(camera.error());
-  graspd::client::DepthRequest req;
+  graspd::formats::DepthRequest req;
   req.depth = *depth;
   req.camera = *camera;
   req.stream_id = o.stream_id;
@@ -169,9 +170,9 @@ tl::expected<graspd::client::DepthRequest, std::string> read_request(const Reque
 }
 
 /// The overlay of a result; planned in a kept map, it shows what the map knew around each grasp.
-int write_overlay(const Common& c, const RequestOptions& o, Client& client, const graspd::client::DepthRequest& req,
-                  const graspd::client::Result& result) {
-  if (const auto made = graspd::client::make_parent_dir(o.overlay_file); !made) return fail(made.error());
+int write_overlay(const Common& c, const RequestOptions& o, Client& client, const graspd::formats::DepthRequest& req,
+                  const graspd::formats::Result& result) {
+  if (const auto made = graspd::formats::make_parent_dir(o.overlay_file); !made) return fail(made.error());
   std::unique_ptr<octomap::OcTree> kept;
   if (!o.stream_id.empty() && result.ok) {
     auto saved = client.saved_map(o.stream_id, std::chrono::duration<double>(c.timeout));
@@ -181,8 +182,8 @@ int write_overlay(const Common& c, const RequestOptions& o, Client& client, cons
       std::cout << "the overlay shows no map: " << saved.error() << "\n";
     }
   }
-  const cv::Mat3b overlay = kept ? graspd::client::draw_overlay(req.depth, req.camera, result, *kept)
-                                 : graspd::client::draw_overlay(req.depth, req.camera, result);
+  const cv::Mat3b overlay = kept ? graspd::formats::draw_overlay(req.depth, req.camera, result, *kept)
+                                 : graspd::formats::draw_overlay(req.depth, req.camera, result);
   if (!cv::imwrite(o.overlay_file, overlay)) return fail("cannot write overlay '" + o.overlay_file + "'");
   if (!c.as_json) std::cout << "overlay written to " << o.overlay_file << "\n";
   return 0;
@@ -201,7 +202,7 @@ int run_request(const Common& c, const RequestOptions& o) {
   auto result = client.request_or_why(*req, std::chrono::duration<double>(c.timeout));
   if (!result) return fail_request(c.as_json, result.error().status, result.error().message, result.error().request_id);
   if (c.as_json) {
-    std::cout << graspd::client::result_to_json(*result).dump() << "\n";
+    std::cout << graspd::formats::result_to_json(*result).dump() << "\n";
   } else {
     print_result(*result);
   }
@@ -216,8 +217,8 @@ int run_request(const Common& c, const RequestOptions& o) {
   return 0;
 }
 
-void print_status(const Common& c, const graspd::client::StatusInfo& s,
-                  const tl::expected<graspd::client::MapAnswer, std::string>& maps) {
+void print_status(const Common& c, const graspd::formats::StatusInfo& s,
+                  const tl::expected<graspd::formats::MapAnswer, std::string>& maps) {
   std::cout << fmt::format("graspd {} on domain {}{}: {}, up {:.0f} s, proposer '{}'\n", s.version, c.domain,
                            c.service.empty() ? "" : ", service " + c.service, s.ready ? "ready" : "NOT READY",
                            s.uptime_s, s.proposer);
@@ -258,12 +259,12 @@ int run_status(const Common& c, double wait_s) {
   auto s = client.status(std::chrono::duration<double>(wait_s > 0 && !became_ready ? 0.0 : c.timeout));
   if (!s) return fail(s.error(), kStatusNoAnswer);
   // The maps graspd keeps (perception.map kept), when a planner answers for them.
-  using MapAnswer = tl::expected<graspd::client::MapAnswer, std::string>;
+  using MapAnswer = tl::expected<graspd::formats::MapAnswer, std::string>;
   const auto wait = std::chrono::duration<double>(c.timeout);
-  const MapAnswer maps = s->ready ? client.map(graspd::client::MapAction::Status, "", wait)
+  const MapAnswer maps = s->ready ? client.map(graspd::formats::MapAction::Status, "", wait)
                                   : MapAnswer(tl::unexpected(std::string("not ready")));
   if (c.as_json) {
-    auto json = graspd::client::status_to_json(*s);
+    auto json = graspd::formats::status_to_json(*s);
     json["domain"] = c.domain;
     json["service"] = c.service;
     if (maps) json["map"] = {{"mode", maps->mode}, {"maps", maps_json(maps->maps)}};
@@ -283,7 +284,7 @@ int run_map(const Common& c, const MapOptions& o) {
     return fail("map save needs the file to write and --stream-id (graspctl map save FILE.bt --stream-id ID)");
   }
   if (o.action != "save" && !o.file.empty()) return fail("map " + o.action + " takes no file");
-  using graspd::client::MapAction;
+  using graspd::formats::MapAction;
   const MapAction action = o.action == "status" ? MapAction::Status
                            : o.action == "clear" ? MapAction::Clear
                                                  : MapAction::Save;
@@ -291,7 +292,7 @@ int run_map(const Common& c, const MapOptions& o) {
   auto answer = client.map(action, o.stream, std::chrono::duration<double>(c.timeout));
   if (!answer) return fail("map " + o.action + ": " + answer.error());
   if (action == MapAction::Save) {
-    if (const auto made = graspd::client::make_parent_dir(o.file); !made) return fail(made.error());
+    if (const auto made = graspd::formats::make_parent_dir(o.file); !made) return fail(made.error());
     std::ofstream out(o.file, std::ios::binary);
     out.write(reinterpret_cast<const char*>(answer->octree.data()),
               static_cast<std::streamsize>(answer->octree.size()));
@@ -316,9 +317,9 @@ int run_watch(const Common& c, int count) {
   Client client(c.domain, "", c.service);
   int seen = 0;
   client.watch(
-      [&](const graspd::client::Result& r) {
+      [&](const graspd::formats::Result& r) {
         if (c.as_json) {
-          std::cout << graspd::client::result_to_json(r).dump() << std::endl;
+          std::cout << graspd::formats::result_to_json(r).dump() << std::endl;
         } else {
           print_result(r);
           std::cout.flush();

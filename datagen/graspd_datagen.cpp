@@ -20,11 +20,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
-#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/source_commit.hpp"
 #include "graspd/datagen/dataset.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/episode.hpp"
 
 namespace {
@@ -208,7 +208,7 @@ int show(const std::string& dir, int scene, int image, const std::string& out, i
   }
   const datagen::ImageLabels labels = datagen::to_image_labels(*record);
   const cv::Mat3b picture = datagen::draw_labels(record->depth, labels, manifest->camera, glyphs);
-  if (auto d = client::make_parent_dir(out); !d || !cv::imwrite(out, picture)) {
+  if (auto d = formats::make_parent_dir(out); !d || !cv::imwrite(out, picture)) {
     std::cerr << "graspd-datagen: cannot write '" << out << "'\n";
     return 1;
   }

@@ -11,7 +11,7 @@ endforeach()
 add_library(graspd_fuzz_harnesses STATIC ${_sources})
 target_include_directories(graspd_fuzz_harnesses PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspd_fuzz_harnesses
-  PUBLIC graspd_perception_node graspd_ros2 graspd_client_files graspd_sim graspd_core
+  PUBLIC graspd_perception_node graspd_ros2 graspd_formats graspd_sim graspd_core
   PRIVATE graspd_warnings)
 
 # Writes the seed corpora of fuzz/corpus/ (committed; rerun when an input format changes).

@@ -7,14 +7,14 @@
 #include <cstdint>
 
 #include "harness.hpp"
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "scratch_file.hpp"
 
 GRASPD_FUZZ_HARNESS(depth_image) {
   static const graspd::fuzz::ScratchDir dir;
-  const auto image = graspd::client::read_depth_image(dir.write("depth", data, size));
+  const auto image = graspd::formats::read_depth_image(dir.write("depth", data, size));
   if (!image || image->total() > 4096 * 4096) return 0;
-  (void)graspd::client::depth_in_metres(*image, 0.001);
+  (void)graspd::formats::depth_in_metres(*image, 0.001);
   ++graspd::fuzz::accepted;
   return 0;
 }

@@ -16,7 +16,7 @@
 #include "cdr_sample.hpp"
 #include <nlohmann/json.hpp>
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/ros2/messages.hpp"
 #include "parts.hpp"
 #include "ros2.h"
@@ -178,21 +178,21 @@ void files(const fs::path& out, const fs::path& source) {
   write_text(out / "config" / "small.yaml", "perception:\n  min_depth: 0.3\ninference:\n  proposer: analytic\n"
                                             "service:\n  max_in_flight: 4\n");
 
-  client::CameraInfo camera;
+  formats::CameraInfo camera;
   camera.width = kWidth;
   camera.height = kHeight;
   camera.k = {30, 0, 15.5, 0, 30, 11.5, 0, 0, 1};
   camera.T_base_camera = camera_pose();
-  write_text(out / "camera_json" / "camera.json", client::camera_to_json(camera).dump(2));
+  write_text(out / "camera_json" / "camera.json", formats::camera_to_json(camera).dump(2));
   camera.d = {0.05, -0.01, 0.001, 0.0005, 0};
   camera.distortion_model = "plumb_bob";
-  write_text(out / "camera_json" / "plumb_bob.json", client::camera_to_json(camera).dump());
+  write_text(out / "camera_json" / "plumb_bob.json", formats::camera_to_json(camera).dump());
 
   const auto mm = depth_mm();
   cv::Mat1f metres(kHeight, kWidth);
   for (uint32_t i = 0; i < mm.size(); ++i) metres(static_cast<int>(i)) = mm[i] ? mm[i] / 1000.0f : NAN;
   std::vector<uint8_t> png, tiff;
-  cv::imencode(".png", client::depth_to_millimetres(metres), png);
+  cv::imencode(".png", formats::depth_to_millimetres(metres), png);
   cv::imencode(".tiff", metres, tiff);
   write_file(out / "depth_image" / "depth.png", png);
   write_file(out / "depth_image" / "depth.tiff", tiff);

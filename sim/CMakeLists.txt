@@ -44,9 +44,3 @@ set_source_files_properties(src/arm_executor.cpp src/grasp_trial.cpp src/settle.
                             src/internal/trial_simulation.cpp
                             src/internal/free_state_integrator.cpp src/internal/physics_geometry.cpp
                             PROPERTIES COMPILE_OPTIONS -UNDEBUG)
-
-add_executable(graspd-sim graspd_sim.cpp)
-target_link_libraries(graspd-sim PRIVATE graspd_sim graspd_client opencv_imgcodecs graspd_warnings)
-
-add_executable(graspd-mockrobot mockrobot.cpp mock_world.cpp)
-target_link_libraries(graspd-mockrobot PRIVATE graspd_sim graspd_client graspd_octomap opencv_imgcodecs graspd_warnings)

@@ -42,8 +42,8 @@ set(GRASPD_TEST_PREFIX "ros2.")  # `ctest -R ros2` selects every test of the ROS
 graspd_unit_test(test_ros2 unit/ros2/test_transform_buffer.cpp unit/ros2/test_frames.cpp unit/ros2/test_ros2_msgs.cpp)
 target_compile_definitions(test_ros2 PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 set(GRASPD_TEST_PREFIX "")
-set(GRASPD_TEST_LIBS graspd_client)
-graspd_unit_test(test_client unit/client/test_files.cpp)
+set(GRASPD_TEST_LIBS graspd_formats)
+graspd_unit_test(test_formats unit/formats/test_files.cpp)
 set(GRASPD_TEST_LIBS graspd_fuzz_harnesses)
 graspd_unit_test(test_fuzz_inputs unit/fuzz/test_fuzz_inputs.cpp)
 target_compile_definitions(test_fuzz_inputs PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
@@ -87,7 +87,7 @@ add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds
          COMMAND sh -c "for t in \"$@\"; do if ldd \"$t\" | grep -q libddsc; then echo \"$t links Cyclone DDS\"; exit 1; fi; done; echo \"$# executables without Cyclone DDS\""
                  sh $<TARGET_FILE:test_perception> $<TARGET_FILE:test_inference> $<TARGET_FILE:test_planner>
                     $<TARGET_FILE:test_sim> $<TARGET_FILE:test_datagen> $<TARGET_FILE:test_bench>
-                    $<TARGET_FILE:test_service>)
+                    $<TARGET_FILE:test_service> $<TARGET_FILE:test_formats>)
 set_tests_properties(BuildGraph.AlgorithmTestsLinkNoDds PROPERTIES LABELS unit)
 
 add_subdirectory(integration)

@@ -9,8 +9,8 @@
 
 #include "graspd/bench/pipeline.hpp"
 #include "graspd/bench/protocol.hpp"
-#include "graspd/client/files.hpp"
 #include "graspd/common/latency.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/ompl_comparison.hpp"
 #include "graspd/sim/episode.hpp"
@@ -84,9 +84,9 @@ nlohmann::json run_arm_benchmark(const ArmBenchmarkOptions& o, Config config) {
                                                ? sim::robot_base_pose(episode.tabletop(), o.base_radius)
                                                : sim::robot_base_pose(episode.domestic().furniture,
                                                                       frame.T_world_camera, o.base_radius);
-    client::DepthRequest request;
-    request.depth = client::depth_to_millimetres(frame.image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
+    formats::DepthRequest request;
+    request.depth = formats::depth_to_millimetres(frame.image.depth);
+    request.camera = formats::camera_info(sim::thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
     const auto answer = pipeline.answer(request);
     if (!answer) {
       spdlog::warn("scene {}: the pipeline refused the frame: {}", scene, answer.error());

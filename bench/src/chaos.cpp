@@ -15,7 +15,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const client::WorkerInfo* worker_of(const client::StatusInfo& s, const std::string& name) {
+const formats::WorkerInfo* worker_of(const formats::StatusInfo& s, const std::string& name) {
   for (const auto& w : s.workers) {
     if (w.name == name) return &w;
   }
@@ -69,7 +69,7 @@ class Monkey {
   }
 
  private:
-  void inject(double t, const client::StatusInfo& status) {
+  void inject(double t, const formats::StatusInfo& status) {
     std::uniform_int_distribution<size_t> pick_worker(0, options_.workers.size() - 1);
     std::uniform_int_distribution<size_t> pick_kind(0, options_.kinds.size() - 1);
     ChaosFault f;

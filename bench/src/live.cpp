@@ -36,7 +36,7 @@ const char* outcome_name(graspd_v1_sim_ExecutionOutcome o) {
 
 /// A trajectory of the client's result as an ExecuteGrasp carries it (lending its memory).
 struct WireTrajectory {
-  explicit WireTrajectory(const client::TrajectoryInfo& t) : info(t) {
+  explicit WireTrajectory(const formats::TrajectoryInfo& t) : info(t) {
     for (const auto& n : info.joint_names) names.push_back(wire::lend(n));
     for (const auto& p : info.points) {
       graspd_v1_TrajectoryPoint w{};
@@ -54,7 +54,7 @@ struct WireTrajectory {
     wire::lend(t.points, points);
     return t;
   }
-  const client::TrajectoryInfo info;  ///< a copy: the sample lends its memory
+  const formats::TrajectoryInfo info;  ///< a copy: the sample lends its memory
   std::vector<char*> names;
   std::vector<graspd_v1_TrajectoryPoint> points;
 };
@@ -186,7 +186,7 @@ class LiveBackend final : public Backend {
     e.request_id = last_request_;
     e.pose_base = pose_to_wire(g.T_base_grasp);
     e.width = g.width;
-    const client::TrajectoryInfo none;
+    const formats::TrajectoryInfo none;
     const WireTrajectory to_pregrasp(plan_ ? plan_->to_pregrasp : none), approach(plan_ ? plan_->approach : none),
         lift(plan_ ? plan_->lift : none);
     e.to_pregrasp = to_pregrasp.sample();
@@ -261,7 +261,7 @@ class LiveBackend final : public Backend {
   client::Client graspd_;
   uint32_t next_command_ = 0;
   uint64_t last_request_ = 0;
-  std::optional<client::ArmPlanInfo> plan_;  ///< executor "arm": of the grasp chosen last
+  std::optional<formats::ArmPlanInfo> plan_;  ///< executor "arm": of the grasp chosen last
   State state_;
 };
 

@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "graspd/client/files.hpp"
 #include "graspd/common/latency.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/episode.hpp"
 
 namespace graspd::bench {
@@ -31,7 +31,7 @@ struct Sent {
 struct Sender {
   std::unordered_map<uint64_t, Sent> requests;
   std::unordered_set<uint64_t> unanswered;  ///< of requests: what claim() still asks for
-  std::vector<std::pair<uint64_t, client::Result>> answers;  ///< in arrival order
+  std::vector<std::pair<uint64_t, formats::Result>> answers;  ///< in arrival order
   std::vector<Clock::time_point> answered_at;
   uint64_t send_failed = 0;  ///< frames Client::send could not publish
   std::vector<std::string> errors;  ///< the first few of those, and what ended the client early
@@ -120,19 +120,19 @@ int write_json_report(const nlohmann::json& report, const std::string& path) {
   return 0;
 }
 
-std::vector<client::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count, bool noise) {
+std::vector<formats::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count, bool noise) {
   sim::EpisodeConfig config;
   config.protocol = sim::parse_protocol(protocol);
   config.noise = noise;
   const PinholeCamera camera = sim::thesis_camera();
-  std::vector<client::DepthRequest> frames;
+  std::vector<formats::DepthRequest> frames;
   for (int scene = 0; static_cast<int>(frames.size()) < count; ++scene) {
     sim::Episode episode(config, seed, scene);
     for (int view = 0; view < 3 && static_cast<int>(frames.size()) < count; ++view) {
       const auto frame = episode.next_frame();
-      client::DepthRequest req;
-      req.depth = client::depth_to_millimetres(frame.image.depth);
-      req.camera = client::camera_info(camera, frame.T_world_camera);  // world = base, as the free gripper's
+      formats::DepthRequest req;
+      req.depth = formats::depth_to_millimetres(frame.image.depth);
+      req.camera = formats::camera_info(camera, frame.T_world_camera);  // world = base, as the free gripper's
       frames.push_back(std::move(req));
     }
   }
@@ -183,7 +183,7 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
   std::thread watch_thread([&] {
     try {
       watcher.watch(
-          [&](const client::Result& r) {
+          [&](const formats::Result& r) {
             std::lock_guard<std::mutex> lock(seen_mutex);
             ++seen[r.request_id];
             return true;
@@ -222,7 +222,7 @@ LoadReport run_load(const LoadOptions& options, const std::function<void(double)
         // Clients are spread over the period so that their frames do not arrive in bursts.
         auto next = start + period * static_cast<int64_t>(c) / static_cast<int64_t>(clients.size());
         while (sending.load()) {
-          client::DepthRequest req = options.frames[k++ % options.frames.size()];
+          formats::DepthRequest req = options.frames[k++ % options.frames.size()];
           if (options.stream_ids) req.stream_id = "client-" + std::to_string(c);
           std::this_thread::sleep_until(next);
           if (!sending.load()) break;

@@ -18,7 +18,7 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 }
 
 /// The frame as graspd-perception sees it after the wire: the same fields graspctl sends.
-perception::DepthFrameView view_of(const client::DepthRequest& r, const cv::Mat& depth, const cv::Mat1b& mask) {
+perception::DepthFrameView view_of(const formats::DepthRequest& r, const cv::Mat& depth, const cv::Mat1b& mask) {
   perception::DepthFrameView v;
   v.width = static_cast<uint32_t>(depth.cols);
   v.height = static_cast<uint32_t>(depth.rows);
@@ -55,7 +55,7 @@ Pipeline::~Pipeline() = default;
 
 std::string Pipeline::proposer_name() const { return inference_->proposer_name(); }
 
-tl::expected<std::string, std::string> Pipeline::look(const client::DepthRequest& request) {
+tl::expected<std::string, std::string> Pipeline::look(const formats::DepthRequest& request) {
   const cv::Mat depth = request.depth.isContinuous() ? request.depth : request.depth.clone();
   auto prepared = perception_->prepare(view_of(request, depth, cv::Mat1b()), request.stream_id);
   if (!prepared) return tl::unexpected(prepared.error());
@@ -66,7 +66,7 @@ tl::expected<std::string, std::string> Pipeline::look(const client::DepthRequest
 
 void Pipeline::clear_map(const std::string& stream_id) { scene_->clear(stream_id); }
 
-tl::expected<PipelineAnswer, std::string> Pipeline::answer(const client::DepthRequest& request) {
+tl::expected<PipelineAnswer, std::string> Pipeline::answer(const formats::DepthRequest& request) {
   const cv::Mat depth = request.depth.isContinuous() ? request.depth : request.depth.clone();
   const cv::Mat1b mask = request.target_mask.empty() || request.target_mask.isContinuous()
                              ? request.target_mask

@@ -11,10 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspd/bench/pipeline.hpp"
 #include "graspd/common/latency.hpp"
 #include "graspd/common/runtime.hpp"
-#include "graspd/bench/pipeline.hpp"
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/grasp_trial.hpp"
@@ -87,7 +87,7 @@ class InProcessBackend final : public Backend {
     } else {
       frame = episode_->next_frame();
     }
-    client::DepthRequest request = request_of(frame, T_world_base_);
+    formats::DepthRequest request = request_of(frame, T_world_base_);
     Observation o;
     o.views = views;
     o.T_world_camera = frame.T_world_camera;
@@ -150,10 +150,10 @@ class InProcessBackend final : public Backend {
 
   /// A frame as graspd-mockrobot sends it: 16UC1 millimetres, the camera in the base frame, on the
   /// head camera's stream where graspd keeps its map.
-  client::DepthRequest request_of(const sim::Episode::Frame& frame, const Eigen::Isometry3d& T_world_base) const {
-    client::DepthRequest request;
-    request.depth = client::depth_to_millimetres(frame.image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
+  formats::DepthRequest request_of(const sim::Episode::Frame& frame, const Eigen::Isometry3d& T_world_base) const {
+    formats::DepthRequest request;
+    request.depth = formats::depth_to_millimetres(frame.image.depth);
+    request.camera = formats::camera_info(sim::thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
     if (arm_ && protocol_.views > 0) request.stream_id = sim::kHeadStream;
     return request;
   }

@@ -10,7 +10,6 @@
 #include <fmt/ranges.h>
 #include <octomap/OcTree.h>
 
-#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/endpoints.hpp"
@@ -18,8 +17,23 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
+#include "graspd/formats/files.hpp"
 
 namespace graspd::client {
+
+using formats::ArmPlanInfo;
+using formats::ArmPlans;
+using formats::DeliveryInfo;
+using formats::DepthRequest;
+using formats::MapAction;
+using formats::MapAnswer;
+using formats::Result;
+using formats::Ros2Info;
+using formats::StatusInfo;
+using formats::StreamMap;
+using formats::TrajectoryInfo;
+using formats::WorkerInfo;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -452,7 +466,7 @@ tl::expected<std::unique_ptr<octomap::OcTree>, std::string> Client::saved_map(co
                                                                               std::chrono::duration<double> timeout) {
   auto saved = map(MapAction::Save, stream_id, timeout);
   if (!saved) return tl::unexpected(saved.error());
-  return read_octree(saved->octree);
+  return formats::read_octree(saved->octree);
 }
 
 }  // namespace graspd::client

@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/tabletop.hpp"
 
 namespace graspd::datagen {
@@ -246,7 +246,7 @@ std::optional<SceneSummary> generate_scene(const DatasetConfig& cfg, const sim::
     const sim::DepthImage clean = rays.render(camera, T);
     // The labels see the depth exactly as it is stored (millimetres).
     const cv::Mat1f noisy = sim::add_depth_noise(clean.depth, camera.fx, cfg.noise, mix(seed, 1000 + i));
-    const cv::Mat1f stored = client::depth_in_metres(client::depth_to_millimetres(noisy), 0.001);
+    const cv::Mat1f stored = formats::depth_in_metres(formats::depth_to_millimetres(noisy), 0.001);
     const ImageLabels il =
         project_labels(labels, *objects, rays, clean, stored, camera, T, cfg.labels.rotations, cfg.image);
     const ImageRecord record = to_record(stored, il);

@@ -6,7 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 
 namespace graspd::datagen {
 
@@ -108,7 +108,7 @@ std::string image_file(const std::string& scene_folder, int image, const std::st
 tl::expected<void, std::string> write_image(const std::string& folder, int image, const ImageRecord& r) {
   const std::string depth = image_file(folder, image, "depth.png"), labels = image_file(folder, image, "labels.png"),
                     positives = image_file(folder, image, "positives.f32");
-  if (!client::write_depth_png(depth, r.depth)) return tl::unexpected("cannot write '" + depth + "'");
+  if (!formats::write_depth_png(depth, r.depth)) return tl::unexpected("cannot write '" + depth + "'");
   if (!cv::imwrite(labels, r.label)) return tl::unexpected("cannot write '" + labels + "'");
   std::ofstream out(positives, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(r.positives.data()),
@@ -124,7 +124,7 @@ tl::expected<ImageRecord, std::string> read_image(const std::string& folder, int
   if (!fs::exists(depth)) return tl::unexpected("no image " + std::to_string(image) + " in '" + folder + "' (" + depth + ")");
   const cv::Mat mm = cv::imread(depth, cv::IMREAD_UNCHANGED);
   if (mm.empty() || mm.type() != CV_16UC1) return tl::unexpected("'" + depth + "' is missing or not a 16-bit PNG");
-  r.depth = client::depth_in_metres(mm, 0.001);
+  r.depth = formats::depth_in_metres(mm, 0.001);
   r.label = cv::imread(labels, cv::IMREAD_UNCHANGED);
   if (r.label.empty() || r.label.size() != r.depth.size()) {
     return tl::unexpected("'" + labels + "' is missing or not the size of its depth image");

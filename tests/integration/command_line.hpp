@@ -16,8 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "graspd/client/client.hpp"
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/testing/scratch_dir.hpp"
 
 namespace graspd::integration {
@@ -58,10 +57,10 @@ struct RequestFiles {
 };
 
 /// Writes the request's depth image and camera JSON into `dir`.
-inline RequestFiles write_request_files(const std::filesystem::path& dir, const client::DepthRequest& request) {
+inline RequestFiles write_request_files(const std::filesystem::path& dir, const formats::DepthRequest& request) {
   RequestFiles f{(dir / "depth.png").string(), (dir / "camera.json").string()};
   EXPECT_TRUE(cv::imwrite(f.depth, request.depth)) << f.depth;
-  std::ofstream(f.camera) << client::camera_to_json(request.camera).dump();
+  std::ofstream(f.camera) << formats::camera_to_json(request.camera).dump();
   return f;
 }
 

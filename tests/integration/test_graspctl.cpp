@@ -10,7 +10,7 @@
 
 #include "command_line.hpp"
 #include "daemon_fixture.hpp"
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/testing/scenes.hpp"
 
 namespace graspd::integration {
@@ -43,7 +43,7 @@ TEST_F(Graspctl, RequestPrintsTheResultJsonAndWritesTheOverlay) {
   // A frame the service rejects: non-zero exit.
   auto bad = req.camera;
   bad.k[0] = -1;
-  std::ofstream(dir + "/bad_camera.json") << client::camera_to_json(bad).dump();
+  std::ofstream(dir + "/bad_camera.json") << formats::camera_to_json(bad).dump();
   const CommandRun e = run_command(bin_dir() + "/graspctl request --domain 109 --depth " + files.depth + " --camera " +
                                    dir + "/bad_camera.json --json");
   EXPECT_NE(e.exit_code, 0);
@@ -144,7 +144,7 @@ TEST_F(Graspctl, MapStatusSaveAndClearAStreamsKeptMap) {
   const auto dir = scratch_dir();
   std::ofstream((dir / "kept.yaml").string()) << "perception:\n  map: kept\n";
   start(189, {"--config", (dir / "kept.yaml").string()});
-  client::DepthRequest req = testing::make_request(testing::named_scene("box"), {});
+  formats::DepthRequest req = testing::make_request(testing::named_scene("box"), {});
   req.stream_id = "head";
   for (int i = 0; i < 2; ++i) {
     auto r = client().request(req, std::chrono::seconds(30));

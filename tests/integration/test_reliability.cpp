@@ -25,7 +25,7 @@ class Overload : public DaemonTest {};
 class Chaos : public DaemonTest {};
 class Soak : public DaemonTest {};
 
-std::vector<client::DepthRequest> box_frames() {
+std::vector<formats::DepthRequest> box_frames() {
   return {make_request(named_scene("box"), {}), make_request(named_scene("box", 1.2), {}),
           make_request(named_scene("cylinder"), {})};
 }

@@ -30,8 +30,8 @@ std::string ros2_config(const std::string& extra = "") {
 
 /// Polls the status until pred holds (the daemon publishes it every status period).
 template <class Pred>
-std::optional<client::StatusInfo> status_when(client::Client& c, Pred pred, std::chrono::seconds timeout) {
-  std::optional<client::StatusInfo> found;
+std::optional<formats::StatusInfo> status_when(client::Client& c, Pred pred, std::chrono::seconds timeout) {
+  std::optional<formats::StatusInfo> found;
   eventually(
       [&] {
         auto s = c.status(std::chrono::seconds(2), true);
@@ -85,7 +85,7 @@ TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
         << native->grasps[i].T_base_grasp.matrix();
   }
 
-  auto s = status_when(client(), [](const client::StatusInfo& st) { return st.ros2->images_served >= 1; },
+  auto s = status_when(client(), [](const formats::StatusInfo& st) { return st.ros2->images_served >= 1; },
                        std::chrono::seconds(10));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->ros2->image_topic, "rt/camera/depth/image_rect_raw");
@@ -107,7 +107,7 @@ TEST_F(Ros2FrontEnd, ARos2CameraGetsTheGraspsTheNativeTopicGives) {
   EXPECT_EQ(*last.status, graspd_msgs_msg_dds__GraspArray_Constants_STATUS_OK) << last.message;
   s = status_when(
       client(),
-      [](const client::StatusInfo& st) {
+      [](const formats::StatusInfo& st) {
         const auto& r = *st.ros2;
         const uint64_t refused =
             r.no_camera_info + r.no_transform + r.unsupported_encoding + r.size_mismatch + r.invalid_camera_info;
@@ -164,7 +164,7 @@ TEST_F(Ros2FrontEnd, BadInputIsCountedAnsweredAndTheNextGoodImageIsServed) {
 
   auto s = status_when(
       client(),
-      [](const client::StatusInfo& st) {
+      [](const formats::StatusInfo& st) {
         const auto& r = *st.ros2;
         return r.no_transform >= 1 && r.unsupported_encoding >= 1 && r.size_mismatch >= 1 && r.no_camera_info >= 1;
       },
@@ -196,8 +196,8 @@ const char* const kArmPlanning =
     "planner:\n  arm:\n    enabled: true\n    time_budget_s: 5\n    grasp_time_budget_s: 2\n";
 
 /// The test box on a table 0.65 m in front of the robot, seen from its head.
-client::DepthRequest box_before_the_robot() {
-  client::DepthRequest request = testing::make_request(testing::named_scene("box"), {0.6, 0.87, M_PI});
+formats::DepthRequest box_before_the_robot() {
+  formats::DepthRequest request = testing::make_request(testing::named_scene("box"), {0.6, 0.87, M_PI});
   request.camera.T_base_camera =
       Eigen::Isometry3d(Eigen::Translation3d(0.65, 0.0, 0.72)) * request.camera.T_base_camera;
   return request;
@@ -220,7 +220,7 @@ TEST_F(Ros2FrontEnd, TheArmIsPlannedFromRtJointStates) {
   j.header.frame_id = wire::lend(frame);
   wire::lend(j.name, name_pointers);
   wire::lend(j.position, positions);
-  const client::DepthRequest request = box_before_the_robot();
+  const formats::DepthRequest request = box_before_the_robot();
   ASSERT_TRUE(eventually([&] {
     writer.write(j);  // again until graspd's reader has matched and the state arrived
     auto r = client().request(request, std::chrono::seconds(30));
@@ -235,7 +235,7 @@ TEST_F(Ros2FrontEnd, ARos2ImageGetsItsArmPlansAsJointTrajectories) {
   dds::Participant robot(163, Config{}.dds_xml());
   dds::Topic<graspd_msgs_msg_dds__ArmPlanArray_> topic(robot, "rt/graspd/arm_plans");
   dds::Reader<graspd_msgs_msg_dds__ArmPlanArray_> plans(robot, topic, dds::Qos::RosDefault);
-  const client::DepthRequest request = box_before_the_robot();
+  const formats::DepthRequest request = box_before_the_robot();
   client::Ros2Camera camera(163);
   ASSERT_TRUE(camera.wait_connected(std::chrono::seconds(20))) << "graspd did not match the ROS 2 topics";
   camera.broadcast(request.camera.T_base_camera, /*is_static=*/true);
@@ -284,10 +284,10 @@ TEST_F(Ros2FrontEnd, NativeRequestIdsWithTheReservedBitAreRefused) {
   start(121, {"--config", ros2_config()});
   const auto req = testing::make_request(testing::named_scene("box"), {});
   const uint64_t id = client().send(req, (uint64_t{1} << 63) | client().reserve_request_id());
-  std::optional<client::Result> answer;
+  std::optional<formats::Result> answer;
   const auto deadline = Clock::now() + std::chrono::seconds(20);
   client().watch(
-      [&](const client::Result& r) {
+      [&](const formats::Result& r) {
         if (r.request_id == id) answer = r;
         return !answer;
       },

@@ -66,12 +66,12 @@ TEST_F(Service, KeptMapTakesInTheFramesOfAStreamOnly) {
   const auto config = testing::scratch_dir() / "kept.yaml";
   std::ofstream(config) << "perception:\n  map: kept\n";
   start(188, {"--config", config.string()});
-  const auto stages = [](const client::Result& r) {
+  const auto stages = [](const formats::Result& r) {
     std::set<std::string> out;
     for (const auto& [stage, ms] : r.timings_ms) out.insert(stage);
     return out;
   };
-  client::DepthRequest request = make_request(named_scene("box"), {});
+  formats::DepthRequest request = make_request(named_scene("box"), {});
   request.stream_id = "head";
   for (int i = 0; i < 2; ++i) {
     auto r = client().request(request, 30s);
@@ -80,12 +80,12 @@ TEST_F(Service, KeptMapTakesInTheFramesOfAStreamOnly) {
     EXPECT_FALSE(r->grasps.empty());
     EXPECT_TRUE(stages(*r).count("scene_map")) << "frame " << i << " was not planned in its stream's map";
   }
-  client::DepthRequest alone = request;
+  formats::DepthRequest alone = request;
   alone.stream_id = "";
   auto r = client().request(alone, 30s);
   ASSERT_TRUE(r && r->ok);
   EXPECT_FALSE(stages(*r).count("scene_map")) << "a frame without a stream has a map of its own";
-  client::DepthRequest moved = request;
+  formats::DepthRequest moved = request;
   moved.camera.T_base_camera.translation().x() += 1.0;  // the base drove off without a clear
   r = client().request(moved, 30s);
   ASSERT_TRUE(r && r->ok) << (r ? r->message : r.error());
@@ -97,7 +97,7 @@ TEST_F(Service, KeptMapTakesInTheFramesOfAStreamOnly) {
 TEST_F(Service, AnswersExactlyAsTheInProcessPipeline) {
   start(125);
   for (const char* scene : {"box", "cylinder"}) {
-    const client::DepthRequest req = make_request(named_scene(scene), {});
+    const formats::DepthRequest req = make_request(named_scene(scene), {});
     auto live = client().request(req, 20s);
     ASSERT_TRUE(live) << live.error();
     ASSERT_TRUE(live->ok) << live->message;
@@ -145,7 +145,7 @@ TEST_F(Service, BoxWiderThanTheGripperGetsNoAnalyticGraspAndNorDoesTheTable) {
 TEST_F(Service, TargetBoxKeepsOnlyGraspsWhoseContactIsInside) {
   start(111);
   testing::Rendering r;
-  client::DepthRequest req = make_request(named_scene("box"), {}, &r);
+  formats::DepthRequest req = make_request(named_scene("box"), {}, &r);
   const cv::Rect box = cv::boundingRect(r.mask == 2);
   req.target_box = box;
   auto on_target = client().request(req, 20s);
@@ -178,10 +178,10 @@ class RawSender {
 
 TEST_F(Service, EveryMalformedFrameGetsAnErrorAndTheNextGoodFrameIsServed) {
   start(104);
-  const client::DepthRequest good = make_request(named_scene("box"), {});
+  const formats::DepthRequest good = make_request(named_scene("box"), {});
   struct Case {
     std::string name, expected;
-    std::function<void(client::DepthRequest&)> spoil;
+    std::function<void(formats::DepthRequest&)> spoil;
   };
   const std::vector<Case> cases = {
       {"camera size mismatch", "camera model is", [](auto& r) { r.camera.width = 320; }},
@@ -199,7 +199,7 @@ TEST_F(Service, EveryMalformedFrameGetsAnErrorAndTheNextGoodFrameIsServed) {
       {"target box outside", "target box", [](auto& r) { r.target_box = cv::Rect(600, 400, 100, 100); }},
   };
   for (const auto& c : cases) {
-    client::DepthRequest bad = good;
+    formats::DepthRequest bad = good;
     bad.depth = good.depth.clone();
     c.spoil(bad);
     auto result = client().request(bad, 20s);
@@ -249,10 +249,10 @@ TEST_F(Service, EveryMalformedFrameGetsAnErrorAndTheNextGoodFrameIsServed) {
     raw.send(f);
   }
   // The client only claims results of its own ids; watch for these instead.
-  std::map<uint64_t, client::Result> seen;
+  std::map<uint64_t, formats::Result> seen;
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   client().watch(
-      [&](const client::Result& r) {
+      [&](const formats::Result& r) {
         if ((r.request_id >> 16) == 0xfeed) seen[r.request_id] = r;
         return seen.size() < raw_cases.size();
       },
@@ -279,7 +279,7 @@ TEST_P(WorkerDeath, KilledWorkerIsRestartedItsRequestAnsweredAndTheNextServed) {
   start(domain_id);
   const int pid = worker_pid(worker);
   ASSERT_GT(pid, 0);
-  const client::DepthRequest req = make_request(named_scene("box"), {});
+  const formats::DepthRequest req = make_request(named_scene("box"), {});
   const uint64_t id = client().send(req);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   auto lost = client().wait_result(id, 20s);
@@ -396,13 +396,13 @@ class Delivery : public DaemonTest {
     }));
     stopped_->stop();
   }
-  const client::DepthRequest req_ = make_request(named_scene("box"), {});
+  const formats::DepthRequest req_ = make_request(named_scene("box"), {});
   std::unique_ptr<StoppedClient> stopped_;
 };
 
 TEST_F(Delivery, StoppedClientDoesNotBlockTheOthers) {
   start_and_stop_a_client(127, 4);
-  const client::DepthRequest& req = req_;
+  const formats::DepthRequest& req = req_;
   for (int i = 0; i < 60; ++i) {
     auto r = client().request(req, 10s);
     ASSERT_TRUE(r) << "frame " << i << ": " << r.error();
@@ -420,7 +420,7 @@ TEST_F(Delivery, StoppedClientDoesNotBlockTheOthers) {
 // normal once the client reads again. (Before, the first failed write ended the daemon.)
 TEST_F(Delivery, FailedResultWritesAreCountedAndGraspdKeepsServing) {
   start_and_stop_a_client(128, 0);
-  const client::DepthRequest& req = req_;
+  const formats::DepthRequest& req = req_;
   bool counted = false;
   for (int i = 0; i < 120 && !counted; ++i) {
     client().wait_result(client().send(req), 3s);  // answers may be lost now: that is the point
@@ -471,7 +471,7 @@ TEST_F(Service, TheArmsPlansComeWithTheGraspsReachableOnesFirst) {
   start(151, {"--config", config.string()});
   // The robot stands 0.65 m before the box (the table's edge is at 0.6 m), the table top 0.72 m
   // above its floor; its head camera looks at the box from its side of the table.
-  client::DepthRequest request = make_request(named_scene("box"), {0.6, 0.87, M_PI});
+  formats::DepthRequest request = make_request(named_scene("box"), {0.6, 0.87, M_PI});
   const Eigen::Isometry3d T_base_world(Eigen::Translation3d(0.65, 0.0, 0.72));
   request.camera.T_base_camera = T_base_world * request.camera.T_base_camera;
   auto result = client().request(request, 30s);
@@ -479,7 +479,7 @@ TEST_F(Service, TheArmsPlansComeWithTheGraspsReachableOnesFirst) {
   ASSERT_TRUE(result->ok) << result->message;
   ASSERT_FALSE(result->grasps.empty());
   ASSERT_TRUE(result->arm) << "no arm plans with the result";
-  const client::ArmPlans& arm = *result->arm;
+  const formats::ArmPlans& arm = *result->arm;
   EXPECT_NE(arm.robot.find("tiago_like.yaml"), std::string::npos) << arm.robot;
   ASSERT_EQ(arm.joint_names.size(), 8u);
   EXPECT_EQ(arm.joint_names.front(), "torso_lift_joint");

@@ -48,7 +48,7 @@ std::multiset<std::string> children_of(int pid) {
 }
 
 /// The status's entry for `name` (fails the test when there is none).
-client::WorkerInfo worker_in(const client::StatusInfo& s, const std::string& name) {
+formats::WorkerInfo worker_in(const formats::StatusInfo& s, const std::string& name) {
   for (const auto& w : s.workers)
     if (w.name == name) return w;
   ADD_FAILURE() << "no worker " << name << " in the status";
@@ -64,9 +64,9 @@ class RemoteWorker : public DaemonTest {
   }
 
   /// Waits until the status says `done` of each of `names`; returns the last status read.
-  client::StatusInfo wait_for(const std::vector<std::string>& names,
-                              const std::function<bool(const client::WorkerInfo&)>& done) {
-    client::StatusInfo last;
+  formats::StatusInfo wait_for(const std::vector<std::string>& names,
+                              const std::function<bool(const formats::WorkerInfo&)>& done) {
+    formats::StatusInfo last;
     const bool ok = eventually([&] {
       auto s = client().status(2s, true);
       if (!s) return false;
@@ -93,7 +93,7 @@ TEST_F(RemoteWorker, JoinsByItsHeartbeatsIsReportedWithItsHostAndItsLossIsAnswer
   EXPECT_EQ(worker_in(waiting, "perception").origin, "local");
   EXPECT_EQ(worker_in(waiting, "perception").host, host);
   EXPECT_EQ(children_of(daemon().pid()), (std::multiset<std::string>{"graspd-perception", "graspd-planner"}));
-  const client::DepthRequest req = make_request(named_scene("box"), {});
+  const formats::DepthRequest req = make_request(named_scene("box"), {});
   // (Client::request waits for readiness; a frame sent now is answered by the daemon itself.)
   auto refused = client().wait_result(client().send(req), 20s);
   ASSERT_TRUE(refused) << refused.error();
@@ -190,8 +190,8 @@ TEST_F(RemoteWorker, WithNoLocalWorkersAllThreeJoinAndServe) {
 }
 
 /// The inference workers of a status, in its order.
-std::vector<client::WorkerInfo> inference_pool(const client::StatusInfo& s) {
-  std::vector<client::WorkerInfo> pool;
+std::vector<formats::WorkerInfo> inference_pool(const formats::StatusInfo& s) {
+  std::vector<formats::WorkerInfo> pool;
   for (const auto& w : s.workers)
     if (w.name == "inference") pool.push_back(w);
   return pool;
@@ -208,7 +208,7 @@ void serve_one_after_another(client::Client& c, int n) {
 
 /// Waits until the pool's workers report `each` frames served each (heartbeats carry the count).
 void expect_each_served(client::Client& c, size_t workers, uint64_t each) {
-  std::vector<client::WorkerInfo> pool;
+  std::vector<formats::WorkerInfo> pool;
   const bool shared = eventually([&] {
     auto s = c.status(2s, true);
     if (!s) return false;
@@ -227,7 +227,7 @@ class InferencePool : public DaemonTest {};
 // is served, and graspd restarts the hung one.
 TEST_F(InferencePool, TwoLocalWorkersShareTheRequestsAndAHungOneLosesOnlyItsOwn) {
   start(178, {"--inference-workers", "2"});
-  std::vector<client::WorkerInfo> pool;
+  std::vector<formats::WorkerInfo> pool;
   ASSERT_TRUE(eventually([&] {
     auto s = client().status(2s, true);
     if (!s) return false;
@@ -244,13 +244,13 @@ TEST_F(InferencePool, TwoLocalWorkersShareTheRequestsAndAHungOneLosesOnlyItsOwn)
   // Two requests at once: one to each worker. The first worker is hung.
   const int hung = pool[0].pid;
   ASSERT_EQ(kill(hung, SIGSTOP), 0);
-  const client::DepthRequest req = make_request(named_scene("box"), {});
+  const formats::DepthRequest req = make_request(named_scene("box"), {});
   const uint64_t a = client().send(req), b = client().send(req);
   auto ra = client().wait_result(a, 30s), rb = client().wait_result(b, 30s);
   ASSERT_TRUE(ra) << ra.error();
   ASSERT_TRUE(rb) << rb.error();
-  const client::Result& lost = ra->ok ? *rb : *ra;
-  const client::Result& served = ra->ok ? *ra : *rb;
+  const formats::Result& lost = ra->ok ? *rb : *ra;
+  const formats::Result& served = ra->ok ? *ra : *rb;
   EXPECT_TRUE(served.ok) << served.message;
   EXPECT_EQ(lost.status, "worker_failed") << lost.message;
   EXPECT_NE(lost.message.find("inference"), std::string::npos) << lost.message;
@@ -427,10 +427,10 @@ class SeveralDaemons : public ::testing::Test {
   };
 
   /// A fresh status of `robot`'s service (fails the test when none arrives).
-  static client::StatusInfo status_of(Robot& robot) {
+  static formats::StatusInfo status_of(Robot& robot) {
     auto s = robot.user.status(5s, true);
     EXPECT_TRUE(s) << s.error();
-    return s ? *s : client::StatusInfo{};
+    return s ? *s : formats::StatusInfo{};
   }
 };
 
@@ -453,7 +453,7 @@ TEST_F(SeveralDaemons, EachAnswersOnlyItsOwnClientsAndKeepsItsOwnWorkers) {
   }
 
   // One request each: each daemon received exactly its own client's.
-  const client::DepthRequest req = make_request(named_scene("box"), {});
+  const formats::DepthRequest req = make_request(named_scene("box"), {});
   for (Robot* r : {&a, &b}) {
     auto served = r->user.request(req, 20s);
     ASSERT_TRUE(served) << r->name << ": " << served.error();

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/testing/scenes.hpp"
 
 int main(int argc, char** argv) {
@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--theta", theta_deg, "camera azimuth [deg]");
   app.add_option("--yaw", yaw_deg, "object yaw [deg]");
   CLI11_PARSE(app, argc, argv);
-  if (const auto made = graspd::client::make_output_dir(out_dir); !made) {
+  if (const auto made = graspd::formats::make_output_dir(out_dir); !made) {
     std::cerr << "graspd-testscene: " << made.error() << "\n";
     return 1;
   }
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream camera_out(camera);
-  camera_out << graspd::client::camera_to_json(req.camera).dump(2) << "\n";
+  camera_out << graspd::formats::camera_to_json(req.camera).dump(2) << "\n";
   if (!camera_out) {
     std::cerr << "graspd-testscene: cannot write " << camera << "\n";
     return 1;

@@ -88,7 +88,7 @@ v1::DepthFrame make_frame(const CameraFile& camera, DepthImage depth, uint64_t r
   return f;
 }
 
-/// The keys and their order of graspctl's result_to_json (client/src/files.cpp).
+/// The keys and their order of graspctl's result_to_json (formats/src/files.cpp).
 json result_json(const v1::GraspResult& r) {
   json grasps = json::array();
   for (const auto& g : r.grasps()) {

@@ -1,6 +1,6 @@
 #include "graspd/testing/scenes.hpp"
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -23,13 +23,13 @@ Scene named_scene(const std::string& name, double yaw) {
   throw std::invalid_argument("unknown scene '" + name + "' (box, cylinder, wide-box, empty)");
 }
 
-client::DepthRequest make_request(const Scene& scene, const View& view, Rendering* rendering) {
+formats::DepthRequest make_request(const Scene& scene, const View& view, Rendering* rendering) {
   const PinholeCamera cam = thesis_camera();
   const Eigen::Isometry3d T = look_at_sphere({0, 0, 0.05}, view.distance, view.phi, view.theta);
   Rendering r = render(scene, cam, T);
-  client::DepthRequest req;
-  req.depth = client::depth_to_millimetres(r.depth);
-  req.camera = client::camera_info(cam, T);  // depth_unit 0.001: millimetres
+  formats::DepthRequest req;
+  req.depth = formats::depth_to_millimetres(r.depth);
+  req.camera = formats::camera_info(cam, T);  // depth_unit 0.001: millimetres
   if (rendering) *rendering = std::move(r);
   return req;
 }

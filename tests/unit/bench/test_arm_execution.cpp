@@ -9,7 +9,7 @@
 
 #include "../sim/box_scene.hpp"
 #include "graspd/bench/pipeline.hpp"
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/kinematics/robot_geometry.hpp"
 #include "graspd/planner/arm_planner.hpp"
 #include "graspd/sim/arm_executor.hpp"
@@ -38,9 +38,9 @@ struct Planned {
     const Eigen::Vector3d box = scene.objects.front().T_world_object.translation().cast<double>();
     T_world_camera = executor.camera_pose(T_world_base, box);
     const sim::DepthImage image = scene.ray_cast_scene().render(sim::thesis_camera(), T_world_camera);
-    client::DepthRequest request;
-    request.depth = client::depth_to_millimetres(image.depth);
-    request.camera = client::camera_info(sim::thesis_camera(), T_world_base.inverse() * T_world_camera);
+    formats::DepthRequest request;
+    request.depth = formats::depth_to_millimetres(image.depth);
+    request.camera = formats::camera_info(sim::thesis_camera(), T_world_base.inverse() * T_world_camera);
     Config config;
     config.planner.arm.enabled = true;
     // Budgets for a loaded test machine: the figures are graspd-bench arm's.

@@ -33,7 +33,7 @@ struct LoadOptions {
   /// Each client sends its next frame only once its last one is answered (and at most `fps`):
   /// the rate graspd sustains for it, instead of a fixed one.
   bool closed_loop = false;
-  std::vector<client::DepthRequest> frames;  ///< each client cycles through them (at an offset)
+  std::vector<formats::DepthRequest> frames;  ///< each client cycles through them (at an offset)
 };
 
 struct LoadSecond {
@@ -73,7 +73,7 @@ int write_json_report(const nlohmann::json& report, const std::string& path);
 
 /// `count` frames of a protocol's scenes as the mock robot renders them (its camera, seen from the
 /// protocol's viewpoints, with the sensor noise when `noise`): what the load sends.
-std::vector<client::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count,
+std::vector<formats::DepthRequest> scene_frames(const std::string& protocol, uint64_t seed, int count,
                                                bool noise = true);
 
 /// Runs the load. `tick` (may be empty) is called on the calling thread about every 20 ms while

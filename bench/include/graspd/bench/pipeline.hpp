@@ -14,9 +14,10 @@
 #include <opencv2/core.hpp>
 #include <tl/expected.hpp>
 
-#include "graspd/client/client.hpp"  // the request and camera types only (graspd_client_files)
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/formats/frame.hpp"
+#include "graspd/formats/result.hpp"
 #include "graspd/planner/arm_planner.hpp"
 
 namespace octomap {
@@ -59,11 +60,11 @@ class Pipeline {
 
   /// Answers one request as graspd would; the error is the message graspd answers an invalid
   /// frame with.
-  tl::expected<PipelineAnswer, std::string> answer(const client::DepthRequest& request);
+  tl::expected<PipelineAnswer, std::string> answer(const formats::DepthRequest& request);
   /// Only what a frame adds to its stream's kept map (perception.map kept): perception, then the
   /// scene; no proposals, no plan. Returns the note of a frame that was not fused ("" when it was),
   /// or the invalid frame's message.
-  tl::expected<std::string, std::string> look(const client::DepthRequest& request);
+  tl::expected<std::string, std::string> look(const formats::DepthRequest& request);
   /// Forgets a stream's kept map (graspctl map clear).
   void clear_map(const std::string& stream_id);
   /// The proposer's name, as the service status reports it.

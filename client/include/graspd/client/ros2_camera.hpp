@@ -42,7 +42,7 @@ class Ros2Camera {
   /// One image and its camera_info. The overrides make the broken input a driver can send.
   struct Shot {
     cv::Mat depth;                 ///< CV_16UC1 millimetres or CV_32FC1 metres
-    CameraInfo camera;             ///< K (and its size) for the camera_info
+    formats::CameraInfo camera;             ///< K (and its size) for the camera_info
     Stamp stamp;
     std::string encoding = "";     ///< empty: 16UC1 or 32FC1 from the depth type
     int info_width = -1;           ///< camera_info size; -1 = the image's

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "graspd/client/client.hpp"
+#include "graspd/formats/frame.hpp"
 #include "graspd/testing/raycast.hpp"
 
 namespace graspd::testing {
@@ -24,6 +24,6 @@ struct View {
 };
 
 /// Renders the scene and packs it as a 16UC1 request (millimetres), as a camera driver would.
-client::DepthRequest make_request(const Scene& scene, const View& view, Rendering* rendering = nullptr);
+formats::DepthRequest make_request(const Scene& scene, const View& view, Rendering* rendering = nullptr);
 
 }  // namespace graspd::testing

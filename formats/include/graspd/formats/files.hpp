@@ -12,13 +12,15 @@
 #include <opencv2/core.hpp>
 #include <tl/expected.hpp>
 
-#include "graspd/client/client.hpp"
+#include "graspd/formats/frame.hpp"
+#include "graspd/formats/result.hpp"
+#include "graspd/formats/status.hpp"
 
 namespace octomap {
 class OcTree;
 }
 
-namespace graspd::client {
+namespace graspd::formats {
 
 /// Reads a 16-bit PNG (millimetres, CV_16UC1) or a 32-bit float TIFF (metres, CV_32FC1).
 tl::expected<cv::Mat, std::string> read_depth_image(const std::string& path);
@@ -41,22 +43,8 @@ nlohmann::json camera_to_json(const CameraInfo& camera);
 
 /// graspctl's result JSON (quaternions [w, x, y, z]).
 nlohmann::json result_to_json(const Result& result);
-/// The arm plan of grasp `grasp` of a result, or null (no arm planning, or that grasp not planned).
-const ArmPlanInfo* arm_plan_of(const Result& result, uint32_t grasp);
 /// The status as JSON.
 nlohmann::json status_to_json(const StatusInfo& status);
-
-/// Colourises depth (jet over [min_depth, max_depth], black = no reading) and draws the grasps:
-/// the closing line between the contacts, the fingers, the approach, the rank. Best = green.
-cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
-                       double min_depth = 0.2, double max_depth = 1.5);
-/// The same, and around each grasp what `map` (the kept map it was planned in, in the base frame)
-/// knew of the gripper's space there: the voxels between and around the fingers, the palm and the
-/// approach, a dot each, orange where occupied, violet where unknown, none where seen free.
-cv::Mat3b draw_overlay(const cv::Mat& depth, const CameraInfo& camera, const Result& result,
-                       const octomap::OcTree& map, double min_depth = 0.2, double max_depth = 1.5);
-/// The overlay's colours (BGR) of occupied and unknown space around a grasp.
-inline const cv::Vec3b kOverlayOccupied(0, 150, 255), kOverlayUnknown(230, 60, 200);
 
 /// An OctoMap from its binary (.bt) bytes, as graspctl map save writes them (Client::map).
 tl::expected<std::unique_ptr<octomap::OcTree>, std::string> read_octree(const std::vector<uint8_t>& bt);
@@ -64,4 +52,4 @@ tl::expected<std::unique_ptr<octomap::OcTree>, std::string> read_octree(const st
 /// Depth in metres as CV_32FC1 (NaN = no reading) from a 16UC1 or 32FC1 image.
 cv::Mat1f depth_in_metres(const cv::Mat& depth, double depth_unit);
 
-}  // namespace graspd::client
+}  // namespace graspd::formats

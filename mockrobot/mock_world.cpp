@@ -11,7 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/client/client.hpp"
-#include "graspd/client/files.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/geometry.hpp"
@@ -19,11 +18,31 @@
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/wire.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/head_views.hpp"
 
-namespace graspd::sim {
+namespace graspd::mockrobot {
+
+using sim::ArmExecutor;
+using sim::ArmMotion;
+using sim::Episode;
+using sim::EpisodeConfig;
+using sim::FreeFlyingGripper;
+using sim::HeadStream;
+using sim::ObjectCatalog;
+using sim::Protocol;
+using sim::RobotHead;
+using sim::RobotStance;
+using sim::TrialOutcome;
+using sim::TrialResult;
+using sim::arm_executor;
+using sim::kHeadStream;
+using sim::load_object_set;
+using sim::parse_object_scaling;
+using sim::thesis_camera;
+
 namespace {
 
 graspd_v1_sim_ExecutionOutcome to_wire(TrialOutcome o) {
@@ -156,7 +175,7 @@ class World {
     } else {
       frame = episode_->next_frame();
     }
-    const client::DepthRequest req = frame_request(frame, T_world_base_, with_arm_ && head_->views() > 0);
+    const formats::DepthRequest req = frame_request(frame, T_world_base_, with_arm_ && head_->views() > 0);
     graspd_.send(req, request_id);
     reply.request_id = request_id;
     reply.T_base_camera = req.camera.T_base_camera;
@@ -247,18 +266,18 @@ class World {
 
 }  // namespace
 
-client::DepthRequest frame_request(const Episode::Frame& frame, const Eigen::Isometry3d& T_world_base,
+formats::DepthRequest frame_request(const Episode::Frame& frame, const Eigen::Isometry3d& T_world_base,
                                    bool on_head_stream) {
-  client::DepthRequest r;
-  r.depth = client::depth_to_millimetres(frame.image.depth);
-  r.camera = client::camera_info(thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
+  formats::DepthRequest r;
+  r.depth = formats::depth_to_millimetres(frame.image.depth);
+  r.camera = formats::camera_info(thesis_camera(), T_world_base.inverse() * frame.T_world_camera);
   if (on_head_stream) r.stream_id = kHeadStream;
   return r;
 }
 
 HeadStream head_stream(client::Client& graspd, std::chrono::duration<double> timeout) {
   return {[&graspd, timeout] {
-            auto cleared = graspd.map(client::MapAction::Clear, kHeadStream, timeout);
+            auto cleared = graspd.map(formats::MapAction::Clear, kHeadStream, timeout);
             if (!cleared) spdlog::warn("the map of stream '{}' was not cleared: {}", kHeadStream, cleared.error());
           },
           [&graspd, timeout](const Episode::Frame& view, const RobotStance& stance) {
@@ -277,4 +296,4 @@ int serve_world(uint32_t domain_id, const std::string& service, const Config& co
   return 0;
 }
 
-}  // namespace graspd::sim
+}  // namespace graspd::mockrobot

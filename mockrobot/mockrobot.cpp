@@ -19,9 +19,10 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/client/client.hpp"
-#include "graspd/client/files.hpp"
 #include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/formats/files.hpp"
+#include "graspd/formats/overlay.hpp"
 #include "graspd/sim/arm_executor.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/head_views.hpp"
@@ -31,7 +32,7 @@ namespace {
 
 using graspd::sim::kHeadStream;
 
-graspd::kinematics::JointTrajectory to_trajectory(const graspd::client::TrajectoryInfo& t) {
+graspd::kinematics::JointTrajectory to_trajectory(const graspd::formats::TrajectoryInfo& t) {
   graspd::kinematics::JointTrajectory out;
   out.joint_names = t.joint_names;
   for (const auto& p : t.points) {
@@ -102,7 +103,7 @@ class ClosedLoop {
         gripper_(config.gripper),
         client_(o.common.domain_id, config.dds_xml(), o.common.service),
         looks_(arm_ && o.views > 0),
-        stream_(graspd::sim::head_stream(client_, timeout_)) {
+        stream_(graspd::mockrobot::head_stream(client_, timeout_)) {
     auto ready = client_.wait_ready(timeout_);
     if (!ready) throw std::runtime_error(ready.error());
     if (!o.overlay_dir.empty()) std::filesystem::create_directories(o.overlay_dir);
@@ -114,7 +115,7 @@ class ClosedLoop {
     episode_.noise = !o.no_noise;
     if (looks_) {
       // Whether graspd keeps what the head sees; it answers the views either way.
-      auto status = client_.map(graspd::client::MapAction::Status, "", timeout_);
+      auto status = client_.map(graspd::formats::MapAction::Status, "", timeout_);
       if (status && status->mode != "kept") {
         spdlog::warn("graspd keeps no map (perception.map: {}): the head's views are answered but not kept; start it "
                      "with perception.map: kept, or pass --views 0",
@@ -160,7 +161,7 @@ class ClosedLoop {
 
   void attempt(graspd::sim::Episode& episode, int scene) {
     const auto [stance, frame] = look(episode);
-    const graspd::client::DepthRequest req = graspd::sim::frame_request(frame, stance.T_world_base, looks_);
+    const graspd::formats::DepthRequest req = graspd::mockrobot::frame_request(frame, stance.T_world_base, looks_);
     auto result = client_.request(req, timeout_);
     if (!result) throw std::runtime_error(result.error());
     if (arm_ && result->ok && !result->arm) {
@@ -224,15 +225,15 @@ class ClosedLoop {
 
   /// Looking around, the frame was planned in graspd's map of the stream: the overlay shows what it
   /// knew around each grasp.
-  void write_overlay(const graspd::client::DepthRequest& req, const graspd::client::Result& result, int scene) {
+  void write_overlay(const graspd::formats::DepthRequest& req, const graspd::formats::Result& result, int scene) {
     std::unique_ptr<octomap::OcTree> map;
     if (looks_ && result.ok) {
       auto saved = client_.saved_map(kHeadStream, timeout_);
       if (saved) map = std::move(*saved);
     }
     cv::imwrite(fmt::format("{}/scene{}_attempt{}.png", o_.overlay_dir, scene + 1, attempts_),
-                map ? graspd::client::draw_overlay(req.depth, req.camera, result, *map)
-                    : graspd::client::draw_overlay(req.depth, req.camera, result));
+                map ? graspd::formats::draw_overlay(req.depth, req.camera, result, *map)
+                    : graspd::formats::draw_overlay(req.depth, req.camera, result));
   }
 
   const Options& o_;
@@ -263,7 +264,7 @@ int main(int argc, char** argv) {
     if (o.serve && o.executor == "arm") {
       throw graspd::ConfigError("with --serve the benchmark chooses the executor (graspd-bench run --executor arm)");
     }
-    if (o.serve) return graspd::sim::serve_world(o.common.domain_id, o.common.service, config, o.timeout);
+    if (o.serve) return graspd::mockrobot::serve_world(o.common.domain_id, o.common.service, config, o.timeout);
     ClosedLoop(o, config).run();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

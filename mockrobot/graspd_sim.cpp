@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "graspd/client/files.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/formats/files.hpp"
 #include "graspd/sim/depth_noise.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/tabletop.hpp"
@@ -75,12 +75,12 @@ int main(int argc, char** argv) {
     auto image = rc.render(camera, T);
     if (!no_noise) image.depth = graspd::sim::add_depth_noise(image.depth, camera.fx, {}, seed);
     std::filesystem::create_directories(out_dir);
-    const graspd::client::CameraInfo info = graspd::client::camera_info(camera, T);
-    if (!graspd::client::write_depth_png(out_dir + "/depth.png", image.depth) ||
+    const graspd::formats::CameraInfo info = graspd::formats::camera_info(camera, T);
+    if (!graspd::formats::write_depth_png(out_dir + "/depth.png", image.depth) ||
         !cv::imwrite(out_dir + "/mask.png", image.mask)) {
       throw std::runtime_error("cannot write into " + out_dir);
     }
-    std::ofstream(out_dir + "/camera.json") << graspd::client::camera_to_json(info).dump(2) << "\n";
+    std::ofstream(out_dir + "/camera.json") << graspd::formats::camera_to_json(info).dump(2) << "\n";
     std::cout << "seed " << seed << ": " << summary << "\nwrote " << out_dir << "/depth.png, camera.json, mask.png\n";
   } catch (const std::exception& e) {
     std::cerr << "graspd-sim: " << e.what() << "\n";

@@ -13,9 +13,10 @@
 #include <octomap/OcTree.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "graspd/client/files.hpp"
+#include "graspd/formats/files.hpp"
+#include "graspd/formats/overlay.hpp"
 
-namespace graspd::client {
+namespace graspd::formats {
 namespace {
 
 using nlohmann::json;
@@ -375,9 +376,9 @@ TEST(Overlay, DrawsGraspsOnDepthSizedImage) {
 }
 
 }  // namespace
-}  // namespace graspd::client
+}  // namespace graspd::formats
 
-namespace graspd::client {
+namespace graspd::formats {
 namespace {
 
 /// Pixels of exactly one colour.
@@ -443,4 +444,4 @@ TEST(Overlay, ShowsWhatTheMapKnewAroundEachGrasp) {
 }
 
 }  // namespace
-}  // namespace graspd::client
+}  // namespace graspd::formats
