@@ -85,6 +85,16 @@ function(graspd_assert_no_dds target)
   endwhile()
 endfunction()
 
+# A component's section of the configuration (<component>/include/graspd/<component>/config.hpp,
+# src/config.cpp): its own small library, so that graspd_config (the whole) needs no component's
+# algorithms, and each component links only its own section.
+function(graspd_config_section target)
+  add_library(${target} STATIC src/config.cpp)
+  target_include_directories(${target} PUBLIC include)
+  target_link_libraries(${target} PUBLIC graspd_core PRIVATE yaml-cpp graspd_warnings)
+  graspd_assert_no_dds(${target})
+endfunction()
+
 # FHS install directories (bin, share, /etc for the /usr prefix): docs/deploy.md.
 include(GNUInstallDirs)
 
@@ -101,6 +111,7 @@ add_subdirectory(inference)
 add_subdirectory(planner)
 add_subdirectory(ros2)
 add_subdirectory(service)
+add_subdirectory(config)
 add_subdirectory(client)
 add_subdirectory(sim)
 add_subdirectory(mockrobot)

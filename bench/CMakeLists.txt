@@ -11,7 +11,7 @@ endif()
 add_library(graspd_bench STATIC src/pipeline.cpp src/protocol.cpp src/ik_benchmark.cpp src/arm_benchmark.cpp)
 target_include_directories(graspd_bench PUBLIC include)
 target_link_libraries(graspd_bench
-  PUBLIC graspd_core graspd_formats graspd_planner nlohmann_json::nlohmann_json tl::expected
+  PUBLIC graspd_core graspd_config graspd_formats graspd_planner nlohmann_json::nlohmann_json tl::expected
   PRIVATE graspd_inference graspd_perception graspd_sim graspd_kinematics graspd_octomap opencv_imgproc
           opencv_imgcodecs graspd_warnings)
 graspd_assert_no_dds(graspd_bench)

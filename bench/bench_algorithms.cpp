@@ -10,8 +10,8 @@
 
 #include <octomap/OcTree.h>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/sight_lines.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/dataset.hpp"
 #include "graspd/datagen/hinge.hpp"

@@ -6,7 +6,7 @@ add_library(graspd_client STATIC
 target_include_directories(graspd_client PUBLIC include)
 target_link_libraries(graspd_client
   PUBLIC graspd_formats graspd_dds
-  PRIVATE graspd_ros2 graspd_octomap opencv_imgproc graspd_warnings)
+  PRIVATE graspd_config graspd_ros2 graspd_octomap opencv_imgproc graspd_warnings)
 
 add_executable(graspctl graspctl.cpp)
 target_link_libraries(graspctl PRIVATE graspd_client graspd_octomap opencv_imgcodecs graspd_warnings)

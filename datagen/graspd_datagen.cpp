@@ -20,9 +20,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/source_commit.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/datagen/dataset.hpp"
 #include "graspd/formats/files.hpp"
 #include "graspd/sim/episode.hpp"

@@ -16,7 +16,7 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd::fuzz {
 

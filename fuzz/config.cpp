@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "harness.hpp"
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 #include "scratch_file.hpp"
 
 GRASPD_FUZZ_HARNESS(config) {

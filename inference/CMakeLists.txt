@@ -8,10 +8,11 @@ graspd_assert_no_dds(graspd_gpnet_input)
 
 # graspd_gpnet_model: a GP-net+ model file (its metadata, the checks, OpenCV DNN's loading): what
 # the daemon checks a model with, without the proposers.
+graspd_config_section(graspd_inference_config)
 add_library(graspd_gpnet_model STATIC src/gpnet_model.cpp)
 target_include_directories(graspd_gpnet_model PUBLIC include)
 target_link_libraries(graspd_gpnet_model
-  PUBLIC graspd_core graspd_gpnet_input opencv_core opencv_dnn
+  PUBLIC graspd_core graspd_inference_config graspd_gpnet_input opencv_core opencv_dnn
   PRIVATE onnx_proto graspd_warnings)
 graspd_assert_no_dds(graspd_gpnet_model)
 
@@ -29,7 +30,7 @@ target_link_libraries(graspd_inference
   PRIVATE opencv_imgproc opencv_dnn OpenMP::OpenMP_CXX graspd_warnings)
 
 add_library(graspd_inference_node STATIC src/inference_node.cpp)
-target_link_libraries(graspd_inference_node PUBLIC graspd_inference graspd_dds PRIVATE graspd_warnings)
+target_link_libraries(graspd_inference_node PUBLIC graspd_inference graspd_config graspd_dds PRIVATE graspd_warnings)
 
 add_executable(graspd-inference main.cpp)
 target_link_libraries(graspd-inference PRIVATE graspd_inference_node graspd_warnings)

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "graspd/client/client.hpp"
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/sim/head_views.hpp"
 
 namespace graspd::mockrobot {

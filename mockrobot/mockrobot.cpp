@@ -19,8 +19,8 @@
 #include <spdlog/spdlog.h>
 
 #include "graspd/client/client.hpp"
-#include "graspd/common/config.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/formats/files.hpp"
 #include "graspd/formats/overlay.hpp"
 #include "graspd/sim/arm_executor.hpp"

@@ -13,6 +13,7 @@ if(NOT GRASPD_OMPL_LIBRARY)
   message(FATAL_ERROR "OMPL_LIBRARIES (${OMPL_LIBRARIES}) names no libompl.so")
 endif()
 find_package(nanoflann REQUIRED)
+graspd_config_section(graspd_planner_config)
 add_library(graspd_planner STATIC
   src/arm_collision.cpp
   src/arm_planner.cpp
@@ -26,12 +27,12 @@ add_library(graspd_planner STATIC
   src/self_filter.cpp)
 target_include_directories(graspd_planner PUBLIC include)
 target_link_libraries(graspd_planner
-  PUBLIC graspd_core graspd_kinematics graspd_octomap
+  PUBLIC graspd_core graspd_planner_config graspd_perception_config graspd_kinematics graspd_octomap
   PRIVATE fcl ${GRASPD_OMPL_LIBRARY} nanoflann::nanoflann spdlog::spdlog graspd_warnings)
 target_include_directories(graspd_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})  # not its /usr/include
 
 add_library(graspd_planner_node STATIC src/planner_node.cpp src/arm_plan_wire.cpp)
-target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_dds PRIVATE graspd_warnings)
+target_link_libraries(graspd_planner_node PUBLIC graspd_planner graspd_config graspd_dds PRIVATE graspd_warnings)
 
 add_executable(graspd-planner main.cpp)
 target_link_libraries(graspd-planner PRIVATE graspd_planner_node graspd_warnings)

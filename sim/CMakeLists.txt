@@ -29,7 +29,7 @@ add_library(graspd_sim STATIC
   src/tabletop.cpp)
 target_include_directories(graspd_sim PUBLIC include PRIVATE src)
 target_link_libraries(graspd_sim
-  PUBLIC graspd_core graspd_kinematics opencv_core
+  PUBLIC graspd_core graspd_config graspd_kinematics opencv_core
   PRIVATE embree opencv_imgproc OpenMP::OpenMP_CXX graspd_warnings ${Simbody_LIBRARIES} fcl
           assimp::assimp urdfdom::urdfdom_model)
 # Simbody's headers warn under -Wall -Wextra -Wpedantic -Wshadow: include them as system headers.

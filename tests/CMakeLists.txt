@@ -10,7 +10,7 @@ function(graspd_unit_test name)
 endfunction()
 
 set(GRASPD_TEST_LIBS graspd_dds)
-graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_config.cpp unit/common/test_gripper.cpp
+graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_gripper.cpp
                  unit/common/test_paths.cpp
                  unit/common/test_log_limiter.cpp
                  unit/common/test_latency.cpp
@@ -21,6 +21,9 @@ graspd_unit_test(test_common unit/common/test_geometry.cpp unit/common/test_conf
                  unit/common/test_wire_versions.cpp
                  unit/common/test_sight_lines.cpp)
 target_compile_definitions(test_common PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
+set(GRASPD_TEST_LIBS graspd_config)
+graspd_unit_test(test_config unit/config/test_config.cpp)
+target_compile_definitions(test_config PRIVATE GRASPD_SOURCE_DIR="${GRASPD_SOURCE_DIR}")
 set(GRASPD_TEST_LIBS graspd_kinematics graspd_core)
 graspd_unit_test(test_kinematics unit/kinematics/test_kinematics.cpp)
 set(GRASPD_TEST_LIBS graspd_perception graspd_octomap)
@@ -87,7 +90,8 @@ add_test(NAME BuildGraph.AlgorithmTestsLinkNoDds
          COMMAND sh -c "for t in \"$@\"; do if ldd \"$t\" | grep -q libddsc; then echo \"$t links Cyclone DDS\"; exit 1; fi; done; echo \"$# executables without Cyclone DDS\""
                  sh $<TARGET_FILE:test_perception> $<TARGET_FILE:test_inference> $<TARGET_FILE:test_planner>
                     $<TARGET_FILE:test_sim> $<TARGET_FILE:test_datagen> $<TARGET_FILE:test_bench>
-                    $<TARGET_FILE:test_service> $<TARGET_FILE:test_formats>)
+                    $<TARGET_FILE:test_service> $<TARGET_FILE:test_formats>
+                    $<TARGET_FILE:test_config>)
 set_tests_properties(BuildGraph.AlgorithmTestsLinkNoDds PROPERTIES LABELS unit)
 
 add_subdirectory(integration)

@@ -10,13 +10,13 @@
 #include <fmt/ranges.h>
 #include <octomap/OcTree.h>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/formats/files.hpp"
 
 namespace graspd::client {

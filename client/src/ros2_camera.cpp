@@ -2,10 +2,10 @@
 
 #include <thread>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/topics.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/ros2/names.hpp"
 
 namespace graspd::client {

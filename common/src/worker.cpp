@@ -30,11 +30,11 @@ graspd_v1_Time now_stamp() {
   return {static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)};
 }
 
-WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config)
+WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, double heartbeat_period_s)
     : name_(std::move(worker_name)),
       host_(host_name()),
       instance_(draw_instance()),
-      period_(config.heartbeat_period_s),
+      period_(heartbeat_period_s),
       events_(participant, endpoints::stage_event()),
       results_(participant, endpoints::worker_result()),
       heartbeats_(participant, endpoints::heartbeat()) {}

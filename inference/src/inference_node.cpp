@@ -22,7 +22,7 @@ struct InferenceNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         stage(c.inference, c.gripper),
-        link(p, "inference", c.service),
+        link(p, "inference", c.service.heartbeat_period_s),
         frames(p, endpoints::prepared_frame(link.instance())),
         candidates(p, endpoints::candidates()),
         waitset(p) {

@@ -69,7 +69,7 @@ struct PerceptionNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         participant(p),
-        link(p, "perception", c.service),
+        link(p, "perception", c.service.heartbeat_period_s),
         frames(p, endpoints::worker_frame()),
         maps(p, endpoints::collision_map()),
         waitset(p),

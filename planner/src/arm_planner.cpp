@@ -12,6 +12,7 @@
 
 #include "graspd/common/gripper.hpp"
 #include "graspd/kinematics/ik.hpp"
+#include "graspd/planner/config.hpp"
 
 namespace graspd::planner {
 

@@ -68,7 +68,7 @@ struct PlannerNode::Impl {
       : config(c),
         stage(c.gripper, c.planner),
         scene(c.perception, c.planner.scene, stage.arm()),
-        link(p, "planner", c.service),
+        link(p, "planner", c.service.heartbeat_period_s),
         maps(p, endpoints::collision_map()),
         candidates(p, endpoints::candidates()),
         joint_states(p, endpoints::worker_joint_state()),

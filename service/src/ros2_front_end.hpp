@@ -11,8 +11,8 @@
 #include <memory>
 #include <string>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/ros2/config.hpp"
 
 namespace graspd::service {
 

@@ -10,9 +10,9 @@
 
 #include "daemon_fixture.hpp"
 #include "graspd/client/ros2_camera.hpp"
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/wire.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/testing/scenes.hpp"
 
 namespace graspd::integration {

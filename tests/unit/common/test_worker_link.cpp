@@ -11,6 +11,7 @@
 #include "graspd/common/runtime.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
+#include "graspd/service/config.hpp"
 
 namespace graspd {
 namespace {
@@ -27,7 +28,7 @@ TEST(WorkerLink, EachWorkersLatestHeartbeatWaitsForABusyReader) {
 
   const std::vector<std::string> names{"perception", "inference", "planner"};
   std::vector<std::unique_ptr<WorkerLink>> links;
-  for (const auto& name : names) links.push_back(std::make_unique<WorkerLink>(participant, name, ServiceConfig{}));
+  for (const auto& name : names) links.push_back(std::make_unique<WorkerLink>(participant, name, ServiceConfig{}.heartbeat_period_s));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (daemon_side.matched() < names.size() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/inference/analytic_proposer.hpp"
 #include "graspd/testing/scenes.hpp"
 

@@ -24,6 +24,7 @@
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/gripper.hpp"
 #include "graspd/common/sight_lines.hpp"
+#include "graspd/planner/config.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {

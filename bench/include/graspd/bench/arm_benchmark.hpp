@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd::bench {
 

@@ -14,8 +14,8 @@
 #include <opencv2/core.hpp>
 #include <tl/expected.hpp>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/formats/frame.hpp"
 #include "graspd/formats/result.hpp"
 #include "graspd/planner/arm_planner.hpp"

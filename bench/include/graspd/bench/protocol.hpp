@@ -14,8 +14,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd::sim {
 struct EpisodeConfig;

@@ -11,7 +11,6 @@
 #include <string>
 #include <thread>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/latency.hpp"
 
@@ -22,7 +21,8 @@ namespace graspd {
 /// a dead process (a stuck frame is caught by the daemon's request timeout instead).
 class WorkerLink {
  public:
-  WorkerLink(dds::Participant& participant, std::string worker_name, const ServiceConfig& config);
+  /// Heartbeats go out every `heartbeat_period_s` (service.heartbeat_period_s).
+  WorkerLink(dds::Participant& participant, std::string worker_name, double heartbeat_period_s);
   ~WorkerLink();
 
   /// Tells the daemon this worker now holds `request_id`.

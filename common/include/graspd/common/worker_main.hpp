@@ -7,9 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd {
 

@@ -10,6 +10,7 @@
 #include <opencv2/dnn.hpp>
 
 #include "graspd/common/config.hpp"
+#include "graspd/inference/config.hpp"
 #include "graspd/inference/gpnet_input.hpp"
 
 namespace graspd::inference {

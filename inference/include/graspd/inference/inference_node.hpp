@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd::inference {
 

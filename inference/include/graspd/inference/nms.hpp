@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/inference/config.hpp"
 
 namespace graspd::inference {
 

@@ -12,6 +12,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
+#include "graspd/inference/config.hpp"
 
 namespace graspd::inference {
 

@@ -11,8 +11,8 @@
 #include <opencv2/core.hpp>
 #include <tl/expected.hpp>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/geometry.hpp"
+#include "graspd/perception/config.hpp"
 
 namespace graspd::perception {
 

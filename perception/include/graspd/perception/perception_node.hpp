@@ -5,8 +5,8 @@
 
 #include <memory>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd::perception {
 

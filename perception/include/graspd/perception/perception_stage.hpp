@@ -10,8 +10,8 @@
 
 #include <tl/expected.hpp>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/sight_lines.hpp"
+#include "graspd/perception/config.hpp"
 #include "graspd/perception/depth_frame.hpp"
 #include "graspd/perception/frame_averager.hpp"
 

@@ -25,6 +25,7 @@
 #include "graspd/common/config.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/gripper.hpp"
+#include "graspd/planner/config.hpp"
 
 namespace octomap {
 class OcTree;

@@ -13,6 +13,7 @@
 #include "graspd/common/grasp.hpp"
 #include "graspd/planner/arm_planner.hpp"
 #include "graspd/planner/arm_robot.hpp"
+#include "graspd/planner/config.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 
 namespace graspd::planner {

@@ -24,8 +24,9 @@
 
 #include <Eigen/Geometry>
 
-#include "graspd/common/config.hpp"
+#include "graspd/perception/config.hpp"
 #include "graspd/planner/arm_robot.hpp"
+#include "graspd/planner/config.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/planner/self_filter.hpp"
 

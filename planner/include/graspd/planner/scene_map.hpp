@@ -25,7 +25,7 @@
 #include <Eigen/Geometry>
 #include <tl/expected.hpp>
 
-#include "graspd/common/config.hpp"
+#include "graspd/planner/config.hpp"
 
 namespace octomap {
 class OcTree;

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "graspd/common/config.hpp"
+#include "graspd/ros2/config.hpp"
 #include "graspd/ros2/messages.hpp"
 #include "graspd/ros2/transform_buffer.hpp"
 

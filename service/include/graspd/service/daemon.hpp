@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/service/supervisor.hpp"
 
 namespace graspd::service {

@@ -17,7 +17,7 @@
 
 #include <fmt/format.h>
 
-#include "graspd/common/config.hpp"
+#include "graspd/service/config.hpp"
 #include "graspd/service/frame_queue.hpp"
 #include "graspd/service/request_tracker.hpp"
 #include "graspd/service/supervisor.hpp"

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "graspd/common/config.hpp"
 #include "graspd/common/log_limiter.hpp"
 #include "graspd/service/child_process.hpp"
+#include "graspd/service/config.hpp"
 #include "graspd/service/request_tracker.hpp"
 
 namespace graspd::service {

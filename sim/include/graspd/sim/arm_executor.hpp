@@ -17,7 +17,7 @@
 #include <Eigen/Geometry>
 #include <tl/expected.hpp>
 
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 #include "graspd/kinematics/robot.hpp"
 #include "graspd/sim/episode.hpp"
 #include "graspd/sim/executor.hpp"

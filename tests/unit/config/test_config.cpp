@@ -1,11 +1,11 @@
-// Loading and validating the YAML configuration (common/config.hpp).
+// Loading and validating the YAML configuration (config/config.hpp and each component's section).
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "graspd/common/config.hpp"
+#include "graspd/config/config.hpp"
 
 namespace graspd {
 namespace {

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// The perception worker's configuration: the `perception:` section of graspd's YAML.
+
+#include <string>
+#include <vector>
+
+namespace graspd {
+
+class ConfigSection;
+class ConfigSummary;
+
+struct PerceptionConfig {
+  double min_depth = 0.2;             ///< m, readings nearer are dropped (thesis §4.2)
+  double max_depth = 1.5;             ///< m, readings farther are dropped
+  int average_frames = 1;             ///< nan-mean over the last N frames of a stream (10 on the real robot, §5.4)
+  double average_max_age_s = 2.0;     ///< frames older than this are not averaged in
+  /// m. 1 cm: the planner cannot tell an obstacle within about one voxel of the object from the
+  /// object; at 2 cm the table under a low object was (tabletop GSR 26 %, 1 cm 35 %, docs/benchmarks.md).
+  double octomap_resolution = 0.01;
+  int octomap_pixel_stride = 2;       ///< every n-th pixel in u and v goes into the map
+  /// "frame": each frame is planned against a map of that frame alone (the thesis's protocols see
+  /// one view); "kept": against the map of its stream kept over its frames (planner/scene_map.hpp;
+  /// frames without a stream_id still get a map of their own).
+  std::string map = "frame";
+  int max_image_dimension = 8192;     ///< px, larger frames are rejected as absurd
+  int min_image_dimension = 8;        ///< px
+
+  /// Reads its section of the YAML over the defaults (load_config; unknown keys are errors).
+  void read(ConfigSection& section);
+  /// Its part of the start-up log line (Config::summary).
+  void summarize(ConfigSummary& summary) const;
+  std::vector<std::string> validate() const;
+};
+
+}  // namespace graspd

@@ -1,0 +1,96 @@
+#pragma once
+/// @file
+/// The planner worker's configuration: the `planner:` section of graspd's YAML (the gripper's
+/// checks, the arm's planning, the map kept over a stream's frames).
+
+#include <string>
+#include <vector>
+
+namespace graspd {
+
+class ConfigSection;
+class ConfigSummary;
+
+/// The arm's motion planning: which robot, how many grasps a frame, how long.
+struct ArmPlanningConfig {
+  bool enabled = false;         ///< plan the arm's motion for the best grasps (off: the free gripper only)
+  std::string robot;            ///< robot description YAML; empty: the shipped models/robots/tiago_like.yaml
+  int top_k = 5;                ///< collision-free grasps planned per frame, best first
+  double time_budget_s = 0.5;   ///< for all of a frame's plans together
+  double grasp_time_budget_s = 0.25;  ///< at most for one grasp
+  int threads = 2;              ///< grasps planned at once
+  std::string planner = "RRTConnect";  ///< OMPL planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
+  double motion_resolution = 0.004;    ///< m a robot point moves between motion checks near obstacles
+  double cartesian_step = 0.005;       ///< m between IK waypoints of the approach and the lift
+  /// The orientations of a contact the arm is planned for (planner/planner_stage.hpp): the
+  /// proposer's, then turned about the closing axis in steps of turn_step_deg up to max_turn_deg
+  /// either way (0: the proposer's only), each also flipped 180 deg about the approach with `flip`.
+  double turn_step_deg = 15;
+  double max_turn_deg = 90;
+  bool flip = true;
+  /// IK solutions at the grasp tried for an orientation other than the proposer's (the
+  /// proposer's gets ArmPlannerOptions' six): fewer, so that many turns fit the budget.
+  int turn_ik_attempts = 2;
+  /// "obstacle": planned in a stream's kept map (perception.map kept), the arm moves only through
+  /// space seen free: the border of the space never seen is an obstacle to it (docs/service.md
+  /// "Unseen space and the arm"); "free": unseen space is free for the arm, as in a frame's own map.
+  std::string unseen_space = "free";
+  /// m: unseen space within this of the robot's links at the start posture is not an obstacle (the
+  /// head camera does not see the robot itself, and the robot is where it stands).
+  double self_padding = 0.05;
+  /// m: nor within this of the arm's shoulder (the first link a revolute joint moves) at the start:
+  /// the space right in front of the robot's chest, where the upper arm swings, lies under the
+  /// head camera, which cannot look into it.
+  double shoulder_space = 0.3;
+  /// s: a joint state (graspd/v1/joint_state) older than this when a frame is planned is not used:
+  /// the arm is planned from the home posture.
+  double joint_state_max_age_s = 1.0;
+
+  void read(ConfigSection& section);
+  std::vector<std::string> validate() const;
+  /// The OMPL planners graspd can run, by name.
+  static const std::vector<std::string>& planners();
+  /// The same as a list for messages: "RRTConnect, RRT, ...".
+  static std::string planner_list();
+};
+
+/// The map kept over a stream's frames (planner/scene_map.hpp), in the robot's base frame.
+struct SceneConfig {
+  std::vector<double> workspace_min{-3.0, -3.0, -0.5};  ///< m: the map holds this box of the base frame
+  std::vector<double> workspace_max{3.0, 3.0, 2.5};     ///< m
+  /// Leaves one map may hold (free and occupied; at 1 cm about 2 m³ of seen space). A frame that
+  /// could pass it is not inserted, and the log says so.
+  int max_voxels = 2000000;
+  double max_range = 3.0;  ///< m: readings farther are not used (a depth camera's far readings are its worst)
+  /// m: a frame whose camera is farther than this from the last frame fused into its stream's map
+  /// is not fused (the base moved, or the pose is wrong): planner/scene.hpp.
+  double max_camera_jump = 0.5;
+  /// With planner.arm.enabled, the robot's own links (its description at the posture planned from,
+  /// grown by self_filter_padding, m) are cut out of every frame's map before it is planned in or
+  /// fused: the arm in view is no obstacle to itself (planner/self_filter.hpp).
+  bool self_filter = true;
+  double self_filter_padding = 0.03;
+
+  void read(ConfigSection& section);
+  std::vector<std::string> validate() const;
+};
+
+struct PlannerConfig {
+  double collision_margin = 0.002;      ///< m, added around the gripper model (2 mm: a 5 mm margin rejected most grasps on lying objects)
+  double sweep_step = 0.01;             ///< m between poses checked along approach and lift
+  double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
+  bool publish_colliding = false;       ///< also return grasps that collide (flagged)
+  /// "free": unseen space counts as free, as in the thesis's one-view protocols; "avoid": the
+  /// gripper must approach through space a frame saw (docs/service.md "Unseen space").
+  std::string unseen_space = "free";
+  ArmPlanningConfig arm;
+  SceneConfig scene;
+
+  /// Reads its section of the YAML over the defaults (load_config; unknown keys are errors).
+  void read(ConfigSection& section);
+  /// Its part of the start-up log line (Config::summary); the scene's limits where `kept_map`.
+  void summarize(ConfigSummary& summary, bool kept_map) const;
+  std::vector<std::string> validate() const;
+};
+
+}  // namespace graspd

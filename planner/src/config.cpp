@@ -1,0 +1,127 @@
+#include "graspd/planner/config.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "graspd/common/config_section.hpp"
+
+namespace graspd {
+
+void ArmPlanningConfig::read(ConfigSection& a) {
+  a.get("enabled", enabled).get("robot", robot).get("top_k", top_k)
+      .get("time_budget_s", time_budget_s).get("grasp_time_budget_s", grasp_time_budget_s)
+      .get("threads", threads).get("planner", planner)
+      .get("motion_resolution", motion_resolution).get("cartesian_step", cartesian_step)
+      .get("joint_state_max_age_s", joint_state_max_age_s)
+      .get("turn_step_deg", turn_step_deg).get("max_turn_deg", max_turn_deg)
+      .get("flip", flip).get("turn_ik_attempts", turn_ik_attempts)
+      .get("unseen_space", unseen_space).get("self_padding", self_padding)
+      .get("shoulder_space", shoulder_space);
+}
+
+void SceneConfig::read(ConfigSection& r) {
+  r.get("workspace_min", workspace_min).get("workspace_max", workspace_max)
+      .get("max_voxels", max_voxels).get("max_range", max_range)
+      .get("max_camera_jump", max_camera_jump).get("self_filter", self_filter)
+      .get("self_filter_padding", self_filter_padding);
+}
+
+void PlannerConfig::read(ConfigSection& r) {
+  r.get("collision_margin", collision_margin).get("sweep_step", sweep_step)
+      .get("max_upward_approach_deg", max_upward_approach_deg)
+      .get("publish_colliding", publish_colliding).get("unseen_space", unseen_space)
+      .sub("arm", [&](ConfigSection& a) { arm.read(a); })
+      .sub("scene", [&](ConfigSection& s) { scene.read(s); });
+}
+
+std::vector<std::string> PlannerConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, collision_margin >= 0, "planner.collision_margin must be >= 0");
+  require(e, sweep_step > 0, "planner.sweep_step must be > 0");
+  require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
+          "planner.max_upward_approach_deg must be in [-90, 90]");
+  require(e, unseen_space == "free" || unseen_space == "contact" || unseen_space == "avoid",
+          "planner.unseen_space must be 'free' (unseen counts as free), 'contact' (the visible contact must have been "
+          "seen) or 'avoid' (the whole approach through seen space)");
+  for (auto& m : arm.validate()) e.push_back(std::move(m));
+  for (auto& m : scene.validate()) e.push_back(std::move(m));
+  return e;
+}
+
+std::vector<std::string> SceneConfig::validate() const {
+  std::vector<std::string> e;
+  const bool three = workspace_min.size() == 3 && workspace_max.size() == 3;
+  require(e, three, "planner.scene.workspace_min and workspace_max must each be [x, y, z]");
+  if (three) {
+    for (size_t i = 0; i < 3; ++i) {
+      require(e, workspace_min[i] < workspace_max[i],
+              "planner.scene.workspace_min must be below workspace_max on every axis");
+    }
+  }
+  require(e, max_voxels >= 1000, "planner.scene.max_voxels must be >= 1000");
+  require(e, max_range > 0, "planner.scene.max_range must be > 0");
+  require(e, max_camera_jump > 0, "planner.scene.max_camera_jump must be > 0");
+  require(e, self_filter_padding >= 0 && self_filter_padding <= 0.5,
+          "planner.scene.self_filter_padding must be in [0, 0.5] m");
+  return e;
+}
+
+const std::vector<std::string>& ArmPlanningConfig::planners() {
+  static const std::vector<std::string> names{"RRTConnect", "RRT", "BiTRRT", "KPIECE1", "LBKPIECE1", "PRM"};
+  return names;
+}
+
+std::string ArmPlanningConfig::planner_list() {
+  std::string out;
+  for (const auto& name : planners()) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+std::vector<std::string> ArmPlanningConfig::validate() const {
+  std::vector<std::string> e;
+  require(e, top_k >= 1, "planner.arm.top_k must be >= 1");
+  require(e, time_budget_s > 0, "planner.arm.time_budget_s must be > 0");
+  require(e, grasp_time_budget_s > 0, "planner.arm.grasp_time_budget_s must be > 0");
+  require(e, threads >= 1 && threads <= 64, "planner.arm.threads must be in [1, 64]");
+  require(e, std::find(planners().begin(), planners().end(), planner) != planners().end(),
+          "planner.arm.planner must be one of " + planner_list());
+  require(e, motion_resolution > 0 && motion_resolution <= 0.05, "planner.arm.motion_resolution must be in (0, 0.05] m");
+  require(e, cartesian_step > 0 && cartesian_step <= 0.05, "planner.arm.cartesian_step must be in (0, 0.05] m");
+  require(e, joint_state_max_age_s > 0, "planner.arm.joint_state_max_age_s must be > 0");
+  require(e, turn_step_deg >= 0 && turn_step_deg <= 180, "planner.arm.turn_step_deg must be in [0, 180] (0: no turns)");
+  require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.arm.max_turn_deg must be in [0, 180]");
+  require(e, turn_ik_attempts >= 1 && turn_ik_attempts <= 50, "planner.arm.turn_ik_attempts must be in [1, 50]");
+  require(e, unseen_space == "obstacle" || unseen_space == "free",
+          "planner.arm.unseen_space must be 'obstacle' (the arm moves through space seen free) or 'free'");
+  require(e, self_padding >= 0 && self_padding <= 0.5, "planner.arm.self_padding must be in [0, 0.5] m");
+  require(e, shoulder_space >= 0 && shoulder_space <= 1.0, "planner.arm.shoulder_space must be in [0, 1] m");
+  return e;
+}
+
+void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
+  s.emit("collision_margin", collision_margin);
+  s.emit("max_upward_approach_deg", max_upward_approach_deg);
+  s.emit("unseen_space", unseen_space);
+  s.emit("arm", arm.enabled ? "true" : "false");
+  if (kept_map) {
+    s.emit("scene_max_voxels", scene.max_voxels);
+    s.emit("scene_max_range", scene.max_range);
+    s.emit("scene_max_camera_jump", scene.max_camera_jump);
+  }
+  if (arm.enabled) {
+    if (scene.self_filter) {
+      s.emit("self_filter_padding", scene.self_filter_padding);
+    } else {
+      s.emit("self_filter", "off");
+    }
+    s.emit("arm_robot", arm.robot.empty() ? std::string("(shipped)") : arm.robot);
+    s.emit("arm_top_k", arm.top_k);
+    s.emit("arm_time_budget_s", arm.time_budget_s);
+    s.emit("arm_planner", arm.planner);
+    std::ostringstream turns;
+    turns << arm.turn_step_deg << " deg steps to " << arm.max_turn_deg << " deg" << (arm.flip ? " and flipped" : "");
+    s.emit("arm_turns", turns.str());
+  }
+}
+
+}  // namespace graspd
