@@ -12,6 +12,7 @@
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp_wire.hpp"
+#include "graspd/common/stages.hpp"
 #include "graspd/common/wire.hpp"
 
 namespace graspd::bench {
@@ -136,8 +137,8 @@ class LiveBackend final : public Backend {
     auto result = graspd_.wait_result(c.request_id, std::chrono::duration<double>(options_.timeout_s));
     if (!result) throw std::runtime_error(result.error());
     for (const auto& [stage, ms] : result->timings_ms) {
-      if (stage == "inference") o.proposer_ms = ms;
-      if (stage == "planner") o.planner_ms = ms;
+      if (stage == to_string(Timing::Inference)) o.proposer_ms = ms;
+      if (stage == to_string(Timing::Planner)) o.planner_ms = ms;
     }
     if (!result->ok) {
       o.failure = "service error: " + result->status;

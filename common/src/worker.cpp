@@ -30,8 +30,9 @@ graspd_v1_Time now_stamp() {
   return {static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)};
 }
 
-WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, double heartbeat_period_s)
-    : name_(std::move(worker_name)),
+WorkerLink::WorkerLink(dds::Participant& participant, Worker worker, double heartbeat_period_s)
+    : worker_(worker),
+      name_(to_string(worker)),
       host_(host_name()),
       instance_(draw_instance()),
       period_(heartbeat_period_s),
@@ -40,7 +41,7 @@ WorkerLink::WorkerLink(dds::Participant& participant, std::string worker_name, d
       heartbeats_(participant, endpoints::heartbeat()) {}
 
 void WorkerLink::accepted(uint64_t request_id) {
-  graspd_v1_StageEvent e{request_id, wire::lend(name_)};
+  graspd_v1_StageEvent e{request_id, wire::to_wire(worker_)};
   events_.write(e);
 }
 
@@ -71,14 +72,15 @@ void WorkerLink::record(double ms, bool ok) {
   latency_.add(ms);
 }
 
-void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string detail) {
-  heartbeat_thread_ = std::thread([this, connected = std::move(connected), detail = std::move(detail)] {
+void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string proposer, std::string model) {
+  heartbeat_thread_ = std::thread([this, connected = std::move(connected), proposer = std::move(proposer),
+                                   model = std::move(model)] {
     const auto tick = std::chrono::milliseconds(10);
     auto next = std::chrono::steady_clock::now();
     while (!stop_) {
       if (std::chrono::steady_clock::now() >= next) {
         try {
-          publish_heartbeat(connected(), detail);
+          publish_heartbeat(connected(), proposer, model);
         } catch (const std::exception& e) {
           spdlog::warn("heartbeat not sent: {}", e.what());
         }
@@ -89,7 +91,7 @@ void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string d
   });
 }
 
-void WorkerLink::publish_heartbeat(bool connected, const std::string& detail) {
+void WorkerLink::publish_heartbeat(bool connected, const std::string& proposer, const std::string& model) {
   graspd_v1_Heartbeat h{};
   h.worker = wire::lend(name_);
   h.instance = instance_;
@@ -103,7 +105,8 @@ void WorkerLink::publish_heartbeat(bool connected, const std::string& detail) {
     h.latency_p50_ms = latency_.percentile(0.5);
     h.latency_p99_ms = latency_.percentile(0.99);
   }
-  h.detail = wire::lend(detail);
+  h.proposer = wire::lend(proposer);
+  h.model = wire::lend(model);
   heartbeats_.write(h);
 }
 

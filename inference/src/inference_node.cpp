@@ -5,6 +5,7 @@
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/grasp_wire.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/common/stages.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/inference/inference_stage.hpp"
@@ -22,7 +23,7 @@ struct InferenceNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         stage(c.inference, c.gripper),
-        link(p, "inference", c.service.heartbeat_period_s),
+        link(p, Worker::Inference, c.service.heartbeat_period_s),
         frames(p, endpoints::prepared_frame(link.instance())),
         candidates(p, endpoints::candidates()),
         waitset(p) {
@@ -45,7 +46,7 @@ struct InferenceNode::Impl {
     out.header = f.header;
     out.request_id = f.request_id;
     std::copy(std::begin(f.T_base_camera), std::end(f.T_base_camera), out.T_base_camera);
-    const std::string name = stage.proposer_name(), stage_name = "inference";
+    const std::string name = stage.proposer_name(), stage_name = to_string(Timing::Inference);
     out.proposer = wire::lend(name);
     wire::lend(out.grasps, wire_grasps);
     std::vector<graspd_v1_StageTiming> timings(f.timings._buffer, f.timings._buffer + f.timings._length);
@@ -62,8 +63,8 @@ struct InferenceNode::Impl {
     spdlog::info("inference ready: proposer '{}'{}, {} threads; frames on '{}'", stage.proposer_name(),
                  model.empty() ? "" : ", model " + model, config.inference.threads,
                  topics::prepared_frame_topic(link.instance()));
-    // The heartbeat's detail: the proposer, a tab, its model (the daemon's status shows both).
-    link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name() + "\t" + model);
+    // The heartbeat names the proposer and its model (the daemon's status shows both).
+    link.start_heartbeats([this] { return candidates.matched() > 0; }, stage.proposer_name(), model);
     while (!shutdown_requested()) {
       waitset.wait(std::chrono::milliseconds(50));
       frames.take_each(

@@ -8,6 +8,7 @@
 
 #include "graspd/common/endpoints.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/common/stages.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/perception/collision_map.hpp"
@@ -69,7 +70,7 @@ struct PerceptionNode::Impl {
   Impl(dds::Participant& p, const Config& c)
       : config(c),
         participant(p),
-        link(p, "perception", c.service.heartbeat_period_s),
+        link(p, Worker::Perception, c.service.heartbeat_period_s),
         frames(p, endpoints::worker_frame()),
         maps(p, endpoints::collision_map()),
         waitset(p),
@@ -134,7 +135,7 @@ struct PerceptionNode::Impl {
     } else {
       out.target.kind = graspd_v1_TARGET_NONE;
     }
-    const std::string perception_stage = "perception";
+    const std::string perception_stage = to_string(Timing::Perception);
     std::vector<graspd_v1_StageTiming> timings{{wire::lend(perception_stage), ms_since(start)}};
     wire::lend(out.timings, timings);
     auto* to_inference = outlet(wf.inference);

@@ -11,8 +11,9 @@
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/grasp_wire.hpp"
-#include "graspd/common/sight_lines.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/common/sight_lines.hpp"
+#include "graspd/common/stages.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/planner/arm_plan_wire.hpp"
@@ -68,7 +69,7 @@ struct PlannerNode::Impl {
       : config(c),
         stage(c.gripper, c.planner),
         scene(c.perception, c.planner.scene, stage.arm()),
-        link(p, "planner", c.service.heartbeat_period_s),
+        link(p, Worker::Planner, c.service.heartbeat_period_s),
         maps(p, endpoints::collision_map()),
         candidates(p, endpoints::candidates()),
         joint_states(p, endpoints::worker_joint_state()),
@@ -164,14 +165,14 @@ struct PlannerNode::Impl {
       names.push_back(name);
       timings.push_back({nullptr, ms});
     }
-    names.push_back("collision_map");  // built beside inference (perception_node.cpp)
+    names.push_back(to_string(Timing::CollisionMap));  // built beside inference (perception_node.cpp)
     timings.push_back({nullptr, m.build_ms});
     if (use.self_filtered) {
-      names.push_back("self_filter");  // the robot's links cut out of the frame's map
+      names.push_back(to_string(Timing::SelfFilter));  // the robot's links cut out of the frame's map
       timings.push_back({nullptr, use.self_ms});
     }
     if (use.kept) {
-      names.push_back("scene_map");  // the frame ray-cast into its stream's map
+      names.push_back(to_string(Timing::SceneMap));  // the frame ray-cast into its stream's map
       timings.push_back({nullptr, use.fuse_ms});
     }
     const double ms = ms_since(start);
@@ -179,10 +180,10 @@ struct PlannerNode::Impl {
     if (const kinematics::RobotDescription* robot = stage.robot()) {
       plans.emplace(id, header, robot->yaml_path, robot->chain.joint_names(), answer.arm_start, answer.arm);
       wire::lend(r.arm, &plans->sample(), 1);
-      names.push_back("arm_planning");
+      names.push_back(to_string(Timing::ArmPlanning));
       timings.push_back({nullptr, answer.arm_ms});
     }
-    names.push_back("planner");
+    names.push_back(to_string(Timing::Planner));
     timings.push_back({nullptr, ms});
     for (size_t i = 0; i < timings.size(); ++i) timings[i].stage = wire::lend(names[i]);
     wire::lend(r.timings, timings);
@@ -301,14 +302,10 @@ struct PlannerNode::Impl {
         ready.push_back(c.request_id);
       });
       for (uint64_t id : ready) {
-        try {
-          join(id);
-        } catch (const std::exception& e) {
-          auto c = pending_candidates.find(id);
-          const graspd_v1_FrameHeader header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
-                                        wire::lend(base_frame)};
-          link.fail(id, header, graspd_v2_STATUS_INTERNAL_ERROR, std::string("planner failed: ") + e.what());
-          link.record(0, false);
+        const auto c = pending_candidates.find(id);
+        const graspd_v1_FrameHeader header{c == pending_candidates.end() ? graspd_v1_Time{} : c->second.stamp,
+                                           wire::lend(base_frame)};
+        if (!link.guarded(id, header, [&] { join(id); })) {
           pending_candidates.erase(id);
           pending_maps.erase(id);
         }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "graspd/common/config.hpp"
+#include "graspd/common/stages.hpp"
 
 #include "graspd/common/config_section.hpp"
 
@@ -63,7 +64,8 @@ std::vector<std::string> ServiceConfig::validate() const {
 }
 
 const std::vector<std::string>& ServiceConfig::worker_names() {
-  static const std::vector<std::string> names{"perception", "inference", "planner"};
+  static const std::vector<std::string> names{to_string(Worker::Perception), to_string(Worker::Inference),
+                                              to_string(Worker::Planner)};
   return names;
 }
 

@@ -17,6 +17,7 @@
 #include "graspd/common/log_limiter.hpp"
 #include "graspd/common/peer_mismatch.hpp"
 #include "graspd/common/runtime.hpp"
+#include "graspd/common/stages.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
 #include "graspd/service/dispatcher.hpp"
@@ -278,7 +279,7 @@ struct Daemon::Impl {
   void handle_map_request(const graspd_v2_MapRequest& q) {
     const auto& workers = supervisor.workers();
     const auto planner =
-        std::find_if(workers.begin(), workers.end(), [](const auto& w) { return w.name == "planner"; });
+        std::find_if(workers.begin(), workers.end(), [](const auto& w) { return w.name == to_string(Worker::Planner); });
     if (planner == workers.end() || !planner->serving()) {
       reply_map_error(q.request_id, "graspd cannot answer it now: " + (planner == workers.end()
                                                                           ? std::string("no planner")
@@ -339,7 +340,7 @@ struct Daemon::Impl {
     // Republish with the daemon's total appended to the stage timings.
     graspd_v3_GraspResult out = r;
     std::vector<graspd_v1_StageTiming> timings(r.timings._buffer, r.timings._buffer + r.timings._length);
-    const std::string total = "service_total";
+    const std::string total = to_string(Timing::Total);
     timings.push_back({wire::lend(total), total_ms});
     wire::lend(out.timings, timings);
     const std::string name = request_name(r.request_id);
@@ -465,7 +466,7 @@ struct Daemon::Impl {
       waitset.wait(kLoopPeriod);
       heartbeats.take_each([&](const graspd_v1_Heartbeat& h) { supervisor.on_heartbeat(from_wire(h), Clock::now()); });
       events.take_each([&](const graspd_v1_StageEvent& e) {
-        dispatcher.advance(e.request_id, stage_of(wire::to_string(e.worker)));
+        if (const auto worker = wire::from_wire(e.worker)) dispatcher.advance(e.request_id, stage_of(*worker));
       });
       joint_states.take_each([&](const graspd_v1_JointState& j) { on_joint_state(j); });
       if (ros_joint_states) {

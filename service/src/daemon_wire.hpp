@@ -20,7 +20,7 @@ inline graspd_v1_WorkerState to_wire(WorkerState s) {
   return graspd_v1_WORKER_STOPPED;
 }
 
-/// The wire's heartbeat; an inference worker's detail is "proposer\tmodel".
+/// The wire's heartbeat.
 inline WorkerHeartbeat from_wire(const graspd_v1_Heartbeat& h) {
   WorkerHeartbeat out;
   out.worker = wire::to_string(h.worker);
@@ -32,10 +32,8 @@ inline WorkerHeartbeat from_wire(const graspd_v1_Heartbeat& h) {
   out.errors = h.errors;
   out.latency_p50_ms = h.latency_p50_ms;
   out.latency_p99_ms = h.latency_p99_ms;
-  const std::string detail = wire::to_string(h.detail);
-  const auto tab = detail.find('\t');
-  out.proposer = detail.substr(0, tab);
-  out.model = tab == std::string::npos ? "" : detail.substr(tab + 1);
+  out.proposer = wire::to_string(h.proposer);
+  out.model = wire::to_string(h.model);
   return out;
 }
 

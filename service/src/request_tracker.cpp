@@ -2,11 +2,18 @@
 
 namespace graspd::service {
 
-Stage stage_of(const std::string& worker) {
-  if (worker == "perception") return Stage::Perception;
-  if (worker == "inference") return Stage::Inference;
-  if (worker == "planner") return Stage::Planner;
+Stage stage_of(Worker worker) {
+  switch (worker) {
+    case Worker::Perception: return Stage::Perception;
+    case Worker::Inference: return Stage::Inference;
+    case Worker::Planner: return Stage::Planner;
+  }
   return Stage::Daemon;
+}
+
+Stage stage_of(const std::string& worker) {
+  const auto w = parse_worker(worker);
+  return w ? stage_of(*w) : Stage::Daemon;
 }
 
 bool RequestTracker::add(uint64_t id, Clock::time_point now, std::chrono::duration<double> timeout,

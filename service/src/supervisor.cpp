@@ -32,7 +32,7 @@ Supervisor::Supervisor(const ServiceConfig& config, WorkerLaunch launch, std::st
   for (const auto& name : ServiceConfig::worker_names()) {
     const bool here = std::find(config_.workers.begin(), config_.workers.end(), name) != config_.workers.end();
     // A stage left out gets one slot that waits for a worker to join (inference: more join).
-    const int slots = here && name == "inference" ? config_.inference_workers : 1;
+    const int slots = here && stage_of(name) == Stage::Inference ? config_.inference_workers : 1;
     for (int i = 0; i < slots; ++i) workers_.push_back(make_slot(name, here));
   }
 }
@@ -158,7 +158,7 @@ WorkerSlot* Supervisor::slot_of(const WorkerHeartbeat& h, Clock::time_point now)
     if (w.pid != 0) serving_slot = &w;
   }
   if (!stage_is_remote) return nullptr;  // a stage started here takes no other process
-  if (!free_slot && h.worker == "inference") {
+  if (!free_slot && stage_of(h.worker) == Stage::Inference) {
     // A pool member more: after the last inference slot, so that the status lists them together.
     auto last = std::find_if(workers_.rbegin(), workers_.rend(),
                              [](const WorkerSlot& w) { return w.stage == Stage::Inference; });

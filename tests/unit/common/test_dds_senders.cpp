@@ -40,7 +40,8 @@ TEST(DdsSenders, AWriterReachesTheParticipantsOfItsMatchedReadersAndASampleNames
   Sample s{};
   s.worker = empty.data();
   s.host = empty.data();
-  s.detail = empty.data();
+  s.proposer = empty.data();
+  s.model = empty.data();
   writer.write(s);
   std::optional<ParticipantKey> sender;
   size_t taken = 0;
@@ -76,7 +77,8 @@ TEST(DdsEndpoints, EndpointsOwnTheirTopicAndKeepTheirSpecsSenders) {
   Sample s{};
   s.worker = empty.data();
   s.host = empty.data();
-  s.detail = empty.data();
+  s.proposer = empty.data();
+  s.model = empty.data();
   s.pid = 42;
   writer.write(s);
   int here = 0, there = 0;

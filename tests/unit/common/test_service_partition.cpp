@@ -48,7 +48,8 @@ void send(const Side& side, std::string name) {
   Sample s{};
   s.worker = name.data();
   s.host = empty.data();
-  s.detail = empty.data();
+  s.proposer = empty.data();
+  s.model = empty.data();
   side.writer.write(s);
 }
 

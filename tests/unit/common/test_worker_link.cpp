@@ -26,16 +26,26 @@ TEST(WorkerLink, EachWorkersLatestHeartbeatWaitsForABusyReader) {
   dds::Topic<graspd_v1_Heartbeat> topic(participant, topics::kHeartbeat);
   dds::Reader<graspd_v1_Heartbeat> daemon_side(participant, topic, dds::Qos::Heartbeat);
 
-  const std::vector<std::string> names{"perception", "inference", "planner"};
+  std::vector<std::string> names;
   std::vector<std::unique_ptr<WorkerLink>> links;
-  for (const auto& name : names) links.push_back(std::make_unique<WorkerLink>(participant, name, ServiceConfig{}.heartbeat_period_s));
+  for (Worker w : kWorkers) {
+    names.push_back(to_string(w));
+    links.push_back(std::make_unique<WorkerLink>(participant, w, ServiceConfig{}.heartbeat_period_s));
+  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (daemon_side.matched() < names.size() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(daemon_side.matched(), names.size());
 
-  for (auto& link : links) link->start_heartbeats([] { return true; });
+  for (size_t i = 0; i < links.size(); ++i) {
+    // The inference worker names its proposer and its model, each in a field of its own.
+    if (kWorkers[i] == Worker::Inference) {
+      links[i]->start_heartbeats([] { return true; }, "gpnet", "gpnet.onnx");
+    } else {
+      links[i]->start_heartbeats([] { return true; });
+    }
+  }
   // Several heartbeat periods pass without a read, as in a busy daemon loop.
   std::this_thread::sleep_for(std::chrono::duration<double>(4 * ServiceConfig{}.heartbeat_period_s));
   for (auto& link : links) link->stop_heartbeats();
@@ -49,6 +59,9 @@ TEST(WorkerLink, EachWorkersLatestHeartbeatWaitsForABusyReader) {
     EXPECT_EQ(std::string(h.host), host_name());
     EXPECT_EQ(h.pid, static_cast<int32_t>(getpid()));
     EXPECT_NE(h.instance, 0u);
+    const bool inference = std::string(h.worker) == to_string(Worker::Inference);
+    EXPECT_EQ(std::string(h.proposer), inference ? "gpnet" : "");
+    EXPECT_EQ(std::string(h.model), inference ? "gpnet.onnx" : "");
     instances.insert(h.instance);
   });
   EXPECT_EQ(heard, std::set<std::string>(names.begin(), names.end()));

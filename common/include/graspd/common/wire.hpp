@@ -4,10 +4,12 @@
 /// use them: a descriptor per type, and helpers that lend C++ memory to a sample for writing.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "graspd.h"
+#include "graspd/common/stages.hpp"
 #include "ros2.h"
 
 namespace graspd::wire {
@@ -154,5 +156,25 @@ inline const char* worker_state_name(graspd_v1_WorkerState s) {
 
 /// A null-safe view of a generated string field.
 inline std::string to_string(const char* s) { return s ? std::string(s) : std::string(); }
+
+/// A worker kind on the internal topics (StageEvent).
+inline graspd_v1_WorkerKind to_wire(Worker w) {
+  switch (w) {
+    case Worker::Perception: return graspd_v1_WORKER_PERCEPTION;
+    case Worker::Inference: return graspd_v1_WORKER_INFERENCE;
+    case Worker::Planner: return graspd_v1_WORKER_PLANNER;
+  }
+  return graspd_v1_WORKER_PERCEPTION;
+}
+
+/// The worker a StageEvent names; none for a literal this build does not know.
+inline std::optional<Worker> from_wire(graspd_v1_WorkerKind w) {
+  switch (w) {
+    case graspd_v1_WORKER_PERCEPTION: return Worker::Perception;
+    case graspd_v1_WORKER_INFERENCE: return Worker::Inference;
+    case graspd_v1_WORKER_PLANNER: return Worker::Planner;
+  }
+  return std::nullopt;
+}
 
 }  // namespace graspd::wire

@@ -13,6 +13,7 @@
 
 #include "graspd/common/dds.hpp"
 #include "graspd/common/latency.hpp"
+#include "graspd/common/stages.hpp"
 
 namespace graspd {
 
@@ -22,7 +23,7 @@ namespace graspd {
 class WorkerLink {
  public:
   /// Heartbeats go out every `heartbeat_period_s` (service.heartbeat_period_s).
-  WorkerLink(dds::Participant& participant, std::string worker_name, double heartbeat_period_s);
+  WorkerLink(dds::Participant& participant, Worker worker, double heartbeat_period_s);
   ~WorkerLink();
 
   /// Tells the daemon this worker now holds `request_id`.
@@ -36,18 +37,22 @@ class WorkerLink {
   void record(double ms, bool ok);
   /// Serves request `request_id` with `serve`: an exception is answered as the request's internal
   /// error ("<worker> failed: ...") and counted, never thrown across a DDS callback, never silent.
+  /// False when it was answered so: what the worker held of that request is then its to drop.
   template <class Serve>
-  void guarded(uint64_t request_id, const graspd_v1_FrameHeader& header, Serve&& serve) {
+  bool guarded(uint64_t request_id, const graspd_v1_FrameHeader& header, Serve&& serve) {
     try {
       serve();
+      return true;
     } catch (const std::exception& e) {
       fail(request_id, header, graspd_v2_STATUS_INTERNAL_ERROR, name_ + " failed: " + e.what());
       record(0, false);
+      return false;
     }
   }
   /// Starts publishing heartbeats every service.heartbeat_period_s until destruction;
   /// `connected` says whether the worker's downstream readers are matched.
-  void start_heartbeats(std::function<bool()> connected, std::string detail = "");
+  /// An inference worker's heartbeats name its proposer and that proposer's model.
+  void start_heartbeats(std::function<bool()> connected, std::string proposer = "", std::string model = "");
   /// Stops the heartbeat thread (call before the endpoints `connected` looks at go away).
   void stop_heartbeats();
 
@@ -56,8 +61,9 @@ class WorkerLink {
   uint64_t instance() const { return instance_; }
 
  private:
-  void publish_heartbeat(bool connected, const std::string& detail);
+  void publish_heartbeat(bool connected, const std::string& proposer, const std::string& model);
 
+  Worker worker_;
   std::string name_;
   const std::string host_;     // this machine's name, sent in every heartbeat
   const uint64_t instance_;    // drawn at random when the link is made

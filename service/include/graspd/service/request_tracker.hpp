@@ -10,11 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "graspd/common/stages.hpp"
+
 namespace graspd::service {
 
 /// The workers in pipeline order; a request moves forward through them.
 enum class Stage { Daemon = 0, Perception = 1, Inference = 2, Planner = 3 };
 
+/// The stage a worker stands for.
+Stage stage_of(Worker worker);
 /// The stage a worker name stands for (Daemon for an unknown name).
 Stage stage_of(const std::string& worker);
 
