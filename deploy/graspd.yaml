@@ -36,6 +36,11 @@ inference:
   gpnet:
     model: ""                  # ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
     threshold: 0               # quality a proposal needs; 0 = the model's own (chosen on validation data)
+    refine:                    # each grasp refined against the depth (docs/benchmarks.md: off, it measured worse)
+      enabled: false
+      max_turn_deg: 45         # a grasp the surface would turn farther is dropped
+      normal_radius: 0.006     # m around the contact the surface is fitted over
+      search_radius_px: 6      # the contact may move this far to the surface square to the network's axis
   analytic:
     sample_stride_px: 6
     smoothing_px: 5            # bilateral filter before normals: every real sensor's depth is noisy (0 = off)

@@ -22,7 +22,8 @@ add_library(graspd_inference STATIC
   src/inference_stage.cpp
   src/nms.cpp
   src/proposer.cpp
-  src/random_proposer.cpp)
+  src/random_proposer.cpp
+  src/refinement.cpp)
 target_include_directories(graspd_inference PUBLIC include)
 # GP-net+ runs in OpenCV DNN; its model's metadata is read with ONNX's own protobuf classes.
 target_link_libraries(graspd_inference

@@ -32,7 +32,7 @@ graspd_unit_test(test_perception unit/perception/test_validation.cpp unit/percep
 # graspd-train's ONNX writer (no torch) makes the test models of the gpnet proposer.
 set(GRASPD_TEST_LIBS graspd_inference graspd_train_core onnx_proto)
 graspd_unit_test(test_inference unit/inference/test_nms.cpp unit/inference/test_analytic_proposer.cpp
-                 unit/inference/test_gpnet_proposer.cpp)
+                 unit/inference/test_gpnet_proposer.cpp unit/inference/test_refinement.cpp)
 set(GRASPD_TEST_LIBS graspd_planner graspd_perception graspd_inference)
 graspd_unit_test(test_planner unit/planner/test_grasp_checker.cpp unit/planner/test_arm_collision.cpp
   unit/planner/test_arm_planner.cpp unit/planner/test_scene_map.cpp unit/planner/test_self_filter.cpp)

@@ -11,7 +11,15 @@ void InferenceConfig::read(ConfigSection& r) {
         n.get("min_distance_px", nms.min_distance_px).get("threshold", nms.threshold)
             .get("max_proposals", nms.max_proposals);
       })
-      .sub("gpnet", [&](ConfigSection& g) { g.get("model", gpnet.model).get("threshold", gpnet.threshold); })
+      .sub("gpnet", [&](ConfigSection& g) {
+        g.get("model", gpnet.model).get("threshold", gpnet.threshold).sub("refine", [&](ConfigSection& rf) {
+          auto& f = gpnet.refine;
+          rf.get("enabled", f.enabled).get("max_turn_deg", f.max_turn_deg).get("normal_radius", f.normal_radius)
+              .get("plane_tolerance", f.plane_tolerance).get("min_points", f.min_points).get("max_plane_rms", f.max_plane_rms).get("step", f.step)
+              .get("min_width", f.min_width).get("search_radius_px", f.search_radius_px)
+              .get("search_step_px", f.search_step_px).get("search_distance", f.search_distance);
+        });
+      })
       .sub("analytic", [&](ConfigSection& s) {
         auto& a = analytic;
         s.get("sample_stride_px", a.sample_stride_px).get("normal_radius_px", a.normal_radius_px)
@@ -33,6 +41,17 @@ std::vector<std::string> InferenceConfig::validate() const {
   require(e, proposer == "gpnet" || proposer == "analytic" || proposer == "random",
           "inference.proposer must be 'gpnet', 'analytic' or 'random' (got '" + proposer + "')");
   require(e, gpnet.threshold >= 0 && gpnet.threshold <= 1, "inference.gpnet.threshold must be in [0, 1]");
+  const auto& f = gpnet.refine;
+  require(e, f.max_turn_deg > 0 && f.max_turn_deg <= 90, "inference.gpnet.refine.max_turn_deg must be in (0, 90]");
+  require(e, f.normal_radius > 0 && f.normal_radius <= 0.05, "inference.gpnet.refine.normal_radius must be in (0, 0.05] m");
+  require(e, f.plane_tolerance > 0, "inference.gpnet.refine.plane_tolerance must be > 0");
+  require(e, f.min_points >= 3, "inference.gpnet.refine.min_points must be >= 3");
+  require(e, f.max_plane_rms > 0, "inference.gpnet.refine.max_plane_rms must be > 0");
+  require(e, f.step > 0 && f.step <= 0.02, "inference.gpnet.refine.step must be in (0, 0.02] m");
+  require(e, f.min_width >= 0, "inference.gpnet.refine.min_width must be >= 0");
+  require(e, f.search_radius_px >= 0 && f.search_radius_px <= 32, "inference.gpnet.refine.search_radius_px must be in [0, 32]");
+  require(e, f.search_step_px >= 1, "inference.gpnet.refine.search_step_px must be >= 1");
+  require(e, f.search_distance > 0, "inference.gpnet.refine.search_distance must be > 0");
   require(e, nms.min_distance_px >= 0, "inference.nms.min_distance_px must be >= 0");
   require(e, nms.threshold >= 0 && nms.threshold <= 1, "inference.nms.threshold must be in [0, 1]");
   require(e, nms.max_proposals >= 1, "inference.nms.max_proposals must be >= 1");
@@ -60,6 +79,7 @@ void InferenceConfig::summarize(ConfigSummary& s) const {
   if (proposer == "gpnet") {
     s.emit("gpnet_model", gpnet.model.empty() ? std::string("(shipped)") : gpnet.model);
     s.emit("gpnet_threshold", gpnet.threshold);
+    s.emit("gpnet_refine", gpnet.refine.enabled ? "true" : "false");
   }
   s.emit("nms_min_distance_px", nms.min_distance_px);
   s.emit("nms_threshold", nms.threshold);

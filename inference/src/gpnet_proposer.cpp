@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graspd/inference/nms.hpp"
+#include "graspd/inference/refinement.hpp"
 
 namespace graspd::inference {
 
@@ -103,7 +104,18 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
     }
   NmsConfig nms = config_.nms;
   nms.threshold = threshold_;
-  return suppress_non_maxima(std::move(candidates), nms);
+  if (!config_.gpnet.refine.enabled) return suppress_non_maxima(std::move(candidates), nms);
+  // Refined after the suppression (a grasp's refinement costs a few dozen plane fits), from a
+  // longer list, so that the ones refinement drops leave room for the next best.
+  nms.max_proposals *= 3;
+  std::vector<GraspProposal> refined;
+  for (const GraspProposal& g : suppress_non_maxima(std::move(candidates), nms)) {
+    if (auto r = refine_grasp(g, depth, in.camera, config_.gpnet.refine, gripper_.max_opening)) {
+      refined.push_back(r->grasp);
+      if (static_cast<int>(refined.size()) >= config_.nms.max_proposals) break;
+    }
+  }
+  return refined;
 }
 
 }  // namespace graspd::inference

@@ -42,10 +42,32 @@ struct AnalyticConfig {
                                        ///< the best are evaluated again at every pixel)
 };
 
+/// GP-net+'s grasps refined against the depth they came from (inference/refinement.hpp).
+struct RefineConfig {
+  bool enabled = false;
+  /// deg: a grasp whose closing axis the surface would turn farther is dropped (the network and
+  /// the depth disagree about what it grasps).
+  double max_turn_deg = 45;
+  double normal_radius = 0.006;    ///< m around the visible contact the surface is fitted over
+  double plane_tolerance = 0.002;  ///< m: readings farther from the plane are another surface (also the
+                                   ///< depth's noise allowed when looking for the far side)
+  int min_points = 8;              ///< readings the surface needs
+  double max_plane_rms = 0.0005;   ///< m: a fit whose readings lie farther from it on average is no plane
+  double step = 0.002;             ///< m between the points looked at along the closing axis
+  double min_width = 0.005;        ///< m: free space seen nearer behind the contact drops the grasp
+  /// The contact is looked for within this many pixels of the network's (its head's resolution),
+  /// every search_step_px, no farther than search_distance (m) from it: the point whose surface is
+  /// square to the network's closing axis.
+  int search_radius_px = 6;
+  int search_step_px = 2;
+  double search_distance = 0.01;
+};
+
 /// GP-net+ (inference.proposer: gpnet).
 struct GpnetConfig {
   std::string model;     ///< ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
   double threshold = 0;  ///< quality a proposal needs; 0 = the model's own (chosen on validation data)
+  RefineConfig refine;
 };
 
 struct InferenceConfig {
