@@ -32,7 +32,6 @@ graspd_v1_Time now_stamp() {
 
 WorkerLink::WorkerLink(dds::Participant& participant, Worker worker, double heartbeat_period_s)
     : worker_(worker),
-      name_(to_string(worker)),
       host_(host_name()),
       instance_(draw_instance()),
       period_(heartbeat_period_s),
@@ -93,7 +92,7 @@ void WorkerLink::start_heartbeats(std::function<bool()> connected, std::string p
 
 void WorkerLink::publish_heartbeat(bool connected, const std::string& proposer, const std::string& model) {
   graspd_v1_Heartbeat h{};
-  h.worker = wire::lend(name_);
+  h.worker = const_cast<char*>(name());
   h.instance = instance_;
   h.host = wire::lend(host_);
   h.pid = static_cast<int32_t>(getpid());

@@ -126,13 +126,10 @@ std::optional<Refined> refine_grasp(const GraspProposal& grasp, const cv::Mat1f&
   if (z.norm() < 1e-6) return std::nullopt;  // the proposer approached along the new axis
   z.normalize();
 
-  Refined out{grasp, turn, false};
+  Refined out{grasp, turn};
   const auto far = seen_far_side(depth, camera, contact, x, max_opening, refine.step, refine.plane_tolerance);
   if (far && *far < refine.min_width) return std::nullopt;  // free right behind the contact
-  if (far) {
-    out.grasp.width = *far;
-    out.width_seen = true;
-  }
+  if (far) out.grasp.width = *far;  // else the far side is hidden: the proposer's width stays
   out.grasp.u = contact_u;
   out.grasp.v = contact_v;
   out.grasp.contact_camera = contact;

@@ -64,8 +64,11 @@ std::vector<std::string> ServiceConfig::validate() const {
 }
 
 const std::vector<std::string>& ServiceConfig::worker_names() {
-  static const std::vector<std::string> names{to_string(Worker::Perception), to_string(Worker::Inference),
-                                              to_string(Worker::Planner)};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (Worker w : kWorkers) out.push_back(to_string(w));
+    return out;
+  }();
   return names;
 }
 

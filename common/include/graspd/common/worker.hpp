@@ -44,7 +44,7 @@ class WorkerLink {
       serve();
       return true;
     } catch (const std::exception& e) {
-      fail(request_id, header, graspd_v2_STATUS_INTERNAL_ERROR, name_ + " failed: " + e.what());
+      fail(request_id, header, graspd_v2_STATUS_INTERNAL_ERROR, std::string(name()) + " failed: " + e.what());
       record(0, false);
       return false;
     }
@@ -56,7 +56,7 @@ class WorkerLink {
   /// Stops the heartbeat thread (call before the endpoints `connected` looks at go away).
   void stop_heartbeats();
 
-  const std::string& name() const { return name_; }
+  const char* name() const { return to_string(worker_); }
   /// This process's instance (Heartbeat.instance): random, never 0.
   uint64_t instance() const { return instance_; }
 
@@ -64,7 +64,6 @@ class WorkerLink {
   void publish_heartbeat(bool connected, const std::string& proposer, const std::string& model);
 
   Worker worker_;
-  std::string name_;
   const std::string host_;     // this machine's name, sent in every heartbeat
   const uint64_t instance_;    // drawn at random when the link is made
   std::chrono::duration<double> period_;

@@ -43,8 +43,7 @@ std::optional<double> seen_far_side(const cv::Mat1f& depth, const PinholeCamera&
 /// What refining a grasp did.
 struct Refined {
   GraspProposal grasp;
-  double turn_rad = 0;     ///< between the proposer's closing axis and the refined one
-  bool width_seen = false; ///< the width is the depth's; else the proposer's was kept
+  double turn_rad = 0;  ///< between the proposer's closing axis and the refined one
 };
 
 /// `grasp` refined against `depth` (the frame it was proposed on, metres, NaN = no reading), or
