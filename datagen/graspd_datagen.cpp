@@ -301,6 +301,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   gen->add_option("--object-set", config.object_set,
                   "objects from this folder instead of the procedural set (as graspd-bench's --object-set)");
+  gen->add_flag("!--benchmark-shapes", config.training_shapes,
+                "procedural objects: only the benchmarks' kinds, without the flat boxes, small objects and pots "
+                "that training adds");
   gen->add_option("--object-scaling", object_scaling, "with --object-set: none, gripper_fit or width_range")
       ->check(CLI::IsMember({"none", "gripper_fit", "width_range"}));
   gen->add_option("--config", config_file,

@@ -57,8 +57,10 @@ ImageRecord to_record(const cv::Mat1f& depth, const ImageLabels& labels) {
     for (int u = 0; u < labels.label.cols; ++u) {
       if (labels.label(v, u) != static_cast<uint8_t>(PixelLabel::Positive)) continue;
       const cv::Vec4f& q = labels.orientation(v, u);
+      const cv::Vec4f& t = labels.turn0(v, u);
       r.positives.push_back({static_cast<float>(u), static_cast<float>(v), q[0], q[1], q[2], q[3], labels.width(v, u),
-                             labels.quality(v, u)});
+                             labels.quality(v, u), t[0], t[1], t[2], t[3],
+                             static_cast<uint32_t>(labels.clear_turns(v, u)), static_cast<uint32_t>(labels.turns)});
     }
   return r;
 }
@@ -89,6 +91,7 @@ json to_json(const DatasetConfig& c) {
           {"camera", {{"min_distance", c.min_camera_distance}, {"max_distance", c.max_camera_distance},
                       {"max_phi_deg", c.max_camera_phi_deg}}},
           {"object_set", c.object_set},
+          {"training_shapes", c.training_shapes},
           {"object_scaling", sim::to_string(c.object_scaling)},
           {"gripper", gripper_to_json(c.gripper)},
           {"labels", {{"max_grasps_per_object", c.labels.antipodal.max_grasps}, {"friction", c.labels.antipodal.friction},
@@ -112,6 +115,7 @@ DatasetConfig dataset_config_from_json(const json& j) {
   c.max_camera_distance = camera.value("max_distance", c.max_camera_distance);
   c.max_camera_phi_deg = camera.value("max_phi_deg", c.max_camera_phi_deg);
   c.object_set = j.value("object_set", c.object_set);
+  c.training_shapes = j.value("training_shapes", false);  // datasets before them had none
   c.object_scaling = sim::parse_object_scaling(j.value("object_scaling", std::string("none")));
   c.gripper = gripper_from_json(j.value("gripper", json::object()));
   const json labels = j.value("labels", json::object());
@@ -188,7 +192,10 @@ std::optional<SceneSummary> generate_scene(const DatasetConfig& cfg, const sim::
   // furniture type) to the choice of a domestic scene.
   std::mt19937_64 rng(mix(seed, 1));
   sim::PlacementOptions placement;
-  placement.catalog = catalog;
+  sim::ObjectCatalogConfig procedural;
+  procedural.training_shapes = cfg.training_shapes;
+  const sim::ObjectCatalog training_catalog = sim::ObjectCatalog::procedural(procedural);
+  placement.catalog = catalog != nullptr ? catalog : &training_catalog;
 
   SceneSummary out;
   out.index = index;
@@ -280,9 +287,14 @@ ImageLabels to_image_labels(const ImageRecord& r) {
   l.orientation = cv::Mat4f(r.label.size(), cv::Vec4f(0, 0, 0, 0));
   l.width = cv::Mat1f(r.label.size(), 0.0f);
   l.quality = cv::Mat1f(r.label.size(), 0.0f);
+  l.turn0 = cv::Mat4f(r.label.size(), cv::Vec4f(0, 0, 0, 0));
+  l.clear_turns = cv::Mat1i(r.label.size(), 0);
   for (const PositivePixel& p : r.positives) {
     const int u = static_cast<int>(p.u), v = static_cast<int>(p.v);
     l.orientation(v, u) = cv::Vec4f(p.qw, p.qx, p.qy, p.qz);
+    l.turn0(v, u) = cv::Vec4f(p.turn0_w, p.turn0_x, p.turn0_y, p.turn0_z);
+    l.clear_turns(v, u) = static_cast<int32_t>(p.clear_turns);
+    l.turns = static_cast<int>(p.turns);
     l.width(v, u) = p.width;
     l.quality(v, u) = p.quality;
   }

@@ -1,8 +1,10 @@
 #include "graspd/datagen/dataset_format.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -15,7 +17,8 @@ using nlohmann::json;
 
 namespace {
 
-static_assert(sizeof(PositivePixel) == 8 * sizeof(float), "PositivePixel is stored as 8 float32");
+static_assert(sizeof(PositivePixel) == 56 && std::is_trivially_copyable_v<PositivePixel>,
+              "PositivePixel is stored as it lies in memory: 12 float32 and 2 uint32");
 
 /// Writes `text` to `path` through a temporary file and a rename, so a reader never sees half of it.
 tl::expected<void, std::string> write_atomically(const fs::path& path, const std::string& text) {
@@ -133,7 +136,8 @@ tl::expected<ImageRecord, std::string> read_image(const std::string& folder, int
   if (!in) return tl::unexpected("cannot read '" + positives + "'");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % sizeof(PositivePixel) != 0) {
-    return tl::unexpected("'" + positives + "' is not a whole number of 32-byte records");
+    return tl::unexpected("'" + positives + "' is not a whole number of " + std::to_string(sizeof(PositivePixel)) +
+                          "-byte records");
   }
   r.positives.resize(bytes.size() / sizeof(PositivePixel));
   std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char*>(r.positives.data()));
@@ -143,8 +147,34 @@ tl::expected<ImageRecord, std::string> read_image(const std::string& folder, int
       return tl::unexpected("'" + positives + "' has a positive at (" + std::to_string(u) + ", " + std::to_string(v) +
                             ") that its label image does not mark");
     }
+    if (p.turns > 32 || (p.turns < 32 && (p.clear_turns >> p.turns) != 0)) {
+      return tl::unexpected("'" + positives + "' has a positive at (" + std::to_string(u) + ", " + std::to_string(v) +
+                            ") whose clear turns do not fit its " + std::to_string(p.turns) + " turns");
+    }
   }
   return r;
+}
+
+std::vector<Eigen::Quaternionf> equally_good_orientations(const PositivePixel& p) {
+  const Eigen::Quaternionf label = Eigen::Quaternionf(p.qw, p.qx, p.qy, p.qz).normalized();
+  std::vector<Eigen::Quaternionf> out{label};
+  const auto add = [&out](const Eigen::Quaternionf& q) {
+    for (const Eigen::Quaternionf& o : out) {
+      if (std::abs(o.dot(q)) > 1 - 1e-5f) return;  // q and -q are one rotation
+    }
+    out.push_back(q);
+  };
+  const int n = static_cast<int>(p.turns);
+  const Eigen::Quaternionf turn0 = Eigen::Quaternionf(p.turn0_w, p.turn0_x, p.turn0_y, p.turn0_z).normalized();
+  const auto clear = [&](int j) { return ((p.clear_turns >> static_cast<unsigned>(((j % n) + n) % n)) & 1u) != 0; };
+  for (int j = 0; j < n; ++j) {
+    if (clear(j) && clear(j - 1) && clear(j + 1)) {
+      add(turn0 * Eigen::Quaternionf(Eigen::AngleAxisf(2 * static_cast<float>(M_PI) * j / n, Eigen::Vector3f::UnitX())));
+    }
+  }
+  const Eigen::Quaternionf half_turn(Eigen::AngleAxisf(static_cast<float>(M_PI), Eigen::Vector3f::UnitZ()));
+  for (size_t k = 0, count = out.size(); k < count; ++k) add(out[k] * half_turn);
+  return out;
 }
 
 tl::expected<void, std::string> write_scene_json(const std::string& folder, const json& scene) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -22,6 +23,10 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
   out.orientation = cv::Mat4f(size, cv::Vec4f(0, 0, 0, 0));
   out.width = cv::Mat1f(size, 0.0f);
   out.quality = cv::Mat1f(size, 0.0f);
+  out.turn0 = cv::Mat4f(size, cv::Vec4f(0, 0, 0, 0));
+  out.clear_turns = cv::Mat1i(size, 0);
+  out.turns = rotations;
+  if (rotations <= 0 || rotations > 32) throw std::invalid_argument("project_labels: 1 to 32 rotations");
   for (int v = 0; v < size.height; ++v) {
     for (int u = 0; u < size.width; ++u) {
       if (rendered.mask(v, u) == 1) out.label(v, u) = static_cast<uint8_t>(PixelLabel::Negative);
@@ -66,9 +71,24 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
       }
     }
     if (label == static_cast<uint8_t>(PixelLabel::Positive) && alignment <= best_alignment(v, u)) continue;
+    // x from the visible contact: for the second contact the frame turned 180 deg about z, in
+    // which the turns about x run the other way (Rx(a) Rz(pi) = Rz(pi) Rx(-a)).
+    const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     Eigen::Matrix3d R = T_camera_world.linear() * T_wg.linear();
-    if (second) R = R * Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Quaterniond q(R);
+    Eigen::Matrix3d R0 = T_camera_world.linear() * hinge_pose(g.grasp, T_wo, 0, rotations).linear();
+    if (second) {
+      R = R * half_turn;
+      R0 = R0 * half_turn;
+    }
+    uint32_t clear = 0;
+    for (int j = 0; j < rotations; ++j) {
+      const int k = second ? (rotations - j) % rotations : j;
+      if (g.hinges.clear[static_cast<size_t>(k)]) clear |= 1u << static_cast<unsigned>(j);
+    }
+    const Eigen::Quaterniond q(R), q0(R0);
+    out.turn0(v, u) = cv::Vec4f(static_cast<float>(q0.w()), static_cast<float>(q0.x()), static_cast<float>(q0.y()),
+                                static_cast<float>(q0.z()));
+    out.clear_turns(v, u) = static_cast<int32_t>(clear);
     label = static_cast<uint8_t>(PixelLabel::Positive);
     best_alignment(v, u) = static_cast<float>(alignment);
     out.orientation(v, u) = cv::Vec4f(static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
@@ -85,6 +105,8 @@ ImageLabels project_labels(const SceneLabels& labels, const std::vector<sim::Sce
         out.orientation(v, u) = cv::Vec4f(0, 0, 0, 0);
         out.width(v, u) = 0;
         out.quality(v, u) = 0;
+        out.turn0(v, u) = cv::Vec4f(0, 0, 0, 0);
+        out.clear_turns(v, u) = 0;
       }
       out.positives += out.label(v, u) == static_cast<uint8_t>(PixelLabel::Positive);
     }

@@ -19,14 +19,15 @@ struct Shape {
   TriangleMesh mesh;
 };
 
-/// One of the procedural kinds at a random size; every one fits the 8 cm gripper somewhere.
-Shape procedural_shape(std::mt19937_64& rng) {
+/// One of the procedural kinds at a random size; every one fits the 8 cm gripper somewhere. With
+/// `training`, also the kinds only the training data draws (ObjectCatalogConfig::training_shapes).
+Shape procedural_shape(std::mt19937_64& rng, bool training) {
   // Coarse tessellation: the elastic-foundation contact of the grasp trials costs per triangle
   // (a 1,472-triangle ellipsoid took up to 65 s per trial, 288 triangles stay well under 1 s).
   constexpr int kRings = 10, kSegments = 16;
   std::uniform_real_distribution<float> u01(0.0f, 1.0f);
   const auto range = [&](float lo, float hi) { return lo + (hi - lo) * u01(rng); };
-  switch (std::uniform_int_distribution<int>(0, 10)(rng)) {
+  switch (std::uniform_int_distribution<int>(0, training ? 14 : 10)(rng)) {
     case 0:
       return {"box", make_box({range(0.03f, 0.07f), range(0.03f, 0.10f), range(0.04f, 0.14f)})};
     case 1:
@@ -58,10 +59,20 @@ Shape procedural_shape(std::mt19937_64& rng) {
     case 9:
       return {"t_shape",
               make_t_shape({range(0.06f, 0.14f), range(0.06f, 0.12f)}, range(0.02f, 0.04f), range(0.015f, 0.04f))};
-    default: {
+    case 10: {
       const int level = std::uniform_int_distribution<int>(0, kMaxEvolvedComplexity)(rng);
       const uint64_t seed = rng();
       return {"evolved_" + std::to_string(level), make_evolved(level, seed, range(0.05f, 0.085f))};
+    }
+    case 11:  // lies flat: grasped across its thickness from the side, or across its width from above
+      return {"flat_box", make_box({range(0.06f, 0.16f), range(0.04f, 0.10f), range(0.012f, 0.035f)})};
+    case 12:  // a few pixels from a far camera
+      return {"small_box", make_box({range(0.015f, 0.03f), range(0.015f, 0.03f), range(0.015f, 0.04f)})};
+    case 13:
+      return {"small_cylinder", make_cylinder(range(0.008f, 0.015f), range(0.02f, 0.06f), kSegments)};
+    default: {  // a wide pot: its thin wall at the rim and its handle fit the gripper, its body does not
+      const float radius = range(0.045f, 0.06f), height = range(0.05f, 0.08f), wall = range(0.003f, 0.005f);
+      return {"pot", make_mug(radius, height, wall, range(0.005f, 0.008f), range(0.025f, 0.04f))};
     }
   }
 }
@@ -394,7 +405,7 @@ SceneObject ObjectCatalog::draw(std::mt19937_64& rng) const {
   double given_friction = 0;
   TriangleMesh visual;
   if (entries_.empty()) {
-    shape = procedural_shape(rng);
+    shape = procedural_shape(rng, config_.training_shapes);
   } else {
     const Entry& e = entries_[std::uniform_int_distribution<size_t>(0, entries_.size() - 1)(rng)];
     shape = {e.name, e.mesh};
@@ -435,6 +446,9 @@ std::vector<std::string> ObjectCatalog::names() const {
   if (entries_.empty()) {
     names = {"box", "cylinder", "ellipsoid", "capsule", "superquadric", "sphere", "mug", "bowl", "l_shape", "t_shape"};
     for (int level = 0; level <= kMaxEvolvedComplexity; ++level) names.push_back("evolved_" + std::to_string(level));
+    if (config_.training_shapes) {
+      for (const char* name : {"flat_box", "small_box", "small_cylinder", "pot"}) names.emplace_back(name);
+    }
   }
   for (const auto& e : entries_) names.push_back(e.name);
   return names;

@@ -2,6 +2,7 @@
 
 #include "graspd/datagen/dataset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -58,6 +59,25 @@ void expect_same_scene(const std::string& a, const std::string& b) {
     ++files;
   }
   EXPECT_EQ(files, 1 + 3 * 2);  // scene.json and three files per image
+}
+
+/// The stored turns hold the label: it is one of the clear ones.
+void expect_turns_hold_the_label(const PositivePixel& p, int rotations) {
+  ASSERT_EQ(static_cast<int>(p.turns), rotations);
+  const Eigen::Quaternionf label(p.qw, p.qx, p.qy, p.qz), turn0(p.turn0_w, p.turn0_x, p.turn0_y, p.turn0_z);
+  bool found = false;
+  for (int j = 0; j < rotations; ++j) {
+    const Eigen::Quaternionf q =
+        turn0 * Eigen::Quaternionf(Eigen::AngleAxisf(2 * static_cast<float>(M_PI) * j / rotations, Eigen::Vector3f::UnitX()));
+    if (std::abs(q.dot(label)) > 1 - 1e-4f) {
+      EXPECT_TRUE((p.clear_turns >> j) & 1u) << "the label is turn " << j << ", which is not clear";
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found) << "the label is none of the turns";
+  const auto good = equally_good_orientations(p);
+  EXPECT_EQ(good.size() % 2, 0u) << "each with its half turn";
+  EXPECT_LE(good.size(), static_cast<size_t>(2 * rotations));
 }
 
 TEST(Dataset, TheSameSeedGivesTheSameScenesAndAnotherSeedOthers) {
@@ -135,6 +155,7 @@ TEST(Dataset, StoredImagesHoldTheLabelsTheGeneratorCounted) {
       EXPECT_GT(p.width, 0);
       EXPECT_LE(p.width, c.gripper.max_opening);
       EXPECT_GE(p.quality, c.labels.antipodal.min_quality);
+      expect_turns_hold_the_label(p, c.labels.rotations);
     }
     const ImageLabels labels = to_image_labels(*image);
     EXPECT_EQ(labels.positives, static_cast<int>(image->positives.size()));
@@ -145,6 +166,37 @@ TEST(Dataset, StoredImagesHoldTheLabelsTheGeneratorCounted) {
   }
   EXPECT_EQ(positives, summary->positive_pixels);
   EXPECT_EQ(negatives, summary->negative_pixels);
+}
+
+TEST(Dataset, EquallyGoodOrientationsAreTheInnerClearTurnsAndTheirHalfTurns) {
+  // Turns 0..5 of 12 clear: 1..4 lie inside the run; the label is the run's middle (turn 2).
+  PositivePixel p;
+  const Eigen::Quaternionf turn0(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()));
+  const auto turn = [&](int j) {
+    return turn0 * Eigen::Quaternionf(Eigen::AngleAxisf(2 * static_cast<float>(M_PI) * j / 12, Eigen::Vector3f::UnitX()));
+  };
+  const Eigen::Quaternionf label = turn(2);
+  p.qw = label.w(), p.qx = label.x(), p.qy = label.y(), p.qz = label.z();
+  p.turn0_w = turn0.w(), p.turn0_x = turn0.x(), p.turn0_y = turn0.y(), p.turn0_z = turn0.z();
+  p.clear_turns = 0b111111;
+  p.turns = 12;
+  const auto good = equally_good_orientations(p);
+  ASSERT_EQ(good.size(), 8u);  // turns 1, 2, 3, 4 and each turned 180 deg about its approach
+  EXPECT_GT(std::abs(good.front().dot(label)), 1 - 1e-6f) << "the label comes first";
+  const Eigen::Quaternionf half(Eigen::AngleAxisf(static_cast<float>(M_PI), Eigen::Vector3f::UnitZ()));
+  for (int j : {1, 2, 3, 4}) {
+    for (const Eigen::Quaternionf& q : {turn(j), Eigen::Quaternionf(turn(j) * half)}) {
+      EXPECT_TRUE(std::any_of(good.begin(), good.end(), [&](const auto& g) { return std::abs(g.dot(q)) > 1 - 1e-5f; }))
+          << "turn " << j;
+    }
+  }
+  for (int j : {0, 5, 6}) {
+    EXPECT_FALSE(std::any_of(good.begin(), good.end(), [&](const auto& g) { return std::abs(g.dot(turn(j))) > 1 - 1e-5f; }))
+        << "turn " << j << " is beside a blocked turn or blocked";
+  }
+  // A lone clear turn: only the label and its half turn.
+  p.clear_turns = 1u << 2;
+  EXPECT_EQ(equally_good_orientations(p).size(), 2u);
 }
 
 TEST(Dataset, AStoppedSceneIsLeftUnfinishedAndMadeAgainTheSame) {

@@ -34,6 +34,8 @@ struct DatasetConfig {
   /// Tabletop cameras on GP-net's sphere (thesis §4.3): d, phi (from the vertical) and theta uniform.
   double min_camera_distance = 0.4, max_camera_distance = 1.1, max_camera_phi_deg = 70;
   std::string object_set;                ///< a folder of meshes (ObjectCatalog::from_directory); "" = procedural
+  /// procedural: with the kinds only training draws (ObjectCatalogConfig::training_shapes)
+  bool training_shapes = true;
   sim::ObjectScaling object_scaling = sim::ObjectScaling::none;
   GripperConfig gripper;
   LabelConfig labels;
@@ -75,7 +77,8 @@ struct ScenePlan {
 ScenePlan plan_scene(const DatasetConfig& config, int index);
 
 /// Makes scene `index` of the dataset and writes it into its folder under `dir` (scene.json last).
-/// `catalog` is the object set of config.object_set (nullptr: procedural). `stop`, when given, is
+/// `catalog` is the object set of config.object_set (nullptr: procedural, with
+/// config.training_shapes). `stop`, when given, is
 /// asked between the steps (the labels, each image): true leaves the scene unfinished (no
 /// scene.json) and returns nullopt. Throws on a bad config or a write error.
 std::optional<SceneSummary> generate_scene(const DatasetConfig& config, const sim::ObjectCatalog* catalog, int index,

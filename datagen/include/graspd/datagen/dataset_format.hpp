@@ -9,9 +9,9 @@
 ///                                          written last: a scene without it is not finished
 ///     DIR/scenes/000042/03_depth.png       image 3's noisy depth, uint16 millimetres, 0 = no reading
 ///     DIR/scenes/000042/03_labels.png      uint8 per pixel: 0 unlabelled, 1 negative, 2 positive
-///     DIR/scenes/000042/03_positives.f32   per positive pixel 8 little-endian float32: u, v, the
-///                                          grasp's quaternion w x y z (camera frame), width (m),
-///                                          robust force-closure quality
+///     DIR/scenes/000042/03_positives.f32   per positive pixel a 56-byte record (PositivePixel,
+///                                          little-endian): where it is, the labelled grasp, and
+///                                          the grasp's clear turns about its closing axis
 
 #include <cstdint>
 #include <optional>
@@ -28,7 +28,7 @@
 namespace graspd::datagen {
 
 inline constexpr const char* kDatasetFormat = "graspd-dataset";
-inline constexpr int kDatasetFormatVersion = 1;
+inline constexpr int kDatasetFormatVersion = 2;
 
 struct Manifest {
   nlohmann::json generator;  ///< the generator's configuration (DatasetConfig as JSON), the seed in it
@@ -43,13 +43,29 @@ tl::expected<void, std::string> write_manifest(const std::string& dir, const Man
 /// Reads DIR/manifest.json; an error names the file and what is wrong with it.
 tl::expected<Manifest, std::string> read_manifest(const std::string& dir);
 
-/// One positive pixel: where the grasp's visible contact is, the grasp there.
+/// One positive pixel: where the grasp's visible contact is, the grasp there, and the other
+/// orientations of the same grasp that were found clear.
 struct PositivePixel {
   float u = 0, v = 0;
-  float qw = 1, qx = 0, qy = 0, qz = 0;  ///< grasp orientation in the camera frame
-  float width = 0;                       ///< m, between the contacts
-  float quality = 0;                     ///< robust force closure
+  /// The label: the grasp's orientation in the camera frame (x from the visible contact to the
+  /// other, z the approach), the clear one whose approach is nearest the optical axis.
+  float qw = 1, qx = 0, qy = 0, qz = 0;
+  float width = 0;    ///< m, between the contacts
+  float quality = 0;  ///< robust force closure
+  /// The grasp turned about its closing axis: turn j is turn0 * Rx(2 pi j / turns) (camera frame,
+  /// the same x as the label), and bit j of clear_turns says it is clear of the scene. The label
+  /// is one of them.
+  float turn0_w = 1, turn0_x = 0, turn0_y = 0, turn0_z = 0;
+  uint32_t clear_turns = 0;
+  uint32_t turns = 0;
 };
+
+/// The orientations at a positive pixel that are as good a label as the one stored: the label
+/// itself, every clear turn whose neighbours on both sides are clear too (one turn or more inside
+/// a clear run, so a small error does not reach a blocked turn), and each of these turned 180 deg
+/// about its approach, which for a parallel-jaw gripper is the same grasp. The label first; at
+/// most 2 x turns, none twice.
+std::vector<Eigen::Quaternionf> equally_good_orientations(const PositivePixel& p);
 
 /// One image of a scene as stored.
 struct ImageRecord {

@@ -31,6 +31,11 @@ struct ImageLabels {
   cv::Mat4f orientation;  ///< at positives: the grasp's quaternion (w, x, y, z), camera frame; 0 elsewhere
   cv::Mat1f width;        ///< m, at positives; 0 elsewhere
   cv::Mat1f quality;      ///< the positive grasp's robust force closure; 0 elsewhere
+  /// At positives, the same grasp's turns about its closing axis (PositivePixel in
+  /// dataset_format.hpp): turn j is turn0 * Rx(2 pi j / turns), clear where bit j of clear_turns is.
+  cv::Mat4f turn0;
+  cv::Mat1i clear_turns;
+  int turns = 0;          ///< turns about the closing axis that were checked
   int visible = 0;        ///< labelled grasps whose contact passed the visibility test
   int positives = 0;      ///< positive pixels
 };

@@ -47,6 +47,10 @@ struct ObjectCatalogConfig {
   /// hull of an open part for contact (closed_for_contact). false: meshes as they are, for ray
   /// casting only.
   bool require_closed = true;
+  /// procedural: also the kinds the training data adds where the shipped model failed (boxes lying
+  /// flat, small boxes and cylinders, wide thin-walled pots with a handle); the benchmarks keep
+  /// the set without them, so that their figures stay comparable.
+  bool training_shapes = false;
   MeshLoadOptions mesh;  ///< how from_directory reads collision meshes (the contact geometry)
   /// Visual meshes (a URDF's <visual>) are only ray cast: Embree takes far more triangles.
   std::size_t max_visual_triangles = 200000;
@@ -70,7 +74,8 @@ class ObjectCatalog {
  public:
   /// box, cylinder, ellipsoid, capsule, superquadric, sphere, mug, bowl, l_shape, t_shape and
   /// evolved_0 ... evolved_6, each kind equally likely (evolved: a random level and seed), at
-  /// random sizes that fit the 8 cm gripper in at least one direction before config.scaling.
+  /// random sizes that fit the 8 cm gripper in at least one direction before config.scaling;
+  /// with config.training_shapes also flat_box, small_box, small_cylinder and pot.
   /// Throws ConfigError on an invalid config.
   static ObjectCatalog procedural(const ObjectCatalogConfig& config = {});
 
