@@ -49,6 +49,11 @@ struct ArmPlanner::Impl {
   kinematics::IkSolver ik;    ///< at the grasp: restarts find other postures
   kinematics::IkSolver step;  ///< along a line: from the previous waypoint's posture only
 
+  static kinematics::IkOptions at_grasp(const ArmPlannerOptions& o) {
+    kinematics::IkOptions ik;
+    ik.time_budget_s = o.ik_time_budget_s;
+    return ik;
+  }
   static kinematics::IkOptions stepping() {
     kinematics::IkOptions o;
     o.max_attempts = 1;
@@ -57,7 +62,7 @@ struct ArmPlanner::Impl {
   }
 
   Impl(const kinematics::RobotDescription& r, const GripperConfig& g, const ArmPlannerOptions& o)
-      : robot(r), gripper(g), options(o), ik(r.chain, {}, o.seed), step(r.chain, stepping(), o.seed) {}
+      : robot(r), gripper(g), options(o), ik(r.chain, at_grasp(o), o.seed), step(r.chain, stepping(), o.seed) {}
 
   /// The joint positions along Cartesian poses from q0 (each IK seeded by the one before), every
   /// step checked; empty with the reason when the line is lost or blocked.

@@ -376,7 +376,10 @@ TEST(PlannerStage, ACandidateWhoseOwnOrientationCollidesIsTakenTurned) {
   config.arm.enabled = true;
   config.arm.time_budget_s = 20;
   config.arm.grasp_time_budget_s = 20;
-  config.arm.turn_ik_attempts = 20;  // IK restarts are timed: many, for a loaded test machine
+  // IK restarts are timed: many, and time enough for each, for a loaded test machine (the turns
+  // before the reachable one collide in the gripper check, so no IK is spent on them).
+  config.arm.turn_ik_attempts = 20;
+  config.arm.ik_time_budget_s = 0.2;
   const GraspProposal proposed = top_grasp();
 
   config.arm.turn_step_deg = 0;

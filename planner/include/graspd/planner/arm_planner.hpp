@@ -30,6 +30,7 @@ struct ArmPlannerOptions {
   std::string planner = "RRTConnect";  ///< OMPL geometric planner: RRTConnect, RRT, BiTRRT, KPIECE1, LBKPIECE1, PRM
   double sample_period = 0.05;     ///< s between trajectory points at most
   uint64_t seed = 1;               ///< of the IK restarts
+  double ik_time_budget_s = 0.005; ///< s for one IK solve at the grasp, restarts included
 };
 
 enum class ArmPlanStatus {

@@ -31,6 +31,9 @@ struct ArmPlanningConfig {
   /// IK solutions at the grasp tried for an orientation other than the proposer's (the
   /// proposer's gets ArmPlannerOptions' six): fewer, so that many turns fit the budget.
   int turn_ik_attempts = 2;
+  /// s of wall time for one IK solve at the grasp, its restarts included (TRAC-IK's 5 ms); a
+  /// slower or busier machine may want more
+  double ik_time_budget_s = 0.005;
   /// "obstacle": planned in a stream's kept map (perception.map kept), the arm moves only through
   /// space seen free: the border of the space never seen is an obstacle to it (docs/service.md
   /// "Unseen space and the arm"); "free": unseen space is free for the arm, as in a frame's own map.
