@@ -68,7 +68,7 @@ NetArch arch_from_json(const json& a) {
 }
 
 struct TrainSettings {
-  std::string data;
+  std::vector<std::string> data;  ///< dataset folders: one, or chunks made with different seeds
   int steps = 3000, batch = 8, crop_rows = 240, crop_cols = 320;
   double learning_rate = 1e-3;
   uint64_t seed = 1;
@@ -79,7 +79,9 @@ struct TrainSettings {
   NetArch arch;
 
   json to_json() const {
-    return {{"data", fs::absolute(data).string()},
+    std::vector<std::string> folders;
+    for (const auto& d : data) folders.push_back(fs::absolute(d).string());
+    return {{"data", folders},
             {"steps", steps},
             {"batch", batch},
             {"crop", {crop_rows, crop_cols}},
@@ -89,7 +91,8 @@ struct TrainSettings {
             {"validate_every", validate_every},
             {"validation_images", validation_images},
             {"loss", {{"positive_weight", loss.positive_weight}, {"rotation_weight", loss.rotation_weight},
-                      {"width_weight", loss.width_weight}}},
+                      {"width_weight", loss.width_weight},
+                      {"rotation_target", loss.rotation_target == RotationTarget::nearest ? "nearest" : "label"}}},
             {"arch", arch_to_json(arch)}};
   }
 };
@@ -98,16 +101,26 @@ struct TrainSettings {
 struct DataFacts {
   inference::GpnetInputConfig input;
   double max_opening = 0.08;
-  std::string fingerprint;  ///< of manifest.json
+  std::string fingerprint;  ///< of manifest.json; of several chunks, theirs joined by ","
 };
 
-DataFacts data_facts(const std::string& data, const datagen::Manifest& m) {
+DataFacts data_facts(const std::vector<std::string>& data, const datagen::Manifest& m) {
   DataFacts f;
   f.input.min_depth = m.generator.at("image").at("min_depth").get<double>();
   f.input.max_depth = m.generator.at("image").at("max_depth").get<double>();
   f.max_opening = m.generator.at("gripper").at("max_opening").get<double>();
-  f.fingerprint = file_fingerprint((fs::path(data) / "manifest.json").string()).value_or("unreadable");
+  for (const auto& d : data) {
+    if (!f.fingerprint.empty()) f.fingerprint += ",";
+    f.fingerprint += file_fingerprint((fs::path(d) / "manifest.json").string()).value_or("unreadable");
+  }
   return f;
+}
+
+/// A run's "data" setting: a list of folders, or the one folder of runs before chunks.
+std::vector<std::string> data_of(const json& settings) {
+  const json& d = settings.at("data");
+  if (d.is_string()) return {d.get<std::string>()};
+  return d.get<std::vector<std::string>>();
 }
 
 std::vector<datagen::ImageRecord> load(const std::vector<ImageRef>& refs) {
@@ -130,7 +143,7 @@ Batch training_batch(const TrainSettings& s, const TrainingSplit& split, const D
 }
 
 struct Validation {
-  double loss = 0, balanced_accuracy = 0, rotation_error_deg = 0, width_error_mm = 0;
+  double loss = 0, balanced_accuracy = 0, rotation_error_deg = 0, width_error_mm = 0, nearest_rotation_error_deg = 0;
 };
 
 Validation validate(Gpnet& net, const TrainSettings& s, const TrainingSplit& split, const DataFacts& f) {
@@ -153,6 +166,7 @@ Validation validate(Gpnet& net, const TrainSettings& s, const TrainingSplit& spl
   v.loss = n ? loss / static_cast<double>(n) : 0;
   v.balanced_accuracy = metrics.balanced_accuracy();
   v.rotation_error_deg = metrics.mean_rotation_error_deg();
+  v.nearest_rotation_error_deg = metrics.mean_nearest_rotation_error_deg();
   v.width_error_mm = metrics.mean_width_error_mm();
   return v;
 }
@@ -163,9 +177,9 @@ void plot_curves(const std::string& csv, const std::string& png) {
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);  // header
-  std::vector<std::array<double, 8>> rows;
+  std::vector<std::array<double, 11>> rows;
   while (std::getline(in, line)) {
-    std::array<double, 8> r{};
+    std::array<double, 11> r{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
     std::stringstream ss(line);
     std::string cell;
     for (size_t k = 0; k < r.size() && std::getline(ss, cell, ','); ++k) r[k] = cell.empty() ? NAN : std::stod(cell);
@@ -201,12 +215,15 @@ void plot_curves(const std::string& csv, const std::string& png) {
   series(5, Y1, cv::Scalar(30, 30, 220));    // validation loss
   series(6, Y2, cv::Scalar(30, 150, 30));    // balanced accuracy
   series(7, [&](double deg) { return Y2(std::min(1.0, deg / 90)); }, cv::Scalar(160, 60, 160));
+  series(10, [&](double deg) { return Y2(std::min(1.0, deg / 90)); }, cv::Scalar(0, 140, 255));
   const auto text = [&](const std::string& s, cv::Point p, const cv::Scalar& c) {
     cv::putText(img, s, p, cv::FONT_HERSHEY_SIMPLEX, 0.5, c, 1, cv::LINE_AA);
   };
   text("loss (log10 " + cv::format("%.2f .. %.2f", lo, hi) + "): training (blue), validation (red)", {left, top - 10},
        cv::Scalar(0, 0, 0));
-  text("validation: balanced accuracy 0..1 (green), rotation error 0..90 deg (purple)", {left, mid + 12},
+  text("validation: balanced accuracy 0..1 (green), rotation error 0..90 deg to the label (purple), to the nearest "
+       "equally good (orange)",
+       {left, mid + 12},
        cv::Scalar(0, 0, 0));
   text("step 0", {left, H - 15}, cv::Scalar(0, 0, 0));
   text(cv::format("step %.0f", max_step), {W - right - 90, H - 15}, cv::Scalar(0, 0, 0));
@@ -290,14 +307,15 @@ int run_training(const TrainSettings& s, const std::string& run_dir, int threads
     spdlog::info("continuing {} at step {}", run_dir, step);
   } else {
     std::ofstream(csv) << "step,train_loss,quality,rotation,width,val_loss,val_balanced_accuracy,val_rotation_deg,"
-                          "val_width_mm,seconds\n";
+                          "val_width_mm,seconds,val_nearest_rotation_deg\n";
   }
   std::ofstream(settings_file) << settings.dump(2) << "\n";
   int64_t parameters = 0;
   for (const auto& p : net->parameters()) parameters += p.numel();
   spdlog::info("training {} parameters on {} images ({} validation) of {}: {} steps of {} crops {}x{}, {} threads, "
                "commit {}",
-               parameters, split->train.size(), split->validation.size(), s.data, s.steps, s.batch, s.crop_rows,
+               parameters, split->train.size(), split->validation.size(), settings.at("data").dump(), s.steps, s.batch,
+               s.crop_rows,
                s.crop_cols, threads, source_commit());
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -335,13 +353,14 @@ int run_training(const TrainSettings& s, const std::string& run_dir, int threads
     }
     if (!validating) continue;
     const Validation v = split->validation.empty() ? Validation{} : validate(net, s, *split, facts);
-    spdlog::info("validation at step {}: loss {:.4f}, balanced accuracy {:.3f}, rotation error {:.1f} deg, width "
-                 "error {:.1f} mm",
-                 step, v.loss, v.balanced_accuracy, v.rotation_error_deg, v.width_error_mm);
+    spdlog::info("validation at step {}: loss {:.4f}, balanced accuracy {:.3f}, rotation error {:.1f} deg to the "
+                 "label, {:.1f} deg to the nearest equally good, width error {:.1f} mm",
+                 step, v.loss, v.balanced_accuracy, v.rotation_error_deg, v.nearest_rotation_error_deg,
+                 v.width_error_mm);
     std::ofstream(csv, std::ios::app) << step << "," << window_loss / window << "," << window_q / window << ","
                                       << window_r / window << "," << window_w / window << "," << v.loss << ","
                                       << v.balanced_accuracy << "," << v.rotation_error_deg << "," << v.width_error_mm
-                                      << "," << elapsed << "\n";
+                                      << "," << elapsed << "," << v.nearest_rotation_error_deg << "\n";
     window_loss = window_q = window_r = window_w = 0;
     window = 0;
     torch::save(net, checkpoint.string());
@@ -349,6 +368,8 @@ int run_training(const TrainSettings& s, const std::string& run_dir, int threads
     std::ofstream(state_file) << json{{"step", step}, {"validation", {{"loss", v.loss},
                                                                        {"balanced_accuracy", v.balanced_accuracy},
                                                                        {"rotation_error_deg", v.rotation_error_deg},
+                                                                       {"nearest_rotation_error_deg",
+                                                                        v.nearest_rotation_error_deg},
                                                                        {"width_error_mm", v.width_error_mm}}}}
                                        .dump(2)
                               << "\n";
@@ -373,7 +394,7 @@ int export_run(const std::string& run_dir, const std::string& out, double thresh
   }
   const json settings = json::parse(std::ifstream(dir / "settings.json"));
   TrainSettings s;
-  s.data = settings.at("data").get<std::string>();
+  s.data = data_of(settings);
   s.validation_every_scene = settings.at("validation_every_scene").get<int>();
   s.arch = arch_from_json(settings.at("arch"));
   auto split = split_dataset(s.data, s.validation_every_scene);
@@ -391,13 +412,13 @@ int export_run(const std::string& run_dir, const std::string& out, double thresh
 /// it (OpenCV DNN on the ONNX file), over whole images: balanced accuracy of the quality map at
 /// labelled pixels (0.5), rotation and width errors at positives.
 int evaluate_model(const std::string& onnx, const std::string& data, int max_images, const std::string& json_out) {
-  auto split = split_dataset(data, 0);  // no validation split: every scene is held out from the model
+  auto split = split_dataset({data}, 0);  // no validation split: every scene is held out from the model
   if (!split) {
     spdlog::error("{}", split.error());
     return 1;
   }
   const auto info = inference::read_gpnet_model_info(onnx);
-  const DataFacts facts = data_facts(data, split->manifest);
+  const DataFacts facts = data_facts({data}, split->manifest);
   if (std::abs(info.max_opening - facts.max_opening) > 1e-6) {
     spdlog::error("{} is for a {:.3f} m opening, the dataset's gripper opens {:.3f} m", onnx, info.max_opening,
                   facts.max_opening);
@@ -429,6 +450,7 @@ int evaluate_model(const std::string& onnx, const std::string& data, int max_ima
                 {"true_positive_rate", m.positives ? m.true_positives / m.positives : 0.0},
                 {"true_negative_rate", m.negatives ? m.true_negatives / m.negatives : 0.0},
                 {"rotation_error_deg", m.mean_rotation_error_deg()},
+                {"nearest_rotation_error_deg", m.mean_nearest_rotation_error_deg()},
                 {"width_error_mm", m.mean_width_error_mm()},
                 {"positive_pixels", m.positives},
                 {"negative_pixels", m.negatives}};
@@ -441,13 +463,15 @@ int evaluate_model(const std::string& onnx, const std::string& data, int max_ima
   j["images"] = n;
   for (const auto& [kind, m] : per_kind) j["per_kind"][kind] = report(m);
   spdlog::info("{} on {} ({} images): balanced accuracy {:.3f} (positives {:.3f}, negatives {:.3f}), rotation "
-               "error {:.1f} deg, width error {:.1f} mm",
+               "error {:.1f} deg to the label, {:.1f} deg to the nearest equally good, width error {:.1f} mm",
                fs::path(onnx).filename().string(), data, n, metrics.balanced_accuracy(),
                j["true_positive_rate"].get<double>(), j["true_negative_rate"].get<double>(),
-               metrics.mean_rotation_error_deg(), metrics.mean_width_error_mm());
+               metrics.mean_rotation_error_deg(), metrics.mean_nearest_rotation_error_deg(), metrics.mean_width_error_mm());
   for (const auto& [kind, m] : per_kind) {
-    spdlog::info("  {:<12} balanced accuracy {:.3f}, rotation error {:.1f} deg, width error {:.1f} mm ({} positive px)",
-                 kind, m.balanced_accuracy(), m.mean_rotation_error_deg(), m.mean_width_error_mm(), m.positives);
+    spdlog::info("  {:<12} balanced accuracy {:.3f}, rotation error {:.1f} / {:.1f} deg, width error {:.1f} mm ({} "
+                 "positive px)",
+                 kind, m.balanced_accuracy(), m.mean_rotation_error_deg(), m.mean_nearest_rotation_error_deg(),
+                 m.mean_width_error_mm(), m.positives);
   }
   if (!json_out.empty()) {
     std::ofstream(json_out) << j.dump(2) << "\n";
@@ -472,7 +496,15 @@ int main(int argc, char** argv) {
   std::string run_dir;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<int> crop{s.crop_rows, s.crop_cols};
-  tr->add_option("--data", s.data, "dataset folder (graspd-datagen generate)")->required();
+  tr->add_option("--data", s.data,
+                 "dataset folders (graspd-datagen generate): one, or chunks made with different seeds")
+      ->required()
+      ->expected(1, 1000);
+  std::string rotation_target = "nearest";
+  tr->add_option("--rotation-target", rotation_target,
+                 "what the rotation loss fits at a positive: the nearest of its equally good orientations, or the "
+                 "label's one")
+      ->check(CLI::IsMember({"nearest", "label"}));
   tr->add_option("--out", run_dir, "run folder (created; an existing run is continued)")->required();
   tr->add_option("--steps", s.steps, "training steps in all (a finished run can be continued to more)")
       ->check(CLI::Range(1, 10000000));
@@ -534,6 +566,7 @@ int main(int argc, char** argv) {
     install_shutdown_handlers();
     if (*ex) return export_run(export_dir, export_out, threshold);
     if (*ev) return evaluate_model(eval_model, eval_data, eval_images, eval_json);
+    s.loss.rotation_target = rotation_target == "label" ? RotationTarget::label : RotationTarget::nearest;
     s.crop_rows = crop[0];
     s.crop_cols = crop[1];
     s.arch.stem = widths[0];

@@ -22,6 +22,15 @@ struct GpnetProposer::Net {
   cv::Mat1f quality, dilated;
 };
 
+Eigen::Matrix3d gpnet_grasp_rotation(const Eigen::Quaterniond& q, const Eigen::Vector3d& contact_camera, double width) {
+  Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  if ((contact_camera + width * R.col(0)).norm() < contact_camera.norm()) {
+    R.col(0) = -R.col(0);  // the half turn about z
+    R.col(1) = -R.col(1);
+  }
+  return R;
+}
+
 GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConfig& gripper)
     : config_(inference),
       gripper_(gripper),
@@ -97,8 +106,8 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
       g.v = v;
       g.confidence = p.quality;
       g.contact_camera = in.camera.deproject(u, v, depth(v, u));
-      g.T_camera_grasp.linear() = r.normalized().toRotationMatrix();
       g.width = std::clamp(static_cast<double>(p.width), 0.0, 1.0) * gripper_.max_opening;
+      g.T_camera_grasp.linear() = gpnet_grasp_rotation(r, g.contact_camera, g.width);
       g.T_camera_grasp.translation() = g.contact_camera + 0.5 * g.width * g.T_camera_grasp.linear().col(0);
       candidates.push_back(g);
     }

@@ -76,6 +76,18 @@ GpnetOutputs split_head(const torch::Tensor& head) {
   return o;
 }
 
+namespace {
+
+/// |q . q^| at each positive pixel for the nearest of its equally good orientations: (P).
+torch::Tensor nearest_alignment(const torch::Tensor& rotation, const GpnetTargets& t) {
+  const torch::Tensor q = rotation.permute({0, 2, 3, 1}).reshape({-1, 4}).index_select(0, t.positive_index);
+  return (q.unsqueeze(1) * t.equally_good).sum(2).abs().amax(1);
+}
+
+bool has_equally_good(const GpnetTargets& t) { return t.equally_good.defined() && t.equally_good.size(0) > 0; }
+
+}  // namespace
+
 LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& t, const LossConfig& c) {
   const torch::Tensor positive = t.label == 2, labelled = t.label > 0;
   const torch::Tensor weight =
@@ -86,8 +98,12 @@ LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& t, const LossC
       out.quality_logit, target, F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
   l.quality = (bce * weight).sum() / weight.sum().clamp_min(1);
   const torch::Tensor n_pos = positive.sum().to(torch::kFloat).clamp_min(1);
-  const torch::Tensor dot = (out.rotation * t.rotation).sum(1).abs();
-  l.rotation = ((1 - dot) * positive).sum() / n_pos;
+  if (c.rotation_target == RotationTarget::nearest && has_equally_good(t)) {
+    l.rotation = (1 - nearest_alignment(out.rotation, t)).sum() / n_pos;
+  } else {
+    const torch::Tensor dot = (out.rotation * t.rotation).sum(1).abs();
+    l.rotation = ((1 - dot) * positive).sum() / n_pos;
+  }
   l.width = ((out.width - t.width).abs() * positive).sum() / n_pos;
   l.total = l.quality + c.rotation_weight * l.rotation + c.width_weight * l.width;
   return l;
@@ -104,7 +120,12 @@ void Metrics::add(const GpnetOutputs& out, const GpnetTargets& t, double max_ope
   true_positives += static_cast<double>((yes & positive).sum().item<int64_t>());
   true_negatives += static_cast<double>((~yes & negative).sum().item<int64_t>());
   const torch::Tensor dot = (rotation * t.rotation).sum(1).abs().clamp_max(1);
-  rotation_error_deg += (2 * torch::acos(dot) * 180 / M_PI * positive).sum().item<double>();
+  const double label_error = (2 * torch::acos(dot) * 180 / M_PI * positive).sum().item<double>();
+  rotation_error_deg += label_error;
+  nearest_rotation_error_deg +=
+      has_equally_good(t)
+          ? (2 * torch::acos(nearest_alignment(rotation, t).clamp_max(1)) * 180 / M_PI).sum().item<double>()
+          : label_error;
   width_error_m += ((width - t.width).abs() * positive).sum().item<double>() * max_opening;
 }
 
@@ -149,6 +170,11 @@ BatchTensors to_tensors(Batch batch) {
   t.target.label = view(t.raw.label, {n, r, c});
   t.target.rotation = view(t.raw.rotation, {n, 4, r, c});
   t.target.width = view(t.raw.width, {n, r, c});
+  const auto p = static_cast<int64_t>(t.raw.positive_index.size());
+  if (p > 0) {
+    t.target.positive_index = torch::from_blob(t.raw.positive_index.data(), {p}, torch::kInt64);
+    t.target.equally_good = view(t.raw.equally_good, {p, t.raw.orientations, 4});
+  }
   return t;
 }
 

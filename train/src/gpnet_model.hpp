@@ -60,6 +60,15 @@ struct GpnetTargets {
   torch::Tensor label;     ///< (N, H, W) float: 0 unlabelled, 1 negative, 2 positive
   torch::Tensor rotation;  ///< (N, 4, H, W)
   torch::Tensor width;     ///< (N, H, W), share of max_opening
+  /// Per positive pixel (P of them): its index in (N, H, W) flattened (int64), and (P, K, 4) its
+  /// equally good orientations. Undefined: the label's orientation is the only one.
+  torch::Tensor positive_index, equally_good;
+};
+
+/// The orientation the rotation loss fits at a positive pixel.
+enum class RotationTarget {
+  label,    ///< the label's one orientation (the first model's loss)
+  nearest,  ///< the nearest of its equally good orientations (datagen::equally_good_orientations)
 };
 
 /// A batch (training_data.hpp) and tensors that view its memory: input (N, 2, H, W) and targets.
@@ -74,26 +83,30 @@ struct LossConfig {
   double positive_weight = 100;  ///< a positive pixel's weight in the quality loss (GP-net+: 100 vs 1)
   double rotation_weight = 0.1;  ///< lambda_r (thesis eq. 4.1)
   double width_weight = 0.1;     ///< lambda_w (thesis eq. 4.1)
+  RotationTarget rotation_target = RotationTarget::nearest;
 };
 
 struct LossParts {
   torch::Tensor total, quality, rotation, width;
 };
 
-/// Quality: binary cross-entropy at labelled pixels, positives weighted; rotation 1 - |q . q^| and
-/// width |nu - nu^| at positives, each a mean over its pixels.
+/// Quality: binary cross-entropy at labelled pixels, positives weighted; rotation 1 - |q . q^| (q^
+/// the label, or with RotationTarget::nearest the equally good orientation nearest q, where the
+/// targets have them) and width |nu - nu^| at positives, each a mean over its pixels.
 LossParts gpnet_loss(const GpnetOutputs& out, const GpnetTargets& target, const LossConfig& config);
 
 /// Validation metrics at labelled pixels.
 struct Metrics {
   double positives = 0, negatives = 0;          ///< labelled pixels seen
   double true_positives = 0, true_negatives = 0;  ///< quality >= 0.5 at positives, < 0.5 at negatives
-  double rotation_error_deg = 0;                ///< summed at positives: 2 acos |q . q^|
+  double rotation_error_deg = 0;                ///< summed at positives: 2 acos |q . q^|, q^ the label
+  double nearest_rotation_error_deg = 0;        ///< the same to the nearest equally good orientation
   double width_error_m = 0;                     ///< summed at positives
 
   void add(const GpnetOutputs& out, const GpnetTargets& target, double max_opening);
   double balanced_accuracy() const;
   double mean_rotation_error_deg() const { return positives ? rotation_error_deg / positives : 0; }
+  double mean_nearest_rotation_error_deg() const { return positives ? nearest_rotation_error_deg / positives : 0; }
   double mean_width_error_mm() const { return positives ? 1000 * width_error_m / positives : 0; }
 };
 

@@ -1,24 +1,43 @@
 #include "training_data.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace graspd::train {
 
-tl::expected<TrainingSplit, std::string> split_dataset(const std::string& dir, int validation_every) {
-  auto manifest = datagen::read_manifest(dir);
-  if (!manifest) return tl::unexpected(manifest.error());
+tl::expected<TrainingSplit, std::string> split_dataset(const std::vector<std::string>& dirs, int validation_every) {
+  if (dirs.empty()) return tl::unexpected(std::string("no dataset given"));
   TrainingSplit split;
-  split.manifest = *manifest;
-  for (int s = 0; s < manifest->scenes; ++s) {
-    const std::string folder = datagen::scene_dir(dir, s);
-    auto scene = datagen::read_scene_json(folder);
-    if (!scene) return tl::unexpected(scene.error());
-    if (!*scene) continue;  // unfinished
-    const int images = (**scene).at("images").get<int>();
-    auto& to = validation_every > 1 && s % validation_every == validation_every - 1 ? split.validation : split.train;
-    for (int i = 0; i < images; ++i) to.push_back({folder, s, i});
+  for (size_t d = 0; d < dirs.size(); ++d) {
+    const std::string& dir = dirs[d];
+    auto manifest = datagen::read_manifest(dir);
+    if (!manifest) return tl::unexpected(manifest.error());
+    if (d == 0) {
+      split.manifest = *manifest;
+    } else {
+      for (const char* key : {"/image/min_depth", "/image/max_depth", "/gripper/max_opening", "/labels/rotations"}) {
+        const nlohmann::json::json_pointer at(key);
+        if (manifest->generator.value(at, nlohmann::json()) != split.manifest.generator.value(at, nlohmann::json())) {
+          return tl::unexpected("'" + dir + "' differs from '" + dirs.front() + "' in " + key +
+                                ": the chunks of one training must agree on what the network learns for");
+        }
+      }
+      const PinholeCamera &a = manifest->camera, &b = split.manifest.camera;
+      if (a.width != b.width || a.height != b.height || a.fx != b.fx || a.fy != b.fy || a.cx != b.cx || a.cy != b.cy) {
+        return tl::unexpected("'" + dir + "' has another camera than '" + dirs.front() + "'");
+      }
+    }
+    for (int s = 0; s < manifest->scenes; ++s) {
+      const std::string folder = datagen::scene_dir(dir, s);
+      auto scene = datagen::read_scene_json(folder);
+      if (!scene) return tl::unexpected(scene.error());
+      if (!*scene) continue;  // unfinished
+      const int images = (**scene).at("images").get<int>();
+      auto& to = validation_every > 1 && s % validation_every == validation_every - 1 ? split.validation : split.train;
+      for (int i = 0; i < images; ++i) to.push_back({folder, s, i});
+    }
   }
-  if (split.train.empty()) return tl::unexpected("'" + dir + "' has no finished scene to train on");
+  if (split.train.empty()) return tl::unexpected("'" + dirs.front() + "' has no finished scene to train on");
   return split;
 }
 
@@ -36,6 +55,7 @@ Batch make_batch(const std::vector<datagen::ImageRecord>& images, int rows, int 
   b.label.assign(plane * images.size(), 0.0f);
   b.rotation.assign(4 * plane * images.size(), 0.0f);
   b.width.assign(plane * images.size(), 0.0f);
+  std::vector<std::vector<Eigen::Quaternionf>> good;
   for (size_t k = 0; k < images.size(); ++k) {
     const datagen::ImageRecord& im = images[k];
     if (im.depth.rows < rows || im.depth.cols < cols) throw std::invalid_argument("crop larger than the image");
@@ -61,6 +81,16 @@ Batch make_batch(const std::vector<datagen::ImageRecord>& images, int rows, int 
       q[2 * plane + at] = p.qy;
       q[3 * plane + at] = p.qz;
       w[at] = static_cast<float>(p.width / max_opening);
+      b.positive_index.push_back(static_cast<int64_t>(plane * k + at));
+      good.push_back(datagen::equally_good_orientations(p));
+      b.orientations = std::max(b.orientations, static_cast<int>(good.back().size()));
+    }
+  }
+  b.equally_good.reserve(good.size() * static_cast<size_t>(b.orientations) * 4);
+  for (const auto& set : good) {
+    for (int j = 0; j < b.orientations; ++j) {
+      const Eigen::Quaternionf& q = set[std::min(static_cast<size_t>(j), set.size() - 1)];
+      b.equally_good.insert(b.equally_good.end(), {q.w(), q.x(), q.y(), q.z()});
     }
   }
   return b;

@@ -25,9 +25,12 @@ struct TrainingSplit {
   std::vector<ImageRef> train, validation;
 };
 
-/// The images of a dataset's finished scenes; every validation_every-th scene (index % n == n - 1)
-/// validates, so the two never share a scene. An error when the dataset is unreadable or empty.
-tl::expected<TrainingSplit, std::string> split_dataset(const std::string& dir, int validation_every);
+/// The images of the finished scenes of one or more datasets (chunks made with different seeds);
+/// every validation_every-th scene of each (index % n == n - 1) validates, so the two never share
+/// a scene. The manifest is the first dataset's; the others must agree with it on what the
+/// network learns for (depth range, gripper, camera). An error when a dataset is unreadable, they
+/// disagree, or there is nothing to train on.
+tl::expected<TrainingSplit, std::string> split_dataset(const std::vector<std::string>& dirs, int validation_every);
 
 /// One batch: n crops of rows x cols, channel first.
 struct Batch {
@@ -36,6 +39,12 @@ struct Batch {
   std::vector<float> label;     ///< n x rows x cols: 0 unlabelled, 1 negative, 2 positive
   std::vector<float> rotation;  ///< n x 4 x rows x cols: quaternion w, x, y, z at positives
   std::vector<float> width;     ///< n x rows x cols: width / max_opening at positives
+  /// Per positive pixel in the crops: its index in n x rows x cols, and `orientations` x 4 floats,
+  /// its equally good orientations (datagen::equally_good_orientations, the label first), the
+  /// last repeated where it has fewer.
+  std::vector<int64_t> positive_index;
+  std::vector<float> equally_good;
+  int orientations = 0;
 };
 
 /// A batch of `images` cropped to rows x cols: at random offsets from `rng`, or centred when rng is

@@ -152,6 +152,20 @@ void expect_maps_become_grasps(int format_version, int stem_decoder, int stride)
   }
 }
 
+TEST(GpnetProposer, AnOrientationWhoseOtherContactIsNearerTheCameraIsReadTurnedAboutItsApproach) {
+  const Eigen::Vector3d contact(0.1, 0.0, 0.6);
+  const double width = 0.05;
+  // x away from the camera (the other contact behind): as the network said.
+  const Eigen::Quaterniond away(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(gpnet_grasp_rotation(away, contact, width).isApprox(away.toRotationMatrix()));
+  // The same grasp turned 180 deg about its approach: x back toward the camera. Read as the first.
+  const Eigen::Quaterniond toward = away * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  const Eigen::Matrix3d R = gpnet_grasp_rotation(toward, contact, width);
+  EXPECT_TRUE(R.isApprox(away.toRotationMatrix(), 1e-9)) << R;
+  EXPECT_NEAR(R.determinant(), 1, 1e-9);
+  EXPECT_GE((contact + width * R.col(0)).norm(), contact.norm());
+}
+
 TEST(GpnetProposer, MapsBecomeGraspsAtValidPixelsInsideTheTargetAndApart) { expect_maps_become_grasps(3, 16, 4); }
 
 TEST(GpnetProposer, AHeadAtAnEighthOfTheFrameIsReadAtItsStride) { expect_maps_become_grasps(3, 0, 8); }

@@ -96,6 +96,55 @@ TEST(Training, TheLossLooksAtLabelledPixelsOnly) {
   EXPECT_LT(gpnet_loss(split_head(good), t, {}).quality.item<double>(), base.quality.item<double>());
 }
 
+TEST(Training, TheRotationLossFitsTheNearestEquallyGoodOrientation) {
+  // One positive pixel whose label is the identity; a half turn about the approach (z) is as good.
+  GpnetTargets t;
+  t.label = torch::tensor({2.0f, 1.0f}).view({1, 1, 2});
+  t.rotation = torch::zeros({1, 4, 1, 2});
+  t.rotation.select(1, 0).fill_(1);
+  t.width = torch::full({1, 1, 2}, 0.5f);
+  t.positive_index = torch::tensor({int64_t{0}});
+  t.equally_good = torch::tensor({1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f}).view({1, 2, 4});
+  // The network says the half turn (w x y z = 0 0 0 1).
+  torch::Tensor head = torch::zeros({1, inference::kGpnetHeadChannels, 1, 2});
+  head.select(1, 4).fill_(1);
+  const GpnetOutputs out = split_head(head);
+  LossConfig label, nearest;
+  label.rotation_target = RotationTarget::label;
+  nearest.rotation_target = RotationTarget::nearest;
+  EXPECT_NEAR(gpnet_loss(out, t, nearest).rotation.item<double>(), 0, 1e-6);
+  EXPECT_NEAR(gpnet_loss(out, t, label).rotation.item<double>(), 1, 1e-6);  // 1 - |q . q^| = 1
+  Metrics m;
+  m.add(out, t, 0.08);
+  EXPECT_NEAR(m.mean_rotation_error_deg(), 180, 1e-3);
+  EXPECT_NEAR(m.mean_nearest_rotation_error_deg(), 0, 0.5);  // float acos near 1
+  // Targets without equally good orientations: the label's one, whichever the config asks for.
+  GpnetTargets plain = t;
+  plain.positive_index = plain.equally_good = torch::Tensor();
+  EXPECT_NEAR(gpnet_loss(out, plain, nearest).rotation.item<double>(), 1, 1e-6);
+}
+
+TEST(Training, ABatchListsEveryPositiveInItsCropsWithItsEquallyGoodOrientations) {
+  const auto images = tiny_dataset();
+  std::mt19937_64 rng(4);
+  const Batch b = make_batch(images, 96, 128, {}, 0.08, &rng);
+  size_t positives = 0;
+  for (const float l : b.label) positives += l == 2;
+  ASSERT_EQ(b.positive_index.size(), positives);
+  ASSERT_EQ(b.equally_good.size(), positives * static_cast<size_t>(b.orientations) * 4);
+  const size_t plane = static_cast<size_t>(b.rows) * static_cast<size_t>(b.cols);
+  for (size_t k = 0; k < positives; ++k) {
+    const auto at = static_cast<size_t>(b.positive_index[k]);
+    EXPECT_EQ(b.label[at], 2.0f);
+    // The first is the label, the rotation target at that pixel.
+    const size_t image = at / plane, pixel = at % plane;
+    for (size_t c = 0; c < 4; ++c) {
+      EXPECT_FLOAT_EQ(b.equally_good[k * static_cast<size_t>(b.orientations) * 4 + c],
+                      b.rotation[(image * 4 + c) * plane + pixel]);
+    }
+  }
+}
+
 TEST(Export, OpenCvDnnComputesWhatLibtorchComputes) {
   torch::manual_seed(2);
   NetArch pooled;  // input pooling and a decoder level at the stem: every kind of op, the head at 1/4

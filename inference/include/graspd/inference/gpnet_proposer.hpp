@@ -11,11 +11,19 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "graspd/inference/gpnet_input.hpp"
 #include "graspd/inference/gpnet_model.hpp"
 #include "graspd/inference/proposer.hpp"
 
 namespace graspd::inference {
+
+/// The grasp frame's rotation (camera frame) of the network's quaternion `q` at the visible contact
+/// `contact_camera`, for a grasp `width` wide: x runs from the visible contact to the other, which
+/// lies no nearer the camera. A parallel jaw turned 180 deg about its approach is the same grasp,
+/// and the training counts both as one, so an x that runs back toward the camera is read turned.
+Eigen::Matrix3d gpnet_grasp_rotation(const Eigen::Quaterniond& q, const Eigen::Vector3d& contact_camera, double width);
 
 class GpnetProposer final : public Proposer {
  public:
