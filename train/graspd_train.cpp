@@ -221,9 +221,7 @@ void plot_curves(const std::string& csv, const std::string& png) {
   };
   text("loss (log10 " + cv::format("%.2f .. %.2f", lo, hi) + "): training (blue), validation (red)", {left, top - 10},
        cv::Scalar(0, 0, 0));
-  text("validation: balanced accuracy 0..1 (green), rotation error 0..90 deg to the label (purple), to the nearest "
-       "equally good (orange)",
-       {left, mid + 12},
+  text("validation: accuracy 0..1 (green), rotation error 0..90 deg: label (purple), nearest (orange)", {left, mid + 12},
        cv::Scalar(0, 0, 0));
   text("step 0", {left, H - 15}, cv::Scalar(0, 0, 0));
   text(cv::format("step %.0f", max_step), {W - right - 90, H - 15}, cv::Scalar(0, 0, 0));

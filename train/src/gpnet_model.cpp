@@ -215,10 +215,13 @@ double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const t
   // Compared as graspd reads them: a trained head's logits reach tens, where float rounding alone
   // differs by 1e-4 without changing a confidence. The quaternion before its normalisation: that
   // divides a difference by |q|, which the network leaves small where it sees no grasp (1.9e-4
-  // there on a trained model whose raw channels agree to 2.7e-5).
+  // there on a trained model whose raw channels agree to 2.7e-5). Where |q| exceeds 1 the
+  // difference is taken relative to it, as float rounding is: a model trained to 6000 steps on
+  // 1,200 scenes has |q| up to tens and differs by 1.4e-4 there, a change of 1e-5 in its grasp.
   const auto read = [stride](const torch::Tensor& head) { return split_head(upsample(head, stride)); };
   const GpnetOutputs a = read(expected), b = read(got);
-  const auto quaternion = [stride](const torch::Tensor& head) { return upsample(head, stride).slice(1, 1, 5); };
+  const torch::Tensor length = upsample(expected, stride).slice(1, 1, 5).norm(2, 1, true).clamp_min(1);
+  const auto quaternion = [&](const torch::Tensor& head) { return upsample(head, stride).slice(1, 1, 5) / length; };
   double worst = 0;
   size_t k = 0;
   for (const auto& [x, y] : {std::pair{torch::sigmoid(a.quality_logit), torch::sigmoid(b.quality_logit)},

@@ -133,7 +133,8 @@ class OnnxGpnet {
 
 /// Runs one input (N, 2, H, W) through the module (eval mode) and through OpenCV DNN on the ONNX
 /// file: the largest absolute difference of quality and width as graspd reads the heads, and of the
-/// quaternion before its normalisation (infinity when their sizes differ).
+/// quaternion before its normalisation, relative to its length where that exceeds 1 (float
+/// rounding is relative; infinity when their sizes differ).
 /// Leaves the module in the mode it was in. per_output, when given, receives the three maxima
 /// (quality, rotation, width).
 double largest_onnx_difference(Gpnet& net, const std::string& onnx_path, const torch::Tensor& input,
