@@ -46,7 +46,7 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   x_local.cwiseAbs().maxCoeff(&axis);
   EXPECT_LT(std::acos(std::min(1.0, std::abs(x_local[axis]))), 25 * M_PI / 180);
   const double face_distance = axis == 0 ? 0.05 : axis == 1 ? 0.07 : 0.10;
-  EXPECT_NEAR(best.width, face_distance, 0.004);
+  EXPECT_NEAR(best.width, face_distance, 0.01);  // the network's widths: 11.5 mm off on held-out scenes
   EXPECT_LE(best.T_base_grasp.linear().col(2).z(), 0.1) << "approach from below the table";
   // Both frames describe the same grasp.
   const Eigen::Isometry3d T_base_camera = make_request(named_scene("box", yaw), {}).camera.T_base_camera;
@@ -129,13 +129,20 @@ TEST_F(Service, StandingCylinderClosesThroughItsAxis) {
   EXPECT_LT(std::abs(c.dot(n.normalized())), 0.015);
 }
 
-// With the analytic proposer: nothing on a box wider than the gripper opens, nor on the table.
-// (GP-net+ gets one grasp on this view, on a mixed pixel beyond the box's far edge: models/gpnet.md
-// "Limits".)
+// Nothing on a box wider than the gripper opens, nor on the table: from GP-net+ (the default) and
+// from the analytic proposer.
+TEST_F(Service, BoxWiderThanTheGripperGetsNoGraspAndNorDoesTheTable) {
+  start(103);
+  auto result = client().request(make_request(named_scene("wide-box"), {}), 20s);
+  ASSERT_TRUE(result) << result.error();
+  ASSERT_TRUE(result->ok) << result->message;
+  EXPECT_TRUE(result->grasps.empty()) << result->grasps.size() << " from GP-net+";
+}
+
 TEST_F(Service, BoxWiderThanTheGripperGetsNoAnalyticGraspAndNorDoesTheTable) {
   const auto dir = testing::scratch_dir();
   std::ofstream((dir / "analytic.yaml").string()) << "inference:\n  proposer: analytic\n";
-  start(103, {"--config", (dir / "analytic.yaml").string()});
+  start(194, {"--config", (dir / "analytic.yaml").string()});
   auto result = client().request(make_request(named_scene("wide-box"), {}), 20s);
   ASSERT_TRUE(result) << result.error();
   ASSERT_TRUE(result->ok) << result->message;

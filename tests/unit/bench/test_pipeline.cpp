@@ -38,11 +38,10 @@ TEST(Pipeline, StandingCylinderSeenLowGetsAGraspThroughItsAxis) {
   EXPECT_LT(closing_line_to_axis(best), 0.015);
 }
 
-// A box wider than the gripper opens (20 cm) cannot be grasped, from any side: the analytic proposer
-// gets no grasp past the planner, the arm's turned orientations included. (GP-net+ gets one from
-// this view, on a mixed pixel in the air beyond the box's far edge: models/gpnet.md "Limits".)
-TEST(Pipeline, BoxWiderThanTheGripperGetsNoAnalyticGrasp) {
-  for (const char* proposer : {"analytic"}) {
+// A box wider than the gripper opens (20 cm) cannot be grasped, from any side: neither proposer
+// gets a grasp past the planner, the arm's turned orientations included.
+TEST(Pipeline, BoxWiderThanTheGripperGetsNoGrasp) {
+  for (const char* proposer : {"analytic", "gpnet"}) {
     for (const bool arm : {false, true}) {
       Config config;
       config.inference.proposer = proposer;
