@@ -9,6 +9,7 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspd/common/gripper.hpp"
 #include "graspd/inference/nms.hpp"
 #include "graspd/inference/refinement.hpp"
 
@@ -23,12 +24,10 @@ struct GpnetProposer::Net {
 };
 
 Eigen::Matrix3d gpnet_grasp_rotation(const Eigen::Quaterniond& q, const Eigen::Vector3d& contact_camera, double width) {
-  Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  if ((contact_camera + width * R.col(0)).norm() < contact_camera.norm()) {
-    R.col(0) = -R.col(0);  // the half turn about z
-    R.col(1) = -R.col(1);
-  }
-  return R;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  if ((contact_camera + width * T.linear().col(0)).norm() < contact_camera.norm()) T = flipped_about_approach(T);
+  return T.linear();
 }
 
 GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConfig& gripper)
