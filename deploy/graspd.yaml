@@ -63,6 +63,7 @@ planner:
   max_upward_approach_deg: 10
   publish_colliding: false
   unseen_space: free           # free: unseen space counts as free (the thesis); avoid: the gripper approaches through seen space
+  back_off: 0.005              # m: a grasp that collides is tried this far back along its approach (within gripper.fingertip_offset)
   arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
     enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
     robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml

@@ -95,6 +95,7 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const formats::DepthR
   a.arm = std::move(plan.arm);
   a.choices = std::move(plan.choices);
   a.reachable = plan.reachable;
+  a.backed_off = plan.backed_off;
   a.arm_world_ms = plan.arm_world_ms;
   a.map = std::move(prepared->map);
   for (const auto& [check, n] : plan.rejected) a.rejected[planner::to_string(check)] += n;

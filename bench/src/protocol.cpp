@@ -106,6 +106,7 @@ class InProcessBackend final : public Backend {
     o.proposer_ms = answer->inference_ms;
     o.planner_ms = answer->planner_ms;
     o.rejections = answer->rejected;
+    o.backed_off = static_cast<int>(answer->backed_off);
     // Grasps in the world frame (the base's where the free gripper runs) for the overlays and
     // the trial.
     for (auto& g : o.grasps) {
@@ -247,6 +248,7 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
       }
       ++report.outcomes[a.outcome];
       for (const auto& [why, n] : o.rejections) report.rejections[why] += n;
+      report.backed_off += o.backed_off;
       report.log.push_back(a);
       if (on_attempt) on_attempt({report.log.back(), o.depth, o.T_world_camera, o.grasps});
     }
@@ -338,6 +340,7 @@ nlohmann::json ProtocolReport::to_json() const {
           {"per_shape", shapes},
           {"per_furniture", furniture},
           {"planner_rejections", rejections},
+          {"planner_backed_off", backed_off},
           {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"log", attempts_log},

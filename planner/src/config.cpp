@@ -31,6 +31,7 @@ void PlannerConfig::read(ConfigSection& r) {
   r.get("collision_margin", collision_margin).get("sweep_step", sweep_step)
       .get("max_upward_approach_deg", max_upward_approach_deg)
       .get("publish_colliding", publish_colliding).get("unseen_space", unseen_space)
+      .get("back_off", back_off)
       .sub("arm", [&](ConfigSection& a) { arm.read(a); })
       .sub("scene", [&](ConfigSection& s) { scene.read(s); });
 }
@@ -44,6 +45,7 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, unseen_space == "free" || unseen_space == "contact" || unseen_space == "avoid",
           "planner.unseen_space must be 'free' (unseen counts as free), 'contact' (the visible contact must have been "
           "seen) or 'avoid' (the whole approach through seen space)");
+  require(e, back_off >= 0 && back_off <= 0.05, "planner.back_off must be in [0, 0.05] m");
   for (auto& m : arm.validate()) e.push_back(std::move(m));
   for (auto& m : scene.validate()) e.push_back(std::move(m));
   return e;
@@ -104,6 +106,7 @@ void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
   s.emit("collision_margin", collision_margin);
   s.emit("max_upward_approach_deg", max_upward_approach_deg);
   s.emit("unseen_space", unseen_space);
+  s.emit("back_off", back_off);
   s.emit("arm", arm.enabled ? "true" : "false");
   if (kept_map) {
     s.emit("scene_max_voxels", scene.max_voxels);

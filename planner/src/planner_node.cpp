@@ -191,7 +191,11 @@ struct PlannerNode::Impl {
     link.record(ms, true);
     std::string why;
     for (const auto& [check, n] : answer.rejected) why += fmt::format(", {} {}", n, to_string(check));
-    spdlog::debug("request {}: {} grasps clear{} ({:.1f} ms)", id, answer.clear, why, ms);
+    const std::string backed =
+        answer.backed_off > 0 ? fmt::format(" ({} taken {} m back along the approach)", answer.backed_off,
+                                            config.planner.back_off)
+                              : "";
+    spdlog::debug("request {}: {} grasps clear{}{} ({:.1f} ms)", id, answer.clear, backed, why, ms);
     if (use.self_voxels > 0) {
       spdlog::debug("request {}: {} voxels of the frame on the robot's own links, cut out ({:.1f} ms)", id,
                     use.self_voxels, use.self_ms);

@@ -41,6 +41,14 @@ GraspProposal turned(const GraspProposal& grasp, double angle) {
   return out;
 }
 
+GraspProposal backed_off(const GraspProposal& grasp, double distance) {
+  GraspProposal out = grasp;
+  const Eigen::Translation3d back(0, 0, -distance);
+  out.T_base_grasp = grasp.T_base_grasp * back;
+  out.T_camera_grasp = grasp.T_camera_grasp * back;
+  return out;
+}
+
 std::vector<std::pair<double, bool>> PlannerStage::orientations() const {
   const ArmPlanningConfig& c = config_.arm;
   std::vector<double> turns{0};
@@ -257,11 +265,26 @@ void rank_for_arm(Plan& out, std::vector<ArmCandidate>& chosen, const std::vecto
 Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
                         const Eigen::VectorXd* start, const SeenSpace* seen) const {
   std::vector<GraspCheck> outcome(candidates.size());
+  size_t backed = 0;
   for (size_t i = 0; i < candidates.size(); ++i) {
     outcome[i] = checker_.check(map, candidates[i], seen);
+    const bool collides = outcome[i] != GraspCheck::Clear && outcome[i] != GraspCheck::FromBelow &&
+                          outcome[i] != GraspCheck::ApproachUnseen;
+    if (collides && config_.back_off > 0) {
+      GraspProposal back = backed_off(candidates[i], config_.back_off);
+      if (checker_.check(map, back, seen) == GraspCheck::Clear) {
+        candidates[i] = std::move(back);
+        outcome[i] = GraspCheck::Clear;
+        ++backed;
+      }
+    }
     candidates[i].collision_free = outcome[i] == GraspCheck::Clear;
   }
-  if (!arm_) return gripper_plan(candidates, outcome, config_.publish_colliding);
+  if (!arm_) {
+    Plan out = gripper_plan(candidates, outcome, config_.publish_colliding);
+    out.backed_off = backed;
+    return out;
+  }
 
   const ArmPlanningConfig& c = config_.arm;
   const auto t0 = Clock::now();
@@ -281,6 +304,7 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
   planning.plan_all(arm_->robot, gripper_, candidates, chosen);
 
   rank_for_arm(out, chosen, candidates, outcome, config_.publish_colliding);
+  out.backed_off = backed;
   out.arm_start = from;
   out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;

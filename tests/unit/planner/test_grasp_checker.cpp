@@ -26,6 +26,7 @@
 #include "graspd/common/sight_lines.hpp"
 #include "graspd/planner/config.hpp"
 #include "graspd/planner/grasp_checker.hpp"
+#include "graspd/planner/planner_stage.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -221,6 +222,43 @@ TEST_F(GraspCheckerTest, UpwardApproachLimitIsConfigured) {
   EXPECT_EQ(check(map_, tilted(-60)), GraspCheck::Clear);  // downward is fine
   planner_.max_upward_approach_deg = 20;
   EXPECT_EQ(check(map_, tilted(15)), GraspCheck::Clear);
+}
+
+// A top-down grasp low over a table, its fingertips (1 cm past the TCP) at the top of the table's
+// voxels: in a 1 cm map with the default 2 mm margin those voxels, their centres 1.5 cm below
+// the TCP, are in the fingers. The planner takes it planner.back_off (5 mm) back along its approach,
+// where it is clear, with its contact and width as proposed; without the back-off it is rejected.
+TEST(PlannerBackOff, AGraspWhoseFingertipsTouchTheTableIsTakenBackAlongItsApproach) {
+  octomap::OcTree map(0.01);
+  for (double x = 0.205; x < 0.42; x += 0.01)
+    for (double y = -0.095; y < 0.1; y += 0.01) map.updateNode(octomap::point3d(x, y, 0.195f), true, true);
+  map.updateInnerOccupancy();
+  GraspProposal g = grasp_at({0.31, 0.0, 0.21}, {1, 0, 0}, {0, 0, -1});
+  g.contact_base = {0.29, 0.0, 0.21};
+  ASSERT_EQ(GraspChecker(GripperConfig{}, PlannerConfig{}).check(map, g), GraspCheck::GraspCollides);
+
+  PlannerConfig none;
+  none.back_off = 0;
+  const Plan rejected = PlannerStage(GripperConfig{}, none).plan(map, {g});
+  EXPECT_EQ(rejected.clear, 0u);
+  EXPECT_EQ(rejected.backed_off, 0u);
+  EXPECT_EQ(rejected.rejected.at(GraspCheck::GraspCollides), 1);
+
+  const PlannerConfig defaults;
+  ASSERT_DOUBLE_EQ(defaults.back_off, 0.005);
+  const Plan plan = PlannerStage(GripperConfig{}, defaults).plan(map, {g});
+  ASSERT_EQ(plan.clear, 1u);
+  EXPECT_EQ(plan.backed_off, 1u);
+  const GraspProposal& taken = plan.grasps.front();
+  EXPECT_TRUE(taken.collision_free);
+  EXPECT_TRUE(taken.T_base_grasp.translation().isApprox(Eigen::Vector3d(0.31, 0.0, 0.215), 1e-9));
+  EXPECT_TRUE(taken.T_base_grasp.linear().isApprox(g.T_base_grasp.linear()));
+  EXPECT_TRUE(taken.contact_base.isApprox(g.contact_base));
+  EXPECT_DOUBLE_EQ(taken.width, g.width);
+
+  // Nearer the table than the back-off can mend (fingertips 1 mm above it), it is still rejected.
+  g.T_base_grasp.translation().z() = 0.206;
+  EXPECT_EQ(PlannerStage(GripperConfig{}, defaults).plan(map, {g}).clear, 0u);
 }
 
 // read_collision_map: writeBinaryData bytes come back as the same map; bad input gives null.

@@ -89,6 +89,7 @@ struct ProtocolReport : Tally {
   std::map<std::string, std::pair<int, int>> per_shape;  ///< shape -> (attempts on it, successes)
   std::map<std::string, Tally> per_furniture;           ///< furniture type -> its scenes' counts
   std::map<std::string, int> rejections;                ///< planner check -> grasps it rejected (in-process)
+  int backed_off = 0;                                   ///< grasps the planner took back along their approach (in-process)
 
   /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles,
   /// and log (every attempt's scene, kind, outcome and detail).
@@ -124,6 +125,7 @@ class Backend {
     std::string failure;                ///< without a grasp: "no proposal", "no plan" or "unreachable"
     std::string failure_detail;         ///< why, where the backend knows (the best grasp's arm plan)
     std::map<std::string, int> rejections;  ///< the planner's reasons for rejected grasps (in-process only)
+    int backed_off = 0;                     ///< grasps the planner took back along their approach (in-process only)
     int proposals = 0;
     double proposer_ms = 0, planner_ms = 0;
     int arm_planned = 0, arm_reachable = 0;  ///< with an arm: grasps planned, and those reachable

@@ -22,6 +22,10 @@ namespace graspd::planner {
 /// they are.
 GraspProposal turned(const GraspProposal& grasp, double angle);
 
+/// The proposer's grasp moved `distance` (m) back along its approach (-z of the grasp frame):
+/// the contact stays where it is, the fingers close on it nearer their tips.
+GraspProposal backed_off(const GraspProposal& grasp, double distance);
+
 /// The answer to one frame.
 struct Plan {
   /// As published: the collision-free grasps first, in the proposer's order (best first), then,
@@ -29,6 +33,7 @@ struct Plan {
   std::vector<GraspProposal> grasps;
   size_t clear = 0;                    ///< the first `clear` grasps are collision-free
   std::map<GraspCheck, int> rejected;  ///< why the others were rejected
+  size_t backed_off = 0;  ///< candidates taken planner.back_off back because they collided where proposed
   /// With planner.arm.enabled, one per grasp: its arm motion, or nullopt where it was not planned
   /// (below the top planner.arm.top_k, past the frame's budget, or colliding). The collision-free
   /// grasps are ranked reachable first, then those not planned, then those the arm cannot reach.
@@ -50,6 +55,8 @@ class PlannerStage {
 
   /// Checks every candidate (base-frame poses set) against the map and ranks them; with arm
   /// planning, plans the best from `start` (the planning group's joints; null: the home posture).
+  /// A candidate that collides is checked again planner.back_off back along its approach and,
+  /// where that is clear, taken there.
   ///
   /// With the arm, the best planner.arm.top_k candidates that have a collision-free orientation
   /// are planned: for each, its orientations (the proposer's, then turned about the closing axis,
