@@ -539,7 +539,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   tr->add_option("--positive-weight", s.loss.positive_weight, "a positive pixel's weight in the quality loss")
       ->check(CLI::PositiveNumber);
-  tr->add_option("--rotation-weight", s.loss.rotation_weight, "the rotation loss's weight (thesis eq. 4.1: 0.1)")
+  tr->add_option("--rotation-weight", s.loss.rotation_weight, "the rotation loss's weight (the shipped model's 1.0; thesis eq. 4.1: 0.1)")
       ->check(CLI::PositiveNumber);
 
   auto* ex = app.add_subcommand("export", "write a run's checkpoint as ONNX (checked against libtorch)");

@@ -81,7 +81,9 @@ BatchTensors to_tensors(Batch batch);
 
 struct LossConfig {
   double positive_weight = 100;  ///< a positive pixel's weight in the quality loss (GP-net+: 100 vs 1)
-  double rotation_weight = 0.1;  ///< lambda_r (thesis eq. 4.1)
+  /// lambda_r of thesis eq. 4.1, where it is 0.1; 1.0 fitted the orientation better here, and the
+  /// shipped model was trained with it (models/gpnet.md)
+  double rotation_weight = 1.0;
   double width_weight = 0.1;     ///< lambda_w (thesis eq. 4.1)
   RotationTarget rotation_target = RotationTarget::nearest;
 };

@@ -1,6 +1,9 @@
 // The arm executing what the planner planned: a box on a table in front of the robot,
 // seen by the robot's head camera; the service's pipeline (bench/pipeline.hpp) with arm planning
-// proposes and plans; the Simbody arm (sim/arm_executor.hpp) follows the plan in physics.
+// proposes and plans; the Simbody arm (sim/arm_executor.hpp) follows the plan in physics. The
+// analytic proposer proposes, so that what is tested is the arm's execution of a grasp square to
+// the box's faces, not which grasp a trained network ranks first (the shipped GP-net+'s best from
+// this view closes across the box's diagonal).
 #include <cmath>
 #include <optional>
 #include <string>
@@ -42,6 +45,7 @@ struct Planned {
     request.depth = formats::depth_to_millimetres(image.depth);
     request.camera = formats::camera_info(sim::thesis_camera(), T_world_base.inverse() * T_world_camera);
     Config config;
+    config.inference.proposer = "analytic";
     config.planner.arm.enabled = true;
     // Budgets for a loaded test machine: the figures are graspd-bench arm's.
     config.planner.arm.time_budget_s = 10;
@@ -122,9 +126,9 @@ TEST(ArmExecution, AGraspTheArmTakesFlippedIsExecuted) {
   ASSERT_TRUE(plan.planned()) << plan.reason;
   const sim::ArmMotion motion{p.T_world_base, plan.to_pregrasp, plan.approach, plan.lift};
   const sim::TrialResult r = p.executor.execute(p.scene, p.command(&motion));
-  // Executed to the grasp, the fingers closed there. (Whether this grasp, 5.3 cm proposed on a box
-  // held across 6.9 cm, survives the lift depends on how fast the arm arrives, and the flipped
-  // wrist arrives otherwise: the trial is not asked here.)
+  // Executed to the grasp, the fingers closed there. (Whether the grasp survives the lift depends
+  // on how fast the arm arrives, and the flipped wrist arrives otherwise: the trial is not asked
+  // here.)
   EXPECT_TRUE(r.outcome == sim::TrialOutcome::Success || r.outcome == sim::TrialOutcome::FailedToGrasp)
       << sim::to_string(r.outcome) << ": " << r.detail;
 }
