@@ -32,21 +32,26 @@ PlannerStage::~PlannerStage() = default;
 
 const kinematics::RobotDescription* PlannerStage::robot() const { return arm_ ? &arm_->robot : nullptr; }
 
-GraspProposal turned(const GraspProposal& grasp, double angle) {
-  if (angle == 0) return grasp;
+namespace {
+
+/// The grasp with its frame moved by `T_grasp_moved` (given in the grasp frame), in the base
+/// and the camera frame alike.
+GraspProposal moved(const GraspProposal& grasp, const Eigen::Isometry3d& T_grasp_moved) {
   GraspProposal out = grasp;
-  const Eigen::AngleAxisd about_closing(angle, Eigen::Vector3d::UnitX());
-  out.T_base_grasp = grasp.T_base_grasp * about_closing;
-  out.T_camera_grasp = grasp.T_camera_grasp * about_closing;
+  out.T_base_grasp = grasp.T_base_grasp * T_grasp_moved;
+  out.T_camera_grasp = grasp.T_camera_grasp * T_grasp_moved;
   return out;
 }
 
+}  // namespace
+
+GraspProposal turned(const GraspProposal& grasp, double angle) {
+  if (angle == 0) return grasp;
+  return moved(grasp, Eigen::Isometry3d(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX())));
+}
+
 GraspProposal backed_off(const GraspProposal& grasp, double distance) {
-  GraspProposal out = grasp;
-  const Eigen::Translation3d back(0, 0, -distance);
-  out.T_base_grasp = grasp.T_base_grasp * back;
-  out.T_camera_grasp = grasp.T_camera_grasp * back;
-  return out;
+  return moved(grasp, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -distance)));
 }
 
 std::vector<std::pair<double, bool>> PlannerStage::orientations() const {

@@ -86,10 +86,11 @@ struct PlannerConfig {
   /// "free": unseen space counts as free, as in the thesis's one-view protocols; "avoid": the
   /// gripper must approach through space a frame saw (docs/service.md "Unseen space").
   std::string unseen_space = "free";
-  /// m: a candidate that collides (at the grasp, on its approach, closing or lifting) is checked once more this far back along its
-  /// approach, and taken there where that is clear (0: not). Within gripper.fingertip_offset the
-  /// fingertips still reach past the contact, so the fingers close on the same contact, a little
-  /// nearer their tips; it frees grasps whose fingertips the map puts in the table.
+  /// m: a candidate that collides (at the grasp, on its approach, closing or lifting) is checked
+  /// once more this far back along its approach, and taken there where that is clear (0: not).
+  /// Within gripper.fingertip_offset the fingertips still reach past the contact, so the fingers
+  /// close on the same contact, a little nearer their tips; it frees grasps whose fingertips the
+  /// map puts in the table.
   double back_off = 0.005;
   ArmPlanningConfig arm;
   SceneConfig scene;
