@@ -280,12 +280,14 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   const Eigen::Vector3d approach = T_world_grasp.linear().col(2);
   Eigen::Isometry3d T_pre = T_world_grasp;
   T_pre.translation() -= gripper.pregrasp_offset * approach;
-  if (const auto* part = internal::part_hit(shapes, T_pre, scene.parts)) {
-    return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part->name);
+  int solid = -1;  // which of the gripper's parts touches, for the detail
+  const auto with = [&solid] { return std::string(" (") + internal::solid_name(solid) + ")"; };
+  if (const auto* part = internal::part_hit(shapes, T_pre, scene.parts, &solid)) {
+    return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + part->name + with());
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
-    if (internal::gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i])) {
-      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + name_of(scene, i));
+    if (internal::gripper_hits(shapes, T_pre, *cs.models[i], cs.T_world[i], &solid)) {
+      return finish(TrialOutcome::ApproachCollides, "pre-grasp pose collides with " + name_of(scene, i) + with());
     }
   }
   // The sweep also finds where the open gripper first touches an object: physics starts shortly
@@ -296,8 +298,8 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
     Eigen::Isometry3d T = T_pre;
     const double travelled = gripper.pregrasp_offset * k / steps;
     T.translation() += travelled * approach;
-    if (const auto* part = internal::part_hit(shapes, T, scene.parts)) {
-      return finish(TrialOutcome::ApproachCollides, "approach hits " + part->name + " " +
+    if (const auto* part = internal::part_hit(shapes, T, scene.parts, &solid)) {
+      return finish(TrialOutcome::ApproachCollides, "approach hits " + part->name + with() + " " +
                                                         mm(gripper.pregrasp_offset - travelled) + " before the grasp");
     }
     for (std::size_t i = 0; i < cs.models.size() && first_touch == gripper.pregrasp_offset; ++i) {
@@ -313,13 +315,13 @@ TrialResult run_trial(const TrialWorld& scene, const Eigen::Isometry3d& T_world_
   }
   Eigen::Isometry3d T_retreat = T_world_grasp;
   T_retreat.translation().z() += gripper.lift_height;
-  if (const auto* part = internal::part_hit(shapes, T_retreat, scene.parts)) {
-    return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part->name);
+  if (const auto* part = internal::part_hit(shapes, T_retreat, scene.parts, &solid)) {
+    return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + part->name + with());
   }
   for (std::size_t i = 0; i < cs.models.size(); ++i) {
     if (internal::between_hits(shapes, T_world_grasp, *cs.models[i], cs.T_world[i])) continue;  // being grasped
-    if (internal::gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i])) {
-      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + name_of(scene, i));
+    if (internal::gripper_hits(shapes, T_retreat, *cs.models[i], cs.T_world[i], &solid)) {
+      return finish(TrialOutcome::RetreatCollides, "retreat pose collides with " + name_of(scene, i) + with());
     }
   }
 

@@ -48,22 +48,30 @@ GripperShapes::GripperShapes(const GripperGeometry& b)
 }
 
 bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
-                  const Eigen::Isometry3d& T_world_other) {
+                  const Eigen::Isometry3d& T_world_other, int* solid) {
   // Broad phase: bounding spheres, where `other` has one (computeLocalAABB was called).
   if (other.aabb_radius > 0 && (T_world_grasp * g.bound_centre - T_world_other * other.aabb_center).norm() >
                                    g.bound_radius + other.aabb_radius) {
     return false;
   }
   for (int i = 0; i < 3; ++i) {
-    if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) return true;
+    if (collide(g.shapes[i], box_pose(T_world_grasp, g.boxes[i]), other, T_world_other)) {
+      if (solid) *solid = i;
+      return true;
+    }
   }
   return false;
 }
 
+const char* solid_name(int solid) {
+  static const char* const kNames[] = {"palm", "near finger", "far finger"};
+  return solid >= 0 && solid < 3 ? kNames[solid] : "gripper";
+}
+
 const StaticPart* part_hit(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp,
-                           const std::vector<StaticPart>& parts) {
+                           const std::vector<StaticPart>& parts, int* solid) {
   for (const auto& part : parts) {
-    if (gripper_hits(g, T_world_grasp, *part.geometry, part.T_world)) return &part;
+    if (gripper_hits(g, T_world_grasp, *part.geometry, part.T_world, solid)) return &part;
   }
   return nullptr;
 }

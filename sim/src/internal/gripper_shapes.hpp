@@ -54,13 +54,17 @@ struct GripperShapes {
   double bound_radius = 0;
 };
 
-/// Whether the gripper at T_world_grasp overlaps `other` at its pose.
+/// Whether the gripper at T_world_grasp overlaps `other` at its pose; `solid`, where given, gets
+/// the first of its parts that does (an index into GripperShapes::boxes, see solid_name).
 bool gripper_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,
-                  const Eigen::Isometry3d& T_world_other);
+                  const Eigen::Isometry3d& T_world_other, int* solid = nullptr);
+
+/// "palm", "near finger" or "far finger": GripperShapes::boxes[solid].
+const char* solid_name(int solid);
 
 /// The first static part the gripper at T_world_grasp hits, or null.
 const StaticPart* part_hit(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp,
-                           const std::vector<StaticPart>& parts);
+                           const std::vector<StaticPart>& parts, int* solid = nullptr);
 
 /// Whether `other` reaches into the space between the pads of the gripper at T_world_grasp.
 bool between_hits(const GripperShapes& g, const Eigen::Isometry3d& T_world_grasp, const fcl::CollisionGeometryd& other,

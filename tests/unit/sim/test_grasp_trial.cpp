@@ -194,13 +194,15 @@ TEST(GraspTrial, ApproachFromBelowThroughTheTableCollides) {
 
 TEST(GraspTrial, ApproachSweepThroughTheTableCollides) {
   // A top-down grasp away from the box with the TCP 5 mm above the table: the pre-grasp pose is
-  // clear, but the fingertips reach 1 cm past the TCP, into the table, at the end of the sweep.
+  // clear, but the fingertips reach 1 cm past the TCP, into the table, 5 mm before the sweep ends. The
+  // detail names the gripper's part that touches first (palm, near finger, far finger in turn).
   const TabletopScene scene = one_box_scene();
   const Eigen::Vector3d tcp(box_centre(scene).x() + 0.2, 0, scene.table_height + 0.005);
   const Eigen::Isometry3d T = grasp(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 0, -1), tcp);
   const TrialResult r = run_grasp_trial(scene, T, 0.05, GripperConfig{}, TrialConfig{});
   EXPECT_EQ(r.outcome, TrialOutcome::ApproachCollides) << r.detail;
-  EXPECT_NE(r.detail.find("approach hits the table"), std::string::npos) << r.detail;
+  EXPECT_NE(r.detail.find("approach hits the table (near finger) 5.0 mm before the grasp"), std::string::npos)
+      << r.detail;
 }
 
 TEST(GraspTrial, PalmLandingOnTheBoxJamsTheApproach) {
