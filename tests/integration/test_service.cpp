@@ -39,8 +39,12 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   const auto& best = result->grasps.front();
   EXPECT_TRUE(best.collision_free);
   const Eigen::Matrix3d axes = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // The TCP in the box (1 mm of slack), or 5 mm behind it along the approach: where the planner's
+  // back-off (planner.back_off) took a grasp whose fingertips touched the table.
   const Eigen::Vector3d tcp = axes.transpose() * (best.T_base_grasp.translation() - Eigen::Vector3d(0, 0, 0.05));
-  EXPECT_TRUE((tcp.cwiseAbs().array() <= Eigen::Array3d(0.026, 0.036, 0.051)).all()) << tcp.transpose();
+  const Eigen::Vector3d approach = axes.transpose() * best.T_base_grasp.linear().col(2);
+  const auto in_box = [](const Eigen::Vector3d& p) { return (p.cwiseAbs().array() <= Eigen::Array3d(0.026, 0.036, 0.051)).all(); };
+  EXPECT_TRUE(in_box(tcp) || in_box(tcp + 0.005 * approach)) << tcp.transpose() << " approach " << approach.transpose();
   const Eigen::Vector3d x_local = axes.transpose() * best.T_base_grasp.linear().col(0);
   int axis;
   x_local.cwiseAbs().maxCoeff(&axis);
