@@ -12,6 +12,7 @@
 #include "command_line.hpp"
 #include "daemon_fixture.hpp"
 #include "graspd/bench/pipeline.hpp"
+#include "graspd/common/config.hpp"
 #include "graspd/common/dds.hpp"
 #include "graspd/common/topics.hpp"
 #include "graspd/common/worker.hpp"
@@ -39,12 +40,14 @@ TEST_F(Service, BoxOnATableGetsAGraspAcrossAFittingFacePair) {
   const auto& best = result->grasps.front();
   EXPECT_TRUE(best.collision_free);
   const Eigen::Matrix3d axes = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  // The TCP in the box (1 mm of slack), or 5 mm behind it along the approach: where the planner's
-  // back-off (planner.back_off) took a grasp whose fingertips touched the table.
+  // The fingertips (gripper.fingertip_offset past the TCP along the approach) in the box, 1 mm of
+  // slack: the pads hold it. The shipped model's best grasp here closes from above on the top of
+  // the box's sides, its TCP a few millimetres above the top face.
   const Eigen::Vector3d tcp = axes.transpose() * (best.T_base_grasp.translation() - Eigen::Vector3d(0, 0, 0.05));
   const Eigen::Vector3d approach = axes.transpose() * best.T_base_grasp.linear().col(2);
-  const auto in_box = [](const Eigen::Vector3d& p) { return (p.cwiseAbs().array() <= Eigen::Array3d(0.026, 0.036, 0.051)).all(); };
-  EXPECT_TRUE(in_box(tcp) || in_box(tcp + 0.005 * approach)) << tcp.transpose() << " approach " << approach.transpose();
+  const Eigen::Vector3d tips = tcp + GripperConfig{}.fingertip_offset * approach;
+  EXPECT_TRUE((tips.cwiseAbs().array() <= Eigen::Array3d(0.026, 0.036, 0.051)).all())
+      << "TCP " << tcp.transpose() << ", approach " << approach.transpose();
   const Eigen::Vector3d x_local = axes.transpose() * best.T_base_grasp.linear().col(0);
   int axis;
   x_local.cwiseAbs().maxCoeff(&axis);
