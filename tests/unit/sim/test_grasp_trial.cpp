@@ -194,8 +194,9 @@ TEST(GraspTrial, ApproachFromBelowThroughTheTableCollides) {
 
 TEST(GraspTrial, ApproachSweepThroughTheTableCollides) {
   // A top-down grasp away from the box with the TCP 5 mm above the table: the pre-grasp pose is
-  // clear, but the fingertips reach 1 cm past the TCP, into the table, 5 mm before the sweep ends. The
-  // detail names the gripper's part that touches first (palm, near finger, far finger in turn).
+  // clear, but the fingertips reach 1 cm past the TCP, into the table, 5 mm before the sweep
+  // ends. The detail names the gripper's part that touches first (palm, near finger, far finger
+  // in turn).
   const TabletopScene scene = one_box_scene();
   const Eigen::Vector3d tcp(box_centre(scene).x() + 0.2, 0, scene.table_height + 0.005);
   const Eigen::Isometry3d T = grasp(Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, 0, -1), tcp);
