@@ -161,16 +161,19 @@ void BM_CollisionMap(benchmark::State& state) {
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
 
 // Where a 640 x 480 frame saw through (perception keeps it for the planner's unseen-space rule).
+// Arg: perception.sight_hole_fill_px (0: holes not filled; 8: the default), wide holes seen through.
 void BM_SightLines(benchmark::State& state) {
   const auto& f = frame();
   const cv::Mat1f depth = f.rendering.depth.isContinuous() ? f.rendering.depth : f.rendering.depth.clone();
+  const int fill = static_cast<int>(state.range(0));
+  const int block = graspd::perception::kSightBlock;
   for (auto _ : state) {
     const graspd::SightLines sight(depth.ptr<float>(0), graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
-                                   graspd::perception::kSightBlock);
+                                   block, (fill + block - 1) / block, fill > 0);
     benchmark::DoNotOptimize(sight.nearest().data());
   }
 }
-BENCHMARK(BM_SightLines)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SightLines)->Arg(0)->Arg(8)->Unit(benchmark::kMillisecond);
 
 // The planner's map of a frame: perception's occupied voxels ray-cast from the camera into a map
 // with free and unknown space. Arg 0: a new map per frame (perception.map: frame); 1: the frame

@@ -23,6 +23,8 @@ perception:
   octomap_resolution: 0.01     # m; an obstacle within about one voxel of the object is taken for it
   octomap_pixel_stride: 2
   map: frame                   # frame: plan each frame against its own map | kept: its stream's map over frames
+  sight_hole_fill_px: 8        # px: a pixel without a reading saw as far as the nearest reading this near (planner.unseen_space; 0: nothing)
+  sight_wide_holes: seen_through  # a wider hole: seen_through (nothing was in range, as in graspd-sim) | unseen (nothing seen along it)
   max_image_dimension: 8192
   min_image_dimension: 8
 inference:
@@ -62,8 +64,12 @@ planner:
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false
-  unseen_space: free           # free: unseen space counts as free (the thesis); avoid: the gripper approaches through seen space
+  unseen_space: prefer         # prefer: approaches through seen space first, then the others | avoid: only those | contact | free (the thesis)
   back_off: 0.005              # m: a grasp that collides is tried this far back along its approach (within gripper.fingertip_offset)
+  turn_step_deg: 15            # a grasp still not clear is tried turned about its closing axis in these steps (0: not; the arm turns its own)
+  max_turn_deg: 90             #   up to this far either way, nearest first,
+  turn_until_clear: 3          #   until this many grasps are clear (the best ones are then known)
+  turn_unseen_space: avoid     #   how a turned grasp treats unseen space (as unseen_space): the turn sweeps where the camera may not have seen
   arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
     enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
     robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml

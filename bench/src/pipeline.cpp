@@ -47,7 +47,7 @@ perception::DepthFrameView view_of(const formats::DepthRequest& r, const cv::Mat
 }  // namespace
 
 Pipeline::Pipeline(const Config& config)
-    : perception_(std::make_unique<perception::PerceptionStage>(config.perception, config.planner.unseen_space != "free")),
+    : perception_(std::make_unique<perception::PerceptionStage>(config.perception, config.planner.reads_unseen_space())),
       inference_(std::make_unique<inference::InferenceStage>(config.inference, config.gripper)),
       planner_(std::make_unique<planner::PlannerStage>(config.gripper, config.planner)),
       scene_(std::make_unique<planner::Scene>(config.perception, config.planner.scene, planner_->arm())) {}
@@ -96,6 +96,8 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const formats::DepthR
   a.choices = std::move(plan.choices);
   a.reachable = plan.reachable;
   a.backed_off = plan.backed_off;
+  a.turned = plan.turned;
+  a.through_unseen = plan.through_unseen;
   a.arm_world_ms = plan.arm_world_ms;
   a.map = std::move(prepared->map);
   for (const auto& [check, n] : plan.rejected) a.rejected[planner::to_string(check)] += n;

@@ -107,6 +107,8 @@ class InProcessBackend final : public Backend {
     o.planner_ms = answer->planner_ms;
     o.rejections = answer->rejected;
     o.backed_off = static_cast<int>(answer->backed_off);
+    o.turned = static_cast<int>(answer->turned);
+    o.through_unseen = static_cast<int>(answer->through_unseen);
     // Grasps in the world frame (the base's where the free gripper runs) for the overlays and
     // the trial.
     for (auto& g : o.grasps) {
@@ -249,6 +251,8 @@ ProtocolReport run_protocol(Backend& backend, const ProtocolConfig& p,
       ++report.outcomes[a.outcome];
       for (const auto& [why, n] : o.rejections) report.rejections[why] += n;
       report.backed_off += o.backed_off;
+      report.turned += o.turned;
+      report.through_unseen += o.through_unseen;
       report.log.push_back(a);
       if (on_attempt) on_attempt({report.log.back(), o.depth, o.T_world_camera, o.grasps});
     }
@@ -341,6 +345,8 @@ nlohmann::json ProtocolReport::to_json() const {
           {"per_furniture", furniture},
           {"planner_rejections", rejections},
           {"planner_backed_off", backed_off},
+          {"planner_turned", turned},
+          {"planner_through_unseen", through_unseen},
           {"max_consecutive_failures", config.failure_limit()},
           {"proposals_per_frame", log.empty() ? 0.0 : proposals / log.size()},
           {"log", attempts_log},

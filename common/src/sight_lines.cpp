@@ -6,8 +6,37 @@
 
 namespace graspd {
 
+namespace {
+
+/// Each 0 (no reading) of a rows x columns grid replaced by the smallest reading within `r` of it
+/// in rows and columns; where there is none it stays 0. A square minimum, taken as two passes.
+void fill_holes(std::vector<float>& grid, int rows, int columns, int r) {
+  if (r <= 0) return;
+  const float inf = std::numeric_limits<float>::infinity();
+  const auto at = [&](std::vector<float>& g, int row, int c) -> float& {
+    return g[static_cast<size_t>(row) * static_cast<size_t>(columns) + static_cast<size_t>(c)];
+  };
+  std::vector<float> readings(grid.size()), across(grid.size());
+  for (size_t i = 0; i < grid.size(); ++i) readings[i] = grid[i] > 0 ? grid[i] : inf;
+  for (int row = 0; row < rows; ++row)
+    for (int c = 0; c < columns; ++c) {
+      float m = inf;
+      for (int k = std::max(0, c - r); k <= std::min(columns - 1, c + r); ++k) m = std::min(m, at(readings, row, k));
+      at(across, row, c) = m;
+    }
+  for (int row = 0; row < rows; ++row)
+    for (int c = 0; c < columns; ++c) {
+      if (at(grid, row, c) > 0) continue;
+      float m = inf;
+      for (int k = std::max(0, row - r); k <= std::min(rows - 1, row + r); ++k) m = std::min(m, at(across, k, c));
+      if (std::isfinite(m)) at(grid, row, c) = m;
+    }
+}
+
+}  // namespace
+
 SightLines::SightLines(const float* depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera,
-                       int block)
+                       int block, int fill_blocks, bool see_through_wide_holes)
     : block_(std::max(1, block)),
       columns_(blocks(camera.width, block_)),
       rows_(blocks(camera.height, block_)),
@@ -32,6 +61,12 @@ SightLines::SightLines(const float* depth, const PinholeCamera& camera, const Ei
   }
   for (float& n : nearest_) {
     if (!std::isfinite(n)) n = 0.0f;
+  }
+  fill_holes(nearest_, rows_, columns_, fill_blocks);
+  if (see_through_wide_holes) {
+    for (float& n : nearest_) {
+      if (n == 0.0f) n = kFar;
+    }
   }
 }
 

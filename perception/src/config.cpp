@@ -10,6 +10,7 @@ void PerceptionConfig::read(ConfigSection& r) {
       .get("average_frames", average_frames).get("average_max_age_s", average_max_age_s)
       .get("octomap_resolution", octomap_resolution)
       .get("octomap_pixel_stride", octomap_pixel_stride).get("map", map)
+      .get("sight_hole_fill_px", sight_hole_fill_px).get("sight_wide_holes", sight_wide_holes)
       .get("max_image_dimension", max_image_dimension)
       .get("min_image_dimension", min_image_dimension);
 }
@@ -25,6 +26,9 @@ std::vector<std::string> PerceptionConfig::validate() const {
           "perception.octomap_pixel_stride must be in [1, 32]");
   require(e, min_image_dimension >= 1 && max_image_dimension >= min_image_dimension,
           "perception: need 1 <= min_image_dimension <= max_image_dimension");
+  require(e, sight_hole_fill_px >= 0 && sight_hole_fill_px <= 64, "perception.sight_hole_fill_px must be in [0, 64]");
+  require(e, sight_wide_holes == "unseen" || sight_wide_holes == "seen_through",
+          "perception.sight_wide_holes must be 'unseen' or 'seen_through' (got '" + sight_wide_holes + "')");
   require(e, map == "frame" || map == "kept", "perception.map must be 'frame' or 'kept' (got '" + map + "')");
   return e;
 }

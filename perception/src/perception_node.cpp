@@ -74,7 +74,7 @@ struct PerceptionNode::Impl {
         frames(p, endpoints::worker_frame()),
         maps(p, endpoints::collision_map()),
         waitset(p),
-        stage(c.perception, c.planner.unseen_space != "free") {
+        stage(c.perception, c.planner.reads_unseen_space()) {
     waitset.attach(frames);
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <initializer_list>
 
 #include "graspd/common/config_section.hpp"
 
@@ -31,7 +32,8 @@ void PlannerConfig::read(ConfigSection& r) {
   r.get("collision_margin", collision_margin).get("sweep_step", sweep_step)
       .get("max_upward_approach_deg", max_upward_approach_deg)
       .get("publish_colliding", publish_colliding).get("unseen_space", unseen_space)
-      .get("back_off", back_off)
+      .get("back_off", back_off).get("turn_step_deg", turn_step_deg).get("max_turn_deg", max_turn_deg)
+      .get("turn_until_clear", turn_until_clear).get("turn_unseen_space", turn_unseen_space)
       .sub("arm", [&](ConfigSection& a) { arm.read(a); })
       .sub("scene", [&](ConfigSection& s) { scene.read(s); });
 }
@@ -42,10 +44,18 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, sweep_step > 0, "planner.sweep_step must be > 0");
   require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
           "planner.max_upward_approach_deg must be in [-90, 90]");
-  require(e, unseen_space == "free" || unseen_space == "contact" || unseen_space == "avoid",
+  const auto one_of = [](const std::string& v, std::initializer_list<const char*> names) {
+    return std::any_of(names.begin(), names.end(), [&](const char* n) { return v == n; });
+  };
+  require(e, one_of(unseen_space, {"free", "contact", "avoid", "prefer"}),
           "planner.unseen_space must be 'free' (unseen counts as free), 'contact' (the visible contact must have been "
-          "seen) or 'avoid' (the whole approach through seen space)");
+          "seen), 'avoid' (the whole approach through seen space) or 'prefer' (as avoid, then as free)");
+  require(e, one_of(turn_unseen_space, {"free", "contact", "avoid"}),
+          "planner.turn_unseen_space must be 'free', 'contact' or 'avoid'");
   require(e, back_off >= 0 && back_off <= 0.05, "planner.back_off must be in [0, 0.05] m");
+  require(e, turn_step_deg >= 0 && turn_step_deg <= 180, "planner.turn_step_deg must be in [0, 180] (0: no turns)");
+  require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.max_turn_deg must be in [0, 180]");
+  require(e, turn_until_clear >= 1, "planner.turn_until_clear must be >= 1");
   for (auto& m : arm.validate()) e.push_back(std::move(m));
   for (auto& m : scene.validate()) e.push_back(std::move(m));
   return e;
@@ -107,6 +117,11 @@ void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
   s.emit("max_upward_approach_deg", max_upward_approach_deg);
   s.emit("unseen_space", unseen_space);
   s.emit("back_off", back_off);
+  if (turn_step_deg > 0 && !arm.enabled) {
+    std::ostringstream turns;
+    turns << turn_step_deg << " deg steps to " << max_turn_deg << " deg, unseen space " << turn_unseen_space;
+    s.emit("turns", turns.str());
+  }
   s.emit("arm", arm.enabled ? "true" : "false");
   if (kept_map) {
     s.emit("scene_max_voxels", scene.max_voxels);

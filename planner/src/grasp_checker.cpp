@@ -115,6 +115,11 @@ bool passes_through_unseen(const SeenSpace& seen, const GraspMotion& motion, con
 }  // namespace
 
 GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen) const {
+  return check(map, grasp, seen, planner_.unseen_space);
+}
+
+GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen,
+                               const std::string& unseen_space) const {
   const Eigen::Isometry3d& T = grasp.T_base_grasp;
   const Eigen::Vector3d approach = T.linear().col(2);
   if (std::asin(std::clamp(approach.z(), -1.0, 1.0)) > planner_.max_upward_approach_deg * M_PI / 180.0) {
@@ -163,8 +168,9 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   }
   for (const auto& P : motion.lift)
     if (collides(obstacles, P, open)) return GraspCheck::LiftCollides;
-  if (seen && planner_.unseen_space != "free" &&
-      passes_through_unseen(*seen, motion, open_geometry, grasp, map.getResolution(), planner_.unseen_space == "avoid")) {
+  if (seen && unseen_space != "free" &&
+      passes_through_unseen(*seen, motion, open_geometry, grasp, map.getResolution(),
+                                   unseen_space == "avoid" || unseen_space == "prefer")) {
     return GraspCheck::ApproachUnseen;
   }
   return GraspCheck::Clear;

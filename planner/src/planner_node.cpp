@@ -195,7 +195,8 @@ struct PlannerNode::Impl {
         answer.backed_off > 0 ? fmt::format(" ({} taken {} m back along the approach)", answer.backed_off,
                                             config.planner.back_off)
                               : "";
-    spdlog::debug("request {}: {} grasps clear{}{} ({:.1f} ms)", id, answer.clear, backed, why, ms);
+    const std::string turned = answer.turned > 0 ? fmt::format(" ({} taken turned)", answer.turned) : "";
+    spdlog::debug("request {}: {} grasps clear{}{}{} ({:.1f} ms)", id, answer.clear, backed, turned, why, ms);
     if (use.self_voxels > 0) {
       spdlog::debug("request {}: {} voxels of the frame on the robot's own links, cut out ({:.1f} ms)", id,
                     use.self_voxels, use.self_ms);

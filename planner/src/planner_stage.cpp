@@ -54,22 +54,25 @@ GraspProposal backed_off(const GraspProposal& grasp, double distance) {
   return moved(grasp, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -distance)));
 }
 
+std::vector<double> turn_angles(double step_deg, double max_deg) {
+  std::vector<double> turns{0};
+  if (step_deg <= 0) return turns;
+  for (int k = 1; k * step_deg <= max_deg + 1e-9; ++k) {
+    const double deg = k * step_deg;
+    if (deg >= 180 - 1e-9) {  // +180 and -180 are one turn
+      turns.push_back(M_PI);
+      break;
+    }
+    turns.push_back(deg * M_PI / 180);
+    turns.push_back(-deg * M_PI / 180);
+  }
+  return turns;
+}
+
 std::vector<std::pair<double, bool>> PlannerStage::orientations() const {
   const ArmPlanningConfig& c = config_.arm;
-  std::vector<double> turns{0};
-  if (c.turn_step_deg > 0) {
-    for (int k = 1; k * c.turn_step_deg <= c.max_turn_deg + 1e-9; ++k) {
-      const double deg = k * c.turn_step_deg;
-      if (deg >= 180 - 1e-9) {  // +180 and -180 are one turn
-        turns.push_back(M_PI);
-        break;
-      }
-      turns.push_back(deg * M_PI / 180);
-      turns.push_back(-deg * M_PI / 180);
-    }
-  }
   std::vector<std::pair<double, bool>> out;
-  for (double t : turns) {
+  for (double t : turn_angles(c.turn_step_deg, c.max_turn_deg)) {
     out.emplace_back(t, false);
     if (c.flip) out.emplace_back(t, true);
   }
@@ -270,7 +273,12 @@ void rank_for_arm(Plan& out, std::vector<ArmCandidate>& chosen, const std::vecto
 Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
                         const Eigen::VectorXd* start, const SeenSpace* seen) const {
   std::vector<GraspCheck> outcome(candidates.size());
-  size_t backed = 0;
+  size_t backed = 0, turned_clear = 0, clear = 0;
+  // With the arm, its own turns (choose_for_arm) take a colliding candidate turned.
+  const std::vector<double> gripper_turns =
+      arm_ ? std::vector<double>{0} : turn_angles(config_.turn_step_deg, config_.max_turn_deg);
+  const bool prefer_seen = config_.unseen_space == "prefer";
+  std::vector<char> through_unseen(candidates.size(), 0);
   for (size_t i = 0; i < candidates.size(); ++i) {
     outcome[i] = checker_.check(map, candidates[i], seen);
     const bool collides = outcome[i] != GraspCheck::Clear && outcome[i] != GraspCheck::FromBelow &&
@@ -283,11 +291,50 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
         ++backed;
       }
     }
+    // Once planner.turn_until_clear grasps are clear, the best ones are known: no more turns.
+    const bool turn = clear < static_cast<size_t>(config_.turn_until_clear);
+    for (size_t k = 1; turn && k < gripper_turns.size() && outcome[i] != GraspCheck::Clear; ++k) {
+      GraspProposal t = turned(candidates[i], gripper_turns[k]);
+      if (checker_.check(map, t, seen, config_.turn_unseen_space) != GraspCheck::Clear) continue;
+      candidates[i] = std::move(t);
+      outcome[i] = GraspCheck::Clear;
+      ++turned_clear;
+    }
+    if (outcome[i] == GraspCheck::Clear) ++clear;
+    if (prefer_seen && outcome[i] != GraspCheck::Clear) {
+      // The last resort, the thesis's rule: the proposer's own orientation with unseen space free.
+      GraspProposal back = backed_off(candidates[i], config_.back_off);
+      if (checker_.check(map, candidates[i], seen, "free") == GraspCheck::Clear) {
+        outcome[i] = GraspCheck::Clear;
+      } else if (config_.back_off > 0 && checker_.check(map, back, seen, "free") == GraspCheck::Clear) {
+        candidates[i] = std::move(back);
+        outcome[i] = GraspCheck::Clear;
+        ++backed;
+      }
+      through_unseen[i] = outcome[i] == GraspCheck::Clear;
+    }
     candidates[i].collision_free = outcome[i] == GraspCheck::Clear;
+  }
+  size_t last_resort = 0;
+  if (prefer_seen) {  // the grasps clear only with unseen space free after all the others
+    std::vector<size_t> order(candidates.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return through_unseen[a] < through_unseen[b]; });
+    std::vector<GraspProposal> sorted;
+    std::vector<GraspCheck> sorted_outcome;
+    for (size_t i : order) {
+      sorted.push_back(std::move(candidates[i]));
+      sorted_outcome.push_back(outcome[i]);
+      last_resort += through_unseen[i] ? 1 : 0;
+    }
+    candidates = std::move(sorted);
+    outcome = std::move(sorted_outcome);
   }
   if (!arm_) {
     Plan out = gripper_plan(candidates, outcome, config_.publish_colliding);
     out.backed_off = backed;
+    out.turned = turned_clear;
+    out.through_unseen = last_resort;
     return out;
   }
 
@@ -310,6 +357,8 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
 
   rank_for_arm(out, chosen, candidates, outcome, config_.publish_colliding);
   out.backed_off = backed;
+  out.turned = turned_clear;
+  out.through_unseen = last_resort;
   out.arm_start = from;
   out.arm_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;

@@ -58,6 +58,35 @@ TEST(SightLines, ABlockWithAPixelWithoutReadingSawNothingAndAFarReadingSawThroug
   EXPECT_TRUE(sight.seen_free(right * 0.9 / 1.5));
 }
 
+// A hole in the depth (a depth camera's dropouts at an edge) takes the nearest reading within
+// fill_blocks of it; a hole wider than that, and every hole without filling, saw nothing.
+TEST(SightLines, AHoleTakesTheNearestReadingAroundItWithinTheFill) {
+  const PinholeCamera cam = camera();
+  std::vector<float> depth(static_cast<size_t>(cam.width * cam.height), 1.0f);
+  for (int v = 20; v < 28; ++v)
+    for (int u = 28; u < 36; ++u) depth[static_cast<size_t>(v * 64 + u)] = 0.0f;  // a hole of 2 x 2 blocks
+  for (int v = 28; v < 32; ++v)
+    for (int u = 28; u < 32; ++u) depth[static_cast<size_t>(v * 64 + u)] = 0.8f;  // a nearer block below it
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 16; ++u) depth[static_cast<size_t>(v * 64 + u)] = std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Vector3d axis(0.75, 0.0, 0.0), axis_far(0.85, 0.0, 0.0);  // in the hole
+  const Eigen::Vector3d left(0.5, 0.5 * 30 / 50, 0.0);                    // pixel (2, 24): the wide hole
+  EXPECT_FALSE(SightLines(depth.data(), cam, looking_along_x(), 4).seen_free(axis)) << "not filled";
+
+  const SightLines one(depth.data(), cam, looking_along_x(), 4, 1);
+  EXPECT_TRUE(one.seen_free(axis));
+  EXPECT_FALSE(one.seen_free(axis_far)) << "the nearest reading around the hole, 0.8 m, bounds it";
+  EXPECT_FALSE(one.seen_free(left)) << "four blocks wide: its middle has no reading within one block";
+  EXPECT_TRUE(SightLines(depth.data(), cam, looking_along_x(), 4, 4).seen_free(left));
+
+  // Seeing through the wide holes (a camera whose wide holes are where nothing is in range): the
+  // wide hole saw through, the small one is still bounded by the reading around it.
+  const SightLines through(depth.data(), cam, looking_along_x(), 4, 1, true);
+  EXPECT_TRUE(through.seen_free(left * 20));
+  EXPECT_TRUE(through.seen_free(axis));
+  EXPECT_FALSE(through.seen_free(axis_far));
+}
+
 TEST(SightLines, ComeBackFromTheirPartsAndRefuseWrongSizes) {
   const PinholeCamera cam = camera();
   std::vector<float> depth(static_cast<size_t>(cam.width * cam.height), 1.0f);

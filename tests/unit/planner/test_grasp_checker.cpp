@@ -10,6 +10,7 @@
 // and is the object when its centre is in `held` grown by 0.01 * sqrt(3) = 0.0173 (x from -0.0373
 // to 0.0573). Grasps are placed so that the voxel centres used sit at known grasp-frame offsets
 // (checked by expect_voxel_at()).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -397,6 +398,134 @@ TEST(GraspCheckerUnseen, AnApproachThroughTheShadowIsRefusedAndOneThroughSeenSpa
   EXPECT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_behind, &seen), GraspCheck::Clear);
   const GraspProposal from_the_front = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {1, 0, 0}, 0.05);
   EXPECT_EQ(checker.check(scene.map, from_the_front, &seen), GraspCheck::Clear);
+}
+
+// ---- the free gripper's turns about the closing axis (planner.turn_step_deg) ----
+
+/// Whether two grasps close along the same axis through the same TCP (turned about it, or not).
+void expect_turned_about_its_closing_axis(const GraspProposal& taken, const GraspProposal& proposed) {
+  EXPECT_TRUE(taken.T_base_grasp.translation().isApprox(proposed.T_base_grasp.translation(), 1e-9));
+  EXPECT_TRUE(taken.T_base_grasp.linear().col(0).isApprox(proposed.T_base_grasp.linear().col(0), 1e-9));
+  EXPECT_FALSE(taken.T_base_grasp.linear().col(2).isApprox(proposed.T_base_grasp.linear().col(2), 1e-3));
+  EXPECT_DOUBLE_EQ(taken.width, proposed.width);
+}
+
+// A 5 cm box taken across y from the camera's side, horizontally: a post 12 cm in front of it
+// stands in the approach. Without turns the grasp is rejected; with them it is taken turned about
+// its closing axis, its approach tilted down over the post, through space the camera saw.
+TEST(PlannerTurns, AGraspWhoseApproachCollidesIsTakenAtItsNearestClearTurn) {
+  BoxSeenFromItsSide scene(0.025);
+  for (double pz = 0.005; pz <= 0.085; pz += 0.01) scene.map.updateNode(-0.125, 0.0, pz, true);
+  const SeenSpace seen{&scene.sight, nullptr};
+  const GraspProposal from_the_front = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {1, 0, 0}, 0.05);
+  PlannerConfig planner;
+  planner.turn_step_deg = 0;
+  ASSERT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_the_front, &seen),
+            GraspCheck::ApproachCollides);
+  const Plan rejected = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_the_front}, nullptr, &seen);
+  EXPECT_EQ(rejected.clear, 0u);
+  EXPECT_EQ(rejected.turned, 0u);
+
+  planner.turn_step_deg = 15;
+  const Plan plan = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_the_front}, nullptr, &seen);
+  ASSERT_EQ(plan.clear, 1u);
+  EXPECT_EQ(plan.turned, 1u);
+  const GraspProposal& taken = plan.grasps.front();
+  EXPECT_TRUE(taken.collision_free);
+  expect_turned_about_its_closing_axis(taken, from_the_front);
+  const Eigen::Vector3d approach = taken.T_base_grasp.linear().col(2);
+  EXPECT_GT(approach.x(), 0.0) << "still from the camera's side";
+  EXPECT_LT(approach.z(), 0.0) << "down over the post";
+  EXPECT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, taken, &seen, "avoid"), GraspCheck::Clear);
+  // The nearest clear turn: 15 deg less either way collides.
+  const double angle = std::acos(std::clamp(approach.dot(Eigen::Vector3d::UnitX()), -1.0, 1.0));
+  const double sign = approach.z() < 0 ? 1 : -1;
+  for (const double t : {angle - M_PI / 12, -angle + M_PI / 12}) {
+    const GraspProposal nearer = turned(from_the_front, sign * t);
+    EXPECT_NE(GraspChecker(GripperConfig{}, planner).check(scene.map, nearer, &seen, "free"), GraspCheck::Clear)
+        << t * 180 / M_PI << " deg";
+  }
+
+  // Behind a grasp clear as proposed, with planner.turn_until_clear 1, it is not turned: the best
+  // grasp is known.
+  const GraspProposal from_above = grasp_at({0.0, 0.0, 0.035}, {1, 0, 0}, {0, 0, -1}, 0.05);
+  ASSERT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_above, &seen), GraspCheck::Clear);
+  planner.turn_until_clear = 1;
+  const Plan one = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_above, from_the_front}, nullptr, &seen);
+  EXPECT_EQ(one.clear, 1u);
+  EXPECT_EQ(one.turned, 0u);
+  planner.turn_until_clear = 2;
+  const Plan two = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_above, from_the_front}, nullptr, &seen);
+  EXPECT_EQ(two.clear, 2u);
+  EXPECT_EQ(two.turned, 1u);
+
+  planner.max_turn_deg = 15;  // not far enough
+  EXPECT_EQ(PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_the_front}, nullptr, &seen).clear, 0u);
+}
+
+// A grasp from the box's unseen side, refused for approaching through its shadow
+// (planner.unseen_space "avoid"), is taken turned until its approach comes through seen space.
+TEST(PlannerTurns, AGraspThroughTheShadowIsTakenTurnedIntoSeenSpace) {
+  const BoxSeenFromItsSide scene(0.025);
+  const SeenSpace seen{&scene.sight, nullptr};
+  const GraspProposal from_behind = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {-1, 0, 0}, 0.05);
+  PlannerConfig planner;
+  planner.unseen_space = "avoid";
+  planner.turn_step_deg = 15;
+  planner.max_turn_deg = 180;
+  ASSERT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_behind, &seen), GraspCheck::ApproachUnseen);
+  const Plan plan = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_behind}, nullptr, &seen);
+  ASSERT_EQ(plan.clear, 1u);
+  EXPECT_EQ(plan.turned, 1u);
+  expect_turned_about_its_closing_axis(plan.grasps.front(), from_behind);
+  EXPECT_LT(plan.grasps.front().T_base_grasp.linear().col(2).z(), 0.0) << "from above";
+
+  // A turned grasp respects unseen space as planner.turn_unseen_space says: with "free" the first
+  // turn is taken, its approach still through the shadow.
+  const auto turn_of = [&](const GraspProposal& g) {
+    return std::acos(std::clamp(g.T_base_grasp.linear().col(2).dot(from_behind.T_base_grasp.linear().col(2)), -1.0, 1.0));
+  };
+  planner.turn_unseen_space = "free";
+  const Plan free = PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_behind}, nullptr, &seen);
+  ASSERT_EQ(free.clear, 1u);
+  EXPECT_NEAR(turn_of(free.grasps.front()), M_PI / 12, 1e-9);
+  EXPECT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, free.grasps.front(), &seen),
+            GraspCheck::ApproachUnseen);
+  EXPECT_GT(turn_of(plan.grasps.front()), M_PI / 12 + 1e-9);
+}
+
+// planner.unseen_space "prefer": the grasps that approach through seen space come first; one
+// clear only with unseen space free is the last resort, not refused.
+TEST(PlannerTurns, PreferringSeenSpaceRanksAnApproachThroughTheShadowLast) {
+  const BoxSeenFromItsSide scene(0.025);
+  const SeenSpace seen{&scene.sight, nullptr};
+  const GraspProposal from_behind = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {-1, 0, 0}, 0.05);
+  const GraspProposal from_the_front = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {1, 0, 0}, 0.05);
+  PlannerConfig planner;
+  ASSERT_EQ(planner.unseen_space, "prefer") << "the default";
+  planner.turn_step_deg = 0;  // turned, it would approach through seen space
+  ASSERT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_behind, &seen), GraspCheck::ApproachUnseen);
+  const Plan plan =
+      PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_behind, from_the_front}, nullptr, &seen);
+  ASSERT_EQ(plan.clear, 2u);
+  EXPECT_EQ(plan.through_unseen, 1u);
+  EXPECT_TRUE(plan.grasps[0].T_base_grasp.isApprox(from_the_front.T_base_grasp));
+  EXPECT_TRUE(plan.grasps[1].T_base_grasp.isApprox(from_behind.T_base_grasp));
+
+  planner.unseen_space = "avoid";
+  const Plan avoided =
+      PlannerStage(GripperConfig{}, planner).plan(scene.map, {from_behind, from_the_front}, nullptr, &seen);
+  ASSERT_EQ(avoided.clear, 1u);
+  EXPECT_EQ(avoided.rejected.at(GraspCheck::ApproachUnseen), 1);
+}
+
+TEST(PlannerTurns, TurnAnglesAreNearestFirstAndTurnOnceAtHalfACircle) {
+  EXPECT_EQ(turn_angles(0, 90), std::vector<double>{0});
+  const std::vector<double> t = turn_angles(45, 180);
+  ASSERT_EQ(t.size(), 8u);  // 0, +-45, +-90, +-135, 180
+  EXPECT_DOUBLE_EQ(t[1], M_PI / 4);
+  EXPECT_DOUBLE_EQ(t[2], -M_PI / 4);
+  EXPECT_DOUBLE_EQ(t[7], M_PI);
 }
 
 }  // namespace

@@ -43,6 +43,8 @@ struct PipelineAnswer {
   size_t proposals = 0;                  ///< what the proposer returned (on target)
   std::map<std::string, int> rejected;   ///< planner rejections by reason ("approach collides", ...)
   size_t backed_off = 0;                 ///< candidates the planner took planner.back_off back (clear there)
+  size_t turned = 0;                     ///< candidates the planner took turned (planner.turn_step_deg)
+  size_t through_unseen = 0;             ///< clear grasps approaching through unseen space (planner.unseen_space prefer)
   cv::Mat1f depth;                       ///< the depth inference saw (metres, averaged, clipped)
   double perception_ms = 0, collision_map_ms = 0, inference_ms = 0, planner_ms = 0;
   /// With planner.arm.enabled, one per grasp (planner::Plan::arm): the arm's motion or nullopt.

@@ -90,6 +90,8 @@ struct ProtocolReport : Tally {
   std::map<std::string, Tally> per_furniture;           ///< furniture type -> its scenes' counts
   std::map<std::string, int> rejections;                ///< planner check -> grasps it rejected (in-process)
   int backed_off = 0;                                   ///< grasps the planner took back along their approach (in-process)
+  int turned = 0;                                       ///< grasps the planner took turned about their closing axis (in-process)
+  int through_unseen = 0;                               ///< clear grasps approaching through unseen space (in-process)
 
   /// JSON with keys gsr, cr, vcr, fitness, attempts, failure causes, per_furniture, latency percentiles,
   /// and log (every attempt's scene, kind, outcome and detail).
@@ -126,6 +128,8 @@ class Backend {
     std::string failure_detail;         ///< why, where the backend knows (the best grasp's arm plan)
     std::map<std::string, int> rejections;  ///< the planner's reasons for rejected grasps (in-process only)
     int backed_off = 0;                     ///< grasps the planner took back along their approach (in-process only)
+    int turned = 0;                         ///< grasps the planner took turned about their closing axis (in-process only)
+    int through_unseen = 0;                 ///< clear grasps approaching through unseen space (in-process only)
     int proposals = 0;
     double proposer_ms = 0, planner_ms = 0;
     int arm_planned = 0, arm_reachable = 0;  ///< with an arm: grasps planned, and those reachable

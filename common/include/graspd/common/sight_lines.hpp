@@ -24,8 +24,15 @@ class SightLines {
  public:
   SightLines() = default;
   /// From a depth image in metres (row-major, width x height of `camera`; NaN, 0 or less: no
-  /// reading) seen by `camera` at T_base_camera, in blocks of `block` x `block` pixels.
-  SightLines(const float* depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera, int block);
+  /// reading) seen by `camera` at T_base_camera, in blocks of `block` x `block` pixels. A block
+  /// with a pixel without a reading takes the nearest reading of the blocks within `fill_blocks`
+  /// of it (rows and columns) that have one; with none, or `fill_blocks` 0, it has none, or, with
+  /// `see_through_wide_holes`, it saw through to kFar.
+  SightLines(const float* depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera, int block,
+             int fill_blocks = 0, bool see_through_wide_holes = false);
+
+  /// m: how far a line seen through was seen (the farthest the wire's millimetres carry).
+  static constexpr float kFar = 65.535f;
   /// From its parts as nearest() and the accessors give them (off the wire). Wrong sizes give an
   /// empty SightLines, which sees nothing.
   SightLines(std::vector<float> nearest, int block, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera);

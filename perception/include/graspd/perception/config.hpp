@@ -23,6 +23,14 @@ struct PerceptionConfig {
   /// one view); "kept": against the map of its stream kept over its frames (planner/scene_map.hpp;
   /// frames without a stream_id still get a map of their own).
   std::string map = "frame";
+  /// px: where a pixel has no reading (a depth camera's holes at edges and dark spots), the
+  /// frame's sight lines (planner.unseen_space) take the nearest reading within this many pixels
+  /// as how far that line was seen; none there, nothing along it was (0: never).
+  int sight_hole_fill_px = 8;
+  /// A hole wider than that: "unseen", nothing along it was seen; "seen_through", the camera saw
+  /// through to beyond its range (a camera whose only wide holes are where nothing is in range, as
+  /// graspd-sim's, which renders no room around its furniture).
+  std::string sight_wide_holes = "seen_through";
   int max_image_dimension = 8192;     ///< px, larger frames are rejected as absurd
   int min_image_dimension = 8;        ///< px
 

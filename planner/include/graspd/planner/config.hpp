@@ -83,15 +83,30 @@ struct PlannerConfig {
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)
-  /// "free": unseen space counts as free, as in the thesis's one-view protocols; "avoid": the
-  /// gripper must approach through space a frame saw (docs/service.md "Unseen space").
-  std::string unseen_space = "free";
+  /// "free": unseen space counts as free, as in the thesis's one-view protocols; "contact": the
+  /// visible contact must have been seen; "avoid": the gripper must approach through space a frame
+  /// saw; "prefer": as "avoid", and a grasp clear only with unseen space free (its own orientation,
+  /// or backed off) comes after all those that are (docs/service.md "Unseen space").
+  std::string unseen_space = "prefer";
   /// m: a candidate that collides (at the grasp, on its approach, closing or lifting) is checked
   /// once more this far back along its approach, and taken there where that is clear (0: not).
   /// Within gripper.fingertip_offset the fingertips still reach past the contact, so the fingers
   /// close on the same contact, a little nearer their tips; it frees grasps whose fingertips the
   /// map puts in the table.
   double back_off = 0.005;
+  /// The free gripper's turns (planner/planner_stage.hpp): a candidate that fails the check where
+  /// proposed (and backed off) is checked turned about its closing axis in steps of turn_step_deg
+  /// up to max_turn_deg either way, nearest first, and taken at the first turn that is clear (0:
+  /// not turned). With the arm, its own turns (planner.arm) do this instead.
+  double turn_step_deg = 15;
+  double max_turn_deg = 90;
+  /// Turns are tried only until this many candidates are clear (through seen space, with
+  /// unseen_space "prefer"): the best grasps published are then those a turn of every candidate
+  /// would give, and the rest are the candidates clear as proposed.
+  int turn_until_clear = 3;
+  /// How a turned grasp treats unseen space, as unseen_space does the proposer's own: the network
+  /// drew its orientation from what the camera saw, a turn sweeps the gripper elsewhere.
+  std::string turn_unseen_space = "avoid";
   ArmPlanningConfig arm;
   SceneConfig scene;
 
@@ -100,6 +115,10 @@ struct PlannerConfig {
   /// Its part of the start-up log line (Config::summary); the scene's limits where `kept_map`.
   void summarize(ConfigSummary& summary, bool kept_map) const;
   std::vector<std::string> validate() const;
+  /// Whether the gripper check reads where a frame saw (perception then sends its sight lines).
+  bool reads_unseen_space() const {
+    return unseen_space != "free" || (turn_step_deg > 0 && !arm.enabled && turn_unseen_space != "free");
+  }
 };
 
 }  // namespace graspd

@@ -26,6 +26,10 @@ GraspProposal turned(const GraspProposal& grasp, double angle);
 /// the contact stays where it is, the fingers close on it nearer their tips.
 GraspProposal backed_off(const GraspProposal& grasp, double distance);
 
+/// The turns (rad) of a contact's orientations, nearest first: 0, then +-step_deg, +-2 step_deg,
+/// ... up to max_deg (180 once); step_deg 0: 0 only.
+std::vector<double> turn_angles(double step_deg, double max_deg);
+
 /// The answer to one frame.
 struct Plan {
   /// As published: the collision-free grasps first, in the proposer's order (best first), then,
@@ -34,6 +38,10 @@ struct Plan {
   size_t clear = 0;                    ///< the first `clear` grasps are collision-free
   std::map<GraspCheck, int> rejected;  ///< why the others were rejected
   size_t backed_off = 0;  ///< candidates taken planner.back_off back because they collided where proposed
+  size_t turned = 0;      ///< candidates taken turned (planner.turn_step_deg) because they failed the check where proposed
+  /// With planner.unseen_space "prefer": the clear grasps that approach through unseen space
+  /// (ranked after the others).
+  size_t through_unseen = 0;
   /// With planner.arm.enabled, one per grasp: its arm motion, or nullopt where it was not planned
   /// (below the top planner.arm.top_k, past the frame's budget, or colliding). The collision-free
   /// grasps are ranked reachable first, then those not planned, then those the arm cannot reach.
@@ -56,7 +64,10 @@ class PlannerStage {
   /// Checks every candidate (base-frame poses set) against the map and ranks them; with arm
   /// planning, plans the best from `start` (the planning group's joints; null: the home posture).
   /// A candidate that collides is checked again planner.back_off back along its approach and,
-  /// where that is clear, taken there.
+  /// where that is clear, taken there. Without the arm, one that is still not clear (or points
+  /// upward, or approaches through unseen space) is checked turned about its closing axis
+  /// (turn_angles of planner.turn_step_deg and max_turn_deg, nearest first; unseen space as
+  /// planner.turn_unseen_space says) and taken at the first clear turn.
   ///
   /// With the arm, the best planner.arm.top_k candidates that have a collision-free orientation
   /// are planned: for each, its orientations (the proposer's, then turned about the closing axis,
