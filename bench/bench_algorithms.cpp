@@ -165,11 +165,10 @@ BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
 void BM_SightLines(benchmark::State& state) {
   const auto& f = frame();
   const cv::Mat1f depth = f.rendering.depth.isContinuous() ? f.rendering.depth : f.rendering.depth.clone();
-  const int fill = static_cast<int>(state.range(0));
-  const int block = graspd::perception::kSightBlock;
+  const int fill_px = static_cast<int>(state.range(0));
   for (auto _ : state) {
     const graspd::SightLines sight(depth.ptr<float>(0), graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
-                                   block, (fill + block - 1) / block, fill > 0);
+                                   graspd::perception::kSightBlock, fill_px, fill_px > 0);
     benchmark::DoNotOptimize(sight.nearest().data());
   }
 }

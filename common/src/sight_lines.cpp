@@ -36,7 +36,7 @@ void fill_holes(std::vector<float>& grid, int rows, int columns, int r) {
 }  // namespace
 
 SightLines::SightLines(const float* depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera,
-                       int block, int fill_blocks, bool see_through_wide_holes)
+                       int block, int fill_px, bool see_through_wide_holes)
     : block_(std::max(1, block)),
       columns_(blocks(camera.width, block_)),
       rows_(blocks(camera.height, block_)),
@@ -62,7 +62,7 @@ SightLines::SightLines(const float* depth, const PinholeCamera& camera, const Ei
   for (float& n : nearest_) {
     if (!std::isfinite(n)) n = 0.0f;
   }
-  fill_holes(nearest_, rows_, columns_, fill_blocks);
+  fill_holes(nearest_, rows_, columns_, (std::max(0, fill_px) + block_ - 1) / block_);
   if (see_through_wide_holes) {
     for (float& n : nearest_) {
       if (n == 0.0f) n = kFar;

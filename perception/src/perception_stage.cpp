@@ -41,7 +41,7 @@ tl::expected<PreparedFrame, std::string> PerceptionStage::prepare_frame(const De
   if (sight_lines_) {
     if (!out.frame.depth.isContinuous()) out.frame.depth = out.frame.depth.clone();
     out.sight = SightLines(out.frame.depth.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock,
-                           (config_.sight_hole_fill_px + kSightBlock - 1) / kSightBlock,
+                           config_.sight_hole_fill_px,
                            config_.sight_wide_holes == "seen_through");
   }
   out.valid_pixels = clip_depth_range(out.frame.depth, config_.min_depth, config_.max_depth);

@@ -1,8 +1,8 @@
 #include "graspd/planner/config.hpp"
 
 #include <algorithm>
-#include <sstream>
 #include <initializer_list>
+#include <sstream>
 
 #include "graspd/common/config_section.hpp"
 

@@ -279,18 +279,20 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
       arm_ ? std::vector<double>{0} : turn_angles(config_.turn_step_deg, config_.max_turn_deg);
   const bool prefer_seen = config_.unseen_space == "prefer";
   std::vector<char> through_unseen(candidates.size(), 0);
+  // Candidate i taken planner.back_off back along its approach where that is clear.
+  const auto back_off = [&](size_t i, const std::string& unseen_space) {
+    if (config_.back_off <= 0) return;
+    GraspProposal back = backed_off(candidates[i], config_.back_off);
+    if (checker_.check(map, back, seen, unseen_space) != GraspCheck::Clear) return;
+    candidates[i] = std::move(back);
+    outcome[i] = GraspCheck::Clear;
+    ++backed;
+  };
   for (size_t i = 0; i < candidates.size(); ++i) {
     outcome[i] = checker_.check(map, candidates[i], seen);
     const bool collides = outcome[i] != GraspCheck::Clear && outcome[i] != GraspCheck::FromBelow &&
                           outcome[i] != GraspCheck::ApproachUnseen;
-    if (collides && config_.back_off > 0) {
-      GraspProposal back = backed_off(candidates[i], config_.back_off);
-      if (checker_.check(map, back, seen) == GraspCheck::Clear) {
-        candidates[i] = std::move(back);
-        outcome[i] = GraspCheck::Clear;
-        ++backed;
-      }
-    }
+    if (collides) back_off(i, config_.unseen_space);
     // Once planner.turn_until_clear grasps are clear, the best ones are known: no more turns.
     const bool turn = clear < static_cast<size_t>(config_.turn_until_clear);
     for (size_t k = 1; turn && k < gripper_turns.size() && outcome[i] != GraspCheck::Clear; ++k) {
@@ -303,13 +305,10 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
     if (outcome[i] == GraspCheck::Clear) ++clear;
     if (prefer_seen && outcome[i] != GraspCheck::Clear) {
       // The last resort, the thesis's rule: the proposer's own orientation with unseen space free.
-      GraspProposal back = backed_off(candidates[i], config_.back_off);
       if (checker_.check(map, candidates[i], seen, "free") == GraspCheck::Clear) {
         outcome[i] = GraspCheck::Clear;
-      } else if (config_.back_off > 0 && checker_.check(map, back, seen, "free") == GraspCheck::Clear) {
-        candidates[i] = std::move(back);
-        outcome[i] = GraspCheck::Clear;
-        ++backed;
+      } else {
+        back_off(i, "free");
       }
       through_unseen[i] = outcome[i] == GraspCheck::Clear;
     }
@@ -317,16 +316,16 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
   }
   size_t last_resort = 0;
   if (prefer_seen) {  // the grasps clear only with unseen space free after all the others
-    std::vector<size_t> order(candidates.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return through_unseen[a] < through_unseen[b]; });
     std::vector<GraspProposal> sorted;
     std::vector<GraspCheck> sorted_outcome;
-    for (size_t i : order) {
-      sorted.push_back(std::move(candidates[i]));
-      sorted_outcome.push_back(outcome[i]);
-      last_resort += through_unseen[i] ? 1 : 0;
+    for (const char last : {0, 1}) {
+      for (size_t i = 0; i < candidates.size(); ++i) {
+        if (through_unseen[i] != last) continue;
+        sorted.push_back(std::move(candidates[i]));
+        sorted_outcome.push_back(outcome[i]);
+      }
     }
+    last_resort = static_cast<size_t>(std::count(through_unseen.begin(), through_unseen.end(), 1));
     candidates = std::move(sorted);
     outcome = std::move(sorted_outcome);
   }

@@ -58,8 +58,8 @@ TEST(SightLines, ABlockWithAPixelWithoutReadingSawNothingAndAFarReadingSawThroug
   EXPECT_TRUE(sight.seen_free(right * 0.9 / 1.5));
 }
 
-// A hole in the depth (a depth camera's dropouts at an edge) takes the nearest reading within
-// fill_blocks of it; a hole wider than that, and every hole without filling, saw nothing.
+// A hole in the depth (a depth camera's dropouts at an edge) takes the nearest reading within the
+// fill of it (4 px: one block); a hole wider than that, and every hole without filling, saw nothing.
 TEST(SightLines, AHoleTakesTheNearestReadingAroundItWithinTheFill) {
   const PinholeCamera cam = camera();
   std::vector<float> depth(static_cast<size_t>(cam.width * cam.height), 1.0f);
@@ -73,15 +73,15 @@ TEST(SightLines, AHoleTakesTheNearestReadingAroundItWithinTheFill) {
   const Eigen::Vector3d left(0.5, 0.5 * 30 / 50, 0.0);                    // pixel (2, 24): the wide hole
   EXPECT_FALSE(SightLines(depth.data(), cam, looking_along_x(), 4).seen_free(axis)) << "not filled";
 
-  const SightLines one(depth.data(), cam, looking_along_x(), 4, 1);
+  const SightLines one(depth.data(), cam, looking_along_x(), 4, 4);
   EXPECT_TRUE(one.seen_free(axis));
   EXPECT_FALSE(one.seen_free(axis_far)) << "the nearest reading around the hole, 0.8 m, bounds it";
   EXPECT_FALSE(one.seen_free(left)) << "four blocks wide: its middle has no reading within one block";
-  EXPECT_TRUE(SightLines(depth.data(), cam, looking_along_x(), 4, 4).seen_free(left));
+  EXPECT_TRUE(SightLines(depth.data(), cam, looking_along_x(), 4, 16).seen_free(left));
 
   // Seeing through the wide holes (a camera whose wide holes are where nothing is in range): the
   // wide hole saw through, the small one is still bounded by the reading around it.
-  const SightLines through(depth.data(), cam, looking_along_x(), 4, 1, true);
+  const SightLines through(depth.data(), cam, looking_along_x(), 4, 4, true);
   EXPECT_TRUE(through.seen_free(left * 20));
   EXPECT_TRUE(through.seen_free(axis));
   EXPECT_FALSE(through.seen_free(axis_far));

@@ -25,11 +25,11 @@ class SightLines {
   SightLines() = default;
   /// From a depth image in metres (row-major, width x height of `camera`; NaN, 0 or less: no
   /// reading) seen by `camera` at T_base_camera, in blocks of `block` x `block` pixels. A block
-  /// with a pixel without a reading takes the nearest reading of the blocks within `fill_blocks`
-  /// of it (rows and columns) that have one; with none, or `fill_blocks` 0, it has none, or, with
-  /// `see_through_wide_holes`, it saw through to kFar.
+  /// with a pixel without a reading takes the nearest reading of the blocks within `fill_px`
+  /// pixels of it (rounded up to whole blocks, in rows and columns) that have one; with none, or
+  /// `fill_px` 0, it has none, or, with `see_through_wide_holes`, it saw through to kFar.
   SightLines(const float* depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_base_camera, int block,
-             int fill_blocks = 0, bool see_through_wide_holes = false);
+             int fill_px = 0, bool see_through_wide_holes = false);
 
   /// m: how far a line seen through was seen (the farthest the wire's millimetres carry).
   static constexpr float kFar = 65.535f;

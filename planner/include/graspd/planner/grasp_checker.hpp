@@ -71,7 +71,8 @@ class GraspChecker {
   /// contact was really seen); "avoid", the palm too, and both at every pose of the approach. The
   /// far finger, on the object's unseen side, may always be in unseen space. "free": not checked.
   GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen = nullptr) const;
-  /// The same with unseen space respected as `unseen_space` says ("free", "contact" or "avoid").
+  /// The same with unseen space respected as `unseen_space` says ("free", "contact", "avoid", or
+  /// "prefer", which is checked as "avoid").
   GraspCheck check(const octomap::OcTree& map, const GraspProposal& grasp, const SeenSpace* seen,
                    const std::string& unseen_space) const;
 
