@@ -12,8 +12,12 @@ namespace {
 
 using nlohmann::json;
 
-constexpr uint32_t kDomain = 116;
-constexpr uint32_t kDomainWithoutGraspd = 120;  // no test starts graspd on it
+// A Fast DDS participant announces no domain id, and graspd's Cyclone takes discovery from any
+// socket it holds, its transmit socket on a kernel-chosen port too (docs/dds.md "Domains and
+// ports"). A domain at most 100 keeps every port of these clients below the ephemeral range
+// (32768 and up), where no process of another test's domain can be holding one.
+constexpr uint32_t kDomain = 91;
+constexpr uint32_t kDomainWithoutGraspd = 92;  // no test starts graspd on it
 
 std::string fastdds_client() { return bin_dir() + "/graspd-fastdds-client"; }
 
@@ -63,7 +67,7 @@ TEST_F(FastDdsClient, NativeFrameGetsTheSameGraspsAsGraspctl) {
 // A named service (graspd --service) is a DDS partition, which a client on another stack sets on its
 // publisher and subscriber (docs/deploy.md "Several daemons on one domain").
 TEST_F(FastDdsClient, NativeFrameReachesTheNamedServiceOfItsPartitionOnly) {
-  constexpr uint32_t kNamedDomain = 184;
+  constexpr uint32_t kNamedDomain = 93;
   start(kNamedDomain, {}, "", "robot-a");
   const RequestFiles files = write_request_files(scratch_dir(), testing::make_request(testing::named_scene("box"), {}));
   const std::string args =
@@ -73,14 +77,14 @@ TEST_F(FastDdsClient, NativeFrameReachesTheNamedServiceOfItsPartitionOnly) {
   EXPECT_EQ(json::parse(named.out).at("status"), "ok") << named.out;
   const CommandRun unnamed = run_command(fastdds_client() + " native --timeout 3" + args);
   EXPECT_NE(unnamed.exit_code, 0) << unnamed.out;
-  EXPECT_NE(unnamed.err.find("no graspd on DDS domain 184 within"), std::string::npos) << unnamed.err;
+  EXPECT_NE(unnamed.err.find("no graspd on DDS domain 93 within"), std::string::npos) << unnamed.err;
   auto s = client().status(std::chrono::seconds(5), true);
   ASSERT_TRUE(s) << s.error();
   EXPECT_EQ(s->requests_received, 1u) << "the frame without the partition reached graspd";
 }
 
-constexpr uint32_t kRos2Domain = 119;
-constexpr uint32_t kRos2MissingTfDomain = 122;
+constexpr uint32_t kRos2Domain = 94;
+constexpr uint32_t kRos2MissingTfDomain = 95;
 
 /// The poses of graspctl's result JSON ([x,y,z], [w,x,y,z]) against a PoseArray's, to 1e-6.
 void expect_same_poses(const json& graspctl_grasps, const json& poses) {
