@@ -11,6 +11,7 @@
 #include <octomap/OcTree.h>
 
 #include "graspd/common/sight_lines.hpp"
+#include "graspd/common/geometry.hpp"
 #include "graspd/config/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/dataset.hpp"
@@ -27,6 +28,7 @@
 #include "graspd/perception/perception_stage.hpp"
 #include "graspd/planner/arm_robot.hpp"
 #include "graspd/planner/grasp_checker.hpp"
+#include "graspd/planner/planner_stage.hpp"
 #include "graspd/planner/scene_map.hpp"
 #include "graspd/planner/self_filter.hpp"
 #include "graspd/sim/clearance.hpp"
@@ -89,15 +91,23 @@ BENCHMARK(BM_AnalyticProposerMillimetres)->Unit(benchmark::kMillisecond);
 // model: input, forward, decoding, NMS): the clean box frame
 // against a noisy 5-object tabletop frame (the thesis's sensor noise, as graspd-sim render and the
 // mock robot make it), in one run. The target: noisy no slower than 1.5x clean.
-const cv::Mat1f& noisy_tabletop_depth() {
-  static const cv::Mat1f depth = [] {
+/// The noisy 5-object tabletop frame as a camera driver sends it (millimetres) with its camera.
+const graspd::formats::DepthRequest& noisy_tabletop_request() {
+  static const graspd::formats::DepthRequest request = [] {
     const auto scene = graspd::sim::make_tabletop_scene(5, 3);
     const auto T = graspd::sim::camera_on_sphere(scene.workspace_centre, 0.6, 60 * M_PI / 180, 0.5);
     const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
-    // Packed as a camera driver sends it and read back as perception does (millimetres).
-    return graspd::formats::depth_in_metres(
-        graspd::formats::depth_to_millimetres(graspd::sim::add_depth_noise(image.depth, 620.3, {}, 3)), 0.001);
+    graspd::formats::DepthRequest r;
+    r.depth = graspd::formats::depth_to_millimetres(graspd::sim::add_depth_noise(image.depth, 620.3, {}, 3));
+    r.camera = graspd::formats::camera_info(graspd::sim::thesis_camera(), T);
+    return r;
   }();
+  return request;
+}
+
+/// The same read back as perception does (metres).
+const cv::Mat1f& noisy_tabletop_depth() {
+  static const cv::Mat1f depth = graspd::formats::depth_in_metres(noisy_tabletop_request().depth, 0.001);
   return depth;
 }
 
@@ -159,6 +169,50 @@ void BM_CollisionMap(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
+
+// The planner stage as graspd-planner runs it for the free gripper, default configuration: the
+// noisy 5-object tabletop frame's proposals (GP-net+, the shipped model) checked against its
+// collision map and its sight lines (planner.unseen_space prefer). Arg 0: no turns
+// (planner.turn_step_deg 0); 1: the default turns; 2: the thesis's rule, unseen space free and no
+// turns.
+void BM_PlannerStage(benchmark::State& state) {
+  graspd::Config config = frame().config;
+  if (state.range(0) != 1) config.planner.turn_step_deg = 0;
+  if (state.range(0) == 2) config.planner.unseen_space = "free";
+  const auto& request = noisy_tabletop_request();
+  graspd::perception::PerceptionStage perception(config.perception, config.planner.reads_unseen_space());
+  graspd::perception::DepthFrameView view;
+  view.width = view.camera_width = static_cast<uint32_t>(request.depth.cols);
+  view.height = view.camera_height = static_cast<uint32_t>(request.depth.rows);
+  view.k = request.camera.k;
+  view.d = request.camera.d;
+  view.distortion_model = request.camera.distortion_model;
+  graspd::isometry_to_row_major(request.camera.T_base_camera, view.T_base_camera.data());
+  view.encoding = "16UC1";
+  view.step = static_cast<uint32_t>(request.depth.step[0]);
+  view.data = request.depth.data;
+  view.data_size = request.depth.total() * request.depth.elemSize();
+  auto prepared = perception.prepare(view, "");
+  if (!prepared) {
+    state.SkipWithError(prepared.error().c_str());
+    return;
+  }
+  graspd::inference::InferenceStage inference(config.inference, config.gripper);
+  const auto candidates = inference.propose(prepared->frame.depth, prepared->frame.camera, prepared->frame.target,
+                                            prepared->frame.T_base_camera);
+  const graspd::planner::PlannerStage planner(config.gripper, config.planner);
+  const graspd::planner::SeenSpace seen{&prepared->sight, nullptr};
+  graspd::planner::Plan plan;
+  for (auto _ : state) {
+    plan = planner.plan(*prepared->map, candidates, nullptr, &seen);
+    benchmark::DoNotOptimize(plan.grasps.data());
+  }
+  state.counters["candidates"] = static_cast<double>(candidates.size());
+  state.counters["clear"] = static_cast<double>(plan.clear);
+  state.counters["turned"] = static_cast<double>(plan.turned);
+  state.SetLabel(state.range(0) == 0 ? "no turns" : state.range(0) == 1 ? "default turns" : "unseen free, no turns");
+}
+BENCHMARK(BM_PlannerStage)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // Where a 640 x 480 frame saw through (perception keeps it for the planner's unseen-space rule).
 // Arg: perception.sight_hole_fill_px (0: holes not filled; 8: the default), wide holes seen through.

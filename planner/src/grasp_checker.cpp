@@ -104,6 +104,26 @@ bool passes_through_unseen(const SeenSpace& seen, const GraspMotion& motion, con
     return false;
   };
   if (!whole_approach) return unseen_in(grasp.T_base_grasp, g.near_finger, true);
+  // The approach is a straight line along the grasp's z: the palm and the near finger pass through
+  // each one box, swept from the pre-grasp pose to the grasp, which is sampled once on the same
+  // grid (a third of the look-ups of sampling the box at every pose of the sweep).
+  double back = 0;  // z of the farthest approach pose, in the grasp frame
+  bool straight = true;
+  for (const auto& P : motion.approach) {
+    const Eigen::Isometry3d local = T_grasp_base * P;
+    const Eigen::Vector3d t = local.translation();
+    straight = straight && local.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9) && std::abs(t.x()) < 1e-9 &&
+               std::abs(t.y()) < 1e-9;
+    back = std::min(back, t.z());
+  }
+  if (straight) {
+    const auto swept = [back](GripperBox b) {
+      b.min.z() += back;
+      return b;
+    };
+    return unseen_in(grasp.T_base_grasp, swept(g.palm), false) ||
+           unseen_in(grasp.T_base_grasp, swept(g.near_finger), true);
+  }
   std::vector<Eigen::Isometry3d> poses = motion.approach;
   poses.push_back(grasp.T_base_grasp);
   for (const auto& P : poses) {

@@ -279,20 +279,24 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
       arm_ ? std::vector<double>{0} : turn_angles(config_.turn_step_deg, config_.max_turn_deg);
   const bool prefer_seen = config_.unseen_space == "prefer";
   std::vector<char> through_unseen(candidates.size(), 0);
-  // Candidate i taken planner.back_off back along its approach where that is clear.
-  const auto back_off = [&](size_t i, const std::string& unseen_space) {
-    if (config_.back_off <= 0) return;
+  // Candidate i taken planner.back_off back along its approach where that is clear; what the check
+  // found there (none without a back-off).
+  const auto back_off = [&](size_t i) -> std::optional<GraspCheck> {
+    if (config_.back_off <= 0) return std::nullopt;
     GraspProposal back = backed_off(candidates[i], config_.back_off);
-    if (checker_.check(map, back, seen, unseen_space) != GraspCheck::Clear) return;
-    candidates[i] = std::move(back);
-    outcome[i] = GraspCheck::Clear;
-    ++backed;
+    const GraspCheck found = checker_.check(map, back, seen, config_.unseen_space);
+    if (found == GraspCheck::Clear) {
+      candidates[i] = std::move(back);
+      outcome[i] = GraspCheck::Clear;
+      ++backed;
+    }
+    return found;
   };
   for (size_t i = 0; i < candidates.size(); ++i) {
     outcome[i] = checker_.check(map, candidates[i], seen);
     const bool collides = outcome[i] != GraspCheck::Clear && outcome[i] != GraspCheck::FromBelow &&
                           outcome[i] != GraspCheck::ApproachUnseen;
-    if (collides) back_off(i, config_.unseen_space);
+    const std::optional<GraspCheck> backed_found = collides ? back_off(i) : std::nullopt;
     // Once planner.turn_until_clear grasps are clear, the best ones are known: no more turns.
     const bool turn = clear < static_cast<size_t>(config_.turn_until_clear);
     for (size_t k = 1; turn && k < gripper_turns.size() && outcome[i] != GraspCheck::Clear; ++k) {
@@ -304,11 +308,15 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
     }
     if (outcome[i] == GraspCheck::Clear) ++clear;
     if (prefer_seen && outcome[i] != GraspCheck::Clear) {
-      // The last resort, the thesis's rule: the proposer's own orientation with unseen space free.
-      if (checker_.check(map, candidates[i], seen, "free") == GraspCheck::Clear) {
+      // The last resort, the thesis's rule: the proposer's own orientation with unseen space free,
+      // else its back-off. The check looks at unseen space last, so one it refused for unseen
+      // space alone is clear with unseen space free, and any other refusal stands.
+      if (outcome[i] == GraspCheck::ApproachUnseen) {
         outcome[i] = GraspCheck::Clear;
-      } else {
-        back_off(i, "free");
+      } else if (backed_found == GraspCheck::ApproachUnseen) {
+        candidates[i] = backed_off(candidates[i], config_.back_off);
+        outcome[i] = GraspCheck::Clear;
+        ++backed;
       }
       through_unseen[i] = outcome[i] == GraspCheck::Clear;
     }
