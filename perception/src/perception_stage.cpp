@@ -38,12 +38,7 @@ tl::expected<PreparedFrame, std::string> PerceptionStage::prepare_frame(const De
   out.frame = std::move(*valid);
   // The averager keeps its own copies, so clipping below never changes its history.
   out.frame.depth = averager_.add(stream_id, out.frame.depth);
-  if (sight_lines_) {
-    if (!out.frame.depth.isContinuous()) out.frame.depth = out.frame.depth.clone();
-    out.sight = SightLines(out.frame.depth.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock,
-                           config_.sight_hole_fill_px,
-                           config_.sight_wide_holes == "seen_through");
-  }
+  if (sight_lines_) out.unclipped = out.frame.depth.clone();  // continuous
   out.valid_pixels = clip_depth_range(out.frame.depth, config_.min_depth, config_.max_depth);
   if (out.valid_pixels == 0) {
     return tl::unexpected(
@@ -57,6 +52,11 @@ void PerceptionStage::build_map(PreparedFrame& out) const {
   const auto start = std::chrono::steady_clock::now();
   out.map = build_collision_map(out.frame.depth, out.frame.camera, out.frame.T_base_camera, config_.octomap_resolution,
                                 config_.octomap_pixel_stride);
+  if (!out.unclipped.empty()) {
+    out.sight = SightLines(out.unclipped.ptr<float>(0), out.frame.camera, out.frame.T_base_camera, kSightBlock,
+                           config_.sight_hole_fill_px, config_.sight_wide_holes == "seen_through");
+    out.unclipped.release();
+  }
   out.map_ms = ms_between(start, std::chrono::steady_clock::now());
 }
 

@@ -28,10 +28,13 @@ struct PreparedFrame {
   std::unique_ptr<octomap::OcTree> map;  ///< occupied space in the base frame
   /// Where the frame saw through, from its averaged depth before the clipping (a reading beyond
   /// the range still saw through what lies in front of it), in blocks of kSightBlock pixels; empty
-  /// when the stage keeps no sight lines.
+  /// when the stage keeps no sight lines. Made with the map: only the planner reads it.
   SightLines sight;
+  /// The averaged depth before the clipping, kept from prepare_frame() for the sight lines until
+  /// build_map() has made them (then empty).
+  cv::Mat1f unclipped;
   double prepare_ms = 0;     ///< validation, conversion, averaging, clipping
-  double map_ms = 0;         ///< the OctoMap
+  double map_ms = 0;         ///< the OctoMap and the sight lines
 
   PreparedFrame();
   PreparedFrame(PreparedFrame&&) noexcept;
@@ -57,9 +60,9 @@ class PerceptionStage {
   tl::expected<PreparedFrame, std::string> prepare(const DepthFrameView& frame, const std::string& stream_id);
 
   /// prepare() in two steps, so that inference can start on the frame while the map is built:
-  /// everything but the map (`map` stays null) ...
+  /// everything but the map and the sight lines (`map` stays null) ...
   tl::expected<PreparedFrame, std::string> prepare_frame(const DepthFrameView& frame, const std::string& stream_id);
-  /// ... then the map (sets `map` and `map_ms`).
+  /// ... then the map and the sight lines (sets `map`, `sight` and `map_ms`).
   void build_map(PreparedFrame& prepared) const;
 
  private:
