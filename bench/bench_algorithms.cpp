@@ -170,17 +170,9 @@ void BM_CollisionMap(benchmark::State& state) {
 }
 BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
 
-// The planner stage as graspd-planner runs it for the free gripper, default configuration: the
-// noisy 5-object tabletop frame's proposals (GP-net+, the shipped model) checked against its
-// collision map and its sight lines (planner.unseen_space prefer). Arg 0: no turns
-// (planner.turn_step_deg 0); 1: the default turns; 2: the thesis's rule, unseen space free and no
-// turns.
-void BM_PlannerStage(benchmark::State& state) {
-  graspd::Config config = frame().config;
-  if (state.range(0) != 1) config.planner.turn_step_deg = 0;
-  if (state.range(0) == 2) config.planner.unseen_space = "free";
+/// The noisy 5-object tabletop frame as graspd-perception takes it off the wire.
+graspd::perception::DepthFrameView noisy_tabletop_view() {
   const auto& request = noisy_tabletop_request();
-  graspd::perception::PerceptionStage perception(config.perception, config.planner.reads_unseen_space());
   graspd::perception::DepthFrameView view;
   view.width = view.camera_width = static_cast<uint32_t>(request.depth.cols);
   view.height = view.camera_height = static_cast<uint32_t>(request.depth.rows);
@@ -192,7 +184,46 @@ void BM_PlannerStage(benchmark::State& state) {
   view.step = static_cast<uint32_t>(request.depth.step[0]);
   view.data = request.depth.data;
   view.data_size = request.depth.total() * request.depth.elemSize();
-  auto prepared = perception.prepare(view, "");
+  return view;
+}
+
+// The perception stage as graspd-perception runs it on the noisy 5-object tabletop frame, default
+// configuration, in its two steps: Arg 0, what inference waits for (validation, conversion,
+// clipping: prepare_frame); 1, the collision map and the sight lines made beside inference
+// (build_map). Arg 2 and 3: the same without sight lines (planner.unseen_space free).
+void BM_PerceptionStage(benchmark::State& state) {
+  const auto& config = frame().config;
+  const bool sight = state.range(0) < 2;
+  graspd::perception::PerceptionStage perception(config.perception, sight);
+  const graspd::perception::DepthFrameView view = noisy_tabletop_view();
+  for (auto _ : state) {
+    auto prepared = perception.prepare_frame(view, "");
+    if (!prepared) {
+      state.SkipWithError(prepared.error().c_str());
+      return;
+    }
+    if (state.range(0) % 2 == 1) {
+      perception.build_map(*prepared);
+      benchmark::DoNotOptimize(prepared->map.get());
+    }
+    benchmark::DoNotOptimize(prepared->frame.depth.data);
+  }
+  state.SetLabel(std::string(state.range(0) % 2 == 0 ? "prepare_frame" : "prepare_frame + build_map") +
+                 (sight ? ", sight lines" : ", no sight lines"));
+}
+BENCHMARK(BM_PerceptionStage)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// The planner stage as graspd-planner runs it for the free gripper, default configuration: the
+// noisy 5-object tabletop frame's proposals (GP-net+, the shipped model) checked against its
+// collision map and its sight lines (planner.unseen_space prefer). Arg 0: no turns
+// (planner.turn_step_deg 0); 1: the default turns; 2: the thesis's rule, unseen space free and no
+// turns.
+void BM_PlannerStage(benchmark::State& state) {
+  graspd::Config config = frame().config;
+  if (state.range(0) != 1) config.planner.turn_step_deg = 0;
+  if (state.range(0) == 2) config.planner.unseen_space = "free";
+  graspd::perception::PerceptionStage perception(config.perception, config.planner.reads_unseen_space());
+  auto prepared = perception.prepare(noisy_tabletop_view(), "");
   if (!prepared) {
     state.SkipWithError(prepared.error().c_str());
     return;

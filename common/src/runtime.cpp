@@ -71,8 +71,8 @@ void setup_logging(const std::string& process_name, const std::string& level) {
 
 void configure_allocator_for_service() {
   if (std::getenv("GLIBC_TUNABLES") != nullptr) return;
-  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 128 * 1024);
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
   mallopt(M_ARENA_MAX, 2);
 }
 

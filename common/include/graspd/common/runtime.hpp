@@ -51,12 +51,14 @@ std::string host_name();
 /// A duration for a person to read in a progress line: "42s", "3m07s", "1h05m"; "?" when not finite.
 std::string duration_text(double seconds);
 
-/// glibc's allocator set for a process that runs for days (the daemon and its workers): a fixed
-/// mmap threshold (128 KiB: every frame-sized buffer is its own mapping, returned when freed,
-/// instead of glibc raising the threshold after the first free and then carving frames out of a
-/// heap it never gives back), the heap trimmed above 128 KiB free, and at most two arenas.
-/// Without it, resident memory climbs in steps for minutes before it levels off (docs/reliability.md
-/// "Soak"). Left alone when the user set GLIBC_TUNABLES.
+/// glibc's allocator set for a process that serves frames for days (the daemon and its workers):
+/// every buffer below 32 MiB comes from the heap (a fixed mmap threshold), the heap is given back
+/// only above 256 MiB free, and at most two arenas. A frame's buffers (600 KB depth, 1.2 MB in
+/// metres, the map's bytes) are then the same heap memory frame after frame. With each of them its
+/// own mapping, or the heap trimmed after each frame, every frame touches its buffers' pages anew,
+/// and on a virtual machine's page faults that cost most of the end to end (docs/reliability.md
+/// "Soak"). Resident memory then is the heap's peak and stays there. Left alone when the user set
+/// GLIBC_TUNABLES.
 void configure_allocator_for_service();
 
 /// Installs SIGINT/SIGTERM handlers that set a flag (and ignores SIGPIPE).
