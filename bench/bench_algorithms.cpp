@@ -10,8 +10,8 @@
 
 #include <octomap/OcTree.h>
 
-#include "graspd/common/sight_lines.hpp"
 #include "graspd/common/geometry.hpp"
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/config/config.hpp"
 #include "graspd/datagen/antipodal.hpp"
 #include "graspd/datagen/dataset.hpp"
