@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 if(GRASPD_BUILD_TESTS)
   add_executable(bench_algorithms bench_algorithms.cpp)
-  target_link_libraries(bench_algorithms PRIVATE graspd_datagen graspd_inference graspd_perception graspd_planner graspd_sim graspd_testing
+  target_link_libraries(bench_algorithms PRIVATE graspd_bench graspd_datagen graspd_inference graspd_perception graspd_planner graspd_sim graspd_testing
                         benchmark::benchmark graspd_octomap opencv_dnn graspd_warnings)
 endif()
 

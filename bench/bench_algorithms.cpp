@@ -10,6 +10,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "graspd/bench/pipeline.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/sight_lines.hpp"
 #include "graspd/config/config.hpp"
@@ -173,18 +174,7 @@ BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
 /// The noisy 5-object tabletop frame as graspd-perception takes it off the wire.
 graspd::perception::DepthFrameView noisy_tabletop_view() {
   const auto& request = noisy_tabletop_request();
-  graspd::perception::DepthFrameView view;
-  view.width = view.camera_width = static_cast<uint32_t>(request.depth.cols);
-  view.height = view.camera_height = static_cast<uint32_t>(request.depth.rows);
-  view.k = request.camera.k;
-  view.d = request.camera.d;
-  view.distortion_model = request.camera.distortion_model;
-  graspd::isometry_to_row_major(request.camera.T_base_camera, view.T_base_camera.data());
-  view.encoding = "16UC1";
-  view.step = static_cast<uint32_t>(request.depth.step[0]);
-  view.data = request.depth.data;
-  view.data_size = request.depth.total() * request.depth.elemSize();
-  return view;
+  return graspd::bench::frame_view(request, request.depth);
 }
 
 // The perception stage as graspd-perception runs it on the noisy 5-object tabletop frame, default

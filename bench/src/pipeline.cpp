@@ -17,8 +17,9 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// The frame as graspd-perception sees it after the wire: the same fields graspctl sends.
-perception::DepthFrameView view_of(const formats::DepthRequest& r, const cv::Mat& depth, const cv::Mat1b& mask) {
+}  // namespace
+
+perception::DepthFrameView frame_view(const formats::DepthRequest& r, const cv::Mat& depth, const cv::Mat1b& mask) {
   perception::DepthFrameView v;
   v.width = static_cast<uint32_t>(depth.cols);
   v.height = static_cast<uint32_t>(depth.rows);
@@ -44,8 +45,6 @@ perception::DepthFrameView view_of(const formats::DepthRequest& r, const cv::Mat
   return v;
 }
 
-}  // namespace
-
 Pipeline::Pipeline(const Config& config)
     : perception_(std::make_unique<perception::PerceptionStage>(config.perception, config.planner.reads_unseen_space())),
       inference_(std::make_unique<inference::InferenceStage>(config.inference, config.gripper)),
@@ -57,7 +56,7 @@ std::string Pipeline::proposer_name() const { return inference_->proposer_name()
 
 tl::expected<std::string, std::string> Pipeline::look(const formats::DepthRequest& request) {
   const cv::Mat depth = request.depth.isContinuous() ? request.depth : request.depth.clone();
-  auto prepared = perception_->prepare(view_of(request, depth, cv::Mat1b()), request.stream_id);
+  auto prepared = perception_->prepare(frame_view(request, depth, cv::Mat1b()), request.stream_id);
   if (!prepared) return tl::unexpected(prepared.error());
   const double stamp_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -71,7 +70,7 @@ tl::expected<PipelineAnswer, std::string> Pipeline::answer(const formats::DepthR
   const cv::Mat1b mask = request.target_mask.empty() || request.target_mask.isContinuous()
                              ? request.target_mask
                              : cv::Mat1b(request.target_mask.clone());
-  auto prepared = perception_->prepare(view_of(request, depth, mask), request.stream_id);
+  auto prepared = perception_->prepare(frame_view(request, depth, mask), request.stream_id);
   if (!prepared) return tl::unexpected(prepared.error());
   PipelineAnswer a;
   a.perception_ms = prepared->prepare_ms;

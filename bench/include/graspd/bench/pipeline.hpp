@@ -18,6 +18,7 @@
 #include "graspd/config/config.hpp"
 #include "graspd/formats/frame.hpp"
 #include "graspd/formats/result.hpp"
+#include "graspd/perception/depth_frame.hpp"
 #include "graspd/planner/arm_planner.hpp"
 
 namespace octomap {
@@ -35,6 +36,11 @@ class Scene;
 }
 
 namespace graspd::bench {
+
+/// The frame as graspd-perception sees it after the wire, the same fields graspctl sends: a view of
+/// `r`'s camera and of `depth` (r.depth, continuous) and `mask` (empty: r.target_box or no target).
+/// It borrows both buffers.
+perception::DepthFrameView frame_view(const formats::DepthRequest& r, const cv::Mat& depth, const cv::Mat1b& mask = {});
 
 /// graspd's answer to one frame, with what the service's logs and timings show.
 struct PipelineAnswer {
