@@ -34,7 +34,10 @@ std::unique_ptr<octomap::OcTree> build_collision_map(const cv::Mat1f& depth, con
       have_previous = true;
     }
   }
-  for (const auto& key : occupied) tree->updateNode(key, true, true);
+  // Each key once, into an empty tree: set it to a hit's log-odds, as updateNode would, without the
+  // search updateNode makes first for a node already at its clamp (a fifth of the build).
+  const float hit = tree->getProbHitLog();
+  for (const auto& key : occupied) tree->setNodeValue(key, hit, true);
   tree->updateInnerOccupancy();
   return tree;
 }
