@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <benchmark/benchmark.h>
@@ -159,17 +160,23 @@ void BM_GpnetForward(benchmark::State& state) {
 }
 BENCHMARK(BM_GpnetForward)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// A frame's collision map. Arg 0: at the default resolution; 1: at 1 cm (the default before
+// 2026-12-25).
 void BM_CollisionMap(benchmark::State& state) {
   const auto& f = frame();
+  const double resolution = state.range(0) == 0 ? f.config.perception.octomap_resolution : 0.01;
+  size_t voxels = 0;
   for (auto _ : state) {
     auto tree = graspd::perception::build_collision_map(f.rendering.depth, graspd::testing::thesis_camera(),
-                                                        f.request.camera.T_base_camera,
-                                                        f.config.perception.octomap_resolution,
+                                                        f.request.camera.T_base_camera, resolution,
                                                         f.config.perception.octomap_pixel_stride);
+    voxels = tree->getNumLeafNodes();
     benchmark::DoNotOptimize(tree.get());
   }
+  state.counters["voxels"] = static_cast<double>(voxels);
+  state.SetLabel(std::to_string(static_cast<int>(std::lround(resolution * 1000))) + " mm");
 }
-BENCHMARK(BM_CollisionMap)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CollisionMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 /// The noisy 5-object tabletop frame as graspd-perception takes it off the wire.
 graspd::perception::DepthFrameView noisy_tabletop_view() {
@@ -207,11 +214,16 @@ BENCHMARK(BM_PerceptionStage)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::k
 // noisy 5-object tabletop frame's proposals (GP-net+, the shipped model) checked against its
 // collision map and its sight lines (planner.unseen_space prefer). Arg 0: no turns
 // (planner.turn_step_deg 0); 1: the default turns; 2: the thesis's rule, unseen space free and no
-// turns.
+// turns; 3: the default turns in a 1 cm map with no object tolerance beyond half a voxel diagonal
+// (the defaults before 2026-12-25).
 void BM_PlannerStage(benchmark::State& state) {
   graspd::Config config = frame().config;
-  if (state.range(0) != 1) config.planner.turn_step_deg = 0;
+  if (state.range(0) == 0 || state.range(0) == 2) config.planner.turn_step_deg = 0;
   if (state.range(0) == 2) config.planner.unseen_space = "free";
+  if (state.range(0) == 3) {
+    config.perception.octomap_resolution = 0.01;
+    config.planner.object_tolerance = 0;
+  }
   graspd::perception::PerceptionStage perception(config.perception, config.planner.reads_unseen_space());
   auto prepared = perception.prepare(noisy_tabletop_view(), "");
   if (!prepared) {
@@ -231,9 +243,10 @@ void BM_PlannerStage(benchmark::State& state) {
   state.counters["candidates"] = static_cast<double>(candidates.size());
   state.counters["clear"] = static_cast<double>(plan.clear);
   state.counters["turned"] = static_cast<double>(plan.turned);
-  state.SetLabel(state.range(0) == 0 ? "no turns" : state.range(0) == 1 ? "default turns" : "unseen free, no turns");
+  const char* labels[] = {"no turns", "default turns", "unseen free, no turns", "default turns, 1 cm map"};
+  state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_PlannerStage)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlannerStage)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // Where a 640 x 480 frame saw through (perception keeps it for the planner's unseen-space rule).
 // Arg: perception.sight_hole_fill_px (0: holes not filled; 8: the default), wide holes seen through.
@@ -257,13 +270,15 @@ void BM_SceneMapInsert(benchmark::State& state) {
   const auto occupied = graspd::perception::build_collision_map(
       f.rendering.depth, graspd::testing::thesis_camera(), f.request.camera.T_base_camera,
       f.config.perception.octomap_resolution, f.config.perception.octomap_pixel_stride);
-  const auto points = graspd::planner::occupied_centres(*occupied);
+  // As graspd-planner fuses a frame: its occupied voxels as the kept map's (planner.scene.resolution).
+  const auto points =
+      graspd::planner::voxel_centres(graspd::planner::occupied_centres(*occupied), f.config.planner.scene.resolution);
   const Eigen::Vector3d origin = f.request.camera.T_base_camera.translation();
-  graspd::planner::SceneMap kept(f.config.perception.octomap_resolution, f.config.planner.scene);
+  graspd::planner::SceneMap kept(f.config.planner.scene.resolution, f.config.planner.scene);
   kept.insert(points, origin);
   for (auto _ : state) {
     if (state.range(0) == 0) {
-      graspd::planner::SceneMap map(f.config.perception.octomap_resolution, f.config.planner.scene);
+      graspd::planner::SceneMap map(f.config.planner.scene.resolution, f.config.planner.scene);
       benchmark::DoNotOptimize(map.insert(points, origin));
     } else {
       benchmark::DoNotOptimize(kept.insert(points, origin));
@@ -314,7 +329,7 @@ void BM_SceneMapStream(benchmark::State& state) {
   const auto image = scene.ray_cast_scene().render(graspd::sim::thesis_camera(), T);
   const int frames = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    graspd::planner::SceneMap map(config.perception.octomap_resolution, config.planner.scene);
+    graspd::planner::SceneMap map(config.planner.scene.resolution, config.planner.scene);
     std::vector<double> ms;
     for (int i = 0; i < frames; ++i) {
       cv::Mat1f depth = graspd::sim::add_depth_noise(image.depth, 620.3, {}, static_cast<uint64_t>(i) + 1);
@@ -322,7 +337,9 @@ void BM_SceneMapStream(benchmark::State& state) {
       const auto occupied = graspd::perception::build_collision_map(depth, graspd::sim::thesis_camera(), T,
                                                                     config.perception.octomap_resolution,
                                                                     config.perception.octomap_pixel_stride);
-      const auto fused = map.insert(graspd::planner::occupied_centres(*occupied), T.translation());
+      const auto fused = map.insert(
+          graspd::planner::voxel_centres(graspd::planner::occupied_centres(*occupied), config.planner.scene.resolution),
+          T.translation());
       if (fused) ms.push_back(fused->ms);
       if (i == 0) state.counters["leaves_1"] = static_cast<double>(map.voxels());
       if (i == 0) state.counters["tree_MB_1"] = static_cast<double>(map.tree().memoryUsage()) / 1e6;

@@ -22,14 +22,14 @@ void ArmPlanningConfig::read(ConfigSection& a) {
 }
 
 void SceneConfig::read(ConfigSection& r) {
-  r.get("workspace_min", workspace_min).get("workspace_max", workspace_max)
+  r.get("workspace_min", workspace_min).get("workspace_max", workspace_max).get("resolution", resolution)
       .get("max_voxels", max_voxels).get("max_range", max_range)
       .get("max_camera_jump", max_camera_jump).get("self_filter", self_filter)
       .get("self_filter_padding", self_filter_padding);
 }
 
 void PlannerConfig::read(ConfigSection& r) {
-  r.get("collision_margin", collision_margin).get("sweep_step", sweep_step)
+  r.get("collision_margin", collision_margin).get("object_tolerance", object_tolerance).get("sweep_step", sweep_step)
       .get("max_upward_approach_deg", max_upward_approach_deg)
       .get("publish_colliding", publish_colliding).get("unseen_space", unseen_space)
       .get("back_off", back_off).get("turn_step_deg", turn_step_deg).get("max_turn_deg", max_turn_deg)
@@ -41,6 +41,7 @@ void PlannerConfig::read(ConfigSection& r) {
 std::vector<std::string> PlannerConfig::validate() const {
   std::vector<std::string> e;
   require(e, collision_margin >= 0, "planner.collision_margin must be >= 0");
+  require(e, object_tolerance >= 0 && object_tolerance <= 0.05, "planner.object_tolerance must be in [0, 0.05] m");
   require(e, sweep_step > 0, "planner.sweep_step must be > 0");
   require(e, max_upward_approach_deg >= -90 && max_upward_approach_deg <= 90,
           "planner.max_upward_approach_deg must be in [-90, 90]");
@@ -71,6 +72,7 @@ std::vector<std::string> SceneConfig::validate() const {
               "planner.scene.workspace_min must be below workspace_max on every axis");
     }
   }
+  require(e, resolution >= 0.002 && resolution <= 0.5, "planner.scene.resolution must be in [0.002, 0.5] m");
   require(e, max_voxels >= 1000, "planner.scene.max_voxels must be >= 1000");
   require(e, max_range > 0, "planner.scene.max_range must be > 0");
   require(e, max_camera_jump > 0, "planner.scene.max_camera_jump must be > 0");
@@ -114,6 +116,7 @@ std::vector<std::string> ArmPlanningConfig::validate() const {
 
 void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
   s.emit("collision_margin", collision_margin);
+  s.emit("object_tolerance", object_tolerance);
   s.emit("max_upward_approach_deg", max_upward_approach_deg);
   s.emit("unseen_space", unseen_space);
   s.emit("back_off", back_off);
@@ -124,6 +127,7 @@ void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
   }
   s.emit("arm", arm.enabled ? "true" : "false");
   if (kept_map) {
+    s.emit("scene_resolution", scene.resolution);
     s.emit("scene_max_voxels", scene.max_voxels);
     s.emit("scene_max_range", scene.max_range);
     s.emit("scene_max_camera_jump", scene.max_camera_jump);

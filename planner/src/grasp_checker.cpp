@@ -41,15 +41,17 @@ struct Voxel {
 };
 
 /// The checked gripper: the open gripper's solid parts grown by the collision margin, and the
-/// region the object takes between its fingers.
+/// region the object takes between its fingers, with the tolerance a voxel of its surface may lie
+/// outside it (planner.object_tolerance).
 struct CheckedGripper {
   std::array<GripperBox, 3> solids;
   GripperBox object;
+  double object_tolerance = 0;
 };
 
-CheckedGripper checked(const GripperGeometry& g, double width, double margin) {
-  CheckedGripper c{g.solids(), g.held(width)};
-  for (auto& b : c.solids) b = b.inflated(margin);
+CheckedGripper checked(const GripperGeometry& g, double width, const PlannerConfig& planner) {
+  CheckedGripper c{g.solids(), g.held(width), planner.object_tolerance};
+  for (auto& b : c.solids) b = b.inflated(planner.collision_margin);
   return c;
 }
 
@@ -62,17 +64,17 @@ void extend(Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& T, const Gripp
   }
 }
 
-/// Whether a voxel could hold the surface of what lies in `region` (its centre within half a
-/// voxel diagonal of it).
-bool in_region(const GripperBox& region, const Eigen::Vector3d& q, const Voxel& v) {
-  return region.contains(q, v.half * std::sqrt(3.0));
+/// Whether a voxel could hold the surface of what the fingers hold: its centre within half a voxel
+/// diagonal of the object's region, and never nearer than planner.object_tolerance.
+bool in_region(const CheckedGripper& g, const Eigen::Vector3d& q, const Voxel& v) {
+  return g.object.contains(q, std::max(g.object_tolerance, v.half * std::sqrt(3.0)));
 }
 
 bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_grasp, const CheckedGripper& g) {
   const Eigen::Isometry3d T_grasp_base = T_base_grasp.inverse();
   for (const auto& v : voxels) {
     const Eigen::Vector3d q = T_grasp_base * v.centre;
-    if (in_region(g.object, q, v)) continue;  // the object itself
+    if (in_region(g, q, v)) continue;  // the object itself
     for (const auto& b : g.solids)
       if (b.contains(q, v.half)) return true;
   }
@@ -146,7 +148,7 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
     return GraspCheck::FromBelow;
   }
   const GripperGeometry open_geometry = GripperGeometry::approaching(gripper_);
-  const CheckedGripper open = checked(open_geometry, grasp.width, planner_.collision_margin);
+  const CheckedGripper open = checked(open_geometry, grasp.width, planner_);
   const GraspMotion motion = grasp_motion(gripper_, T, planner_.sweep_step);
 
   // The occupied voxels anywhere near the whole motion, fetched once.
@@ -177,14 +179,14 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   const GripperBox near_sweep = open_geometry.near_sweep(grasp.width, planner_.collision_margin);
   for (const auto& v : voxels) {
     const Eigen::Vector3d q = T_grasp_base * v.centre;
-    if (near_sweep.contains(q, v.half) && !in_region(open.object, q, v)) return GraspCheck::CloseCollides;
+    if (near_sweep.contains(q, v.half) && !in_region(open, q, v)) return GraspCheck::CloseCollides;
   }
   // What lies between the fingers at the grasp is what they hold: it rises with them, so it is no
   // obstacle to the lift. The gripper lifts open as wide as it approached (as the trial checks the
   // retreat: the fingers' final width is not known before they close).
   std::vector<Voxel> obstacles;
   for (const auto& v : voxels) {
-    if (!in_region(open.object, T_grasp_base * v.centre, v)) obstacles.push_back(v);
+    if (!in_region(open, T_grasp_base * v.centre, v)) obstacles.push_back(v);
   }
   for (const auto& P : motion.lift)
     if (collides(obstacles, P, open)) return GraspCheck::LiftCollides;

@@ -116,7 +116,7 @@ struct PlannerNode::Impl {
     std::vector<graspd_v2_StreamMap> wire_maps;
     for (const auto& m : told) {
       wire_maps.push_back({wire::lend(m.stream_id), static_cast<uint32_t>(m.frames), m.voxels, m.age_s,
-                           config.perception.octomap_resolution});
+                           config.planner.scene.resolution});
     }
     graspd_v2_MapReply r{};
     r.request_id = q.request_id;

@@ -8,7 +8,10 @@
 #include <map>
 #include <thread>
 
+#include <octomap/OcTree.h>
 #include <spdlog/spdlog.h>
+
+#include "graspd/planner/scene_map.hpp"
 
 
 namespace graspd::planner {
@@ -356,8 +359,12 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
   const auto t_world = Clock::now();
   ArmCollisionWorld::Unseen unseen;
   if (seen && seen->kept && c.unseen_space == "obstacle") unseen = {seen->kept, from, c.self_padding, c.shoulder_space};
-  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, map, config_.collision_margin, c.motion_resolution,
-                                unseen);
+  // The arm's links need no finer map than the kept one's (planner.scene.resolution): a frame's
+  // finer map is taken at that resolution for them, a quarter of the voxels at 5 mm into 1 cm.
+  std::unique_ptr<octomap::OcTree> coarse;
+  if (map.getResolution() < config_.scene.resolution - 1e-9) coarse = coarser_map(map, config_.scene.resolution);
+  const ArmCollisionWorld world(arm_->geometry, arm_->allowed, coarse ? *coarse : map, config_.collision_margin,
+                                c.motion_resolution, unseen);
   out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();
   const ArmPlanning planning{checker_, c, world, map, seen, turns, from, t0 + seconds(c.time_budget_s)};
   planning.plan_all(arm_->robot, gripper_, candidates, chosen);

@@ -6,7 +6,7 @@
 namespace graspd::planner {
 
 Scene::Scene(const PerceptionConfig& perception, const SceneConfig& config, const ArmRobot* robot)
-    : keep_(perception.map == "kept"), resolution_(perception.octomap_resolution), config_(config), robot_(robot) {
+    : keep_(perception.map == "kept"), resolution_(config.resolution), config_(config), robot_(robot) {
   if (robot_ && config_.self_filter) self_filter_.emplace(robot_->geometry, config_.self_filter_padding);
 }
 
@@ -46,6 +46,12 @@ SceneUse Scene::update(const std::string& stream_id, octomap::OcTree& frame_map,
   }
   if (use.note.empty()) {
     if (!self_filter_) surfaces = occupied_centres(frame_map);
+    if (frame_map.getResolution() < resolution_) {
+      // A frame's map finer than the kept one (planner.scene.resolution) goes in as the kept map's
+      // voxels: one ray each, as a frame of that resolution would give them.
+      surfaces = voxel_centres(surfaces, resolution_);
+      on_robot = voxel_centres(on_robot, resolution_);
+    }
     auto fused = s.map.insert(surfaces, camera, on_robot);
     if (fused) {
       s.camera = camera;

@@ -341,6 +341,30 @@ tl::expected<void, std::string> SceneMap::write(const std::string& path) const {
   return {};
 }
 
+std::vector<Eigen::Vector3f> voxel_centres(const std::vector<Eigen::Vector3f>& points, double resolution) {
+  const octomap::OcTree grid(resolution);  // no nodes: its keys only
+  octomap::KeySet seen;
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points.size());
+  for (const auto& p : points) {
+    octomap::OcTreeKey key;
+    if (!grid.coordToKeyChecked(p.x(), p.y(), p.z(), key) || !seen.insert(key).second) continue;
+    const octomap::point3d c = grid.keyToCoord(key);
+    out.emplace_back(c.x(), c.y(), c.z());
+  }
+  return out;
+}
+
+std::unique_ptr<octomap::OcTree> coarser_map(const octomap::OcTree& map, double resolution) {
+  auto out = std::make_unique<octomap::OcTree>(resolution);
+  const float hit = out->getProbHitLog();
+  for (const auto& c : voxel_centres(occupied_centres(map), resolution)) {
+    out->setNodeValue(octomap::point3d(c.x(), c.y(), c.z()), hit, true);
+  }
+  out->updateInnerOccupancy();
+  return out;
+}
+
 std::vector<Eigen::Vector3f> occupied_centres(const octomap::OcTree& map) {
   std::vector<Eigen::Vector3f> out;
   const double res = map.getResolution();

@@ -15,16 +15,21 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <opencv2/core.hpp>
 
 #include "graspd/common/config.hpp"
 #include "graspd/common/geometry.hpp"
 #include "graspd/common/grasp.hpp"
 #include "graspd/common/gripper.hpp"
 #include "graspd/common/sight_lines.hpp"
+#include "graspd/perception/collision_map.hpp"
+#include "graspd/perception/config.hpp"
 #include "graspd/planner/config.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/planner_stage.hpp"
@@ -296,14 +301,12 @@ TEST(ReadCollisionMap, BadResolutionOrTruncatedBytesGiveNull) {
 
 // ---- unseen space: a box 5 cm thick and tall on a table, seen once from low on its -x side ----
 
-/// The depth a camera at T_base_camera measures of the box [-0.025, 0.025] x [-half_y, half_y] x
-/// [0, 0.05] on the table z = 0 (metres along the optical axis; no reading where a ray meets
-/// neither).
+/// The depth a camera at T_base_camera measures of the box [lo, hi] standing on the table z = 0
+/// (metres along the optical axis; no reading where a ray meets neither).
 std::vector<float> render_box_on_table(const PinholeCamera& cam, const Eigen::Isometry3d& T_base_camera,
-                                       double half_y) {
+                                       const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   std::vector<float> depth(static_cast<size_t>(cam.width * cam.height), 0.0f);
   const Eigen::Vector3d o = T_base_camera.translation();
-  const Eigen::Vector3d lo(-0.025, -half_y, 0.0), hi(0.025, half_y, 0.05);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
       const Eigen::Vector3d ray_c = cam.deproject(u + 0.5, v + 0.5, 1.0);  // z = 1 along the optical axis
@@ -325,6 +328,53 @@ std::vector<float> render_box_on_table(const PinholeCamera& cam, const Eigen::Is
   return depth;
 }
 
+/// The box [-0.025, 0.025] x [-half_y, half_y] x [0, 0.05].
+std::vector<float> render_box_on_table(const PinholeCamera& cam, const Eigen::Isometry3d& T_base_camera,
+                                       double half_y) {
+  return render_box_on_table(cam, T_base_camera, {-0.025, -half_y, 0.0}, {0.025, half_y, 0.05});
+}
+
+/// A 640 x 480 depth camera at `eye` looking at `target`.
+std::pair<PinholeCamera, Eigen::Isometry3d> camera_looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  PinholeCamera cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.fx = cam.fy = 520;
+  cam.cx = 320;
+  cam.cy = 240;
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << x, z.cross(x), z;
+  T.translation() = eye;
+  return {cam, T};
+}
+
+// A box lying flat, 2.5 cm thick, taken from above across its 6 cm width, the fingertips 9 mm
+// above the table: in the map perception builds of it, the table's top voxels are solid up to
+// their top. At the default resolution the grasp is clear; in a 1 cm map those voxels reach into
+// the fingertips, as the tabletop protocol's lying objects met them (docs/benchmarks.md).
+TEST(GraspCheckerResolution, ALowGraspOnALyingBoxIsClearAtTheDefaultResolution) {
+  const auto [cam, T_base_camera] = camera_looking_at({-0.35, 0.0, 0.5}, {0.0, 0.0, 0.0125});
+  const std::vector<float> depth =
+      render_box_on_table(cam, T_base_camera, {-0.03, -0.06, 0.0}, {0.03, 0.06, 0.025});
+  cv::Mat1f image(cam.height, cam.width, const_cast<float*>(depth.data()));
+  image.setTo(std::numeric_limits<float>::quiet_NaN(), image == 0.0f);
+  const GripperConfig gripper;
+  const GraspChecker checker(gripper, PlannerConfig{});
+  GraspProposal g = grasp_at({0.0, 0.0, 0.009 + gripper.fingertip_offset}, {1, 0, 0}, {0, 0, -1}, 0.06);
+  g.contact_base = {-0.03, 0.0, g.T_base_grasp.translation().z()};
+  const double resolution = PerceptionConfig{}.octomap_resolution;
+  ASSERT_LE(resolution, 0.005);
+  const auto fine = perception::build_collision_map(image, cam, T_base_camera, resolution, 2);
+  EXPECT_EQ(checker.check(*fine, g), GraspCheck::Clear);
+  const auto coarse = perception::build_collision_map(image, cam, T_base_camera, 0.01, 2);
+  EXPECT_EQ(checker.check(*coarse, g), GraspCheck::GraspCollides);
+  // Nearer the table than half the finer voxel and the margin, it collides in both.
+  g.T_base_grasp.translation().z() = 0.004 + gripper.fingertip_offset;
+  EXPECT_EQ(checker.check(*fine, g), GraspCheck::GraspCollides);
+}
+
 struct BoxSeenFromItsSide {
   PinholeCamera cam;
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
@@ -333,17 +383,9 @@ struct BoxSeenFromItsSide {
 
   /// half_y: half the box's length along y
   explicit BoxSeenFromItsSide(double half_y) {
-    cam.width = 640;  // a 640 x 480 depth camera, in blocks of 2 pixels as perception makes them
-    cam.height = 480;
-    cam.fx = cam.fy = 520;
-    cam.cx = 320;
-    cam.cy = 240;
-    // 0.9 m away on the -x side, 26.6 deg above the table, looking at the box's middle.
-    const Eigen::Vector3d eye(-0.8, 0.0, 0.425), target(0.0, 0.0, 0.025);
-    const Eigen::Vector3d z = (target - eye).normalized();
-    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-    T_base_camera.linear() << x, z.cross(x), z;
-    T_base_camera.translation() = eye;
+    // 0.9 m away on the -x side, 26.6 deg above the table, looking at the box's middle; its sight
+    // lines in blocks of 2 pixels, as perception makes them.
+    std::tie(cam, T_base_camera) = camera_looking_at({-0.8, 0.0, 0.425}, {0.0, 0.0, 0.025});
     const std::vector<float> depth = render_box_on_table(cam, T_base_camera, half_y);
     sight = SightLines(depth.data(), cam, T_base_camera, 2);
     for (double px = -0.025; px <= 0.025 + 1e-9; px += 0.01)

@@ -237,6 +237,52 @@ TEST(Scene, KeptStreamsRememberWhatEarlierFramesSawFramesAndUnnamedStreamsDoNot)
   EXPECT_EQ(kept.update("cam", without, camera_at(kCamera), 4.0).frames, 1u) << "started afresh";
 }
 
+// A frame's map finer than the kept map (perception.octomap_resolution 5 mm, planner.scene.resolution
+// 1 cm) goes in as the kept map's voxels: the kept map is the one a 1 cm frame of the same readings
+// makes, leaf for leaf, and its rays are as few.
+TEST(Scene, AFinerFrameMapIsFusedAsTheKeptMapsVoxels) {
+  const std::vector<Eigen::Vector3f> readings = table_scan(0.1);
+  octomap::OcTree fine(0.005);
+  for (const auto& p : readings) fine.updateNode(p.x(), p.y(), p.z(), true, true);
+  fine.updateInnerOccupancy();
+  auto coarse = occupied_only(readings);
+  ASSERT_GT(occupied_centres(fine).size(), 2 * occupied_centres(coarse).size());
+
+  PerceptionConfig kept_mode;
+  kept_mode.map = "kept";
+  SceneConfig config;
+  ASSERT_DOUBLE_EQ(config.resolution, kRes);
+  Scene from_fine(kept_mode, config), from_coarse(kept_mode, config);
+  ASSERT_TRUE(from_fine.update("cam", fine, camera_at(kCamera), 1.0).kept);
+  ASSERT_TRUE(from_coarse.update("cam", coarse, camera_at(kCamera), 1.0).kept);
+  const octomap::OcTree& a = from_fine.map("cam")->tree();
+  const octomap::OcTree& b = from_coarse.map("cam")->tree();
+  EXPECT_DOUBLE_EQ(a.getResolution(), kRes);
+  EXPECT_EQ(a.getNumLeafNodes(), b.getNumLeafNodes());
+  for (auto it = b.begin_leafs(), end = b.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeNode* n = a.search(it.getKey(), static_cast<unsigned>(it.getDepth()));
+    ASSERT_NE(n, nullptr) << it.getCoordinate();
+    EXPECT_EQ(a.isNodeOccupied(n), b.isNodeOccupied(*it)) << it.getCoordinate();
+  }
+}
+
+// The arm's links are checked against a frame's 5 mm map at 1 cm: a coarse voxel is occupied
+// where any fine one in it is, and nowhere else.
+TEST(CoarserMap, ACoarseVoxelIsOccupiedWhereAFineOneInItIs) {
+  octomap::OcTree fine(0.005);
+  fine.updateNode(0.5012, 0.0031, 0.1022, true, true);  // in the 1 cm voxel [0.50, 0.51) x [0, 0.01) x [0.10, 0.11)
+  fine.updateNode(0.5088, 0.0071, 0.1093, true, true);  // the same one
+  fine.updateNode(0.4993, 0.0, 0.1, false, true);       // free: not carried over
+  fine.updateNode(0.3, -0.2, 0.0, true, true);
+  fine.updateInnerOccupancy();
+  const auto coarse = coarser_map(fine, 0.01);
+  EXPECT_DOUBLE_EQ(coarse->getResolution(), 0.01);
+  EXPECT_EQ(coarse->getNumLeafNodes(), 2u);
+  EXPECT_TRUE(occupied(*coarse, 0.505, 0.005, 0.105));
+  EXPECT_TRUE(occupied(*coarse, 0.305, -0.195, 0.005));
+  EXPECT_EQ(coarse->search(0.495, 0.005, 0.105), nullptr) << "the free fine voxel's coarse one";
+}
+
 // A frame older than its stream's newest, or whose camera jumped, is not fused: it is planned
 // against its own map, and the note says why.
 TEST(Scene, OutOfOrderFramesAndCameraJumpsAreNotFused) {

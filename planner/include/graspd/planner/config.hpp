@@ -61,6 +61,9 @@ struct ArmPlanningConfig {
 struct SceneConfig {
   std::vector<double> workspace_min{-3.0, -3.0, -0.5};  ///< m: the map holds this box of the base frame
   std::vector<double> workspace_max{3.0, 3.0, 2.5};     ///< m
+  /// m: the kept map's voxels. Coarser than a frame's own map (perception.octomap_resolution): the
+  /// kept map also holds the free space of every ray, and that grows with the cube of the detail.
+  double resolution = 0.01;
   /// Leaves one map may hold (free and occupied; at 1 cm about 2 m³ of seen space). A frame that
   /// could pass it is not inserted, and the log says so.
   int max_voxels = 2000000;
@@ -80,6 +83,11 @@ struct SceneConfig {
 
 struct PlannerConfig {
   double collision_margin = 0.002;      ///< m, added around the gripper model (2 mm: a 5 mm margin rejected most grasps on lying objects)
+  /// m: an occupied voxel this near the region between the fingers (or within half its diagonal,
+  /// where that is more) is taken for the object they hold: the object's noisy surface in front of
+  /// its visible contact is no obstacle to closing. An obstacle this near the object cannot be
+  /// told apart from it.
+  double object_tolerance = 0.009;
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
   bool publish_colliding = false;       ///< also return grasps that collide (flagged)

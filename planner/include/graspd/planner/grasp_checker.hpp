@@ -10,8 +10,9 @@
 /// between the open fingers from the visible contact (x = -width / 2) to the far pad
 /// (GripperGeometry::held: the unseen far side may be wider than proposed). Because a voxel
 /// holding the object's surface can have its centre up to half a voxel diagonal outside that
-/// surface, the object's region reaches that far too: obstacles closer than about one voxel to it
-/// cannot be told apart from the object. The closing sweep: the near finger closes from its open
+/// surface, and the depth's noise moves the surface too, the object's region reaches that far, and
+/// at least planner.object_tolerance: obstacles closer than that to it cannot be told apart from
+/// the object. The closing sweep: the near finger closes from its open
 /// position onto the visible contact, so the space it sweeps must be free. On the lift, what was
 /// the object at the grasp rises with the gripper and is no obstacle.
 

@@ -51,7 +51,7 @@ struct FrameFusion {
 
 class SceneMap {
  public:
-  /// @param resolution voxel edge, m (perception.octomap_resolution)
+  /// @param resolution voxel edge, m (planner.scene.resolution)
   SceneMap(double resolution, const SceneConfig& config);
   ~SceneMap();
   SceneMap(SceneMap&&) noexcept;
@@ -109,5 +109,11 @@ class SceneMap {
 /// of each voxel it covers): the endpoints of the rays of a frame whose occupied-only map
 /// perception built.
 std::vector<Eigen::Vector3f> occupied_centres(const octomap::OcTree& map);
+/// The centres of the voxels of `resolution` (on OctoMap's grid) that hold any of `points`, each
+/// once, in the order of the points first in them: a finer map's voxel centres as a coarser map's.
+std::vector<Eigen::Vector3f> voxel_centres(const std::vector<Eigen::Vector3f>& points, double resolution);
+/// An occupied-only map of `map`'s occupied voxels at a coarser `resolution`: a coarse voxel is
+/// occupied where any fine one in it is.
+std::unique_ptr<octomap::OcTree> coarser_map(const octomap::OcTree& map, double resolution);
 
 }  // namespace graspd::planner
