@@ -20,7 +20,7 @@ perception:
   max_depth: 1.5
   average_frames: 1            # 10 on the thesis's real robot (§5.4)
   average_max_age_s: 2.0
-  octomap_resolution: 0.005    # m; an obstacle within about one voxel of the object is taken for it
+  octomap_resolution: 0.005    # m; a voxel counts as solid up to its faces (planner.object_tolerance: what is the object)
   octomap_pixel_stride: 2
   map: frame                   # frame: plan each frame against its own map | kept: its stream's map over frames
   sight_hole_fill_px: 8        # px: a pixel without a reading saw as far as the nearest reading this near (planner.unseen_space; 0: nothing)
@@ -93,7 +93,7 @@ planner:
   scene:                       # the map of a stream kept over its frames (perception.map: kept)
     workspace_min: [-3.0, -3.0, -0.5]  # m, base frame: the box the map holds
     workspace_max: [3.0, 3.0, 2.5]
-    resolution: 0.01           # m: the kept map's voxels (a frame's own: perception.octomap_resolution)
+    resolution: 0.01           # m: the kept map's voxels, and the map the arm's links are checked in (a frame's own: perception.octomap_resolution)
     max_voxels: 2000000        # a frame that could grow a map past this is not inserted (logged)
     max_range: 3.0             # m: readings farther are not used
     max_camera_jump: 0.5       # m: a frame whose camera moved farther since the last one fused is not fused

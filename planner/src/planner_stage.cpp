@@ -362,7 +362,7 @@ Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> c
   // The arm's links need no finer map than the kept one's (planner.scene.resolution): a frame's
   // finer map is taken at that resolution for them, a quarter of the voxels at 5 mm into 1 cm.
   std::unique_ptr<octomap::OcTree> coarse;
-  if (map.getResolution() < config_.scene.resolution - 1e-9) coarse = coarser_map(map, config_.scene.resolution);
+  if (map.getResolution() < config_.scene.resolution) coarse = coarser_map(map, config_.scene.resolution);
   const ArmCollisionWorld world(arm_->geometry, arm_->allowed, coarse ? *coarse : map, config_.collision_margin,
                                 c.motion_resolution, unseen);
   out.arm_world_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_world).count();

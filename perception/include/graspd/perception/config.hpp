@@ -15,10 +15,10 @@ struct PerceptionConfig {
   double max_depth = 1.5;             ///< m, readings farther are dropped
   int average_frames = 1;             ///< nan-mean over the last N frames of a stream (10 on the real robot, §5.4)
   double average_max_age_s = 2.0;     ///< frames older than this are not averaged in
-  /// m. The planner cannot tell an obstacle within about one voxel of the object from the object,
-  /// and takes a voxel of the table for solid up to its top: at 2 cm the table under a low object
-  /// was the object, at 1 cm the fingertips of a grasp on a lying object met the table's top voxels
-  /// a centimetre above the table (docs/benchmarks.md).
+  /// m. The planner takes a voxel for solid up to its faces, and one within half its diagonal of
+  /// the object (at least planner.object_tolerance) for the object: at 2 cm the table under a low
+  /// object was the object, at 1 cm the fingertips of a grasp on a lying object met the table's top
+  /// voxels a centimetre above the table (docs/benchmarks.md).
   double octomap_resolution = 0.005;
   int octomap_pixel_stride = 2;       ///< every n-th pixel in u and v goes into the map
   /// "frame": each frame is planned against a map of that frame alone (the thesis's protocols see

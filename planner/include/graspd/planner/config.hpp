@@ -63,6 +63,7 @@ struct SceneConfig {
   std::vector<double> workspace_max{3.0, 3.0, 2.5};     ///< m
   /// m: the kept map's voxels. Coarser than a frame's own map (perception.octomap_resolution): the
   /// kept map also holds the free space of every ray, and that grows with the cube of the detail.
+  /// The arm's links are checked against a finer frame map at this resolution too.
   double resolution = 0.01;
   /// Leaves one map may hold (free and occupied; at 1 cm about 2 m³ of seen space). A frame that
   /// could pass it is not inserted, and the log says so.
