@@ -40,10 +40,6 @@ WallPlane wall_behind(const Eigen::Isometry3d& T, double back) {
   return {T * Eigen::Vector3d(0, back, 0), T.linear() * -Eigen::Vector3d::UnitY()};
 }
 
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
 }  // namespace
 
 Furniture make_table(std::mt19937_64& rng) {
@@ -120,36 +116,7 @@ std::vector<Eigen::Vector2d> footprint_outline(const Furniture& f) {
   std::vector<Eigen::Vector2d> points;
   for (const auto& part : f.parts)
     for (const auto& v : part.vertices) points.push_back(v.head<2>().cast<double>());
-  std::sort(points.begin(), points.end(),
-            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  if (points.size() < 3) return points;
-  // Andrew's monotone chain: lower hull, then upper hull.
-  std::vector<Eigen::Vector2d> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0) --k;
-    hull[k++] = points[i - 1];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
-double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p) {
-  bool inside = outline.size() >= 3;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < outline.size(); ++i) {
-    const Eigen::Vector2d& a = outline[i];
-    const Eigen::Vector2d& b = outline[(i + 1) % outline.size()];
-    inside &= cross(a, b, p) >= 0;
-    const Eigen::Vector2d ab = b - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * ab - p).norm());
-  }
-  return inside ? 0.0 : best;
+  return convex_hull_2d(std::move(points));
 }
 
 Eigen::Isometry3d robot_camera_pose(const Furniture& f, const SupportSurface& target, std::mt19937_64& rng,

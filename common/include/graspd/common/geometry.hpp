@@ -6,6 +6,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -43,5 +44,12 @@ std::optional<std::string> rigid_transform_error(const Eigen::Matrix4d& m, doubl
 
 /// A rotation whose columns are the given x and z axes (y = z x x); x, z orthonormal.
 Eigen::Matrix3d rotation_from_xz(const Eigen::Vector3d& x, const Eigen::Vector3d& z);
+
+/// The convex hull of 2-D points, counter-clockwise, without collinear points (Andrew's monotone
+/// chain); fewer than three points come back as they are, sorted.
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points);
+
+/// Distance from p to a counter-clockwise convex polygon, 0 inside.
+double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p);
 
 }  // namespace graspd

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "graspd/common/geometry.hpp"  // distance_to_outline, for footprint_outline's outline
 #include "graspd/sim/mesh.hpp"
 
 namespace graspd::sim {
@@ -79,8 +80,5 @@ Eigen::Isometry3d robot_base_pose(const Furniture& furniture, const Eigen::Isome
 
 /// The convex hull of the furniture's parts seen from above, counter-clockwise.
 std::vector<Eigen::Vector2d> footprint_outline(const Furniture& furniture);
-
-/// Distance from p to a counter-clockwise convex polygon, 0 inside.
-double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p);
 
 }  // namespace graspd::sim
