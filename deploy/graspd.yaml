@@ -61,7 +61,7 @@ inference:
     neighbourhood_stride_px: 4  # coarse pass; the best are evaluated again at every pixel
 planner:
   collision_margin: 0.002
-  object_tolerance: 0.009      # m: a voxel this near what the fingers hold is taken for it (or half a voxel's diagonal)
+  object_tolerance: 0.009      # m: a voxel this near what the fingers hold is taken for it (or half a voxel's diagonal; beyond the far pad only that)
   sweep_step: 0.01
   max_upward_approach_deg: 10
   publish_colliding: false
@@ -71,6 +71,9 @@ planner:
   max_turn_deg: 90             #   up to this far either way, nearest first,
   turn_until_clear: 3          #   until this many grasps are clear (the best ones are then known)
   turn_unseen_space: avoid     #   how a turned grasp treats unseen space (as unseen_space): the turn sweeps where the camera may not have seen
+  support:                     # a surface seen from above (table top, shelf board): its body under the face is solid where not seen free
+    thickness: 0.02            # m under the face (0: off)
+    min_area: 0.02             # m^2 of horizontal voxels a layer needs to be a support (more than an object's top)
   arm:                         # the arm's motion for the best grasps (docs/service.md "Arm plans")
     enabled: false             # off: grasps are checked for the free gripper only, as in the thesis
     robot: ""                  # robot description YAML; "" = models/robots/tiago_like.yaml

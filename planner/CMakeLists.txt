@@ -21,6 +21,7 @@ add_library(graspd_planner STATIC
   src/ompl_comparison.cpp
   src/ompl_setup.cpp
   src/grasp_checker.cpp
+  src/supports.cpp
   src/planner_stage.cpp
   src/scene.cpp
   src/scene_map.cpp

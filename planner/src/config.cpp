@@ -34,6 +34,7 @@ void PlannerConfig::read(ConfigSection& r) {
       .get("publish_colliding", publish_colliding).get("unseen_space", unseen_space)
       .get("back_off", back_off).get("turn_step_deg", turn_step_deg).get("max_turn_deg", max_turn_deg)
       .get("turn_until_clear", turn_until_clear).get("turn_unseen_space", turn_unseen_space)
+      .sub("support", [&](ConfigSection& s) { s.get("thickness", support.thickness).get("min_area", support.min_area); })
       .sub("arm", [&](ConfigSection& a) { arm.read(a); })
       .sub("scene", [&](ConfigSection& s) { scene.read(s); });
 }
@@ -57,6 +58,8 @@ std::vector<std::string> PlannerConfig::validate() const {
   require(e, turn_step_deg >= 0 && turn_step_deg <= 180, "planner.turn_step_deg must be in [0, 180] (0: no turns)");
   require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.max_turn_deg must be in [0, 180]");
   require(e, turn_until_clear >= 1, "planner.turn_until_clear must be >= 1");
+  require(e, support.thickness >= 0 && support.thickness <= 0.2, "planner.support.thickness must be in [0, 0.2] m (0: off)");
+  require(e, support.min_area > 0, "planner.support.min_area must be > 0 m^2");
   for (auto& m : arm.validate()) e.push_back(std::move(m));
   for (auto& m : scene.validate()) e.push_back(std::move(m));
   return e;
@@ -124,6 +127,11 @@ void PlannerConfig::summarize(ConfigSummary& s, bool kept_map) const {
     std::ostringstream turns;
     turns << turn_step_deg << " deg steps to " << max_turn_deg << " deg, unseen space " << turn_unseen_space;
     s.emit("turns", turns.str());
+  }
+  if (support.thickness > 0) {
+    s.emit("support_thickness", support.thickness);
+  } else {
+    s.emit("supports", "off");
   }
   s.emit("arm", arm.enabled ? "true" : "false");
   if (kept_map) {

@@ -9,6 +9,7 @@
 
 #include "graspd/common/sight_lines.hpp"
 #include "graspd/planner/scene_map.hpp"
+#include "graspd/planner/supports.hpp"
 
 namespace graspd::planner {
 
@@ -21,6 +22,7 @@ const char* to_string(GraspCheck check) {
     case GraspCheck::CloseCollides: return "closing collides";
     case GraspCheck::LiftCollides: return "lift collides";
     case GraspCheck::ApproachUnseen: return "approach through unseen space";
+    case GraspCheck::SupportCollides: return "reaches into a support";
   }
   return "unknown";
 }
@@ -65,9 +67,15 @@ void extend(Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& T, const Gripp
 }
 
 /// Whether a voxel could hold the surface of what the fingers hold: its centre within half a voxel
-/// diagonal of the object's region, and never nearer than planner.object_tolerance.
+/// diagonal of the object's region, and in front of the visible contact, beside the pads and
+/// towards the palm never nearer than planner.object_tolerance. Beyond the far pad only the half
+/// diagonal: what lies farther is in the far finger's way, whatever it is.
 bool in_region(const CheckedGripper& g, const Eigen::Vector3d& q, const Voxel& v) {
-  return g.object.contains(q, std::max(g.object_tolerance, v.half * std::sqrt(3.0)));
+  const double quantum = v.half * std::sqrt(3.0);
+  const double d = std::max(g.object_tolerance, quantum);
+  const GripperBox& o = g.object;
+  return q.x() >= o.min.x() - d && q.x() <= o.max.x() + quantum && q.y() >= o.min.y() - d && q.y() <= o.max.y() + d &&
+         q.z() >= o.min.z() - d && q.z() <= o.max.z() + d;
 }
 
 bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_grasp, const CheckedGripper& g) {
@@ -77,6 +85,27 @@ bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_
     if (in_region(g, q, v)) continue;  // the object itself
     for (const auto& b : g.solids)
       if (b.contains(q, v.half)) return true;
+  }
+  return false;
+}
+
+/// Whether a solid part of the gripper at P reaches into a support's unseen body: points of each
+/// part at most 1 cm apart, its faces and corners included (a box's lowest point is a corner).
+bool in_support(const Supports& supports, const Eigen::Isometry3d& P, const CheckedGripper& g) {
+  constexpr double kSpacing = 0.01;
+  for (const auto& b : g.solids) {
+    Eigen::AlignedBox3d bounds;
+    extend(bounds, P, b);
+    if (!supports.near(bounds)) continue;
+    const Eigen::Vector3d size = b.size();
+    const Eigen::Array3i n = (size.array() / kSpacing).ceil().cast<int>().max(1);
+    for (int i = 0; i <= n.x(); ++i)
+      for (int j = 0; j <= n.y(); ++j)
+        for (int k = 0; k <= n.z(); ++k) {
+          const Eigen::Vector3d q = b.min + size.cwiseProduct(Eigen::Vector3d(double(i) / n.x(), double(j) / n.y(),
+                                                                              double(k) / n.z()));
+          if (supports.solid(P * q)) return true;
+        }
   }
   return false;
 }
@@ -174,6 +203,11 @@ GraspCheck GraspChecker::check(const octomap::OcTree& map, const GraspProposal& 
   if (collides(voxels, T, open)) return GraspCheck::GraspCollides;
   for (const auto& P : motion.approach)
     if (collides(voxels, P, open)) return GraspCheck::ApproachCollides;
+  if (seen && seen->supports) {
+    if (in_support(*seen->supports, T, open)) return GraspCheck::SupportCollides;
+    for (const auto& P : motion.approach)
+      if (in_support(*seen->supports, P, open)) return GraspCheck::SupportCollides;
+  }
   // The closing sweep of the near finger onto the visible contact.
   const Eigen::Isometry3d T_grasp_base = T.inverse();
   const GripperBox near_sweep = open_geometry.near_sweep(grasp.width, planner_.collision_margin);

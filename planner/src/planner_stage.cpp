@@ -6,12 +6,15 @@
 #include <cmath>
 #include <exception>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <octomap/OcTree.h>
 #include <spdlog/spdlog.h>
 
+#include "graspd/common/sight_lines.hpp"
 #include "graspd/planner/scene_map.hpp"
+#include "graspd/planner/supports.hpp"
 
 
 namespace graspd::planner {
@@ -275,6 +278,15 @@ void rank_for_arm(Plan& out, std::vector<ArmCandidate>& chosen, const std::vecto
 
 Plan PlannerStage::plan(const octomap::OcTree& map, std::vector<GraspProposal> candidates,
                         const Eigen::VectorXd* start, const SeenSpace* seen) const {
+  // The surfaces the frame saw from above, whose unseen body every check below takes as solid.
+  std::optional<Supports> supports;
+  SeenSpace with_supports;
+  if (config_.support.thickness > 0 && seen && seen->frame && !seen->frame->empty()) {
+    supports.emplace(map, *seen->frame, config_.support);
+    with_supports = *seen;
+    with_supports.supports = &*supports;
+    seen = &with_supports;
+  }
   std::vector<GraspCheck> outcome(candidates.size());
   size_t backed = 0, turned_clear = 0, clear = 0;
   // With the arm, its own turns (choose_for_arm) take a colliding candidate turned.

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -33,6 +34,7 @@
 #include "graspd/planner/config.hpp"
 #include "graspd/planner/grasp_checker.hpp"
 #include "graspd/planner/planner_stage.hpp"
+#include "graspd/planner/supports.hpp"
 
 namespace graspd::planner {
 namespace {
@@ -375,6 +377,28 @@ TEST(GraspCheckerResolution, ALowGraspOnALyingBoxIsClearAtTheDefaultResolution) 
   EXPECT_EQ(checker.check(*fine, g), GraspCheck::GraspCollides);
 }
 
+// A lying box taken from above across x, 6 cm as proposed, its near face at the visible contact,
+// seen from its near side. A box 7.75 cm long reaches 7.5 mm past the far pad of the open gripper:
+// the far finger lands on its top. Its top's last voxel is within planner.object_tolerance of the
+// region between the fingers but not within half its own diagonal: it is the far finger's
+// obstacle, not the object. A box 7 cm long ends inside the opening: clear.
+TEST(GraspCheckerResolution, WhatLiesUnderTheFarFingerIsAnObstacleThoughNearTheObject) {
+  const auto [cam, T_base_camera] = camera_looking_at({-0.35, 0.0, 0.5}, {0.0, 0.0, 0.0125});
+  const GripperConfig gripper;
+  const GraspChecker checker(gripper, PlannerConfig{});
+  const double resolution = PerceptionConfig{}.octomap_resolution;
+  ASSERT_LT(std::sqrt(3.0) * 0.5 * resolution, PlannerConfig{}.object_tolerance);
+  const GraspProposal g = grasp_at({0.0, 0.0, 0.015 + gripper.fingertip_offset}, {1, 0, 0}, {0, 0, -1}, 0.06);
+  const auto check_box_ending_at = [&](double far_x) {
+    const std::vector<float> depth = render_box_on_table(cam, T_base_camera, {-0.03, -0.03, 0.0}, {far_x, 0.03, 0.025});
+    cv::Mat1f image(cam.height, cam.width, const_cast<float*>(depth.data()));
+    image.setTo(std::numeric_limits<float>::quiet_NaN(), image == 0.0f);
+    return checker.check(*perception::build_collision_map(image, cam, T_base_camera, resolution, 2), g);
+  };
+  EXPECT_EQ(check_box_ending_at(0.0475), GraspCheck::GraspCollides);
+  EXPECT_EQ(check_box_ending_at(0.04), GraspCheck::Clear);
+}
+
 struct BoxSeenFromItsSide {
   PinholeCamera cam;
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
@@ -440,6 +464,70 @@ TEST(GraspCheckerUnseen, AnApproachThroughTheShadowIsRefusedAndOneThroughSeenSpa
   EXPECT_EQ(GraspChecker(GripperConfig{}, planner).check(scene.map, from_behind, &seen), GraspCheck::Clear);
   const GraspProposal from_the_front = grasp_at({0.0, 0.0, 0.03}, {0, 1, 0}, {1, 0, 0}, 0.05);
   EXPECT_EQ(checker.check(scene.map, from_the_front, &seen), GraspCheck::Clear);
+}
+
+// ---- supports: the table's body under its seen face (planner.support) ----
+
+/// The 5 cm box 20 cm long on its table as perception sees it from low on its -x side: its 5 mm
+/// map (the box's shadow on the table holds nothing) and its sight lines.
+struct BoxAndTableAsPerceptionSeesThem {
+  PinholeCamera cam;
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+  std::unique_ptr<octomap::OcTree> map;
+  SightLines sight;
+
+  BoxAndTableAsPerceptionSeesThem() {
+    std::tie(cam, T_base_camera) = camera_looking_at({-0.8, 0.0, 0.425}, {0.0, 0.0, 0.025});
+    std::vector<float> depth = render_box_on_table(cam, T_base_camera, 0.1);
+    const PerceptionConfig perception;
+    for (float& z : depth)
+      if (z > perception.max_depth) z = 0;  // as perception clips the frame
+    sight = SightLines(depth.data(), cam, T_base_camera, 2);
+    cv::Mat1f image(cam.height, cam.width, depth.data());
+    image.setTo(std::numeric_limits<float>::quiet_NaN(), image == 0.0f);
+    map = perception::build_collision_map(image, cam, T_base_camera, perception.octomap_resolution, 2);
+  }
+};
+
+// The table is the one support (the box's 5 x 20 cm top is smaller than planner.support.min_area):
+// its face at z = 0; under it, to the thickness, solid where the camera did not see (behind the
+// seen face, and in the box's shadow, where the map has nothing); above it or deeper, not.
+TEST(Supports, ATableSeenFromAboveIsSolidUnderItsFaceWhereverItWasNotSeen) {
+  const BoxAndTableAsPerceptionSeesThem scene;
+  const SupportConfig config;
+  const Supports supports(*scene.map, scene.sight, config);
+  ASSERT_EQ(supports.planes().size(), 1u);
+  // Its face where the checks see its voxels': solid up to their top, at most a voxel above it.
+  const double resolution = PerceptionConfig{}.octomap_resolution;
+  EXPECT_GE(supports.planes().front().top, 0.0);
+  EXPECT_LE(supports.planes().front().top, resolution + 0.001);
+  const Eigen::Vector3d in_the_shadow(0.06, 0.0, -0.005);
+  ASSERT_EQ(scene.map->search(in_the_shadow.x(), in_the_shadow.y(), 0.0), nullptr) << "the map holds nothing there";
+  EXPECT_TRUE(supports.solid(in_the_shadow));
+  EXPECT_TRUE(supports.solid({-0.1, 0.0, -0.005})) << "under the face the camera saw";
+  EXPECT_FALSE(supports.solid({0.06, 0.0, resolution + 0.002})) << "above the face";
+  EXPECT_FALSE(supports.solid({0.06, 0.0, -config.thickness - 0.005})) << "below the thickness";
+  EXPECT_FALSE(supports.solid({5.0, 0.0, -0.005})) << "beyond what was seen of it";
+  // Without sight lines nothing tells what was seen: no supports.
+  EXPECT_TRUE(Supports(*scene.map, SightLines(), config).planes().empty());
+}
+
+// The box taken from above across its thickness, tilted 12 deg about y so that the far finger, in
+// the box's shadow, reaches 1.4 cm below the table's top voxels while the near one stays above
+// them: the map has nothing there, so only the support's body refuses it. 2 cm higher it is clear.
+TEST(Supports, AFingerInTheTableBehindTheObjectIsRefused) {
+  const BoxAndTableAsPerceptionSeesThem scene;
+  const Supports supports(*scene.map, scene.sight, SupportConfig{});
+  const SeenSpace seen{&scene.sight, nullptr, &supports};
+  const SeenSpace without{&scene.sight, nullptr, nullptr};
+  const double a = 12 * M_PI / 180;
+  const Eigen::Vector3d x(std::cos(a), 0, -std::sin(a)), z(-std::sin(a), 0, -std::cos(a));
+  const GraspChecker checker(GripperConfig{}, PlannerConfig{});
+  GraspProposal low = grasp_at({0.0, 0.0, 0.013}, x, z, 0.05);
+  EXPECT_EQ(checker.check(*scene.map, low, &without, "free"), GraspCheck::Clear);
+  EXPECT_EQ(checker.check(*scene.map, low, &seen, "free"), GraspCheck::SupportCollides);
+  GraspProposal higher = grasp_at({0.0, 0.0, 0.033}, x, z, 0.05);
+  EXPECT_EQ(checker.check(*scene.map, higher, &seen, "free"), GraspCheck::Clear);
 }
 
 // ---- the free gripper's turns about the closing axis (planner.turn_step_deg) ----

@@ -57,6 +57,14 @@ struct ArmPlanningConfig {
   static std::string planner_list();
 };
 
+/// The hidden body of the horizontal surfaces a frame saw from above (planner/supports.hpp).
+struct SupportConfig {
+  /// m under a seen top face that is solid where the frame did not see it free (0: no supports).
+  double thickness = 0.02;
+  /// m^2 of horizontal voxels a layer of the map needs to be a support (an object's top is smaller).
+  double min_area = 0.02;
+};
+
 /// The map kept over a stream's frames (planner/scene_map.hpp), in the robot's base frame.
 struct SceneConfig {
   std::vector<double> workspace_min{-3.0, -3.0, -0.5};  ///< m: the map holds this box of the base frame
@@ -87,7 +95,8 @@ struct PlannerConfig {
   /// m: an occupied voxel this near the region between the fingers (or within half its diagonal,
   /// where that is more) is taken for the object they hold: the object's noisy surface in front of
   /// its visible contact is no obstacle to closing. An obstacle this near the object cannot be
-  /// told apart from it.
+  /// told apart from it. Not beyond the far pad: there only half the voxel's diagonal, for what
+  /// lies farther is under the far finger.
   double object_tolerance = 0.009;
   double sweep_step = 0.01;             ///< m between poses checked along approach and lift
   double max_upward_approach_deg = 10;  ///< approach may point at most this far above horizontal
@@ -116,6 +125,7 @@ struct PlannerConfig {
   /// How a turned grasp treats unseen space, as unseen_space does the proposer's own: the network
   /// drew its orientation from what the camera saw, a turn sweeps the gripper elsewhere.
   std::string turn_unseen_space = "avoid";
+  SupportConfig support;
   ArmPlanningConfig arm;
   SceneConfig scene;
 
@@ -124,9 +134,11 @@ struct PlannerConfig {
   /// Its part of the start-up log line (Config::summary); the scene's limits where `kept_map`.
   void summarize(ConfigSummary& summary, bool kept_map) const;
   std::vector<std::string> validate() const;
-  /// Whether the gripper check reads where a frame saw (perception then sends its sight lines).
+  /// Whether the gripper check reads where a frame saw (perception then sends its sight lines):
+  /// for unseen space, and for what of a support the frame did not see.
   bool reads_unseen_space() const {
-    return unseen_space != "free" || (turn_step_deg > 0 && !arm.enabled && turn_unseen_space != "free");
+    return unseen_space != "free" || (turn_step_deg > 0 && !arm.enabled && turn_unseen_space != "free") ||
+           support.thickness > 0;
   }
 };
 

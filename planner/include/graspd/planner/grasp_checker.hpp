@@ -12,7 +12,10 @@
 /// holding the object's surface can have its centre up to half a voxel diagonal outside that
 /// surface, and the depth's noise moves the surface too, the object's region reaches that far, and
 /// at least planner.object_tolerance: obstacles closer than that to it cannot be told apart from
-/// the object. The closing sweep: the near finger closes from its open
+/// the object. Beyond the far pad it reaches half a voxel diagonal only: what is farther is in the
+/// far finger's way (an object wider than the open gripper jams it). A support's unseen body (SeenSpace::supports) is solid to the palm and both fingers
+/// at the grasp and along the approach, the object's region or not: it is what the object stands
+/// on or a board above it, never the object. The closing sweep: the near finger closes from its open
 /// position onto the visible contact, so the space it sweeps must be free. On the lift, what was
 /// the object at the grasp rises with the gripper and is no obstacle.
 
@@ -39,12 +42,16 @@ class SightLines;
 namespace graspd::planner {
 
 class SceneMap;
+class Supports;
 
 /// Where space was seen free for a frame: along its own sight lines, and with a map kept over
 /// frames wherever one of them saw (free or occupied: an occupied voxel is the collision checks').
+/// With `supports`, the unseen body of the surfaces the frame saw from above is solid to the
+/// gripper (PlannerStage::plan finds them).
 struct SeenSpace {
   const SightLines* frame = nullptr;
   const SceneMap* kept = nullptr;
+  const Supports* supports = nullptr;
   bool seen(const Eigen::Vector3d& p_base) const;
 };
 
@@ -57,6 +64,7 @@ enum class GraspCheck {
   CloseCollides,      ///< the near finger would touch something before the visible contact
   LiftCollides,       ///< ... while lifting
   ApproachUnseen,     ///< the gripper would be in space no frame saw (planner.unseen_space)
+  SupportCollides,    ///< at the grasp or on the approach, in a support's unseen body (planner.support)
 };
 
 /// A readable name for a check outcome ("clear", "approach collides", ...).
