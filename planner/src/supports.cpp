@@ -70,6 +70,7 @@ Supports::Supports(const octomap::OcTree& map, const SightLines& sight, const Su
         add(it.getX(), it.getY());
       }
     }
+    if (!(weight > 0)) continue;
     std::vector<Eigen::Vector2d> points;
     for (size_t c = 0; c < columns.size(); ++c) {
       if (columns[c].first > columns[c].second) continue;
@@ -77,7 +78,6 @@ Supports::Supports(const octomap::OcTree& map, const SightLines& sight, const Su
       points.emplace_back(x, columns[c].first);
       points.emplace_back(x, columns[c].second);
     }
-    if (!(weight > 0)) continue;
     SupportPlane plane;
     plane.top = z_sum / weight + 0.5 * res;
     // Seen from below it is a board's underside: what is hidden is above it, and the map's voxels

@@ -46,16 +46,13 @@ class Supports {
   bool solid(const Eigen::Vector3d& p) const;
   /// Whether any part of a base-frame box could be in a support's body (else no point of it is).
   bool near(const Eigen::AlignedBox3d& box) const;
-  /// The lowest and highest height a support's body takes (nothing is solid outside them).
-  double lowest() const { return lowest_; }
-  double highest() const { return highest_; }
   const std::vector<SupportPlane>& planes() const { return planes_; }
 
  private:
   std::vector<SupportPlane> planes_;
   const SightLines* sight_ = nullptr;
   double thickness_ = 0;
-  double lowest_ = 0, highest_ = -1;
+  double lowest_ = 0, highest_ = -1;  ///< the heights a support's body takes: nothing is solid outside them
 };
 
 }  // namespace graspd::planner
