@@ -90,6 +90,7 @@ planner:
     flip: true                 #   and each turned 180 deg about the approach (the same grasp, the wrist turned)
     turn_ik_attempts: 2        # IK solutions tried at a turned orientation (the proposer's gets 6)
     ik_time_budget_s: 0.005    # s for one IK solve at the grasp, restarts included
+    ik_max_attempts: 0         # attempts of that solve at most (0: as many as the time allows)
     unseen_space: free         # obstacle: in a kept map the arm moves through seen-free space only (docs/service.md)
     self_padding: 0.05         # m around the robot's links at the start where unseen space is no obstacle
     shoulder_space: 0.3        # m around the shoulder at the start, too: the head camera cannot see below itself

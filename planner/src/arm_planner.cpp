@@ -52,6 +52,7 @@ struct ArmPlanner::Impl {
   static kinematics::IkOptions at_grasp(const ArmPlannerOptions& o) {
     kinematics::IkOptions ik;
     ik.time_budget_s = o.ik_time_budget_s;
+    ik.max_attempts = o.ik_max_attempts;
     return ik;
   }
   static kinematics::IkOptions stepping() {

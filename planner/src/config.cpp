@@ -16,7 +16,7 @@ void ArmPlanningConfig::read(ConfigSection& a) {
       .get("joint_state_max_age_s", joint_state_max_age_s)
       .get("turn_step_deg", turn_step_deg).get("max_turn_deg", max_turn_deg)
       .get("flip", flip).get("turn_ik_attempts", turn_ik_attempts)
-      .get("ik_time_budget_s", ik_time_budget_s)
+      .get("ik_time_budget_s", ik_time_budget_s).get("ik_max_attempts", ik_max_attempts)
       .get("unseen_space", unseen_space).get("self_padding", self_padding)
       .get("shoulder_space", shoulder_space);
 }
@@ -110,6 +110,7 @@ std::vector<std::string> ArmPlanningConfig::validate() const {
   require(e, max_turn_deg >= 0 && max_turn_deg <= 180, "planner.arm.max_turn_deg must be in [0, 180]");
   require(e, turn_ik_attempts >= 1 && turn_ik_attempts <= 50, "planner.arm.turn_ik_attempts must be in [1, 50]");
   require(e, ik_time_budget_s > 0 && ik_time_budget_s <= 1, "planner.arm.ik_time_budget_s must be in (0, 1] s");
+  require(e, ik_max_attempts >= 0 && ik_max_attempts <= 100000, "planner.arm.ik_max_attempts must be in [0, 100000]");
   require(e, unseen_space == "obstacle" || unseen_space == "free",
           "planner.arm.unseen_space must be 'obstacle' (the arm moves through space seen free) or 'free'");
   require(e, self_padding >= 0 && self_padding <= 0.5, "planner.arm.self_padding must be in [0, 0.5] m");

@@ -207,6 +207,7 @@ struct ArmPlanning {
       o.cartesian_step = config.cartesian_step;
       o.seed = static_cast<uint64_t>(thread) + 1;
       o.ik_time_budget_s = config.ik_time_budget_s;
+      o.ik_max_attempts = config.ik_max_attempts;
       ArmPlanner planner(robot, gripper, o);
       for (size_t i = next++; i < chosen.size(); i = next++) {
         if (Clock::now() >= deadline) break;

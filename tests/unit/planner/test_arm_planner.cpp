@@ -324,7 +324,11 @@ TEST(PlannerStage, ATurnedOrientationTheArmReachesIsChosenOverTheProposersWhichI
   config.arm.enabled = true;
   config.arm.time_budget_s = 20;  // the test asks which orientation is reachable, not how fast
   config.arm.grasp_time_budget_s = 20;
-  config.arm.turn_ik_attempts = 20;  // IK restarts are timed: many, for a loaded test machine
+  // IK solves counted, not timed, so that a loaded test machine solves them alike (100 attempts
+  // are about 3 ms on an idle one).
+  config.arm.turn_ik_attempts = 20;
+  config.arm.ik_max_attempts = 100;
+  config.arm.ik_time_budget_s = 1;
   const GraspProposal proposed = grasp_from_behind();
 
   // The proposer's orientation passes the gripper check, and the arm does not reach it.
@@ -376,10 +380,11 @@ TEST(PlannerStage, ACandidateWhoseOwnOrientationCollidesIsTakenTurned) {
   config.arm.enabled = true;
   config.arm.time_budget_s = 20;
   config.arm.grasp_time_budget_s = 20;
-  // IK restarts are timed: many, and time enough for each, for a loaded test machine (the turns
-  // before the reachable one collide in the gripper check, so no IK is spent on them).
+  // IK solves counted, not timed, so that a loaded test machine solves them alike (100 attempts
+  // are about 3 ms on an idle one).
   config.arm.turn_ik_attempts = 20;
-  config.arm.ik_time_budget_s = 0.2;
+  config.arm.ik_max_attempts = 100;
+  config.arm.ik_time_budget_s = 1;
   const GraspProposal proposed = top_grasp();
 
   config.arm.turn_step_deg = 0;

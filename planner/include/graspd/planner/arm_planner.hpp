@@ -31,6 +31,7 @@ struct ArmPlannerOptions {
   double sample_period = 0.05;     ///< s between trajectory points at most
   uint64_t seed = 1;               ///< of the IK restarts
   double ik_time_budget_s = 0.005; ///< s for one IK solve at the grasp, restarts included
+  int ik_max_attempts = 0;         ///< of one IK solve at the grasp at most, restarts included (0: the budget's)
 };
 
 enum class ArmPlanStatus {

@@ -34,6 +34,10 @@ struct ArmPlanningConfig {
   /// s of wall time for one IK solve at the grasp, its restarts included (TRAC-IK's 5 ms); a
   /// slower or busier machine may want more
   double ik_time_budget_s = 0.005;
+  /// Attempts of one IK solve at the grasp at most, its seed's and its restarts (0: as many as
+  /// ik_time_budget_s allows). A count makes the solve the same on a busy machine as on an idle
+  /// one; the time budget still bounds it.
+  int ik_max_attempts = 0;
   /// "obstacle": planned in a stream's kept map (perception.map kept), the arm moves only through
   /// space seen free: the border of the space never seen is an obstacle to it (docs/service.md
   /// "Unseen space and the arm"); "free": unseen space is free for the arm, as in a frame's own map.
