@@ -89,18 +89,25 @@ std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points)
   return hull;
 }
 
+bool inside_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p) {
+  if (outline.size() < 3) return false;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    if (cross(outline[i], outline[(i + 1) % outline.size()], p) < 0) return false;
+  }
+  return true;
+}
+
 double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p) {
-  bool inside = outline.size() >= 3;
+  if (inside_outline(outline, p)) return 0.0;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < outline.size(); ++i) {
     const Eigen::Vector2d& a = outline[i];
     const Eigen::Vector2d& b = outline[(i + 1) % outline.size()];
-    inside &= cross(a, b, p) >= 0;
     const Eigen::Vector2d ab = b - a;
     const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     best = std::min(best, (a + t * ab - p).norm());
   }
-  return inside ? 0.0 : best;
+  return best;
 }
 
 }  // namespace graspd

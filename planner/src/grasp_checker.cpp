@@ -89,23 +89,30 @@ bool collides(const std::vector<Voxel>& voxels, const Eigen::Isometry3d& T_base_
   return false;
 }
 
+/// Whether `hit` holds at any point of a grid in the box (in its own frame), the points at most
+/// `spacing` apart along each edge, its faces and corners included.
+template <class Hit>
+bool any_grid_point(const GripperBox& box, double spacing, Hit&& hit) {
+  const Eigen::Vector3d size = box.size();
+  const Eigen::Array3i n = (size.array() / spacing).ceil().cast<int>().max(1);
+  for (int i = 0; i <= n.x(); ++i)
+    for (int j = 0; j <= n.y(); ++j)
+      for (int k = 0; k <= n.z(); ++k) {
+        const Eigen::Vector3d step(double(i) / n.x(), double(j) / n.y(), double(k) / n.z());
+        if (hit(Eigen::Vector3d(box.min + size.cwiseProduct(step)))) return true;
+      }
+  return false;
+}
+
 /// Whether a solid part of the gripper at P reaches into a support's unseen body: points of each
-/// part at most 1 cm apart, its faces and corners included (a box's lowest point is a corner).
+/// part at most 1 cm apart (a box's lowest point is a corner).
 bool in_support(const Supports& supports, const Eigen::Isometry3d& P, const CheckedGripper& g) {
   constexpr double kSpacing = 0.01;
   for (const auto& b : g.solids) {
     Eigen::AlignedBox3d bounds;
     extend(bounds, P, b);
-    if (!supports.near(bounds)) continue;
-    const Eigen::Vector3d size = b.size();
-    const Eigen::Array3i n = (size.array() / kSpacing).ceil().cast<int>().max(1);
-    for (int i = 0; i <= n.x(); ++i)
-      for (int j = 0; j <= n.y(); ++j)
-        for (int k = 0; k <= n.z(); ++k) {
-          const Eigen::Vector3d q = b.min + size.cwiseProduct(Eigen::Vector3d(double(i) / n.x(), double(j) / n.y(),
-                                                                              double(k) / n.z()));
-          if (supports.solid(P * q)) return true;
-        }
+    if (supports.near(bounds) && any_grid_point(b, kSpacing, [&](const Eigen::Vector3d& q) { return supports.solid(P * q); }))
+      return true;
   }
   return false;
 }
@@ -121,18 +128,11 @@ bool passes_through_unseen(const SeenSpace& seen, const GraspMotion& motion, con
   const double near_allowed = -0.5 * grasp.width - 0.5 * resolution;
   const Eigen::Isometry3d T_grasp_base = grasp.T_base_grasp.inverse();
   const auto unseen_in = [&](const Eigen::Isometry3d& P, const GripperBox& box, bool near_finger) {
-    const Eigen::Vector3d size = box.size();
-    const Eigen::Vector3i n = (size / resolution).array().ceil().cast<int>().max(1);
-    for (int i = 0; i <= n.x(); ++i)
-      for (int j = 0; j <= n.y(); ++j)
-        for (int k = 0; k <= n.z(); ++k) {
-          const Eigen::Vector3d local =
-              box.min + size.cwiseProduct(Eigen::Vector3d(double(i) / n.x(), double(j) / n.y(), double(k) / n.z()));
-          const Eigen::Vector3d p = P * local;
-          if (near_finger && (T_grasp_base * p).x() >= near_allowed) continue;
-          if (!seen.seen(p)) return true;
-        }
-    return false;
+    return any_grid_point(box, resolution, [&](const Eigen::Vector3d& local) {
+      const Eigen::Vector3d p = P * local;
+      if (near_finger && (T_grasp_base * p).x() >= near_allowed) return false;
+      return !seen.seen(p);
+    });
   };
   if (!whole_approach) return unseen_in(grasp.T_base_grasp, g.near_finger, true);
   // The approach is a straight line along the grasp's z: the palm and the near finger pass through

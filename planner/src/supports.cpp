@@ -96,24 +96,11 @@ Supports::Supports(const octomap::OcTree& map, const SightLines& sight, const Su
   }
 }
 
-namespace {
-
-/// Whether p lies inside a counter-clockwise convex polygon (or on its edge).
-bool inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p) {
-  for (size_t i = 0; i < outline.size(); ++i) {
-    const Eigen::Vector2d a = outline[i], e = outline[(i + 1) % outline.size()] - a, q = p - a;
-    if (e.x() * q.y() - e.y() * q.x() < 0) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 bool Supports::solid(const Eigen::Vector3d& p) const {
   if (p.z() < lowest_ || p.z() > highest_) return false;
   for (const auto& plane : planes_) {
     if (p.z() > plane.top || p.z() < plane.top - thickness_) continue;
-    if (!plane.bounds.contains(p.head<2>()) || !inside(plane.outline, p.head<2>())) continue;
+    if (!plane.bounds.contains(p.head<2>()) || !inside_outline(plane.outline, p.head<2>())) continue;
     if (!sight_->seen_free(p)) return true;
   }
   return false;

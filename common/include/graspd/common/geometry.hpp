@@ -49,6 +49,9 @@ Eigen::Matrix3d rotation_from_xz(const Eigen::Vector3d& x, const Eigen::Vector3d
 /// chain); fewer than three points come back as they are, sorted.
 std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points);
 
+/// Whether p lies inside a counter-clockwise convex polygon of three corners or more, or on its edge.
+bool inside_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p);
+
 /// Distance from p to a counter-clockwise convex polygon, 0 inside.
 double distance_to_outline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p);
 
