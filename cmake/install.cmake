@@ -20,7 +20,7 @@ endif()
 install(TARGETS ${GRASPD_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 set(GRASPD_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/graspd)
-install(FILES models/gpnet.onnx models/gpnet.md DESTINATION ${GRASPD_INSTALL_DATA}/models)
+install(FILES models/gpnet.onnx models/gpnet_far.onnx models/gpnet.md DESTINATION ${GRASPD_INSTALL_DATA}/models)
 install(DIRECTORY models/robots DESTINATION ${GRASPD_INSTALL_DATA}/models)
 install(FILES deploy/cyclonedds.xml deploy/cyclonedds-unicast.xml deploy/cyclonedds-multicast.xml deploy/graspd.yaml
         DESTINATION ${GRASPD_INSTALL_DATA}/deploy)

@@ -17,7 +17,7 @@ gripper:                       # PAL-like parallel jaw (docs/architecture.md)
   min_closed_width: 0.004
 perception:
   min_depth: 0.2               # thesis §4.2
-  max_depth: 1.5
+  max_depth: 2.0              # m; the thesis's 1.5 is the shipped model's range, gpnet.far_model reads beyond it
   average_frames: 1            # 10 on the thesis's real robot (§5.4)
   average_max_age_s: 2.0
   octomap_resolution: 0.005    # m; a voxel counts as solid up to its faces (planner.object_tolerance: what is the object)
@@ -37,6 +37,7 @@ inference:
     max_proposals: 20
   gpnet:
     model: ""                  # ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
+    far_model: ""              # readings beyond the model's range: empty = the shipped models/gpnet_far.onnx (with the shipped model), none = off
     threshold: 0               # quality a proposal needs; 0 = the model's own (chosen on validation data)
     refine:                    # each grasp refined against the depth (docs/benchmarks.md: off, it measured worse)
       enabled: false

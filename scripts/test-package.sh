@@ -42,6 +42,7 @@ echo "test-package: apt-get install $deb"
   || { cat "$work/install.log"; exit 1; }
 getent passwd graspd > /dev/null || { echo "test-package: FAILED: no graspd user"; exit 1; }
 for f in /usr/bin/graspd /usr/bin/graspd-inference /usr/bin/graspctl /usr/share/graspd/models/gpnet.onnx \
+         /usr/share/graspd/models/gpnet_far.onnx \
          /etc/graspd/graspd.yaml /etc/graspd/cyclonedds.xml /etc/default/graspd \
          /usr/lib/systemd/system/graspd.service /usr/lib/systemd/system/graspd-worker@.service \
          /usr/share/graspd/deploy/cyclonedds-unicast.xml /usr/share/graspd/deploy/cyclonedds-multicast.xml; do

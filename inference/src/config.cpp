@@ -12,7 +12,7 @@ void InferenceConfig::read(ConfigSection& r) {
             .get("max_proposals", nms.max_proposals);
       })
       .sub("gpnet", [&](ConfigSection& g) {
-        g.get("model", gpnet.model).get("threshold", gpnet.threshold).sub("refine", [&](ConfigSection& rf) {
+        g.get("model", gpnet.model).get("threshold", gpnet.threshold).get("far_model", gpnet.far_model).sub("refine", [&](ConfigSection& rf) {
           auto& f = gpnet.refine;
           rf.get("enabled", f.enabled).get("max_turn_deg", f.max_turn_deg).get("normal_radius", f.normal_radius)
               .get("plane_tolerance", f.plane_tolerance).get("min_points", f.min_points).get("max_plane_rms", f.max_plane_rms).get("step", f.step)
@@ -78,6 +78,8 @@ void InferenceConfig::summarize(ConfigSummary& s) const {
   s.emit("proposer", proposer);
   if (proposer == "gpnet") {
     s.emit("gpnet_model", gpnet.model.empty() ? std::string("(shipped)") : gpnet.model);
+    s.emit("gpnet_far_model", gpnet.far_model.empty() ? std::string(gpnet.model.empty() ? "(shipped)" : "none")
+                                                      : gpnet.far_model);
     s.emit("gpnet_threshold", gpnet.threshold);
     s.emit("gpnet_refine", gpnet.refine.enabled ? "true" : "false");
   }

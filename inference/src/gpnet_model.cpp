@@ -1,6 +1,7 @@
 #include "graspd/inference/gpnet_model.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -102,12 +103,41 @@ std::string model_name(const GpnetModelInfo& info) {
   return std::filesystem::path(info.path).filename().string() + " fnv1a64:" + info.fingerprint;
 }
 
+std::optional<GpnetModelInfo> read_gpnet_far_model_info(const InferenceConfig& inference, const GpnetModelInfo& near,
+                                                        const GripperConfig& gripper) {
+  const std::string& name = inference.gpnet.far_model;
+  if (name == "none" || (name.empty() && !inference.gpnet.model.empty())) return std::nullopt;
+  GpnetModelInfo far = read_gpnet_model_info(name.empty() ? data_path("models/gpnet_far.onnx") : name);
+  check_gpnet_gripper(far, gripper);
+  if (far.output_stride != near.output_stride || far.size_multiple != near.size_multiple) {
+    throw ConfigError("inference.gpnet.far_model: '" + far.path + "' has its head at 1/" +
+                      std::to_string(far.output_stride) + " and sides in multiples of " +
+                      std::to_string(far.size_multiple) + "; the model's are 1/" + std::to_string(near.output_stride) +
+                      " and " + std::to_string(near.size_multiple));
+  }
+  if (far.input.max_depth <= near.input.max_depth) {
+    throw ConfigError("inference.gpnet.far_model: '" + far.path + "' reads depth to " +
+                      std::to_string(far.input.max_depth) + " m, no farther than the model's " +
+                      std::to_string(near.input.max_depth) + " m");
+  }
+  return far;
+}
+
+std::string model_name(const GpnetModelInfo& info, const std::optional<GpnetModelInfo>& far) {
+  if (!far) return model_name(info);
+  char range[32];
+  std::snprintf(range, sizeof range, "%.2f", info.input.max_depth);
+  return model_name(info) + ", beyond " + range + " m " + model_name(*far);
+}
+
 std::string check_model(const InferenceConfig& inference, const GripperConfig& gripper) {
   if (inference.proposer != "gpnet") return "";
   const GpnetModelInfo info = read_gpnet_model_info(gpnet_model_path(inference));
   check_gpnet_gripper(info, gripper);
   load_gpnet_net(info);
-  return model_name(info);
+  const auto far = read_gpnet_far_model_info(inference, info, gripper);
+  if (far) load_gpnet_net(*far);
+  return model_name(info, far);
 }
 
 }  // namespace graspd::inference

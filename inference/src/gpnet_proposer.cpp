@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <opencv2/core/utility.hpp>
@@ -19,8 +20,13 @@ struct GpnetProposer::Net {
   cv::dnn::Net dnn;
   // Kept from frame to frame: fresh megabyte buffers cost page faults on every frame.
   cv::Mat1f padded;
-  cv::Mat blob;
+  cv::Mat blob, head;
   cv::Mat1f quality, dilated;
+  // The far model's (inference.gpnet.far_model): its network, input, head and quality.
+  std::optional<GpnetModelInfo> far_info;
+  cv::dnn::Net far_dnn;
+  cv::Mat far_blob, far_head;
+  cv::Mat1f far_quality;
 };
 
 Eigen::Matrix3d gpnet_grasp_rotation(const Eigen::Quaterniond& q, const Eigen::Vector3d& contact_camera, double width) {
@@ -39,13 +45,15 @@ GpnetProposer::GpnetProposer(const InferenceConfig& inference, const GripperConf
   threshold_ = inference.gpnet.threshold > 0 ? inference.gpnet.threshold
                                              : (info_.threshold > 0 ? info_.threshold : inference.nms.threshold);
   net_->dnn = load_gpnet_net(info_);
+  net_->far_info = read_gpnet_far_model_info(inference, info_, gripper);
+  if (net_->far_info) net_->far_dnn = load_gpnet_net(*net_->far_info);
   // OpenCV's thread pool is the process's: graspd-inference runs this proposer only.
   cv::setNumThreads(inference.threads);
 }
 
 GpnetProposer::~GpnetProposer() = default;
 
-std::string GpnetProposer::model() const { return model_name(info_); }
+std::string GpnetProposer::model() const { return model_name(info_, net_->far_info); }
 
 std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   const cv::Mat1f& depth = in.depth;
@@ -59,22 +67,35 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
                        cv::Scalar(std::nan("")));
     frame = &net_->padded;
   }
+  const auto forward = [&](cv::dnn::Net& dnn, const GpnetInputConfig& input, cv::Mat& blob, cv::Mat& out) {
+    blob.create(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
+    prepare_gpnet_input(*frame, input, blob.ptr<float>());
+    dnn.setInput(blob, "input");
+    out = dnn.forward("head");
+    if (out.total() != static_cast<size_t>(kGpnetHeadChannels) * static_cast<size_t>(rows / stride) *
+                           static_cast<size_t>(cols / stride)) {
+      throw std::runtime_error("gpnet: the model's head has " + std::to_string(out.total()) + " values, not " +
+                               std::to_string(kGpnetHeadChannels) + " channels at 1/" + std::to_string(stride) +
+                               " of the frame");
+    }
+    return GpnetHead(out.ptr<float>(), rows, cols, stride);
+  };
   cv::Mat& blob = net_->blob;
-  blob.create(std::vector<int>{1, kGpnetInputChannels, rows, cols}, CV_32F);
-  prepare_gpnet_input(*frame, info_.input, blob.ptr<float>());
-  net_->dnn.setInput(blob, "input");
-  const cv::Mat out = net_->dnn.forward("head");
-  if (out.total() != static_cast<size_t>(kGpnetHeadChannels) * static_cast<size_t>(rows / stride) *
-                         static_cast<size_t>(cols / stride)) {
-    throw std::runtime_error("gpnet: the model's head has " + std::to_string(out.total()) + " values, not " +
-                             std::to_string(kGpnetHeadChannels) + " channels at 1/" + std::to_string(stride) +
-                             " of the frame");
+  const GpnetHead head = forward(net_->dnn, info_.input, blob, net_->head);
+  // Readings beyond the model's range are the far model's, where the frame has any.
+  const double near_max = info_.input.max_depth;
+  std::optional<GpnetHead> far_head;
+  if (net_->far_info && cv::countNonZero((*frame > near_max) & (*frame <= net_->far_info->input.max_depth)) > 0) {
+    far_head = forward(net_->far_dnn, net_->far_info->input, net_->far_blob, net_->far_head);
+    far_head->quality_logits(net_->far_quality);
   }
-  const GpnetHead head(out.ptr<float>(), rows, cols, stride);
+  const auto is_far = [&](int u, int v) { return far_head && (*frame)(v, u) > near_max; };
 
   // The quality (as a logit: the sigmoid keeps the order) where a contact may be: a reading in
   // range (the input's validity plane), inside the target.
   const float* valid = blob.ptr<float>() + static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  const float* far_valid =
+      far_head ? net_->far_blob.ptr<float>() + static_cast<size_t>(rows) * static_cast<size_t>(cols) : nullptr;
   const float nowhere = -std::numeric_limits<float>::infinity();
   // The padding has no readings: it is "nowhere" too, so the 3x3 maxima below (which see past
   // the frame's edge into it) are the frame's own.
@@ -84,7 +105,11 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
     const uint8_t* target_row = in.target.empty() || v >= depth.rows ? nullptr : in.target[v];
     float* row = net_->quality[v];
     for (int u = 0; u < cols; ++u) {
-      if (valid_row[u] == 0.0f || (target_row && u < depth.cols && target_row[u] == 0)) row[u] = nowhere;
+      const bool far = is_far(u, v);
+      if (far) row[u] = net_->far_quality(v, u);
+      const bool read = far ? far_valid[static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u)] != 0.0f
+                            : valid_row[u] != 0.0f;
+      if (!read || (target_row && u < depth.cols && target_row[u] == 0)) row[u] = nowhere;
     }
   }
   const cv::Mat1f q = net_->quality(cv::Rect(0, 0, depth.cols, depth.rows));
@@ -97,7 +122,7 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
     for (int u = 0; u < q.cols; ++u) {
       const float c = q(v, u);
       if (c < threshold_logit || c < dilated(v, u)) continue;
-      const GpnetHead::Pixel p = head.at(u, v);
+      const GpnetHead::Pixel p = is_far(u, v) ? far_head->at(u, v) : head.at(u, v);
       const Eigen::Quaterniond r(p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]);
       if (r.norm() < 0.5) continue;  // the network gave no orientation here
       GraspProposal g;

@@ -42,7 +42,7 @@ TEST(LoadConfig, EmptyPathGivesValidDefaults) {
   EXPECT_DOUBLE_EQ(c.gripper.pregrasp_offset, 0.10);
   EXPECT_DOUBLE_EQ(c.gripper.lift_height, 0.07);
   EXPECT_DOUBLE_EQ(c.perception.min_depth, 0.2);
-  EXPECT_DOUBLE_EQ(c.perception.max_depth, 1.5);
+  EXPECT_DOUBLE_EQ(c.perception.max_depth, 2.0);
   EXPECT_DOUBLE_EQ(c.inference.nms.threshold, 0.29);
   EXPECT_DOUBLE_EQ(c.inference.nms.min_distance_px, 4);
   EXPECT_EQ(c.inference.nms.max_proposals, 20);

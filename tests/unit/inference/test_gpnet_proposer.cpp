@@ -22,7 +22,7 @@ namespace {
 /// input pooled and a decoder level at the stem (the head at 1/4; without that level, stem_decoder
 /// 0, at 1/8), or format 2 (the shipped network's ops: no pooling, the head at 1/4).
 std::string random_model(const std::filesystem::path& dir, double max_opening, bool graspd_metadata = true,
-                         int format_version = kGpnetFormatVersion, int stem_decoder = 16) {
+                         int format_version = kGpnetFormatVersion, int stem_decoder = 16, double max_depth = 1.5) {
   train::OnnxModel m;
   train::NetArch arch;
   arch.input_pool = 2;
@@ -48,7 +48,7 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
     m.metadata = {{"graspd.model", "gpnet"},
                   {"graspd.format_version", std::to_string(format_version)},
                   {"graspd.min_depth", "0.2"},
-                  {"graspd.max_depth", "1.5"},
+                  {"graspd.max_depth", std::to_string(max_depth)},
                   {"graspd.max_opening", std::to_string(max_opening)},
                   {"graspd.threshold", "0.4"}};
     if (format_version >= 3) {
@@ -57,23 +57,29 @@ std::string random_model(const std::filesystem::path& dir, double max_opening, b
     }
   }
   const std::string path = (dir / ("model_" + std::to_string(max_opening) + (graspd_metadata ? "" : "_bare") + "_v" +
-                                   std::to_string(format_version) + "_d" + std::to_string(arch.d0) + ".onnx"))
+                                   std::to_string(format_version) + "_d" + std::to_string(arch.d0) + "_z" +
+                                   std::to_string(max_depth) + ".onnx"))
                                .string();
   EXPECT_TRUE(train::write_gpnet_onnx(path, m));
   return path;
 }
 
-/// The ConfigError message GpnetProposer throws for this model file ("" when none).
-std::string refusal(const std::string& model, const GripperConfig& gripper = {}) {
-  InferenceConfig c;
-  c.proposer = "gpnet";
-  c.gpnet.model = model;
+/// The ConfigError message GpnetProposer throws for this configuration ("" when none).
+std::string refusal_of(const InferenceConfig& c, const GripperConfig& gripper = {}) {
   try {
     make_proposer(c, gripper);
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
+}
+
+/// ... for this model file.
+std::string refusal(const std::string& model, const GripperConfig& gripper = {}) {
+  InferenceConfig c;
+  c.proposer = "gpnet";
+  c.gpnet.model = model;
+  return refusal_of(c, gripper);
 }
 
 TEST(GpnetModel, MissingCorruptForeignAndMismatchedModelsAreRefusedWithAReason) {
@@ -150,6 +156,46 @@ void expect_maps_become_grasps(int format_version, int stem_decoder, int stride)
     DepthInput odd{r.depth(cv::Rect(cv::Point(0, 0), size)).clone(), testing::thesis_camera(), {}};
     for (const auto& g : p.propose(odd)) EXPECT_TRUE(g.u < size.width && g.v < size.height);
   }
+}
+
+TEST(GpnetProposer, ReadingsBeyondTheModelsRangeAreTheFarModels) {
+  const auto dir = testing::scratch_dir();
+  InferenceConfig c;
+  c.gpnet.model = random_model(dir, 0.08);
+  c.gpnet.threshold = 0.05;
+  testing::Rendering r;
+  testing::make_request(testing::named_scene("box"), testing::View{}, &r);
+  // The box scene moved back: every reading from 1.6 m on, beyond the model's 1.5 m (the far
+  // model's 2 m take the box and the table around it).
+  cv::Mat1f far = r.depth.clone();
+  double lo = 0;
+  cv::minMaxLoc(far, &lo, nullptr, nullptr, nullptr, far == far);
+  far = far - lo + 1.6;
+  const DepthInput in{far, testing::thesis_camera(), {}};
+  EXPECT_TRUE(GpnetProposer(c, {}).propose(in).empty()) << "the model reads nothing there";
+
+  c.gpnet.far_model = random_model(dir, 0.08, true, kGpnetFormatVersion, 16, 2.0);
+  GpnetProposer both(c, {});
+  const auto grasps = both.propose(in);
+  ASSERT_FALSE(grasps.empty());
+  for (const auto& g : grasps) EXPECT_GT(in.depth(g.v, g.u), 1.5f);
+  EXPECT_NE(both.model().find(", beyond 1.50 m model_"), std::string::npos) << both.model();
+  // Nearer readings stay the model's: on the frame itself the two give the same grasps.
+  const DepthInput near{r.depth.clone(), testing::thesis_camera(), {}};
+  c.gpnet.far_model = "none";
+  const auto own = GpnetProposer(c, {}).propose(near);
+  const auto with_far = both.propose(near);
+  ASSERT_EQ(own.size(), with_far.size());
+  for (size_t i = 0; i < own.size(); ++i) {
+    EXPECT_EQ(own[i].u, with_far[i].u);
+    EXPECT_EQ(own[i].v, with_far[i].v);
+    EXPECT_FLOAT_EQ(static_cast<float>(own[i].confidence), static_cast<float>(with_far[i].confidence));
+  }
+  // A far model that reads no farther, or with another head, is refused with a reason.
+  c.gpnet.far_model = random_model(dir, 0.08, true, kGpnetFormatVersion, 16, 1.5);
+  EXPECT_NE(refusal_of(c).find("no farther than the model's"), std::string::npos) << refusal_of(c);
+  c.gpnet.far_model = random_model(dir, 0.08, true, kGpnetFormatVersion, 0, 2.0);
+  EXPECT_NE(refusal_of(c).find("has its head at 1/8"), std::string::npos) << refusal_of(c);
 }
 
 TEST(GpnetProposer, AnOrientationWhoseOtherContactIsNearerTheCameraIsReadTurnedAboutItsApproach) {

@@ -67,6 +67,10 @@ struct RefineConfig {
 struct GpnetConfig {
   std::string model;     ///< ONNX file from graspd-train; empty = the shipped models/gpnet.onnx
   double threshold = 0;  ///< quality a proposal needs; 0 = the model's own (chosen on validation data)
+  /// ONNX file of a model trained to a farther depth range: readings beyond `model`'s range, and
+  /// within its own, are scored by it. Empty: the shipped models/gpnet_far.onnx where `model` is
+  /// the shipped one too, else none; "none": none.
+  std::string far_model;
   RefineConfig refine;
 };
 

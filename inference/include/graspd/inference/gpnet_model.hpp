@@ -5,6 +5,7 @@
 /// the daemon checks a model with at start-up, without building a proposer.
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include <opencv2/dnn.hpp>
@@ -35,6 +36,14 @@ GpnetModelInfo read_gpnet_model_info(const std::string& path);
 /// (models/gpnet.onnx in graspd's data folder, graspd/common/paths.hpp) when that is empty.
 std::string gpnet_model_path(const InferenceConfig& inference);
 
+/// The far model an InferenceConfig names (inference.gpnet.far_model; empty with the shipped
+/// model: models/gpnet_far.onnx in the data folder), read and checked against the gripper and the
+/// model `near`: the same output stride and size multiple, and a depth range reaching farther.
+/// None for "none", or empty with a model of one's own.
+/// @throws ConfigError naming the file and what is wrong
+std::optional<GpnetModelInfo> read_gpnet_far_model_info(const InferenceConfig& inference, const GpnetModelInfo& near,
+                                                        const GripperConfig& gripper);
+
 /// Checks that the model was trained for this gripper (its widths are shares of max_opening).
 /// @throws ConfigError saying what to retrain
 void check_gpnet_gripper(const GpnetModelInfo& info, const GripperConfig& gripper);
@@ -45,6 +54,9 @@ cv::dnn::Net load_gpnet_net(const GpnetModelInfo& info);
 
 /// "gpnet.onnx fnv1a64:0123456789abcdef": the file's name and fingerprint, as the status shows it.
 std::string model_name(const GpnetModelInfo& info);
+/// Both, when a far model scores the readings beyond the first's range:
+/// "gpnet.onnx fnv1a64:..., beyond 1.50 m gpnet_far.onnx fnv1a64:...".
+std::string model_name(const GpnetModelInfo& info, const std::optional<GpnetModelInfo>& far);
 
 /// The model `inference` names checked as the inference worker will load it: its metadata, the
 /// gripper, and OpenCV DNN's loading. "name fnv1a64:fingerprint" for a model, "" for a proposer

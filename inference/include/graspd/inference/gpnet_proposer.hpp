@@ -5,7 +5,8 @@
 /// and regresses the grasp's orientation and width there (gpnet_input.hpp); the proposer prepares
 /// the depth, runs the network, keeps the local maxima of the quality above a threshold at least
 /// nms.min_distance_px apart (thesis §5.3), and turns each into a grasp: contact deprojected,
-/// TCP = contact + x * w / 2.
+/// TCP = contact + x * w / 2. Readings beyond the model's depth range are scored by a second model
+/// trained to a farther range (inference.gpnet.far_model), where the frame has any.
 
 #include <map>
 #include <memory>

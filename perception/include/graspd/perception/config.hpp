@@ -12,7 +12,7 @@ class ConfigSummary;
 
 struct PerceptionConfig {
   double min_depth = 0.2;             ///< m, readings nearer are dropped (thesis §4.2)
-  double max_depth = 1.5;             ///< m, readings farther are dropped
+  double max_depth = 2.0;             ///< m, readings farther are dropped (GP-net+'s far model reads to 2 m)
   int average_frames = 1;             ///< nan-mean over the last N frames of a stream (10 on the real robot, §5.4)
   double average_max_age_s = 2.0;     ///< frames older than this are not averaged in
   /// m. The planner takes a voxel for solid up to its faces, and one within half its diagonal of
