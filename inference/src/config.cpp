@@ -78,8 +78,8 @@ void InferenceConfig::summarize(ConfigSummary& s) const {
   s.emit("proposer", proposer);
   if (proposer == "gpnet") {
     s.emit("gpnet_model", gpnet.model.empty() ? std::string("(shipped)") : gpnet.model);
-    s.emit("gpnet_far_model", gpnet.far_model.empty() ? std::string(gpnet.model.empty() ? "(shipped)" : "none")
-                                                      : gpnet.far_model);
+    s.emit("gpnet_far_model", !gpnet.uses_far_model() ? std::string("none")
+                              : gpnet.far_model.empty() ? std::string("(shipped)") : gpnet.far_model);
     s.emit("gpnet_threshold", gpnet.threshold);
     s.emit("gpnet_refine", gpnet.refine.enabled ? "true" : "false");
   }

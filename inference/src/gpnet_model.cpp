@@ -106,7 +106,7 @@ std::string model_name(const GpnetModelInfo& info) {
 std::optional<GpnetModelInfo> read_gpnet_far_model_info(const InferenceConfig& inference, const GpnetModelInfo& near,
                                                         const GripperConfig& gripper) {
   const std::string& name = inference.gpnet.far_model;
-  if (name == "none" || (name.empty() && !inference.gpnet.model.empty())) return std::nullopt;
+  if (!inference.gpnet.uses_far_model()) return std::nullopt;
   GpnetModelInfo far = read_gpnet_model_info(name.empty() ? data_path("models/gpnet_far.onnx") : name);
   check_gpnet_gripper(far, gripper);
   if (far.output_stride != near.output_stride || far.size_multiple != near.size_multiple) {

@@ -102,13 +102,13 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   head.quality_logits(net_->quality);
   for (int v = 0; v < rows; ++v) {
     const float* valid_row = valid + static_cast<size_t>(v) * static_cast<size_t>(cols);
+    const float* far_valid_row = far_valid ? far_valid + static_cast<size_t>(v) * static_cast<size_t>(cols) : nullptr;
     const uint8_t* target_row = in.target.empty() || v >= depth.rows ? nullptr : in.target[v];
     float* row = net_->quality[v];
     for (int u = 0; u < cols; ++u) {
       const bool far = is_far(u, v);
       if (far) row[u] = net_->far_quality(v, u);
-      const bool read = far ? far_valid[static_cast<size_t>(v) * static_cast<size_t>(cols) + static_cast<size_t>(u)] != 0.0f
-                            : valid_row[u] != 0.0f;
+      const bool read = (far ? far_valid_row[u] : valid_row[u]) != 0.0f;
       if (!read || (target_row && u < depth.cols && target_row[u] == 0)) row[u] = nowhere;
     }
   }

@@ -72,6 +72,9 @@ struct GpnetConfig {
   /// the shipped one too, else none; "none": none.
   std::string far_model;
   RefineConfig refine;
+
+  /// Whether a far model is used: far_model names one, or is empty beside the shipped model.
+  bool uses_far_model() const { return far_model != "none" && (!far_model.empty() || model.empty()); }
 };
 
 struct InferenceConfig {
