@@ -116,7 +116,7 @@ service:
   pipeline_depth: 2            # of those, handed to the workers per inference worker; the rest wait, one per stream
   result_history: 256          # results kept for a client that stopped reading (0 = keep all: it blocks writes)
   startup_timeout_s: 20.0      # a started worker's first heartbeat may take this long
-  error_log_period_s: 5.0      # a failed DDS write is logged at most this often (all are counted)
+  error_log_period_s: 5.0      # a failed DDS write, or a skipped frame, is logged at most this often (all are counted)
   workers: [perception, inference, planner]  # started here; one left out joins from elsewhere (docs/deploy.md)
   inference_workers: 1         # inference processes started here: a pool sharing the requests, least-loaded first
 ros2:                          # the ROS 2 front end (docs/ros2.md); topic names are ROS 2 names

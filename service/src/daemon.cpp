@@ -91,6 +91,9 @@ struct Daemon::Impl {
   LogLimiter error_log;
   LogLimiter joint_log;  // malformed joint states
   LogLimiter other_daemon_log;  // another daemon of the same service
+  // Frames replaced by a newer one of their stream: expected whenever a camera streams faster than
+  // graspd serves, so one is logged per service.error_log_period_s with the count of the others.
+  LogLimiter skipped_log;
 
   Impl(dds::Participant& p, const Config& c, WorkerLaunch l)
       : config(c),
@@ -208,7 +211,16 @@ struct Daemon::Impl {
     const std::string name = request_name(id);
     const bool delivered = deliver(r);
     ++counters.answered_error;
-    spdlog::warn("{}: {}{}", name, message, delivered ? "" : " (answer not delivered)");
+    const char* undelivered = delivered ? "" : " (answer not delivered)";
+    uint64_t held_back = 0;
+    if (code != graspd_v2_STATUS_SKIPPED) {
+      spdlog::warn("{}: {}{}", name, message, undelivered);
+    } else if (skipped_log.allow(Clock::now(), Seconds(config.service.error_log_period_s), held_back)) {
+      spdlog::warn("{}: {}{} (frames skipped and not logged since the last one: {})", name, message, undelivered,
+                   held_back);
+    } else {
+      spdlog::debug("{}: {}{}", name, message, undelivered);
+    }
   }
 
   void answer(const ErrorAnswer& a) {

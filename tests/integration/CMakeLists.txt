@@ -28,9 +28,13 @@ endif()
 # The tests that load graspd as much as it serves (several clients streaming, or one in a closed
 # loop) never run beside each other: two of them on the two cores starved the daemon's receive
 # thread long enough (ASan, a fresh clone's ctest order) that a client's frame waited over the 1 s
-# a reliable write may block. They still run beside the lighter tests.
+# a reliable write may block. The overload tests (three cameras at 30 fps, 54 MB/s of frames) run
+# alone: under ASan beside the closed-loop and graspctl tests, or beside a build, a client's write
+# still timed out so now and then. The others still run beside the lighter tests.
 set(graspd_load_tests "Overload*:Chaos*:Soak*:ServiceBenchmark*")
-gtest_discover_tests(test_integration TEST_FILTER "${graspd_load_tests}" DISCOVERY_TIMEOUT 60
+gtest_discover_tests(test_integration TEST_FILTER "Overload*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+gtest_discover_tests(test_integration TEST_FILTER "Chaos*:Soak*:ServiceBenchmark*" DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 300 RESOURCE_LOCK graspd_load)
 gtest_discover_tests(test_integration TEST_FILTER "-FastDds*:Ros2*:${graspd_load_tests}" DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS integration TIMEOUT 300)

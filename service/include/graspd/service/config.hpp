@@ -31,7 +31,7 @@ struct ServiceConfig {
   /// answers to everyone else. 0 = KEEP_ALL: a stopped client blocks each write for 1 s, then the
   /// write fails (logged and counted in the DeliveryStatus) and its answer is lost for all.
   int result_history = 256;
-  double error_log_period_s = 5.0;       ///< the same kind of DDS write error is logged at most this often
+  double error_log_period_s = 5.0;       ///< the same kind of DDS write error, or a skipped frame, is logged at most this often
   /// The workers the daemon starts (and restarts) on its own host; each one left out must join
   /// from elsewhere on the domain: started by hand or by systemd, on this host or another
   /// (docs/deploy.md "Workers on other hosts"). `graspd --workers` overrides it.
