@@ -29,6 +29,20 @@ struct GpnetProposer::Net {
   cv::Mat1f far_quality;
 };
 
+namespace {
+/// Whether any reading of `depth` lies in (lo, hi]: a scan that stops at the first, with no
+/// per-frame masks (no reading: NaN, which is in no range).
+bool any_reading_in(const cv::Mat1f& depth, double lo, double hi) {
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* row = depth[v];
+    for (int u = 0; u < depth.cols; ++u) {
+      if (row[u] > lo && row[u] <= hi) return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
 Eigen::Matrix3d gpnet_grasp_rotation(const Eigen::Quaterniond& q, const Eigen::Vector3d& contact_camera, double width) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = q.normalized().toRotationMatrix();
@@ -85,7 +99,7 @@ std::vector<GraspProposal> GpnetProposer::propose(const DepthInput& in) {
   // Readings beyond the model's range are the far model's, where the frame has any.
   const double near_max = info_.input.max_depth;
   std::optional<GpnetHead> far_head;
-  if (net_->far_info && cv::countNonZero((*frame > near_max) & (*frame <= net_->far_info->input.max_depth)) > 0) {
+  if (net_->far_info && any_reading_in(*frame, near_max, net_->far_info->input.max_depth)) {
     far_head = forward(net_->far_dnn, net_->far_info->input, net_->far_blob, net_->far_head);
     far_head->quality_logits(net_->far_quality);
   }
